@@ -1,0 +1,42 @@
+// The quatvk command line: main.cpp owns the CLI11 app and the error policy; each cmd_*.cpp adds
+// the subcommands of one part of the library.
+//
+// Error policy (scripts depend on it): anything wrong with the input — a wrong count, text that
+// is not a number, NaN/Inf, a zero quaternion, an unknown mode — is one line on stderr,
+// "quatvk: <what is wrong>", and exit code 2. A failed check or comparison exits 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace quatvk::tools {
+
+// Thrown by a command for bad user input; main prints it and exits 2.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// The command chosen on the command line; it returns the process exit code.
+using Action = std::function<int()>;
+
+void add_math_commands(CLI::App& app, Action& action);   // tour, convert, check, interp
+void add_gpu_commands(CLI::App& app, Action& action);    // devices, batch
+void add_anim_commands(CLI::App& app, Action& action);   // sample, info, crowd
+
+// What `quatvk` with no arguments runs: the main job on its built-in default.
+int run_default_job();
+
+// Parses every string as a finite number; throws UsageError naming the bad one
+// ("argument 3 'abc' is not a number", "argument 2 is NaN").
+std::vector<double> parse_numbers(const std::vector<std::string>& args);
+// Throws UsageError unless there are exactly `expected` numbers ("convert --from quat needs 4 numbers, got 3").
+void expect_count(const std::vector<double>& numbers, std::size_t expected, const std::string& what);
+// Shortest text that reads back as the same float (for round-tripping output).
+std::string format_float(double value);
+
+}  // namespace quatvk::tools

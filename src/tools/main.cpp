@@ -1,0 +1,85 @@
+// quatvk: command-line front end of the library. See commands.hpp for the error policy.
+#include "tools/commands.hpp"
+
+#include <quatvk/rotation.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+namespace quatvk::tools {
+
+std::vector<double> parse_numbers(const std::vector<std::string>& args) {
+    std::vector<double> out;
+    out.reserve(args.size());
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& s = args[i];
+        double v = 0;
+        const char* first = s.data();
+        const char* last = s.data() + s.size();
+        if (!s.empty() && *first == '+') ++first;
+        auto [ptr, ec] = std::from_chars(first, last, v);
+        if (s.empty() || ec != std::errc() || ptr != last)
+            throw UsageError("argument " + std::to_string(i + 1) + " '" + s + "' is not a number");
+        if (std::isnan(v)) throw UsageError("argument " + std::to_string(i + 1) + " is NaN");
+        if (std::isinf(v)) throw UsageError("argument " + std::to_string(i + 1) + " is infinite");
+        out.push_back(v);
+    }
+    return out;
+}
+
+void expect_count(const std::vector<double>& numbers, std::size_t expected, const std::string& what) {
+    if (numbers.size() != expected)
+        throw UsageError(what + " needs " + std::to_string(expected) + " numbers, got " +
+                         std::to_string(numbers.size()));
+}
+
+std::string format_float(double value) {
+    // Shortest decimal text that parses back to the same float.
+    float f = static_cast<float>(value);
+    if (f == 0.0f) f = 0.0f;  // print -0 as 0
+    char buf[64];
+    auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, f);
+    (void)ec;
+    return std::string(buf, ptr);
+}
+
+}  // namespace quatvk::tools
+
+int main(int argc, char** argv) {
+    using namespace quatvk::tools;
+    CLI::App app{"quatvk: bulk rotation interpolation and composition on Vulkan compute, with a CPU reference"};
+    app.require_subcommand(0, 1);
+    Action action;
+    add_math_commands(app, action);
+    add_gpu_commands(app, action);
+    add_anim_commands(app, action);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::string what = e.what();
+        for (char& c : what)
+            if (c == '\n') c = ' ';
+        std::fprintf(stderr, "quatvk: %s (see quatvk --help)\n", what.c_str());
+        return 2;
+    }
+    try {
+        if (!action) return run_default_job();
+        return action();
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "quatvk: %s\n", e.what());
+        return 2;
+    } catch (const quatvk::Error& e) {
+        std::fprintf(stderr, "quatvk: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "quatvk: internal error: %s\n", e.what());
+        return 3;
+    }
+}

@@ -1,0 +1,33 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One Catch2 main for every test program (Catch2 v2's main is slow to compile: build it once).
+add_library(quatvk_catch_main OBJECT catch_main.cpp)
+target_link_libraries(quatvk_catch_main PUBLIC Catch2::Catch2)
+
+# One test program per part; tests mirror src/: tests/math ↔ src/math, tests/gpu ↔ src/gpu, ...
+function(quatvk_test_part name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs} $<TARGET_OBJECTS:quatvk_catch_main>)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE quatvk::quatvk Catch2::Catch2 ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    QUATVK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    QUATVK_CLI_PATH="$<TARGET_FILE:quatvk_cli>")
+  # Validation layer on for every test (the GPU tests fail on any message it reports).
+  catch_discover_tests(${name}
+    PROPERTIES ENVIRONMENT "QUATVK_VALIDATION=1;MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache"
+    TIMEOUT 300)
+endfunction()
+
+quatvk_test_part(test_math math)
+quatvk_test_part(test_gpu gpu)
+quatvk_test_part(test_anim anim)
+quatvk_test_part(test_import import TinyGLTF::TinyGLTF)
+quatvk_test_part(test_tools tools nlohmann_json::nlohmann_json)
+if(TARGET test_tools)
+  add_dependencies(test_tools quatvk_cli)
+endif()
