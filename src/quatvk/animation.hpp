@@ -1,0 +1,114 @@
+// quatvk skeletal animation: skeletons, clips, and sampling many instances at once.
+//
+// The data model follows glTF 2.0 animation semantics:
+//  - a Skeleton is a parent-index array in parent-before-child order (several roots allowed),
+//    with a rest pose and optional inverse bind matrices;
+//  - a Clip holds tracks (one joint × one path: rotation, translation or scale), each with its
+//    own strictly increasing key times and an interpolation (STEP, LINEAR, CUBICSPLINE);
+//  - sampling a clip at time t holds the first/last key outside a track's key range; a joint
+//    without a track keeps its rest value; LINEAR rotations are shortest-path slerps;
+//    CUBICSPLINE is glTF's Hermite with tangents scaled by the key interval, rotations
+//    normalized after.
+// Clips are validated and flattened once (Clip::build); sampling never re-checks them.
+#pragma once
+
+#include <quatvk/rotation.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace quatvk::anim {
+
+enum class Interpolation { step, linear, cubic_spline };
+enum class TrackPath { rotation, translation, scale };
+// What happens to an instance's time outside the clip's range [start_time, end_time].
+enum class WrapMode { clamp, loop };
+
+std::string_view interpolation_name(Interpolation i);  // "STEP", "LINEAR", "CUBICSPLINE"
+std::string_view path_name(TrackPath p);               // "rotation", "translation", "scale"
+
+struct Transform {
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // glm's constructor order is (w, x, y, z)
+    glm::vec3 scale{1.0f};
+};
+
+// A 3×4 affine matrix [R·S | T], three rows of four: rows[r][c] = m_rc (the CSV's m00…m23).
+struct Mat3x4 {
+    glm::vec4 rows[3] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+};
+Mat3x4 to_mat3x4(const Transform& t);
+Mat3x4 to_mat3x4(const glm::mat4& m);  // drops the last row
+Mat3x4 multiply(const Mat3x4& a, const Mat3x4& b);  // a·b as 4×4 affine matrices
+
+struct Skeleton {
+    std::vector<std::string> joint_names;  // may be empty, else one per joint
+    std::vector<int> parents;              // −1 for a root; parents[j] < j
+    std::vector<Transform> rest_pose;      // one per joint
+    std::vector<glm::mat4> inverse_bind;   // empty, or one per joint
+
+    std::size_t joint_count() const { return parents.size(); }
+    int depth() const;  // nodes on the longest root-to-leaf path (a lone root: 1)
+    // Throws InvalidInput naming the joint: parent out of order, counts that differ, NaN.
+    void validate() const;
+};
+
+struct Track {
+    int joint = 0;
+    TrackPath path = TrackPath::rotation;
+    Interpolation interpolation = Interpolation::linear;
+    std::vector<float> times;  // strictly increasing, finite
+    // Components per element: 4 for rotation (x,y,z,w), 3 for translation and scale.
+    // LINEAR/STEP: one element per key. CUBICSPLINE: three per key, as glTF stores them:
+    // in-tangent, value, out-tangent.
+    std::vector<float> values;
+    int source_channel = -1;  // index of the glTF channel it came from, −1 if none
+};
+
+struct Clip {
+    std::string name;
+    std::vector<Track> tracks;
+    float start_time = 0;  // first key time over all tracks
+    float end_time = 0;    // last key time over all tracks
+
+    float duration() const { return end_time - start_time; }
+    // Validates (key times strictly increasing and finite, values finite, counts that match the
+    // interpolation, joint indices < joint_count, no zero rotation key) and normalizes rotation
+    // keys. Throws InvalidInput naming the clip, track and key that fail.
+    static Clip build(std::string name, std::vector<Track> tracks, std::size_t joint_count);
+};
+
+// One animated character: which clip on which skeleton, at what time.
+struct Instance {
+    std::uint32_t skeleton = 0;
+    std::uint32_t clip = 0;
+    float time = 0;
+    WrapMode wrap = WrapMode::clamp;
+};
+
+// Everything sampling may read: skeletons and clips, indexed by Instance::skeleton / ::clip.
+struct AnimationSet {
+    std::vector<Skeleton> skeletons;
+    std::vector<Clip> clips;
+};
+
+// Sampling output for a batch of instances; joints of instance i are at
+// [first_joint[i], first_joint[i] + joint count of its skeleton).
+struct PoseBatch {
+    std::vector<std::uint32_t> first_joint;
+    std::vector<Transform> local;   // sampled local transforms
+    std::vector<Mat3x4> model;      // model[j] = model[parent[j]] · local[j]
+    std::vector<Mat3x4> skinning;   // model[j] · inverse_bind[j] (identity bind when absent)
+};
+
+// Time actually sampled for an instance: clamped to, or wrapped into, the clip's range.
+float clip_time(const Clip& clip, float time, WrapMode wrap);
+
+// The CPU reference: the same semantics as the GPU sampler, on GLM.
+// Throws InvalidInput for an instance whose skeleton or clip index is out of range.
+PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instances);
+
+}  // namespace quatvk::anim
