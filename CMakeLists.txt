@@ -40,6 +40,10 @@ quatvk_embed_shaders(quatvk_shaders
 # --- One object library per part, so each part builds and is tested on its own.
 function(quatvk_part name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+  if(NOT srcs)  # a part still being written
+    set(srcs ${CMAKE_BINARY_DIR}/generated/empty_${name}.cpp)
+    file(WRITE ${srcs} "// src/${dir} has no sources yet\n")
+  endif()
   add_library(${name} OBJECT ${srcs})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(${name} PUBLIC glm::glm ${ARGN})
@@ -51,7 +55,9 @@ quatvk_part(quatvk_gpu gpu Vulkan::Vulkan quatvk_shaders Threads::Threads)
 quatvk_part(quatvk_anim anim)
 quatvk_part(quatvk_import import TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
-add_library(quatvk STATIC)
+# The library is the union of the parts' object files.
+file(WRITE ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp "// quatvk: see src/*/ for the parts\n")
+add_library(quatvk STATIC ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp)
 target_link_libraries(quatvk PUBLIC quatvk_math quatvk_gpu quatvk_anim quatvk_import)
 target_include_directories(quatvk PUBLIC ${CMAKE_SOURCE_DIR}/src)
 add_library(quatvk::quatvk ALIAS quatvk)
