@@ -1,0 +1,376 @@
+// glTF 2.0 import: turns a detail::Document (tinygltf's parse, copied out) into an Asset, checking
+// every index, count and number on the way. See src/quatvk/gltf.hpp for the contract.
+#include <quatvk/gltf.hpp>
+
+#include "import/accessor.hpp"
+#include "import/document.hpp"
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace quatvk::gltf {
+
+namespace detail {
+namespace {
+
+std::string node_name(int n) { return "node " + std::to_string(n); }
+
+bool all_finite(const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+void expect_numbers(const Document& doc, int n, const char* field, const std::vector<double>& v,
+                    std::size_t expected) {
+    if (v.empty()) return;
+    if (v.size() != expected)
+        fail(doc.path, node_name(n) + " " + field + " has " + std::to_string(v.size()) + " numbers, expected " +
+                           std::to_string(expected));
+    if (!all_finite(v)) fail(doc.path, node_name(n) + " " + field + " is not finite (NaN or infinite)");
+}
+
+// Splits a column-major affine matrix into translation, rotation and scale. Throws unless it is
+// one: last row (0, 0, 0, 1), no zero-length column, no shear.
+anim::Transform decompose(const Document& doc, int n, const std::vector<double>& m) {
+    const std::string who = node_name(n) + " matrix";
+    auto at = [&](int col, int row) { return m[std::size_t(col * 4 + row)]; };
+    const double tol = 1e-5;
+    if (std::abs(at(0, 3)) > tol || std::abs(at(1, 3)) > tol || std::abs(at(2, 3)) > tol ||
+        std::abs(at(3, 3) - 1.0) > tol)
+        fail(doc.path, who + " is not affine (last row is not 0 0 0 1): not decomposable into translation, "
+                             "rotation and scale");
+    glm::dvec3 c[3];
+    for (int i = 0; i < 3; ++i) c[i] = glm::dvec3(at(i, 0), at(i, 1), at(i, 2));
+    double s[3];
+    for (int i = 0; i < 3; ++i) {
+        s[i] = glm::length(c[i]);
+        if (!(s[i] > 1e-12))
+            fail(doc.path, who + " has a zero-length column " + std::to_string(i) +
+                                 ": not decomposable into translation, rotation and scale");
+    }
+    if (glm::dot(c[0], glm::cross(c[1], c[2])) < 0) s[0] = -s[0];  // a mirror: negative x scale
+    glm::dmat3 r;
+    for (int i = 0; i < 3; ++i) r[i] = c[i] / s[i];
+    const double shear_tol = 1e-4;
+    if (std::abs(glm::dot(r[0], r[1])) > shear_tol || std::abs(glm::dot(r[0], r[2])) > shear_tol ||
+        std::abs(glm::dot(r[1], r[2])) > shear_tol)
+        fail(doc.path, who + " has shear (its columns are not orthogonal): not decomposable into translation, "
+                             "rotation and scale");
+    glm::dquat q = glm::normalize(glm::quat_cast(r));
+    anim::Transform t;
+    t.translation = glm::vec3(at(3, 0), at(3, 1), at(3, 2));
+    t.rotation = glm::quat(float(q.w), float(q.x), float(q.y), float(q.z));
+    t.scale = glm::vec3(float(s[0]), float(s[1]), float(s[2]));
+    return t;
+}
+
+anim::Transform node_transform(const Document& doc, int n) {
+    const Node& node = doc.nodes[std::size_t(n)];
+    if (!node.matrix.empty()) {
+        expect_numbers(doc, n, "matrix", node.matrix, 16);
+        return decompose(doc, n, node.matrix);
+    }
+    expect_numbers(doc, n, "translation", node.translation, 3);
+    expect_numbers(doc, n, "rotation", node.rotation, 4);
+    expect_numbers(doc, n, "scale", node.scale, 3);
+    anim::Transform t;
+    if (!node.translation.empty())
+        t.translation = glm::vec3(node.translation[0], node.translation[1], node.translation[2]);
+    if (!node.scale.empty()) t.scale = glm::vec3(node.scale[0], node.scale[1], node.scale[2]);
+    if (!node.rotation.empty()) {
+        const auto& r = node.rotation;
+        double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+        if (!(len > 1e-12)) fail(doc.path, node_name(n) + " rotation has zero length");
+        t.rotation = glm::quat(float(r[3] / len), float(r[0] / len), float(r[1] / len), float(r[2] / len));
+    }
+    return t;
+}
+
+// Parent-before-child order: depth-first from each root in node order, children in file order.
+void build_hierarchy(const Document& doc, Asset& asset) {
+    const std::size_t n = doc.nodes.size();
+    std::vector<int> parent(n, -1);
+    for (std::size_t p = 0; p < n; ++p) {
+        for (int c : doc.nodes[p].children) {
+            if (c < 0 || std::size_t(c) >= n)
+                fail(doc.path, node_name(int(p)) + " has child " + std::to_string(c) +
+                                   ", which does not exist (the file has " + std::to_string(n) + " nodes)");
+            if (std::size_t(c) == p)
+                fail(doc.path, "cycle in the node hierarchy: " + node_name(c) + " is its own child");
+            if (parent[std::size_t(c)] == int(p))
+                fail(doc.path, node_name(int(p)) + " lists child " + std::to_string(c) + " twice");
+            if (parent[std::size_t(c)] != -1)
+                fail(doc.path, node_name(c) + " has two parents (nodes " + std::to_string(parent[std::size_t(c)]) +
+                                   " and " + std::to_string(p) + ")");
+            parent[std::size_t(c)] = int(p);
+        }
+    }
+    asset.joint_of_node.assign(n, -1);
+    asset.node_of_joint.clear();
+    asset.node_of_joint.reserve(n);
+    std::vector<int> stack;
+    for (std::size_t root = 0; root < n; ++root) {
+        if (parent[root] != -1) continue;
+        stack.push_back(int(root));
+        while (!stack.empty()) {
+            int v = stack.back();
+            stack.pop_back();
+            asset.joint_of_node[std::size_t(v)] = int(asset.node_of_joint.size());
+            asset.node_of_joint.push_back(v);
+            const auto& ch = doc.nodes[std::size_t(v)].children;
+            for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
+        }
+    }
+    if (asset.node_of_joint.size() != n) {
+        // Every node has at most one parent, so the unreached ones sit on parent cycles.
+        std::size_t start = 0;
+        while (asset.joint_of_node[start] != -1) ++start;
+        std::vector<int> seen(n, -1), chain;
+        int v = int(start);
+        while (seen[std::size_t(v)] == -1) {
+            seen[std::size_t(v)] = int(chain.size());
+            chain.push_back(v);
+            v = parent[std::size_t(v)];
+        }
+        std::vector<int> cycle(chain.begin() + seen[std::size_t(v)], chain.end());
+        std::reverse(cycle.begin(), cycle.end());  // parent → child order
+        std::string text;
+        for (int c : cycle) text += std::to_string(c) + " → ";
+        text += std::to_string(cycle.front());
+        fail(doc.path, "cycle in the node hierarchy: nodes " + text);
+    }
+
+    anim::Skeleton& sk = asset.skeleton;
+    sk.parents.resize(n);
+    sk.rest_pose.resize(n);
+    sk.joint_names.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        int node = asset.node_of_joint[j];
+        int p = parent[std::size_t(node)];
+        sk.parents[j] = p < 0 ? -1 : asset.joint_of_node[std::size_t(p)];
+        sk.rest_pose[j] = node_transform(doc, node);
+        sk.joint_names[j] = doc.nodes[std::size_t(node)].name;
+    }
+}
+
+void read_skins(const Document& doc, Asset& asset) {
+    const std::size_t n = doc.nodes.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        int s = doc.nodes[i].skin;
+        if (s != -1 && (s < 0 || std::size_t(s) >= doc.skins.size()))
+            fail(doc.path, node_name(int(i)) + " refers to skin " + std::to_string(s) +
+                               ", which does not exist (the file has " + std::to_string(doc.skins.size()) + ")");
+    }
+    if (doc.skins.empty()) return;
+    std::vector<int> bound_by(n, -1);  // first skin that gave the node an inverse bind matrix
+    std::vector<glm::mat4> ibm(n, glm::mat4(1.0f));
+    std::map<std::pair<int, int>, int> conflicts;  // (first skin, later skin) → joints that differ
+    for (std::size_t s = 0; s < doc.skins.size(); ++s) {
+        const Skin& skin = doc.skins[s];
+        const std::string who = "skin " + std::to_string(s);
+        if (skin.joints.empty()) fail(doc.path, who + " has no joints");
+        std::vector<float> m;
+        if (skin.inverse_bind_matrices >= 0 || skin.inverse_bind_matrices < -1) {
+            std::size_t count = accessor_count(doc, skin.inverse_bind_matrices, who + " inverseBindMatrices");
+            if (count != skin.joints.size())
+                fail(doc.path, who + " inverseBindMatrices accessor " + std::to_string(skin.inverse_bind_matrices) +
+                                   " has count " + std::to_string(count) + ", expected one per joint (" +
+                                   std::to_string(skin.joints.size()) + ")");
+            m = read_accessor(doc, skin.inverse_bind_matrices, {16, {component_float}}, who + " inverseBindMatrices");
+            for (std::size_t k = 0; k < m.size(); ++k)
+                if (!std::isfinite(m[k]))
+                    fail(doc.path, who + " inverse bind matrix " + std::to_string(k / 16) + " is not finite");
+        }
+        for (std::size_t k = 0; k < skin.joints.size(); ++k) {
+            int node = skin.joints[k];
+            if (node < 0 || std::size_t(node) >= n)
+                fail(doc.path, who + " joint " + std::to_string(k) + " is node " + std::to_string(node) +
+                                   ", which does not exist (the file has " + std::to_string(n) + " nodes)");
+            glm::mat4 mk(1.0f);
+            if (!m.empty())
+                for (int c = 0; c < 4; ++c)
+                    for (int r = 0; r < 4; ++r) mk[c][r] = m[k * 16 + std::size_t(c * 4 + r)];
+            int& first = bound_by[std::size_t(node)];
+            if (first == -1) {
+                first = int(s);
+                ibm[std::size_t(node)] = mk;
+            } else {
+                const glm::mat4& old = ibm[std::size_t(node)];
+                bool differ = false;
+                for (int c = 0; c < 4; ++c)
+                    for (int r = 0; r < 4; ++r)
+                        if (std::abs(old[c][r] - mk[c][r]) > 1e-6f * std::max(1.0f, std::abs(old[c][r]))) differ = true;
+                if (differ) ++conflicts[{first, int(s)}];
+            }
+        }
+    }
+    for (const auto& [skins, joints] : conflicts)
+        asset.notes.push_back("skins " + std::to_string(skins.first) + " and " + std::to_string(skins.second) +
+                              " give " + std::to_string(joints) +
+                              " shared joint(s) different inverse bind matrices; using skin " +
+                              std::to_string(skins.first) + "'s");
+    auto& out = asset.skeleton.inverse_bind;
+    out.resize(n);
+    for (std::size_t j = 0; j < n; ++j) out[j] = ibm[std::size_t(asset.node_of_joint[j])];
+}
+
+anim::Interpolation parse_interpolation(const Document& doc, const std::string& who, const std::string& s) {
+    if (s == "LINEAR" || s.empty()) return anim::Interpolation::linear;
+    if (s == "STEP") return anim::Interpolation::step;
+    if (s == "CUBICSPLINE") return anim::Interpolation::cubic_spline;
+    fail(doc.path, who + ": unknown interpolation '" + s + "' (expected LINEAR, STEP or CUBICSPLINE)");
+}
+
+void read_animation(const Document& doc, std::size_t a, Asset& asset) {
+    const Animation& anim_in = doc.animations[a];
+    const std::string aname = "animation " + std::to_string(a);
+    AnimationSummary sum;
+    sum.name = anim_in.name;
+    std::vector<anim::Track> tracks;
+    int weights = 0, untargeted = 0;
+    std::map<std::pair<int, int>, std::size_t> targeted;  // (node, path) → channel
+
+    for (std::size_t ci = 0; ci < anim_in.channels.size(); ++ci) {
+        const AnimationChannel& ch = anim_in.channels[ci];
+        const std::string who = aname + " channel " + std::to_string(ci);
+        if (ch.sampler < 0 || std::size_t(ch.sampler) >= anim_in.samplers.size())
+            fail(doc.path, who + ": sampler " + std::to_string(ch.sampler) + " does not exist (the animation has " +
+                               std::to_string(anim_in.samplers.size()) + ")");
+        anim::TrackPath path;
+        int comps = 0;
+        if (ch.target_path == "rotation") {
+            path = anim::TrackPath::rotation;
+            comps = 4;
+        } else if (ch.target_path == "translation") {
+            path = anim::TrackPath::translation;
+            comps = 3;
+        } else if (ch.target_path == "scale") {
+            path = anim::TrackPath::scale;
+            comps = 3;
+        } else if (ch.target_path == "weights") {
+            ++weights;
+            continue;
+        } else if (ch.target_path == "pointer" || ch.target_node == -1) {
+            ++untargeted;  // KHR_animation_pointer and other extension targets
+            continue;
+        } else {
+            fail(doc.path, who + ": unknown target path '" + ch.target_path +
+                               "' (expected rotation, translation, scale or weights)");
+        }
+        if (ch.target_node < 0 || std::size_t(ch.target_node) >= doc.nodes.size())
+            fail(doc.path, who + ": target node " + std::to_string(ch.target_node) +
+                               " does not exist (the file has " + std::to_string(doc.nodes.size()) + " nodes)");
+        auto [it, fresh] = targeted.emplace(std::pair{ch.target_node, int(path)}, ci);
+        if (!fresh)
+            fail(doc.path, who + ": channels " + std::to_string(it->second) + " and " + std::to_string(ci) +
+                               " both animate node " + std::to_string(ch.target_node) + " " + ch.target_path);
+
+        const AnimationSampler& smp = anim_in.samplers[std::size_t(ch.sampler)];
+        const std::string swho = who + " (sampler " + std::to_string(ch.sampler) + ")";
+        anim::Interpolation interp = parse_interpolation(doc, swho, smp.interpolation);
+
+        // Counts first, before reading anything.
+        std::size_t keys = accessor_count(doc, smp.input, swho + " input");
+        std::size_t values = accessor_count(doc, smp.output, swho + " output");
+        if (keys == 0) fail(doc.path, swho + " input accessor " + std::to_string(smp.input) + " has no keys");
+        if (interp == anim::Interpolation::cubic_spline) {
+            if (values % 3 != 0 || values / 3 != keys)
+                fail(doc.path, swho + ": CUBICSPLINE needs 3 output values per key (in-tangent, value, out-tangent): " +
+                                   std::to_string(keys) + " keys, " + std::to_string(values) + " output values");
+        } else if (values != keys) {
+            fail(doc.path, swho + ": " + std::string(anim::interpolation_name(interp)) + " needs one output value per key: " +
+                               std::to_string(keys) + " keys, " + std::to_string(values) + " output values");
+        }
+
+        anim::Track t;
+        t.joint = asset.joint_of_node[std::size_t(ch.target_node)];
+        t.path = path;
+        t.interpolation = interp;
+        t.source_channel = int(ci);
+        t.times = read_accessor(doc, smp.input, {1, {component_float}}, swho + " input");
+        for (std::size_t k = 0; k < t.times.size(); ++k) {
+            if (!std::isfinite(t.times[k]))
+                fail(doc.path, swho + ": key time " + std::to_string(k) + " is not finite (NaN or infinite)");
+            if (k > 0 && !(t.times[k] > t.times[k - 1]))
+                fail(doc.path, swho + ": key times are not strictly increasing (key " + std::to_string(k) + " at " +
+                                   std::to_string(t.times[k]) + " s after key " + std::to_string(k - 1) + " at " +
+                                   std::to_string(t.times[k - 1]) + " s)");
+        }
+        if (path == anim::TrackPath::rotation)
+            t.values = read_accessor(doc, smp.output,
+                                     {4,
+                                      {component_float, component_byte, component_unsigned_byte, component_short,
+                                       component_unsigned_short}},
+                                     swho + " output");
+        else
+            t.values = read_accessor(doc, smp.output, {3, {component_float}}, swho + " output");
+        const std::size_t per_key = interp == anim::Interpolation::cubic_spline ? 3 : 1;
+        for (std::size_t e = 0; e < t.values.size() / std::size_t(comps); ++e) {
+            const float* v = &t.values[e * std::size_t(comps)];
+            const std::size_t key = e / per_key;
+            for (int c = 0; c < comps; ++c)
+                if (!std::isfinite(v[c]))
+                    fail(doc.path, swho + ": output value of key " + std::to_string(key) + " is not finite (NaN or infinite)");
+            if (path == anim::TrackPath::rotation && e % per_key == per_key / 2) {
+                double len2 = double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2] + double(v[3]) * v[3];
+                if (!(len2 > 1e-12))
+                    fail(doc.path, swho + ": rotation key " + std::to_string(key) + " has zero length");
+            }
+        }
+        switch (path) {
+            case anim::TrackPath::rotation: ++sum.rotation_channels; break;
+            case anim::TrackPath::translation: ++sum.translation_channels; break;
+            case anim::TrackPath::scale: ++sum.scale_channels; break;
+        }
+        switch (interp) {
+            case anim::Interpolation::step: ++sum.step_channels; break;
+            case anim::Interpolation::linear: ++sum.linear_channels; break;
+            case anim::Interpolation::cubic_spline: ++sum.cubic_spline_channels; break;
+        }
+        sum.min_keys = tracks.empty() ? keys : std::min(sum.min_keys, keys);
+        sum.max_keys = std::max(sum.max_keys, keys);
+        tracks.push_back(std::move(t));
+    }
+    sum.ignored_channels = weights + untargeted;
+    if (weights)
+        asset.notes.push_back(aname + ": " + std::to_string(weights) +
+                              " weights channel(s) ignored (morph targets are not imported)");
+    if (untargeted)
+        asset.notes.push_back(aname + ": " + std::to_string(untargeted) +
+                              " channel(s) without a target node ignored (extension targets are not imported)");
+
+    std::string clip_name = anim_in.name.empty() ? aname : anim_in.name;
+    try {
+        asset.clips.push_back(anim::Clip::build(clip_name, std::move(tracks), asset.skeleton.joint_count()));
+    } catch (const Error& e) {
+        fail(doc.path, aname + ": " + e.what());
+    }
+    sum.start_time = asset.clips.back().start_time;
+    sum.end_time = asset.clips.back().end_time;
+    asset.animations.push_back(std::move(sum));
+}
+
+}  // namespace
+}  // namespace detail
+
+Asset load(const std::string& path) {
+    detail::Document doc = detail::read_document(path);
+    Asset asset;
+    asset.path = path;
+    detail::build_hierarchy(doc, asset);
+    detail::read_skins(doc, asset);
+    try {
+        asset.skeleton.validate();
+    } catch (const Error& e) {
+        detail::fail(path, e.what());
+    }
+    for (std::size_t a = 0; a < doc.animations.size(); ++a) detail::read_animation(doc, a, asset);
+    return asset;
+}
+
+}  // namespace quatvk::gltf

@@ -1,0 +1,255 @@
+// The only translation unit that includes tiny_gltf.h (Debian's libtinygltf: the implementation,
+// with stb_image, is compiled into the shared library, so TINYGLTF_IMPLEMENTATION is not defined
+// here). tinygltf parses the JSON and loads the buffers; everything it hands over is copied into
+// a detail::Document and validated later by the importer.
+#include "import/document.hpp"
+
+#include <quatvk/rotation.hpp>
+
+#include <tiny_gltf.h>
+
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <utility>
+
+namespace quatvk::gltf::detail {
+
+void fail(const std::string& path, const std::string& what) {
+    throw InvalidInput(path + ": " + what);
+}
+
+namespace {
+
+// Files larger than this are refused before reading (tinygltf's GLB reader takes a 32-bit size).
+constexpr std::uint64_t max_file_bytes = std::uint64_t(1) << 31;
+// Deeper JSON nesting than any glTF needs; refused before parsing so that a hostile file cannot
+// exhaust the stack of the JSON library.
+constexpr int max_json_depth = 256;
+
+// tinygltf's messages can span several lines and end with '\n': make them one line.
+std::string one_line(std::string s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '\n' || c == '\r') {
+            if (!out.empty() && out.back() != ' ') out += "; ";
+        } else {
+            out += c;
+        }
+    }
+    while (!out.empty() && (out.back() == ' ' || out.back() == ';')) out.pop_back();
+    return out;
+}
+
+bool is_regular_file(const std::string& path, std::uint64_t* size) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
+    if (size) *size = static_cast<std::uint64_t>(st.st_size);
+    return true;
+}
+
+// Reads a regular file of at most max_file_bytes. Returns an empty string on success, else why not.
+std::string read_file(const std::string& path, std::vector<unsigned char>& out) {
+    std::uint64_t size = 0;
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) return "cannot open file (no such file)";
+    if (!S_ISREG(st.st_mode)) return "not a regular file";
+    size = static_cast<std::uint64_t>(st.st_size);
+    if (size > max_file_bytes)
+        return "file is too large (" + std::to_string(size) + " bytes, at most " +
+               std::to_string(max_file_bytes) + ")";
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!f) return "cannot open file";
+    out.resize(static_cast<std::size_t>(size));
+    std::size_t got = out.empty() ? 0 : std::fread(out.data(), 1, out.size(), f.get());
+    if (got != out.size()) return "read error";
+    return {};
+}
+
+// Filesystem callbacks for tinygltf: no path expansion, only regular files, only below the
+// directory of the glTF file (tinygltf also tries the current directory otherwise), a size cap,
+// and no writing.
+struct FsContext {
+    std::string base_dir;
+};
+
+bool fs_file_exists(const std::string& path, void* user) {
+    const auto* ctx = static_cast<const FsContext*>(user);
+    if (!ctx->base_dir.empty() && path.compare(0, ctx->base_dir.size() + 1, ctx->base_dir + "/") != 0)
+        return false;
+    return is_regular_file(path, nullptr);
+}
+std::string fs_expand(const std::string& path, void*) { return path; }
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+    std::string why = read_file(path, *out);
+    if (why.empty()) return true;
+    if (err) *err += why;
+    return false;
+}
+bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err += "writing is disabled";
+    return false;
+}
+
+// Images are not needed for animation: accept them without decoding.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                const unsigned char*, int, void*) {
+    return true;
+}
+
+// Maximum nesting of [ and { outside strings.
+int json_depth(const unsigned char* p, std::size_t n) {
+    int depth = 0, max_depth = 0;
+    bool in_string = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        unsigned char c = p[i];
+        if (in_string) {
+            if (c == '\\') ++i;
+            else if (c == '"') in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > max_depth) max_depth = depth;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return max_depth;
+}
+
+std::uint32_t read_u32(const unsigned char* p) {
+    return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+           std::uint32_t(p[3]) << 24;
+}
+
+int components_of(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR: return 1;
+        case TINYGLTF_TYPE_VEC2: return 2;
+        case TINYGLTF_TYPE_VEC3: return 3;
+        case TINYGLTF_TYPE_VEC4: return 4;
+        case TINYGLTF_TYPE_MAT2: return 4;
+        case TINYGLTF_TYPE_MAT3: return 9;
+        case TINYGLTF_TYPE_MAT4: return 16;
+        default: return 0;
+    }
+}
+const char* type_name_of(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR: return "SCALAR";
+        case TINYGLTF_TYPE_VEC2: return "VEC2";
+        case TINYGLTF_TYPE_VEC3: return "VEC3";
+        case TINYGLTF_TYPE_VEC4: return "VEC4";
+        case TINYGLTF_TYPE_MAT2: return "MAT2";
+        case TINYGLTF_TYPE_MAT3: return "MAT3";
+        case TINYGLTF_TYPE_MAT4: return "MAT4";
+        default: return "unknown";
+    }
+}
+
+std::size_t to_offset(int v) { return v < 0 ? std::numeric_limits<std::size_t>::max() : std::size_t(v); }
+
+}  // namespace
+
+Document read_document(const std::string& path) {
+    std::vector<unsigned char> bytes;
+    if (std::string why = read_file(path, bytes); !why.empty()) fail(path, why);
+    if (bytes.empty()) fail(path, "file is empty");
+
+    FsContext ctx;
+    if (auto slash = path.find_last_of('/'); slash != std::string::npos)
+        ctx.base_dir = slash == 0 ? std::string() : path.substr(0, slash);
+
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(&skip_image, nullptr);
+    loader.SetFsCallbacks(tinygltf::FsCallbacks{&fs_file_exists, &fs_expand, &fs_read, &fs_write, &ctx});
+
+    tinygltf::Model model;
+    std::string err, warn;
+    bool ok = false;
+    const bool binary = bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' &&
+                        bytes[3] == 'F';
+    if (binary) {
+        // Check the GLB header here, for messages that say what is wrong.
+        if (bytes.size() < 20)
+            fail(path, "truncated GLB file: " + std::to_string(bytes.size()) +
+                           " bytes, the header alone is 20");
+        std::uint32_t version = read_u32(&bytes[4]);
+        std::uint32_t length = read_u32(&bytes[8]);
+        std::uint32_t json_length = read_u32(&bytes[12]);
+        if (version != 2) fail(path, "GLB version " + std::to_string(version) + " is not supported (only 2)");
+        if (length > bytes.size())
+            fail(path, "truncated GLB file: the header says " + std::to_string(length) +
+                           " bytes, the file has " + std::to_string(bytes.size()));
+        if (20ull + json_length > length)
+            fail(path, "truncated GLB file: the JSON chunk (" + std::to_string(json_length) +
+                           " bytes) does not fit in the file's " + std::to_string(length) + " bytes");
+        if (json_depth(&bytes[20], json_length) > max_json_depth)
+            fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
+        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                         static_cast<unsigned int>(length), ctx.base_dir);
+    } else {
+        if (json_depth(bytes.data(), bytes.size()) > max_json_depth)
+            fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
+        ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                        static_cast<unsigned int>(bytes.size()), ctx.base_dir);
+    }
+    if (!ok) {
+        std::string what = one_line(err);
+        if (what.empty()) what = "tinygltf could not load it";
+        fail(path, std::string(binary ? "not a valid GLB file: " : "not a valid glTF file: ") + what);
+    }
+
+    Document doc;
+    doc.path = path;
+    doc.buffers.reserve(model.buffers.size());
+    for (auto& b : model.buffers) doc.buffers.push_back(std::move(b.data));
+    for (const auto& v : model.bufferViews)
+        doc.buffer_views.push_back({v.buffer, v.byteOffset, v.byteLength, v.byteStride});
+    for (const auto& a : model.accessors) {
+        Accessor out;
+        out.buffer_view = a.bufferView;
+        out.byte_offset = a.byteOffset;
+        out.component_type = a.componentType;
+        out.components = components_of(a.type);
+        out.type_name = type_name_of(a.type);
+        out.normalized = a.normalized;
+        out.count = a.count;
+        if (a.sparse.isSparse) {
+            out.sparse.present = true;
+            out.sparse.count = a.sparse.count < 0 ? std::numeric_limits<std::size_t>::max()
+                                                  : std::size_t(a.sparse.count);
+            out.sparse.indices_view = a.sparse.indices.bufferView;
+            out.sparse.indices_offset = to_offset(a.sparse.indices.byteOffset);
+            out.sparse.indices_component_type = a.sparse.indices.componentType;
+            out.sparse.values_view = a.sparse.values.bufferView;
+            out.sparse.values_offset = to_offset(a.sparse.values.byteOffset);
+        }
+        doc.accessors.push_back(std::move(out));
+    }
+    for (auto& n : model.nodes) {
+        Node out;
+        out.name = std::move(n.name);
+        out.children = std::move(n.children);
+        out.matrix = std::move(n.matrix);
+        out.translation = std::move(n.translation);
+        out.rotation = std::move(n.rotation);
+        out.scale = std::move(n.scale);
+        out.skin = n.skin;
+        doc.nodes.push_back(std::move(out));
+    }
+    for (auto& s : model.skins)
+        doc.skins.push_back({std::move(s.name), std::move(s.joints), s.inverseBindMatrices});
+    for (auto& a : model.animations) {
+        Animation out;
+        out.name = std::move(a.name);
+        for (auto& c : a.channels) out.channels.push_back({c.sampler, c.target_node, std::move(c.target_path)});
+        for (auto& s : a.samplers) out.samplers.push_back({s.input, s.output, std::move(s.interpolation)});
+        doc.animations.push_back(std::move(out));
+    }
+    return doc;
+}
+
+}  // namespace quatvk::gltf::detail
