@@ -10,6 +10,7 @@
 //    CUBICSPLINE is glTF's Hermite with tangents scaled by the key interval, rotations
 //    normalized after.
 // Clips are validated and flattened once (Clip::build); sampling never re-checks them.
+// Procedural skeletons and clips: quatvk/generator.hpp. The GPU sampler: quatvk/anim_engine.hpp.
 #pragma once
 
 #include <quatvk/rotation.hpp>
@@ -105,10 +106,15 @@ struct PoseBatch {
 };
 
 // Time actually sampled for an instance: clamped to, or wrapped into, the clip's range.
+// loop: start + fmod(time − start, duration), made non-negative (a zero-length clip: start).
+// Throws InvalidInput for a NaN time, and for an infinite time with WrapMode::loop.
 float clip_time(const Clip& clip, float time, WrapMode wrap);
 
-// The CPU reference: the same semantics as the GPU sampler, on GLM.
-// Throws InvalidInput for an instance whose skeleton or clip index is out of range.
+// The CPU reference: the same semantics as the GPU sampler (quatvk/anim_engine.hpp), on GLM,
+// float. LINEAR rotations: the path by the sign of the dot product, then glm::slerp (within
+// 3.5e-7 rad of a float64 slerp), normalized. Skeletons are validated (Skeleton::validate).
+// Throws InvalidInput for an empty batch, an instance whose skeleton or clip index is out of
+// range, a NaN time, or a clip that animates a joint the instance's skeleton does not have.
 PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instances);
 
 }  // namespace quatvk::anim

@@ -1,0 +1,207 @@
+// The animation data model: names, 3×4 matrices, skeleton checks, clip validation, clip time.
+#include <quatvk/animation.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace quatvk::anim {
+
+std::string_view interpolation_name(Interpolation i) {
+    switch (i) {
+        case Interpolation::step: return "STEP";
+        case Interpolation::linear: return "LINEAR";
+        case Interpolation::cubic_spline: return "CUBICSPLINE";
+    }
+    return "?";
+}
+
+std::string_view path_name(TrackPath p) {
+    switch (p) {
+        case TrackPath::rotation: return "rotation";
+        case TrackPath::translation: return "translation";
+        case TrackPath::scale: return "scale";
+    }
+    return "?";
+}
+
+int components(TrackPath p) { return p == TrackPath::rotation ? 4 : 3; }
+
+Mat3x4 to_mat3x4(const Transform& t) {
+    // The same expressions as affine_from_trs() in shaders/anim_sample.glsl.
+    const glm::quat& q = t.rotation;
+    const float x = q.x, y = q.y, z = q.z, w = q.w;
+    const float xx = x * x, yy = y * y, zz = z * z;
+    const float xy = x * y, xz = x * z, yz = y * z, wx = w * x, wy = w * y, wz = w * z;
+    Mat3x4 m;
+    m.rows[0] = {(1 - 2 * (yy + zz)) * t.scale.x, 2 * (xy - wz) * t.scale.y, 2 * (xz + wy) * t.scale.z,
+                 t.translation.x};
+    m.rows[1] = {2 * (xy + wz) * t.scale.x, (1 - 2 * (xx + zz)) * t.scale.y, 2 * (yz - wx) * t.scale.z,
+                 t.translation.y};
+    m.rows[2] = {2 * (xz - wy) * t.scale.x, 2 * (yz + wx) * t.scale.y, (1 - 2 * (xx + yy)) * t.scale.z,
+                 t.translation.z};
+    return m;
+}
+
+Mat3x4 to_mat3x4(const glm::mat4& m) {
+    Mat3x4 r;
+    for (int row = 0; row < 3; ++row) r.rows[row] = {m[0][row], m[1][row], m[2][row], m[3][row]};
+    return r;
+}
+
+Mat3x4 multiply(const Mat3x4& a, const Mat3x4& b) {
+    // Row r of a·b = a_r0·b_0 + a_r1·b_1 + a_r2·b_2 + (0,0,0,a_r3): as compose() in the shader.
+    Mat3x4 c;
+    for (int r = 0; r < 3; ++r) {
+        const glm::vec4& ar = a.rows[r];
+        c.rows[r] = ar.x * b.rows[0] + ar.y * b.rows[1] + ar.z * b.rows[2] + glm::vec4(0, 0, 0, ar.w);
+    }
+    return c;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Skeleton
+// ------------------------------------------------------------------------------------------------
+int Skeleton::depth() const {
+    std::vector<int> d(parents.size(), 1);
+    int deepest = 0;
+    for (std::size_t j = 0; j < parents.size(); ++j) {
+        const int p = parents[j];
+        if (p >= 0 && static_cast<std::size_t>(p) < j) d[j] = d[static_cast<std::size_t>(p)] + 1;
+        deepest = std::max(deepest, d[j]);
+    }
+    return deepest;
+}
+
+namespace {
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::quat& q) {
+    return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
+}
+
+[[noreturn]] void joint_error(std::size_t j, const std::string& what) {
+    throw InvalidInput("skeleton joint " + std::to_string(j) + ": " + what);
+}
+
+std::string num(double v) {
+    std::ostringstream s;
+    s.precision(9);
+    s << v;
+    return s.str();
+}
+
+}  // namespace
+
+void Skeleton::validate() const {
+    const std::size_t n = parents.size();
+    if (n == 0) throw InvalidInput("skeleton has no joints");
+    if (rest_pose.size() != n)
+        throw InvalidInput("skeleton has " + std::to_string(n) + " parents but " +
+                           std::to_string(rest_pose.size()) + " rest transforms");
+    if (!joint_names.empty() && joint_names.size() != n)
+        throw InvalidInput("skeleton has " + std::to_string(n) + " joints but " +
+                           std::to_string(joint_names.size()) + " names");
+    if (!inverse_bind.empty() && inverse_bind.size() != n)
+        throw InvalidInput("skeleton has " + std::to_string(n) + " joints but " +
+                           std::to_string(inverse_bind.size()) + " inverse bind matrices");
+    for (std::size_t j = 0; j < n; ++j) {
+        const int p = parents[j];
+        if (p < -1 || (p >= 0 && static_cast<std::size_t>(p) >= j))
+            joint_error(j, "parent " + std::to_string(p) +
+                               " is not a joint before it (joints must be parent-before-child)");
+        const Transform& t = rest_pose[j];
+        if (!finite(t.translation)) joint_error(j, "rest translation is not finite");
+        if (!finite(t.scale)) joint_error(j, "rest scale is not finite");
+        if (!finite(t.rotation)) joint_error(j, "rest rotation is not finite");
+        if (glm::dot(t.rotation, t.rotation) < 1e-12f) joint_error(j, "rest rotation is zero");
+        if (!inverse_bind.empty())
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r)
+                    if (!std::isfinite(inverse_bind[j][c][r])) joint_error(j, "inverse bind matrix is not finite");
+    }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Clip
+// ------------------------------------------------------------------------------------------------
+Clip Clip::build(std::string name, std::vector<Track> tracks, std::size_t joint_count) {
+    Clip clip;
+    clip.name = std::move(name);
+    auto fail = [&](std::size_t i, const Track& tr, const std::string& what) {
+        throw InvalidInput("clip '" + clip.name + "': track " + std::to_string(i) + " (joint " +
+                           std::to_string(tr.joint) + " " + std::string(path_name(tr.path)) + "): " + what);
+    };
+    std::vector<int> seen(joint_count * 3, -1);
+    bool any = false;
+    float start = 0, end = 0;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+        Track& tr = tracks[i];
+        if (tr.joint < 0 || static_cast<std::size_t>(tr.joint) >= joint_count)
+            fail(i, tr, "joint index out of range (the skeleton has " + std::to_string(joint_count) + " joints)");
+        const int p = static_cast<int>(tr.path);
+        if (p < 0 || p > 2) fail(i, tr, "unknown path " + std::to_string(p));
+        const int ip = static_cast<int>(tr.interpolation);
+        if (ip < 0 || ip > 2) fail(i, tr, "unknown interpolation " + std::to_string(ip));
+        int& slot = seen[static_cast<std::size_t>(tr.joint) * 3 + static_cast<std::size_t>(p)];
+        if (slot >= 0) fail(i, tr, "the same joint and path as track " + std::to_string(slot));
+        slot = static_cast<int>(i);
+        const std::size_t keys = tr.times.size();
+        if (keys == 0) fail(i, tr, "no keys");
+        for (std::size_t k = 0; k < keys; ++k) {
+            if (!std::isfinite(tr.times[k])) fail(i, tr, "key " + std::to_string(k) + ": time is not finite");
+            if (k > 0 && !(tr.times[k] > tr.times[k - 1]))
+                fail(i, tr, "key " + std::to_string(k) + ": time " + num(tr.times[k]) +
+                                " is not greater than key " + std::to_string(k - 1) + "'s time " +
+                                num(tr.times[k - 1]) + " (key times must be strictly increasing)");
+        }
+        const std::size_t comps = static_cast<std::size_t>(components(tr.path));
+        const std::size_t per_key = tr.interpolation == Interpolation::cubic_spline ? 3 : 1;
+        const std::size_t expected = keys * per_key * comps;
+        if (tr.values.size() != expected)
+            fail(i, tr, std::to_string(keys) + " keys of " + std::string(interpolation_name(tr.interpolation)) +
+                            " " + std::string(path_name(tr.path)) + " need " + std::to_string(expected) +
+                            " values, got " + std::to_string(tr.values.size()));
+        for (std::size_t v = 0; v < tr.values.size(); ++v)
+            if (!std::isfinite(tr.values[v]))
+                fail(i, tr, "key " + std::to_string(v / (comps * per_key)) + ": value is not finite");
+        if (tr.path == TrackPath::rotation) {
+            // Files in the wild store keys off unit length (2e-4): normalize the values (for
+            // CUBICSPLINE the middle element of each triple; tangents are kept as stored).
+            for (std::size_t k = 0; k < keys; ++k) {
+                float* q = tr.values.data() + (k * per_key + (per_key == 3 ? 1 : 0)) * 4;
+                const double n2 = double(q[0]) * q[0] + double(q[1]) * q[1] + double(q[2]) * q[2] + double(q[3]) * q[3];
+                if (!(n2 > 1e-12)) fail(i, tr, "key " + std::to_string(k) + ": rotation is zero");
+                const double inv = 1.0 / std::sqrt(n2);
+                for (int c = 0; c < 4; ++c) q[c] = static_cast<float>(q[c] * inv);
+            }
+        }
+        if (!any) {
+            start = tr.times.front();
+            end = tr.times.back();
+            any = true;
+        } else {
+            start = std::min(start, tr.times.front());
+            end = std::max(end, tr.times.back());
+        }
+    }
+    clip.tracks = std::move(tracks);
+    clip.start_time = start;
+    clip.end_time = end;
+    return clip;
+}
+
+float clip_time(const Clip& clip, float time, WrapMode wrap) {
+    if (std::isnan(time)) throw InvalidInput("time is NaN");
+    if (wrap == WrapMode::loop) {
+        if (std::isinf(time)) throw InvalidInput("time is infinite (cannot loop it)");
+        const float duration = clip.end_time - clip.start_time;
+        if (!(duration > 0)) return clip.start_time;
+        float r = std::fmod(time - clip.start_time, duration);
+        if (r < 0) r += duration;
+        return std::min(clip.start_time + r, clip.end_time);
+    }
+    return std::clamp(time, clip.start_time, clip.end_time);
+}
+
+}  // namespace quatvk::anim

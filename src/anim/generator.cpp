@@ -1,0 +1,162 @@
+// Procedural skeletons, clips and crowds (see quatvk/generator.hpp).
+#include <quatvk/generator.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace quatvk::anim {
+
+namespace {
+
+// SplitMix64: small, fast, the same on every platform.
+struct Rng {
+    std::uint64_t state;
+    explicit Rng(std::uint64_t seed) : state(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
+    std::uint64_t next() {
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+    double uniform(double a, double b) { return a + (b - a) * uniform(); }
+    std::size_t below(std::size_t n) { return static_cast<std::size_t>(uniform() * static_cast<double>(n)); }
+};
+
+glm::dquat quat_from_euler_xyz(double a, double b, double c) {
+    const glm::dquat qx = glm::angleAxis(a, glm::dvec3(1, 0, 0));
+    const glm::dquat qy = glm::angleAxis(b, glm::dvec3(0, 1, 0));
+    const glm::dquat qz = glm::angleAxis(c, glm::dvec3(0, 0, 1));
+    return qx * qy * qz;
+}
+
+void check(const GeneratorOptions& o) {
+    if (o.joints == 0) throw InvalidInput("generator: a skeleton needs at least one joint");
+    if (!(o.keys_per_second > 0) || !std::isfinite(o.keys_per_second))
+        throw InvalidInput("generator: keys per second must be a positive number");
+    if (!(o.duration > 0) || !std::isfinite(o.duration))
+        throw InvalidInput("generator: duration must be a positive number");
+}
+
+}  // namespace
+
+Skeleton generate_skeleton(const GeneratorOptions& o) {
+    check(o);
+    Rng rng(o.seed);
+    Skeleton s;
+    s.parents.resize(o.joints);
+    s.rest_pose.resize(o.joints);
+    s.joint_names.resize(o.joints);
+    std::vector<glm::dmat4> model(o.joints);
+    for (std::size_t j = 0; j < o.joints; ++j) {
+        s.parents[j] = j == 0 ? -1 : static_cast<int>(rng.below(j));
+        s.joint_names[j] = "joint" + std::to_string(j);
+        Transform& t = s.rest_pose[j];
+        if (j > 0) {
+            const double len = rng.uniform(0.05, 0.3);
+            const double az = rng.uniform(0, 2 * std::numbers::pi), el = rng.uniform(-1, 1);
+            const double r = std::sqrt(1 - el * el);
+            t.translation = glm::vec3(glm::dvec3(r * std::cos(az), r * std::sin(az), el) * len);
+        }
+        const glm::dquat q =
+            quat_from_euler_xyz(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+        t.rotation = glm::quat(q);
+        const glm::dmat4 local = glm::translate(glm::dmat4(1), glm::dvec3(t.translation)) * glm::mat4_cast(glm::dquat(t.rotation));
+        model[j] = s.parents[j] < 0 ? local : model[static_cast<std::size_t>(s.parents[j])] * local;
+    }
+    if (o.inverse_bind) {
+        s.inverse_bind.resize(o.joints);
+        for (std::size_t j = 0; j < o.joints; ++j) s.inverse_bind[j] = glm::mat4(glm::inverse(model[j]));
+    }
+    return s;
+}
+
+Clip generate_clip(const Skeleton& skeleton, const GeneratorOptions& o, std::uint32_t clip_seed) {
+    check(o);
+    Rng rng((static_cast<std::uint64_t>(o.seed) << 32) ^ clip_seed ^ 0xC11Bu);
+    const std::size_t intervals =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(o.duration * o.keys_per_second)));
+    const std::size_t keys = intervals + 1;
+    const double dt = static_cast<double>(o.duration) / static_cast<double>(intervals);
+    std::vector<float> times(keys);
+    for (std::size_t k = 0; k < keys; ++k) times[k] = static_cast<float>(static_cast<double>(k) * dt);
+    times.back() = o.duration;
+    const double w = 2 * std::numbers::pi / o.duration;
+
+    std::vector<Track> tracks;
+    tracks.reserve(skeleton.joint_count() + 1);
+    for (std::size_t j = 0; j < skeleton.joint_count(); ++j) {
+        Track tr;
+        tr.joint = static_cast<int>(j);
+        tr.path = TrackPath::rotation;
+        tr.interpolation = Interpolation::linear;
+        tr.times = times;
+        tr.values.resize(keys * 4);
+        double amp[3], harmonic[3], phase[3];
+        for (int a = 0; a < 3; ++a) {
+            amp[a] = rng.uniform(0.05, 0.6);
+            harmonic[a] = static_cast<double>(1 + rng.below(3));
+            phase[a] = rng.uniform(0, 2 * std::numbers::pi);
+        }
+        const glm::dquat rest(skeleton.rest_pose[j].rotation);
+        for (std::size_t k = 0; k < keys; ++k) {
+            const double t = static_cast<double>(k) * dt;
+            double e[3];
+            for (int a = 0; a < 3; ++a) e[a] = amp[a] * std::sin(harmonic[a] * w * t + phase[a]);
+            glm::dquat q = rest * quat_from_euler_xyz(e[0], e[1], e[2]);
+            if (k == keys - 1) q = rest * quat_from_euler_xyz(amp[0] * std::sin(phase[0]),
+                                                              amp[1] * std::sin(phase[1]),
+                                                              amp[2] * std::sin(phase[2]));
+            tr.values[k * 4 + 0] = static_cast<float>(q.x);
+            tr.values[k * 4 + 1] = static_cast<float>(q.y);
+            tr.values[k * 4 + 2] = static_cast<float>(q.z);
+            tr.values[k * 4 + 3] = static_cast<float>(q.w);
+        }
+        tracks.push_back(std::move(tr));
+    }
+    {
+        Track tr;
+        tr.joint = 0;
+        tr.path = TrackPath::translation;
+        tr.interpolation = Interpolation::linear;
+        tr.times = times;
+        tr.values.resize(keys * 3);
+        const double bob = rng.uniform(0.02, 0.1), sway = rng.uniform(0.02, 0.2), ph = rng.uniform(0, 6.28);
+        for (std::size_t k = 0; k < keys; ++k) {
+            const double t = k == keys - 1 ? 0.0 : static_cast<double>(k) * dt;
+            tr.values[k * 3 + 0] = static_cast<float>(sway * std::sin(w * t + ph));
+            tr.values[k * 3 + 1] = static_cast<float>(1.0 + bob * std::sin(2 * w * t));
+            tr.values[k * 3 + 2] = static_cast<float>(0.3 * std::sin(w * t));
+        }
+        tracks.push_back(std::move(tr));
+    }
+    return Clip::build("generated" + std::to_string(clip_seed), std::move(tracks), skeleton.joint_count());
+}
+
+Crowd generate_crowd(const CrowdOptions& o) {
+    if (o.clips == 0) throw InvalidInput("generator: a crowd needs at least one clip");
+    Crowd crowd;
+    crowd.set.skeletons.push_back(generate_skeleton(o.character));
+    for (std::size_t c = 0; c < o.clips; ++c)
+        crowd.set.clips.push_back(generate_clip(crowd.set.skeletons[0], o.character, static_cast<std::uint32_t>(c)));
+    crowd.instances.resize(o.instances);
+    randomize_times(crowd, o.seed);
+    return crowd;
+}
+
+void randomize_times(Crowd& crowd, std::uint32_t seed) {
+    Rng rng(0xC40D0000ull + seed);
+    const std::size_t clips = crowd.set.clips.size();
+    for (std::size_t i = 0; i < crowd.instances.size(); ++i) {
+        Instance& in = crowd.instances[i];
+        in.skeleton = 0;
+        in.clip = static_cast<std::uint32_t>(rng.below(clips));
+        const Clip& c = crowd.set.clips[in.clip];
+        in.time = static_cast<float>(rng.uniform(c.start_time - 0.5 * c.duration(), c.end_time + 0.5 * c.duration()));
+        in.wrap = (i % 2 == 0) ? WrapMode::loop : WrapMode::clamp;
+    }
+}
+
+}  // namespace quatvk::anim

@@ -1,0 +1,143 @@
+// The CPU reference sampler: glTF 2.0 animation semantics on GLM, one instance after another.
+// shaders/anim_sample.glsl computes the same expressions in the same order.
+#include <quatvk/animation.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace quatvk::anim {
+
+namespace {
+
+glm::vec4 load4(const float* p) { return {p[0], p[1], p[2], p[3]}; }
+glm::vec4 load3(const float* p) { return {p[0], p[1], p[2], 0.0f}; }
+
+// Shortest-path slerp of unit quaternions stored as (x,y,z,w) vec4s. The path is chosen by the
+// sign of the dot product alone: no |dot| < ε special case (BoxAnimated's 180° turn has
+// dot = −4.5e-11 and must keep its direction). glm::slerp below 4.9e-4 rad is a lerp.
+glm::vec4 slerp_shortest(const glm::vec4& a, glm::vec4 b, float u) {
+    if (glm::dot(a, b) < 0.0f) b = -b;
+    const glm::quat qa(a.w, a.x, a.y, a.z), qb(b.w, b.x, b.y, b.z);
+    const glm::quat r = glm::slerp(qa, qb, u);
+    return {r.x, r.y, r.z, r.w};
+}
+
+glm::vec4 normalize_or_identity(const glm::vec4& q) {
+    const float n2 = glm::dot(q, q);
+    if (!(n2 > 1e-30f)) return {0, 0, 0, 1};
+    return q / std::sqrt(n2);
+}
+
+// Value of one track at clip time t: a vec4 (rotation x,y,z,w or translation/scale x,y,z,0).
+glm::vec4 sample_track(const Track& tr, float t) {
+    const bool rot = tr.path == TrackPath::rotation;
+    const std::size_t comps = rot ? 4 : 3;
+    const bool cubic = tr.interpolation == Interpolation::cubic_spline;
+    const std::size_t stride = cubic ? 3 * comps : comps;  // floats per key
+    const std::size_t value_at = cubic ? comps : 0;         // the value inside a CUBICSPLINE triple
+    auto element = [&](std::size_t k, std::size_t e) {
+        const float* p = tr.values.data() + k * stride + e * comps;
+        return rot ? load4(p) : load3(p);
+    };
+    const std::size_t n = tr.times.size();
+    // Hold the first / last key outside the track's own key range.
+    if (n == 1 || t <= tr.times.front()) return element(0, value_at / comps);
+    if (t >= tr.times.back()) return element(n - 1, value_at / comps);
+    const std::size_t k =
+        static_cast<std::size_t>(std::upper_bound(tr.times.begin(), tr.times.end(), t) - tr.times.begin()) - 1;
+    const float t0 = tr.times[k], t1 = tr.times[k + 1];
+    const float dt = t1 - t0;
+    const float u = (t - t0) / dt;
+    switch (tr.interpolation) {
+        case Interpolation::step: return element(k, 0);
+        case Interpolation::linear: {
+            const glm::vec4 a = element(k, 0), b = element(k + 1, 0);
+            if (rot) return normalize_or_identity(slerp_shortest(a, b, u));
+            return a + (b - a) * u;
+        }
+        case Interpolation::cubic_spline: {
+            const float u2 = u * u, u3 = u2 * u;
+            const float h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u;
+            const float h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+            const glm::vec4 v0 = element(k, 1), b0 = element(k, 2);      // value, out-tangent of k
+            const glm::vec4 a1 = element(k + 1, 0), v1 = element(k + 1, 1);  // in-tangent, value of k+1
+            const glm::vec4 p = h00 * v0 + (h10 * dt) * b0 + h01 * v1 + (h11 * dt) * a1;
+            return rot ? normalize_or_identity(p) : p;
+        }
+    }
+    return element(k, 0);
+}
+
+}  // namespace
+
+PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instances) {
+    if (instances.empty()) throw InvalidInput("no instances to sample");
+    PoseBatch out;
+    out.first_joint.resize(instances.size());
+    std::vector<char> checked(set.skeletons.size(), 0);
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+        const Instance& in = instances[i];
+        const std::string where = "instance " + std::to_string(i) + ": ";
+        if (in.skeleton >= set.skeletons.size())
+            throw InvalidInput(where + "skeleton " + std::to_string(in.skeleton) + " out of range (" +
+                               std::to_string(set.skeletons.size()) + " skeletons)");
+        if (in.clip >= set.clips.size())
+            throw InvalidInput(where + "clip " + std::to_string(in.clip) + " out of range (" +
+                               std::to_string(set.clips.size()) + " clips)");
+        if (!checked[in.skeleton]) {
+            set.skeletons[in.skeleton].validate();
+            checked[in.skeleton] = 1;
+        }
+        if (std::isnan(in.time)) throw InvalidInput(where + "time is NaN");
+        if (in.wrap != WrapMode::clamp && in.wrap != WrapMode::loop) throw InvalidInput(where + "unknown wrap mode");
+        const std::size_t joints = set.skeletons[in.skeleton].joint_count();
+        for (const Track& tr : set.clips[in.clip].tracks)
+            if (tr.joint < 0 || static_cast<std::size_t>(tr.joint) >= joints)
+                throw InvalidInput(where + "clip " + std::to_string(in.clip) + " animates joint " +
+                                   std::to_string(tr.joint) + " but skeleton " + std::to_string(in.skeleton) +
+                                   " has " + std::to_string(joints) + " joints");
+        out.first_joint[i] = static_cast<std::uint32_t>(total);
+        total += joints;
+    }
+    out.local.resize(total);
+    out.model.resize(total);
+    out.skinning.resize(total);
+
+    std::vector<const Track*> track_of;  // joint * 3 + path → track, or null: keep the rest value
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+        const Instance& in = instances[i];
+        const Skeleton& sk = set.skeletons[in.skeleton];
+        const Clip& clip = set.clips[in.clip];
+        const std::size_t n = sk.joint_count();
+        track_of.assign(n * 3, nullptr);
+        for (const Track& tr : clip.tracks)
+            track_of[static_cast<std::size_t>(tr.joint) * 3 + static_cast<std::size_t>(tr.path)] = &tr;
+        const float t = clip_time(clip, in.time, in.wrap);
+        const std::size_t base = out.first_joint[i];
+        for (std::size_t j = 0; j < n; ++j) {
+            Transform local = sk.rest_pose[j];
+            {
+                const glm::quat& r = local.rotation;
+                const glm::vec4 q = normalize_or_identity({r.x, r.y, r.z, r.w});
+                local.rotation = glm::quat(q.w, q.x, q.y, q.z);
+            }
+            if (const Track* tr = track_of[j * 3 + 0]) {
+                const glm::vec4 q = sample_track(*tr, t);
+                local.rotation = glm::quat(q.w, q.x, q.y, q.z);
+            }
+            if (const Track* tr = track_of[j * 3 + 1]) local.translation = glm::vec3(sample_track(*tr, t));
+            if (const Track* tr = track_of[j * 3 + 2]) local.scale = glm::vec3(sample_track(*tr, t));
+            out.local[base + j] = local;
+            const Mat3x4 m = to_mat3x4(local);
+            const int p = sk.parents[j];
+            out.model[base + j] = p < 0 ? m : multiply(out.model[base + static_cast<std::size_t>(p)], m);
+            out.skinning[base + j] =
+                sk.inverse_bind.empty() ? out.model[base + j]
+                                        : multiply(out.model[base + j], to_mat3x4(sk.inverse_bind[j]));
+        }
+    }
+    return out;
+}
+
+}  // namespace quatvk::anim

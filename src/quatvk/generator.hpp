@@ -1,0 +1,50 @@
+// Procedural skeletons, clips and crowds: what the default `quatvk crowd`, the benchmark and the
+// tests use instead of files. Deterministic: the same options give the same data on every machine
+// (own integer generator, no std::*_distribution).
+#pragma once
+
+#include <quatvk/animation.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace quatvk::anim {
+
+struct GeneratorOptions {
+    std::size_t joints = 64;       // joints of the skeleton (≥ 1)
+    float keys_per_second = 30;    // key rate of every track (uniform key times, > 0)
+    float duration = 2.0f;         // clip length in seconds; the last key equals the first (loops)
+    std::uint32_t seed = 1;
+    bool inverse_bind = false;     // add inverse bind matrices (inverse of the rest model pose)
+    // Tree shape: each joint's parent is uniform among the joints before it (a random recursive
+    // tree: depth about e·ln J, 10–14 for 64 joints, like a humanoid rig).
+};
+
+// A tree of options.joints joints rooted at joint 0, rest translations 0.05–0.3 long, small rest
+// rotations, unit scale.
+Skeleton generate_skeleton(const GeneratorOptions& options);
+
+// A looping clip on `skeleton`: every joint gets a LINEAR rotation track (a smooth random motion,
+// sums of sines of up to 0.6 rad per axis around the rest rotation), joint 0 a LINEAR translation
+// track; scale keeps the rest value. clip_seed varies the motion.
+Clip generate_clip(const Skeleton& skeleton, const GeneratorOptions& options, std::uint32_t clip_seed);
+
+struct CrowdOptions {
+    std::size_t instances = 1000;
+    GeneratorOptions character;  // one skeleton
+    std::size_t clips = 4;       // distinct clips the instances choose from
+    std::uint32_t seed = 7;      // instance clips, times and wrap modes
+};
+
+// The default crowd: one skeleton, `clips` clips, and instances at random times in
+// [−0.5·duration, 1.5·duration], every other instance looping (the rest clamp).
+struct Crowd {
+    AnimationSet set;
+    std::vector<Instance> instances;
+};
+Crowd generate_crowd(const CrowdOptions& options);
+
+// New random times (and clips) for the instances of a crowd, as a game would each frame.
+void randomize_times(Crowd& crowd, std::uint32_t seed);
+
+}  // namespace quatvk::anim
