@@ -56,7 +56,8 @@ template <class T> Quat<T> inverse(const Quat<T>& q);
 template <class T> Vec3<T> rotate_sandwich(const Quat<T>& q, const Vec3<T>& p);
 template <class T> Vec3<T> rotate(const Quat<T>& q, const Vec3<T>& p);
 // Angle in [0, π] of the rotation that takes a to b, treating q and −q as the same rotation.
-// 2·atan2(|a−b|, |a+b|) after aligning signs: accurate near 0, unlike 2·acos(|a·b|).
+// After aligning signs, Ω = 2·atan2(|a−b|, |a+b|) is the arc between them on the unit sphere
+// (cos Ω = a·b) and the rotation angle is 2Ω: accurate near 0, unlike 2·acos(|a·b|).
 // Inputs are normalized first; throws InvalidInput for zero or non-finite inputs.
 template <class T> T angle_between(const Quat<T>& a, const Quat<T>& b);
 // Returns q or −q, whichever has w ≥ 0 (for printing; same rotation).
