@@ -1,0 +1,19 @@
+// out[i] = a[i] ⊗ b[i], or c ⊗ b[i] / a[i] ⊗ c with the constant c in pc.param.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "quat.glsl"
+#include "batch.glsl"
+
+const uint FLAG_CONSTANT_LEFT = 1, FLAG_CONSTANT_RIGHT = 2;
+
+layout(std430, binding = 0) readonly buffer A { vec4 a[]; };
+layout(std430, binding = 1) readonly buffer B { vec4 b[]; };
+layout(std430, binding = 2) writeonly buffer Out { vec4 result[]; };
+
+void main() {
+    uint i = element_index();
+    if (i == 0xFFFFFFFFu) return;
+    vec4 l = (pc.flags & FLAG_CONSTANT_LEFT) != 0 ? pc.param : a[i];
+    vec4 r = (pc.flags & FLAG_CONSTANT_RIGHT) != 0 ? pc.param : b[i];
+    result[i] = hamilton(l, r);
+}

@@ -1,0 +1,141 @@
+// Quaternion functions of the GPU engine: the GLSL twins of src/quatvk/rotation.hpp, with the same
+// names and conventions. A quaternion is a vec4 (x, y, z, w) = w + xi + yj + zk, as glm::quat is in
+// memory; Hamilton product (i·j = k); a unit q rotates p as q ⊗ (0,p) ⊗ q̄.
+//
+// Accuracy policy: only +, −, ×, /, sqrt and inversesqrt, whose error bounds the Vulkan spec
+// states tightly (correctly rounded, 2.5 ULP, 2 ULP). Trigonometric built-ins may be off by 2^-11
+// (sin/cos) or 4096 ULP (acos) on a conformant driver, so only slerp_trig uses them.
+// `precise` keeps the compiler from fusing or reordering where the result depends on it.
+#ifndef QUATVK_QUAT_GLSL
+#define QUATVK_QUAT_GLSL
+
+const vec4 QUAT_IDENTITY = vec4(0.0, 0.0, 0.0, 1.0);
+
+// a ⊗ b
+vec4 hamilton(vec4 a, vec4 b) {
+    return vec4(a.w * b.xyz + b.w * a.xyz + cross(a.xyz, b.xyz), a.w * b.w - dot(a.xyz, b.xyz));
+}
+
+vec4 conjugate(vec4 q) { return vec4(-q.xyz, q.w); }
+
+// p + 2w(v×p) + 2v×(v×p) for unit q (as quatvk::rotate).
+vec3 rotate(vec4 q, vec3 p) {
+    vec3 u = cross(q.xyz, p);
+    vec3 uu = cross(q.xyz, u);
+    return p + 2.0 * (q.w * u + uu);
+}
+
+// Rotation matrix of unit q, as quatvk::matrix_from_quat (columns: m[c][r]).
+mat3 matrix_from_quat(vec4 q) {
+    float x = q.x, y = q.y, z = q.z, w = q.w;
+    float xx = x * x, yy = y * y, zz = z * z;
+    float xy = x * y, xz = x * z, yz = y * z, wx = w * x, wy = w * y, wz = w * z;
+    return mat3(vec3(1.0 - 2.0 * (yy + zz), 2.0 * (xy + wz), 2.0 * (xz - wy)),
+                vec3(2.0 * (xy - wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz + wx)),
+                vec3(2.0 * (xz + wy), 2.0 * (yz - wx), 1.0 - 2.0 * (xx + yy)));
+}
+
+// (1−t)·a + t·b, raw components (as quatvk::lerp): no shortest path, no normalization.
+vec4 lerp(vec4 a, vec4 b, float t) { return (1.0 - t) * a + t * b; }
+
+// Shortest-path lerp, normalized (as quatvk::nlerp).
+vec4 nlerp(vec4 a, vec4 b, float t) {
+    if (dot(a, b) < 0.0) b = -b;
+    return normalize((1.0 - t) * a + t * b);
+}
+
+// sin(s·θ)/sin(θ) · ... : Eberly's polynomial for the slerp weight of parameter s, given
+// xm1 = cos θ − 1 (D. Eberly, "A Fast and Accurate Algorithm for Computing SLERP", 2011):
+// s · Π-nested Σ (u_i s² − v_i)(x−1), u_i = 1/(i(2i+1)), v_i = i/(2i+1), i = 1..8, the last
+// term scaled by μ = 1.85298109240830 (the paper's correction for the truncation).
+float slerp_weight(float s, float xm1) {
+    const float MU = 1.85298109240830;
+    float s2 = s * s;
+    float acc = 1.0 + (MU / (8.0 * 17.0) * s2 - MU * 8.0 / 17.0) * xm1;
+    acc = 1.0 + (1.0 / (7.0 * 15.0) * s2 - 7.0 / 15.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (6.0 * 13.0) * s2 - 6.0 / 13.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (5.0 * 11.0) * s2 - 5.0 / 11.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (4.0 * 9.0) * s2 - 4.0 / 9.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (3.0 * 7.0) * s2 - 3.0 / 7.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (2.0 * 5.0) * s2 - 2.0 / 5.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (1.0 * 3.0) * s2 - 1.0 / 3.0) * xm1 * acc;
+    return s * acc;
+}
+
+// Eberly's slerp of unit a, b with a·b ≥ 0: (weight(1−t)·a + weight(t)·b). Exact at t = 0 and 1,
+// 1.8e-5 rad worst over all angles (its series converges slowly as a·b → 0).
+vec4 slerp_polynomial(vec4 a, vec4 b, float t) {
+    float xm1 = dot(a, b) - 1.0;
+    return slerp_weight(1.0 - t, xm1) * a + slerp_weight(t, xm1) * b;
+}
+
+// slerp_fast: the polynomial on the whole angle, shortest path. 1.8e-5 rad.
+vec4 slerp_fast(vec4 a, vec4 b, float t) {
+    a = normalize(a);
+    b = normalize(b);
+    if (dot(a, b) < 0.0) b = -b;
+    return normalize(slerp_polynomial(a, b, t));
+}
+
+// slerp: shortest path; inputs normalized first (as quatvk::slerp). The half-angle reduction
+// makes the polynomial's domain small (angle ≤ 45° in quaternion space, cos ≥ 0.707): with the
+// midpoint h = (a+b)/|a+b|, slerp(a,b,t) = slerp(a,h,2t) for t ≤ ½ and slerp(h,b,2t−1) above.
+// Outside [0,1] it first steps along the great circle by whole multiples of the angle with the
+// Chebyshev recurrence p_{k+1} = 2(a·b)·p_k − p_{k−1} (exact in exact arithmetic; error grows
+// with |t|: 2.2e-7 rad for t in [−1,2], 1e-6 for [−3,4]; at most 1024 steps).
+// Error for t in [0,1]: 2.4e-7 rad worst (float emulation over 2e6 random pairs), no built-in
+// other than sqrt/inversesqrt, so the bound is the same on any conformant driver.
+vec4 slerp(vec4 a, vec4 b, float t) {
+    a = normalize(a);
+    b = normalize(b);
+    float x = dot(a, b);
+    if (x < 0.0) {
+        b = -b;
+        x = -x;
+    }
+    if (t < 0.0 || t > 1.0) {
+        float k = floor(t);
+        int steps = int(clamp(abs(k), 0.0, 1024.0));
+        vec4 p0 = a, p1 = b;  // p_j, p_{j+1} along the great circle through a and b
+        if (k > 0.0) {
+            for (int j = 0; j < steps; ++j) {
+                vec4 next = 2.0 * x * p1 - p0;
+                p0 = p1;
+                p1 = next;
+            }
+        } else {
+            for (int j = 0; j < steps; ++j) {
+                vec4 prev = 2.0 * x * p0 - p1;
+                p1 = p0;
+                p0 = prev;
+            }
+        }
+        a = normalize(p0);
+        b = normalize(p1);
+        t = t - k;
+    }
+    vec4 h = normalize(a + b);
+    vec4 r = (t <= 0.5) ? slerp_polynomial(a, h, 2.0 * t) : slerp_polynomial(h, b, 2.0 * t - 1.0);
+    return normalize(r);
+}
+
+// slerp_trig: the textbook formula with the driver's acos and sin (sin((1−t)θ)a + sin(tθ)b)/sin θ,
+// nlerp below θ = 1e-3. On lavapipe acos is off by 1.6e-4 rad, which puts this 2e-5 from float64.
+vec4 slerp_trig(vec4 a, vec4 b, float t) {
+    a = normalize(a);
+    b = normalize(b);
+    float x = dot(a, b);
+    if (x < 0.0) {
+        b = -b;
+        x = -x;
+    }
+    float theta = acos(min(x, 1.0));
+    if (theta < 1e-3) return normalize((1.0 - t) * a + t * b);
+    float s = sin(theta);
+    return normalize((sin((1.0 - t) * theta) * a + sin(t * theta) * b) / s);
+}
+
+// matrix_power: R1·(R1⁻¹R2)^t has the same rotation as slerp(q1, q2, t); computed with slerp.
+vec4 matrix_power(vec4 a, vec4 b, float t) { return slerp(a, b, t); }
+
+#endif

@@ -1,0 +1,389 @@
+// Buffers, pipelines and command recording. See compute.hpp for the usage.
+#include "gpu/compute.hpp"
+
+#include <algorithm>
+#include <string>
+#include <utility>
+
+namespace quatvk::gpu {
+
+// ---------------------------------------------------------------------------------------------
+// Buffer
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+struct Allocation {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+};
+
+Allocation allocate(Context& ctx, std::size_t bytes, VkBufferUsageFlags usage,
+                    VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred) {
+    Allocation a;
+    VkBufferCreateInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+    bi.size = bytes;
+    bi.usage = usage;
+    bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    check(vkCreateBuffer(ctx.device(), &bi, nullptr, &a.buffer), "vkCreateBuffer");
+    VkMemoryRequirements req{};
+    vkGetBufferMemoryRequirements(ctx.device(), a.buffer, &req);
+    VkMemoryAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+    ai.allocationSize = req.size;
+    try {
+        ai.memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, required, preferred);
+        check(vkAllocateMemory(ctx.device(), &ai, nullptr, &a.memory),
+              ("vkAllocateMemory of " + std::to_string(bytes) + " bytes").c_str());
+        check(vkBindBufferMemory(ctx.device(), a.buffer, a.memory, 0), "vkBindBufferMemory");
+    } catch (...) {
+        if (a.memory) vkFreeMemory(ctx.device(), a.memory, nullptr);
+        vkDestroyBuffer(ctx.device(), a.buffer, nullptr);
+        throw;
+    }
+    return a;
+}
+
+constexpr VkMemoryPropertyFlags kHostMemory =
+    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+
+}  // namespace
+
+Buffer::~Buffer() { release(); }
+
+Buffer::Buffer(Buffer&& o) noexcept
+    : ctx_(o.ctx_), buffer_(std::exchange(o.buffer_, VK_NULL_HANDLE)),
+      memory_(std::exchange(o.memory_, VK_NULL_HANDLE)),
+      staging_(std::exchange(o.staging_, VK_NULL_HANDLE)),
+      staging_memory_(std::exchange(o.staging_memory_, VK_NULL_HANDLE)),
+      mapped_(std::exchange(o.mapped_, nullptr)), size_(std::exchange(o.size_, 0)) {}
+
+Buffer& Buffer::operator=(Buffer&& o) noexcept {
+    if (this != &o) {
+        release();
+        ctx_ = o.ctx_;
+        buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
+        memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);
+        staging_ = std::exchange(o.staging_, VK_NULL_HANDLE);
+        staging_memory_ = std::exchange(o.staging_memory_, VK_NULL_HANDLE);
+        mapped_ = std::exchange(o.mapped_, nullptr);
+        size_ = std::exchange(o.size_, 0);
+    }
+    return *this;
+}
+
+void Buffer::release() noexcept {
+    if (!ctx_) return;
+    VkDevice d = ctx_->device();
+    if (staging_) vkDestroyBuffer(d, staging_, nullptr);
+    if (staging_memory_) vkFreeMemory(d, staging_memory_, nullptr);  // unmaps
+    if (buffer_) vkDestroyBuffer(d, buffer_, nullptr);
+    if (memory_) vkFreeMemory(d, memory_, nullptr);
+    staging_ = buffer_ = VK_NULL_HANDLE;
+    staging_memory_ = memory_ = VK_NULL_HANDLE;
+    mapped_ = nullptr;
+    size_ = 0;
+}
+
+void Buffer::resize(std::size_t bytes) {
+    bytes = std::max<std::size_t>(256, (bytes + 255) & ~std::size_t(255));
+    if (bytes <= size_) return;
+    release();
+    constexpr VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                         VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    if (ctx_->unified_memory()) {
+        Allocation a = allocate(*ctx_, bytes, usage, kHostMemory, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+        buffer_ = a.buffer;
+        memory_ = a.memory;
+        size_ = bytes;
+        check(vkMapMemory(ctx_->device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+    } else {
+        Allocation a = allocate(*ctx_, bytes, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0);
+        buffer_ = a.buffer;
+        memory_ = a.memory;
+        size_ = bytes;
+        Allocation s = allocate(*ctx_, bytes,
+                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                kHostMemory, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+        staging_ = s.buffer;
+        staging_memory_ = s.memory;
+        check(vkMapMemory(ctx_->device(), staging_memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// ComputePipeline
+// ---------------------------------------------------------------------------------------------
+ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> code,
+                                 const PipelineDesc& desc)
+    : ctx_(ctx), desc_(desc) {
+    VkDevice d = ctx.device();
+    VkDescriptorSetLayout set_layout = ctx.storage_set_layout(desc.buffers);
+    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.push_constant_bytes};
+    VkPipelineLayoutCreateInfo li{};
+    li.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+    li.setLayoutCount = 1;
+    li.pSetLayouts = &set_layout;
+    li.pushConstantRangeCount = desc.push_constant_bytes ? 1 : 0;
+    li.pPushConstantRanges = &push;
+    check(vkCreatePipelineLayout(d, &li, nullptr, &layout_), "vkCreatePipelineLayout");
+
+    VkShaderModule module = VK_NULL_HANDLE;
+    VkShaderModuleCreateInfo mi{};
+    mi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+    mi.codeSize = code.size() * sizeof(std::uint32_t);
+    mi.pCode = code.data();
+    VkResult r = vkCreateShaderModule(d, &mi, nullptr, &module);
+    if (r != VK_SUCCESS) {
+        vkDestroyPipelineLayout(d, layout_, nullptr);
+        check(r, "vkCreateShaderModule");
+    }
+    std::vector<VkSpecializationMapEntry> entries(desc.specialization.size());
+    for (std::uint32_t i = 0; i < entries.size(); ++i)
+        entries[i] = {i, static_cast<std::uint32_t>(i * sizeof(std::uint32_t)), sizeof(std::uint32_t)};
+    VkSpecializationInfo si{};
+    si.mapEntryCount = static_cast<std::uint32_t>(entries.size());
+    si.pMapEntries = entries.data();
+    si.dataSize = desc.specialization.size() * sizeof(std::uint32_t);
+    si.pData = desc.specialization.data();
+
+    VkComputePipelineCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+    ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    ci.stage.module = module;
+    ci.stage.pName = "main";
+    ci.stage.pSpecializationInfo = entries.empty() ? nullptr : &si;
+    ci.layout = layout_;
+    r = vkCreateComputePipelines(d, ctx.pipeline_cache(), 1, &ci, nullptr, &pipeline_);
+    vkDestroyShaderModule(d, module, nullptr);
+    if (r != VK_SUCCESS) {
+        vkDestroyPipelineLayout(d, layout_, nullptr);
+        check(r, "vkCreateComputePipelines");
+    }
+}
+
+ComputePipeline::~ComputePipeline() {
+    vkDestroyPipeline(ctx_.device(), pipeline_, nullptr);
+    vkDestroyPipelineLayout(ctx_.device(), layout_, nullptr);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Commands
+// ---------------------------------------------------------------------------------------------
+Commands::Commands(Context& ctx) : ctx_(ctx) {
+    VkCommandBufferAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    ai.commandPool = ctx.command_pool();
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    check(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_), "vkAllocateCommandBuffers");
+    VkFenceCreateInfo fi{};
+    fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    VkResult r = vkCreateFence(ctx.device(), &fi, nullptr, &fence_);
+    if (r != VK_SUCCESS) {
+        vkFreeCommandBuffers(ctx.device(), ctx.command_pool(), 1, &cmd_);
+        check(r, "vkCreateFence");
+    }
+    if (ctx.timestamp_period_s() > 0) {
+        VkQueryPoolCreateInfo qi{};
+        qi.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
+        qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        qi.queryCount = 2;
+        if (vkCreateQueryPool(ctx.device(), &qi, nullptr, &queries_) != VK_SUCCESS) queries_ = VK_NULL_HANDLE;
+    }
+}
+
+Commands::~Commands() {
+    if (pending_) {
+        // Never leave the destructor with work in flight on objects about to be destroyed.
+        vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE,
+                        static_cast<std::uint64_t>(wait_timeout_seconds * 1e9));
+    }
+    VkDevice d = ctx_.device();
+    for (auto& sets : sets_)
+        if (!sets.empty())
+            vkFreeDescriptorSets(d, ctx_.descriptor_pool(), static_cast<std::uint32_t>(sets.size()), sets.data());
+    if (queries_) vkDestroyQueryPool(d, queries_, nullptr);
+    vkDestroyFence(d, fence_, nullptr);
+    vkFreeCommandBuffers(d, ctx_.command_pool(), 1, &cmd_);
+}
+
+void Commands::begin() {
+    if (pending_) wait();
+    check(vkResetCommandBuffer(cmd_, 0), "vkResetCommandBuffer");
+    VkCommandBufferBeginInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    check(vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer");
+    std::fill(sets_used_.begin(), sets_used_.end(), 0);
+    recording_ = true;
+    if (queries_) {
+        vkCmdResetQueryPool(cmd_, queries_, 0, 2);
+        vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+    }
+}
+
+void Commands::upload(const Buffer& b) {
+    if (!recording_) throw Error("gpu::Commands::upload outside begin()/submit()");
+    if (!b.staged()) return;
+    VkBufferCopy region{0, 0, b.size()};
+    vkCmdCopyBuffer(cmd_, b.staging_, b.buffer_, 1, &region);
+    VkMemoryBarrier mb{};
+    mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0,
+                         1, &mb, 0, nullptr, 0, nullptr);
+}
+
+void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<Buffer::Range> bindings,
+                        const void* push, std::size_t push_bytes, std::uint32_t gx, std::uint32_t gy,
+                        std::uint32_t gz) {
+    if (!recording_) throw Error("gpu::Commands::dispatch outside begin()/submit()");
+    const std::uint32_t n = pipeline.buffers();
+    if (bindings.size() != n)
+        throw Error("gpu::Commands::dispatch: pipeline has " + std::to_string(n) + " buffers, got " +
+                    std::to_string(bindings.size()));
+    if (push_bytes != pipeline.push_constant_bytes())
+        throw Error("gpu::Commands::dispatch: pipeline has " + std::to_string(pipeline.push_constant_bytes()) +
+                    " bytes of push constants, got " + std::to_string(push_bytes));
+    const auto& lim = ctx_.limits();
+    if (gx > lim.maxComputeWorkGroupCount[0] || gy > lim.maxComputeWorkGroupCount[1] ||
+        gz > lim.maxComputeWorkGroupCount[2])
+        throw Error("gpu::Commands::dispatch: " + std::to_string(gx) + "×" + std::to_string(gy) + "×" +
+                    std::to_string(gz) + " workgroups is over the device limit (split the dispatch)");
+    if (gx == 0 || gy == 0 || gz == 0) return;
+
+    if (sets_.size() <= n) {
+        sets_.resize(n + 1);
+        sets_used_.resize(n + 1, 0);
+    }
+    auto& sets = sets_[n];
+    if (sets_used_[n] == sets.size()) {
+        VkDescriptorSetLayout layout = ctx_.storage_set_layout(n);
+        VkDescriptorSetAllocateInfo ai{};
+        ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+        ai.descriptorPool = ctx_.descriptor_pool();
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = &layout;
+        VkDescriptorSet set = VK_NULL_HANDLE;
+        check(vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
+        sets.push_back(set);
+    }
+    VkDescriptorSet set = sets[sets_used_[n]++];
+
+    std::vector<VkDescriptorBufferInfo> infos;
+    std::vector<VkWriteDescriptorSet> writes;
+    infos.reserve(n);
+    writes.reserve(n);
+    std::uint32_t i = 0;
+    for (const auto& r : bindings) {
+        if (!r.buffer || r.buffer->handle() == VK_NULL_HANDLE)
+            throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " has no buffer (resize it first)");
+        if (r.bytes > lim.maxStorageBufferRange)
+            throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " covers " +
+                        std::to_string(r.bytes) + " bytes, over maxStorageBufferRange " +
+                        std::to_string(lim.maxStorageBufferRange) + " (split the work into chunks)");
+        if (r.offset + r.bytes > r.buffer->size() || r.offset % lim.minStorageBufferOffsetAlignment)
+            throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is outside "
+                        "its buffer or misaligned");
+        infos.push_back({r.buffer->handle(), r.offset, r.bytes});
+        VkWriteDescriptorSet w{};
+        w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        w.dstSet = set;
+        w.dstBinding = i;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w.pBufferInfo = &infos.back();
+        writes.push_back(w);
+        ++i;
+    }
+    vkUpdateDescriptorSets(ctx_.device(), n, writes.data(), 0, nullptr);
+    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
+    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0, 1, &set, 0, nullptr);
+    if (push_bytes)
+        vkCmdPushConstants(cmd_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                           static_cast<std::uint32_t>(push_bytes), push);
+    vkCmdDispatch(cmd_, gx, gy, gz);
+}
+
+void Commands::barrier() {
+    VkMemoryBarrier mb{};
+    mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+void Commands::download(const Buffer& b) {
+    if (!recording_) throw Error("gpu::Commands::download outside begin()/submit()");
+    VkMemoryBarrier mb{};
+    mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    if (b.staged()) {
+        mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+        mb.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
+                             1, &mb, 0, nullptr, 0, nullptr);
+        VkBufferCopy region{0, 0, b.size()};
+        vkCmdCopyBuffer(cmd_, b.buffer_, b.staging_, 1, &region);
+        mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0,
+                             nullptr, 0, nullptr);
+    } else {
+        mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+        mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                             &mb, 0, nullptr, 0, nullptr);
+    }
+}
+
+void Commands::submit() {
+    if (!recording_) throw Error("gpu::Commands::submit without begin()");
+    if (queries_) vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
+    recording_ = false;
+    check(vkEndCommandBuffer(cmd_), "vkEndCommandBuffer");
+    check(vkResetFences(ctx_.device(), 1, &fence_), "vkResetFences");
+    VkSubmitInfo si{};
+    si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd_;
+    std::lock_guard lock(ctx_.queue_mutex());
+    check(vkQueueSubmit(ctx_.queue(), 1, &si, fence_), "vkQueueSubmit");
+    pending_ = true;
+}
+
+void Commands::wait() {
+    if (!pending_) return;
+    VkResult r = vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE,
+                                 static_cast<std::uint64_t>(wait_timeout_seconds * 1e9));
+    if (r == VK_TIMEOUT) {
+        // The work may still be running and using its buffers: keep pending_ so the destructor
+        // waits again rather than freeing memory under it.
+        throw Error("Vulkan device did not finish a submission within " +
+                    std::to_string(static_cast<int>(wait_timeout_seconds)) + " s (hung or lost device)");
+    }
+    pending_ = false;
+    check(r, "vkWaitForFences");
+    device_seconds_ = 0;
+    if (queries_) {
+        std::uint64_t ts[2] = {0, 0};
+        if (vkGetQueryPoolResults(ctx_.device(), queries_, 0, 2, sizeof ts, ts, sizeof(std::uint64_t),
+                                  VK_QUERY_RESULT_64_BIT) == VK_SUCCESS && ts[1] >= ts[0])
+            device_seconds_ = static_cast<double>(ts[1] - ts[0]) * ctx_.timestamp_period_s();
+    }
+}
+
+void for_each_dispatch(const Context& ctx, std::size_t n, std::uint32_t local_size,
+                       std::size_t max_per_dispatch,
+                       const std::function<void(std::size_t, std::size_t)>& fn) {
+    std::size_t limit = static_cast<std::size_t>(ctx.limits().maxComputeWorkGroupCount[0]) * local_size;
+    if (max_per_dispatch) limit = std::min(limit, max_per_dispatch);
+    limit = std::max<std::size_t>(local_size, limit / local_size * local_size);
+    for (std::size_t first = 0; first < n; first += limit) fn(first, std::min(limit, n - first));
+}
+
+}  // namespace quatvk::gpu

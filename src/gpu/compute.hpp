@@ -1,0 +1,178 @@
+// quatvk's internal Vulkan compute layer: what every GPU operation is built on.
+//
+//   Context          instance, device, compute queue, pools (context.hpp)
+//   Buffer           a growable storage buffer with a host pointer
+//   ComputePipeline  one compute shader (embedded SPIR-V) with N storage buffers + push constants
+//   Commands         a command buffer + fence + descriptor sets: record dispatches, submit, wait
+//
+// A new GPU operation is a shader plus a few lines:
+//
+//   // shaders/my_op.comp  (compiled at build time; quatvk_spv_my_op in <quatvk_shaders.hpp>)
+//   #version 450
+//   #include "quat.glsl"
+//   layout(local_size_x = 64) in;
+//   layout(std430, binding = 0) readonly buffer In { vec4 q[]; };
+//   layout(std430, binding = 1) writeonly buffer Out { vec4 r[]; };
+//   layout(push_constant) uniform Push { uint base; uint count; } pc;
+//   void main() { uint i = gl_GlobalInvocationID.x; if (i >= pc.count) return;
+//                 r[pc.base + i] = conjugate(q[pc.base + i]); }
+//
+//   // C++, once per context (pipelines are cheap to keep, expensive to rebuild):
+//   gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_my_op, quatvk_spv_my_op_words),
+//                             {.buffers = 2, .push_constant_bytes = 8});
+//   gpu::Buffer in(ctx), out(ctx);      // reuse across calls; resize() grows, never shrinks
+//   gpu::Commands cmd(ctx);             // reuse too: its descriptor sets are kept
+//   // per call:
+//   in.resize(n * 16); out.resize(n * 16);
+//   std::memcpy(in.data(), src, n * 16);       // host pointer: the buffer itself when memory is
+//                                               // unified, else its staging twin
+//   cmd.begin();
+//   cmd.upload(in);                             // staging → device (no-op on unified memory)
+//   struct { std::uint32_t base, count; } push{0, n};
+//   cmd.dispatch(pipe, {in.range(), out.range()}, &push, sizeof push, gpu::group_count(n, 64));
+//   cmd.download(out);                          // device → host + the host-read barrier
+//   cmd.run();                                  // = submit() + wait(); wait throws on device loss
+//   std::memcpy(dst, out.data(), n * 16);
+//
+// Rules: a dispatch covers at most limits().maxComputeWorkGroupCount[0] groups and a binding at
+// most maxStorageBufferRange bytes (dispatch() throws otherwise): split big work into several
+// dispatches with a base offset in push constants (see for_each_dispatch) and into chunks of
+// buffers. Between two dispatches where one reads what the other wrote, call barrier(). A buffer
+// must not be resized or written by the host while commands using it are pending. Commands of one
+// object run in order; different Commands objects may be in flight at the same time.
+// Errors (device lost, out of memory, timeout) are thrown as quatvk::Error, never a hang.
+#pragma once
+
+#include "gpu/context.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <span>
+#include <vector>
+
+namespace quatvk::gpu {
+
+// Embedded SPIR-V words (from <quatvk_shaders.hpp>) as a span.
+inline std::span<const std::uint32_t> spirv(const std::uint32_t* words, std::size_t count) {
+    return {words, count};
+}
+// Workgroups needed for n invocations of `local_size` each.
+inline std::uint32_t group_count(std::size_t n, std::uint32_t local_size) {
+    return static_cast<std::uint32_t>((n + local_size - 1) / local_size);
+}
+
+class Buffer {
+public:
+    explicit Buffer(Context& ctx) : ctx_(&ctx) {}
+    ~Buffer();
+    Buffer(Buffer&& other) noexcept;
+    Buffer& operator=(Buffer&& other) noexcept;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+
+    // Makes room for at least `bytes` (rounded up to 256; at least 256). Contents are lost when it
+    // grows. Must not be called while commands using the buffer are pending.
+    void resize(std::size_t bytes);
+    std::size_t size() const { return size_; }
+    // Host pointer to the contents (mapped; coherent). On a staging buffer the device copy is
+    // updated by Commands::upload and read back by Commands::download.
+    void* data() const { return mapped_; }
+    template <class T> T* as() const { return static_cast<T*>(mapped_); }
+    bool staged() const { return staging_ != VK_NULL_HANDLE; }
+    VkBuffer handle() const { return buffer_; }
+
+    struct Range {
+        const Buffer* buffer;
+        std::size_t offset;
+        std::size_t bytes;
+    };
+    Range range() const { return {this, 0, size_}; }
+    Range range(std::size_t offset, std::size_t bytes) const { return {this, offset, bytes}; }
+
+private:
+    friend class Commands;
+    void release() noexcept;
+    Context* ctx_;
+    VkBuffer buffer_ = VK_NULL_HANDLE;
+    VkDeviceMemory memory_ = VK_NULL_HANDLE;
+    VkBuffer staging_ = VK_NULL_HANDLE;
+    VkDeviceMemory staging_memory_ = VK_NULL_HANDLE;
+    void* mapped_ = nullptr;
+    std::size_t size_ = 0;
+};
+
+struct PipelineDesc {
+    std::uint32_t buffers = 1;              // storage buffers at bindings 0..buffers-1, set 0
+    std::uint32_t push_constant_bytes = 0;  // one range from offset 0 (≤ 128: guaranteed)
+    // Specialization constants: constant_id i = specialization[i] (32-bit each).
+    std::vector<std::uint32_t> specialization = {};
+};
+
+class ComputePipeline {
+public:
+    ComputePipeline(Context& ctx, std::span<const std::uint32_t> spirv, const PipelineDesc& desc);
+    ~ComputePipeline();
+    ComputePipeline(const ComputePipeline&) = delete;
+    ComputePipeline& operator=(const ComputePipeline&) = delete;
+
+    VkPipeline handle() const { return pipeline_; }
+    VkPipelineLayout layout() const { return layout_; }
+    std::uint32_t buffers() const { return desc_.buffers; }
+    std::uint32_t push_constant_bytes() const { return desc_.push_constant_bytes; }
+
+private:
+    Context& ctx_;
+    PipelineDesc desc_;
+    VkPipelineLayout layout_ = VK_NULL_HANDLE;
+    VkPipeline pipeline_ = VK_NULL_HANDLE;
+};
+
+class Commands {
+public:
+    explicit Commands(Context& ctx);
+    ~Commands();  // waits for pending work first
+    Commands(const Commands&) = delete;
+    Commands& operator=(const Commands&) = delete;
+
+    void begin();  // starts recording (waits for this object's previous submission first)
+    void upload(const Buffer& buffer);    // staging → device, then a barrier before compute reads
+    void dispatch(const ComputePipeline& pipeline, std::initializer_list<Buffer::Range> bindings,
+                  const void* push, std::size_t push_bytes, std::uint32_t groups_x,
+                  std::uint32_t groups_y = 1, std::uint32_t groups_z = 1);
+    void barrier();                       // compute writes → later compute reads/writes
+    void download(const Buffer& buffer);  // compute writes → host reads (+ copy when staged)
+    void submit();                        // ends recording and submits (with the fence)
+    void wait();                          // waits for the fence; throws on device loss/timeout
+    void run() { submit(); wait(); }
+    bool pending() const { return pending_; }
+
+    // Device seconds between begin() and the end of the last recorded command of the last
+    // completed submission (timestamp queries), 0 when the queue has no timestamps.
+    double device_seconds() const { return device_seconds_; }
+
+    // Seconds wait() gives the device before it reports a hang.
+    static constexpr double wait_timeout_seconds = 120.0;
+
+private:
+    Context& ctx_;
+    VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+    VkFence fence_ = VK_NULL_HANDLE;
+    VkQueryPool queries_ = VK_NULL_HANDLE;
+    // Descriptor sets kept between recordings: sets_[n] for pipelines with n bindings; the k-th
+    // dispatch with n bindings in a recording uses sets_[n][k].
+    std::vector<std::vector<VkDescriptorSet>> sets_;
+    std::vector<std::size_t> sets_used_;
+    bool recording_ = false;
+    bool pending_ = false;
+    double device_seconds_ = 0;
+};
+
+// Calls fn(first, count) for consecutive ranges covering [0, n), each at most `max_per_dispatch`
+// (a multiple of local_size, and ≤ the device's group limit × local_size when 0).
+void for_each_dispatch(const Context& ctx, std::size_t n, std::uint32_t local_size,
+                       std::size_t max_per_dispatch,
+                       const std::function<void(std::size_t first, std::size_t count)>& fn);
+
+}  // namespace quatvk::gpu

@@ -1,0 +1,455 @@
+// Vulkan loading, device choice and the shared pools. See context.hpp.
+#include "gpu/context.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <string>
+
+namespace quatvk::gpu {
+
+#define QUATVK_VK_DEFINE(name) PFN_##name name = nullptr;
+QUATVK_VK_FUNCTIONS(QUATVK_VK_DEFINE)
+#undef QUATVK_VK_DEFINE
+
+namespace {
+
+std::atomic<std::uint64_t> g_validation_errors{0};
+std::atomic<std::uint64_t> g_validation_warnings{0};
+
+const char* const kDriverHint =
+    "install a Vulkan driver: Debian package mesa-vulkan-drivers (lavapipe, runs on the CPU) or "
+    "your GPU's driver";
+
+}  // namespace
+
+void load_vulkan() {
+    static std::once_flag once;
+    static std::string failure;
+    std::call_once(once, [] {
+        void* lib = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
+        if (!lib) lib = dlopen("libvulkan.so", RTLD_NOW | RTLD_LOCAL);
+        if (!lib) {
+            failure = "Vulkan loader libvulkan.so.1 not found: install the Debian package libvulkan1 "
+                      "(and a driver, e.g. mesa-vulkan-drivers)";
+            return;
+        }
+#define QUATVK_VK_LOAD(name)                                                      \
+    name = reinterpret_cast<PFN_##name>(dlsym(lib, #name));                       \
+    if (!name && failure.empty())                                                 \
+        failure = std::string("Vulkan loader libvulkan.so.1 lacks ") + #name +    \
+                  ": it is older than Vulkan 1.1; upgrade the Debian package libvulkan1";
+        QUATVK_VK_FUNCTIONS(QUATVK_VK_LOAD)
+#undef QUATVK_VK_LOAD
+    });
+    if (!failure.empty()) throw Error(failure);
+}
+
+const char* result_name(VkResult r) {
+    switch (r) {
+#define CASE(x) case x: return #x;
+        CASE(VK_SUCCESS) CASE(VK_NOT_READY) CASE(VK_TIMEOUT) CASE(VK_INCOMPLETE)
+        CASE(VK_ERROR_OUT_OF_HOST_MEMORY) CASE(VK_ERROR_OUT_OF_DEVICE_MEMORY)
+        CASE(VK_ERROR_INITIALIZATION_FAILED) CASE(VK_ERROR_DEVICE_LOST)
+        CASE(VK_ERROR_MEMORY_MAP_FAILED) CASE(VK_ERROR_LAYER_NOT_PRESENT)
+        CASE(VK_ERROR_EXTENSION_NOT_PRESENT) CASE(VK_ERROR_FEATURE_NOT_PRESENT)
+        CASE(VK_ERROR_INCOMPATIBLE_DRIVER) CASE(VK_ERROR_TOO_MANY_OBJECTS)
+        CASE(VK_ERROR_FORMAT_NOT_SUPPORTED) CASE(VK_ERROR_FRAGMENTED_POOL)
+        CASE(VK_ERROR_OUT_OF_POOL_MEMORY) CASE(VK_ERROR_UNKNOWN)
+#undef CASE
+        default: return "VkResult(unknown)";
+    }
+}
+
+void check(VkResult r, const char* what) {
+    if (r == VK_SUCCESS || r == VK_INCOMPLETE) return;
+    std::string msg = std::string("Vulkan ") + what + " failed: " + result_name(r);
+    switch (r) {
+        case VK_ERROR_DEVICE_LOST:
+            msg += " (the device was lost: driver crash or reset; the engine must be recreated)";
+            break;
+        case VK_ERROR_OUT_OF_DEVICE_MEMORY:
+            msg += " (out of device memory: use smaller chunks, EngineOptions::max_elements_per_chunk)";
+            break;
+        case VK_ERROR_OUT_OF_HOST_MEMORY: msg += " (out of host memory)"; break;
+        case VK_ERROR_INCOMPATIBLE_DRIVER: msg += std::string(" (no usable driver: ") + kDriverHint + ")"; break;
+        default: break;
+    }
+    throw Error(msg);
+}
+
+namespace {
+
+VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                              VkDebugUtilsMessageTypeFlagsEXT /*types*/,
+                                              const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                              void* /*user*/) {
+    const char* level = "info";
+    if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) {
+        ++g_validation_errors;
+        level = "error";
+    } else if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
+        ++g_validation_warnings;
+        level = "warning";
+    }
+    std::fprintf(stderr, "quatvk: vulkan %s: %s\n", level,
+                 data && data->pMessage ? data->pMessage : "(no message)");
+    return VK_FALSE;
+}
+
+bool env_flag(const char* name) {
+    const char* v = std::getenv(name);
+    return v && *v && std::strcmp(v, "0") != 0;
+}
+
+bool has_layer(const char* name) {
+    std::uint32_t n = 0;
+    if (vkEnumerateInstanceLayerProperties(&n, nullptr) != VK_SUCCESS) return false;
+    std::vector<VkLayerProperties> layers(n);
+    vkEnumerateInstanceLayerProperties(&n, layers.data());
+    for (const auto& l : layers)
+        if (std::strcmp(l.layerName, name) == 0) return true;
+    return false;
+}
+
+std::string version_text(std::uint32_t v) {
+    return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
+           "." + std::to_string(VK_API_VERSION_PATCH(v));
+}
+
+const char* type_name(VkPhysicalDeviceType t) {
+    switch (t) {
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete";
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated";
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual";
+        case VK_PHYSICAL_DEVICE_TYPE_CPU: return "cpu";
+        default: return "other";
+    }
+}
+
+int type_rank(VkPhysicalDeviceType t) {
+    switch (t) {
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 4;
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 3;
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
+        case VK_PHYSICAL_DEVICE_TYPE_CPU: return 1;
+        default: return 0;
+    }
+}
+
+// Index of a queue family with compute (preferring one without graphics), or -1.
+int compute_family(VkPhysicalDevice pd) {
+    std::uint32_t n = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
+    std::vector<VkQueueFamilyProperties> fams(n);
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, fams.data());
+    int best = -1;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (!(fams[i].queueFlags & VK_QUEUE_COMPUTE_BIT) || fams[i].queueCount == 0) continue;
+        if (best < 0 || !(fams[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) best = static_cast<int>(i);
+    }
+    return best;
+}
+
+DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
+    VkPhysicalDeviceSubgroupProperties subgroup{};
+    subgroup.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES;
+    VkPhysicalDeviceDriverProperties driver{};
+    driver.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES;
+    VkPhysicalDeviceProperties2 p2{};
+    p2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
+    VkPhysicalDeviceProperties p{};
+    vkGetPhysicalDeviceProperties(pd, &p);
+    p2.pNext = &subgroup;
+    // VkPhysicalDeviceDriverProperties is core in 1.2 only.
+    if (p.apiVersion >= VK_API_VERSION_1_2) subgroup.pNext = &driver;
+    vkGetPhysicalDeviceProperties2(pd, &p2);
+
+    DeviceInfo info;
+    info.index = index;
+    info.name = p.deviceName;
+    info.type = type_name(p.deviceType);
+    info.api_version = version_text(p.apiVersion);
+    if (p.apiVersion >= VK_API_VERSION_1_2)
+        info.driver = std::string(driver.driverName) + " " + driver.driverInfo;
+    else
+        info.driver = "driver version " + std::to_string(p.driverVersion);
+    for (int i = 0; i < 3; ++i) {
+        info.max_workgroup_count[i] = p.limits.maxComputeWorkGroupCount[i];
+        info.max_workgroup_size[i] = p.limits.maxComputeWorkGroupSize[i];
+    }
+    info.max_workgroup_invocations = p.limits.maxComputeWorkGroupInvocations;
+    info.max_storage_buffer_range = p.limits.maxStorageBufferRange;
+    info.subgroup_size = subgroup.subgroupSize;
+    VkPhysicalDeviceMemoryProperties mem{};
+    vkGetPhysicalDeviceMemoryProperties(pd, &mem);
+    for (std::uint32_t h = 0; h < mem.memoryHeapCount; ++h)
+        if (mem.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+            info.device_local_bytes = std::max<std::uint64_t>(info.device_local_bytes, mem.memoryHeaps[h].size);
+    info.has_compute_queue = compute_family(pd) >= 0;
+    return info;
+}
+
+VkInstance create_instance(bool validation, VkDebugUtilsMessengerCreateInfoEXT* messenger_info) {
+    load_vulkan();
+    std::uint32_t version = VK_API_VERSION_1_0;
+    if (vkEnumerateInstanceVersion) vkEnumerateInstanceVersion(&version);
+    if (version < VK_API_VERSION_1_1)
+        throw Error("Vulkan loader is version " + version_text(version) +
+                    ", quatvk needs 1.1: upgrade the Debian package libvulkan1");
+    VkApplicationInfo app{};
+    app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
+    app.pApplicationName = "quatvk";
+    app.pEngineName = "quatvk";
+    app.apiVersion = VK_API_VERSION_1_1;
+    const char* layer = "VK_LAYER_KHRONOS_validation";
+    const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+    VkInstanceCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
+    ci.pApplicationInfo = &app;
+    if (validation) {
+        ci.enabledLayerCount = 1;
+        ci.ppEnabledLayerNames = &layer;
+        ci.enabledExtensionCount = 1;
+        ci.ppEnabledExtensionNames = &ext;
+        ci.pNext = messenger_info;  // messages of vkCreateInstance/vkDestroyInstance too
+    }
+    VkInstance instance = VK_NULL_HANDLE;
+    VkResult r = vkCreateInstance(&ci, nullptr, &instance);
+    if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
+        throw Error(std::string("no Vulkan driver found (vkCreateInstance: VK_ERROR_INCOMPATIBLE_DRIVER): ") +
+                    kDriverHint);
+    check(r, "vkCreateInstance");
+    return instance;
+}
+
+std::vector<VkPhysicalDevice> physical_devices(VkInstance instance) {
+    std::uint32_t n = 0;
+    check(vkEnumeratePhysicalDevices(instance, &n, nullptr), "vkEnumeratePhysicalDevices");
+    std::vector<VkPhysicalDevice> pds(n);
+    check(vkEnumeratePhysicalDevices(instance, &n, pds.data()), "vkEnumeratePhysicalDevices");
+    pds.resize(n);
+    return pds;
+}
+
+}  // namespace
+
+std::vector<DeviceInfo> enumerate_devices() {
+    VkInstance instance = create_instance(false, nullptr);
+    std::vector<DeviceInfo> out;
+    try {
+        auto pds = physical_devices(instance);
+        for (std::uint32_t i = 0; i < pds.size(); ++i) out.push_back(describe(pds[i], i));
+    } catch (...) {
+        vkDestroyInstance(instance, nullptr);
+        throw;
+    }
+    vkDestroyInstance(instance, nullptr);
+    return out;
+}
+
+Context::Context(const ContextOptions& options) {
+    load_vulkan();
+    bool validation = options.validation.value_or(env_flag("QUATVK_VALIDATION"));
+    if (validation && !has_layer("VK_LAYER_KHRONOS_validation")) {
+        std::fprintf(stderr,
+                     "quatvk: QUATVK_VALIDATION=1 but the Khronos validation layer is not installed "
+                     "(Debian package vulkan-validationlayers); running without it\n");
+        validation = false;
+    }
+    VkDebugUtilsMessengerCreateInfoEXT mi{};
+    mi.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
+    mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                         VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                     VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                     VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    mi.pfnUserCallback = debug_callback;
+    instance_ = create_instance(validation, &mi);
+    try {
+        if (validation) {
+            auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+                vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+            destroy_messenger_ = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+                vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+            if (create && destroy_messenger_)
+                check(create(instance_, &mi, nullptr, &messenger_), "vkCreateDebugUtilsMessengerEXT");
+        }
+        std::string request = options.device;
+        if (request.empty())
+            if (const char* env = std::getenv("QUATVK_DEVICE")) request = env;
+        pick_device(request);
+        info_.has_compute_queue = true;
+
+        float priority = 1.0f;
+        VkDeviceQueueCreateInfo qi{};
+        qi.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
+        qi.queueFamilyIndex = queue_family_;
+        qi.queueCount = 1;
+        qi.pQueuePriorities = &priority;
+        VkDeviceCreateInfo di{};
+        di.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
+        di.queueCreateInfoCount = 1;
+        di.pQueueCreateInfos = &qi;
+        check(vkCreateDevice(physical_, &di, nullptr, &device_), "vkCreateDevice");
+        vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+
+        VkCommandPoolCreateInfo pi{};
+        pi.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+        pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pi.queueFamilyIndex = queue_family_;
+        check(vkCreateCommandPool(device_, &pi, nullptr, &command_pool_), "vkCreateCommandPool");
+
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4096};
+        VkDescriptorPoolCreateInfo dpi{};
+        dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+        dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+        dpi.maxSets = 1024;
+        dpi.poolSizeCount = 1;
+        dpi.pPoolSizes = &size;
+        check(vkCreateDescriptorPool(device_, &dpi, nullptr, &descriptor_pool_), "vkCreateDescriptorPool");
+
+        VkPipelineCacheCreateInfo ci{};
+        ci.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO;
+        check(vkCreatePipelineCache(device_, &ci, nullptr, &pipeline_cache_), "vkCreatePipelineCache");
+
+        vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
+        bool host_coherent = false;
+        for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i) {
+            auto f = memory_.memoryTypes[i].propertyFlags;
+            if ((f & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) && (f & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT))
+                host_coherent = true;
+        }
+        unified_memory_ = host_coherent && !options.force_staging &&
+                          properties_.deviceType != VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;
+        validation_ = validation;
+    } catch (...) {
+        destroy();
+        throw;
+    }
+}
+
+void Context::pick_device(const std::string& request) {
+    auto pds = physical_devices(instance_);
+    if (pds.empty())
+        throw Error(std::string("no Vulkan device: the loader found no driver; ") + kDriverHint);
+    std::vector<DeviceInfo> infos;
+    for (std::uint32_t i = 0; i < pds.size(); ++i) infos.push_back(describe(pds[i], i));
+    auto usable = [&](std::uint32_t i) {
+        VkPhysicalDeviceProperties p{};
+        vkGetPhysicalDeviceProperties(pds[i], &p);
+        return infos[i].has_compute_queue && p.apiVersion >= VK_API_VERSION_1_1;
+    };
+    int chosen = -1;
+    if (!request.empty()) {
+        char* end = nullptr;
+        long idx = std::strtol(request.c_str(), &end, 10);
+        if (end && *end == '\0') {
+            if (idx < 0 || idx >= static_cast<long>(pds.size()))
+                throw Error("QUATVK_DEVICE=" + request + ": there are only " + std::to_string(pds.size()) +
+                            " Vulkan devices (see quatvk devices)");
+            chosen = static_cast<int>(idx);
+        } else {
+            for (std::uint32_t i = 0; i < pds.size() && chosen < 0; ++i)
+                if (infos[i].name.find(request) != std::string::npos) chosen = static_cast<int>(i);
+            if (chosen < 0) throw Error("QUATVK_DEVICE=" + request + ": no Vulkan device has that in its name (see quatvk devices)");
+        }
+        if (!infos[chosen].has_compute_queue)
+            throw Error("Vulkan device " + infos[chosen].name + " has no compute queue");
+        if (!usable(chosen)) throw Error("Vulkan device " + infos[chosen].name + " supports only Vulkan " +
+                                         infos[chosen].api_version + ", quatvk needs 1.1");
+    } else {
+        int best_rank = -1;
+        for (std::uint32_t i = 0; i < pds.size(); ++i) {
+            if (!usable(i)) continue;
+            VkPhysicalDeviceProperties p{};
+            vkGetPhysicalDeviceProperties(pds[i], &p);
+            if (type_rank(p.deviceType) > best_rank) {
+                best_rank = type_rank(p.deviceType);
+                chosen = static_cast<int>(i);
+            }
+        }
+        if (chosen < 0)
+            throw Error("no Vulkan 1.1 device with a compute queue among " + std::to_string(pds.size()) +
+                        " devices; " + kDriverHint);
+    }
+    physical_ = pds[chosen];
+    info_ = infos[chosen];
+    vkGetPhysicalDeviceProperties(physical_, &properties_);
+    queue_family_ = static_cast<std::uint32_t>(compute_family(physical_));
+    std::uint32_t n = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
+    std::vector<VkQueueFamilyProperties> fams(n);
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, fams.data());
+    if (fams[queue_family_].timestampValidBits > 0)
+        timestamp_period_s_ = static_cast<double>(properties_.limits.timestampPeriod) * 1e-9;
+}
+
+std::uint32_t Context::memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags required,
+                                   VkMemoryPropertyFlags preferred) const {
+    for (int pass = 0; pass < 2; ++pass) {
+        VkMemoryPropertyFlags want = pass == 0 ? (required | preferred) : required;
+        for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
+            if ((type_bits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & want) == want) return i;
+    }
+    throw Error("Vulkan device " + info_.name + " has no memory type with the properties a buffer needs");
+}
+
+VkDescriptorSetLayout Context::storage_set_layout(std::uint32_t n) {
+    std::lock_guard lock(layout_mutex_);
+    if (set_layouts_.size() <= n) set_layouts_.resize(n + 1, VK_NULL_HANDLE);
+    if (set_layouts_[n] == VK_NULL_HANDLE) {
+        std::vector<VkDescriptorSetLayoutBinding> b(n);
+        for (std::uint32_t i = 0; i < n; ++i) {
+            b[i] = {};
+            b[i].binding = i;
+            b[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            b[i].descriptorCount = 1;
+            b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+        }
+        VkDescriptorSetLayoutCreateInfo ci{};
+        ci.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+        ci.bindingCount = n;
+        ci.pBindings = b.data();
+        check(vkCreateDescriptorSetLayout(device_, &ci, nullptr, &set_layouts_[n]),
+              "vkCreateDescriptorSetLayout");
+    }
+    return set_layouts_[n];
+}
+
+void Context::destroy() noexcept {
+    if (device_) {
+        for (auto l : set_layouts_)
+            if (l) vkDestroyDescriptorSetLayout(device_, l, nullptr);
+        set_layouts_.clear();
+        if (pipeline_cache_) vkDestroyPipelineCache(device_, pipeline_cache_, nullptr);
+        if (descriptor_pool_) vkDestroyDescriptorPool(device_, descriptor_pool_, nullptr);
+        if (command_pool_) vkDestroyCommandPool(device_, command_pool_, nullptr);
+        // Leaks of objects made on this device are reported here, while the messenger still lives.
+        vkDestroyDevice(device_, nullptr);
+        device_ = VK_NULL_HANDLE;
+    }
+    if (messenger_ && destroy_messenger_) destroy_messenger_(instance_, messenger_, nullptr);
+    messenger_ = VK_NULL_HANDLE;
+    if (instance_) vkDestroyInstance(instance_, nullptr);
+    instance_ = VK_NULL_HANDLE;
+}
+
+Context::~Context() { destroy(); }
+
+}  // namespace quatvk::gpu
+
+namespace quatvk {
+
+ValidationCounts validation_counts() {
+    return {gpu::g_validation_errors.load(), gpu::g_validation_warnings.load()};
+}
+
+std::vector<DeviceInfo> list_devices() { return gpu::enumerate_devices(); }
+
+}  // namespace quatvk

@@ -1,0 +1,87 @@
+// quatvk::gpu::Context: one Vulkan instance + device + compute queue, and the pools every GPU job
+// shares (command pool, descriptor pool, pipeline cache). See compute.hpp for how to run work.
+// Internal header (Vulkan types); the public API is src/quatvk/engine.hpp.
+#pragma once
+
+#include "gpu/vk.hpp"
+
+#include <quatvk/engine.hpp>  // DeviceInfo, ContextOptions, validation counters
+
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace quatvk::gpu {
+
+class Context {
+public:
+    // Creates instance, picks a device (QUATVK_DEVICE or options.device, else discrete >
+    // integrated > virtual > CPU), a compute queue and the pools. Throws quatvk::Error naming what
+    // is missing (loader, driver, compute queue) and the Debian package that brings it.
+    explicit Context(const ContextOptions& options = {});
+    ~Context();  // destroys device, then the debug messenger, then the instance
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    VkInstance instance() const { return instance_; }
+    VkPhysicalDevice physical_device() const { return physical_; }
+    VkDevice device() const { return device_; }
+    VkQueue queue() const { return queue_; }
+    std::uint32_t queue_family() const { return queue_family_; }
+    VkCommandPool command_pool() const { return command_pool_; }
+    VkDescriptorPool descriptor_pool() const { return descriptor_pool_; }
+    VkPipelineCache pipeline_cache() const { return pipeline_cache_; }
+    const VkPhysicalDeviceLimits& limits() const { return properties_.limits; }
+    const DeviceInfo& info() const { return info_; }
+
+    // True when every buffer can live in host-visible, host-coherent memory that the device uses
+    // directly (lavapipe, integrated GPUs): buffers are mapped and written in place. False on a
+    // discrete GPU (or with ContextOptions::force_staging): device-local buffers plus staging.
+    bool unified_memory() const { return unified_memory_; }
+
+    // A memory type index with all of `required` (and `preferred` if there is one); throws if none.
+    std::uint32_t memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags required,
+                              VkMemoryPropertyFlags preferred = 0) const;
+
+    // The descriptor set layout with `n` storage-buffer bindings 0..n-1 (compute stage), made once
+    // and shared by every pipeline with n buffers, so descriptor sets are interchangeable.
+    VkDescriptorSetLayout storage_set_layout(std::uint32_t n);
+
+    // Serializes vkQueueSubmit (the queue is externally synchronized in Vulkan).
+    std::mutex& queue_mutex() { return queue_mutex_; }
+
+    // Seconds per timestamp tick (0 when the queue has no timestamps).
+    double timestamp_period_s() const { return timestamp_period_s_; }
+
+    bool validation_enabled() const { return validation_; }
+
+private:
+    void pick_device(const std::string& request);
+    void destroy() noexcept;
+
+    VkInstance instance_ = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    PFN_vkDestroyDebugUtilsMessengerEXT destroy_messenger_ = nullptr;
+    VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+    VkPhysicalDeviceProperties properties_{};
+    VkPhysicalDeviceMemoryProperties memory_{};
+    VkDevice device_ = VK_NULL_HANDLE;
+    VkQueue queue_ = VK_NULL_HANDLE;
+    std::uint32_t queue_family_ = 0;
+    VkCommandPool command_pool_ = VK_NULL_HANDLE;
+    VkDescriptorPool descriptor_pool_ = VK_NULL_HANDLE;
+    VkPipelineCache pipeline_cache_ = VK_NULL_HANDLE;
+    std::vector<VkDescriptorSetLayout> set_layouts_;  // index = number of bindings
+    std::mutex layout_mutex_;
+    std::mutex queue_mutex_;
+    bool unified_memory_ = false;
+    bool validation_ = false;
+    double timestamp_period_s_ = 0;
+    DeviceInfo info_;
+};
+
+// What the loader sees, without creating a device (for `quatvk devices`). Throws like Context.
+std::vector<DeviceInfo> enumerate_devices();
+
+}  // namespace quatvk::gpu

@@ -1,0 +1,520 @@
+// The GPU batch engine: one pipeline per operation (and per interpolation mode), created when the
+// engine is; each batch is cut into chunks that stream round-robin through `chunks_in_flight`
+// sets of reused buffers, and each chunk into dispatches of at most 65535 workgroups.
+#include <quatvk/engine.hpp>
+
+#include "gpu/compute.hpp"
+
+#include <quatvk_shaders.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace quatvk {
+
+namespace {
+
+constexpr std::uint32_t kLocalSize = 64;  // shaders/batch.glsl QUATVK_LOCAL_SIZE
+constexpr std::size_t kDefaultChunk = std::size_t(1) << 21;
+constexpr std::array<GpuMode, 6> kModes = {GpuMode::lerp,       GpuMode::nlerp,      GpuMode::slerp,
+                                           GpuMode::slerp_fast, GpuMode::slerp_trig, GpuMode::matrix_power};
+
+// shaders/batch.glsl `Push`
+struct Push {
+    std::uint32_t base = 0;
+    std::uint32_t count = 0;
+    std::uint32_t flags = 0;
+    std::uint32_t unused = 0;
+    float param[4] = {0, 0, 0, 0};
+};
+static_assert(sizeof(Push) == 32);
+
+// One binding of a job: where its elements come from (input) or go to (output).
+struct Stream {
+    enum class Kind { input, output, unused } kind = Kind::unused;
+    std::size_t gpu_stride = 16;  // bytes per element in the GPU buffer
+    std::function<void(void* gpu, std::size_t first, std::size_t count)> pack;          // input
+    std::function<void(const void* gpu, std::size_t first, std::size_t count)> unpack;  // output
+};
+
+template <class T> Stream input_copy(std::span<const T> src) {
+    Stream s;
+    s.kind = Stream::Kind::input;
+    s.gpu_stride = sizeof(T);
+    s.pack = [src](void* gpu, std::size_t first, std::size_t count) {
+        std::memcpy(gpu, src.data() + first, count * sizeof(T));
+    };
+    return s;
+}
+template <class T> Stream output_copy(std::span<T> dst) {
+    Stream s;
+    s.kind = Stream::Kind::output;
+    s.gpu_stride = sizeof(T);
+    s.unpack = [dst](const void* gpu, std::size_t first, std::size_t count) {
+        std::memcpy(dst.data() + first, gpu, count * sizeof(T));
+    };
+    return s;
+}
+Stream input_vec3(std::span<const glm::vec3> src) {  // vec3 → vec4 for 16-byte loads
+    Stream s;
+    s.kind = Stream::Kind::input;
+    s.gpu_stride = 16;
+    s.pack = [src](void* gpu, std::size_t first, std::size_t count) {
+        auto* d = static_cast<float*>(gpu);
+        const glm::vec3* p = src.data() + first;
+        for (std::size_t i = 0; i < count; ++i) {
+            d[4 * i + 0] = p[i].x;
+            d[4 * i + 1] = p[i].y;
+            d[4 * i + 2] = p[i].z;
+            d[4 * i + 3] = 0.0f;
+        }
+    };
+    return s;
+}
+Stream output_vec3(std::span<glm::vec3> dst) {
+    Stream s;
+    s.kind = Stream::Kind::output;
+    s.gpu_stride = 16;
+    s.unpack = [dst](const void* gpu, std::size_t first, std::size_t count) {
+        const auto* g = static_cast<const float*>(gpu);
+        glm::vec3* p = dst.data() + first;
+        for (std::size_t i = 0; i < count; ++i) p[i] = glm::vec3(g[4 * i], g[4 * i + 1], g[4 * i + 2]);
+    };
+    return s;
+}
+Stream output_status(std::span<NormalizeStatus> dst) {
+    Stream s;
+    s.kind = Stream::Kind::output;
+    s.gpu_stride = 4;
+    s.unpack = [dst](const void* gpu, std::size_t first, std::size_t count) {
+        const auto* g = static_cast<const std::uint32_t*>(gpu);
+        NormalizeStatus* p = dst.data() + first;
+        for (std::size_t i = 0; i < count; ++i) p[i] = static_cast<NormalizeStatus>(g[i]);
+    };
+    return s;
+}
+Stream unused() { return Stream{}; }
+
+std::span<const std::uint32_t> code(const std::uint32_t* w, std::size_t n) { return {w, n}; }
+
+void expect_size(std::size_t got, std::size_t n, const char* what) {
+    if (got != n)
+        throw InvalidInput(std::string("GPU batch: ") + what + " has " + std::to_string(got) +
+                           " elements, expected " + std::to_string(n));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Names
+// ---------------------------------------------------------------------------------------------
+std::string_view gpu_mode_name(GpuMode mode) {
+    switch (mode) {
+        case GpuMode::lerp: return "lerp";
+        case GpuMode::nlerp: return "nlerp";
+        case GpuMode::slerp: return "slerp";
+        case GpuMode::slerp_fast: return "slerp_fast";
+        case GpuMode::slerp_trig: return "slerp_trig";
+        case GpuMode::matrix_power: return "matrix_power";
+    }
+    return "?";
+}
+
+GpuMode parse_gpu_mode(std::string_view name) {
+    std::string known;
+    for (GpuMode m : kModes) {
+        if (gpu_mode_name(m) == name) return m;
+        known += (known.empty() ? "" : ", ") + std::string(gpu_mode_name(m));
+    }
+    throw InvalidInput("unknown GPU interpolation mode '" + std::string(name) + "' (known: " + known + ")");
+}
+
+std::span<const GpuMode> gpu_modes() { return kModes; }
+
+InterpMode cpu_mode(GpuMode mode) {
+    switch (mode) {
+        case GpuMode::lerp: return InterpMode::lerp;
+        case GpuMode::nlerp: return InterpMode::nlerp;
+        case GpuMode::matrix_power: return InterpMode::matrix_power;
+        default: return InterpMode::slerp;
+    }
+}
+
+std::string_view gpu_op_name(GpuOp op) {
+    switch (op) {
+        case GpuOp::interpolate: return "interpolate";
+        case GpuOp::compose: return "compose";
+        case GpuOp::rotate: return "rotate";
+        case GpuOp::to_matrix: return "to-matrix";
+        case GpuOp::normalize: return "normalize";
+    }
+    return "?";
+}
+
+GpuOp parse_gpu_op(std::string_view name) {
+    for (GpuOp op : {GpuOp::interpolate, GpuOp::compose, GpuOp::rotate, GpuOp::to_matrix, GpuOp::normalize})
+        if (gpu_op_name(op) == name) return op;
+    throw InvalidInput("unknown batch operation '" + std::string(name) +
+                       "' (known: interpolate, compose, rotate, to-matrix, normalize)");
+}
+
+double gpu_tolerance(GpuOp op, GpuMode mode) {
+    // Measured on lavapipe (Mesa 22.3.6) against float64 over random unit inputs, rounded up
+    // with a margin; see README "GPU tolerances" and tests/gpu.
+    switch (op) {
+        case GpuOp::interpolate:
+            switch (mode) {
+                case GpuMode::lerp: return 5e-7;
+                case GpuMode::nlerp: return 5e-7;
+                case GpuMode::slerp: return 5e-7;
+                case GpuMode::slerp_fast: return 4e-5;
+                case GpuMode::slerp_trig: return 1e-4;
+                case GpuMode::matrix_power: return 5e-7;
+            }
+            return 5e-7;
+        case GpuOp::compose: return 5e-7;
+        case GpuOp::rotate: return 1e-6;
+        case GpuOp::to_matrix: return 1e-6;
+        case GpuOp::normalize: return 5e-7;
+    }
+    return 5e-7;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Engine
+// ---------------------------------------------------------------------------------------------
+struct Engine::Impl {
+    struct Job {
+        const gpu::ComputePipeline* pipeline = nullptr;
+        std::vector<Stream> streams;
+        Push push;
+        std::size_t n = 0;
+    };
+    struct Slot {
+        std::vector<gpu::Buffer> buffers;
+        std::unique_ptr<gpu::Commands> commands;
+        std::size_t first = 0, count = 0;
+    };
+
+    EngineOptions options;
+    gpu::Context ctx;
+    // Pipelines and buffers are destroyed before ctx (members in reverse order).
+    std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate;  // index = GpuMode
+    std::unique_ptr<gpu::ComputePipeline> compose, rotate, to_matrix, normalize;
+    gpu::Buffer placeholder;  // bound where a shader has a binding it does not read
+    std::vector<Slot> slots;
+    std::deque<std::size_t> in_flight;  // slot indices, oldest first
+    std::size_t next_slot = 0;
+    Job job;
+    bool pending = false;
+    std::chrono::steady_clock::time_point started;
+    BatchTiming timing, last;
+
+    explicit Impl(const EngineOptions& o) : options(o), ctx(o.context), placeholder(ctx) {
+        for (GpuMode m : kModes)
+            interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
+                ctx, code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
+                gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m)}}));
+        compose = std::make_unique<gpu::ComputePipeline>(
+            ctx, code(quatvk_spv_compose, quatvk_spv_compose_words), gpu::PipelineDesc{3, sizeof(Push)});
+        rotate = std::make_unique<gpu::ComputePipeline>(
+            ctx, code(quatvk_spv_rotate, quatvk_spv_rotate_words), gpu::PipelineDesc{3, sizeof(Push)});
+        to_matrix = std::make_unique<gpu::ComputePipeline>(
+            ctx, code(quatvk_spv_to_matrix, quatvk_spv_to_matrix_words), gpu::PipelineDesc{3, sizeof(Push)});
+        normalize = std::make_unique<gpu::ComputePipeline>(
+            ctx, code(quatvk_spv_normalize, quatvk_spv_normalize_words), gpu::PipelineDesc{3, sizeof(Push)});
+        placeholder.resize(256);
+        std::size_t count = std::max<std::size_t>(1, options.chunks_in_flight);
+        for (std::size_t i = 0; i < count; ++i) {
+            Slot s;
+            s.commands = std::make_unique<gpu::Commands>(ctx);
+            slots.push_back(std::move(s));
+        }
+    }
+
+    ~Impl() {
+        // Never destroy buffers under running work; errors cannot be reported from here.
+        for (auto& s : slots) {
+            try {
+                s.commands->wait();
+            } catch (...) {
+            }
+        }
+    }
+
+    std::size_t chunk_elements(const Job& j) const {
+        std::size_t stride = 0;
+        for (const auto& s : j.streams)
+            if (s.kind != Stream::Kind::unused) stride = std::max(stride, s.gpu_stride);
+        std::size_t chunk = options.max_elements_per_chunk ? options.max_elements_per_chunk : kDefaultChunk;
+        chunk = std::min<std::size_t>(chunk, ctx.limits().maxStorageBufferRange / stride);
+        return std::max<std::size_t>(1, chunk);
+    }
+
+    void start(Job&& j) {
+        finish();
+        job = std::move(j);
+        started = std::chrono::steady_clock::now();
+        timing = BatchTiming{};
+        timing.elements = job.n;
+        pending = true;
+        try {
+            const std::size_t chunk = chunk_elements(job);
+            for (std::size_t first = 0; first < job.n; first += chunk) {
+                std::size_t count = std::min(chunk, job.n - first);
+                if (in_flight.size() == slots.size()) complete_oldest();
+                launch(first, count);
+            }
+        } catch (...) {
+            abandon();
+            throw;
+        }
+    }
+
+    void launch(std::size_t first, std::size_t count) {
+        const std::size_t index = next_slot;
+        next_slot = (next_slot + 1) % slots.size();
+        Slot& slot = slots[index];
+        slot.first = first;
+        slot.count = count;
+        while (slot.buffers.size() < job.streams.size()) slot.buffers.emplace_back(ctx);
+        gpu::Commands& cmd = *slot.commands;
+        cmd.begin();
+        std::vector<gpu::Buffer::Range> ranges;
+        for (std::size_t b = 0; b < job.streams.size(); ++b) {
+            const Stream& s = job.streams[b];
+            if (s.kind == Stream::Kind::unused) {
+                ranges.push_back(placeholder.range());
+                continue;
+            }
+            gpu::Buffer& buf = slot.buffers[b];
+            buf.resize(count * s.gpu_stride);
+            if (s.kind == Stream::Kind::input) {
+                s.pack(buf.data(), first, count);
+                cmd.upload(buf);
+            }
+            ranges.push_back(buf.range(0, count * s.gpu_stride));
+        }
+        gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
+                               [&](std::size_t base, std::size_t n) {
+                                   Push p = job.push;
+                                   p.base = static_cast<std::uint32_t>(base);
+                                   p.count = static_cast<std::uint32_t>(n);
+                                   dispatch(cmd, ranges, p, gpu::group_count(n, kLocalSize));
+                                   ++timing.dispatches;
+                               });
+        for (std::size_t b = 0; b < job.streams.size(); ++b)
+            if (job.streams[b].kind == Stream::Kind::output) cmd.download(slot.buffers[b]);
+        cmd.submit();
+        in_flight.push_back(index);
+        ++timing.chunks;
+    }
+
+    void dispatch(gpu::Commands& cmd, const std::vector<gpu::Buffer::Range>& r, const Push& p,
+                  std::uint32_t groups) {
+        switch (r.size()) {
+            case 3: cmd.dispatch(*job.pipeline, {r[0], r[1], r[2]}, &p, sizeof p, groups); break;
+            case 4: cmd.dispatch(*job.pipeline, {r[0], r[1], r[2], r[3]}, &p, sizeof p, groups); break;
+            default: throw Error("GPU engine: a job with " + std::to_string(r.size()) + " bindings");
+        }
+    }
+
+    void complete_oldest() {
+        std::size_t index = in_flight.front();
+        Slot& slot = slots[index];
+        slot.commands->wait();
+        in_flight.pop_front();
+        timing.dispatch_seconds += slot.commands->device_seconds();
+        for (std::size_t b = 0; b < job.streams.size(); ++b)
+            if (job.streams[b].kind == Stream::Kind::output)
+                job.streams[b].unpack(slot.buffers[b].data(), slot.first, slot.count);
+    }
+
+    void finish() {
+        if (!pending) return;
+        try {
+            while (!in_flight.empty()) complete_oldest();
+        } catch (...) {
+            abandon();
+            throw;
+        }
+        pending = false;
+        timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        last = timing;
+        job = Job{};
+    }
+
+    // After an error: wait for whatever is still running (ignoring further errors) and forget
+    // the batch, so the engine stays usable (or destructible) afterwards.
+    void abandon() noexcept {
+        for (std::size_t index : in_flight) {
+            try {
+                slots[index].commands->wait();
+            } catch (...) {
+            }
+        }
+        in_flight.clear();
+        pending = false;
+        job = Job{};
+    }
+};
+
+Engine::Engine(const EngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+
+const DeviceInfo& Engine::device() const { return impl_->ctx.info(); }
+bool Engine::validation_enabled() const { return impl_->ctx.validation_enabled(); }
+bool Engine::unified_memory() const { return impl_->ctx.unified_memory(); }
+bool Engine::pending() const { return impl_->pending; }
+BatchTiming Engine::last_timing() const { return impl_->last; }
+void Engine::wait() { impl_->finish(); }
+
+void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                                std::span<const float> t, std::span<glm::quat> out) {
+    const std::size_t n = a.size();
+    expect_size(b.size(), n, "b");
+    expect_size(t.size(), n, "t");
+    expect_size(out.size(), n, "out");
+    Impl::Job j;
+    j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
+    j.streams = {input_copy(a), input_copy(b), input_copy(t), output_copy(out)};
+    j.push.flags = 1;  // t per element
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                                float t, std::span<glm::quat> out) {
+    const std::size_t n = a.size();
+    expect_size(b.size(), n, "b");
+    expect_size(out.size(), n, "out");
+    Impl::Job j;
+    j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
+    j.streams = {input_copy(a), input_copy(b), unused(), output_copy(out)};
+    j.push.param[0] = t;
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out) {
+    const std::size_t n = a.size();
+    expect_size(b.size(), n, "b");
+    expect_size(out.size(), n, "out");
+    Impl::Job j;
+    j.pipeline = impl_->compose.get();
+    j.streams = {input_copy(a), input_copy(b), output_copy(out)};
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out) {
+    const std::size_t n = b.size();
+    expect_size(out.size(), n, "out");
+    Impl::Job j;
+    j.pipeline = impl_->compose.get();
+    j.streams = {unused(), input_copy(b), output_copy(out)};
+    j.push.flags = 1;  // constant on the left
+    j.push.param[0] = left.x;
+    j.push.param[1] = left.y;
+    j.push.param[2] = left.z;
+    j.push.param[3] = left.w;
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out) {
+    const std::size_t n = a.size();
+    expect_size(out.size(), n, "out");
+    Impl::Job j;
+    j.pipeline = impl_->compose.get();
+    j.streams = {input_copy(a), unused(), output_copy(out)};
+    j.push.flags = 2;  // constant on the right
+    j.push.param[0] = right.x;
+    j.push.param[1] = right.y;
+    j.push.param[2] = right.z;
+    j.push.param[3] = right.w;
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out) {
+    const std::size_t n = q.size();
+    expect_size(p.size(), n, "p");
+    expect_size(out.size(), n, "out");
+    Impl::Job j;
+    j.pipeline = impl_->rotate.get();
+    j.streams = {input_copy(q), input_vec3(p), output_vec3(out)};
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
+                              std::span<RigidMatrix3x4> out) {
+    const std::size_t n = q.size();
+    if (!translation.empty()) expect_size(translation.size(), n, "translation");
+    expect_size(out.size(), n, "out");
+    Impl::Job j;
+    j.pipeline = impl_->to_matrix.get();
+    j.streams = {input_copy(q), translation.empty() ? unused() : input_vec3(translation), output_copy(out)};
+    j.push.flags = translation.empty() ? 0 : 1;
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::submit_normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
+                              std::span<NormalizeStatus> status) {
+    const std::size_t n = q.size();
+    expect_size(out.size(), n, "out");
+    expect_size(status.size(), n, "status");
+    Impl::Job j;
+    j.pipeline = impl_->normalize.get();
+    j.streams = {input_copy(q), output_copy(out), output_status(status)};
+    j.n = n;
+    impl_->start(std::move(j));
+}
+
+void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                         std::span<const float> t, std::span<glm::quat> out) {
+    submit_interpolate(mode, a, b, t, out);
+    wait();
+}
+void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b, float t,
+                         std::span<glm::quat> out) {
+    submit_interpolate(mode, a, b, t, out);
+    wait();
+}
+void Engine::compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out) {
+    submit_compose(a, b, out);
+    wait();
+}
+void Engine::compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out) {
+    submit_compose(left, b, out);
+    wait();
+}
+void Engine::compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out) {
+    submit_compose(a, right, out);
+    wait();
+}
+void Engine::rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out) {
+    submit_rotate(q, p, out);
+    wait();
+}
+void Engine::to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
+                       std::span<RigidMatrix3x4> out) {
+    submit_to_matrix(q, translation, out);
+    wait();
+}
+void Engine::normalize(std::span<const glm::quat> q, std::span<glm::quat> out, std::span<NormalizeStatus> status) {
+    submit_normalize(q, out, status);
+    wait();
+}
+
+}  // namespace quatvk

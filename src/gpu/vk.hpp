@@ -1,0 +1,98 @@
+// The Vulkan API as quatvk's GPU layer sees it: headers without prototypes, and the core entry
+// points as function pointers in namespace quatvk::gpu, filled from libvulkan.so.1 opened at run
+// time. A machine without the Vulkan loader therefore gets a quatvk::Error naming the missing
+// package (libvulkan1) instead of a program that does not start.
+//
+// Internal header: only src/gpu/*.cpp and other parts' GPU code include it, never src/quatvk/*.hpp.
+// Code inside namespace quatvk::gpu calls vkCreateBuffer(...) as usual and gets these pointers.
+#pragma once
+
+#ifndef VK_NO_PROTOTYPES
+#define VK_NO_PROTOTYPES
+#endif
+#include <vulkan/vulkan.h>
+
+namespace quatvk::gpu {
+
+// Every core entry point the GPU layer uses; add one here (one line) to use it anywhere.
+#define QUATVK_VK_FUNCTIONS(X)                  \
+    X(vkGetInstanceProcAddr)                    \
+    X(vkEnumerateInstanceVersion)               \
+    X(vkEnumerateInstanceLayerProperties)       \
+    X(vkEnumerateInstanceExtensionProperties)   \
+    X(vkCreateInstance)                         \
+    X(vkDestroyInstance)                        \
+    X(vkEnumeratePhysicalDevices)               \
+    X(vkGetPhysicalDeviceProperties)            \
+    X(vkGetPhysicalDeviceProperties2)           \
+    X(vkGetPhysicalDeviceMemoryProperties)      \
+    X(vkGetPhysicalDeviceQueueFamilyProperties) \
+    X(vkCreateDevice)                           \
+    X(vkDestroyDevice)                          \
+    X(vkGetDeviceQueue)                         \
+    X(vkDeviceWaitIdle)                         \
+    X(vkQueueSubmit)                            \
+    X(vkCreateCommandPool)                      \
+    X(vkDestroyCommandPool)                     \
+    X(vkAllocateCommandBuffers)                 \
+    X(vkFreeCommandBuffers)                     \
+    X(vkBeginCommandBuffer)                     \
+    X(vkEndCommandBuffer)                       \
+    X(vkResetCommandBuffer)                     \
+    X(vkCmdBindPipeline)                        \
+    X(vkCmdBindDescriptorSets)                  \
+    X(vkCmdPushConstants)                       \
+    X(vkCmdDispatch)                            \
+    X(vkCmdPipelineBarrier)                     \
+    X(vkCmdCopyBuffer)                          \
+    X(vkCmdFillBuffer)                          \
+    X(vkCreateFence)                            \
+    X(vkDestroyFence)                           \
+    X(vkWaitForFences)                          \
+    X(vkResetFences)                            \
+    X(vkGetFenceStatus)                         \
+    X(vkCreateBuffer)                           \
+    X(vkDestroyBuffer)                          \
+    X(vkGetBufferMemoryRequirements)            \
+    X(vkAllocateMemory)                         \
+    X(vkFreeMemory)                             \
+    X(vkBindBufferMemory)                       \
+    X(vkMapMemory)                              \
+    X(vkUnmapMemory)                            \
+    X(vkCreateShaderModule)                     \
+    X(vkDestroyShaderModule)                    \
+    X(vkCreatePipelineCache)                    \
+    X(vkDestroyPipelineCache)                   \
+    X(vkCreatePipelineLayout)                   \
+    X(vkDestroyPipelineLayout)                  \
+    X(vkCreateDescriptorSetLayout)              \
+    X(vkDestroyDescriptorSetLayout)             \
+    X(vkCreateComputePipelines)                 \
+    X(vkDestroyPipeline)                        \
+    X(vkCreateDescriptorPool)                   \
+    X(vkDestroyDescriptorPool)                  \
+    X(vkAllocateDescriptorSets)                 \
+    X(vkFreeDescriptorSets)                     \
+    X(vkUpdateDescriptorSets)                   \
+    X(vkCreateQueryPool)                        \
+    X(vkDestroyQueryPool)                       \
+    X(vkCmdResetQueryPool)                      \
+    X(vkCmdWriteTimestamp)                      \
+    X(vkGetQueryPoolResults)
+
+#define QUATVK_VK_DECLARE(name) extern PFN_##name name;
+QUATVK_VK_FUNCTIONS(QUATVK_VK_DECLARE)
+#undef QUATVK_VK_DECLARE
+
+// Opens libvulkan.so.1 and fills the pointers above (once; thread-safe). Throws quatvk::Error
+// "Vulkan loader libvulkan.so.1 not found (Debian package libvulkan1)" when it is missing.
+void load_vulkan();
+
+// "VK_ERROR_DEVICE_LOST", ...
+const char* result_name(VkResult r);
+
+// Throws quatvk::Error for any result other than VK_SUCCESS (and VK_INCOMPLETE): the message
+// names the call and the result, and says what it means for device loss and out-of-memory.
+void check(VkResult r, const char* what);
+
+}  // namespace quatvk::gpu

@@ -1,0 +1,207 @@
+// quatvk GPU batch engine: bulk rotation operations in GLSL compute shaders on Vulkan.
+//
+// Every operation has a twin in the CPU reference library (rotation.hpp) and is checked against
+// it and against float64 by tests/gpu (compare.hpp measures the difference). Quaternions are
+// glm::quat, x,y,z,w in memory, which is also the vec4 each shader reads: the engine copies the
+// caller's arrays into GPU buffers (mapped in place on lavapipe and integrated GPUs), runs one
+// shader per operation, and copies the results back.
+//
+//   quatvk::Engine gpu;                                  // picks a device, builds all pipelines
+//   gpu.interpolate(quatvk::GpuMode::slerp, a, b, t, out);   // blocking
+//   gpu.submit_compose(a, b, out); ...other work...; gpu.wait();   // or asynchronous
+//
+// Any N from 0 up: the engine splits a batch into dispatches of at most 65535 workgroups and into
+// chunks whose buffers stay within maxStorageBufferRange, and streams chunks through a fixed set of
+// reused buffers, so a batch larger than device memory works. A call never creates a pipeline,
+// a descriptor pool, or waits for the whole device. An Engine is used by one thread at a time.
+//
+// Vulkan headers are not needed to use this header (the engine is a pimpl).
+#pragma once
+
+#include <quatvk/rotation.hpp>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace quatvk {
+
+// ---------------------------------------------------------------------------------------------
+// Devices and the Vulkan context
+// ---------------------------------------------------------------------------------------------
+struct DeviceInfo {
+    std::uint32_t index = 0;        // position in the loader's list (what QUATVK_DEVICE=<n> picks)
+    std::string name;               // "llvmpipe (LLVM 15.0.6, 256 bits)"
+    std::string type;               // "discrete", "integrated", "virtual", "cpu", "other"
+    std::string api_version;        // "1.3.230"
+    std::string driver;             // driver name and version, e.g. "llvmpipe Mesa 22.3.6"
+    std::uint32_t max_workgroup_count[3] = {0, 0, 0};
+    std::uint32_t max_workgroup_size[3] = {0, 0, 0};
+    std::uint32_t max_workgroup_invocations = 0;
+    std::uint64_t max_storage_buffer_range = 0;  // bytes one storage-buffer binding may cover
+    std::uint32_t subgroup_size = 0;
+    std::uint64_t device_local_bytes = 0;        // size of the largest device-local heap
+    bool has_compute_queue = false;
+};
+
+struct ContextOptions {
+    // Device by index ("1") or by a substring of its name ("llvmpipe"); empty: the environment
+    // variable QUATVK_DEVICE, else discrete > integrated > virtual > CPU.
+    std::string device;
+    // Khronos validation layer with messages on stderr; default: QUATVK_VALIDATION=1.
+    std::optional<bool> validation;
+    // Device-local buffers with staging copies even where memory is host-visible, so the path a
+    // discrete GPU takes can be tested on lavapipe.
+    bool force_staging = false;
+};
+
+// Every device the Vulkan loader reports. Throws quatvk::Error when the loader or a driver is
+// missing (the message names the Debian package: libvulkan1, mesa-vulkan-drivers).
+std::vector<DeviceInfo> list_devices();
+
+// Validation-layer messages (and Vulkan debug messages of warning level or worse) counted over the
+// whole process, by every context, including those reported while a device is destroyed (objects
+// leaked). Tests read them after destroying their engine and expect no change.
+struct ValidationCounts {
+    std::uint64_t errors = 0;
+    std::uint64_t warnings = 0;
+    std::uint64_t total() const { return errors + warnings; }
+};
+ValidationCounts validation_counts();
+
+// ---------------------------------------------------------------------------------------------
+// Interpolation modes on the GPU (names shared with the CPU library and the command line)
+// ---------------------------------------------------------------------------------------------
+enum class GpuMode {
+    lerp,          // (1−t)·a + t·b on raw components: no shortest path, not unit length
+    nlerp,         // shortest-path lerp, normalized
+    slerp,         // shortest-path slerp, polynomial (Eberly 2011) after a half-angle reduction:
+                   // only mul/add/sqrt, so the same error on any conformant driver. The default.
+    slerp_fast,    // the same polynomial without the half-angle reduction: cheaper, less accurate
+    slerp_trig,    // textbook slerp with acos and sin: accuracy is whatever the driver's acos is
+    matrix_power   // R1·(R1⁻¹R2)^t: the rotation-matrix twin of slerp, computed with slerp's math
+};
+std::string_view gpu_mode_name(GpuMode mode);
+GpuMode parse_gpu_mode(std::string_view name);  // throws InvalidInput listing the known names
+std::span<const GpuMode> gpu_modes();
+// The CPU library's mode with the same mathematics (slerp_fast/slerp_trig → slerp).
+InterpMode cpu_mode(GpuMode mode);
+
+// The operations of a batch, for tolerances and the command line.
+enum class GpuOp { interpolate, compose, rotate, to_matrix, normalize };
+std::string_view gpu_op_name(GpuOp op);
+GpuOp parse_gpu_op(std::string_view name);  // "interpolate", "compose", "rotate", "to-matrix", "normalize"
+
+// Documented tolerance against a float64 computation of the same float inputs, measured on
+// lavapipe over random unit inputs with t in [0,1] (README's table): radians of rotation angle
+// for quaternion results, absolute units for points (|p| ≤ 1) and matrix entries. A result
+// farther than this is a bug. For lerp it is the angle between the normalized results.
+double gpu_tolerance(GpuOp op, GpuMode mode = GpuMode::slerp);
+
+// ---------------------------------------------------------------------------------------------
+// Batch results that are not quaternions
+// ---------------------------------------------------------------------------------------------
+// The rigid transform [R | T] as three rows (R row r, then T[r]), as skinning shaders read it.
+struct RigidMatrix3x4 {
+    glm::vec4 rows[3];
+};
+
+// Per-element result of normalize.
+enum class NormalizeStatus : std::uint8_t {
+    ok = 0,
+    zero = 1,        // |q| too small to divide by (below 1e-30): output is the identity
+    not_finite = 2   // a component is NaN or infinite: output is the identity
+};
+
+// ---------------------------------------------------------------------------------------------
+// The engine
+// ---------------------------------------------------------------------------------------------
+struct EngineOptions {
+    ContextOptions context;
+    // Splitting limits; 0 = what the device allows. Tests set them small to exercise splitting
+    // and streaming without gigabytes.
+    std::size_t max_elements_per_dispatch = 0;  // default: 65535 workgroups × 64
+    std::size_t max_elements_per_chunk = 0;     // elements per buffer set; default: 2^21, and
+                                                // never more than maxStorageBufferRange allows
+    std::size_t chunks_in_flight = 2;           // buffer sets used round-robin (≥ 1)
+};
+
+// Time of the last completed batch.
+struct BatchTiming {
+    std::size_t elements = 0;
+    double call_seconds = 0;      // submit_* start to wait() end, host clock: copies included
+    double dispatch_seconds = 0;  // sum of device timestamps around the dispatches
+    std::size_t chunks = 0;
+    std::size_t dispatches = 0;
+};
+
+class Engine {
+public:
+    explicit Engine(const EngineOptions& options = {});
+    ~Engine();
+    Engine(Engine&&) noexcept;
+    Engine& operator=(Engine&&) noexcept;
+
+    const DeviceInfo& device() const;
+    bool validation_enabled() const;
+    bool unified_memory() const;  // buffers written in place (no staging)
+
+    // All operations take equal-length spans (else InvalidInput) and write out[i] for every i.
+    // Blocking versions:
+
+    // out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take
+    // the shortest path (b → −b when a·b < 0). Any t works; outside [0,1] they extrapolate.
+    void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                     std::span<const float> t, std::span<glm::quat> out);
+    void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                     float t, std::span<glm::quat> out);
+    // out[i] = a[i] ⊗ b[i] (Hamilton product, as quatvk::hamilton); no normalization.
+    void compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out);
+    void compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out);
+    void compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out);
+    // out[i] = rotate(q[i], p[i]) for unit q (as quatvk::rotate: p + 2w(v×p) + 2v×(v×p)).
+    void rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
+    // out[i] = [R(q[i]) | T[i]] with q normalized first (as quatvk::matrix_from_quat); an empty
+    // translation span means T = 0.
+    void to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
+                   std::span<RigidMatrix3x4> out);
+    // out[i] = q[i]/|q[i]| and status[i] = ok, or identity and zero/not_finite.
+    void normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
+                   std::span<NormalizeStatus> status);
+
+    // Asynchronous versions: start the batch and return once all of it is submitted (a batch of
+    // more than chunks_in_flight chunks waits for the first chunks to free their buffers); the
+    // spans must stay valid and untouched until wait(), which finishes the batch (outputs written).
+    // A new submit_* first waits for the batch before it.
+    void submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                            std::span<const float> t, std::span<glm::quat> out);
+    void submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                            float t, std::span<glm::quat> out);
+    void submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out);
+    void submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out);
+    void submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out);
+    void submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
+    void submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
+                          std::span<RigidMatrix3x4> out);
+    void submit_normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
+                          std::span<NormalizeStatus> status);
+    void wait();       // no-op when nothing is pending; rethrows a device error of the batch
+    bool pending() const;
+
+    BatchTiming last_timing() const;
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace quatvk
