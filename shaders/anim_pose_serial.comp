@@ -1,0 +1,15 @@
+#version 450
+// Hierarchy scheme "serial": one invocation per instance walks its joints in parent-before-child
+// order, so a parent is always posed before its children and no barrier is needed. Eight
+// instances share a workgroup (lavapipe's SIMD width); with one skeleton every lane runs the same
+// joint at the same time.
+#extension GL_GOOGLE_include_directive : require
+#include "anim_sample.glsl"
+layout(local_size_x = 8) in;
+void main() {
+    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * 8u;
+    if (i >= pc.instance_count) return;
+    uvec4 inst = instances[i];
+    uint count = skeletons[2u * inst.x].y;
+    for (uint j = 0u; j < count; ++j) pose_joint(inst, j);
+}

@@ -1,0 +1,181 @@
+// Skeletal animation on the GPU: the resident data (skeletons, clips), the per-call data
+// (instances) and the outputs, and pose_joint(): sample one joint's local transform (glTF 2.0
+// semantics, as sample_cpu() in src/anim/sample_cpu.cpp) and compose it with its parent's model
+// matrix. The three anim_pose_*.comp shaders differ only in which invocation poses which joint,
+// i.e. in how they walk the hierarchy. Layouts are written by src/anim/gpu_sampler.cpp.
+#extension GL_EXT_control_flow_attributes : enable
+
+// --- Resident buffers (uploaded once by AnimationEngine::upload) ---------------------------------
+// Per skeleton, two uvec4: (first joint in Joints, joint count, offset in Levels, depth),
+// (first matrix in Binds or NO_BIND, widest level, 0, 0).
+layout(std430, binding = 0) readonly buffer Skeletons { uvec4 skeletons[]; };
+// Per joint: rest rotation (x,y,z,w, normalized), rest translation (.w 0), rest scale (.w 0),
+// (parent joint or −1, depth level, 0, 0).
+struct Joint { vec4 rotation; vec4 translation; vec4 scale; ivec4 info; };
+layout(std430, binding = 1) readonly buffer Joints { Joint joints[]; };
+// Inverse bind matrices: three rows per joint.
+layout(std430, binding = 2) readonly buffer Binds { vec4 binds[]; };
+// Per skeleton at its offset: depth + 1 level starts, then the joints ordered by level.
+layout(std430, binding = 3) readonly buffer Levels { uint levels[]; };
+// Per clip: (first track descriptor, joints in its track table, 0, 0).
+layout(std430, binding = 4) readonly buffer Clips { uvec4 clips[]; };
+// Track table: three descriptors per joint (rotation, translation, scale):
+// (first time in Times, first value in Values, key count | flags << 24, bits of 1/key interval).
+// key count 0: no track, the rest value is kept.
+layout(std430, binding = 5) readonly buffer Tracks { uvec4 tracks[]; };
+layout(std430, binding = 6) readonly buffer Times { float times[]; };
+// One vec4 per key (x,y,z,w rotation or x,y,z,0), three per CUBICSPLINE key (in, value, out).
+layout(std430, binding = 7) readonly buffer Values { vec4 values[]; };
+
+// --- Per call ------------------------------------------------------------------------------------
+// Per instance: (skeleton, clip, bits of the clip time — already clamped/wrapped on the host,
+// first output joint).
+layout(std430, binding = 8) readonly buffer Instances { uvec4 instances[]; };
+// Outputs, per joint: local (rotation, translation, scale), model rows, skinning rows.
+layout(std430, binding = 9) writeonly buffer LocalOut { vec4 local_out[]; };
+layout(std430, binding = 10) coherent buffer ModelOut { vec4 model_out[]; };
+layout(std430, binding = 11) writeonly buffer SkinOut { vec4 skin_out[]; };
+
+layout(push_constant) uniform Push {
+    uint instance_count;
+    uint groups_x;   // workgroups per row of the dispatch grid (instances beyond 65535 use .y)
+    uint level;      // anim_pose_level only: the depth level this dispatch poses
+    uint flags;      // WRITE_LOCAL
+} pc;
+
+const uint NO_BIND = 0xffffffffu;
+const uint WRITE_LOCAL = 1u;
+const uint INTERP_STEP = 0u, INTERP_LINEAR = 1u, INTERP_CUBIC = 2u;
+const uint TRACK_UNIFORM = 4u;  // keys at a constant rate: guess the interval, then correct it
+
+// sin(t·θ) / sin(θ) for x = cos θ in [cos(π/4), 1]: the series of D. Eberly ("A Fast and
+// Accurate Algorithm for Computing SLERP", 2011) in (x − 1), 8 terms: only multiplies and adds,
+// so the result does not depend on the driver's acos/sin (lavapipe's acos is off by 1.6e-4).
+// Truncation error < 1e-8 on that range.
+float anim_sin_ratio(float t, float x) {
+    float xm1 = x - 1.0;
+    float t2 = t * t;
+    float acc = 1.0;
+    [[unroll]] for (int i = 8; i >= 1; --i) {
+        float fi = float(i);
+        float u = 1.0 / (fi * (2.0 * fi + 1.0));
+        float v = fi / (2.0 * fi + 1.0);
+        acc = 1.0 + (u * t2 - v) * xm1 * acc;
+    }
+    return t * acc;
+}
+
+// Shortest-path slerp of unit quaternions (x,y,z,w). The path is chosen by the sign of the dot
+// product alone (BoxAnimated's 180° turn has dot −4.5e-11). Half-angle reduction: slerp to or
+// from the midpoint h, whose dot with either end is sqrt((1 + d)/2) ≥ 0.707.
+vec4 anim_slerp_shortest(vec4 a, vec4 b, float u) {
+    float d = dot(a, b);
+    if (d < 0.0) { b = -b; d = -d; }
+    d = min(d, 1.0);
+    vec4 h = (a + b) * inversesqrt(2.0 + 2.0 * d);
+    float x = sqrt(0.5 + 0.5 * d);
+    vec4 p = a, q = h;
+    float s = 2.0 * u;
+    if (u > 0.5) { p = h; q = b; s = 2.0 * u - 1.0; }
+    return anim_sin_ratio(1.0 - s, x) * p + anim_sin_ratio(s, x) * q;
+}
+
+vec4 anim_normalize_or_identity(vec4 q) {
+    float n2 = dot(q, q);
+    return n2 > 1e-30 ? q * inversesqrt(n2) : vec4(0.0, 0.0, 0.0, 1.0);
+}
+
+// Value of a track at clip time t (see sample_track() in src/anim/sample_cpu.cpp).
+vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
+    uint count = tr.z & 0xffffffu;
+    uint interp = (tr.z >> 24) & 3u;
+    bool cubic = interp == INTERP_CUBIC;
+    uint stride = cubic ? 3u : 1u;
+    uint at = cubic ? 1u : 0u;
+    float first = times[tr.x];
+    float last = times[tr.x + count - 1u];
+    if (count == 1u || t <= first) return values[tr.y + at];
+    if (t >= last) return values[tr.y + (count - 1u) * stride + at];
+    // k: the largest key with times[k] ≤ t, k ≤ count − 2 (first < t < last here).
+    uint k;
+    if ((tr.z & (TRACK_UNIFORM << 24)) != 0u) {
+        float guess = clamp(floor((t - first) * uintBitsToFloat(tr.w)), 0.0, float(count - 2u));
+        k = uint(guess);
+        while (k > 0u && times[tr.x + k] > t) --k;
+        while (k + 2u < count && times[tr.x + k + 1u] <= t) ++k;
+    } else {
+        uint lo = 0u, hi = count - 1u;  // times[lo] ≤ t < times[hi]
+        while (hi - lo > 1u) {
+            uint mid = (lo + hi) >> 1;
+            if (times[tr.x + mid] <= t) lo = mid; else hi = mid;
+        }
+        k = lo;
+    }
+    float t0 = times[tr.x + k], t1 = times[tr.x + k + 1u];
+    float dt = t1 - t0;
+    float u = (t - t0) / dt;
+    uint v = tr.y + k * stride;
+    if (interp == INTERP_STEP) return values[v];
+    if (interp == INTERP_LINEAR) {
+        vec4 a = values[v], b = values[v + 1u];
+        if (rotation) return anim_normalize_or_identity(anim_slerp_shortest(a, b, u));
+        return a + (b - a) * u;
+    }
+    float u2 = u * u, u3 = u2 * u;
+    float h00 = 2.0 * u3 - 3.0 * u2 + 1.0, h10 = u3 - 2.0 * u2 + u;
+    float h01 = -2.0 * u3 + 3.0 * u2, h11 = u3 - u2;
+    vec4 v0 = values[v + 1u], b0 = values[v + 2u], a1 = values[v + 3u], v1 = values[v + 4u];
+    vec4 p = h00 * v0 + (h10 * dt) * b0 + h01 * v1 + (h11 * dt) * a1;
+    return rotation ? anim_normalize_or_identity(p) : p;
+}
+
+// Pose joint j of instance `inst` (its parent must be posed already): local transform, model
+// rows = parent model · [R·S | T], skinning rows = model · inverse bind.
+void pose_joint(uvec4 inst, uint j) {
+    uvec4 s0 = skeletons[2u * inst.x];
+    uint bind = skeletons[2u * inst.x + 1u].x;
+    Joint jd = joints[s0.x + j];
+    vec4 r = jd.rotation, tr = jd.translation, sc = jd.scale;
+    uvec4 c = clips[inst.y];
+    float t = uintBitsToFloat(inst.z);
+    if (j < c.y) {
+        uint d = c.x + 3u * j;
+        uvec4 rt = tracks[d], tt = tracks[d + 1u], st = tracks[d + 2u];
+        if ((rt.z & 0xffffffu) != 0u) r = anim_sample_track(rt, t, true);
+        if ((tt.z & 0xffffffu) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0);
+        if ((st.z & 0xffffffu) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0);
+    }
+    uint o = inst.w + j;
+    if ((pc.flags & WRITE_LOCAL) != 0u) {
+        local_out[3u * o] = r;
+        local_out[3u * o + 1u] = tr;
+        local_out[3u * o + 2u] = sc;
+    }
+    // [R·S | T] from a unit quaternion: as to_mat3x4(Transform) in src/anim/animation.cpp.
+    float xx = r.x * r.x, yy = r.y * r.y, zz = r.z * r.z;
+    float xy = r.x * r.y, xz = r.x * r.z, yz = r.y * r.z;
+    float wx = r.w * r.x, wy = r.w * r.y, wz = r.w * r.z;
+    vec4 m0 = vec4((1.0 - 2.0 * (yy + zz)) * sc.x, 2.0 * (xy - wz) * sc.y, 2.0 * (xz + wy) * sc.z, tr.x);
+    vec4 m1 = vec4(2.0 * (xy + wz) * sc.x, (1.0 - 2.0 * (xx + zz)) * sc.y, 2.0 * (yz - wx) * sc.z, tr.y);
+    vec4 m2 = vec4(2.0 * (xz - wy) * sc.x, 2.0 * (yz + wx) * sc.y, (1.0 - 2.0 * (xx + yy)) * sc.z, tr.z);
+    int parent = jd.info.x;
+    if (parent >= 0) {
+        // Row r of P·L = P_r0·L_0 + P_r1·L_1 + P_r2·L_2 + (0,0,0,P_r3), as multiply() on the CPU.
+        uint po = 3u * (inst.w + uint(parent));
+        vec4 p0 = model_out[po], p1 = model_out[po + 1u], p2 = model_out[po + 2u];
+        vec4 n0 = p0.x * m0 + p0.y * m1 + p0.z * m2 + vec4(0.0, 0.0, 0.0, p0.w);
+        vec4 n1 = p1.x * m0 + p1.y * m1 + p1.z * m2 + vec4(0.0, 0.0, 0.0, p1.w);
+        vec4 n2 = p2.x * m0 + p2.y * m1 + p2.z * m2 + vec4(0.0, 0.0, 0.0, p2.w);
+        m0 = n0; m1 = n1; m2 = n2;
+    }
+    model_out[3u * o] = m0;
+    model_out[3u * o + 1u] = m1;
+    model_out[3u * o + 2u] = m2;
+    if (bind != NO_BIND) {
+        uint b = 3u * (bind + j);
+        vec4 b0 = binds[b], b1 = binds[b + 1u], b2 = binds[b + 2u];
+        skin_out[3u * o] = m0.x * b0 + m0.y * b1 + m0.z * b2 + vec4(0.0, 0.0, 0.0, m0.w);
+        skin_out[3u * o + 1u] = m1.x * b0 + m1.y * b1 + m1.z * b2 + vec4(0.0, 0.0, 0.0, m1.w);
+        skin_out[3u * o + 2u] = m2.x * b0 + m2.y * b1 + m2.z * b2 + vec4(0.0, 0.0, 0.0, m2.w);
+    }
+}

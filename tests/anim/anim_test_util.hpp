@@ -1,0 +1,62 @@
+// Helpers shared by the animation tests: tiny skeletons and clips, and comparisons.
+#pragma once
+
+#include <quatvk/animation.hpp>
+#include <quatvk/generator.hpp>
+
+#include <cmath>
+#include <vector>
+
+namespace anim_test {
+
+using namespace quatvk::anim;
+
+// Angle (rad) between two rotations, q ≡ −q: 2·atan2(|a−b|, |a+b|) after aligning signs, in double.
+inline double angle_between(const glm::quat& a, const glm::quat& b) {
+    glm::dquat x(a), y(b);
+    x = glm::normalize(x);
+    y = glm::normalize(y);
+    if (glm::dot(x, y) < 0) y = -y;
+    const glm::dquat d = x - y, s = x + y;
+    return 2 * std::atan2(std::sqrt(glm::dot(d, d)), std::sqrt(glm::dot(s, s)));
+}
+
+inline glm::quat quat_xyzw(float x, float y, float z, float w) { return glm::quat(w, x, y, z); }
+
+inline Skeleton chain_skeleton(std::size_t joints) {
+    Skeleton s;
+    for (std::size_t j = 0; j < joints; ++j) {
+        s.parents.push_back(static_cast<int>(j) - 1);
+        s.rest_pose.push_back({});
+    }
+    return s;
+}
+
+inline Track make_track(int joint, TrackPath path, Interpolation interp, std::vector<float> times,
+                        std::vector<float> values) {
+    Track t;
+    t.joint = joint;
+    t.path = path;
+    t.interpolation = interp;
+    t.times = std::move(times);
+    t.values = std::move(values);
+    return t;
+}
+
+// Samples joint 0..n of a one-instance batch.
+inline PoseBatch sample_one(const Skeleton& s, const Clip& c, float time, WrapMode wrap = WrapMode::clamp) {
+    AnimationSet set;
+    set.skeletons.push_back(s);
+    set.clips.push_back(c);
+    const Instance in{0, 0, time, wrap};
+    return sample_cpu(set, std::span<const Instance>(&in, 1));
+}
+
+inline double max_abs_diff(const Mat3x4& a, const Mat3x4& b) {
+    double m = 0;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) m = std::max(m, std::abs(double(a.rows[r][c]) - double(b.rows[r][c])));
+    return m;
+}
+
+}  // namespace anim_test
