@@ -139,6 +139,7 @@ void build_hierarchy(const Document& doc, Asset& asset) {
         }
         std::vector<int> cycle(chain.begin() + seen[std::size_t(v)], chain.end());
         std::reverse(cycle.begin(), cycle.end());  // parent → child order
+        std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
         std::string text;
         for (int c : cycle) text += std::to_string(c) + " → ";
         text += std::to_string(cycle.front());
