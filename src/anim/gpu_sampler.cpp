@@ -1,0 +1,430 @@
+// AnimationEngine: resident skeleton/clip buffers, per-call instances, one submission.
+// Buffer layouts are documented in shaders/anim_sample.glsl.
+#include <quatvk/anim_engine.hpp>
+
+#include "gpu/compute.hpp"
+
+#include <cstddef>
+#include <cstdint>
+
+// The embedded SPIR-V (cmake/EmbedShaders.cmake). Declared here rather than through the generated
+// <quatvk_shaders.hpp>: the quatvk_anim part is not linked to quatvk_shaders in CMakeLists.txt
+// (the symbols come with quatvk_gpu when the library links).
+#define QUATVK_ANIM_SPIRV(name) \
+    extern const std::uint32_t quatvk_spv_##name[]; \
+    extern const std::size_t quatvk_spv_##name##_words;
+QUATVK_ANIM_SPIRV(anim_pose_serial)
+QUATVK_ANIM_SPIRV(anim_pose_levels)
+QUATVK_ANIM_SPIRV(anim_pose_level)
+#undef QUATVK_ANIM_SPIRV
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <optional>
+
+namespace quatvk::anim {
+
+std::string_view hierarchy_scheme_name(HierarchyScheme s) {
+    switch (s) {
+        case HierarchyScheme::automatic: return "auto";
+        case HierarchyScheme::serial: return "serial";
+        case HierarchyScheme::levels: return "levels";
+        case HierarchyScheme::dispatch_per_level: return "dispatch-per-level";
+    }
+    return "?";
+}
+
+HierarchyScheme parse_hierarchy_scheme(std::string_view name) {
+    for (HierarchyScheme s : {HierarchyScheme::automatic, HierarchyScheme::serial, HierarchyScheme::levels,
+                              HierarchyScheme::dispatch_per_level})
+        if (name == hierarchy_scheme_name(s)) return s;
+    throw InvalidInput("unknown hierarchy scheme '" + std::string(name) +
+                       "' (known: auto, serial, levels, dispatch-per-level)");
+}
+
+namespace {
+
+constexpr std::uint32_t kNoBind = 0xffffffffu;
+constexpr std::uint32_t kWriteLocal = 1u;
+constexpr std::uint32_t kUniform = 4u;
+constexpr std::uint32_t kLocalSize = 8;  // local_size_x of the anim_pose_* shaders
+constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
+constexpr std::uint32_t kBuffers = 12;
+
+struct Push {
+    std::uint32_t instance_count, groups_x, level, flags;
+};
+
+struct JointGpu {
+    glm::vec4 rotation, translation, scale;
+    glm::ivec4 info;
+};
+
+// Per skeleton, on the host: what sample() checks and how outputs are laid out.
+struct SkeletonInfo {
+    std::uint32_t joints = 0;
+    bool has_bind = false;
+};
+struct ClipInfo {
+    float start = 0, end = 0;
+    std::uint32_t min_joints = 0;  // largest animated joint + 1
+};
+
+// One chunk of a batch: instances [first, first + count), output joints [joint0, joint0 + joints).
+struct Chunk {
+    std::size_t first = 0, count = 0, joint0 = 0, joints = 0;
+};
+
+template <class T> void write(gpu::Buffer& b, const std::vector<T>& v) {
+    b.resize(std::max<std::size_t>(v.size() * sizeof(T), 16));
+    if (!v.empty()) std::memcpy(b.data(), v.data(), v.size() * sizeof(T));
+}
+
+}  // namespace
+
+struct AnimationEngine::Impl {
+    gpu::Context ctx;
+    gpu::ComputePipeline serial, levels, level;
+    gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values;
+    gpu::Buffer instances, local, model, skin;
+    gpu::Commands cmd;
+    AnimationEngineOptions options;
+    std::vector<SkeletonInfo> skeleton_info;
+    std::vector<ClipInfo> clip_info;
+    std::vector<std::uint32_t> level_width;  // per depth level: widest over the skeletons
+    bool uploaded = false;
+    bool any_bind = false;
+    std::vector<std::uint32_t> first_joint;
+    std::vector<Chunk> chunks;
+    PoseView view;
+    SampleTiming timing;
+
+    explicit Impl(const AnimationEngineOptions& o)
+        : ctx(o.context),
+          serial(ctx, gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
+                 {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
+          levels(ctx, gpu::spirv(quatvk_spv_anim_pose_levels, quatvk_spv_anim_pose_levels_words),
+                 {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
+          level(ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words),
+                {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
+          skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clips(ctx), tracks(ctx), times(ctx),
+          values(ctx), instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o) {
+        for (gpu::Buffer* b : {&instances, &local, &model, &skin}) b->resize(256);
+    }
+
+    HierarchyScheme effective() const {
+        return options.scheme == HierarchyScheme::automatic ? HierarchyScheme::serial : options.scheme;
+    }
+
+    void upload(const AnimationSet& set);
+    void sample(std::span<const Instance> in);
+};
+
+void AnimationEngine::Impl::upload(const AnimationSet& set) {
+    if (cmd.pending()) cmd.wait();
+    std::vector<glm::uvec4> sk;
+    std::vector<JointGpu> jt;
+    std::vector<glm::vec4> bd;
+    std::vector<std::uint32_t> lv;
+    std::vector<SkeletonInfo> sinfo;
+    std::vector<std::uint32_t> width;
+    std::size_t max_joints = 0;
+    bool bind_seen = false;
+    for (std::size_t s = 0; s < set.skeletons.size(); ++s) {
+        const Skeleton& skel = set.skeletons[s];
+        try {
+            skel.validate();
+        } catch (const InvalidInput& e) {
+            throw InvalidInput("skeleton " + std::to_string(s) + ": " + e.what());
+        }
+        const std::size_t n = skel.joint_count();
+        max_joints = std::max(max_joints, n);
+        std::vector<std::uint32_t> depth(n);
+        std::uint32_t d_max = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            depth[j] = skel.parents[j] < 0 ? 0 : depth[static_cast<std::size_t>(skel.parents[j])] + 1;
+            d_max = std::max(d_max, depth[j] + 1);
+        }
+        const std::uint32_t joint0 = static_cast<std::uint32_t>(jt.size());
+        const std::uint32_t bind0 = skel.inverse_bind.empty() ? kNoBind : static_cast<std::uint32_t>(bd.size() / 3);
+        const std::uint32_t level0 = static_cast<std::uint32_t>(lv.size());
+        // Level starts (counting sort by depth), then the joints level by level.
+        std::vector<std::uint32_t> start(d_max + 1, 0);
+        for (std::size_t j = 0; j < n; ++j) ++start[depth[j] + 1];
+        for (std::uint32_t d = 0; d < d_max; ++d) start[d + 1] += start[d];
+        lv.insert(lv.end(), start.begin(), start.end());
+        if (width.size() < d_max) width.resize(d_max, 0);
+        for (std::uint32_t d = 0; d < d_max; ++d) width[d] = std::max(width[d], start[d + 1] - start[d]);
+        std::vector<std::uint32_t> order(n), fill(start.begin(), start.end() - 1);
+        for (std::size_t j = 0; j < n; ++j) order[fill[depth[j]]++] = static_cast<std::uint32_t>(j);
+        lv.insert(lv.end(), order.begin(), order.end());
+        for (std::size_t j = 0; j < n; ++j) {
+            const Transform& t = skel.rest_pose[j];
+            glm::vec4 q(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w);
+            q /= std::sqrt(glm::dot(q, q));
+            jt.push_back({q, glm::vec4(t.translation, 0), glm::vec4(t.scale, 0),
+                          glm::ivec4(skel.parents[j], static_cast<int>(depth[j]), 0, 0)});
+            if (bind0 != kNoBind) {
+                const Mat3x4 m = to_mat3x4(skel.inverse_bind[j]);
+                bd.insert(bd.end(), {m.rows[0], m.rows[1], m.rows[2]});
+            }
+        }
+        sk.push_back({joint0, static_cast<std::uint32_t>(n), level0, d_max});
+        sk.push_back({bind0, 0, 0, 0});
+        sinfo.push_back({static_cast<std::uint32_t>(n), bind0 != kNoBind});
+        bind_seen = bind_seen || bind0 != kNoBind;
+    }
+
+    std::vector<glm::uvec4> cl, tr;
+    std::vector<float> tm;
+    std::vector<glm::vec4> vl;
+    std::vector<ClipInfo> cinfo;
+    for (std::size_t c = 0; c < set.clips.size(); ++c) {
+        const Clip& clip = set.clips[c];
+        // Re-check what sampling relies on (a Clip may have been edited after build).
+        const Clip checked = Clip::build(clip.name, clip.tracks, std::max<std::size_t>(max_joints, 1));
+        std::uint32_t table = 0;
+        for (const Track& t : checked.tracks) table = std::max(table, static_cast<std::uint32_t>(t.joint) + 1);
+        const std::uint32_t first_track = static_cast<std::uint32_t>(tr.size());
+        tr.resize(tr.size() + 3u * table, glm::uvec4(0));
+        for (const Track& t : checked.tracks) {
+            const std::size_t keys = t.times.size();
+            const bool cubic = t.interpolation == Interpolation::cubic_spline;
+            const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
+            const std::size_t elems = keys * (cubic ? 3 : 1);
+            if (keys >= (1u << 24)) throw InvalidInput("clip '" + clip.name + "': a track has over 2^24 keys");
+            std::uint32_t flags = static_cast<std::uint32_t>(t.interpolation);
+            float inv_dt = 0;
+            if (keys >= 2) {
+                const double t0 = t.times.front(), t1 = t.times.back();
+                const double dt = (t1 - t0) / static_cast<double>(keys - 1);
+                bool uniform = dt > 0;
+                for (std::size_t k = 0; k < keys && uniform; ++k)
+                    uniform = std::abs(t.times[k] - (t0 + dt * static_cast<double>(k))) <= 1e-3 * dt;
+                if (uniform) {
+                    flags |= kUniform;
+                    inv_dt = static_cast<float>(1.0 / dt);
+                }
+            }
+            std::uint32_t inv_bits;
+            std::memcpy(&inv_bits, &inv_dt, 4);
+            tr[first_track + 3u * static_cast<std::uint32_t>(t.joint) + static_cast<std::uint32_t>(t.path)] =
+                glm::uvec4(static_cast<std::uint32_t>(tm.size()), static_cast<std::uint32_t>(vl.size()),
+                           static_cast<std::uint32_t>(keys) | (flags << 24), inv_bits);
+            tm.insert(tm.end(), t.times.begin(), t.times.end());
+            for (std::size_t e = 0; e < elems; ++e) {
+                const float* p = t.values.data() + e * comps;
+                vl.emplace_back(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
+            }
+        }
+        cl.push_back({first_track, table, 0, 0});
+        cinfo.push_back({checked.start_time, checked.end_time, table});
+    }
+    if (tm.size() > (1u << 31) || vl.size() * 16 > ctx.limits().maxStorageBufferRange)
+        throw InvalidInput("animation set too large for one GPU buffer");
+
+    write(skeletons, sk);
+    write(joints, jt);
+    write(binds, bd);
+    write(level_lists, lv);
+    write(clips, cl);
+    write(tracks, tr);
+    write(times, tm);
+    write(values, vl);
+    cmd.begin();
+    for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values})
+        cmd.upload(*b);
+    cmd.run();
+    skeleton_info = std::move(sinfo);
+    clip_info = std::move(cinfo);
+    level_width = std::move(width);
+    any_bind = bind_seen;
+    uploaded = true;
+}
+
+void AnimationEngine::Impl::sample(std::span<const Instance> in) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!uploaded) throw InvalidInput("nothing uploaded: call AnimationEngine::upload first");
+    if (in.empty()) throw InvalidInput("no instances to sample");
+    if (cmd.pending()) cmd.wait();
+    const std::size_t n = in.size();
+    // Instances that fit one binding (maxStorageBufferRange) form a chunk.
+    const std::size_t max_joints_per_chunk = ctx.limits().maxStorageBufferRange / kJointBytes;
+    const std::size_t max_instances_per_chunk = std::size_t(65535) * 65535;
+    if (instances.size() < n * 16) instances.resize(n * 16);
+    if (first_joint.size() < n) first_joint.resize(n);
+    auto* dst = instances.as<glm::uvec4>();
+    chunks.clear();
+    Chunk chunk;
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Instance& x = in[i];
+        if (x.skeleton >= skeleton_info.size())
+            throw InvalidInput("instance " + std::to_string(i) + ": skeleton " + std::to_string(x.skeleton) +
+                               " out of range (" + std::to_string(skeleton_info.size()) + " skeletons)");
+        if (x.clip >= clip_info.size())
+            throw InvalidInput("instance " + std::to_string(i) + ": clip " + std::to_string(x.clip) +
+                               " out of range (" + std::to_string(clip_info.size()) + " clips)");
+        const SkeletonInfo& s = skeleton_info[x.skeleton];
+        const ClipInfo& c = clip_info[x.clip];
+        if (c.min_joints > s.joints)
+            throw InvalidInput("instance " + std::to_string(i) + ": clip " + std::to_string(x.clip) +
+                               " animates joint " + std::to_string(c.min_joints - 1) + " but skeleton " +
+                               std::to_string(x.skeleton) + " has " + std::to_string(s.joints) + " joints");
+        float t;
+        if (std::isnan(x.time)) throw InvalidInput("instance " + std::to_string(i) + ": time is NaN");
+        if (x.wrap == WrapMode::loop) {
+            if (std::isinf(x.time)) throw InvalidInput("instance " + std::to_string(i) + ": time is infinite");
+            // clip_time() without a Clip at hand: the same expressions.
+            const float duration = c.end - c.start;
+            if (!(duration > 0)) {
+                t = c.start;
+            } else {
+                float r = std::fmod(x.time - c.start, duration);
+                if (r < 0) r += duration;
+                t = std::min(c.start + r, c.end);
+            }
+        } else if (x.wrap == WrapMode::clamp) {
+            t = std::clamp(x.time, c.start, c.end);
+        } else {
+            throw InvalidInput("instance " + std::to_string(i) + ": unknown wrap mode");
+        }
+        if (chunk.joints + s.joints > max_joints_per_chunk || chunk.count == max_instances_per_chunk) {
+            chunks.push_back(chunk);
+            chunk = Chunk{i, 0, total, 0};
+        }
+        std::uint32_t bits;
+        std::memcpy(&bits, &t, 4);
+        dst[i] = glm::uvec4(x.skeleton, x.clip, bits, static_cast<std::uint32_t>(chunk.joints));
+        first_joint[i] = static_cast<std::uint32_t>(total);
+        chunk.count++;
+        chunk.joints += s.joints;
+        total += s.joints;
+    }
+    chunks.push_back(chunk);
+
+    const bool write_local = options.write_local;
+    if (model.size() < total * kJointBytes) {
+        model.resize(total * kJointBytes);
+        if (write_local) local.resize(total * kJointBytes);
+        if (any_bind) skin.resize(total * kJointBytes);
+    }
+    if (write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);
+    if (any_bind && skin.size() < total * kJointBytes) skin.resize(total * kJointBytes);
+
+    const HierarchyScheme scheme = effective();
+    std::size_t dispatches = 0;
+    cmd.begin();
+    cmd.upload(instances);
+    for (const Chunk& ch : chunks) {
+        const std::size_t out0 = ch.joint0 * kJointBytes, out_bytes = ch.joints * kJointBytes;
+        auto out_range = [&](const gpu::Buffer& b, bool used) {
+            return used ? b.range(out0, out_bytes) : b.range(0, std::min<std::size_t>(b.size(), 256));
+        };
+        const gpu::Buffer::Range ranges[] = {
+            skeletons.range(), joints.range(), binds.range(), level_lists.range(), clips.range(),
+            tracks.range(), times.range(), values.range(), instances.range(ch.first * 16, ch.count * 16),
+            out_range(local, write_local), out_range(model, true), out_range(skin, any_bind)};
+        auto dispatch = [&](const gpu::ComputePipeline& p, const Push& push, std::uint32_t gx, std::uint32_t gy,
+                            std::uint32_t gz) {
+            cmd.dispatch(p, {ranges[0], ranges[1], ranges[2], ranges[3], ranges[4], ranges[5], ranges[6],
+                             ranges[7], ranges[8], ranges[9], ranges[10], ranges[11]},
+                         &push, sizeof push, gx, gy, gz);
+            ++dispatches;
+        };
+        const std::uint32_t flags = write_local ? kWriteLocal : 0u;
+        const std::uint32_t count = static_cast<std::uint32_t>(ch.count);
+        if (scheme == HierarchyScheme::serial) {
+            const std::size_t groups = (ch.count + kLocalSize - 1) / kLocalSize;
+            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(groups, 65535));
+            const std::uint32_t gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
+            dispatch(serial, {count, gx, 0, flags}, gx, gy, 1);
+        } else if (scheme == HierarchyScheme::levels) {
+            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(ch.count, 65535));
+            const std::uint32_t gy = static_cast<std::uint32_t>((ch.count + gx - 1) / gx);
+            dispatch(levels, {count, gx, 0, flags}, gx, gy, 1);
+        } else {
+            const std::uint32_t gy = static_cast<std::uint32_t>(std::min<std::size_t>(ch.count, 65535));
+            const std::uint32_t gz = static_cast<std::uint32_t>((ch.count + gy - 1) / gy);
+            for (std::uint32_t d = 0; d < level_width.size(); ++d) {
+                if (d > 0) cmd.barrier();
+                dispatch(level, {count, 0, d, flags}, (level_width[d] + kLocalSize - 1) / kLocalSize, gy, gz);
+            }
+        }
+    }
+    if (write_local) cmd.download(local);
+    cmd.download(model);
+    if (any_bind) cmd.download(skin);
+    cmd.run();
+
+    view.first_joint = {first_joint.data(), n};
+    view.local = write_local ? std::span<const GpuTransform>(local.as<GpuTransform>(), total)
+                             : std::span<const GpuTransform>();
+    view.model = {model.as<Mat3x4>(), total};
+    view.skinning = any_bind ? std::span<const Mat3x4>(skin.as<Mat3x4>(), total) : view.model;
+    timing.instances = n;
+    timing.joints = total;
+    timing.dispatches = dispatches;
+    timing.device_seconds = cmd.device_seconds();
+    timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+AnimationEngine::AnimationEngine(const AnimationEngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+AnimationEngine::~AnimationEngine() = default;
+
+void AnimationEngine::upload(const AnimationSet& set) { impl_->upload(set); }
+
+const PoseView& AnimationEngine::sample(std::span<const Instance> instances) {
+    impl_->sample(instances);
+    return impl_->view;
+}
+
+void AnimationEngine::sample(std::span<const Instance> instances, PoseBatch& out) {
+    impl_->sample(instances);
+    // The skeletons' bind flags are on the device side only; to_pose_batch needs them per instance.
+    out.first_joint.assign(impl_->view.first_joint.begin(), impl_->view.first_joint.end());
+    const std::size_t total = impl_->view.model.size();
+    out.model.assign(impl_->view.model.begin(), impl_->view.model.end());
+    out.local.resize(impl_->view.local.empty() ? 0 : total);
+    for (std::size_t j = 0; j < out.local.size(); ++j) {
+        const GpuTransform& g = impl_->view.local[j];
+        out.local[j] = {glm::vec3(g.translation), glm::quat(g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z),
+                        glm::vec3(g.scale)};
+    }
+    out.skinning = out.model;
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+        const SkeletonInfo& s = impl_->skeleton_info[instances[i].skeleton];
+        if (!s.has_bind) continue;
+        std::copy_n(impl_->view.skinning.begin() + out.first_joint[i], s.joints, out.skinning.begin() + out.first_joint[i]);
+    }
+}
+
+void AnimationEngine::to_pose_batch(const PoseView& view, const AnimationSet& set, std::span<const Instance> instances,
+                                    PoseBatch& out) {
+    const std::size_t total = view.model.size();
+    out.first_joint.assign(view.first_joint.begin(), view.first_joint.end());
+    out.model.assign(view.model.begin(), view.model.end());
+    out.local.resize(view.local.empty() ? 0 : total);
+    for (std::size_t j = 0; j < out.local.size(); ++j) {
+        const GpuTransform& g = view.local[j];
+        out.local[j] = {glm::vec3(g.translation), glm::quat(g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z),
+                        glm::vec3(g.scale)};
+    }
+    out.skinning = out.model;
+    for (std::size_t i = 0; i < instances.size() && i < out.first_joint.size(); ++i) {
+        const Skeleton& s = set.skeletons.at(instances[i].skeleton);
+        if (s.inverse_bind.empty()) continue;
+        std::copy_n(view.skinning.begin() + out.first_joint[i], s.joint_count(), out.skinning.begin() + out.first_joint[i]);
+    }
+}
+
+void AnimationEngine::set_scheme(HierarchyScheme scheme) { impl_->options.scheme = scheme; }
+HierarchyScheme AnimationEngine::scheme() const { return impl_->options.scheme; }
+HierarchyScheme AnimationEngine::effective_scheme() const { return impl_->effective(); }
+SampleTiming AnimationEngine::last_timing() const { return impl_->timing; }
+const DeviceInfo& AnimationEngine::device() const { return impl_->ctx.info(); }
+bool AnimationEngine::validation_enabled() const { return impl_->ctx.validation_enabled(); }
+
+}  // namespace quatvk::anim

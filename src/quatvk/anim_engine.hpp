@@ -1,0 +1,107 @@
+// quatvk::anim::AnimationEngine: samples a batch of animated instances on the GPU — key lookup,
+// interpolation and the hierarchy in one submission — with the same semantics as sample_cpu()
+// (quatvk/animation.hpp), within the tolerances below.
+//
+//   AnimationEngine gpu;                 // device, pipelines (once)
+//   gpu.upload(set);                     // skeletons and clips into resident GPU buffers (once)
+//   const PoseView& pose = gpu.sample(instances);   // per frame: only the instances travel
+//   pose.model[pose.first_joint[i] + j]  // 3×4 model matrix of joint j of instance i
+//
+// Per call the host validates the instances, clamps/wraps their times (clip_time, so both paths
+// sample the very same time), writes them into mapped memory and submits once; outputs stay in
+// the engine's mapped buffers (PoseView), valid until the next sample()/upload(). No allocation,
+// pipeline or descriptor-pool creation per call once the output buffers are big enough.
+//
+// Tolerances vs sample_cpu() (measured on lavapipe over generated crowds, tests/anim): local
+// rotations 1e-6 rad (polynomial slerp: multiplies and adds only, so driver-independent),
+// translations and matrix elements 1e-5 relative to the skeleton's extent (the hierarchy
+// accumulates float rounding along a chain). A bigger difference is a bug.
+//
+// An engine is used by one thread at a time. Vulkan headers are not needed (pimpl).
+#pragma once
+
+#include <quatvk/animation.hpp>
+#include <quatvk/engine.hpp>  // ContextOptions, validation_counts()
+
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace quatvk::anim {
+
+// How the GPU walks the hierarchy (all compose model[j] = model[parent[j]] · local[j] after
+// sampling joint j in the same invocation; they differ in which invocation poses which joint):
+enum class HierarchyScheme {
+    automatic,           // what measured fastest (README): serial
+    serial,              // one invocation per instance walks its joints in parent-before-child order
+    levels,              // one workgroup per instance, a depth level at a time, barriers between
+    dispatch_per_level   // one dispatch per depth level, pipeline barriers between (one submit)
+};
+std::string_view hierarchy_scheme_name(HierarchyScheme s);  // "auto", "serial", "levels", "dispatch-per-level"
+HierarchyScheme parse_hierarchy_scheme(std::string_view name);  // throws InvalidInput
+
+// A local transform as the GPU stores it: rotation (x,y,z,w), translation and scale (.w = 0).
+struct GpuTransform {
+    glm::vec4 rotation;
+    glm::vec4 translation;
+    glm::vec4 scale;
+};
+
+// The results of the last sample(), in the engine's (mapped) memory.
+struct PoseView {
+    std::span<const std::uint32_t> first_joint;  // joints of instance i start here
+    std::span<const GpuTransform> local;         // empty unless AnimationEngineOptions::write_local
+    std::span<const Mat3x4> model;
+    // model · inverse bind, written only for instances whose skeleton has inverse bind matrices
+    // (for the others it is model: read model, or use to_pose_batch).
+    std::span<const Mat3x4> skinning;
+};
+
+struct AnimationEngineOptions {
+    ContextOptions context;
+    HierarchyScheme scheme = HierarchyScheme::automatic;
+    bool write_local = true;  // also write the local transforms (48 bytes per joint)
+};
+
+struct SampleTiming {
+    std::size_t instances = 0, joints = 0;
+    double call_seconds = 0;    // sample(): host clock, validation to results readable
+    double device_seconds = 0;  // device timestamps around the recorded work
+    std::size_t dispatches = 0;
+};
+
+class AnimationEngine {
+public:
+    explicit AnimationEngine(const AnimationEngineOptions& options = {});
+    ~AnimationEngine();
+    AnimationEngine(const AnimationEngine&) = delete;
+    AnimationEngine& operator=(const AnimationEngine&) = delete;
+
+    // Validates (Skeleton::validate; clips re-checked as Clip::build does, against the largest
+    // skeleton) and uploads everything sampling reads; replaces what was uploaded before. Throws
+    // InvalidInput naming the skeleton/clip.
+    void upload(const AnimationSet& set);
+
+    // Samples every instance. Throws InvalidInput for an empty batch, a skeleton or clip index out
+    // of range, a NaN time (infinite with loop), a clip that animates joints the skeleton lacks.
+    const PoseView& sample(std::span<const Instance> instances);
+    // The same, copied into the CPU reference's layout (skinning = model without inverse binds).
+    void sample(std::span<const Instance> instances, PoseBatch& out);
+    static void to_pose_batch(const PoseView& view, const AnimationSet& set,
+                              std::span<const Instance> instances, PoseBatch& out);
+
+    void set_scheme(HierarchyScheme scheme);
+    HierarchyScheme scheme() const;             // as set (may be automatic)
+    HierarchyScheme effective_scheme() const;   // what sample() runs
+    SampleTiming last_timing() const;
+    const DeviceInfo& device() const;
+    bool validation_enabled() const;
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace quatvk::anim

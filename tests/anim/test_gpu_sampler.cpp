@@ -1,0 +1,274 @@
+// The GPU sampler (AnimationEngine) against the CPU reference (sample_cpu) on generated crowds
+// and hand-made edge cases; bad input; validation-layer messages (ctest runs with
+// QUATVK_VALIDATION=1 and every case expects none).
+//
+// Tolerances (measured on lavapipe, Mesa 22.3.6; the measured maxima are printed by the
+// "measured" case): local rotation angle 1e-6 rad, local translation 1e-6, model/skinning
+// matrix elements 1e-5 (60-level chains: 2e-5).
+#include "anim/anim_test_util.hpp"
+
+#include <quatvk/anim_engine.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+using namespace anim_test;
+using Catch::Matchers::Contains;
+
+namespace {
+
+constexpr double kAngleTol = 1e-6;        // rad, local rotations
+constexpr double kTranslationTol = 1e-6;  // local translations and scales
+constexpr double kMatrixTol = 1e-5;       // model and skinning matrix elements
+
+AnimationEngine& engine() {
+    static AnimationEngine e;
+    return e;
+}
+
+struct Diff {
+    double angle = 0, translation = 0, scale = 0, model = 0, skinning = 0;
+};
+
+Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) {
+    REQUIRE(gpu.first_joint == cpu.first_joint);
+    REQUIRE(gpu.local.size() == cpu.local.size());
+    REQUIRE(gpu.model.size() == cpu.model.size());
+    Diff d;
+    for (std::size_t j = 0; j < cpu.local.size(); ++j) {
+        d.angle = std::max(d.angle, angle_between(gpu.local[j].rotation, cpu.local[j].rotation));
+        d.translation = std::max(d.translation, double(glm::distance(gpu.local[j].translation, cpu.local[j].translation)));
+        d.scale = std::max(d.scale, double(glm::distance(gpu.local[j].scale, cpu.local[j].scale)));
+        d.model = std::max(d.model, max_abs_diff(gpu.model[j], cpu.model[j]));
+        d.skinning = std::max(d.skinning, max_abs_diff(gpu.skinning[j], cpu.skinning[j]));
+    }
+    return d;
+}
+
+Diff gpu_vs_cpu(const AnimationSet& set, const std::vector<Instance>& in,
+                HierarchyScheme scheme = HierarchyScheme::automatic) {
+    AnimationEngine& e = engine();
+    e.set_scheme(scheme);
+    e.upload(set);
+    PoseBatch gpu;
+    e.sample(in, gpu);
+    return compare(gpu, sample_cpu(set, in));
+}
+
+void check_within(const Diff& d, double matrix_tol = kMatrixTol) {
+    CHECK(d.angle <= kAngleTol);
+    CHECK(d.translation <= kTranslationTol);
+    CHECK(d.scale <= kTranslationTol);
+    CHECK(d.model <= matrix_tol);
+    CHECK(d.skinning <= matrix_tol);
+}
+
+void check_no_validation_messages() { CHECK(quatvk::validation_counts().total() == 0); }
+
+// A set exercising every track kind: STEP/LINEAR/CUBICSPLINE, non-uniform key times, one key,
+// a clip that starts at 0.3, tracks that start late, scale tracks, inverse binds.
+AnimationSet mixed_set(std::size_t joints, std::uint32_t seed) {
+    GeneratorOptions o;
+    o.joints = joints;
+    o.seed = seed;
+    o.inverse_bind = true;
+    AnimationSet set;
+    set.skeletons.push_back(generate_skeleton(o));
+    set.clips.push_back(generate_clip(set.skeletons[0], o, 0));
+    std::vector<Track> tracks;
+    const float h = std::sqrt(0.5f);
+    for (std::size_t j = 0; j < joints; ++j) {
+        const int jj = static_cast<int>(j);
+        switch (j % 5) {
+            case 0:
+                tracks.push_back(make_track(jj, TrackPath::rotation, Interpolation::step, {0.3f, 0.7f, 1.9f},
+                                            {0, 0, 0, 1, h, 0, 0, h, 0, h, 0, h}));
+                break;
+            case 1:
+                tracks.push_back(make_track(jj, TrackPath::rotation, Interpolation::linear, {0.3f, 0.35f, 1.0f, 2.2f},
+                                            {0, 0, 0, 1, 0, 0, h, h, 0, 0, 1, 0, 0, 0, 0.707f, -0.707f}));
+                tracks.push_back(make_track(jj, TrackPath::scale, Interpolation::linear, {0.5f, 1.5f},
+                                            {1, 1, 1, 1.5f, 0.5f, 2}));
+                break;
+            case 2:
+                tracks.push_back(make_track(jj, TrackPath::rotation, Interpolation::cubic_spline, {0.4f, 1.2f},
+                                            {0.1f, 0, 0, 0, 0, 0, 0, 1, 0, 0.5f, 0, 0,
+                                             0, 0, 0.3f, 0, 0, h, 0, h, 0, 0, 0, 0}));
+                tracks.push_back(make_track(jj, TrackPath::translation, Interpolation::cubic_spline, {0.4f, 1.2f, 2.0f},
+                                            {0, 0, 0, 0.1f, 0, 0, 1, 0, 0, 0, 0, 0, 0.1f, 0.2f, 0, 0, 0, 0,
+                                             0, 0, 0, 0, 0.1f, 0, 0, 0, 1}));
+                break;
+            case 3:
+                tracks.push_back(make_track(jj, TrackPath::rotation, Interpolation::linear, {1.25f},
+                                            {0, h, 0, h}));
+                break;
+            default:  // BoxAnimated's 180° turn with dot −4.5e-11, late keys
+                tracks.push_back(make_track(jj, TrackPath::rotation, Interpolation::linear, {1.25f, 2.5f},
+                                            {-0.0f, -0.0f, -0.0f, -1.0f, 1.0f, 0.0f, 0.0f, 4.49e-11f}));
+                break;
+        }
+    }
+    set.clips.push_back(Clip::build("mixed", std::move(tracks), joints));
+    return set;
+}
+
+std::vector<Instance> times_over(std::uint32_t clips, float from, float to, std::size_t count) {
+    std::vector<Instance> in;
+    for (std::size_t i = 0; i < count; ++i) {
+        const float t = from + (to - from) * static_cast<float>(i) / static_cast<float>(count - 1);
+        in.push_back({0, static_cast<std::uint32_t>(i % clips), t, i % 3 == 0 ? WrapMode::loop : WrapMode::clamp});
+    }
+    return in;
+}
+
+}  // namespace
+
+TEST_CASE("GPU crowd matches the CPU reference (seed 7, 300 × 64 joints); measured", "[anim][gpu]") {
+    CrowdOptions co;
+    co.instances = 300;
+    co.seed = 7;
+    const Crowd crowd = generate_crowd(co);
+    for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
+        const Diff d = gpu_vs_cpu(crowd.set, crowd.instances, s);
+        std::printf("measured GPU vs CPU (%s, crowd seed 7, 300 x 64): rotation %.3g rad, translation %.3g, "
+                    "model %.3g\n", std::string(hierarchy_scheme_name(s)).c_str(), d.angle, d.translation, d.model);
+        check_within(d);
+    }
+    check_no_validation_messages();
+}
+
+TEST_CASE("the three hierarchy schemes give identical results", "[anim][gpu][hierarchy]") {
+    const AnimationSet set = mixed_set(150, 3);
+    const auto in = times_over(2, -0.5f, 3.0f, 40);
+    AnimationEngine& e = engine();
+    e.upload(set);
+    PoseBatch a, b, c;
+    e.set_scheme(HierarchyScheme::serial);
+    e.sample(in, a);
+    e.set_scheme(HierarchyScheme::levels);
+    e.sample(in, b);
+    e.set_scheme(HierarchyScheme::dispatch_per_level);
+    e.sample(in, c);
+    for (std::size_t j = 0; j < a.model.size(); ++j) {
+        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
+        CHECK(max_abs_diff(a.model[j], c.model[j]) == 0.0);
+    }
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU: STEP, LINEAR, CUBICSPLINE, late and single keys, scale, skinning match the CPU", "[anim][gpu]") {
+    const AnimationSet set = mixed_set(64, 5);
+    const auto in = times_over(2, -1.0f, 3.5f, 181);
+    for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level})
+        check_within(gpu_vs_cpu(set, in, s));
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU: BoxAnimated's dot of −4.5e-11 turns the same way as the CPU", "[anim][gpu]") {
+    AnimationSet set;
+    set.skeletons.push_back(chain_skeleton(1));
+    set.clips.push_back(Clip::build("box180", {make_track(0, TrackPath::rotation, Interpolation::linear, {1.25f, 2.5f},
+                                                          {-0.0f, -0.0f, -0.0f, -1.0f, 1.0f, 0.0f, 0.0f, 4.49e-11f})}, 1));
+    std::vector<Instance> in{{0, 0, 1.875f, WrapMode::clamp}};
+    engine().upload(set);
+    PoseBatch p;
+    engine().sample(in, p);
+    const glm::quat q = p.local[0].rotation;
+    CHECK(q.x * q.w > 0.0f);  // +90° about x
+    const float h = std::sqrt(0.5f);
+    CHECK(angle_between(q, quat_xyzw(h, 0, 0, h)) < kAngleTol);
+}
+
+TEST_CASE("GPU hierarchy: 60-level chain, 1200-joint skeleton, several roots and skeletons in one batch",
+          "[anim][gpu][hierarchy]") {
+    GeneratorOptions o;
+    AnimationSet set;
+    o.joints = 60;
+    o.inverse_bind = true;
+    Skeleton chain = generate_skeleton(o);
+    for (std::size_t j = 0; j < 60; ++j) chain.parents[j] = static_cast<int>(j) - 1;
+    set.skeletons.push_back(chain);
+    o.joints = 1200;
+    o.inverse_bind = false;
+    set.skeletons.push_back(generate_skeleton(o));
+    Skeleton roots;  // 0 ← 1, 2 ← 3 ← 4, 5
+    roots.parents = {-1, 0, -1, 2, 3, -1};
+    roots.rest_pose.resize(6);
+    for (std::size_t j = 0; j < 6; ++j) roots.rest_pose[j].translation = {0.1f * float(j), 1, 0};
+    set.skeletons.push_back(roots);
+    o.joints = 1200;
+    set.clips.push_back(generate_clip(set.skeletons[1], o, 9));  // joints 0..1199
+    o.joints = 60;
+    set.clips.push_back(generate_clip(set.skeletons[0], o, 4));
+    o.joints = 6;
+    set.clips.push_back(generate_clip(roots, o, 2));
+    std::vector<Instance> in;
+    for (std::uint32_t i = 0; i < 30; ++i) {
+        const std::uint32_t s = i % 3;
+        const std::uint32_t c = s == 1 ? 0 : (s == 0 ? 1 : 2);
+        in.push_back({s, c, 0.137f * float(i), i % 2 ? WrapMode::loop : WrapMode::clamp});
+    }
+    for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
+        const Diff d = gpu_vs_cpu(set, in, s);
+        std::printf("measured GPU vs CPU (%s, chain 60 / wide 1200 / roots): rotation %.3g rad, model %.3g, "
+                    "skinning %.3g\n", std::string(hierarchy_scheme_name(s)).c_str(), d.angle, d.model, d.skinning);
+        check_within(d, 2e-5);
+    }
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU sampler rejects bad input and keeps working", "[anim][gpu][validation]") {
+    CrowdOptions co;
+    co.instances = 4;
+    const Crowd crowd = generate_crowd(co);
+    AnimationEngine& e = engine();
+    e.upload(crowd.set);
+    std::vector<Instance> in = crowd.instances;
+    CHECK_THROWS_WITH(e.sample(std::span<const Instance>()), Contains("no instances"));
+    in[2].clip = 99;
+    CHECK_THROWS_WITH(e.sample(in), Contains("instance 2: clip 99 out of range"));
+    in[2] = crowd.instances[2];
+    in[1].skeleton = 1;
+    CHECK_THROWS_WITH(e.sample(in), Contains("instance 1: skeleton 1 out of range"));
+    in[1] = crowd.instances[1];
+    in[3].time = NAN;
+    CHECK_THROWS_WITH(e.sample(in), Contains("instance 3: time is NaN"));
+    in[3].time = INFINITY;
+    in[3].wrap = WrapMode::loop;
+    CHECK_THROWS_AS(e.sample(in), quatvk::InvalidInput);
+    in[3].wrap = WrapMode::clamp;  // clamped: fine
+    PoseBatch p;
+    CHECK_NOTHROW(e.sample(in, p));
+    CHECK(p.model.size() == 4 * 64);
+    // A clip for more joints than the skeleton has.
+    AnimationSet bad = crowd.set;
+    bad.skeletons.push_back(chain_skeleton(3));
+    e.upload(bad);
+    std::vector<Instance> one{{1, 0, 0.5f, WrapMode::clamp}};
+    CHECK_THROWS_WITH(e.sample(one), Contains("animates joint 63 but skeleton 1 has 3 joints"));
+    // An invalid skeleton is refused at upload.
+    bad.skeletons[1].parents[1] = 2;
+    CHECK_THROWS_WITH(e.upload(bad), Contains("skeleton 1") && Contains("joint 1"));
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU sampler: sampling before upload is an error; the validation layer stays silent after destruction",
+          "[anim][gpu][validation]") {
+    {
+        AnimationEngine e;
+        std::vector<Instance> in{{0, 0, 0, WrapMode::clamp}};
+        CHECK_THROWS_WITH(e.sample(in), Contains("upload"));
+        CrowdOptions co;
+        co.instances = 17;
+        const Crowd crowd = generate_crowd(co);
+        e.upload(crowd.set);
+        for (int k = 0; k < 3; ++k) e.sample(crowd.instances);
+        co.instances = 100;  // growing outputs
+        const Crowd more = generate_crowd(co);
+        PoseBatch p;
+        e.sample(more.instances, p);
+        CHECK(p.model.size() == 100 * 64);
+    }
+    check_no_validation_messages();
+}
