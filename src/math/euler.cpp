@@ -59,44 +59,41 @@ template <class T> Vec3<T> product_angles(const EulerSequence& seq, const Vec3<T
 
 // Decomposes R = Rot(i,a)·Rot(j,b)·Rot(third,c). At gimbal lock only a ± c is determined; then
 // `zero_last` chooses whether c (true) or a (false) is set to 0.
+// a comes from entries scaled by cos b (sin b for proper sequences), so near the lock it is
+// ill-conditioned; c is therefore taken from Rot(i,−a)·R, whose entries are O(1): c absorbs a's
+// error and the decomposition still reproduces R to rounding (the peel-off of Shoemake/Eigen).
 template <class T> EulerAngles<T> decompose_intrinsic(std::array<int, 3> ax, const Mat3<T>& r, T lock_tol,
                                                       bool zero_last) {
     using detail::at;
     const int i = ax[0], j = ax[1];
-    const int k = 3 - i - j;                  // the axis not among i, j
+    const int k = 3 - i - j;                        // the axis not among i, j
     const T s = (j == (i + 1) % 3) ? T(1) : T(-1);  // +1 when (i, j, k) is a cyclic permutation
+    const bool proper = ax[2] == i;
     EulerAngles<T> out;
-    T a, b, c;
-    if (ax[2] != i) {
+    T a, b;
+    if (!proper) {
         // Tait–Bryan: R(i,k) = s·sin b; cos b from the rest of row i (better than asin near ±π/2).
         const T cb = std::hypot(at(r, i, i), at(r, i, j));
         b = std::atan2(s * at(r, i, k), cb);
         out.gimbal_locked = !(cb > lock_tol);
-        if (!out.gimbal_locked) {
-            a = std::atan2(-s * at(r, j, k), at(r, k, k));
-            c = std::atan2(-s * at(r, i, j), at(r, i, i));
-        } else if (zero_last) {  // R = Rot(i,a)·Rot(j,b): column j is Rot(i,a)·e_j
-            a = std::atan2(s * at(r, k, j), at(r, j, j));
-            c = T(0);
-        } else {  // R = Rot(j,b)·Rot(k,c): row j is row j of Rot(k,c)
-            a = T(0);
-            c = std::atan2(s * at(r, j, i), at(r, j, j));
-        }
+        a = std::atan2(-s * at(r, j, k), at(r, k, k));
     } else {
         // Proper Euler: R(i,i) = cos b, b ∈ [0, π]; sin b from the rest of row i.
         const T sb = std::hypot(at(r, i, j), at(r, i, k));
         b = std::atan2(sb, at(r, i, i));
         out.gimbal_locked = !(sb > lock_tol);
-        if (!out.gimbal_locked) {
-            a = std::atan2(at(r, j, i), -s * at(r, k, i));
-            c = std::atan2(at(r, i, j), s * at(r, i, k));
-        } else if (zero_last) {  // R = Rot(i,a)·Rot(j,b), b ∈ {0, π}: column j is Rot(i,a)·e_j
-            a = std::atan2(s * at(r, k, j), at(r, j, j));
-            c = T(0);
-        } else {  // R = Rot(j,b)·Rot(i,c): row j is row j of Rot(i,c)
-            a = T(0);
-            c = std::atan2(-s * at(r, j, k), at(r, j, j));
-        }
+        a = std::atan2(at(r, j, i), -s * at(r, k, i));
+    }
+    if (out.gimbal_locked) {
+        // R = Rot(i,a)·Rot(j,b) when c = 0: column j of R is Rot(i,a)·e_j (either type).
+        // Otherwise a = 0 and R = Rot(j,b)·Rot(third,c), solved below.
+        a = zero_last ? std::atan2(s * at(r, k, j), at(r, j, j)) : T(0);
+    }
+    T c = T(0);
+    if (!(out.gimbal_locked && zero_last)) {
+        // n = Rot(i,−a)·R = Rot(j,b)·Rot(third,c); row j of n is row j of Rot(third,c).
+        const Mat3<T> n = detail::basis_rotation(i, -a) * r;
+        c = proper ? std::atan2(-s * at(n, j, k), at(n, j, j)) : std::atan2(s * at(n, j, i), at(n, j, j));
     }
     out.angles = Vec3<T>(detail::wrap_pi(a), b, detail::wrap_pi(c));
     return out;
