@@ -167,6 +167,7 @@ void read_skins(const Document& doc, Asset& asset) {
             fail(doc.path, node_name(int(i)) + " refers to skin " + std::to_string(s) +
                                ", which does not exist (the file has " + std::to_string(doc.skins.size()) + ")");
     }
+    asset.skin_count = doc.skins.size();
     if (doc.skins.empty()) return;
     std::vector<int> bound_by(n, -1);  // first skin that gave the node an inverse bind matrix
     std::vector<glm::mat4> ibm(n, glm::mat4(1.0f));

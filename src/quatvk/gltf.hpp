@@ -26,6 +26,7 @@ struct Asset {
     std::vector<int> node_of_joint;  // joint index → glTF node index
     std::vector<anim::Clip> clips;   // one per glTF animation, same order
     std::vector<AnimationSummary> animations;
+    std::size_t skin_count = 0;      // glTF skins; their inverse bind matrices are in skeleton
     std::vector<std::string> notes;  // what was ignored, e.g. weights channels
 };
 

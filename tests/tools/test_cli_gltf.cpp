@@ -1,0 +1,226 @@
+// `quatvk sample` and `quatvk info`, run as a process: output format, --csv - and files, and the
+// error policy (bad input: exit 2 and one line on stderr). Uses small glTF files written here;
+// the shared sample models add an end-to-end check against reference_rotations.csv when present.
+#include "import/gltf_writer.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using quatvk::test::GltfWriter;
+using quatvk::test::temp_dir;
+
+namespace {
+
+struct CliResult {
+    int exit_code = -1;
+    std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+std::string shell_quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+// Runs the CLI with `args`, capturing stdout and stderr separately.
+CliResult run_quatvk(const std::vector<std::string>& args) {
+    static int n = 0;
+    auto out = temp_dir() / ("cli_out_" + std::to_string(n));
+    auto err = temp_dir() / ("cli_err_" + std::to_string(n++));
+    std::string cmd = shell_quote(QUATVK_CLI_PATH);
+    for (const auto& a : args) {
+        cmd += ' ';
+        cmd += shell_quote(a);
+    }
+    cmd += " >";
+    cmd += shell_quote(out.string());
+    cmd += " 2>";
+    cmd += shell_quote(err.string());
+    int status = std::system(cmd.c_str());
+    CliResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    std::string l;
+    while (std::getline(in, l)) out.push_back(l);
+    return out;
+}
+
+std::vector<double> fields(const std::string& line) {
+    std::vector<double> out;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) out.push_back(std::strtod(f.c_str(), nullptr));
+    return out;
+}
+
+// Two nodes (root 0 → child 1); animation 0: node 1 turns 90° about z from 0.5 s to 1.5 s
+// (channel 1; channel 0 moves node 0), animation 1: a STEP rotation of node 0 (channel 0).
+std::string test_file() {
+    GltfWriter w;
+    w.add_node({{"name", "root"}, {"children", {1}}});
+    w.add_node({{"name", "child"}, {"translation", {0, 1, 0}}});
+    int t = w.add_floats({0.5f, 1.5f}, "SCALAR");
+    const float s = std::sqrt(0.5f);
+    int r = w.add_floats({0, 0, 0, 1, 0, 0, s, s}, "VEC4");
+    int tr = w.add_floats({0, 0, 0, 2, 0, 0}, "VEC3");
+    w.add_animation({{0, "translation", t, tr}, {1, "rotation", t, r}}, "turn");
+    w.add_animation({{0, "rotation", t, r, "STEP"}}, "step");
+    return w.write_glb("cli.glb");
+}
+
+// Bad input: exit 2, nothing on stdout, exactly one line on stderr starting "quatvk: ".
+void require_usage_error(const CliResult& r, const std::string& problem) {
+    INFO("stderr: " << r.err << "stdout: " << r.out);
+    CHECK(r.exit_code == 2);
+    CHECK(r.out.empty());
+    auto l = lines(r.err);
+    REQUIRE(l.size() == 1);
+    CHECK(l[0].rfind("quatvk: ", 0) == 0);
+    CHECK(l[0].find(problem) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("quatvk sample: rotation rows per channel and time, clamped times, --csv -") {
+    std::string file = test_file();
+    CliResult r = run_quatvk({"sample", file, "--times", "0,1,1.5,7", "--device", "cpu", "--csv", "-"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    auto l = lines(r.out);
+    REQUIRE(l.size() == 5);
+    CHECK(l[0] == "animation,channel,node,time,x,y,z,w");
+    CHECK(l[1] == "0,1,1,0.5,0,0,0,1");  // t = 0 is clamped to the clip's start, 0.5 s
+    auto mid = fields(l[2]);
+    REQUIRE(mid.size() == 8);
+    CHECK(mid[3] == 1.0);
+    CHECK(std::abs(mid[6]) == Approx(std::sin(M_PI / 8)).margin(1e-6));
+    CHECK(std::abs(mid[7]) == Approx(std::cos(M_PI / 8)).margin(1e-6));
+    CHECK(l[3].rfind("0,1,1,1.5,", 0) == 0);
+    CHECK(l[4].rfind("0,1,1,1.5,", 0) == 0);  // 7 s clamped to the end
+
+    CliResult step = run_quatvk({"sample", file, "--animation", "1", "--times", "0.9", "--csv", "-"});
+    REQUIRE(step.exit_code == 0);
+    CHECK(lines(step.out) == std::vector<std::string>{"animation,channel,node,time,x,y,z,w", "1,0,0,0.9,0,0,0,1"});
+}
+
+TEST_CASE("quatvk sample --model-space: each node's 3x4 model matrix, to a file") {
+    std::string file = test_file();
+    auto csv = (temp_dir() / "model.csv").string();
+    CliResult r = run_quatvk({"sample", file, "--times", "1.5", "--model-space", "--device", "cpu", "--csv", csv});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.empty());
+    auto l = lines(slurp(csv));
+    REQUIRE(l.size() == 3);
+    CHECK(l[0] == "animation,node,time,m00,m01,m02,m03,m10,m11,m12,m13,m20,m21,m22,m23");
+    // Node 0 moved to x = 2; node 1 at (2, 1, 0), turned 90° about z.
+    auto root = fields(l[1]);
+    REQUIRE(root.size() == 15);
+    CHECK(root[1] == 0);
+    CHECK(root[6] == Approx(2));
+    auto child = fields(l[2]);
+    REQUIRE(child.size() == 15);
+    CHECK(child[1] == 1);
+    CHECK(child[6] == Approx(2));
+    CHECK(child[10] == Approx(1));
+    CHECK(child[3] == Approx(0).margin(1e-6));   // m00 = cos 90°
+    CHECK(child[4] == Approx(-1).margin(1e-6));  // m01 = −sin 90°
+    CHECK(child[7] == Approx(1).margin(1e-6));   // m10 = sin 90°
+}
+
+TEST_CASE("quatvk info: animations, channels, interpolation, keys, joints, depth, durations") {
+    CliResult r = run_quatvk({"info", test_file()});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    auto l = lines(r.out);
+    REQUIRE(l.size() == 5);
+    CHECK(l[1] == "joints: 2 (all nodes), roots 1, depth 2, skins 0");
+    CHECK(l[2] == "animations: 2");
+    CHECK(l[3] ==
+          "  0 'turn': 2 channels (rotation 1, translation 1, scale 0); LINEAR 2; keys 2; 0.5-1.5 s (duration 1 s)");
+    CHECK(l[4] ==
+          "  1 'step': 1 channels (rotation 1, translation 0, scale 0); STEP 1; keys 2; 0.5-1.5 s (duration 1 s)");
+}
+
+TEST_CASE("quatvk sample and info: bad input exits 2 with one line on stderr") {
+    std::string file = test_file();
+    auto missing = (temp_dir() / "nope.glb").string();
+    require_usage_error(run_quatvk({"info", missing}), missing + ": cannot open file");
+    require_usage_error(run_quatvk({"sample", missing, "--times", "0", "--csv", "-"}), missing);
+    require_usage_error(run_quatvk({"sample", file, "--times", "0,abc", "--csv", "-"}), "--times: argument 2 'abc' is not a number");
+    require_usage_error(run_quatvk({"sample", file, "--times", "0,nan", "--csv", "-"}), "--times: argument 2 is NaN");
+    require_usage_error(run_quatvk({"sample", file, "--times", "", "--csv", "-"}), "--times");
+    require_usage_error(run_quatvk({"sample", file, "--times", "0", "--animation", "2", "--csv", "-"}),
+                        "--animation 2: " + file + " has 2 animation(s)");
+    require_usage_error(run_quatvk({"sample", file, "--times", "0", "--device", "tpu", "--csv", "-"}),
+                        "unknown device 'tpu'");
+    require_usage_error(run_quatvk({"sample", file, "--csv", "-"}), "--times");
+    require_usage_error(run_quatvk({"sample", file, "--times", "0"}), "--csv");
+    require_usage_error(run_quatvk({"sample", file, "--times", "0", "--csv", (temp_dir() / "no/such/dir.csv").string()}),
+                        "cannot open for writing");
+
+    GltfWriter bad;
+    bad.add_node({{"children", {0}}});
+    std::string cyc = bad.write_gltf("cli_cycle.gltf");
+    require_usage_error(run_quatvk({"info", cyc}), cyc + ": cycle in the node hierarchy");
+    require_usage_error(run_quatvk({"sample", cyc, "--times", "0", "--csv", "-"}), cyc + ": cycle");
+
+    GltfWriter none;
+    none.add_node();
+    std::string still = none.write_gltf("cli_still.gltf");
+    require_usage_error(run_quatvk({"sample", still, "--times", "0", "--csv", "-"}), "has no animations");
+}
+
+TEST_CASE("quatvk sample on the shared BoxAnimated and CesiumMan matches reference_rotations.csv") {
+    const auto shared = std::filesystem::path(QUATVK_SOURCE_DIR) / ".." / "shared" / "gltf";
+    if (!std::filesystem::is_directory(shared)) {
+        WARN("skipped: " << shared.string() << " is absent");
+        return;
+    }
+    for (const char* model : {"BoxAnimated", "CesiumMan"}) {
+        INFO(model);
+        auto ref = lines(slurp(shared / model / "reference_rotations.csv"));
+        REQUIRE(ref.size() > 1);
+        // The 7th time of each channel is its last key; in these two models it is the clip end.
+        auto last = fields(ref[7]);
+        std::string times = "0,0.1,0.37,0.5,1.0,1.733," + std::to_string(last[3]);
+        CliResult r = run_quatvk({"sample", (shared / model / (std::string(model) + ".glb")).string(), "--times", times,
+                                  "--device", "cpu", "--csv", "-"});
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        auto got = lines(r.out);
+        REQUIRE(got.size() == ref.size());
+        CHECK(got[0] == ref[0]);
+        for (std::size_t i = 1; i < ref.size(); ++i) {
+            auto a = fields(got[i]), b = fields(ref[i]);
+            REQUIRE(a.size() == 8);
+            for (int k = 0; k < 3; ++k) CHECK(a[std::size_t(k)] == b[std::size_t(k)]);
+            CHECK(float(a[3]) == Approx(float(b[3])).epsilon(1e-6));
+            double dot = a[4] * b[4] + a[5] * b[5] + a[6] * b[6] + a[7] * b[7];
+            double s = dot < 0 ? -1 : 1;
+            for (int k = 4; k < 8; ++k) CHECK(std::abs(s * a[std::size_t(k)] - b[std::size_t(k)]) < 2e-6);
+        }
+    }
+}
