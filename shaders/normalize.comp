@@ -18,7 +18,7 @@ void main() {
     float m = max(max(abs(v.x), abs(v.y)), max(abs(v.z), abs(v.w)));
     uint s = STATUS_OK;
     if (any(isnan(v)) || any(isinf(v))) s = STATUS_NOT_FINITE;
-    else if (m < 1e-30) s = STATUS_ZERO;
+    else if (m < 1.17549435e-38) s = STATUS_ZERO;  // every component below FLT_MIN (CPU: |q| < FLT_MIN)
     vec4 r = QUAT_IDENTITY;
     if (s == STATUS_OK) {
         vec4 u = v / m;

@@ -38,8 +38,10 @@ mat3 matrix_from_quat(vec4 q) {
 // (1−t)·a + t·b, raw components (as quatvk::lerp): no shortest path, no normalization.
 vec4 lerp(vec4 a, vec4 b, float t) { return (1.0 - t) * a + t * b; }
 
-// Shortest-path lerp, normalized (as quatvk::nlerp).
+// Shortest-path lerp of the normalized inputs, normalized (as quatvk::nlerp).
 vec4 nlerp(vec4 a, vec4 b, float t) {
+    a = normalize(a);
+    b = normalize(b);
     if (dot(a, b) < 0.0) b = -b;
     return normalize((1.0 - t) * a + t * b);
 }

@@ -119,17 +119,20 @@ std::string_view gpu_mode_name(GpuMode mode) {
         case GpuMode::lerp: return "lerp";
         case GpuMode::nlerp: return "nlerp";
         case GpuMode::slerp: return "slerp";
-        case GpuMode::slerp_fast: return "slerp_fast";
-        case GpuMode::slerp_trig: return "slerp_trig";
-        case GpuMode::matrix_power: return "matrix_power";
+        case GpuMode::slerp_fast: return "slerp-fast";
+        case GpuMode::slerp_trig: return "slerp-trig";
+        case GpuMode::matrix_power: return "matrix-power";
     }
     return "?";
 }
 
 GpuMode parse_gpu_mode(std::string_view name) {
+    std::string dashed(name);
+    for (char& c : dashed)
+        if (c == '_') c = '-';  // accept the enum spelling (matrix_power) too
     std::string known;
     for (GpuMode m : kModes) {
-        if (gpu_mode_name(m) == name) return m;
+        if (gpu_mode_name(m) == dashed) return m;
         known += (known.empty() ? "" : ", ") + std::string(gpu_mode_name(m));
     }
     throw InvalidInput("unknown GPU interpolation mode '" + std::string(name) + "' (known: " + known + ")");
@@ -165,23 +168,26 @@ GpuOp parse_gpu_op(std::string_view name) {
 }
 
 double gpu_tolerance(GpuOp op, GpuMode mode) {
-    // Measured on lavapipe (Mesa 22.3.6) against float64 over random unit inputs, rounded up
-    // with a margin; see README "GPU tolerances" and tests/gpu.
+    // Measured on lavapipe (Mesa 22.3.6, LLVM 15) against float64 over random unit inputs with
+    // t in [0,1] (tests/gpu, seeds there; `quatvk batch --verify`), then rounded up with margin.
+    // Measured maxima: lerp 6.7e-7, nlerp 2.9e-7, slerp 3.1e-7, slerp-fast 1.7e-5,
+    // slerp-trig 2.0e-5, matrix-power 3.1e-7, compose 2.7e-7, rotate 4.4e-7 (|p| ≤ √3),
+    // to-matrix 4.7e-7, normalize 1.2e-7. See README "GPU tolerances".
     switch (op) {
         case GpuOp::interpolate:
             switch (mode) {
-                case GpuMode::lerp: return 5e-7;
+                case GpuMode::lerp: return 1e-6;  // angle of the normalized raw result
                 case GpuMode::nlerp: return 5e-7;
                 case GpuMode::slerp: return 5e-7;
-                case GpuMode::slerp_fast: return 4e-5;
-                case GpuMode::slerp_trig: return 1e-4;
+                case GpuMode::slerp_fast: return 3e-5;
+                case GpuMode::slerp_trig: return 5e-5;  // lavapipe's acos; other drivers may differ
                 case GpuMode::matrix_power: return 5e-7;
             }
             return 5e-7;
         case GpuOp::compose: return 5e-7;
         case GpuOp::rotate: return 1e-6;
         case GpuOp::to_matrix: return 1e-6;
-        case GpuOp::normalize: return 5e-7;
+        case GpuOp::normalize: return 3e-7;
     }
     return 5e-7;
 }

@@ -78,7 +78,8 @@ struct ValidationCounts {
 ValidationCounts validation_counts();
 
 // ---------------------------------------------------------------------------------------------
-// Interpolation modes on the GPU (names shared with the CPU library and the command line)
+// Interpolation modes on the GPU. Names as the CPU library and the command line spell them:
+// lerp, nlerp, slerp, slerp-fast, slerp-trig, matrix-power (parse also accepts '_').
 // ---------------------------------------------------------------------------------------------
 enum class GpuMode {
     lerp,          // (1−t)·a + t·b on raw components: no shortest path, not unit length
@@ -117,7 +118,7 @@ struct RigidMatrix3x4 {
 // Per-element result of normalize.
 enum class NormalizeStatus : std::uint8_t {
     ok = 0,
-    zero = 1,        // |q| too small to divide by (below 1e-30): output is the identity
+    zero = 1,        // every component below FLT_MIN (1.2e-38) in magnitude: output is the identity
     not_finite = 2   // a component is NaN or infinite: output is the identity
 };
 

@@ -1,0 +1,82 @@
+// How far GPU results are from a reference: the CPU library in float, or float64.
+//
+//   quatvk::CompareReport r = quatvk::compare(gpu_out, cpu_out);
+//   r.max_error, r.p999_error  // radians of rotation angle for quaternions (q ≡ −q)
+//   r.max_ulp, r.worst_index
+//
+// and float64 twins of every engine operation on the same float inputs (reference_*), computed
+// with the CPU library in double precision.
+#pragma once
+
+#include <quatvk/engine.hpp>
+#include <quatvk/rotation.hpp>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cstddef>
+#include <span>
+#include <string>
+
+namespace quatvk {
+
+struct CompareReport {
+    std::size_t count = 0;
+    // Per-element error: quaternions: the angle in radians of the rotation between the two results
+    // after normalizing both (4·atan2(|g−r|, |g+r|) with signs aligned, so q ≡ −q); points: the
+    // distance |g − r|; matrices: the largest absolute difference of the 12 entries.
+    double max_error = 0;
+    double p999_error = 0;        // 99.9th percentile of the per-element error
+    std::size_t worst_index = 0;  // element with max_error
+    // Largest component difference in ULPs of float at the reference value, after sign alignment
+    // (quaternions). Components near 0 have tiny ULPs, so this is large where values cancel.
+    double max_ulp = 0;
+    // Quaternions only: largest | |g| − |r| |, the departure from the reference's length.
+    double max_norm_error = 0;
+    // Elements where the GPU result is NaN/Inf and the reference is not (counted as error ∞).
+    std::size_t non_finite = 0;
+
+    std::string summary() const;  // one line, e.g. "max 2.9e-07 rad (index 17), p99.9 1.6e-07, 3 ULP"
+};
+
+CompareReport compare(std::span<const glm::quat> gpu, std::span<const glm::quat> ref);
+CompareReport compare(std::span<const glm::quat> gpu, std::span<const glm::dquat> ref);
+// With an alternative reference: each element's error is the smaller of the two (used where two
+// answers are equally right, e.g. the two equally short paths between rotations 180° apart).
+CompareReport compare(std::span<const glm::quat> gpu, std::span<const glm::dquat> ref,
+                      std::span<const glm::dquat> alternative);
+CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::vec3> ref);
+CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::dvec3> ref);
+
+struct RigidMatrix3x4d {
+    glm::dvec4 rows[3];
+};
+CompareReport compare(std::span<const RigidMatrix3x4> gpu, std::span<const RigidMatrix3x4> ref);
+CompareReport compare(std::span<const RigidMatrix3x4> gpu, std::span<const RigidMatrix3x4d> ref);
+
+// ---------------------------------------------------------------------------------------------
+// References: the engine's operations computed on the CPU from the same float inputs.
+// ---------------------------------------------------------------------------------------------
+// In float with the CPU library (quatvk::slerp<float>, ...: the "CPU" column of comparisons).
+void cpu_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                     std::span<const float> t, std::span<glm::quat> out);
+void cpu_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out);
+void cpu_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
+void cpu_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
+                   std::span<RigidMatrix3x4> out);
+void cpu_normalize(std::span<const glm::quat> q, std::span<glm::quat> out, std::span<NormalizeStatus> status);
+
+// In float64. For interpolation, `alternative` (may be empty) receives the other equally short
+// path where |a·b| < 1e-5 after normalization (the two paths are equally right there, and float
+// rounding decides which one the GPU takes); elsewhere it is a copy of out.
+void reference_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
+                           std::span<const float> t, std::span<glm::dquat> out,
+                           std::span<glm::dquat> alternative = {});
+void reference_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::dquat> out);
+void reference_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::dvec3> out);
+void reference_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
+                         std::span<RigidMatrix3x4d> out);
+void reference_normalize(std::span<const glm::quat> q, std::span<glm::dquat> out,
+                         std::span<NormalizeStatus> status);
+
+}  // namespace quatvk

@@ -1,0 +1,176 @@
+// Splitting into dispatches and chunks, streaming, sizes around the workgroup, submit/wait, and
+// the staging path of discrete GPUs (forced on lavapipe).
+#include "gpu/gpu_test_support.hpp"
+
+using namespace quatvk;
+using namespace quatvk::test;
+
+namespace {
+// Bit-exact comparison: splitting must not change a single result.
+bool same(const std::vector<glm::quat>& x, const std::vector<glm::quat>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (!(x[i] == y[i])) return false;
+    return true;
+}
+}  // namespace
+
+TEST_CASE("batching: N = 0, 1, 63, 64, 65, 127, 129", "[gpu][batching]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        auto gpu = make_engine();
+        for (std::size_t n : {0, 1, 63, 64, 65, 127, 129}) {
+            auto a = random_quats(n, 501), b = random_quats(n, 502);
+            auto t = random_floats(n, 503, 0.0f, 1.0f);
+            // A sentinel past the end must survive: the shader's bounds check works.
+            std::vector<glm::quat> out(n + 1, glm::quat(7, 7, 7, 7));
+            gpu->interpolate(GpuMode::slerp, a, b, t, std::span<glm::quat>(out).first(n));
+            CHECK(out[n] == glm::quat(7, 7, 7, 7));
+            std::vector<glm::dquat> f64(n), alt(n);
+            reference_interpolate(GpuMode::slerp, a, b, t, f64, alt);
+            auto r = compare(std::span<const glm::quat>(out).first(n), f64, alt);
+            INFO("n = " << n << ": " << r.summary());
+            CHECK(r.max_error <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+            CHECK(r.count == n);
+            CHECK(gpu->last_timing().elements == n);
+        }
+        // Mismatched lengths are refused.
+        std::vector<glm::quat> a(3), b(4), out(3);
+        CHECK_THROWS_AS(gpu->compose(a, b, out), InvalidInput);
+    }
+    watch.check();
+}
+
+TEST_CASE("batching: forced small dispatches and chunks give the same results", "[gpu][batching]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        const std::size_t n = 100000;
+        auto a = random_quats(n, 601), b = random_quats(n, 602);
+        auto t = random_floats(n, 603, 0.0f, 1.0f);
+        auto p = random_points(n, 604);
+        std::vector<glm::quat> whole(n), split(n);
+        std::vector<glm::vec3> pw(n), ps(n);
+        {
+            auto gpu = make_engine();
+            gpu->interpolate(GpuMode::slerp, a, b, t, whole);
+            gpu->rotate(a, p, pw);
+            CHECK(gpu->last_timing().chunks == 1);
+            CHECK(gpu->last_timing().dispatches == 1);
+        }
+        for (std::size_t in_flight : {1, 2, 3}) {
+            EngineOptions o;
+            o.max_elements_per_dispatch = 1000;  // rounded down to 960 = 15 groups of 64
+            o.max_elements_per_chunk = 7777;     // 13 chunks, last one partial
+            o.chunks_in_flight = in_flight;
+            auto gpu = make_engine(o);
+            gpu->interpolate(GpuMode::slerp, a, b, t, split);
+            CHECK(gpu->last_timing().chunks == 13);
+            // A full chunk of 7777 = 8·960 + 97 takes 9 dispatches; the last, 6676 = 6·960 + 916, 7.
+            CHECK(gpu->last_timing().dispatches == 12 * 9 + 7);
+            CHECK(same(whole, split));
+            gpu->rotate(a, p, ps);
+            bool points_same = true;
+            for (std::size_t i = 0; i < n; ++i) points_same = points_same && pw[i] == ps[i];
+            CHECK(points_same);
+        }
+    }
+    watch.check();
+}
+
+TEST_CASE("batching: more than one dispatch's worth with default limits (5M pairs)", "[gpu][batching][large]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        // 65535 groups × 64 = 4194240 elements per dispatch; 2^21 per chunk by default.
+        const std::size_t n = 5000000;
+        std::vector<glm::quat> a(n), b(n), out(n);
+        // Cheap structured input: a walks around z, b around x; check a sample against float64.
+        for (std::size_t i = 0; i < n; ++i) {
+            float u = static_cast<float>(i) * 1e-6f;
+            a[i] = glm::quat(std::cos(u), 0, 0, std::sin(u));
+            b[i] = glm::quat(std::cos(2 * u + 0.3f), std::sin(2 * u + 0.3f), 0, 0);
+        }
+        auto gpu = make_engine();
+        gpu->interpolate(GpuMode::slerp, a, b, 0.375f, out);
+        BatchTiming timing = gpu->last_timing();
+        CHECK(timing.elements == n);
+        CHECK(timing.chunks == 3);
+        CHECK(timing.dispatches == 3);
+        std::vector<glm::quat> sa, sb, so;
+        for (std::size_t i = 0; i < n; i += 997) {
+            sa.push_back(a[i]);
+            sb.push_back(b[i]);
+            so.push_back(out[i]);
+        }
+        sa.push_back(a[n - 1]);
+        sb.push_back(b[n - 1]);
+        so.push_back(out[n - 1]);
+        std::vector<glm::dquat> f64(sa.size()), alt(sa.size());
+        reference_interpolate(GpuMode::slerp, sa, sb, std::vector<float>(sa.size(), 0.375f), f64, alt);
+        auto r = compare(so, f64, alt);
+        INFO(r.summary());
+        CHECK(r.max_error <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+    }
+    watch.check();
+}
+
+TEST_CASE("batching: submit, other work, wait", "[gpu][batching]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        auto gpu = make_engine();
+        const std::size_t n = 300000;
+        auto a = random_quats(n, 701), b = random_quats(n, 702);
+        std::vector<glm::quat> async_out(n), blocking(n), second(n);
+        gpu->submit_compose(a, b, async_out);
+        CHECK(gpu->pending());
+        std::vector<glm::quat> cpu(n);
+        cpu_compose(a, b, cpu);  // the caller's own work while the GPU runs
+        gpu->wait();
+        CHECK_FALSE(gpu->pending());
+        gpu->compose(a, b, blocking);
+        CHECK(same(async_out, blocking));
+        // A second submit finishes the first one first.
+        gpu->submit_compose(b, a, async_out);
+        gpu->submit_compose(a, b, second);
+        gpu->wait();
+        std::vector<glm::quat> ba(n);
+        gpu->compose(b, a, ba);
+        CHECK(same(async_out, ba));
+        CHECK(same(second, blocking));
+        gpu->wait();  // nothing pending: no-op
+    }
+    watch.check();
+}
+
+TEST_CASE("batching: staging path (device-local buffers + copies) as on a discrete GPU", "[gpu][batching]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        const std::size_t n = 70001;
+        auto a = random_quats(n, 801), b = random_quats(n, 802);
+        auto t = random_floats(n, 803, 0.0f, 1.0f);
+        std::vector<glm::quat> direct(n), staged(n);
+        std::vector<glm::quat> nd(n), ns(n);
+        std::vector<NormalizeStatus> sd(n), ss(n);
+        {
+            auto gpu = make_engine();
+            CHECK(gpu->unified_memory());  // lavapipe: mapped in place
+            gpu->interpolate(GpuMode::slerp, a, b, t, direct);
+            gpu->normalize(a, nd, sd);
+        }
+        EngineOptions o;
+        o.context.force_staging = true;
+        o.max_elements_per_chunk = 30000;
+        auto gpu = make_engine(o);
+        CHECK_FALSE(gpu->unified_memory());
+        gpu->interpolate(GpuMode::slerp, a, b, t, staged);
+        gpu->normalize(a, ns, ss);
+        CHECK(same(direct, staged));
+        CHECK(same(nd, ns));
+        CHECK(sd == ss);
+    }
+    watch.check();
+}

@@ -1,0 +1,121 @@
+// The internal Vulkan layer (src/gpu): devices, a hand-made pipeline as compute.hpp documents it,
+// the validation counter (including leaks reported when the device is destroyed), device choice.
+#include "gpu/gpu_test_support.hpp"
+
+#include "gpu/compute.hpp"
+
+#include <quatvk_shaders.hpp>
+
+#include <cstring>
+
+using namespace quatvk;
+using namespace quatvk::test;
+
+TEST_CASE("devices: the loader lists at least one device with the limits we rely on", "[gpu][context]") {
+    QUATVK_REQUIRE_DEVICE();
+    auto devices = list_devices();
+    REQUIRE_FALSE(devices.empty());
+    for (const auto& d : devices) {
+        INFO(d.name << " " << d.type << " " << d.api_version << " " << d.driver);
+        CHECK_FALSE(d.name.empty());
+        CHECK(d.max_workgroup_count[0] >= 65535);             // spec minimum
+        CHECK(d.max_storage_buffer_range >= (1u << 27));     // spec minimum 2^27
+        CHECK(d.max_workgroup_size[0] >= 64);
+    }
+}
+
+TEST_CASE("context: a pipeline, buffers and commands as compute.hpp shows", "[gpu][context]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    for (bool staging : {false, true}) {
+        ContextOptions co;
+        co.force_staging = staging;
+        gpu::Context ctx(co);
+        CHECK(ctx.unified_memory() == (!staging && ctx.info().type != "discrete"));
+        // compose.comp with the constant on the left: out[i] = c ⊗ b[i].
+        gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_compose, quatvk_spv_compose_words), {3, 32});
+        gpu::Buffer a(ctx), b(ctx), out(ctx);
+        const std::uint32_t n = 1000;
+        a.resize(16);
+        b.resize(n * 16);
+        out.resize(n * 16);
+        auto* bq = b.as<float>();
+        for (std::uint32_t i = 0; i < n; ++i) {
+            bq[4 * i + 0] = 0;
+            bq[4 * i + 1] = 0;
+            bq[4 * i + 2] = 0;
+            bq[4 * i + 3] = 1;  // identity
+        }
+        struct {
+            std::uint32_t base, count, flags, unused;
+            float c[4];
+        } push{0, n, 1, 0, {0.6f, 0.0f, 0.0f, 0.8f}};
+        gpu::Commands cmd(ctx);
+        for (int round = 0; round < 2; ++round) {  // reuse of the same Commands and descriptor sets
+            cmd.begin();
+            cmd.upload(b);
+            cmd.dispatch(pipe, {a.range(), b.range(), out.range()}, &push, sizeof push, gpu::group_count(n, 64));
+            cmd.download(out);
+            cmd.run();
+            const float* r = out.as<float>();
+            CHECK(r[4 * (n - 1) + 0] == 0.6f);
+            CHECK(r[4 * (n - 1) + 3] == 0.8f);
+        }
+        // Mistakes the layer catches before Vulkan sees them.
+        cmd.begin();
+        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range()}, &push, sizeof push, 1), Error);
+        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range()}, &push, 8, 1), Error);
+        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range()}, &push, sizeof push, 70000), Error);
+        cmd.submit();
+        cmd.wait();
+    }
+    watch.check();
+}
+
+TEST_CASE("context: the validation counter sees a leak reported at device destruction", "[gpu][context]") {
+    QUATVK_REQUIRE_DEVICE();
+    ContextOptions co;
+    co.validation = true;
+    bool layer = false;
+    ValidationCounts before = validation_counts();
+    {
+        gpu::Context ctx(co);
+        layer = ctx.validation_enabled();
+        VkBufferCreateInfo bi{};
+        bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+        bi.size = 256;
+        bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        VkBuffer leaked = VK_NULL_HANDLE;
+        REQUIRE(gpu::vkCreateBuffer(ctx.device(), &bi, nullptr, &leaked) == VK_SUCCESS);
+        WARN("an intentional leak follows: the validation layer should report one VkBuffer at vkDestroyDevice");
+    }
+    if (!layer) {
+        WARN("SKIPPED leak check: validation layer not installed");
+        return;
+    }
+    CHECK(validation_counts().errors > before.errors);
+}
+
+TEST_CASE("context: device choice by index and by name, and clear errors", "[gpu][context]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    auto devices = list_devices();
+    {
+        ContextOptions co;
+        co.device = "0";
+        gpu::Context ctx(co);
+        CHECK(ctx.info().name == devices[0].name);
+    }
+    {
+        ContextOptions co;
+        co.device = devices.back().name.substr(0, 4);
+        gpu::Context ctx(co);
+        CHECK(ctx.info().name.find(co.device) != std::string::npos);
+    }
+    ContextOptions bad;
+    bad.device = "99";
+    CHECK_THROWS_WITH(gpu::Context(bad), Catch::Contains("only"));
+    bad.device = "no such device name";
+    CHECK_THROWS_WITH(gpu::Context(bad), Catch::Contains("no Vulkan device has that in its name"));
+    watch.check();
+}
