@@ -4,6 +4,7 @@
 // Numbers are printed as the shortest text that reads back as the same float.
 #include "tools/commands.hpp"
 
+#include <quatvk/anim_engine.hpp>
 #include <quatvk/animation.hpp>
 #include <quatvk/gltf.hpp>
 
@@ -23,7 +24,7 @@ struct SampleOptions {
     std::string file;
     int animation = 0;
     std::string times;
-    std::string device = "cpu";
+    std::string device = "gpu";
     bool model_space = false;
     std::string csv;
 };
@@ -70,9 +71,12 @@ anim::PoseBatch sample(const gltf::Asset& asset, int animation, const std::vecto
     std::vector<anim::Instance> instances;
     instances.reserve(times.size());
     for (float t : times) instances.push_back({0, std::uint32_t(animation), t, anim::WrapMode::clamp});
-    if (device == "gpu")
-        throw UsageError("--device gpu: the GPU animation sampler is not part of this build yet; use --device cpu");
-    return anim::sample_cpu(set, instances);
+    if (device == "cpu") return anim::sample_cpu(set, instances);
+    anim::AnimationEngine gpu;  // key lookup, interpolation and hierarchy in one submission
+    gpu.upload(set);
+    anim::PoseBatch pose;
+    gpu.sample(instances, pose);
+    return pose;
 }
 
 int run_sample(const SampleOptions& o) {
@@ -174,7 +178,7 @@ void add_gltf_commands(CLI::App& app, Action& action) {
     s->add_option("--animation", so->animation, "animation index, 0-based (default 0)");
     s->add_option("--times", so->times, "comma-separated times in seconds, e.g. 0,0.5,1 (clamped to the clip)")
         ->required();
-    s->add_option("--device", so->device, "gpu or cpu (default cpu, the reference)");
+    s->add_option("--device", so->device, "gpu (default: the GPU sampler, anim_engine.hpp) or cpu (the reference, sample_cpu)");
     s->add_flag("--model-space", so->model_space,
                 "write each node's model-space 3x4 matrix (animation,node,time,m00..m23) instead of rotations");
     s->add_option("--csv", so->csv, "output file, - for stdout")->required();

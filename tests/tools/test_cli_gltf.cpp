@@ -224,3 +224,33 @@ TEST_CASE("quatvk sample on the shared BoxAnimated and CesiumMan matches referen
         }
     }
 }
+
+TEST_CASE("quatvk sample --device gpu agrees with --device cpu (rotations and model-space matrices)") {
+    std::string file = test_file();
+    for (bool model : {false, true}) {
+        std::vector<std::string> args = {"sample", file, "--times", "0,0.7,1,1.2,9", "--csv", "-"};
+        if (model) args.push_back("--model-space");
+        auto gpu_args = args, cpu_args = args;
+        gpu_args.insert(gpu_args.end(), {"--device", "gpu"});
+        cpu_args.insert(cpu_args.end(), {"--device", "cpu"});
+        CliResult g = run_quatvk(gpu_args), c = run_quatvk(cpu_args);
+        INFO("gpu stderr: " << g.err << " cpu stderr: " << c.err);
+        REQUIRE(g.exit_code == 0);
+        REQUIRE(c.exit_code == 0);
+        CHECK(g.err.empty());
+        auto gl = lines(g.out), cl = lines(c.out);
+        REQUIRE(gl.size() == cl.size());
+        REQUIRE(gl.size() == (model ? 11u : 6u));
+        CHECK(gl[0] == cl[0]);
+        const std::size_t key = model ? 3 : 4;  // leading index/time columns
+        for (std::size_t i = 1; i < gl.size(); ++i) {
+            auto a = fields(gl[i]), b = fields(cl[i]);
+            REQUIRE(a.size() == b.size());
+            for (std::size_t k = 0; k < key; ++k) CHECK(a[k] == b[k]);
+            double dot = 0;
+            for (std::size_t k = key; k < a.size(); ++k) dot += a[k] * b[k];
+            double s = model || dot >= 0 ? 1 : -1;
+            for (std::size_t k = key; k < a.size(); ++k) CHECK(std::abs(s * a[k] - b[k]) < 1e-5);
+        }
+    }
+}
