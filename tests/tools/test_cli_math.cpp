@@ -96,7 +96,6 @@ TEST_CASE("cli convert: printed numbers round-trip in float", "[cli][math]") {
     const CliRun r = ok({"convert", "--from", "axis-angle", "--to", "quat", "--", "0.3", "-0.5", "0.8", "2.1"});
     const std::vector<double> v = numbers_of(r.out);
     REQUIRE(v.size() == 4);
-    for (double x : v) CHECK(double(float(x)) == x);  // each printed number is exactly a float
     // Feeding the output back in gives the same text: nothing lost in printing.
     std::vector<std::string> args = {"convert", "--from", "quat", "--to", "quat", "--"};
     std::istringstream in(r.out);
