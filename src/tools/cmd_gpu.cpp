@@ -1,7 +1,351 @@
+// GPU subcommands of the quatvk CLI: `devices` (what the Vulkan loader sees) and `batch` (one
+// batch of random input through the GPU engine or the CPU library, timed, optionally verified
+// against the CPU library in float and against float64).
 #include "tools/commands.hpp"
+
+#include <quatvk/compare.hpp>
+#include <quatvk/engine.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
 
 namespace quatvk::tools {
 
-void add_gpu_commands(CLI::App& /*app*/, Action& /*action*/) {}
+namespace {
+
+// --verify keeps float64 copies of the results: above this many elements it checks every k-th.
+constexpr std::size_t kMaxVerified = std::size_t(1) << 22;
+
+struct BatchArgs {
+    std::string op = "interpolate";
+    std::optional<std::string> mode;
+    long long n = -1;
+    std::uint32_t seed = 1;
+    std::string device = "gpu";
+    bool verify = false;
+    bool json = false;
+};
+
+struct Inputs {
+    std::vector<glm::quat> a, b;
+    std::vector<float> t;
+    std::vector<glm::vec3> p;
+};
+
+// Uniform unit quaternions (normalized 4D Gaussians); t in [0,1]; points in [−1,1]³,
+// translations in [−10,10]³; for normalize, a[i] scaled by 10^u, u in [−3,3].
+Inputs random_inputs(GpuOp op, std::size_t n, std::uint32_t seed) {
+    Inputs in;
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> g;
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f), sym(-1.0f, 1.0f);
+    auto quat = [&] {
+        glm::quat q(g(rng), g(rng), g(rng), g(rng));
+        float len = glm::length(q);
+        return len > 1e-6f ? q / len : glm::quat(1, 0, 0, 0);
+    };
+    in.a.resize(n);
+    for (auto& q : in.a) q = quat();
+    if (op == GpuOp::interpolate || op == GpuOp::compose) {
+        in.b.resize(n);
+        for (auto& q : in.b) q = quat();
+    }
+    if (op == GpuOp::interpolate) {
+        in.t.resize(n);
+        for (auto& t : in.t) t = unit(rng);
+    }
+    if (op == GpuOp::rotate || op == GpuOp::to_matrix) {
+        const float scale = op == GpuOp::rotate ? 1.0f : 10.0f;
+        in.p.resize(n);
+        for (auto& p : in.p) p = scale * glm::vec3(sym(rng), sym(rng), sym(rng));
+    }
+    if (op == GpuOp::normalize)
+        for (auto& q : in.a) q *= std::pow(10.0f, 3.0f * sym(rng));
+    return in;
+}
+
+// The results of one batch, whichever kind the operation makes.
+struct Outputs {
+    std::vector<glm::quat> q;
+    std::vector<glm::vec3> p;
+    std::vector<RigidMatrix3x4> m;
+    std::vector<NormalizeStatus> status;
+};
+
+void allocate(GpuOp op, std::size_t n, Outputs& o) {
+    switch (op) {
+        case GpuOp::rotate: o.p.resize(n); break;
+        case GpuOp::to_matrix: o.m.resize(n); break;
+        case GpuOp::normalize:
+            o.q.resize(n);
+            o.status.resize(n);
+            break;
+        default: o.q.resize(n); break;
+    }
+}
+
+void run_gpu(Engine& gpu, GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
+    switch (op) {
+        case GpuOp::interpolate: gpu.interpolate(mode, in.a, in.b, in.t, o.q); break;
+        case GpuOp::compose: gpu.compose(in.a, in.b, o.q); break;
+        case GpuOp::rotate: gpu.rotate(in.a, in.p, o.p); break;
+        case GpuOp::to_matrix: gpu.to_matrix(in.a, in.p, o.m); break;
+        case GpuOp::normalize: gpu.normalize(in.a, o.q, o.status); break;
+    }
+}
+
+void run_cpu(GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
+    switch (op) {
+        case GpuOp::interpolate: cpu_interpolate(mode, in.a, in.b, in.t, o.q); break;
+        case GpuOp::compose: cpu_compose(in.a, in.b, o.q); break;
+        case GpuOp::rotate: cpu_rotate(in.a, in.p, o.p); break;
+        case GpuOp::to_matrix: cpu_to_matrix(in.a, in.p, o.m); break;
+        case GpuOp::normalize: cpu_normalize(in.a, o.q, o.status); break;
+    }
+}
+
+template <class T> std::vector<T> every(const std::vector<T>& v, std::size_t step) {
+    if (step == 1 || v.empty()) return v;
+    std::vector<T> out;
+    out.reserve(v.size() / step + 1);
+    for (std::size_t i = 0; i < v.size(); i += step) out.push_back(v[i]);
+    return out;
+}
+
+struct Verification {
+    std::size_t elements = 0;  // how many were checked (all, or every k-th above kMaxVerified)
+    CompareReport vs_cpu, vs_f64;
+    double tolerance = 0;
+    bool within = true;
+    const char* unit = "rad";
+};
+
+Verification verify(GpuOp op, GpuMode mode, const Inputs& full_in, const Outputs& full_out) {
+    const std::size_t n = full_in.a.size();
+    const std::size_t step = n > kMaxVerified ? (n + kMaxVerified - 1) / kMaxVerified : 1;
+    Inputs in{every(full_in.a, step), every(full_in.b, step), every(full_in.t, step), every(full_in.p, step)};
+    Outputs got{every(full_out.q, step), every(full_out.p, step), every(full_out.m, step), every(full_out.status, step)};
+    const std::size_t m = in.a.size();
+    Verification v;
+    v.elements = m;
+    v.tolerance = gpu_tolerance(op, mode);
+    Outputs cpu;
+    allocate(op, m, cpu);
+    run_cpu(op, mode, in, cpu);
+    switch (op) {
+        case GpuOp::interpolate: {
+            std::vector<glm::dquat> f64(m), alt(m);
+            reference_interpolate(mode, in.a, in.b, in.t, f64, alt);
+            std::vector<glm::dquat> cpu64(cpu.q.begin(), cpu.q.end());
+            v.vs_cpu = compare(got.q, cpu64, alt);  // either of two equally short paths is right
+            v.vs_f64 = compare(got.q, f64, alt);
+            break;
+        }
+        case GpuOp::compose: {
+            std::vector<glm::dquat> f64(m);
+            reference_compose(in.a, in.b, f64);
+            v.vs_cpu = compare(got.q, std::span<const glm::quat>(cpu.q));
+            v.vs_f64 = compare(got.q, f64);
+            break;
+        }
+        case GpuOp::rotate: {
+            std::vector<glm::dvec3> f64(m);
+            reference_rotate(in.a, in.p, f64);
+            v.vs_cpu = compare(got.p, std::span<const glm::vec3>(cpu.p));
+            v.vs_f64 = compare(got.p, f64);
+            v.unit = "distance";
+            break;
+        }
+        case GpuOp::to_matrix: {
+            std::vector<RigidMatrix3x4d> f64(m);
+            reference_to_matrix(in.a, in.p, f64);
+            v.vs_cpu = compare(got.m, std::span<const RigidMatrix3x4>(cpu.m));
+            v.vs_f64 = compare(got.m, f64);
+            v.unit = "matrix entry";
+            break;
+        }
+        case GpuOp::normalize: {
+            std::vector<glm::dquat> f64(m);
+            std::vector<NormalizeStatus> status(m);
+            reference_normalize(in.a, f64, status);
+            v.vs_cpu = compare(got.q, std::span<const glm::quat>(cpu.q));
+            v.vs_f64 = compare(got.q, f64);
+            if (status != got.status) v.vs_f64.max_error = std::numeric_limits<double>::infinity();
+            break;
+        }
+    }
+    // Against float64: the documented tolerance. Against the CPU library in float: twice it, as
+    // the CPU's float result has an error of the same size.
+    v.within = v.vs_f64.max_error <= v.tolerance && v.vs_cpu.max_error <= 2 * v.tolerance &&
+               v.vs_f64.non_finite == 0;
+    return v;
+}
+
+double rate(std::size_t n, double seconds) { return seconds > 0 ? static_cast<double>(n) / seconds : 0.0; }
+
+int run_batch(const BatchArgs& args) {
+    GpuOp op;
+    GpuMode mode = GpuMode::slerp;
+    try {
+        op = parse_gpu_op(args.op);
+        if (args.mode) mode = parse_gpu_mode(*args.mode);
+    } catch (const InvalidInput& e) {
+        throw UsageError(e.what());
+    }
+    if (args.mode && op != GpuOp::interpolate)
+        throw UsageError("--mode applies to --op interpolate only");
+    if (args.n < 0) throw UsageError("--n must be 0 or more");
+    if (args.device != "gpu" && args.device != "cpu")
+        throw UsageError("--device must be gpu or cpu, got '" + args.device + "'");
+    const std::size_t n = static_cast<std::size_t>(args.n);
+    const bool on_gpu = args.device == "gpu";
+
+    Inputs in = random_inputs(op, n, args.seed);
+    Outputs out;
+    allocate(op, n, out);
+    std::string device_name = "CPU library, one thread";
+    double call_s = 0, dispatch_s = 0;
+    if (on_gpu) {
+        Engine gpu;  // throws quatvk::Error naming what is missing: main prints it, exit 2
+        device_name = gpu.device().name;
+        // One untimed warm-up: the driver compiles the shader at first use, and the engine's
+        // buffers (2 chunks of 2^21 elements by default) are allocated and first touched, which
+        // costs page faults. The timed call is a steady-state call with reused buffers.
+        {
+            const std::size_t w = std::min<std::size_t>(n, std::size_t(1) << 22);
+            auto prefix = [w](const auto& v) { return std::vector(v.begin(), v.begin() + std::min(w, v.size())); };
+            Inputs win{prefix(in.a), prefix(in.b), prefix(in.t), prefix(in.p)};
+            Outputs wout;
+            allocate(op, w, wout);
+            run_gpu(gpu, op, mode, win, wout);
+        }
+        run_gpu(gpu, op, mode, in, out);
+        BatchTiming timing = gpu.last_timing();
+        call_s = timing.call_seconds;
+        dispatch_s = timing.dispatch_seconds;
+    } else {
+        auto t0 = std::chrono::steady_clock::now();
+        run_cpu(op, mode, in, out);
+        call_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        dispatch_s = call_s;  // no dispatch on the CPU: the computation alone
+    }
+
+    std::optional<Verification> v;
+    if (args.verify) v = verify(op, mode, in, out);
+    const std::string mode_text = op == GpuOp::interpolate ? std::string(gpu_mode_name(mode)) : "";
+
+    if (args.json) {
+        nlohmann::json j = {{"op", std::string(gpu_op_name(op))},
+                            {"mode", op == GpuOp::interpolate ? nlohmann::json(mode_text) : nlohmann::json(nullptr)},
+                            {"n", n},
+                            {"device", args.device},
+                            {"device_name", device_name},
+                            {"seed", args.seed},
+                            {"seconds", call_s},
+                            {"dispatch_seconds", dispatch_s},
+                            {"elements_per_second", rate(n, call_s)},
+                            {"dispatch_elements_per_second", rate(n, dispatch_s)}};
+        if (v) {
+            j["max_angle_vs_cpu"] = v->vs_cpu.max_error;
+            j["p999_angle_vs_cpu"] = v->vs_cpu.p999_error;
+            j["max_angle_vs_f64"] = v->vs_f64.max_error;
+            j["p999_angle_vs_f64"] = v->vs_f64.p999_error;
+            j["max_ulp_vs_f64"] = v->vs_f64.max_ulp;
+            j["worst_index_vs_f64"] = v->vs_f64.worst_index * (n > kMaxVerified ? (n + kMaxVerified - 1) / kMaxVerified : 1);
+            j["error_unit"] = v->unit;
+            j["tolerance"] = v->tolerance;
+            j["verified_elements"] = v->elements;
+            j["within_tolerance"] = v->within;
+        }
+        std::cout << j.dump() << "\n";
+    } else {
+        std::printf("batch %s%s%s, n = %zu, seed %u, on %s (%s)\n", std::string(gpu_op_name(op)).c_str(),
+                    mode_text.empty() ? "" : " ", mode_text.c_str(), n, args.seed, args.device.c_str(),
+                    device_name.c_str());
+        std::printf("  whole call:     %10.2f M elements/s  (%.3f ms, copies included)\n", rate(n, call_s) / 1e6,
+                    call_s * 1e3);
+        std::printf("  dispatch alone: %10.2f M elements/s  (%.3f ms%s)\n", rate(n, dispatch_s) / 1e6,
+                    dispatch_s * 1e3, on_gpu ? ", device timestamps" : "");
+        if (v) {
+            std::printf("  verified %zu elements (error in %s)\n", v->elements, v->unit);
+            std::printf("  vs CPU (float): %s\n", v->vs_cpu.summary().c_str());
+            std::printf("  vs float64:     %s\n", v->vs_f64.summary().c_str());
+            std::printf("  tolerance %.3g vs float64 (%.3g vs CPU): %s\n", v->tolerance, 2 * v->tolerance,
+                        v->within ? "within" : "OVER");
+        }
+    }
+    return v && !v->within ? 1 : 0;
+}
+
+int run_devices(bool json) {
+    std::vector<DeviceInfo> devices = list_devices();
+    if (json) {
+        nlohmann::json a = nlohmann::json::array();
+        for (const auto& d : devices)
+            a.push_back({{"index", d.index},
+                         {"name", d.name},
+                         {"type", d.type},
+                         {"api_version", d.api_version},
+                         {"driver", d.driver},
+                         {"max_workgroup_count", {d.max_workgroup_count[0], d.max_workgroup_count[1], d.max_workgroup_count[2]}},
+                         {"max_workgroup_size", {d.max_workgroup_size[0], d.max_workgroup_size[1], d.max_workgroup_size[2]}},
+                         {"max_workgroup_invocations", d.max_workgroup_invocations},
+                         {"max_storage_buffer_range", d.max_storage_buffer_range},
+                         {"subgroup_size", d.subgroup_size},
+                         {"device_local_bytes", d.device_local_bytes},
+                         {"compute_queue", d.has_compute_queue}});
+        std::cout << a.dump() << "\n";
+        return 0;
+    }
+    if (devices.empty()) {
+        std::printf("no Vulkan devices (install mesa-vulkan-drivers for lavapipe)\n");
+        return 0;
+    }
+    for (const auto& d : devices) {
+        std::printf("%u: %s\n", d.index, d.name.c_str());
+        std::printf("   type %s, Vulkan %s, driver %s%s\n", d.type.c_str(), d.api_version.c_str(), d.driver.c_str(),
+                    d.has_compute_queue ? "" : ", NO compute queue");
+        std::printf("   max workgroup count %u x %u x %u, size %u x %u x %u (%u invocations), subgroup %u\n",
+                    d.max_workgroup_count[0], d.max_workgroup_count[1], d.max_workgroup_count[2],
+                    d.max_workgroup_size[0], d.max_workgroup_size[1], d.max_workgroup_size[2],
+                    d.max_workgroup_invocations, d.subgroup_size);
+        std::printf("   max storage buffer range %llu bytes, device-local memory %.1f GiB\n",
+                    static_cast<unsigned long long>(d.max_storage_buffer_range),
+                    static_cast<double>(d.device_local_bytes) / (1024.0 * 1024.0 * 1024.0));
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_gpu_commands(CLI::App& app, Action& action) {
+    auto devices_json = std::make_shared<bool>(false);
+    auto d = app.add_subcommand("devices", "List the Vulkan devices with the limits the GPU engine uses");
+    d->add_flag("--json", *devices_json, "print JSON");
+    d->callback([&action, devices_json] { action = [devices_json] { return run_devices(*devices_json); }; });
+
+    auto args = std::make_shared<BatchArgs>();
+    auto b = app.add_subcommand("batch", "Run one batch of random input on the GPU (or CPU), timed, optionally verified");
+    b->add_option("--op", args->op, "interpolate, compose, rotate, to-matrix, normalize")->required();
+    b->add_option("--mode", args->mode,
+                  "interpolation mode: lerp, nlerp, slerp (default), slerp-fast, slerp-trig, matrix-power");
+    b->add_option("--n", args->n, "number of elements")->required();
+    b->add_option("--random-seed", args->seed, "seed of the random input (default 1)");
+    b->add_option("--device", args->device, "gpu (default) or cpu (the CPU library, one thread)");
+    b->add_flag("--verify", args->verify,
+                "compare with the CPU library (float) and float64; exit 1 when over the tolerance");
+    b->add_flag("--json", args->json, "print one JSON object");
+    b->callback([&action, args] { action = [args] { return run_batch(*args); }; });
+}
 
 }  // namespace quatvk::tools
