@@ -66,7 +66,7 @@ double angle_diff(double a, double b) { return std::abs(std::remainder(a - b, 2 
 
 }  // namespace
 
-TEST_CASE("EulerSequence: the 24 conventions parse and print back; bad sequences are named", "[math][euler][errors]") {
+TEST_CASE("EulerSequence: the 24 conventions parse and print back, bad sequences are named", "[math][euler][errors]") {
     const std::vector<EulerSequence> all = EulerSequence::all();
     REQUIRE(all.size() == 24);
     std::set<std::string> names;

@@ -4,7 +4,7 @@
 using namespace quatvk;
 using namespace quatvk::test;
 
-TEST_CASE("mode names are shared and parse back; unknown modes list the known ones", "[math][interp][errors]") {
+TEST_CASE("mode names are shared and parse back, unknown modes list the known ones", "[math][interp][errors]") {
     for (InterpMode m : {InterpMode::lerp, InterpMode::nlerp, InterpMode::slerp, InterpMode::matrix_lerp, InterpMode::matrix_power,
                          InterpMode::euler_lerp})
         CHECK(parse_mode(mode_name(m)) == m);
@@ -100,7 +100,7 @@ TEST_CASE("lerp is raw: no normalization, no shortest path", "[math][interp]") {
     CHECK(norm(m) < 1.0);
 }
 
-TEST_CASE("matrix_power is the matrix twin of slerp; matrix_lerp shrinks", "[math][interp]") {
+TEST_CASE("matrix_power is the matrix twin of slerp, matrix_lerp shrinks", "[math][interp]") {
     Rng rng;
     double twin = 0, ends = 0, shrink_max = 0;
     for (int n = 0; n < 3000; ++n) {

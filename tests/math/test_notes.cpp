@@ -192,7 +192,7 @@ TEST_CASE("notes: (q1 q2) q3 = q1 (q2 q3), and quaternion composition = matrix c
     check_error("matrix_from_quat(q1 q2) vs R1 R2, double, 2000 pairs", compose_err, 3e-15);  // measured 1.4e-15
 }
 
-TEST_CASE("notes: 0.5 I + 0.5 Rot(z,90) is no rotation; the matrix power at 0.5 is Rot(z,45)", "[math][notes][interp]") {
+TEST_CASE("notes: 0.5 I + 0.5 Rot(z,90) is no rotation, the matrix power at 0.5 is Rot(z,45)", "[math][notes][interp]") {
     const Mat3<double> i(1.0), rz90 = rotation_z(kPi / 2);
     const Mat3<double> half = matrix_lerp(i, rz90, 0.5);
     CHECK(max_abs_diff(half, rows({0.5, -0.5, 0, 0.5, 0.5, 0, 0, 0, 1})) <= 1e-16);

@@ -195,7 +195,7 @@ TEST_CASE("cli interp: every mode at one t", "[cli][math]") {
     CHECK(j["result"].size() == 4);
 }
 
-TEST_CASE("cli interp --steps: N+1 rows with the angle travelled; slerp even, lerp not", "[cli][math]") {
+TEST_CASE("cli interp --steps: N+1 rows with the angle travelled, slerp even, lerp not", "[cli][math]") {
     const std::vector<std::string> q = {"--", "0", "0", "0", "1", "0", "0.8660254", "0", "0.5"};  // identity → Rot(y,120°)
     auto run = [&](const std::string& mode) {
         std::vector<std::string> a = {"interp", "--mode", mode, "--steps", "4", "--degrees"};
