@@ -32,6 +32,7 @@ std::string RotationDefect::describe() const {
 
 template <class T> RotationCheck check_rotation(const Mat3<T>& m, T tol) {
     using K = RotationDefect::Kind;
+    if (!(tol >= T(0)) || !std::isfinite(tol)) throw InvalidInput("rotation check tolerance must be a finite number >= 0");
     RotationCheck out;
     if (!detail::finite_mat(m)) {
         out.defects.push_back({K::not_finite});

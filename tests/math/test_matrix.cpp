@@ -68,6 +68,8 @@ TEST_CASE("check_rotation accepts rotations and names each failed property", "[m
     REQUIRE(c.defects.size() == 1);
     CHECK(c.defects[0].kind == K::not_finite);
     CHECK(check_rotation(-r, 1e-6).defects.back().kind == K::mirror);  // −R: det −1
+    CHECK_THROWS_AS(check_rotation(r, -1.0), InvalidInput);
+    CHECK_THROWS_AS(check_rotation(r, std::nan("")), InvalidInput);
 }
 
 TEST_CASE("project_to_rotation finds the polar factor and reports bad inputs", "[math][matrix][errors]") {
