@@ -1,0 +1,121 @@
+// quatvk devices and quatvk batch, run as a process (tests/tools/run_cli.hpp).
+#include "tools/run_cli.hpp"
+
+#include <quatvk/engine.hpp>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+using quatvk::clitest::run_cli;
+
+namespace {
+bool no_device() {
+    try {
+        return quatvk::list_devices().empty();
+    } catch (const quatvk::Error&) {
+        return true;
+    }
+}
+}  // namespace
+
+#define REQUIRE_GPU_OR_SKIP()                                                          \
+    do {                                                                                \
+        if (no_device()) {                                                              \
+            WARN("SKIPPED: no Vulkan device (install mesa-vulkan-drivers for lavapipe)"); \
+            return;                                                                     \
+        }                                                                               \
+    } while (0)
+
+TEST_CASE("cli devices lists the Vulkan devices with their limits", "[cli][gpu]") {
+    REQUIRE_GPU_OR_SKIP();
+    auto r = run_cli({"devices"});
+    CHECK(r.exit_code == 0);
+    CHECK(r.out.find("max storage buffer range") != std::string::npos);
+    auto j = run_cli({"devices", "--json"});
+    REQUIRE(j.exit_code == 0);
+    auto a = nlohmann::json::parse(j.out);
+    REQUIRE(a.is_array());
+    REQUIRE_FALSE(a.empty());
+    CHECK(a[0].contains("name"));
+    CHECK(a[0]["max_workgroup_count"][0].get<unsigned>() >= 65535u);
+}
+
+TEST_CASE("cli batch --json --verify: every op within tolerance on the GPU", "[cli][gpu]") {
+    REQUIRE_GPU_OR_SKIP();
+    for (std::string op : {"interpolate", "compose", "rotate", "to-matrix", "normalize"}) {
+        auto r = run_cli({"batch", "--op", op, "--n", "20001", "--random-seed", "7", "--verify", "--json"},
+                         {"QUATVK_VALIDATION=1"});
+        INFO(op << ": " << r.out << r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.err.empty());  // no validation message
+        auto j = nlohmann::json::parse(r.out);
+        CHECK(j["op"] == op);
+        CHECK(j["n"] == 20001);
+        CHECK(j["device"] == "gpu");
+        for (const char* key : {"elements_per_second", "dispatch_elements_per_second", "max_angle_vs_cpu",
+                                "max_angle_vs_f64", "p999_angle_vs_f64"})
+            CHECK(j[key].is_number());
+        CHECK(j["within_tolerance"] == true);
+        CHECK(j["max_angle_vs_f64"].get<double>() <= j["tolerance"].get<double>());
+    }
+}
+
+TEST_CASE("cli batch: every interpolation mode, and the CPU device", "[cli][gpu]") {
+    REQUIRE_GPU_OR_SKIP();
+    for (std::string mode : {"lerp", "nlerp", "slerp", "slerp-fast", "slerp-trig", "matrix-power"}) {
+        auto r = run_cli({"batch", "--op", "interpolate", "--mode", mode, "--n", "5000", "--verify", "--json"});
+        INFO(mode << ": " << r.out << r.err);
+        REQUIRE(r.exit_code == 0);
+        auto j = nlohmann::json::parse(r.out);
+        CHECK(j["mode"] == mode);
+        CHECK(j["within_tolerance"] == true);
+    }
+    auto cpu = run_cli({"batch", "--op", "interpolate", "--n", "5000", "--device", "cpu", "--verify", "--json"});
+    REQUIRE(cpu.exit_code == 0);
+    auto j = nlohmann::json::parse(cpu.out);
+    CHECK(j["device"] == "cpu");
+    CHECK(j["max_angle_vs_cpu"].get<double>() == 0.0);
+
+    auto text = run_cli({"batch", "--op", "compose", "--n", "1000", "--verify"});
+    CHECK(text.exit_code == 0);
+    CHECK(text.out.find("M elements/s") != std::string::npos);
+    CHECK(text.out.find("within") != std::string::npos);
+
+    auto zero = run_cli({"batch", "--op", "rotate", "--n", "0", "--json"});
+    CHECK(zero.exit_code == 0);
+    CHECK(nlohmann::json::parse(zero.out)["n"] == 0);
+}
+
+TEST_CASE("cli batch: bad input is one line on stderr and exit 2", "[cli][gpu]") {
+    struct Case {
+        std::vector<std::string> args;
+        const char* message;
+    } cases[] = {
+        {{"batch", "--op", "spin", "--n", "3"}, "unknown batch operation"},
+        {{"batch", "--op", "interpolate", "--mode", "cubic", "--n", "3"}, "unknown GPU interpolation mode"},
+        {{"batch", "--op", "compose", "--mode", "slerp", "--n", "3"}, "--mode applies to --op interpolate only"},
+        {{"batch", "--op", "compose", "--n", "-5"}, "--n must be 0 or more"},
+        {{"batch", "--op", "compose", "--n", "3", "--device", "tpu"}, "--device must be gpu or cpu"},
+        {{"batch", "--op", "compose"}, "--n"},
+    };
+    for (const auto& c : cases) {
+        auto r = run_cli(c.args);
+        INFO(r.err);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err_lines() == 1);
+        CHECK(r.err.find(c.message) != std::string::npos);
+    }
+}
+
+TEST_CASE("cli batch: a missing device is exit 2 with the reason", "[cli][gpu]") {
+    // A device name that matches nothing: the same path as a machine without a driver.
+    auto r = run_cli({"batch", "--op", "compose", "--n", "10"}, {"QUATVK_DEVICE=no-such-gpu"});
+    CHECK(r.exit_code == 2);
+    CHECK(r.err_lines() == 1);
+    CHECK(r.err.find("no Vulkan device") != std::string::npos);
+    // No driver at all: point the loader at an empty ICD list.
+    auto none = run_cli({"devices"}, {"VK_ICD_FILENAMES=/nonexistent.json", "VK_DRIVER_FILES=/nonexistent.json"});
+    CHECK(none.exit_code == 2);
+    CHECK(none.err_lines() == 1);
+    CHECK(none.err.find("mesa-vulkan-drivers") != std::string::npos);
+}
