@@ -68,8 +68,8 @@ TEST_CASE("quat_from_matrix is stable near 180 degrees, where the trace method f
         const Mat3<float> mf = mcast<float>(axis_rotation_matrix(u, theta));
         worst_f = std::max(worst_f, angle_err(quat_from_matrix(mf), quat_from_matrix(Mat3<double>(mf))));
     }
-    check_error("quat_from_matrix near pi (rad), double, 10000 samples", worst_d, 1e-15);
-    check_error("quat_from_matrix near pi float vs double on the same matrix (rad)", worst_f, 8e-7);
+    check_error("quat_from_matrix near pi (rad), double, 10000 samples", worst_d, 2e-15);  // measured 9.4e-16
+    check_error("quat_from_matrix near pi float vs double on the same matrix (rad)", worst_f, 5e-7);  // measured 2.3e-7
     CHECK_THROWS_AS(quat_from_matrix(Mat3<double>(std::nan(""))), InvalidInput);
 }
 
@@ -90,9 +90,9 @@ TEMPLATE_TEST_CASE("angle-axis round trips and glm::angleAxis / glm::angle / glm
         q_rt = std::max(q_rt, angle_err(quat_from_axis_angle(b.axis, b.angle), Quat<double>(qcast<T>(r))));
         glm_err = std::max(glm_err, quat_diff(q, Quat<double>(glm::angleAxis(theta, u))));
     }
-    check_error(f ? "axis-angle angle recovered, float (rad)" : "axis-angle angle recovered, double (rad)", ang, f ? 8e-7 : 2e-15);
+    check_error(f ? "axis-angle angle recovered, float (rad)" : "axis-angle angle recovered, double (rad)", ang, f ? 5e-7 : 1e-15);  // measured 2.4e-7 / 4.4e-16
     check_error(f ? "axis-angle axis recovered, float" : "axis-angle axis recovered, double", ax, f ? 4e-7 : 1e-15);  // measured 1.2e-7 / 3.3e-16
-    check_error(f ? "quat->axis-angle->quat, float (rad)" : "quat->axis-angle->quat, double (rad)", q_rt, f ? 8e-7 : 2e-15);
+    check_error(f ? "quat->axis-angle->quat, float (rad)" : "quat->axis-angle->quat, double (rad)", q_rt, f ? 6e-7 : 2e-15);  // measured 2.7e-7 / 8.3e-16
     check_error(f ? "quat_from_axis_angle vs glm::angleAxis, float" : "quat_from_axis_angle vs glm::angleAxis, double", glm_err,
                 f ? 2.5e-7 : 1e-15);  // measured 1.2e-7 / 3.3e-16
     const AxisAngle<T> id = axis_angle_from_quat(Quat<T>(T(1), T(0), T(0), T(0)));
@@ -125,10 +125,10 @@ TEST_CASE("exp/log map: accurate as theta -> 0 and near pi", "[math][convert]") 
         const Vec3<float> rf(u * rng.uniform(0, kPi - 1e-3));
         rt_f = std::max(rt_f, max_abs_diff(rotvec_from_quat(quat_from_rotvec(rf)), Vec3<double>(rf)));
     }
-    check_error("exp relative error of vector part, theta in [1e-300,0.1]", small_q, 1e-15);
-    check_error("log(exp(A)) relative error, theta in [1e-300,0.1]", small_rel, 1e-15);
-    check_error("log(exp(A)) |theta| near pi, absolute (rad)", pi_abs, 1e-14);
-    check_error("rotvec float round trip (rad)", rt_f, 1e-6);
+    check_error("exp relative error of vector part, theta in [1e-300,0.1]", small_q, 5e-16);  // measured 2.2e-16
+    check_error("log(exp(A)) relative error, theta in [1e-300,0.1]", small_rel, 8e-16);  // measured 3.5e-16
+    check_error("log(exp(A)) |theta| near pi, absolute (rad)", pi_abs, 3e-15);  // measured 1.3e-15
+    check_error("rotvec float round trip (rad)", rt_f, 1e-6);  // measured 4.8e-7
     CHECK(rotvec_from_quat(Quat<double>(1, 0, 0, 0)) == Vec3<double>(0.0));
     const Quat<double> id = quat_from_rotvec(Vec3<double>(0.0));
     CHECK((id.w == 1.0 && id.x == 0.0 && id.y == 0.0 && id.z == 0.0));
@@ -160,8 +160,8 @@ TEMPLATE_TEST_CASE("composition agrees across representations", "[math][convert]
         eul = std::max(eul, angle_err(quat_from_euler(zyx, euler_from_matrix(zyx, m).angles), ref));
     }
     check_error(f ? "compose via matrices vs quaternions, float (rad)" : "compose via matrices vs quaternions, double (rad)", quat_mat,
-                f ? 1e-6 : 4e-15);
-    check_error(f ? "compose via Rodrigues, float (rad)" : "compose via Rodrigues, double (rad)", aa, f ? 1.5e-6 : 6e-15);
-    check_error(f ? "compose via rotvec exp, float (rad)" : "compose via rotvec exp, double (rad)", rv, f ? 1.5e-6 : 6e-15);
-    check_error(f ? "compose via ZYX Euler, float (rad)" : "compose via ZYX Euler, double (rad)", eul, f ? 3e-6 : 1e-14);
+                f ? 2e-6 : 4e-15);  // measured 8.8e-7 / 1.9e-15
+    check_error(f ? "compose via Rodrigues, float (rad)" : "compose via Rodrigues, double (rad)", aa, f ? 1.2e-6 : 3e-15);  // measured 5.2e-7 / 1.1e-15
+    check_error(f ? "compose via rotvec exp, float (rad)" : "compose via rotvec exp, double (rad)", rv, f ? 1.6e-6 : 3e-15);  // measured 8.2e-7 / 1.4e-15
+    check_error(f ? "compose via ZYX Euler, float (rad)" : "compose via ZYX Euler, double (rad)", eul, f ? 1.5e-6 : 3e-15);  // measured 7.0e-7 / 1.3e-15
 }

@@ -32,10 +32,10 @@ TEMPLATE_TEST_CASE("slerp agrees with glm::slerp and with the double reference",
         speed = std::max(speed, std::abs(angle_between(Quat<double>(a), ref) - double(t) * angle_between(Quat<double>(a), Quat<double>(b))));
         unit = std::max(unit, std::abs(double(norm(s)) - 1));
     }
-    check_error(f ? "slerp vs glm::slerp, float (rad)" : "slerp vs glm::slerp, double (rad)", vs_glm, f ? 1e-6 : 4e-15);
-    check_error(f ? "slerp float vs double on the same inputs (rad)" : "slerp double vs itself", vs_double, f ? 8e-7 : 0.0);
-    check_error("slerp (double) angle travelled vs t*angle (rad)", speed, 1e-14);
-    check_error(f ? "| |slerp| - 1 |, float" : "| |slerp| - 1 |, double", unit, f ? 2.4e-7 : 4.5e-16);
+    check_error(f ? "slerp vs glm::slerp, float (rad)" : "slerp vs glm::slerp, double (rad)", vs_glm, f ? 1e-6 : 2e-15);  // measured 4.1e-7 / 9.4e-16
+    check_error(f ? "slerp float vs double on the same inputs (rad)" : "slerp double vs itself", vs_double, f ? 8e-7 : 0.0);  // measured 3.5e-7
+    check_error("slerp (double) angle travelled vs t*angle (rad)", speed, 3e-15);  // measured 1.3e-15
+    check_error(f ? "| |slerp| - 1 |, float" : "| |slerp| - 1 |, double", unit, f ? 2.4e-7 : 4.5e-16);  // measured 1.8e-7 / 3.3e-16 (3 and 1.5 ulp)
 }
 
 TEMPLATE_TEST_CASE("slerp: endpoints, near-parallel fallback, nearly opposite inputs, extrapolation", "[math][interp]", float, double) {
@@ -63,11 +63,11 @@ TEMPLATE_TEST_CASE("slerp: endpoints, near-parallel fallback, nearly opposite in
             extra = std::max(extra, std::abs(angle_between(Quat<double>(a), Quat<double>(slerp(a, b, T(-0.5)))) - 0.5 * full));
         }
     }
-    check_error(f ? "slerp endpoints, float (rad)" : "slerp endpoints, double (rad)", ends, f ? 5e-7 : 2e-15);
-    check_error(f ? "slerp near-parallel vs double, float (rad)" : "slerp near-parallel, double (rad)", tiny, f ? 4e-7 : 0.0);
+    check_error(f ? "slerp endpoints, float (rad)" : "slerp endpoints, double (rad)", ends, f ? 2e-7 : 2e-15);  // measured 7.9e-8 / 7.1e-16
+    check_error(f ? "slerp near-parallel vs double, float (rad)" : "slerp near-parallel, double (rad)", tiny, f ? 3e-7 : 0.0);  // measured 1.4e-7 / 0
     check_error(f ? "slerp nearly-opposite 4-vectors, float (rad)" : "slerp nearly-opposite 4-vectors, double (rad)", far,
-                f ? 4e-7 : 1e-15);
-    check_error(f ? "slerp extrapolation, float (rad)" : "slerp extrapolation, double (rad)", extra, f ? 1e-6 : 4e-15);
+                f ? 3e-7 : 0.0);  // measured 1.4e-7 / 0 (−c is flipped back to c exactly)
+    check_error(f ? "slerp extrapolation, float (rad)" : "slerp extrapolation, double (rad)", extra, f ? 4e-7 : 2e-15);  // measured 1.9e-7 / 6.7e-16
     CHECK_THROWS_AS(slerp(Quat<T>(T(0), T(0), T(0), T(0)), Quat<T>(T(1), T(0), T(0), T(0)), T(0.5)), InvalidInput);
     CHECK_THROWS_AS(slerp(Quat<T>(T(1), T(0), T(0), T(0)), Quat<T>(T(1), T(0), T(0), T(0)), T(NAN)), InvalidInput);
     CHECK_THROWS_AS(nlerp(Quat<T>(T(1), T(0), T(0), T(0)), Quat<T>(T(NAN), T(0), T(0), T(0)), T(0.5)), InvalidInput);
@@ -85,8 +85,8 @@ TEST_CASE("nlerp is unit length, on the shortest path, and close to slerp", "[ma
         // Worked bound: nlerp's angle error is below 2Ω − 2·atan(tan Ω ·...) ≤ 0.14 rad for arcs Ω ≤ π/2 (rotation ≤ π).
         bound = std::max(bound, angle_between(q, slerp(a, b, t)));
     }
-    check_error("| |nlerp| - 1 |, double", unit, 4.5e-16);
-    check_error("nlerp vs slerp at t=0.5 (rad), double", mid, 1e-15);
+    check_error("| |nlerp| - 1 |, double", unit, 4.5e-16);  // measured 3.3e-16
+    check_error("nlerp vs slerp at t=0.5 (rad), double", mid, 2e-15);  // measured 7.7e-16
     CHECK(bound < 0.15);
 }
 
@@ -113,8 +113,8 @@ TEST_CASE("matrix_power is the matrix twin of slerp, matrix_lerp shrinks", "[mat
         const double det = glm::determinant(matrix_lerp(ra, rb, 0.5));
         shrink_max = std::max(shrink_max, det);
     }
-    check_error("matrix_power vs slerp (rad), double, t in [-0.5,1.5]", twin, 1e-14);
-    check_error("matrix_power endpoints, double", ends, 1e-14);
+    check_error("matrix_power vs slerp (rad), double, t in [-0.5,1.5]", twin, 5e-15);  // measured 2.1e-15
+    check_error("matrix_power endpoints, double", ends, 4e-15);  // measured 1.8e-15
     CHECK(shrink_max < 1.0);
     // Stable next to θ = π: half of Rot(z, π − 1e-9) is Rot(z, (π − 1e-9)/2).
     const Mat3<double> p = matrix_power(Mat3<double>(1.0), rotation_z(kPi - 1e-9), 0.5);

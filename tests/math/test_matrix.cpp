@@ -35,8 +35,8 @@ TEST_CASE("check_rotation accepts rotations and names each failed property", "[m
         vd = std::max(vd, violation(matrix_from_quat(q)));
         vf = std::max(vf, violation(Mat3<double>(matrix_from_quat(qcast<float>(q)))));
     }
-    check_error("SO(3) constraint violation of matrix_from_quat, double", vd, 4e-15);
-    check_error("SO(3) constraint violation of matrix_from_quat, float", vf, 2e-6);
+    check_error("SO(3) constraint violation of matrix_from_quat, double", vd, 4e-15);  // measured 2.4e-15
+    check_error("SO(3) constraint violation of matrix_from_quat, float", vf, 2e-6);  // measured 1.2e-6
     const Mat3<double> r = matrix_from_quat(rng.rotation());
     Mat3<double> m = r;
     m[1] *= 1.01;  // column 1 longer
@@ -90,9 +90,9 @@ TEST_CASE("project_to_rotation finds the polar factor and reports bad inputs", "
         ortho_d = std::max(ortho_d, max_abs_diff(glm::transpose(p) * p, Mat3<double>(1.0)));
         worst_f = std::max(worst_f, max_abs_diff(project_to_rotation(mcast<float>(m)), project_to_rotation(Mat3<double>(mcast<float>(m)))));
     }
-    check_error("project_to_rotation(R0 S) vs R0, double, 1000 samples", worst_d, 1e-14);
-    check_error("|PtP - I| after projection, double", ortho_d, 1e-15);
-    check_error("project_to_rotation float vs double on the same input", worst_f, 1.2e-7);
+    check_error("project_to_rotation(R0 S) vs R0, double, 1000 samples", worst_d, 3e-15);  // measured 1.1e-15
+    check_error("|PtP - I| after projection, double", ortho_d, 1e-15);  // measured 4.4e-16
+    check_error("project_to_rotation float vs double on the same input", worst_f, 1.2e-7);  // measured 3.0e-8 (rounding the double result: <= 0.5 ulp)
     // A uniformly scaled rotation projects onto itself.
     const Mat3<double> r = matrix_from_quat(rng.rotation());
     CHECK(max_abs_diff(project_to_rotation(3.0 * r), r) <= 1e-15);
@@ -147,8 +147,8 @@ TEST_CASE("rigid transforms: compose, inverse, apply, to_mat4", "[math][matrix]"
         mat4 = std::max(mat4, max_abs_diff(Vec3<double>(m * glm::dvec4(p, 1.0)), apply(compose(a, b), p)));
         mat4 = std::max(mat4, max_abs_diff(Vec3<double>(glm::inverse(to_mat4(a)) * glm::dvec4(p, 1.0)), apply(inverse(a), p)));
     }
-    check_error("compose vs apply twice (|T|<=5, |p|<=3), double", comp, 1e-14);
-    check_error("inverse(a)(a(p)) vs p, double", inv, 1e-14);
+    check_error("compose vs apply twice (|T|<=5, |p|<=3), double", comp, 8e-15);  // measured 3.6e-15
+    check_error("inverse(a)(a(p)) vs p, double", inv, 1.2e-14);  // measured 5.8e-15
     check_error("to_mat4 with glm mat4 product/inverse, double", mat4, 3e-14);  // measured 1.4e-14
     const Mat4<double> m = to_mat4(RigidTransform<double>{rotation_z(0.5), Vec3<double>(1, 2, 3)});
     CHECK(m[3][0] == 1.0);

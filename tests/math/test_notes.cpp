@@ -144,8 +144,8 @@ TEST_CASE("notes: Rot(K,theta) = (cos theta/2, sin theta/2 * K/|K|)", "[math][no
         const Quat<double> g = glm::angleAxis(theta, u);
         for (int i = 0; i < 4; ++i) worst_glm = std::max(worst_glm, std::abs(q[i] - g[i]));
     }
-    check_error("Rot(K,theta) vs hand formula, double, 1000 samples", worst, 1e-15);
-    check_error("Rot(K,theta) vs glm::angleAxis, double, 1000 samples", worst_glm, 1e-15);
+    check_error("Rot(K,theta) vs hand formula, double, 1000 samples", worst, 5e-16);  // measured 2.2e-16
+    check_error("Rot(K,theta) vs glm::angleAxis, double, 1000 samples", worst_glm, 5e-16);  // measured 2.2e-16
 }
 
 TEST_CASE("notes: i*j = k, j*i = -k and the whole multiplication table", "[math][notes][quat]") {
@@ -175,7 +175,7 @@ TEST_CASE("notes: i*j = k, j*i = -k and the whole multiplication table", "[math]
         const Quat<double> notes(a.w * b.w - glm::dot(v1, v2), v.x, v.y, v.z), h = hamilton(a, b), g = a * b;
         for (int c = 0; c < 4; ++c) worst = std::max({worst, std::abs(h[c] - notes[c]), std::abs(h[c] - g[c])});
     }
-    check_error("hamilton vs (s,v) formula and glm operator*, 1000 samples", worst, 1e-15);
+    check_error("hamilton vs (s,v) formula and glm operator*, 1000 samples", worst, 1e-15);  // measured 4.4e-16
 }
 
 TEST_CASE("notes: (q1 q2) q3 = q1 (q2 q3), and quaternion composition = matrix composition", "[math][notes][quat]") {
@@ -188,7 +188,7 @@ TEST_CASE("notes: (q1 q2) q3 = q1 (q2 q3), and quaternion composition = matrix c
         compose_err = std::max(compose_err, max_abs_diff(matrix_from_quat(hamilton(q1, q2)),
                                                          matrix_from_quat(q1) * matrix_from_quat(q2)));
     }
-    check_error("associativity (rad), double, 2000 triples", assoc, 1e-14);
+    check_error("associativity (rad), double, 2000 triples", assoc, 2e-15);  // measured 9.8e-16
     check_error("matrix_from_quat(q1 q2) vs R1 R2, double, 2000 pairs", compose_err, 3e-15);  // measured 1.4e-15
 }
 
@@ -220,7 +220,7 @@ TEST_CASE("notes: slerp's steps are evenly spaced in angle, lerp's are not", "[m
         slerp_dev = std::max(slerp_dev, std::abs(angle_between(q1, slerp(q1, q2, t)) - want));
         lerp_dev = std::max(lerp_dev, std::abs(angle_between(q1, lerp(q1, q2, t)) - want));
     }
-    check_error("slerp angle vs t*angle (rad), 10 steps of 150deg", slerp_dev, 1e-14);
+    check_error("slerp angle vs t*angle (rad), 10 steps of 150deg", slerp_dev, 1e-15);  // measured 2.2e-16
     // Worked by hand: lerp's angle is 2·atan2(t sin 75°, 1 − t + t cos 75°); worst at t = 0.2,
     // 0.0775332 rad (4.4°) behind the even spacing.
     CHECK(lerp_dev == Approx(0.0775332).margin(1e-6));

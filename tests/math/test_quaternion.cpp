@@ -45,8 +45,8 @@ TEST_CASE("normalized and inverse: zero or non-finite input is an error, tiny an
         const Quat<double> p = hamilton(q, inverse(q));
         inv = std::max({inv, std::abs(p.w - 1), std::abs(p.x), std::abs(p.y), std::abs(p.z)});
     }
-    check_error("| |normalized(q)| - 1 |, double, 2000 samples", unit, 1e-15);
-    check_error("q * inverse(q) - 1, double, |q| in [1e-3,1e3], 2000 samples", inv, 1e-15);
+    check_error("| |normalized(q)| - 1 |, double, 2000 samples", unit, 5e-16);  // measured 3.3e-16
+    check_error("q * inverse(q) - 1, double, |q| in [1e-3,1e3], 2000 samples", inv, 1e-15);  // measured 4.4e-16
 }
 
 TEST_CASE("rotating a point: sandwich, cross-product form, matrix and GLM agree", "[math][quat]") {
@@ -67,8 +67,8 @@ TEST_CASE("rotating a point: sandwich, cross-product form, matrix and GLM agree"
         f_ref = std::max(f_ref, max_abs_diff(rotate(qf, pf), ref));
     }
     // Points up to length 10: errors are absolute.
-    check_error("rotate vs rotate_sandwich, double, |p|<=10, 5000 samples", d_forms, 1e-14);
-    check_error("rotate vs glm quat*vec3, double", d_glm, 1e-14);
+    check_error("rotate vs rotate_sandwich, double, |p|<=10, 5000 samples", d_forms, 1e-14);  // measured 5.3e-15
+    check_error("rotate vs glm quat*vec3, double", d_glm, 4e-15);  // measured 1.8e-15
     check_error("rotate vs matrix_from_quat*p, double", d_mat, 3e-14);  // measured 1.2e-14
     check_error("rotate vs rotate_sandwich, float", f_forms, 5e-6);  // measured 2.4e-6
     check_error("rotate float vs double reference", f_ref, 5e-6);  // measured 2.8e-6
