@@ -86,7 +86,8 @@ struct RotationCheck {
     std::vector<RotationDefect> defects;
     bool is_rotation() const { return defects.empty(); }
 };
-// Checks the 6 constraints and det = +1 of the notes, each within tol.
+// Checks the 6 constraints and det = +1 of the notes, each within tol (measured in double), and
+// lists every failed one; det < 0 is always a mirror. Throws InvalidInput for tol < 0 or NaN.
 template <class T> RotationCheck check_rotation(const Mat3<T>& m, T tol);
 // Nearest rotation (polar decomposition) of a matrix that is nearly a rotation.
 // Throws InvalidInput if m is singular, a mirror (det ≤ 0) or not finite.
@@ -171,6 +172,7 @@ enum class InterpMode {
     euler_lerp     // component-wise lerp of Euler angles in a given sequence
 };
 std::string_view mode_name(InterpMode mode);
+// Names as printed by mode_name ("matrix-lerp"); the enum spelling ("matrix_lerp") is accepted too.
 // Throws InvalidInput listing the known names.
 InterpMode parse_mode(std::string_view name);
 
