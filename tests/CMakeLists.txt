@@ -18,7 +18,9 @@ function(quatvk_test_part name dir)
     QUATVK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     QUATVK_CLI_PATH="$<TARGET_FILE:quatvk_cli>")
   # Validation layer on for every test (the GPU tests fail on any message it reports).
+  # The prefix lets ctest select a part: ctest -R '^test_gpu:'.
   catch_discover_tests(${name}
+    TEST_PREFIX "${name}: "
     PROPERTIES ENVIRONMENT "QUATVK_VALIDATION=1;MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache"
     TIMEOUT 300)
 endfunction()
