@@ -91,10 +91,9 @@ vec4 slerp(vec4 a, vec4 b, float t) {
     a = normalize(a);
     b = normalize(b);
     float x = dot(a, b);
-    if (x < 0.0) {
-        b = -b;
-        x = -x;
-    }
+    float side = x < 0.0 ? -1.0 : 1.0;  // a select, not a branch
+    b *= side;
+    x *= side;
     if (t < 0.0 || t > 1.0) {
         float k = floor(t);
         int steps = int(clamp(abs(k), 0.0, 1024.0));
@@ -117,8 +116,13 @@ vec4 slerp(vec4 a, vec4 b, float t) {
         t = t - k;
     }
     vec4 h = normalize(a + b);
-    vec4 r = (t <= 0.5) ? slerp_polynomial(a, h, 2.0 * t) : slerp_polynomial(h, b, 2.0 * t - 1.0);
-    return normalize(r);
+    // Choose the half first, then evaluate the polynomial once (both halves would cost twice
+    // on a SIMD device, where both sides of a branch run).
+    bool first_half = t <= 0.5;
+    vec4 p = first_half ? a : h;
+    vec4 q = first_half ? h : b;
+    float s = first_half ? 2.0 * t : 2.0 * t - 1.0;
+    return normalize(slerp_polynomial(p, q, s));
 }
 
 // slerp_trig: the textbook formula with the driver's acos and sin (sin((1−t)θ)a + sin(tθ)b)/sin θ,

@@ -1,0 +1,197 @@
+// Batch slerp on the GPU engine (lavapipe here) against scalar glm::slerp on one thread, plus the
+// other modes, chunk sizes, buffer layouts and elements per invocation. Medians of several runs.
+//
+//   build-gpu/bench_batch [N=4000000] [runs=5]
+//
+// Every GPU figure is a steady-state call (buffers allocated and shaders compiled by a warm-up).
+// "call" = the whole blocking Engine call, copies in and out included; "dispatch" = device
+// timestamps around the dispatches. Ratios are against scalar glm::slerp, one thread.
+#include <quatvk/compare.hpp>
+#include <quatvk/engine.hpp>
+
+#include "gpu/compute.hpp"
+
+#include <quatvk_shaders.hpp>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace quatvk;
+
+namespace {
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : v[v.size() / 2];
+}
+
+double seconds(const std::function<void()>& fn) {
+    auto t0 = std::chrono::steady_clock::now();
+    fn();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Row {
+    std::string name;
+    double call_s = 0, dispatch_s = 0;
+};
+
+double g_baseline_s = 0;
+std::size_t g_n = 0;
+
+void print_header() {
+    std::printf("%-44s %10s %10s %8s %12s %10s\n", "what", "call ms", "M elem/s", "x glm", "dispatch ms", "M elem/s");
+}
+void print(const Row& r) {
+    double rate = g_n / r.call_s / 1e6;
+    std::printf("%-44s %10.2f %10.1f %8.2f", r.name.c_str(), r.call_s * 1e3, rate, g_baseline_s / r.call_s);
+    if (r.dispatch_s > 0)
+        std::printf(" %12.2f %10.1f", r.dispatch_s * 1e3, g_n / r.dispatch_s / 1e6);
+    std::printf("\n");
+    std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::size_t n = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 4000000;
+    const int runs = argc > 2 ? std::atoi(argv[2]) : 5;
+    g_n = n;
+    std::mt19937 rng(1);
+    std::normal_distribution<float> g;
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<glm::quat> a(n), b(n), out(n);
+    std::vector<float> t(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        a[i] = glm::normalize(glm::quat(g(rng), g(rng), g(rng), g(rng)));
+        b[i] = glm::normalize(glm::quat(g(rng), g(rng), g(rng), g(rng)));
+        t[i] = u(rng);
+    }
+    std::printf("N = %zu, %d runs each, medians\n", n, runs);
+
+    // --- CPU baselines, one thread.
+    std::vector<double> times;
+    for (int r = 0; r < runs; ++r)
+        times.push_back(seconds([&] {
+            for (std::size_t i = 0; i < n; ++i) out[i] = glm::slerp(a[i], b[i], t[i]);
+        }));
+    g_baseline_s = median(times);
+    print_header();
+    print({"scalar glm::slerp, 1 thread (baseline)", g_baseline_s, 0});
+    times.clear();
+    for (int r = 0; r < runs; ++r)
+        times.push_back(seconds([&] {
+            for (std::size_t i = 0; i < n; ++i) out[i] = quatvk::slerp(a[i], b[i], t[i]);
+        }));
+    print({"quatvk::slerp<float> (CPU reference), 1 thread", median(times), 0});
+
+    // --- GPU engine, every mode.
+    auto engine_row = [&](Engine& e, const std::string& name, const std::function<void()>& call) {
+        call();  // warm-up: shader compile, buffer allocation and first touch
+        std::vector<double> c, d;
+        for (int r = 0; r < runs; ++r) {
+            call();
+            c.push_back(e.last_timing().call_seconds);
+            d.push_back(e.last_timing().dispatch_seconds);
+        }
+        print({name, median(c), median(d)});
+    };
+    {
+        Engine e;
+        std::printf("device: %s\n", e.device().name.c_str());
+        for (GpuMode m : gpu_modes())
+            engine_row(e, "engine interpolate " + std::string(gpu_mode_name(m)),
+                       [&] { e.interpolate(m, a, b, t, out); });
+        engine_row(e, "engine interpolate slerp, one t", [&] { e.interpolate(GpuMode::slerp, a, b, 0.3f, out); });
+        engine_row(e, "engine compose a⊗b", [&] { e.compose(a, b, out); });
+
+        // Accuracy of the default slerp on this batch.
+        e.interpolate(GpuMode::slerp, a, b, t, out);
+        std::vector<glm::dquat> f64(n), alt(n);
+        reference_interpolate(GpuMode::slerp, a, b, t, f64, alt);
+        CompareReport rep = compare(out, f64, alt);
+        std::printf("engine slerp vs float64 on this batch: %s rad (tolerance %.1g)\n", rep.summary().c_str(),
+                    gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+    }
+    // --- Chunk size (elements per buffer set), 2 in flight.
+    for (std::size_t chunk : {std::size_t(1) << 16, std::size_t(1) << 18, std::size_t(1) << 20,
+                              std::size_t(1) << 21, std::size_t(1) << 22}) {
+        EngineOptions o;
+        o.max_elements_per_chunk = chunk;
+        Engine e(o);
+        engine_row(e, "engine slerp, chunk 2^" + std::to_string(__builtin_ctzll(chunk)),
+                   [&] { e.interpolate(GpuMode::slerp, a, b, t, out); });
+    }
+
+    // --- Layouts and elements per invocation, dispatch only (internal layer, buffers prefilled).
+    // The interleaved layout (48 bytes per element) must fit one 128 MiB binding: up to 2.79M.
+    {
+        const std::size_t n_all = n;
+        const std::size_t n = std::min<std::size_t>(n_all, (std::size_t(1) << 27) / 48);
+        std::printf("layouts at N = %zu (one binding of at most 128 MiB)\n", n);
+        gpu::Context ctx;
+        std::vector<gpu::Buffer> buf;
+        const std::size_t sizes[8] = {16, 16, 4, 16, 16, 16, 16, 48};
+        for (std::size_t s : sizes) {
+            buf.emplace_back(ctx);
+            buf.back().resize(n * s);
+        }
+        std::memcpy(buf[0].data(), a.data(), n * 16);
+        std::memcpy(buf[1].data(), b.data(), n * 16);
+        std::memcpy(buf[2].data(), t.data(), n * 4);
+        auto* ap = buf[4].as<float>();
+        auto* bp = buf[5].as<float>();
+        struct Pair {
+            float a[4], b[4], t, pad[3];
+        };
+        auto* il = buf[7].as<Pair>();
+        for (std::size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 4; ++c) {
+                ap[c * n + i] = a[i][c];
+                bp[c * n + i] = b[i][c];
+                il[i].a[c] = a[i][c];
+                il[i].b[c] = b[i][c];
+                il[i].t = t[i];
+            }
+        std::memset(buf[3].data(), 0, n * 16);
+        std::memset(buf[6].data(), 0, n * 16);
+        gpu::Commands cmd(ctx);
+        const char* names[3] = {"vec4 per quaternion", "float array per component", "interleaved {a,b,t}"};
+        for (std::uint32_t layout = 0; layout < 3; ++layout)
+            for (std::uint32_t per : {1u, 2u, 4u}) {
+                gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_bench_layouts, quatvk_spv_bench_layouts_words),
+                                          {8, 32, {layout, per}});
+                struct {
+                    std::uint32_t base, count, flags, unused;
+                    float p[4];
+                } push{0, static_cast<std::uint32_t>(n), 0, 0, {0, 0, 0, 0}};
+                const std::size_t lanes = (n + per - 1) / per;
+                std::vector<double> d;
+                for (int r = 0; r <= runs; ++r) {
+                    cmd.begin();
+                    cmd.dispatch(pipe,
+                                 {buf[0].range(0, n * 16), buf[1].range(0, n * 16), buf[2].range(0, n * 4),
+                                  buf[3].range(0, n * 16), buf[4].range(0, n * 16), buf[5].range(0, n * 16),
+                                  buf[6].range(0, n * 16), buf[7].range(0, n * 48)},
+                                 &push, sizeof push, gpu::group_count(lanes, 64));
+                    cmd.download(buf[layout == 1 ? 6 : 3]);
+                    cmd.run();
+                    if (r > 0) d.push_back(cmd.device_seconds());  // run 0 compiles the shader
+                }
+                double s = median(d);
+                std::printf("%-44s %10s %10s %8.2f %12.2f %10.1f\n",
+                            ("dispatch slerp, " + std::string(names[layout]) + ", " + std::to_string(per) + "/inv").c_str(),
+                            "-", "-", (n / s) / (n_all / g_baseline_s), s * 1e3, n / s / 1e6);
+            }
+    }
+    return 0;
+}
