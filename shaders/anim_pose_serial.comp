@@ -10,6 +10,10 @@ void main() {
     uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * 8u;
     if (i >= pc.instance_count) return;
     uvec4 inst = instances[i];
-    uint count = skeletons[2u * inst.x].y;
-    for (uint j = 0u; j < count; ++j) pose_joint(inst, j);
+    // What does not change from joint to joint, loaded once.
+    uvec4 s0 = skeletons[2u * inst.x];
+    uint bind = skeletons[2u * inst.x + 1u].x;
+    uvec4 c = clips[2u * inst.y];
+    float t = uintBitsToFloat(inst.z);
+    for (uint j = 0u; j < s0.y; ++j) pose_joint_of(inst, s0, bind, c, t, j);
 }

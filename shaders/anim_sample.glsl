@@ -17,7 +17,8 @@ layout(std430, binding = 1) readonly buffer Joints { Joint joints[]; };
 layout(std430, binding = 2) readonly buffer Binds { vec4 binds[]; };
 // Per skeleton at its offset: depth + 1 level starts, then the joints ordered by level.
 layout(std430, binding = 3) readonly buffer Levels { uint levels[]; };
-// Per clip: (first track descriptor, joints in its track table, 0, 0).
+// Per clip, two uvec4: (first track descriptor, joints in its track table, 0, 0) and, for a grid
+// clip, (first key time, key count, first value, first grid_joints entry); see anim_pose_grid.comp.
 layout(std430, binding = 4) readonly buffer Clips { uvec4 clips[]; };
 // Track table: three descriptors per joint (rotation, translation, scale):
 // (first time in Times, first value in Values, key count | flags << 24, bits of 1/key interval).
@@ -35,6 +36,9 @@ layout(std430, binding = 8) readonly buffer Instances { uvec4 instances[]; };
 layout(std430, binding = 9) writeonly buffer LocalOut { vec4 local_out[]; };
 layout(std430, binding = 10) coherent buffer ModelOut { vec4 model_out[]; };
 layout(std430, binding = 11) writeonly buffer SkinOut { vec4 skin_out[]; };
+// Grid clips (every track LINEAR on one shared key-time array): per joint of the clip's table,
+// which paths it animates (bit 0 rotation, 1 translation, 2 scale). See anim_pose_grid.comp.
+layout(std430, binding = 12) readonly buffer GridJoints { uint grid_joints[]; };
 
 layout(push_constant) uniform Push {
     uint instance_count;
@@ -42,6 +46,12 @@ layout(push_constant) uniform Push {
     uint level;      // anim_pose_level only: the depth level this dispatch poses
     uint flags;      // WRITE_LOCAL
 } pc;
+
+// A shader may define ANIM_HAS_BIND as a specialization constant (false: no skeleton of the
+// uploaded set has inverse binds, and the skinning code is compiled out).
+#ifndef ANIM_HAS_BIND
+#define ANIM_HAS_BIND true
+#endif
 
 const uint NO_BIND = 0xffffffffu;
 const uint WRITE_LOCAL = 1u;
@@ -129,15 +139,55 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     return rotation ? anim_normalize_or_identity(p) : p;
 }
 
+// model rows = parent model · [R·S | T] (the parent, at output joint out0 + parent, is posed
+// already), skinning rows = model · inverse bind; written at output joint o.
+// model rows = parent rows · [R·S | T] (parent rows: p0..p2, or none for a root), skinning rows
+// = model · inverse bind; written at output joint o. Returns the model rows in m0..m2.
+void compose_store_rows(uint o, bool has_parent, vec4 p0, vec4 p1, vec4 p2, uint bind, uint j, vec4 r, vec4 tr,
+                        vec4 sc, out vec4 m0, out vec4 m1, out vec4 m2) {
+    // [R·S | T] from a unit quaternion: as to_mat3x4(Transform) in src/anim/animation.cpp.
+    float xx = r.x * r.x, yy = r.y * r.y, zz = r.z * r.z;
+    float xy = r.x * r.y, xz = r.x * r.z, yz = r.y * r.z;
+    float wx = r.w * r.x, wy = r.w * r.y, wz = r.w * r.z;
+    m0 = vec4((1.0 - 2.0 * (yy + zz)) * sc.x, 2.0 * (xy - wz) * sc.y, 2.0 * (xz + wy) * sc.z, tr.x);
+    m1 = vec4(2.0 * (xy + wz) * sc.x, (1.0 - 2.0 * (xx + zz)) * sc.y, 2.0 * (yz - wx) * sc.z, tr.y);
+    m2 = vec4(2.0 * (xz - wy) * sc.x, 2.0 * (yz + wx) * sc.y, (1.0 - 2.0 * (xx + yy)) * sc.z, tr.z);
+    if (has_parent) {
+        // Row r of P·L = P_r0·L_0 + P_r1·L_1 + P_r2·L_2 + (0,0,0,P_r3), as multiply() on the CPU.
+        vec4 n0 = p0.x * m0 + p0.y * m1 + p0.z * m2 + vec4(0.0, 0.0, 0.0, p0.w);
+        vec4 n1 = p1.x * m0 + p1.y * m1 + p1.z * m2 + vec4(0.0, 0.0, 0.0, p1.w);
+        vec4 n2 = p2.x * m0 + p2.y * m1 + p2.z * m2 + vec4(0.0, 0.0, 0.0, p2.w);
+        m0 = n0; m1 = n1; m2 = n2;
+    }
+    model_out[3u * o] = m0;
+    model_out[3u * o + 1u] = m1;
+    model_out[3u * o + 2u] = m2;
+    if (ANIM_HAS_BIND && bind != NO_BIND) {
+        uint b = 3u * (bind + j);
+        vec4 b0 = binds[b], b1 = binds[b + 1u], b2 = binds[b + 2u];
+        skin_out[3u * o] = m0.x * b0 + m0.y * b1 + m0.z * b2 + vec4(0.0, 0.0, 0.0, m0.w);
+        skin_out[3u * o + 1u] = m1.x * b0 + m1.y * b1 + m1.z * b2 + vec4(0.0, 0.0, 0.0, m1.w);
+        skin_out[3u * o + 2u] = m2.x * b0 + m2.y * b1 + m2.z * b2 + vec4(0.0, 0.0, 0.0, m2.w);
+    }
+}
+
+// The same, with the parent's rows read from the model output (posed already).
+void compose_and_store(uint out0, uint o, int parent, uint bind, uint j, vec4 r, vec4 tr, vec4 sc) {
+    vec4 p0 = vec4(0.0), p1 = vec4(0.0), p2 = vec4(0.0);
+    if (parent >= 0) {
+        uint po = 3u * (out0 + uint(parent));
+        p0 = model_out[po]; p1 = model_out[po + 1u]; p2 = model_out[po + 2u];
+    }
+    vec4 m0, m1, m2;
+    compose_store_rows(o, parent >= 0, p0, p1, p2, bind, j, r, tr, sc, m0, m1, m2);
+}
+
 // Pose joint j of instance `inst` (its parent must be posed already): local transform, model
 // rows = parent model · [R·S | T], skinning rows = model · inverse bind.
-void pose_joint(uvec4 inst, uint j) {
-    uvec4 s0 = skeletons[2u * inst.x];
-    uint bind = skeletons[2u * inst.x + 1u].x;
+// s0 = skeletons[2·skeleton], bind = skeletons[2·skeleton + 1].x, c = clips[2·clip], t = clip time.
+void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     Joint jd = joints[s0.x + j];
     vec4 r = jd.rotation, tr = jd.translation, sc = jd.scale;
-    uvec4 c = clips[inst.y];
-    float t = uintBitsToFloat(inst.z);
     if (j < c.y) {
         uint d = c.x + 3u * j;
         uvec4 rt = tracks[d], tt = tracks[d + 1u], st = tracks[d + 2u];
@@ -151,31 +201,10 @@ void pose_joint(uvec4 inst, uint j) {
         local_out[3u * o + 1u] = tr;
         local_out[3u * o + 2u] = sc;
     }
-    // [R·S | T] from a unit quaternion: as to_mat3x4(Transform) in src/anim/animation.cpp.
-    float xx = r.x * r.x, yy = r.y * r.y, zz = r.z * r.z;
-    float xy = r.x * r.y, xz = r.x * r.z, yz = r.y * r.z;
-    float wx = r.w * r.x, wy = r.w * r.y, wz = r.w * r.z;
-    vec4 m0 = vec4((1.0 - 2.0 * (yy + zz)) * sc.x, 2.0 * (xy - wz) * sc.y, 2.0 * (xz + wy) * sc.z, tr.x);
-    vec4 m1 = vec4(2.0 * (xy + wz) * sc.x, (1.0 - 2.0 * (xx + zz)) * sc.y, 2.0 * (yz - wx) * sc.z, tr.y);
-    vec4 m2 = vec4(2.0 * (xz - wy) * sc.x, 2.0 * (yz + wx) * sc.y, (1.0 - 2.0 * (xx + yy)) * sc.z, tr.z);
-    int parent = jd.info.x;
-    if (parent >= 0) {
-        // Row r of P·L = P_r0·L_0 + P_r1·L_1 + P_r2·L_2 + (0,0,0,P_r3), as multiply() on the CPU.
-        uint po = 3u * (inst.w + uint(parent));
-        vec4 p0 = model_out[po], p1 = model_out[po + 1u], p2 = model_out[po + 2u];
-        vec4 n0 = p0.x * m0 + p0.y * m1 + p0.z * m2 + vec4(0.0, 0.0, 0.0, p0.w);
-        vec4 n1 = p1.x * m0 + p1.y * m1 + p1.z * m2 + vec4(0.0, 0.0, 0.0, p1.w);
-        vec4 n2 = p2.x * m0 + p2.y * m1 + p2.z * m2 + vec4(0.0, 0.0, 0.0, p2.w);
-        m0 = n0; m1 = n1; m2 = n2;
-    }
-    model_out[3u * o] = m0;
-    model_out[3u * o + 1u] = m1;
-    model_out[3u * o + 2u] = m2;
-    if (bind != NO_BIND) {
-        uint b = 3u * (bind + j);
-        vec4 b0 = binds[b], b1 = binds[b + 1u], b2 = binds[b + 2u];
-        skin_out[3u * o] = m0.x * b0 + m0.y * b1 + m0.z * b2 + vec4(0.0, 0.0, 0.0, m0.w);
-        skin_out[3u * o + 1u] = m1.x * b0 + m1.y * b1 + m1.z * b2 + vec4(0.0, 0.0, 0.0, m1.w);
-        skin_out[3u * o + 2u] = m2.x * b0 + m2.y * b1 + m2.z * b2 + vec4(0.0, 0.0, 0.0, m2.w);
-    }
+    compose_and_store(inst.w, o, jd.info.x, bind, j, r, tr, sc);
+}
+
+void pose_joint(uvec4 inst, uint j) {
+    pose_joint_of(inst, skeletons[2u * inst.x], skeletons[2u * inst.x + 1u].x, clips[2u * inst.y],
+                  uintBitsToFloat(inst.z), j);
 }

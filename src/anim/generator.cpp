@@ -50,8 +50,18 @@ Skeleton generate_skeleton(const GeneratorOptions& o) {
     s.rest_pose.resize(o.joints);
     s.joint_names.resize(o.joints);
     std::vector<glm::dmat4> model(o.joints);
+    s.parents[0] = -1;
+    if (o.shape == TreeShape::random) {
+        for (std::size_t j = 1; j < o.joints; ++j) s.parents[j] = static_cast<int>(rng.below(j));
+    } else {
+        for (std::size_t j = 1; j < o.joints;) {
+            const int attach = static_cast<int>(rng.below(j));
+            const std::size_t length = 1 + rng.below(6);
+            for (std::size_t l = 0; l < length && j < o.joints; ++l, ++j)
+                s.parents[j] = l == 0 ? attach : static_cast<int>(j) - 1;
+        }
+    }
     for (std::size_t j = 0; j < o.joints; ++j) {
-        s.parents[j] = j == 0 ? -1 : static_cast<int>(rng.below(j));
         s.joint_names[j] = "joint" + std::to_string(j);
         Transform& t = s.rest_pose[j];
         if (j > 0) {

@@ -16,13 +16,19 @@
 QUATVK_ANIM_SPIRV(anim_pose_serial)
 QUATVK_ANIM_SPIRV(anim_pose_levels)
 QUATVK_ANIM_SPIRV(anim_pose_level)
+QUATVK_ANIM_SPIRV(anim_pose_grid)
 #undef QUATVK_ANIM_SPIRV
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <map>
+#include <memory>
+#include <cstdio>
+#include <cstdlib>
 
 namespace quatvk::anim {
 
@@ -51,7 +57,7 @@ constexpr std::uint32_t kWriteLocal = 1u;
 constexpr std::uint32_t kUniform = 4u;
 constexpr std::uint32_t kLocalSize = 8;  // local_size_x of the anim_pose_* shaders
 constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
-constexpr std::uint32_t kBuffers = 12;
+constexpr std::uint32_t kBuffers = 13;
 
 struct Push {
     std::uint32_t instance_count, groups_x, level, flags;
@@ -70,11 +76,21 @@ struct SkeletonInfo {
 struct ClipInfo {
     float start = 0, end = 0;
     std::uint32_t min_joints = 0;  // largest animated joint + 1
+    bool grid = false;             // every track LINEAR on one shared key-time array
 };
 
-// One chunk of a batch: instances [first, first + count), output joints [joint0, joint0 + joints).
+// A clip whose tracks are all LINEAR with identical key times takes anim_pose_grid.
+bool is_grid_clip(const Clip& c) {
+    if (c.tracks.empty()) return false;
+    for (const Track& t : c.tracks)
+        if (t.interpolation != Interpolation::linear || t.times != c.tracks.front().times) return false;
+    return true;
+}
+
+// One chunk of a batch: instances [first, first + count), output joints [joint0, joint0 + joints);
+// its first `grid` instance records are grid-clip instances.
 struct Chunk {
-    std::size_t first = 0, count = 0, joint0 = 0, joints = 0;
+    std::size_t first = 0, count = 0, joint0 = 0, joints = 0, grid = 0;
 };
 
 template <class T> void write(gpu::Buffer& b, const std::vector<T>& v) {
@@ -87,7 +103,11 @@ template <class T> void write(gpu::Buffer& b, const std::vector<T>& v) {
 struct AnimationEngine::Impl {
     gpu::Context ctx;
     gpu::ComputePipeline serial, levels, level;
-    gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values;
+    // anim_pose_grid variants by specialization (write_local, has_bind, has_scale), made by
+    // upload() for the set it uploads, kept for later uploads.
+    std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
+    gpu::ComputePipeline* grid = nullptr;
+    gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints;
     gpu::Buffer instances, local, model, skin;
     gpu::Commands cmd;
     AnimationEngineOptions options;
@@ -97,6 +117,7 @@ struct AnimationEngine::Impl {
     bool uploaded = false;
     bool any_bind = false;
     std::vector<std::uint32_t> first_joint;
+    std::vector<float> clip_times;  // per instance, after clamping / wrapping
     std::vector<Chunk> chunks;
     PoseView view;
     SampleTiming timing;
@@ -110,7 +131,7 @@ struct AnimationEngine::Impl {
           level(ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words),
                 {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
           skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clips(ctx), tracks(ctx), times(ctx),
-          values(ctx), instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o) {
+          values(ctx), grid_joints(ctx), instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o) {
         for (gpu::Buffer* b : {&instances, &local, &model, &skin}) b->resize(256);
     }
 
@@ -180,6 +201,7 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     std::vector<glm::uvec4> cl, tr;
     std::vector<float> tm;
     std::vector<glm::vec4> vl;
+    std::vector<std::uint32_t> gj;
     std::vector<ClipInfo> cinfo;
     for (std::size_t c = 0; c < set.clips.size(); ++c) {
         const Clip& clip = set.clips[c];
@@ -219,8 +241,37 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
                 vl.emplace_back(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
             }
         }
-        cl.push_back({first_track, table, 0, 0});
-        cinfo.push_back({checked.start_time, checked.end_time, table});
+        const bool grid_clip = is_grid_clip(checked);
+        glm::uvec4 grid_record(0);
+        std::uint32_t present = 0;
+        if (grid_clip) {
+            // Dense values, key by key, one block of `table` joints per animated path.
+            for (const Track& t : checked.tracks) present |= 1u << static_cast<std::uint32_t>(t.path);
+            const std::uint32_t blocks = static_cast<std::uint32_t>(std::popcount(present));
+            const std::size_t keys = checked.tracks.front().times.size();
+            const std::uint32_t gj0 = static_cast<std::uint32_t>(gj.size());
+            gj.resize(gj.size() + table, 0);
+            const std::size_t v0 = vl.size();
+            vl.resize(v0 + keys * blocks * table, glm::vec4(0));
+            for (const Track& t : checked.tracks) {
+                const std::uint32_t path = static_cast<std::uint32_t>(t.path);
+                const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(present & ((1u << path) - 1u)));
+                gj[gj0 + static_cast<std::uint32_t>(t.joint)] |= 1u << path;
+                const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
+                for (std::size_t k = 0; k < keys; ++k) {
+                    const float* p = t.values.data() + k * comps;
+                    vl[v0 + (k * blocks + block) * table + static_cast<std::size_t>(t.joint)] =
+                        glm::vec4(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
+                }
+            }
+            // The shared key times: the first track's copy.
+            grid_record = glm::uvec4(tr[first_track + 3u * static_cast<std::uint32_t>(checked.tracks.front().joint) +
+                                        static_cast<std::uint32_t>(checked.tracks.front().path)].x,
+                                     static_cast<std::uint32_t>(keys), static_cast<std::uint32_t>(v0), gj0);
+        }
+        cl.push_back({first_track, table, present, 0});
+        cl.push_back(grid_record);
+        cinfo.push_back({checked.start_time, checked.end_time, table, grid_clip});
     }
     if (tm.size() > (1u << 31) || vl.size() * 16 > ctx.limits().maxStorageBufferRange)
         throw InvalidInput("animation set too large for one GPU buffer");
@@ -233,8 +284,24 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     write(tracks, tr);
     write(times, tm);
     write(values, vl);
+    write(grid_joints, gj);
+
+    bool scale_used = false;  // can the grid shader take scale = (1, 1, 1) everywhere?
+    for (const Clip& c : set.clips)
+        for (const Track& t : c.tracks) scale_used = scale_used || t.path == TrackPath::scale;
+    for (const Skeleton& skel : set.skeletons)
+        for (const Transform& t : skel.rest_pose) scale_used = scale_used || t.scale != glm::vec3(1.0f);
+    const std::uint32_t key = (options.write_local ? 1u : 0u) | (bind_seen ? 2u : 0u) | (scale_used ? 4u : 0u);
+    auto& variant = grid_variants[key];
+    if (!variant)
+        variant = std::make_unique<gpu::ComputePipeline>(
+            ctx, gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
+            gpu::PipelineDesc{.buffers = kBuffers,
+                              .push_constant_bytes = sizeof(Push),
+                              .specialization = {key & 1u, (key >> 1) & 1u, (key >> 2) & 1u}});
+    grid = variant.get();
     cmd.begin();
-    for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values})
+    for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints})
         cmd.upload(*b);
     cmd.run();
     skeleton_info = std::move(sinfo);
@@ -250,12 +317,16 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     if (in.empty()) throw InvalidInput("no instances to sample");
     if (cmd.pending()) cmd.wait();
     const std::size_t n = in.size();
-    // Instances that fit one binding (maxStorageBufferRange) form a chunk.
+    const HierarchyScheme scheme = effective();
+    const bool use_grid = scheme == HierarchyScheme::serial;
+    // Instances whose outputs fit one binding (maxStorageBufferRange) form a chunk.
     const std::size_t max_joints_per_chunk = ctx.limits().maxStorageBufferRange / kJointBytes;
-    const std::size_t max_instances_per_chunk = std::size_t(65535) * 65535;
-    if (instances.size() < n * 16) instances.resize(n * 16);
-    if (first_joint.size() < n) first_joint.resize(n);
-    auto* dst = instances.as<glm::uvec4>();
+    const std::size_t max_instances_per_chunk = std::size_t(65535) * 8 * 65535;
+    if (first_joint.size() < n) {
+        first_joint.resize(n);
+        clip_times.resize(n);
+    }
+    // Pass 1: validate, clamp/wrap the times, lay out the outputs and the chunks.
     chunks.clear();
     Chunk chunk;
     std::size_t total = 0;
@@ -293,64 +364,80 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
         }
         if (chunk.joints + s.joints > max_joints_per_chunk || chunk.count == max_instances_per_chunk) {
             chunks.push_back(chunk);
-            chunk = Chunk{i, 0, total, 0};
+            chunk = Chunk{i, 0, total, 0, 0};
         }
-        std::uint32_t bits;
-        std::memcpy(&bits, &t, 4);
-        dst[i] = glm::uvec4(x.skeleton, x.clip, bits, static_cast<std::uint32_t>(chunk.joints));
+        clip_times[i] = t;
         first_joint[i] = static_cast<std::uint32_t>(total);
         chunk.count++;
         chunk.joints += s.joints;
+        if (use_grid && c.grid) chunk.grid++;
         total += s.joints;
     }
     chunks.push_back(chunk);
 
-    const bool write_local = options.write_local;
-    if (model.size() < total * kJointBytes) {
-        model.resize(total * kJointBytes);
-        if (write_local) local.resize(total * kJointBytes);
-        if (any_bind) skin.resize(total * kJointBytes);
+    // Pass 2: the instance records, grid-clip instances first in each chunk.
+    if (instances.size() < n * 16) instances.resize(n * 16);
+    auto* dst = instances.as<glm::uvec4>();
+    for (const Chunk& ch : chunks) {
+        std::size_t g = ch.first, o = ch.first + ch.grid;
+        for (std::size_t i = ch.first; i < ch.first + ch.count; ++i) {
+            const Instance& x = in[i];
+            std::uint32_t bits;
+            std::memcpy(&bits, &clip_times[i], 4);
+            const bool is_grid = use_grid && clip_info[x.clip].grid;
+            dst[is_grid ? g++ : o++] =
+                glm::uvec4(x.skeleton, x.clip, bits, first_joint[i] - static_cast<std::uint32_t>(ch.joint0));
+        }
     }
+
+    const bool write_local = options.write_local;
+    if (model.size() < total * kJointBytes) model.resize(total * kJointBytes);
     if (write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);
     if (any_bind && skin.size() < total * kJointBytes) skin.resize(total * kJointBytes);
 
-    const HierarchyScheme scheme = effective();
     std::size_t dispatches = 0;
     cmd.begin();
     cmd.upload(instances);
+    const std::uint32_t flags = write_local ? kWriteLocal : 0u;
     for (const Chunk& ch : chunks) {
         const std::size_t out0 = ch.joint0 * kJointBytes, out_bytes = ch.joints * kJointBytes;
         auto out_range = [&](const gpu::Buffer& b, bool used) {
             return used ? b.range(out0, out_bytes) : b.range(0, std::min<std::size_t>(b.size(), 256));
         };
-        const gpu::Buffer::Range ranges[] = {
-            skeletons.range(), joints.range(), binds.range(), level_lists.range(), clips.range(),
-            tracks.range(), times.range(), values.range(), instances.range(ch.first * 16, ch.count * 16),
-            out_range(local, write_local), out_range(model, true), out_range(skin, any_bind)};
-        auto dispatch = [&](const gpu::ComputePipeline& p, const Push& push, std::uint32_t gx, std::uint32_t gy,
-                            std::uint32_t gz) {
-            cmd.dispatch(p, {ranges[0], ranges[1], ranges[2], ranges[3], ranges[4], ranges[5], ranges[6],
-                             ranges[7], ranges[8], ranges[9], ranges[10], ranges[11]},
+        // Instances [first, first + count) of the instance buffer, through pipeline p.
+        auto dispatch = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count, std::uint32_t level_,
+                            std::uint32_t gx, std::uint32_t gy, std::uint32_t gz, std::uint32_t groups_x) {
+            const Push push{static_cast<std::uint32_t>(count), groups_x, level_, flags};
+            cmd.dispatch(p,
+                         {skeletons.range(), joints.range(), binds.range(), level_lists.range(), clips.range(),
+                          tracks.range(), times.range(), values.range(), instances.range(first * 16, count * 16),
+                          out_range(local, write_local), out_range(model, true), out_range(skin, any_bind),
+                          grid_joints.range()},
                          &push, sizeof push, gx, gy, gz);
             ++dispatches;
         };
-        const std::uint32_t flags = write_local ? kWriteLocal : 0u;
-        const std::uint32_t count = static_cast<std::uint32_t>(ch.count);
-        if (scheme == HierarchyScheme::serial) {
-            const std::size_t groups = (ch.count + kLocalSize - 1) / kLocalSize;
+        // One invocation per instance, eight per workgroup, rows of at most 65535 workgroups.
+        auto per_instance = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count) {
+            if (count == 0) return;
+            const std::size_t groups = (count + kLocalSize - 1) / kLocalSize;
             const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(groups, 65535));
             const std::uint32_t gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
-            dispatch(serial, {count, gx, 0, flags}, gx, gy, 1);
+            dispatch(p, first, count, 0, gx, gy, 1, gx);
+        };
+        const std::size_t general = ch.first + ch.grid, general_count = ch.count - ch.grid;
+        if (scheme == HierarchyScheme::serial) {
+            per_instance(*grid, ch.first, ch.grid);
+            per_instance(serial, general, general_count);
         } else if (scheme == HierarchyScheme::levels) {
-            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(ch.count, 65535));
-            const std::uint32_t gy = static_cast<std::uint32_t>((ch.count + gx - 1) / gx);
-            dispatch(levels, {count, gx, 0, flags}, gx, gy, 1);
+            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, 65535));
+            const std::uint32_t gy = static_cast<std::uint32_t>((general_count + gx - 1) / gx);
+            dispatch(levels, general, general_count, 0, gx, gy, 1, gx);
         } else {
-            const std::uint32_t gy = static_cast<std::uint32_t>(std::min<std::size_t>(ch.count, 65535));
-            const std::uint32_t gz = static_cast<std::uint32_t>((ch.count + gy - 1) / gy);
+            const std::uint32_t gy = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, 65535));
+            const std::uint32_t gz = static_cast<std::uint32_t>((general_count + gy - 1) / gy);
             for (std::uint32_t d = 0; d < level_width.size(); ++d) {
                 if (d > 0) cmd.barrier();
-                dispatch(level, {count, 0, d, flags}, (level_width[d] + kLocalSize - 1) / kLocalSize, gy, gz);
+                dispatch(level, general, general_count, d, (level_width[d] + kLocalSize - 1) / kLocalSize, gy, gz, 0);
             }
         }
     }

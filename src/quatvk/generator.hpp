@@ -10,18 +10,25 @@
 
 namespace quatvk::anim {
 
+// Shape of a generated joint tree (both parent-before-child):
+//  - limbs: chains of 1–6 joints (a spine, arms, fingers), each chain's first joint attached to a
+//    random earlier joint, numbered depth-first, so most joints directly follow their parent, as
+//    in real rigs (about 70 % here; depth 10–20 for 64 joints);
+//  - random: each joint's parent uniform among the joints before it (a random recursive tree:
+//    depth about e·ln J, shallow, parents rarely adjacent).
+enum class TreeShape { limbs, random };
+
 struct GeneratorOptions {
     std::size_t joints = 64;       // joints of the skeleton (≥ 1)
     float keys_per_second = 30;    // key rate of every track (uniform key times, > 0)
     float duration = 2.0f;         // clip length in seconds; the last key equals the first (loops)
     std::uint32_t seed = 1;
     bool inverse_bind = false;     // add inverse bind matrices (inverse of the rest model pose)
-    // Tree shape: each joint's parent is uniform among the joints before it (a random recursive
-    // tree: depth about e·ln J, 10–14 for 64 joints, like a humanoid rig).
+    TreeShape shape = TreeShape::limbs;
 };
 
-// A tree of options.joints joints rooted at joint 0, rest translations 0.05–0.3 long, small rest
-// rotations, unit scale.
+// A tree of options.joints joints rooted at joint 0 (options.shape), rest translations 0.05–0.3
+// long, small rest rotations, unit scale.
 Skeleton generate_skeleton(const GeneratorOptions& options);
 
 // A looping clip on `skeleton`: every joint gets a LINEAR rotation track (a smooth random motion,

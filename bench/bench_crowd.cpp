@@ -1,0 +1,99 @@
+// Benchmark of the default crowd (1000 instances × 64 joints, 30 keys/s, random times each call):
+// the GPU sampler with each hierarchy scheme, with and without the local-transform output, and
+// the CPU reference. Medians of the whole call (host clock: validation, upload of the instances,
+// one submit, wait), and ratios.
+//
+//   bench_crowd [instances] [joints] [repetitions] [limbs|random]
+#include <quatvk/anim_engine.hpp>
+#include <quatvk/generator.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <sys/resource.h>
+
+using namespace quatvk::anim;
+
+namespace {
+
+// CPU seconds of the whole process (every lavapipe thread): less sensitive to other processes on
+// a shared machine than the wall clock.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+struct Result {
+    double call = 0, device = 0, cpu = 0, fastest = 0;
+};
+
+Result run_gpu(AnimationEngine& e, Crowd& crowd, int reps) {
+    std::vector<double> call, device;
+    double cpu = 0;
+    for (int r = 0; r < reps + 5; ++r) {
+        randomize_times(crowd, static_cast<std::uint32_t>(r));
+        const double c0 = cpu_seconds();
+        e.sample(crowd.instances);
+        if (r < 5) continue;  // warm-up: first dispatches compile the shaders
+        cpu += cpu_seconds() - c0;
+        call.push_back(e.last_timing().call_seconds);
+        device.push_back(e.last_timing().device_seconds);
+    }
+    return {median(call), median(device), cpu / reps, *std::min_element(call.begin(), call.end())};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CrowdOptions co;
+    if (argc > 1) co.instances = std::strtoul(argv[1], nullptr, 10);
+    if (argc > 2) co.character.joints = std::strtoul(argv[2], nullptr, 10);
+    const int reps = argc > 3 ? std::atoi(argv[3]) : 200;
+    if (argc > 4 && std::string(argv[4]) == "random") co.character.shape = TreeShape::random;
+    Crowd crowd = generate_crowd(co);
+    const double joints = static_cast<double>(co.instances * co.character.joints);
+    std::printf("crowd: %zu instances x %zu joints (depth %d), %g keys/s, %zu clips, %d calls per row (medians)\n",
+                co.instances, co.character.joints, crowd.set.skeletons[0].depth(), co.character.keys_per_second,
+                co.clips, reps);
+
+    std::vector<double> cpu_times;
+    for (int r = 0; r < std::max(5, reps / 10); ++r) {
+        randomize_times(crowd, static_cast<std::uint32_t>(r));
+        const auto t0 = std::chrono::steady_clock::now();
+        const PoseBatch p = sample_cpu(crowd.set, crowd.instances);
+        cpu_times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    const double cpu = median(cpu_times);
+    std::printf("%-34s %9.3f ms  %8.1f M joints/s\n", "CPU reference (1 thread, GLM)", cpu * 1e3, joints / cpu / 1e6);
+
+    const char* only = std::getenv("BENCH_ONLY");  // e.g. "serial": one scheme, model only
+    for (bool local : {true, false}) {
+        if (only && local) continue;
+        AnimationEngineOptions o;
+        o.write_local = local;
+        AnimationEngine e(o);
+        e.upload(crowd.set);
+        for (HierarchyScheme s :
+             {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
+            if (only && std::string(only) != hierarchy_scheme_name(s)) continue;
+            e.set_scheme(s);
+            const Result r = run_gpu(e, crowd, reps);
+            const std::string name = "GPU " + std::string(hierarchy_scheme_name(s)) + (local ? " +local" : " model only");
+            std::printf("%-34s %9.3f ms  %8.1f M joints/s  (fastest %.3f ms; device %.3f ms; CPU time %.3f ms; "
+                        "%.1fx CPU ref)\n",
+                        name.c_str(), r.call * 1e3, joints / r.call / 1e6, r.fastest * 1e3, r.device * 1e3,
+                        r.cpu * 1e3, cpu / r.call);
+        }
+    }
+    return 0;
+}
