@@ -218,6 +218,9 @@ void Commands::begin() {
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     check(vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer");
     std::fill(sets_used_.begin(), sets_used_.end(), 0);
+    bound_pipeline_ = nullptr;
+    bound_ranges_.clear();
+    bound_handles_.clear();
     recording_ = true;
     if (queries_) {
         vkCmdResetQueryPool(cmd_, queries_, 0, 2);
@@ -256,53 +259,70 @@ void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<B
                     std::to_string(gz) + " workgroups is over the device limit (split the dispatch)");
     if (gx == 0 || gy == 0 || gz == 0) return;
 
-    if (sets_.size() <= n) {
-        sets_.resize(n + 1);
-        sets_used_.resize(n + 1, 0);
+    // Same pipeline and the same buffer ranges as the last dispatch: keep the bound set.
+    bool same = bound_pipeline_ == &pipeline && bound_ranges_.size() == bindings.size();
+    if (same) {
+        std::size_t k = 0;
+        for (const auto& r : bindings) {
+            const auto& b = bound_ranges_[k];
+            same = same && r.buffer == b.buffer && r.offset == b.offset && r.bytes == b.bytes &&
+                   r.buffer && r.buffer->handle() == bound_handles_[k];
+            ++k;
+        }
     }
-    auto& sets = sets_[n];
-    if (sets_used_[n] == sets.size()) {
-        VkDescriptorSetLayout layout = ctx_.storage_set_layout(n);
-        VkDescriptorSetAllocateInfo ai{};
-        ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-        ai.descriptorPool = ctx_.descriptor_pool();
-        ai.descriptorSetCount = 1;
-        ai.pSetLayouts = &layout;
-        VkDescriptorSet set = VK_NULL_HANDLE;
-        check(vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
-        sets.push_back(set);
-    }
-    VkDescriptorSet set = sets[sets_used_[n]++];
+    if (!same) {
+        if (sets_.size() <= n) {
+            sets_.resize(n + 1);
+            sets_used_.resize(n + 1, 0);
+        }
+        auto& sets = sets_[n];
+        if (sets_used_[n] == sets.size()) {
+            VkDescriptorSetLayout layout = ctx_.storage_set_layout(n);
+            VkDescriptorSetAllocateInfo ai{};
+            ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+            ai.descriptorPool = ctx_.descriptor_pool();
+            ai.descriptorSetCount = 1;
+            ai.pSetLayouts = &layout;
+            VkDescriptorSet set = VK_NULL_HANDLE;
+            check(vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
+            sets.push_back(set);
+        }
+        VkDescriptorSet set = sets[sets_used_[n]++];
 
-    std::vector<VkDescriptorBufferInfo> infos;
-    std::vector<VkWriteDescriptorSet> writes;
-    infos.reserve(n);
-    writes.reserve(n);
-    std::uint32_t i = 0;
-    for (const auto& r : bindings) {
-        if (!r.buffer || r.buffer->handle() == VK_NULL_HANDLE)
-            throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " has no buffer (resize it first)");
-        if (r.bytes > lim.maxStorageBufferRange)
-            throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " covers " +
-                        std::to_string(r.bytes) + " bytes, over maxStorageBufferRange " +
-                        std::to_string(lim.maxStorageBufferRange) + " (split the work into chunks)");
-        if (r.offset + r.bytes > r.buffer->size() || r.offset % lim.minStorageBufferOffsetAlignment)
-            throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is outside "
-                        "its buffer or misaligned");
-        infos.push_back({r.buffer->handle(), r.offset, r.bytes});
-        VkWriteDescriptorSet w{};
-        w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-        w.dstSet = set;
-        w.dstBinding = i;
-        w.descriptorCount = 1;
-        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        w.pBufferInfo = &infos.back();
-        writes.push_back(w);
-        ++i;
+        std::vector<VkDescriptorBufferInfo> infos;
+        std::vector<VkWriteDescriptorSet> writes;
+        infos.reserve(n);
+        writes.reserve(n);
+        std::uint32_t i = 0;
+        for (const auto& r : bindings) {
+            if (!r.buffer || r.buffer->handle() == VK_NULL_HANDLE)
+                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " has no buffer (resize it first)");
+            if (r.bytes > lim.maxStorageBufferRange)
+                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " covers " +
+                            std::to_string(r.bytes) + " bytes, over maxStorageBufferRange " +
+                            std::to_string(lim.maxStorageBufferRange) + " (split the work into chunks)");
+            if (r.offset + r.bytes > r.buffer->size() || r.offset % lim.minStorageBufferOffsetAlignment)
+                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is outside "
+                            "its buffer or misaligned");
+            infos.push_back({r.buffer->handle(), r.offset, r.bytes});
+            VkWriteDescriptorSet w{};
+            w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            w.dstSet = set;
+            w.dstBinding = i;
+            w.descriptorCount = 1;
+            w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w.pBufferInfo = &infos.back();
+            writes.push_back(w);
+            ++i;
+        }
+        vkUpdateDescriptorSets(ctx_.device(), n, writes.data(), 0, nullptr);
+        vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
+        vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0, 1, &set, 0, nullptr);
+        bound_pipeline_ = &pipeline;
+        bound_ranges_.assign(bindings.begin(), bindings.end());
+        bound_handles_.clear();
+        for (const auto& r : bindings) bound_handles_.push_back(r.buffer->handle());
     }
-    vkUpdateDescriptorSets(ctx_.device(), n, writes.data(), 0, nullptr);
-    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
-    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0, 1, &set, 0, nullptr);
     if (push_bytes)
         vkCmdPushConstants(cmd_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
                            static_cast<std::uint32_t>(push_bytes), push);

@@ -164,6 +164,11 @@ private:
     // dispatch with n bindings in a recording uses sets_[n][k].
     std::vector<std::vector<VkDescriptorSet>> sets_;
     std::vector<std::size_t> sets_used_;
+    // What the last dispatch bound: a dispatch with the same pipeline and buffer ranges (the
+    // pieces of one split dispatch) reuses the set and only pushes new constants.
+    const ComputePipeline* bound_pipeline_ = nullptr;
+    std::vector<Buffer::Range> bound_ranges_;
+    std::vector<VkBuffer> bound_handles_;
     bool recording_ = false;
     bool pending_ = false;
     double device_seconds_ = 0;

@@ -79,6 +79,28 @@ TEST_CASE("batching: forced small dispatches and chunks give the same results", 
     watch.check();
 }
 
+TEST_CASE("batching: thousands of dispatches in one chunk reuse one descriptor set", "[gpu][batching]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        const std::size_t n = 200000;
+        auto a = random_quats(n, 651), b = random_quats(n, 652);
+        std::vector<glm::quat> whole(n), split(n);
+        {
+            auto gpu = make_engine();
+            gpu->compose(a, b, whole);
+        }
+        EngineOptions o;
+        o.max_elements_per_dispatch = 64;  // one workgroup per dispatch
+        o.max_elements_per_chunk = 100000;
+        auto gpu = make_engine(o);
+        gpu->compose(a, b, split);
+        CHECK(gpu->last_timing().dispatches == 2 * 1563);  // more than the pool's 1024 sets
+        CHECK(same(whole, split));
+    }
+    watch.check();
+}
+
 TEST_CASE("batching: more than one dispatch's worth with default limits (5M pairs)", "[gpu][batching][large]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
