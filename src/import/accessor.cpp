@@ -13,7 +13,7 @@ static_assert(std::endian::native == std::endian::little, "glTF buffers are litt
 namespace {
 
 // Accessors without a bufferView are materialized (zeros); refuse sizes no animation needs.
-constexpr std::size_t max_zero_filled_elements = std::size_t(1) << 24;
+constexpr std::size_t max_zero_filled_floats = std::size_t(1) << 24;
 
 std::size_t component_size(int type) {
     switch (type) {
@@ -177,9 +177,9 @@ std::vector<float> read_accessor(const Document& doc, int index, const AccessorR
     std::vector<float> out;
     if (a.buffer_view < 0) {
         if (!a.sparse.present) fail(path, where + " has no bufferView and no sparse data");
-        if (a.count > max_zero_filled_elements)
+        if (a.count > max_zero_filled_floats / ncomp)
             fail(path, where + " has count " + std::to_string(a.count) + " without a bufferView (at most " +
-                           std::to_string(max_zero_filled_elements) + ")");
+                           std::to_string(max_zero_filled_floats / ncomp) + ")");
         out.assign(a.count * ncomp, 0.0f);
     } else {
         Span s = locate(doc, a.buffer_view, a.byte_offset, a.count, elem_size, true, where);

@@ -537,3 +537,43 @@ TEST_CASE("malformed files: node hierarchy") {
         require_error(w, "child_twice.gltf", "node 0 lists child 1 twice");
     }
 }
+
+TEST_CASE("malformed files: sparse accessors") {
+    auto sparse_file = [](std::vector<std::uint8_t> idx, std::size_t count, std::size_t sparse_count) {
+        GltfWriter w;
+        w.add_node();
+        int t = w.add_floats({0, 1, 2}, "SCALAR");
+        std::vector<float> val(idx.size() * 3, 1.0f);
+        int iv = w.add_view(idx.data(), idx.size());
+        int vv = w.add_view(val.data(), val.size() * 4);
+        w.j["accessors"].push_back({{"componentType", 5126}, {"count", count}, {"type", "VEC3"},
+                                    {"sparse", {{"count", sparse_count}, {"indices", {{"bufferView", iv}, {"componentType", 5121}}},
+                                                {"values", {{"bufferView", vv}}}}}});
+        int tr = int(w.j["accessors"].size()) - 1;
+        w.add_animation({{0, "translation", t, tr}});
+        return w;
+    };
+    REQUIRE_NOTHROW(gltf::load(sparse_file({0, 2}, 3, 2).write_gltf("sparse_ok.gltf")));
+    require_error(sparse_file({0, 3}, 3, 2), "sparse_range.gltf", "sparse index 3 (entry 1) is out of range (count 3)");
+    require_error(sparse_file({2, 1}, 3, 2), "sparse_order.gltf", "sparse indices are not strictly increasing at entry 1");
+    require_error(sparse_file({0, 1}, 3, 5), "sparse_count.gltf", "sparse count 5 must be between 1 and the accessor count 3");
+    {
+        GltfWriter w = sparse_file({0, 1}, 3, 2);
+        w.j["accessors"][1]["count"] = std::uint64_t(1) << 40;
+        w.j["accessors"][0]["count"] = std::uint64_t(1) << 40;
+        require_error(w, "sparse_huge.gltf", "input accessor 0: 1099511627776 elements of 4 bytes (stride 4) at byteOffset 0 do not fit");
+        w.j["accessors"][0] = w.j["accessors"][1];  // input: same huge count, no bufferView
+        w.j["accessors"][0]["type"] = "SCALAR";
+        require_error(w, "sparse_huge_zero.gltf", "without a bufferView (at most");
+    }
+    {
+        GltfWriter w = sparse_file({0, 1}, 3, 2);
+        w.j["accessors"][1]["sparse"]["values"]["byteOffset"] = 20;
+        require_error(w, "sparse_values_past.gltf", "sparse values: 2 elements of 12 bytes");
+        w.j["accessors"][1]["sparse"]["values"]["byteOffset"] = 0;
+        w.j["accessors"][1]["sparse"]["indices"]["componentType"] = 5126;
+        require_error(w, "sparse_index_type.gltf", "sparse indices have componentType FLOAT");
+        w.j["accessors"][1].erase("sparse");
+        require_error(w, "no_view.gltf", "has no bufferView and no sparse data");
+    }
+}
