@@ -93,6 +93,7 @@ struct Document {
     std::vector<Node> nodes;
     std::vector<Skin> skins;
     std::vector<Animation> animations;
+    std::vector<std::string> extensions_required;
 };
 
 // Reads a .gltf (JSON, external or data-URI buffers) or .glb file through tinygltf; the format is

@@ -8,6 +8,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <string>
@@ -20,6 +21,13 @@ namespace detail {
 namespace {
 
 std::string node_name(int n) { return "node " + std::to_string(n); }
+
+// Shortest text that reads back as the same float.
+std::string float_text(float v) {
+    char buf[32];
+    auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
 
 bool all_finite(const std::vector<double>& v) {
     return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
@@ -300,8 +308,8 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset) {
                 fail(doc.path, swho + ": key time " + std::to_string(k) + " is not finite (NaN or infinite)");
             if (k > 0 && !(t.times[k] > t.times[k - 1]))
                 fail(doc.path, swho + ": key times are not strictly increasing (key " + std::to_string(k) + " at " +
-                                   std::to_string(t.times[k]) + " s after key " + std::to_string(k - 1) + " at " +
-                                   std::to_string(t.times[k - 1]) + " s)");
+                                   float_text(t.times[k]) + " s after key " + std::to_string(k - 1) + " at " +
+                                   float_text(t.times[k - 1]) + " s)");
         }
         if (path == anim::TrackPath::rotation)
             t.values = read_accessor(doc, smp.output,
@@ -364,6 +372,11 @@ Asset load(const std::string& path) {
     detail::Document doc = detail::read_document(path);
     Asset asset;
     asset.path = path;
+    // Extensions that change how buffer data is stored cannot be read correctly by ignoring them.
+    // Every other required extension concerns meshes, materials, textures or lights: not read here.
+    for (const std::string& e : doc.extensions_required)
+        if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
+            detail::fail(path, "requires extension " + e + " (compressed buffer views), which is not supported");
     detail::build_hierarchy(doc, asset);
     detail::read_skins(doc, asset);
     try {

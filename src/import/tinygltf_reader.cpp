@@ -199,11 +199,14 @@ Document read_document(const std::string& path) {
     if (!ok) {
         std::string what = one_line(err);
         if (what.empty()) what = "tinygltf could not load it";
+        if (auto p = what.find("File not found : "); p != std::string::npos)
+            what = "missing buffer file '" + what.substr(p + 17) + "' (not found next to the glTF file)";
         fail(path, std::string(binary ? "not a valid GLB file: " : "not a valid glTF file: ") + what);
     }
 
     Document doc;
     doc.path = path;
+    doc.extensions_required = model.extensionsRequired;
     doc.buffers.reserve(model.buffers.size());
     for (auto& b : model.buffers) doc.buffers.push_back(std::move(b.data));
     for (const auto& v : model.bufferViews)

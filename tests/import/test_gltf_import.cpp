@@ -330,7 +330,7 @@ TEST_CASE("malformed files: file level") {
     // .gltf whose .bin is missing, or shorter than its byteLength.
     std::string with_bin = w.write_gltf_with_bin("missing_bin.gltf", "missing_bin.bin");
     std::filesystem::remove(temp_dir() / "missing_bin.bin");
-    require_error(with_bin, "missing_bin.bin");
+    require_error(with_bin, "missing buffer file 'missing_bin.bin'");
     std::string short_bin = w.write_gltf_with_bin("short_bin.gltf", "short_bin.bin");
     std::filesystem::resize_file(temp_dir() / "short_bin.bin", 8);
     require_error(short_bin, "File size mismatch");
@@ -344,6 +344,14 @@ TEST_CASE("malformed files: file level") {
     auto nb = (temp_dir() / "no_buffers.gltf").string();
     write_text(nb, no_buffers.j.dump());
     require_error(nb, "buffer 0, which does not exist");
+    GltfWriter meshopt = w;
+    meshopt.j["extensionsUsed"] = {"EXT_meshopt_compression"};
+    meshopt.j["extensionsRequired"] = {"EXT_meshopt_compression"};
+    require_error(meshopt, "meshopt.gltf", "requires extension EXT_meshopt_compression");
+    GltfWriter other = w;
+    other.j["extensionsUsed"] = {"KHR_materials_unlit"};
+    other.j["extensionsRequired"] = {"KHR_materials_unlit"};
+    CHECK_NOTHROW(gltf::load(other.write_gltf("unlit.gltf")));
 }
 
 TEST_CASE("malformed files: indices out of range") {
@@ -472,7 +480,7 @@ TEST_CASE("malformed files: key times and values") {
         return w;
     };
     require_error(with_times({0, 1, 0.5f}), "decreasing.gltf",
-                  "key times are not strictly increasing (key 2 at 0.500000 s after key 1 at 1.000000 s)");
+                  "key times are not strictly increasing (key 2 at 0.5 s after key 1 at 1 s)");
     require_error(with_times({0, 1, 1}), "repeated.gltf", "key times are not strictly increasing (key 2");
     require_error(with_times({0, std::nanf(""), 1}), "nan_time.gltf", "key time 1 is not finite");
     require_error(with_times({0, std::numeric_limits<float>::infinity()}), "inf_time.gltf", "key time 1 is not finite");
