@@ -1,7 +1,237 @@
+// Animation subcommand of the quatvk CLI: `crowd` samples a built-in procedural crowd (the
+// generator of quatvk/generator.hpp) with the hierarchy pass on the GPU (or the CPU reference),
+// times whole calls, and with --verify compares the GPU poses with the CPU reference.
 #include "tools/commands.hpp"
+
+#include <quatvk/anim_engine.hpp>
+#include <quatvk/generator.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace quatvk::tools {
 
-void add_anim_commands(CLI::App& /*app*/, Action& /*action*/) {}
+namespace {
+
+using namespace quatvk::anim;
+
+struct CrowdArgs {
+    long long instances = 1000;
+    long long joints = 64;
+    double keys_per_second = 30;
+    std::string device = "gpu";
+    std::string scheme = "auto";
+    std::string shape = "limbs";
+    long long calls = 100;
+    std::uint32_t seed = 7;
+    bool local = false;
+    bool verify = false;
+    bool json = false;
+};
+
+// Tolerances of --verify (README): angle between local rotations; distance between joint
+// positions (model translation) and local translations, and model matrix elements, both
+// relative to the crowd's extent (the largest joint distance from its root, at least 1).
+constexpr double kAngleTolerance = 2e-6;        // rad
+constexpr double kTranslationTolerance = 1e-5;  // × extent
+constexpr double kMatrixTolerance = 1e-5;       // × extent
+
+constexpr long long kMaxJointsPerCall = 1ll << 24;
+
+double angle_between(const glm::quat& a, const glm::quat& b) {
+    glm::dquat x = glm::normalize(glm::dquat(a)), y = glm::normalize(glm::dquat(b));
+    if (glm::dot(x, y) < 0) y = -y;
+    const glm::dquat d = x - y, s = x + y;
+    return 2 * std::atan2(std::sqrt(glm::dot(d, d)), std::sqrt(glm::dot(s, s)));
+}
+
+glm::dvec3 position(const Mat3x4& m) { return {m.rows[0].w, m.rows[1].w, m.rows[2].w}; }
+
+struct Comparison {
+    double angle = 0, translation = 0, matrix = 0, extent = 1;
+    bool within() const {
+        return angle <= kAngleTolerance && translation <= kTranslationTolerance * extent &&
+               matrix <= kMatrixTolerance * extent;
+    }
+};
+
+Comparison compare(const PoseBatch& gpu, const PoseBatch& cpu) {
+    Comparison c;
+    for (std::size_t j = 0; j < cpu.model.size(); ++j) {
+        c.angle = std::max(c.angle, angle_between(gpu.local[j].rotation, cpu.local[j].rotation));
+        c.translation = std::max({c.translation, glm::distance(position(gpu.model[j]), position(cpu.model[j])),
+                                  double(glm::distance(gpu.local[j].translation, cpu.local[j].translation))});
+        c.extent = std::max(c.extent, glm::length(position(cpu.model[j])));
+        for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 4; ++k)
+                c.matrix = std::max(c.matrix, std::abs(double(gpu.model[j].rows[r][k]) - double(cpu.model[j].rows[r][k])));
+    }
+    return c;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+int run_crowd(const CrowdArgs& a) {
+    if (a.instances < 1) throw UsageError("--instances must be 1 or more, got " + std::to_string(a.instances));
+    if (a.joints < 1 || a.joints > 65536)
+        throw UsageError("--joints must be between 1 and 65536, got " + std::to_string(a.joints));
+    if (a.instances > kMaxJointsPerCall / a.joints)
+        throw UsageError("--instances × --joints must be at most " + std::to_string(kMaxJointsPerCall) + ", got " +
+                         std::to_string(a.instances) + " × " + std::to_string(a.joints));
+    if (!std::isfinite(a.keys_per_second) || a.keys_per_second <= 0 || a.keys_per_second > 10000)
+        throw UsageError("--keys-per-second must be a number in (0, 10000]");
+    if (a.device != "gpu" && a.device != "cpu")
+        throw UsageError("--device must be gpu or cpu, got '" + a.device + "'");
+    if (a.calls < 1 || a.calls > 100000) throw UsageError("--calls must be between 1 and 100000");
+    if (a.shape != "limbs" && a.shape != "random")
+        throw UsageError("--shape must be limbs or random, got '" + a.shape + "'");
+    HierarchyScheme scheme;
+    try {
+        scheme = parse_hierarchy_scheme(a.scheme);
+    } catch (const InvalidInput& e) {
+        throw UsageError(std::string("--scheme: ") + e.what());
+    }
+
+    CrowdOptions co;
+    co.instances = static_cast<std::size_t>(a.instances);
+    co.character.joints = static_cast<std::size_t>(a.joints);
+    co.character.keys_per_second = static_cast<float>(a.keys_per_second);
+    co.character.shape = a.shape == "random" ? TreeShape::random : TreeShape::limbs;
+    co.seed = a.seed;
+    Crowd crowd = generate_crowd(co);
+    const double total_joints = static_cast<double>(a.instances) * static_cast<double>(a.joints);
+
+    // Timed calls: each with new random times (outside the timing), after warm-up calls (the
+    // first dispatches compile the shaders).
+    std::vector<double> seconds;
+    std::unique_ptr<AnimationEngine> engine;
+    std::string device_name = "CPU reference (GLM, one thread)";
+    HierarchyScheme effective = scheme;
+    const int warmup = a.device == "gpu" ? 3 : 1;
+    if (a.device == "gpu") {
+        AnimationEngineOptions eo;
+        eo.scheme = scheme;
+        eo.write_local = a.local;
+        engine = std::make_unique<AnimationEngine>(eo);
+        engine->upload(crowd.set);
+        device_name = engine->device().name;
+        effective = engine->effective_scheme();
+    }
+    for (long long c = 0; c < a.calls + warmup; ++c) {
+        randomize_times(crowd, static_cast<std::uint32_t>(a.seed + c));
+        double s;
+        if (engine) {
+            engine->sample(crowd.instances);
+            s = engine->last_timing().call_seconds;
+        } else {
+            const auto t0 = std::chrono::steady_clock::now();
+            const PoseBatch p = sample_cpu(crowd.set, crowd.instances);
+            s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+        if (c >= warmup) seconds.push_back(s);
+    }
+    const double call = median(seconds);
+    const double fastest = *std::min_element(seconds.begin(), seconds.end());
+    const double jps = total_joints / call;
+
+    Comparison cmp;
+    if (a.verify) {
+        // The last batch again, with local transforms, on both paths.
+        AnimationEngineOptions eo;
+        eo.scheme = scheme;
+        eo.write_local = true;
+        AnimationEngine verifier(eo);
+        verifier.upload(crowd.set);
+        PoseBatch gpu;
+        verifier.sample(crowd.instances, gpu);
+        cmp = compare(gpu, sample_cpu(crowd.set, crowd.instances));
+    }
+
+    const int depth = crowd.set.skeletons[0].depth();
+    if (a.json) {
+        nlohmann::json j = {{"instances", a.instances},
+                            {"joints", a.joints},
+                            {"depth", depth},
+                            {"keys_per_second", a.keys_per_second},
+                            {"device", a.device},
+                            {"device_name", device_name},
+                            {"calls", a.calls},
+                            {"call_seconds_median", call},
+                            {"call_seconds_fastest", fastest},
+                            {"joints_per_second", jps}};
+        if (engine) {
+            j["scheme"] = std::string(hierarchy_scheme_name(effective));
+            j["local_output"] = a.local;
+        }
+        if (a.verify) {
+            j["max_angle_vs_cpu"] = cmp.angle;
+            j["max_translation_vs_cpu"] = cmp.translation;
+            j["max_matrix_vs_cpu"] = cmp.matrix;
+            j["extent"] = cmp.extent;
+            j["tolerance"] = {{"angle", kAngleTolerance},
+                              {"translation", kTranslationTolerance * cmp.extent},
+                              {"matrix", kMatrixTolerance * cmp.extent}};
+            j["within_tolerance"] = cmp.within();
+        }
+        std::cout << j.dump() << "\n";
+    } else {
+        std::printf("crowd: %lld instances x %lld joints (%s skeleton, depth %d), %g keys/s, %zu clips, random times\n",
+                    a.instances, a.joints, a.shape.c_str(), depth, a.keys_per_second, crowd.set.clips.size());
+        if (engine)
+            std::printf("device: gpu, %s; hierarchy scheme %s; outputs: model matrices%s\n", device_name.c_str(),
+                        std::string(hierarchy_scheme_name(effective)).c_str(), a.local ? " + local transforms" : "");
+        else
+            std::printf("device: cpu, %s\n", device_name.c_str());
+        std::printf("whole call (validation, upload of instances, sampling, hierarchy, wait): median %.3f ms, "
+                    "fastest %.3f ms over %lld calls\n",
+                    call * 1e3, fastest * 1e3, a.calls);
+        std::printf("joints per second: %.1f M (median call), %.1f M (fastest)\n", jps / 1e6,
+                    total_joints / fastest / 1e6);
+        if (a.verify)
+            std::printf("GPU vs CPU reference: max rotation angle %.3g rad (tolerance %.3g), max translation %.3g "
+                        "(tolerance %.3g), max matrix element %.3g (tolerance %.3g): %s\n",
+                        cmp.angle, kAngleTolerance, cmp.translation, kTranslationTolerance * cmp.extent, cmp.matrix,
+                        kMatrixTolerance * cmp.extent, cmp.within() ? "within tolerance" : "OVER TOLERANCE");
+    }
+    return a.verify && !cmp.within() ? 1 : 0;
+}
+
+}  // namespace
+
+int run_crowd_default() {
+    CrowdArgs a;
+    a.verify = true;
+    return run_crowd(a);
+}
+
+void add_anim_commands(CLI::App& app, Action& action) {
+    auto args = std::make_shared<CrowdArgs>();
+    auto c = app.add_subcommand("crowd", "Sample a built-in procedural crowd with the hierarchy pass, timed, "
+                                         "optionally verified against the CPU reference");
+    c->add_option("--instances", args->instances, "characters (default 1000)");
+    c->add_option("--joints", args->joints, "joints per character (default 64)");
+    c->add_option("--keys-per-second", args->keys_per_second, "key rate of every track (default 30)");
+    c->add_option("--device", args->device, "gpu (default) or cpu (the CPU reference, one thread)");
+    c->add_flag("--verify", args->verify,
+                "compare the GPU poses with the CPU reference; exit 1 when over the tolerance");
+    c->add_flag("--json", args->json, "print one JSON object");
+    c->add_option("--calls", args->calls, "timed calls, each with new random times (default 100)");
+    c->add_option("--scheme", args->scheme, "hierarchy scheme: auto (default), serial, levels, dispatch-per-level");
+    c->add_option("--shape", args->shape, "skeleton shape: limbs (default, chains like a rig) or random");
+    c->add_option("--seed", args->seed, "seed of the clips' choice and the times (default 7)");
+    c->add_flag("--local", args->local, "also write the local transforms in the timed calls");
+    c->callback([&action, args] { action = [args] { return run_crowd(*args); }; });
+}
 
 }  // namespace quatvk::tools

@@ -1,0 +1,70 @@
+// quatvk crowd, run as a process (tests/tools/run_cli.hpp): text and JSON output, --verify,
+// --device cpu, the hierarchy schemes, and bad input (exit 2, one line on stderr).
+#include "tools/run_cli.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+using quatvk::clitest::run_cli;
+using Catch::Matchers::Contains;
+
+TEST_CASE("cli crowd --verify --json on a small crowd", "[cli][anim]") {
+    const auto r = run_cli({"crowd", "--instances", "50", "--joints", "20", "--calls", "3", "--verify", "--json"});
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["instances"] == 50);
+    CHECK(j["joints"] == 20);
+    CHECK(j["device"] == "gpu");
+    CHECK(j["joints_per_second"].get<double>() > 0);
+    CHECK(j["within_tolerance"] == true);
+    CHECK(j["max_angle_vs_cpu"].get<double>() < 2e-6);
+    CHECK(j["max_translation_vs_cpu"].get<double>() < 1e-4);
+    CHECK(j["scheme"] == "serial");
+}
+
+TEST_CASE("cli crowd text output names the call rate and the comparison", "[cli][anim]") {
+    const auto r = run_cli({"crowd", "--instances", "20", "--joints", "10", "--calls", "2", "--verify"});
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.out, Contains("joints per second:") && Contains("within tolerance") && Contains("20 instances x 10 joints"));
+}
+
+TEST_CASE("cli crowd: every scheme, the CPU device, random skeletons", "[cli][anim]") {
+    for (const char* scheme : {"serial", "levels", "dispatch-per-level"}) {
+        const auto r = run_cli({"crowd", "--instances", "9", "--joints", "33", "--calls", "2", "--scheme", scheme,
+                                "--shape", "random", "--local", "--verify", "--json"});
+        REQUIRE(r.exit_code == 0);
+        const auto j = nlohmann::json::parse(r.out);
+        CHECK(j["scheme"] == scheme);
+        CHECK(j["within_tolerance"] == true);
+    }
+    const auto c = run_cli({"crowd", "--instances", "5", "--joints", "8", "--calls", "2", "--device", "cpu", "--json"});
+    REQUIRE(c.exit_code == 0);
+    const auto j = nlohmann::json::parse(c.out);
+    CHECK(j["device"] == "cpu");
+    CHECK_FALSE(j.contains("within_tolerance"));
+}
+
+TEST_CASE("cli crowd rejects bad input with exit 2 and one line", "[cli][anim]") {
+    const std::vector<std::vector<std::string>> bad = {
+        {"crowd", "--instances", "0"},
+        {"crowd", "--instances", "-3"},
+        {"crowd", "--joints", "0"},
+        {"crowd", "--joints", "100000"},
+        {"crowd", "--keys-per-second", "0"},
+        {"crowd", "--keys-per-second", "nan"},
+        {"crowd", "--keys-per-second", "abc"},
+        {"crowd", "--device", "tpu"},
+        {"crowd", "--scheme", "magic"},
+        {"crowd", "--instances", "100000000", "--joints", "64"},
+        {"crowd", "--calls", "0"},
+    };
+    for (const auto& args : bad) {
+        const auto r = run_cli(args);
+        INFO(args[1] << " " << args[2]);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err_lines() == 1);
+        CHECK_THAT(r.err, Contains("quatvk: "));
+        CHECK(r.out.empty());
+    }
+}
