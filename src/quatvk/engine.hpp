@@ -81,14 +81,20 @@ ValidationCounts validation_counts();
 // Interpolation modes on the GPU. Names as the CPU library and the command line spell them:
 // lerp, nlerp, slerp, slerp-fast, slerp-trig, matrix-power (parse also accepts '_').
 // ---------------------------------------------------------------------------------------------
+// Measured worst error vs float64 on lavapipe, random unit pairs, t in [0,1] (tests/gpu):
 enum class GpuMode {
-    lerp,          // (1−t)·a + t·b on raw components: no shortest path, not unit length
-    nlerp,         // shortest-path lerp, normalized
+    lerp,          // (1−t)·a + t·b on raw components: no shortest path, not unit length.
+                   // 6.7e-7 rad (angle of the normalized result; grows where the result → 0)
+    nlerp,         // shortest-path lerp of the normalized inputs, normalized. 2.9e-7 rad from
+                   // float64 nlerp (it is not slerp: up to 0.14 rad from it at 180°)
     slerp,         // shortest-path slerp, polynomial (Eberly 2011) after a half-angle reduction:
                    // only mul/add/sqrt, so the same error on any conformant driver. The default.
-    slerp_fast,    // the same polynomial without the half-angle reduction: cheaper, less accurate
-    slerp_trig,    // textbook slerp with acos and sin: accuracy is whatever the driver's acos is
-    matrix_power   // R1·(R1⁻¹R2)^t: the rotation-matrix twin of slerp, computed with slerp's math
+                   // 3.1e-7 rad (4.8e-7 for t in [−1,2])
+    slerp_fast,    // the same polynomial without the half-angle reduction. 1.7e-5 rad
+    slerp_trig,    // textbook slerp with the driver's acos and sin. 2.0e-5 rad on lavapipe
+                   // (its acos is off by 1.6e-4); the Vulkan spec allows far worse elsewhere
+    matrix_power   // R1·(R1⁻¹R2)^t: the rotation-matrix twin of slerp, computed with slerp's
+                   // math (same results, 3.1e-7 rad from float64 matrix_power)
 };
 std::string_view gpu_mode_name(GpuMode mode);
 GpuMode parse_gpu_mode(std::string_view name);  // throws InvalidInput listing the known names

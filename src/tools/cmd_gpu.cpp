@@ -277,7 +277,11 @@ int run_batch(const BatchArgs& args) {
         std::printf("  dispatch alone: %10.2f M elements/s  (%.3f ms%s)\n", rate(n, dispatch_s) / 1e6,
                     dispatch_s * 1e3, on_gpu ? ", device timestamps" : "");
         if (v) {
-            std::printf("  verified %zu elements (error in %s)\n", v->elements, v->unit);
+            if (v->elements < n)
+                std::printf("  verified every %zu-th element, %zu in all (error in %s; indices below are of that sample)\n",
+                            (n + kMaxVerified - 1) / kMaxVerified, v->elements, v->unit);
+            else
+                std::printf("  verified all %zu elements (error in %s)\n", v->elements, v->unit);
             std::printf("  vs CPU (float): %s\n", v->vs_cpu.summary().c_str());
             std::printf("  vs float64:     %s\n", v->vs_f64.summary().c_str());
             std::printf("  tolerance %.3g vs float64 (%.3g vs CPU): %s\n", v->tolerance, 2 * v->tolerance,
