@@ -278,7 +278,7 @@ int run_batch(const BatchArgs& args) {
                     dispatch_s * 1e3, on_gpu ? ", device timestamps" : "");
         if (v) {
             if (v->elements < n)
-                std::printf("  verified every %zu-th element, %zu in all (error in %s; indices below are of that sample)\n",
+                std::printf("  verified 1 element in %zu, %zu in all (error in %s; indices below are of that sample)\n",
                             (n + kMaxVerified - 1) / kMaxVerified, v->elements, v->unit);
             else
                 std::printf("  verified all %zu elements (error in %s)\n", v->elements, v->unit);
