@@ -17,7 +17,10 @@ void main() {
     // Scale by the largest magnitude first so tiny and huge (finite) inputs normalize too.
     float m = max(max(abs(v.x), abs(v.y)), max(abs(v.z), abs(v.w)));
     uint s = STATUS_OK;
-    if (any(isnan(v)) || any(isinf(v))) s = STATUS_NOT_FINITE;
+    // Exponent bits all ones = Inf or NaN: a bit test, because a driver need not keep NaN/Inf
+    // semantics in float arithmetic (isnan may be folded away without shaderSignedZeroInfNanPreserve).
+    uvec4 e = floatBitsToUint(v) & 0x7F800000u;
+    if (any(equal(e, uvec4(0x7F800000u)))) s = STATUS_NOT_FINITE;
     else if (m < 1.17549435e-38) s = STATUS_ZERO;  // every component below FLT_MIN (CPU: |q| < FLT_MIN)
     vec4 r = QUAT_IDENTITY;
     if (s == STATUS_OK) {

@@ -166,6 +166,8 @@ public:
 
     // out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take
     // the shortest path (b → −b when a·b < 0). Any t works; outside [0,1] they extrapolate.
+    // b = −a is the same rotation: the result is a. Zero or non-finite inputs give NaN where the
+    // CPU library throws: flag them first with normalize().
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
                      std::span<const float> t, std::span<glm::quat> out);
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
