@@ -248,9 +248,14 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset) {
     for (std::size_t ci = 0; ci < anim_in.channels.size(); ++ci) {
         const AnimationChannel& ch = anim_in.channels[ci];
         const std::string who = aname + " channel " + std::to_string(ci);
+        if (ch.sampler == -2) fail(doc.path, who + ": sampler is missing or not an index");
         if (ch.sampler < 0 || std::size_t(ch.sampler) >= anim_in.samplers.size())
             fail(doc.path, who + ": sampler " + std::to_string(ch.sampler) + " does not exist (the animation has " +
                                std::to_string(anim_in.samplers.size()) + ")");
+        if (ch.target_node == -1 || ch.target_path == "pointer") {
+            ++untargeted;  // no target node (KHR_animation_pointer and other extensions): ignored
+            continue;
+        }
         anim::TrackPath path;
         int comps = 0;
         if (ch.target_path == "rotation") {
@@ -265,13 +270,11 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset) {
         } else if (ch.target_path == "weights") {
             ++weights;
             continue;
-        } else if (ch.target_path == "pointer" || ch.target_node == -1) {
-            ++untargeted;  // KHR_animation_pointer and other extension targets
-            continue;
         } else {
             fail(doc.path, who + ": unknown target path '" + ch.target_path +
                                "' (expected rotation, translation, scale or weights)");
         }
+        if (ch.target_node == -2) fail(doc.path, who + ": target node is not an index");
         if (ch.target_node < 0 || std::size_t(ch.target_node) >= doc.nodes.size())
             fail(doc.path, who + ": target node " + std::to_string(ch.target_node) +
                                " does not exist (the file has " + std::to_string(doc.nodes.size()) + " nodes)");

@@ -8,6 +8,8 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -77,8 +79,10 @@ struct FsContext {
 
 bool fs_file_exists(const std::string& path, void* user) {
     const auto* ctx = static_cast<const FsContext*>(user);
-    if (!ctx->base_dir.empty() && path.compare(0, ctx->base_dir.size() + 1, ctx->base_dir + "/") != 0)
-        return false;
+    if (!ctx->base_dir.empty()) {
+        std::string prefix = ctx->base_dir.back() == '/' ? ctx->base_dir : ctx->base_dir + "/";
+        if (path.compare(0, prefix.size(), prefix) != 0) return false;
+    }
     return is_regular_file(path, nullptr);
 }
 std::string fs_expand(const std::string& path, void*) { return path; }
@@ -149,6 +153,52 @@ const char* type_name_of(int type) {
     }
 }
 
+// An index as written in the JSON: −1 when absent, −2 when present but not an integer in range.
+int json_index(const nlohmann::json& obj, const char* key) {
+    if (!obj.is_object()) return -1;
+    auto it = obj.find(key);
+    if (it == obj.end()) return -1;
+    if (it->is_number_integer()) {
+        auto v = it->get<std::int64_t>();
+        return v >= 0 && v <= std::numeric_limits<int>::max() ? int(v) : -2;
+    }
+    if (it->is_number_float()) {
+        double v = it->get<double>();
+        return v >= 0 && v <= std::numeric_limits<int>::max() && v == double(int(v)) ? int(v) : -2;
+    }
+    return -2;
+}
+
+// tinygltf drops an animation channel it cannot parse (e.g. a target without "node", as
+// KHR_animation_pointer writes), which would renumber the channels after it. Channels are
+// therefore taken from the JSON itself, in file order.
+void channels_from_json(const unsigned char* json, std::size_t size, Document& doc) {
+    nlohmann::json j = nlohmann::json::parse(json, json + size, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return;
+    auto anims = j.find("animations");
+    if (anims == j.end() || !anims->is_array()) return;
+    for (std::size_t a = 0; a < anims->size() && a < doc.animations.size(); ++a) {
+        const nlohmann::json& an = (*anims)[a];
+        auto chs = an.is_object() ? an.find("channels") : an.end();
+        if (!an.is_object() || chs == an.end() || !chs->is_array()) continue;
+        std::vector<AnimationChannel> out;
+        for (const auto& c : *chs) {
+            AnimationChannel ch;
+            ch.sampler = c.is_object() && c.contains("sampler") ? json_index(c, "sampler") : -2;
+            const nlohmann::json* target = c.is_object() && c.contains("target") ? &c["target"] : nullptr;
+            if (target && target->is_object()) {
+                ch.target_node = json_index(*target, "node");
+                auto p = target->find("path");
+                if (p != target->end() && p->is_string()) ch.target_path = p->get<std::string>();
+            } else {
+                ch.target_node = -1;
+            }
+            out.push_back(std::move(ch));
+        }
+        doc.animations[a].channels = std::move(out);
+    }
+}
+
 std::size_t to_offset(int v) { return v < 0 ? std::numeric_limits<std::size_t>::max() : std::size_t(v); }
 
 }  // namespace
@@ -160,7 +210,7 @@ Document read_document(const std::string& path) {
 
     FsContext ctx;
     if (auto slash = path.find_last_of('/'); slash != std::string::npos)
-        ctx.base_dir = slash == 0 ? std::string() : path.substr(0, slash);
+        ctx.base_dir = slash == 0 ? std::string("/") : path.substr(0, slash);
 
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&skip_image, nullptr);
@@ -171,6 +221,8 @@ Document read_document(const std::string& path) {
     bool ok = false;
     const bool binary = bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' &&
                         bytes[3] == 'F';
+    const unsigned char* json = bytes.data();
+    std::size_t json_size = bytes.size();
     if (binary) {
         // Check the GLB header here, for messages that say what is wrong.
         if (bytes.size() < 20)
@@ -188,6 +240,8 @@ Document read_document(const std::string& path) {
                            " bytes) does not fit in the file's " + std::to_string(length) + " bytes");
         if (json_depth(&bytes[20], json_length) > max_json_depth)
             fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
+        json = &bytes[20];
+        json_size = json_length;
         ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
                                          static_cast<unsigned int>(length), ctx.base_dir);
     } else {
@@ -252,6 +306,7 @@ Document read_document(const std::string& path) {
         for (auto& s : a.samplers) out.samplers.push_back({s.input, s.output, std::move(s.interpolation)});
         doc.animations.push_back(std::move(out));
     }
+    if (!doc.animations.empty()) channels_from_json(json, json_size, doc);
     return doc;
 }
 

@@ -585,3 +585,29 @@ TEST_CASE("malformed files: sparse accessors") {
         require_error(w, "no_view.gltf", "has no bufferView and no sparse data");
     }
 }
+
+TEST_CASE("channels keep their file index when a channel without a target node comes first") {
+    GltfWriter w = simple_file();
+    // KHR_animation_pointer style: the target has no node. tinygltf drops such a channel; the
+    // importer must still number the channels as the file does.
+    nlohmann::json pointer = {{"sampler", 0}, {"target", {{"path", "pointer"}}}};
+    w.j["animations"][0]["channels"].insert(w.j["animations"][0]["channels"].begin(), pointer);
+    gltf::Asset a = gltf::load(w.write_gltf("pointer.gltf"));
+    REQUIRE(a.clips[0].tracks.size() == 2);
+    const anim::Track* rot = find_track(a.clips[0], 1);
+    REQUIRE(rot);
+    CHECK(rot->path == anim::TrackPath::rotation);
+    CHECK(find_track(a.clips[0], 2));
+    CHECK(a.animations[0].ignored_channels == 1);
+    REQUIRE(a.notes.size() == 1);
+    CHECK(a.notes[0].find("without a target node ignored") != std::string::npos);
+
+    GltfWriter bad = simple_file();
+    bad.j["animations"][0]["channels"][1]["target"]["node"] = "one";
+    require_error(bad, "node_string.gltf", "animation 0 channel 1: target node is not an index");
+    bad.j["animations"][0]["channels"][1]["target"]["node"] = -4;
+    require_error(bad, "node_negative.gltf", "animation 0 channel 1: target node is not an index");
+    GltfWriter nosampler = simple_file();
+    nosampler.j["animations"][0]["channels"][1].erase("sampler");
+    require_error(nosampler, "no_sampler.gltf", "animation 0 channel 1: sampler is missing or not an index");
+}
