@@ -1,10 +1,11 @@
-// What `quatvk` with no arguments runs: the main job on its built-in default.
+// What `quatvk` with no arguments runs: the main job on its built-in default, i.e.
+// `quatvk crowd --verify` (a crowd sampled and posed on the GPU, checked against the CPU).
 #include "tools/commands.hpp"
 
 namespace quatvk::tools {
 
-int run_tour();  // cmd_math.cpp: the examples of the lecture notes, computed
+int run_crowd_default();  // cmd_anim.cpp
 
-int run_default_job() { return run_tour(); }
+int run_default_job() { return run_crowd_default(); }
 
 }  // namespace quatvk::tools

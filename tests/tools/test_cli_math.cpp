@@ -228,7 +228,7 @@ TEST_CASE("cli interp --steps: N+1 rows with the angle travelled, slerp even, le
     CHECK(j["steps"].size() == 4);
 }
 
-TEST_CASE("cli tour and the default job print the notes' examples", "[cli][math]") {
+TEST_CASE("cli tour prints the notes' examples", "[cli][math]") {
     const CliRun t = ok({"tour"});
     CHECK(t.out.find("column 0 has norm 1.7320508") != std::string::npos);
     CHECK(t.out.find("a mirror") != std::string::npos);
@@ -236,7 +236,12 @@ TEST_CASE("cli tour and the default job print the notes' examples", "[cli][math]
     CHECK(t.out.find("i*j =  k") != std::string::npos);
     CHECK(t.out.find("j*i = -k") != std::string::npos);
     CHECK(t.out.find("Rot(z, 45deg)") != std::string::npos);
-    CHECK(ok({}).out == t.out);
+}
+
+TEST_CASE("cli with no arguments runs the main job: the default crowd, verified", "[cli][anim]") {
+    const CliRun d = ok({});
+    CHECK(d.out.find("1000 instances") != std::string::npos);
+    CHECK(d.out.find("within tolerance") != std::string::npos);
 }
 
 TEST_CASE("cli math commands: every kind of bad input is one line on stderr and exit 2", "[cli][math][errors]") {
