@@ -30,9 +30,22 @@ struct Asset {
     std::vector<std::string> notes;  // what was ignored, e.g. weights channels
 };
 
-// Loads a .gltf (with external .bin) or .glb file. Throws quatvk::InvalidInput whose message
-// starts with the file name and says what is wrong (truncated file, bad accessor, index out of
-// range, non-increasing key times, NaN, zero rotation key, cycle in the hierarchy, ...).
+// Loads a .gltf (with external .bin or data-URI buffers) or .glb file; the format is told by the
+// file's first bytes. Throws quatvk::InvalidInput whose message starts with the file name and
+// says what is wrong (truncated file, bad accessor, index out of range, non-increasing key times,
+// NaN, zero rotation key, cycle in the hierarchy, ...).
+//
+// What it reads (details in src/import/gltf.cpp):
+//  - nodes: TRS, or a matrix decomposed into TRS (refused if not affine, sheared or with a
+//    zero-length column; a mirror becomes a negative x scale); every node becomes a joint,
+//    depth-first from each root in node order (several roots and scenes are fine);
+//  - skins: the inverse bind matrix of each joint node (identity for other nodes); if two skins
+//    give one node different matrices the first skin's is kept and a note says so;
+//  - animations: rotation, translation and scale channels become Tracks (source_channel = the
+//    channel's index in the file); weights channels and channels without a target node are
+//    ignored with a note; rotation outputs may be FLOAT or normalized BYTE/UNSIGNED_BYTE/SHORT/
+//    UNSIGNED_SHORT; key times FLOAT; sparse accessors and strided bufferViews are read.
+// Images are never decoded. Files requiring EXT_meshopt_compression are refused.
 Asset load(const std::string& path);
 
 }  // namespace quatvk::gltf
