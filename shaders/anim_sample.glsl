@@ -58,21 +58,22 @@ const uint WRITE_LOCAL = 1u;
 const uint INTERP_STEP = 0u, INTERP_LINEAR = 1u, INTERP_CUBIC = 2u;
 const uint TRACK_UNIFORM = 4u;  // keys at a constant rate: guess the interval, then correct it
 
-// sin(t·θ) / sin(θ) for x = cos θ in [cos(π/4), 1]: the series of D. Eberly ("A Fast and
-// Accurate Algorithm for Computing SLERP", 2011) in (x − 1), 8 terms: only multiplies and adds,
-// so the result does not depend on the driver's acos/sin (lavapipe's acos is off by 1.6e-4).
-// Truncation error < 1e-8 on that range.
-float anim_sin_ratio(float t, float x) {
+// sin(t·θ)/sin(θ) and sin((1−t)·θ)/sin(θ) for x = cos θ in [cos(π/4), 1]: the series of
+// D. Eberly ("A Fast and Accurate Algorithm for Computing SLERP", 2011) in (x − 1), 8 terms,
+// c_i = t²/(i(2i+1)) − i/(2i+1): only multiplies and adds, so the result does not depend on the
+// driver's acos/sin (lavapipe's acos is off by 1.6e-4). Truncation error < 1e-8 on that range.
+// Both weights in one pass (they share x − 1).
+vec2 anim_sin_ratios(float t, float x) {
+    const float U[8] = float[8](1.0 / 3.0, 1.0 / 10.0, 1.0 / 21.0, 1.0 / 36.0, 1.0 / 55.0, 1.0 / 78.0,
+                                1.0 / 105.0, 1.0 / 136.0);
+    const float V[8] = float[8](1.0 / 3.0, 2.0 / 5.0, 3.0 / 7.0, 4.0 / 9.0, 5.0 / 11.0, 6.0 / 13.0,
+                                7.0 / 15.0, 8.0 / 17.0);
     float xm1 = x - 1.0;
-    float t2 = t * t;
-    float acc = 1.0;
-    [[unroll]] for (int i = 8; i >= 1; --i) {
-        float fi = float(i);
-        float u = 1.0 / (fi * (2.0 * fi + 1.0));
-        float v = fi / (2.0 * fi + 1.0);
-        acc = 1.0 + (u * t2 - v) * xm1 * acc;
-    }
-    return t * acc;
+    vec2 w = vec2(t, 1.0 - t);
+    vec2 w2 = w * w;
+    vec2 acc = vec2(1.0);
+    [[unroll]] for (int i = 7; i >= 0; --i) acc = 1.0 + (U[i] * w2 - V[i]) * xm1 * acc;
+    return w * acc;
 }
 
 // Shortest-path slerp of unit quaternions (x,y,z,w). The path is chosen by the sign of the dot
@@ -87,7 +88,8 @@ vec4 anim_slerp_shortest(vec4 a, vec4 b, float u) {
     vec4 p = a, q = h;
     float s = 2.0 * u;
     if (u > 0.5) { p = h; q = b; s = 2.0 * u - 1.0; }
-    return anim_sin_ratio(1.0 - s, x) * p + anim_sin_ratio(s, x) * q;
+    vec2 c = anim_sin_ratios(s, x);  // (weight of q, weight of p)
+    return c.y * p + c.x * q;
 }
 
 vec4 anim_normalize_or_identity(vec4 q) {
