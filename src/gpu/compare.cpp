@@ -99,6 +99,24 @@ template <class Ref> CompareReport compare_quats(std::span<const glm::quat> gpu,
     return acc.finish();
 }
 
+template <class Ref> CompareReport compare_raw(std::span<const glm::quat> gpu, std::span<const Ref> ref) {
+    if (gpu.size() != ref.size()) throw InvalidInput("compare: sizes differ");
+    Accumulator acc(gpu.size());
+    for (std::size_t i = 0; i < gpu.size(); ++i) {
+        glm::dvec4 g = as4(gpu[i]), r = as4(ref[i]);
+        double err = 0, ulp = 0;
+        for (int c = 0; c < 4; ++c) {
+            double d = std::fabs(g[c] - r[c]);
+            if (std::isnan(d)) d = std::numeric_limits<double>::infinity();
+            err = std::max(err, d);
+            ulp = std::max(ulp, d / float_ulp(r[c]));
+        }
+        acc.add(i, err, ulp);
+        acc.norm_error(std::fabs(glm::length(g) - glm::length(r)));
+    }
+    return acc.finish();
+}
+
 template <class V> CompareReport compare_points(std::span<const glm::vec3> gpu, std::span<const V> ref) {
     if (gpu.size() != ref.size()) throw InvalidInput("compare: sizes differ");
     Accumulator acc(gpu.size());
@@ -147,6 +165,12 @@ CompareReport compare(std::span<const glm::quat> gpu, std::span<const glm::dquat
 CompareReport compare(std::span<const glm::quat> gpu, std::span<const glm::dquat> ref,
                       std::span<const glm::dquat> alternative) {
     return compare_quats<glm::dquat>(gpu, ref, alternative);
+}
+CompareReport compare_components(std::span<const glm::quat> gpu, std::span<const glm::dquat> ref) {
+    return compare_raw<glm::dquat>(gpu, ref);
+}
+CompareReport compare_components(std::span<const glm::quat> gpu, std::span<const glm::quat> ref) {
+    return compare_raw<glm::quat>(gpu, ref);
 }
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::vec3> ref) {
     return compare_points<glm::vec3>(gpu, ref);

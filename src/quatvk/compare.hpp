@@ -45,6 +45,11 @@ CompareReport compare(std::span<const glm::quat> gpu, std::span<const glm::dquat
 // answers are equally right, e.g. the two equally short paths between rotations 180° apart).
 CompareReport compare(std::span<const glm::quat> gpu, std::span<const glm::dquat> ref,
                       std::span<const glm::dquat> alternative);
+// Raw components, no normalization or sign alignment: the error is the largest absolute component
+// difference. For lerp, whose result is not a rotation: its direction is ill-conditioned where the
+// result nearly cancels (a·b < 0, t ≈ ½), so an angle says little there.
+CompareReport compare_components(std::span<const glm::quat> gpu, std::span<const glm::dquat> ref);
+CompareReport compare_components(std::span<const glm::quat> gpu, std::span<const glm::quat> ref);
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::vec3> ref);
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::dvec3> ref);
 

@@ -84,7 +84,7 @@ ValidationCounts validation_counts();
 // Measured worst error vs float64 on lavapipe, random unit pairs, t in [0,1] (tests/gpu):
 enum class GpuMode {
     lerp,          // (1−t)·a + t·b on raw components: no shortest path, not unit length.
-                   // 6.7e-7 rad (angle of the normalized result; grows where the result → 0)
+                   // 1.2e-7 absolute per component (an angle is meaningless where it cancels)
     nlerp,         // shortest-path lerp of the normalized inputs, normalized. 2.9e-7 rad from
                    // float64 nlerp (it is not slerp: up to 0.14 rad from it at 180°)
     slerp,         // shortest-path slerp, polynomial (Eberly 2011) after a half-angle reduction:
@@ -109,8 +109,9 @@ GpuOp parse_gpu_op(std::string_view name);  // "interpolate", "compose", "rotate
 
 // Documented tolerance against a float64 computation of the same float inputs, measured on
 // lavapipe over random unit inputs with t in [0,1] (README's table): radians of rotation angle
-// for quaternion results, absolute units for points (|p| ≤ 1) and matrix entries. A result
-// farther than this is a bug. For lerp it is the angle between the normalized results.
+// for quaternion results (compare()), absolute units for points (|p| ≤ √3) and matrix entries;
+// for lerp the absolute component error (compare_components()). A result farther than this is a
+// bug. Against the CPU library in float the allowance is twice this (the CPU has its own error).
 double gpu_tolerance(GpuOp op, GpuMode mode = GpuMode::slerp);
 
 // ---------------------------------------------------------------------------------------------

@@ -147,6 +147,12 @@ Verification verify(GpuOp op, GpuMode mode, const Inputs& full_in, const Outputs
             std::vector<glm::dquat> f64(m), alt(m);
             reference_interpolate(mode, in.a, in.b, in.t, f64, alt);
             std::vector<glm::dquat> cpu64(cpu.q.begin(), cpu.q.end());
+            if (mode == GpuMode::lerp) {  // not a rotation: raw components
+                v.vs_cpu = compare_components(got.q, cpu64);
+                v.vs_f64 = compare_components(got.q, f64);
+                v.unit = "component";
+                break;
+            }
             v.vs_cpu = compare(got.q, cpu64, alt);  // either of two equally short paths is right
             v.vs_f64 = compare(got.q, f64, alt);
             break;

@@ -27,7 +27,10 @@ Result run(Engine& gpu, GpuMode mode, const std::vector<glm::quat>& a, const std
     reference_interpolate(mode, a, b, t, f64, alt);
     // The CPU reference also takes the shortest path by the sign of a float dot product.
     std::vector<glm::dquat> cpu64(cpu.begin(), cpu.end());
-    Result r{compare(out, std::span<const glm::dquat>(cpu64), alt), compare(out, f64, alt)};
+    // lerp's result is not a rotation: compared component by component (see gpu_tolerance).
+    Result r = mode == GpuMode::lerp
+                   ? Result{compare_components(out, std::span<const glm::dquat>(cpu64)), compare_components(out, f64)}
+                   : Result{compare(out, std::span<const glm::dquat>(cpu64), alt), compare(out, f64, alt)};
     if (out_copy) *out_copy = out;
     return r;
 }
@@ -164,23 +167,17 @@ TEST_CASE("interpolate: opposite quaternions and rotations 180 degrees apart", "
         std::vector<glm::quat> b(n);
         for (std::size_t i = 0; i < n; ++i) b[i] = -a[i];
         for (GpuMode mode : gpu_modes()) {
-            if (mode == GpuMode::lerp) continue;  // checked component-wise below
+            if (mode == GpuMode::lerp) continue;  // below
             Result r = run(*gpu, mode, a, b, t);
             report("b = -a (dot = -1)", mode, r);
             INFO(gpu_mode_name(mode) << " " << r.vs_f64.summary());
             CHECK(r.vs_f64.max_error <= gpu_tolerance(GpuOp::interpolate, mode));
         }
-        // lerp: (1−2t)·a, whose direction is meaningless near t = ½; components within 1.2e-7
-        // (measured 6e-8) of float64.
+        // lerp: (1−2t)·a, whose direction is meaningless near t = ½: compared by components.
         {
-            std::vector<glm::quat> out(n);
-            std::vector<glm::dquat> f64(n);
-            gpu->interpolate(GpuMode::lerp, a, b, t, out);
-            reference_interpolate(GpuMode::lerp, a, b, t, f64);
-            double worst = 0;
-            for (std::size_t i = 0; i < n; ++i)
-                for (int c = 0; c < 4; ++c) worst = std::max(worst, std::fabs(double(out[i][c]) - f64[i][c]));
-            CHECK(worst <= 1.2e-7);
+            Result r = run(*gpu, GpuMode::lerp, a, b, t);
+            report("b = -a (dot = -1)", GpuMode::lerp, r);
+            CHECK(r.vs_f64.max_error <= gpu_tolerance(GpuOp::interpolate, GpuMode::lerp));
         }
         std::vector<glm::quat> half(n);
         gpu->interpolate(GpuMode::lerp, a, b, 0.5f, half);
@@ -215,13 +212,23 @@ TEST_CASE("interpolate: non-unit inputs", "[gpu][interpolate]") {
         }
         auto t = random_floats(n, 65, 0.0f, 1.0f);
         // slerp, nlerp and matrix-power normalize their inputs (as the CPU library does); lerp
-        // works on the raw components, and compare() measures the angle of its normalized result.
+        // works on the raw components, so its error scales with |a| + |b|.
         for (GpuMode mode : gpu_modes()) {
             Result r = run(*gpu, mode, a, b, t);
             report("non-unit inputs", mode, r);
             INFO(gpu_mode_name(mode) << " " << r.vs_f64.summary());
-            CHECK(r.vs_f64.max_error <= gpu_tolerance(GpuOp::interpolate, mode));
+            if (mode != GpuMode::lerp) CHECK(r.vs_f64.max_error <= gpu_tolerance(GpuOp::interpolate, mode));
         }
+        std::vector<glm::quat> out(n);
+        std::vector<glm::dquat> f64(n);
+        gpu->interpolate(GpuMode::lerp, a, b, t, out);
+        reference_interpolate(GpuMode::lerp, a, b, t, f64);
+        double worst = 0;  // component error relative to |a| + |b|
+        for (std::size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 4; ++c)
+                worst = std::max(worst, std::fabs(double(out[i][c]) - f64[i][c]) /
+                                            (glm::length(a[i]) + glm::length(b[i])));
+        CHECK(worst <= gpu_tolerance(GpuOp::interpolate, GpuMode::lerp));
     }
     watch.check();
 }
