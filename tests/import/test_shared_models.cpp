@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace gltf = quatvk::gltf;
@@ -117,14 +118,19 @@ TEST_CASE("shared models: CPU sampling of every LINEAR rotation channel matches 
         std::vector<RefRow> rows = read_reference(m.dir);
         REQUIRE(rows.size() == 7 * m.linear_rotation_channels);
         anim::AnimationSet set{{asset.skeleton}, asset.clips};
+        // One instance per distinct (animation, time): every joint of it is sampled at once.
         std::vector<anim::Instance> inst;
+        std::map<std::pair<int, float>, std::size_t> instance_of;
+        std::vector<std::size_t> row_instance(rows.size());
         for (std::size_t i = 0; i < rows.size(); ++i) {
             // Rows come in sevens: t = 0, 0.1, 0.37, 0.5, 1.0, 1.733 s and the channel's last key.
             float t = i % 7 < 6 ? float(requested[i % 7]) : float(rows[i].time);
-            inst.push_back({0, std::uint32_t(rows[i].animation), t, anim::WrapMode::clamp});
+            auto [it, fresh] = instance_of.emplace(std::pair{rows[i].animation, t}, inst.size());
+            if (fresh) inst.push_back({0, std::uint32_t(rows[i].animation), t, anim::WrapMode::clamp});
+            row_instance[i] = it->second;
         }
         anim::PoseBatch pose = anim::sample_cpu(set, inst);
-        double max_diff = 0;
+        double max_diff = 0, max_angle = 0;
         for (std::size_t i = 0; i < rows.size(); ++i) {
             const RefRow& r = rows[i];
             INFO("row " << i + 2 << ": animation " << r.animation << " channel " << r.channel << " t " << r.time);
@@ -135,14 +141,26 @@ TEST_CASE("shared models: CPU sampling of every LINEAR rotation channel matches 
             CHECK(track.interpolation == anim::Interpolation::linear);
             CHECK(asset.node_of_joint[std::size_t(track.joint)] == r.node);
             // The CSV's time column is the time after clamping to the clip's range.
-            CHECK(anim::clip_time(clip, inst[i].time, anim::WrapMode::clamp) == float(r.time));
-            glm::quat q = pose.local[pose.first_joint[i] + std::size_t(track.joint)].rotation;
+            const std::size_t k = row_instance[i];
+            CHECK(anim::clip_time(clip, inst[k].time, anim::WrapMode::clamp) == float(r.time));
+            glm::quat q = pose.local[pose.first_joint[k] + std::size_t(track.joint)].rotation;
             double d = diff_up_to_sign(q, r.q);
             max_diff = std::max(max_diff, d);
+            {
+                double dot = q.x * r.q[0] + q.y * r.q[1] + q.z * r.q[2] + q.w * r.q[3];
+                double sg = dot < 0 ? -1 : 1, dm = 0, dp = 0;
+                const double c[4] = {q.x, q.y, q.z, q.w};
+                for (int k = 0; k < 4; ++k) {
+                    dm += (sg * c[k] - r.q[k]) * (sg * c[k] - r.q[k]);
+                    dp += (sg * c[k] + r.q[k]) * (sg * c[k] + r.q[k]);
+                }
+                // Rotation angle between q and the reference: 4·atan2(|q − r|, |q + r|) (twice the arc).
+                max_angle = std::max(max_angle, 4 * std::atan2(std::sqrt(dm), std::sqrt(dp)));
+            }
             CHECK(d < reference_tolerance);
         }
-        std::printf("reference_rotations.csv %-18s %5zu rows: max component difference (up to sign) %.3g\n", m.dir,
-                    rows.size(), max_diff);
+        std::printf("reference_rotations.csv %-18s %5zu rows: max component difference (up to sign) %.3g, max rotation angle %.3g rad\n",
+                    m.dir, rows.size(), max_diff, max_angle);
     }
 }
 
