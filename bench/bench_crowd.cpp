@@ -77,18 +77,23 @@ int main(int argc, char** argv) {
     std::printf("%-34s %9.3f ms  %8.1f M joints/s\n", "CPU reference (1 thread, GLM)", cpu * 1e3, joints / cpu / 1e6);
 
     const char* only = std::getenv("BENCH_ONLY");  // e.g. "serial": one scheme, model only
-    for (bool local : {true, false}) {
-        if (only && local) continue;
+    for (int variant = 0; variant < 4; ++variant) {
+        // 0, 1: model matrices only, with / without the grid-clip fast path; 2, 3: + local transforms.
+        const bool local = variant >= 2, grid = variant % 2 == 0;
+        if (only && (local || !grid)) continue;
         AnimationEngineOptions o;
         o.write_local = local;
+        o.grid_fast_path = grid;
         AnimationEngine e(o);
         e.upload(crowd.set);
         for (HierarchyScheme s :
              {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
             if (only && std::string(only) != hierarchy_scheme_name(s)) continue;
+            if (grid && s != HierarchyScheme::serial) continue;  // the fast path is serial only
             e.set_scheme(s);
             const Result r = run_gpu(e, crowd, reps);
-            const std::string name = "GPU " + std::string(hierarchy_scheme_name(s)) + (local ? " +local" : " model only");
+            const std::string name = "GPU " + std::string(hierarchy_scheme_name(s)) + (grid ? " grid" : " general") +
+                                     (local ? " +local" : " model");
             std::printf("%-34s %9.3f ms  %8.1f M joints/s  (fastest %.3f ms; device %.3f ms; CPU time %.3f ms; "
                         "%.1fx CPU ref)\n",
                         name.c_str(), r.call * 1e3, joints / r.call / 1e6, r.fastest * 1e3, r.device * 1e3,

@@ -318,7 +318,7 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     if (cmd.pending()) cmd.wait();
     const std::size_t n = in.size();
     const HierarchyScheme scheme = effective();
-    const bool use_grid = scheme == HierarchyScheme::serial;
+    const bool use_grid = scheme == HierarchyScheme::serial && options.grid_fast_path;
     // Instances whose outputs fit one binding (maxStorageBufferRange) form a chunk.
     const std::size_t max_joints_per_chunk = ctx.limits().maxStorageBufferRange / kJointBytes;
     const std::size_t max_instances_per_chunk = std::size_t(65535) * 8 * 65535;

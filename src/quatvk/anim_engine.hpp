@@ -62,6 +62,10 @@ struct AnimationEngineOptions {
     ContextOptions context;
     HierarchyScheme scheme = HierarchyScheme::automatic;
     bool write_local = true;  // also write the local transforms (48 bytes per joint)
+    // Grid clips (every track LINEAR on one shared key-time array, as the generator and
+    // resampling exporters make them) take a leaner shader with the serial scheme: one key lookup
+    // per instance instead of per track, dense key values. Same results. Off: the general path.
+    bool grid_fast_path = true;
 };
 
 struct SampleTiming {

@@ -272,3 +272,34 @@ TEST_CASE("GPU sampler: sampling before upload is an error; the validation layer
     }
     check_no_validation_messages();
 }
+
+TEST_CASE("GPU grid-clip fast path gives the same results as the general path", "[anim][gpu]") {
+    CrowdOptions co;
+    co.instances = 100;
+    co.seed = 11;
+    co.character.inverse_bind = true;
+    Crowd crowd = generate_crowd(co);
+    // Edge times: on keys, at the ends, outside.
+    crowd.instances[0].time = 0.0f;
+    crowd.instances[1].time = 2.0f;
+    crowd.instances[2].time = 1.0f / 3.0f;
+    crowd.instances[3].time = -7.0f;
+    crowd.instances[4].time = 9.0f;
+    AnimationEngineOptions general;
+    general.grid_fast_path = false;
+    AnimationEngine slow(general);
+    AnimationEngine& fast = engine();
+    fast.set_scheme(HierarchyScheme::automatic);
+    slow.upload(crowd.set);
+    fast.upload(crowd.set);
+    PoseBatch a, b;
+    fast.sample(crowd.instances, a);
+    slow.sample(crowd.instances, b);
+    for (std::size_t j = 0; j < a.model.size(); ++j) {
+        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
+        CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
+        CHECK(angle_between(a.local[j].rotation, b.local[j].rotation) == 0.0);
+    }
+    check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
+    check_no_validation_messages();
+}
