@@ -193,21 +193,22 @@ TEST_CASE("quatvk sample and info: bad input exits 2 with one line on stderr") {
     require_usage_error(run_quatvk({"sample", still, "--times", "0", "--csv", "-"}), "has no animations");
 }
 
-TEST_CASE("quatvk sample on the shared BoxAnimated and CesiumMan matches reference_rotations.csv") {
+TEST_CASE("quatvk sample (cpu and gpu) on the shared BoxAnimated and CesiumMan matches reference_rotations.csv") {
     const auto shared = std::filesystem::path(QUATVK_SOURCE_DIR) / ".." / "shared" / "gltf";
     if (!std::filesystem::is_directory(shared)) {
         WARN("skipped: " << shared.string() << " is absent");
         return;
     }
+    for (const char* device : {"cpu", "gpu"})
     for (const char* model : {"BoxAnimated", "CesiumMan"}) {
-        INFO(model);
+        INFO(model << " --device " << device);
         auto ref = lines(slurp(shared / model / "reference_rotations.csv"));
         REQUIRE(ref.size() > 1);
         // The 7th time of each channel is its last key; in these two models it is the clip end.
         auto last = fields(ref[7]);
         std::string times = "0,0.1,0.37,0.5,1.0,1.733," + std::to_string(last[3]);
         CliResult r = run_quatvk({"sample", (shared / model / (std::string(model) + ".glb")).string(), "--times", times,
-                                  "--device", "cpu", "--csv", "-"});
+                                  "--device", device, "--csv", "-"});
         INFO(r.err);
         REQUIRE(r.exit_code == 0);
         auto got = lines(r.out);
