@@ -21,7 +21,9 @@ namespace quatvk {
 namespace {
 
 constexpr std::uint32_t kLocalSize = 64;  // shaders/batch.glsl QUATVK_LOCAL_SIZE
-constexpr std::size_t kDefaultChunk = std::size_t(1) << 21;
+// 2^19 elements per buffer set: measured as fast as 2^18..2^21 on lavapipe (bench_batch,
+// within noise), 27 MiB per set for interpolate, so two sets in flight stay small.
+constexpr std::size_t kDefaultChunk = std::size_t(1) << 19;
 constexpr std::array<GpuMode, 6> kModes = {GpuMode::lerp,       GpuMode::nlerp,      GpuMode::slerp,
                                            GpuMode::slerp_fast, GpuMode::slerp_trig, GpuMode::matrix_power};
 

@@ -137,7 +137,7 @@ struct EngineOptions {
     // Splitting limits; 0 = what the device allows. Tests set them small to exercise splitting
     // and streaming without gigabytes.
     std::size_t max_elements_per_dispatch = 0;  // default: 65535 workgroups × 64
-    std::size_t max_elements_per_chunk = 0;     // elements per buffer set; default: 2^21, and
+    std::size_t max_elements_per_chunk = 0;     // elements per buffer set; default: 2^19, and
                                                 // never more than maxStorageBufferRange allows
     std::size_t chunks_in_flight = 2;           // buffer sets used round-robin (≥ 1)
 };

@@ -225,7 +225,7 @@ int run_batch(const BatchArgs& args) {
         Engine gpu;  // throws quatvk::Error naming what is missing: main prints it, exit 2
         device_name = gpu.device().name;
         // One untimed warm-up: the driver compiles the shader at first use, and the engine's
-        // buffers (2 chunks of 2^21 elements by default) are allocated and first touched, which
+        // buffers (2 chunks of 2^19 elements by default) are allocated and first touched, which
         // costs page faults. The timed call is a steady-state call with reused buffers.
         {
             const std::size_t w = std::min<std::size_t>(n, std::size_t(1) << 22);

@@ -42,6 +42,32 @@ TEST_CASE("batching: N = 0, 1, 63, 64, 65, 127, 129", "[gpu][batching]") {
     watch.check();
 }
 
+TEST_CASE("batching: one chunk larger than one dispatch with default dispatch limits", "[gpu][batching][large]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        // 4194240 + 100 elements in one chunk: two dispatches of at most 65535 workgroups.
+        const std::size_t n = 65535 * 64 + 100;
+        std::vector<glm::quat> a(n), b(n), out(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            float u = static_cast<float>(i) * 1e-6f;
+            a[i] = glm::quat(std::cos(u), std::sin(u), 0, 0);
+            b[i] = glm::quat(0.6f, 0, 0.8f, 0);
+        }
+        EngineOptions o;
+        o.max_elements_per_chunk = n;
+        auto gpu = make_engine(o);
+        gpu->compose(a, b, out);
+        CHECK(gpu->last_timing().chunks == 1);
+        CHECK(gpu->last_timing().dispatches == 2);
+        std::vector<glm::quat> ta(a.end() - 200, a.end()), tb(b.end() - 200, b.end()), to(out.end() - 200, out.end());
+        std::vector<glm::dquat> f64(200);
+        reference_compose(ta, tb, f64);
+        CHECK(compare(to, f64).max_error <= gpu_tolerance(GpuOp::compose));
+    }
+    watch.check();
+}
+
 TEST_CASE("batching: forced small dispatches and chunks give the same results", "[gpu][batching]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
@@ -105,7 +131,7 @@ TEST_CASE("batching: more than one dispatch's worth with default limits (5M pair
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
     {
-        // 65535 groups × 64 = 4194240 elements per dispatch; 2^21 per chunk by default.
+        // 65535 groups × 64 = 4194240 elements per dispatch; 2^19 per chunk by default.
         const std::size_t n = 5000000;
         std::vector<glm::quat> a(n), b(n), out(n);
         // Cheap structured input: a walks around z, b around x; check a sample against float64.
@@ -118,8 +144,8 @@ TEST_CASE("batching: more than one dispatch's worth with default limits (5M pair
         gpu->interpolate(GpuMode::slerp, a, b, 0.375f, out);
         BatchTiming timing = gpu->last_timing();
         CHECK(timing.elements == n);
-        CHECK(timing.chunks == 3);
-        CHECK(timing.dispatches == 3);
+        CHECK(timing.chunks == 10);  // ⌈5e6 / 2^19⌉
+        CHECK(timing.dispatches == 10);
         std::vector<glm::quat> sa, sb, so;
         for (std::size_t i = 0; i < n; i += 997) {
             sa.push_back(a[i]);
