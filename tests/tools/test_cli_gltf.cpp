@@ -2,10 +2,9 @@
 // error policy (bad input: exit 2 and one line on stderr). Uses small glTF files written here;
 // the shared sample models add an end-to-end check against reference_rotations.csv when present.
 #include "import/gltf_writer.hpp"
+#include "tools/run_cli.hpp"
 
 #include <catch2/catch.hpp>
-
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -18,45 +17,11 @@ using quatvk::test::temp_dir;
 
 namespace {
 
-struct CliResult {
-    int exit_code = -1;
-    std::string out, err;
-};
+using CliResult = quatvk::clitest::CliRun;
 
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+std::string slurp(const std::filesystem::path& p) { return quatvk::clitest::read_file(p); }
 
-std::string shell_quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-// Runs the CLI with `args`, capturing stdout and stderr separately.
-CliResult run_quatvk(const std::vector<std::string>& args) {
-    static int n = 0;
-    auto out = temp_dir() / ("cli_out_" + std::to_string(n));
-    auto err = temp_dir() / ("cli_err_" + std::to_string(n++));
-    std::string cmd = shell_quote(QUATVK_CLI_PATH);
-    for (const auto& a : args) {
-        cmd += ' ';
-        cmd += shell_quote(a);
-    }
-    cmd += " >";
-    cmd += shell_quote(out.string());
-    cmd += " 2>";
-    cmd += shell_quote(err.string());
-    int status = std::system(cmd.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
+CliResult run_quatvk(const std::vector<std::string>& args) { return quatvk::clitest::run_cli(args); }
 
 std::vector<std::string> lines(const std::string& text) {
     std::vector<std::string> out;
