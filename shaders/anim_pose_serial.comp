@@ -4,6 +4,19 @@
 // instances share a workgroup (lavapipe's SIMD width); with one skeleton every lane runs the same
 // joint at the same time.
 #extension GL_GOOGLE_include_directive : require
+// Specialization constants chosen per uploaded set (see anim_sample.glsl).
+layout(constant_id = 0) const bool WRITE_LOCAL_OUTPUT = true;
+layout(constant_id = 1) const bool HAS_BIND = true;
+layout(constant_id = 2) const bool HAS_STEP = true;
+layout(constant_id = 3) const bool HAS_CUBIC = true;
+layout(constant_id = 4) const bool HAS_SEARCH = true;
+layout(constant_id = 5) const bool HAS_SCALE = true;
+#define ANIM_WRITE_LOCAL WRITE_LOCAL_OUTPUT
+#define ANIM_HAS_BIND HAS_BIND
+#define ANIM_HAS_STEP HAS_STEP
+#define ANIM_HAS_CUBIC HAS_CUBIC
+#define ANIM_HAS_SEARCH HAS_SEARCH
+#define ANIM_HAS_SCALE HAS_SCALE
 #include "anim_sample.glsl"
 layout(local_size_x = 8) in;
 void main() {

@@ -47,10 +47,30 @@ layout(push_constant) uniform Push {
     uint flags;      // WRITE_LOCAL
 } pc;
 
-// A shader may define ANIM_HAS_BIND as a specialization constant (false: no skeleton of the
-// uploaded set has inverse binds, and the skinning code is compiled out).
+// A shader may define these as specialization constants, set per uploaded set, so that code the
+// set does not need is compiled out (on lavapipe, masked-off code still runs):
+//   ANIM_HAS_BIND    some skeleton has inverse bind matrices (else no skinning code)
+//   ANIM_HAS_STEP    some track is STEP;  ANIM_HAS_CUBIC  some track is CUBICSPLINE
+//   ANIM_HAS_SEARCH  some track has non-uniform key times (else only the constant-rate lookup)
+//   ANIM_HAS_SCALE   some track animates scale
+//   ANIM_WRITE_LOCAL write the local transforms (default: the push constant's WRITE_LOCAL bit)
 #ifndef ANIM_HAS_BIND
 #define ANIM_HAS_BIND true
+#endif
+#ifndef ANIM_HAS_STEP
+#define ANIM_HAS_STEP true
+#endif
+#ifndef ANIM_HAS_CUBIC
+#define ANIM_HAS_CUBIC true
+#endif
+#ifndef ANIM_HAS_SEARCH
+#define ANIM_HAS_SEARCH true
+#endif
+#ifndef ANIM_HAS_SCALE
+#define ANIM_HAS_SCALE true
+#endif
+#ifndef ANIM_WRITE_LOCAL
+#define ANIM_WRITE_LOCAL ((pc.flags & WRITE_LOCAL) != 0u)
 #endif
 
 const uint NO_BIND = 0xffffffffu;
@@ -101,7 +121,7 @@ vec4 anim_normalize_or_identity(vec4 q) {
 vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     uint count = tr.z & 0xffffffu;
     uint interp = (tr.z >> 24) & 3u;
-    bool cubic = interp == INTERP_CUBIC;
+    bool cubic = ANIM_HAS_CUBIC && interp == INTERP_CUBIC;
     uint stride = cubic ? 3u : 1u;
     uint at = cubic ? 1u : 0u;
     float first = times[tr.x];
@@ -110,7 +130,7 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     if (t >= last) return values[tr.y + (count - 1u) * stride + at];
     // k: the largest key with times[k] ≤ t, k ≤ count − 2 (first < t < last here).
     uint k;
-    if ((tr.z & (TRACK_UNIFORM << 24)) != 0u) {
+    if (!ANIM_HAS_SEARCH || (tr.z & (TRACK_UNIFORM << 24)) != 0u) {
         float guess = clamp(floor((t - first) * uintBitsToFloat(tr.w)), 0.0, float(count - 2u));
         k = uint(guess);
         while (k > 0u && times[tr.x + k] > t) --k;
@@ -127,8 +147,8 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     float dt = t1 - t0;
     float u = (t - t0) / dt;
     uint v = tr.y + k * stride;
-    if (interp == INTERP_STEP) return values[v];
-    if (interp == INTERP_LINEAR) {
+    if (ANIM_HAS_STEP && interp == INTERP_STEP) return values[v];
+    if (!ANIM_HAS_CUBIC || interp == INTERP_LINEAR) {
         vec4 a = values[v], b = values[v + 1u];
         if (rotation) return anim_normalize_or_identity(anim_slerp_shortest(a, b, u));
         return a + (b - a) * u;
@@ -192,13 +212,13 @@ void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     vec4 r = jd.rotation, tr = jd.translation, sc = jd.scale;
     if (j < c.y) {
         uint d = c.x + 3u * j;
-        uvec4 rt = tracks[d], tt = tracks[d + 1u], st = tracks[d + 2u];
+        uvec4 rt = tracks[d], tt = tracks[d + 1u], st = ANIM_HAS_SCALE ? tracks[d + 2u] : uvec4(0u);
         if ((rt.z & 0xffffffu) != 0u) r = anim_sample_track(rt, t, true);
         if ((tt.z & 0xffffffu) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0);
-        if ((st.z & 0xffffffu) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0);
+        if (ANIM_HAS_SCALE && (st.z & 0xffffffu) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0);
     }
     uint o = inst.w + j;
-    if ((pc.flags & WRITE_LOCAL) != 0u) {
+    if (ANIM_WRITE_LOCAL) {
         local_out[3u * o] = r;
         local_out[3u * o + 1u] = tr;
         local_out[3u * o + 2u] = sc;

@@ -102,7 +102,11 @@ template <class T> void write(gpu::Buffer& b, const std::vector<T>& v) {
 
 struct AnimationEngine::Impl {
     gpu::Context ctx;
-    gpu::ComputePipeline serial, levels, level;
+    gpu::ComputePipeline levels, level;
+    // anim_pose_serial variants by specialization (write_local, has_bind, has_step, has_cubic,
+    // has_search, has_scale), made by upload() for the set it uploads, kept for later uploads.
+    std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
+    gpu::ComputePipeline* serial = nullptr;
     // anim_pose_grid variants by specialization (write_local, has_bind, has_scale), made by
     // upload() for the set it uploads, kept for later uploads.
     std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
@@ -124,8 +128,6 @@ struct AnimationEngine::Impl {
 
     explicit Impl(const AnimationEngineOptions& o)
         : ctx(o.context),
-          serial(ctx, gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
-                 {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
           levels(ctx, gpu::spirv(quatvk_spv_anim_pose_levels, quatvk_spv_anim_pose_levels_words),
                  {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
           level(ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words),
@@ -203,6 +205,7 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     std::vector<glm::vec4> vl;
     std::vector<std::uint32_t> gj;
     std::vector<ClipInfo> cinfo;
+    bool any_step = false, any_cubic = false, any_search = false, any_scale = false;
     for (std::size_t c = 0; c < set.clips.size(); ++c) {
         const Clip& clip = set.clips[c];
         // Re-check what sampling relies on (a Clip may have been edited after build).
@@ -218,6 +221,9 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
             const std::size_t elems = keys * (cubic ? 3 : 1);
             if (keys >= (1u << 24)) throw InvalidInput("clip '" + clip.name + "': a track has over 2^24 keys");
             std::uint32_t flags = static_cast<std::uint32_t>(t.interpolation);
+            any_step = any_step || t.interpolation == Interpolation::step;
+            any_cubic = any_cubic || cubic;
+            any_scale = any_scale || t.path == TrackPath::scale;
             float inv_dt = 0;
             if (keys >= 2) {
                 const double t0 = t.times.front(), t1 = t.times.back();
@@ -228,6 +234,8 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
                 if (uniform) {
                     flags |= kUniform;
                     inv_dt = static_cast<float>(1.0 / dt);
+                } else {
+                    any_search = true;
                 }
             }
             std::uint32_t inv_bits;
@@ -300,6 +308,17 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
                               .push_constant_bytes = sizeof(Push),
                               .specialization = {key & 1u, (key >> 1) & 1u, (key >> 2) & 1u}});
     grid = variant.get();
+    const std::uint32_t skey = (options.write_local ? 1u : 0u) | (bind_seen ? 2u : 0u) | (any_step ? 4u : 0u) |
+                               (any_cubic ? 8u : 0u) | (any_search ? 16u : 0u) | (any_scale ? 32u : 0u);
+    auto& serial_variant = serial_variants[skey];
+    if (!serial_variant) {
+        std::vector<std::uint32_t> spec;
+        for (int b = 0; b < 6; ++b) spec.push_back((skey >> b) & 1u);
+        serial_variant = std::make_unique<gpu::ComputePipeline>(
+            ctx, gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
+            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = spec});
+    }
+    serial = serial_variant.get();
     cmd.begin();
     for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints})
         cmd.upload(*b);
@@ -427,7 +446,7 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
         const std::size_t general = ch.first + ch.grid, general_count = ch.count - ch.grid;
         if (scheme == HierarchyScheme::serial) {
             per_instance(*grid, ch.first, ch.grid);
-            per_instance(serial, general, general_count);
+            per_instance(*serial, general, general_count);
         } else if (scheme == HierarchyScheme::levels) {
             const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, 65535));
             const std::uint32_t gy = static_cast<std::uint32_t>((general_count + gx - 1) / gx);
