@@ -32,11 +32,18 @@ void load_vulkan() {
     static std::once_flag once;
     static std::string failure;
     std::call_once(once, [] {
-        void* lib = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
-        if (!lib) lib = dlopen("libvulkan.so", RTLD_NOW | RTLD_LOCAL);
+        // QUATVK_VULKAN_LIBRARY names another loader (tests use a missing one).
+        const char* name = std::getenv("QUATVK_VULKAN_LIBRARY");
+        void* lib = nullptr;
+        if (name && *name) {
+            lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+        } else {
+            lib = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
+            if (!lib) lib = dlopen("libvulkan.so", RTLD_NOW | RTLD_LOCAL);
+        }
         if (!lib) {
-            failure = "Vulkan loader libvulkan.so.1 not found: install the Debian package libvulkan1 "
-                      "(and a driver, e.g. mesa-vulkan-drivers)";
+            failure = std::string("Vulkan loader ") + (name && *name ? name : "libvulkan.so.1") +
+                      " not found: install the Debian package libvulkan1 (and a driver, e.g. mesa-vulkan-drivers)";
             return;
         }
 #define QUATVK_VK_LOAD(name)                                                      \

@@ -84,8 +84,9 @@ namespace quatvk::gpu {
 QUATVK_VK_FUNCTIONS(QUATVK_VK_DECLARE)
 #undef QUATVK_VK_DECLARE
 
-// Opens libvulkan.so.1 and fills the pointers above (once; thread-safe). Throws quatvk::Error
-// "Vulkan loader libvulkan.so.1 not found (Debian package libvulkan1)" when it is missing.
+// Opens libvulkan.so.1 (or $QUATVK_VULKAN_LIBRARY) and fills the pointers above (once;
+// thread-safe). Throws quatvk::Error "Vulkan loader libvulkan.so.1 not found: install the Debian
+// package libvulkan1 ..." when it is missing.
 void load_vulkan();
 
 // "VK_ERROR_DEVICE_LOST", ...

@@ -118,4 +118,10 @@ TEST_CASE("cli batch: a missing device is exit 2 with the reason", "[cli][gpu]")
     CHECK(none.exit_code == 2);
     CHECK(none.err_lines() == 1);
     CHECK(none.err.find("mesa-vulkan-drivers") != std::string::npos);
+    // No loader at all.
+    auto no_loader = run_cli({"batch", "--op", "compose", "--n", "10"},
+                             {"QUATVK_VULKAN_LIBRARY=/nonexistent/libvulkan.so.1"});
+    CHECK(no_loader.exit_code == 2);
+    CHECK(no_loader.err_lines() == 1);
+    CHECK(no_loader.err.find("libvulkan1") != std::string::npos);
 }
