@@ -40,14 +40,20 @@ inline std::string base64(const std::vector<unsigned char>& in) {
     return out;
 }
 
-// A fresh directory for this test program's files (removed by nobody: it is in the temp dir).
+// A fresh directory for this test process's files, removed when the process exits.
 inline std::filesystem::path temp_dir() {
-    static std::filesystem::path dir = [] {
-        auto d = std::filesystem::temp_directory_path() / ("quatvk_import_test_" + std::to_string(::getpid()));
-        std::filesystem::create_directories(d);
-        return d;
-    }();
-    return dir;
+    struct Dir {
+        std::filesystem::path path;
+        Dir() : path(std::filesystem::temp_directory_path() / ("quatvk_gltf_test_" + std::to_string(::getpid()))) {
+            std::filesystem::create_directories(path);
+        }
+        ~Dir() {
+            std::error_code ec;
+            std::filesystem::remove_all(path, ec);
+        }
+    };
+    static Dir dir;
+    return dir.path;
 }
 
 inline void write_bytes(const std::filesystem::path& p, const std::vector<unsigned char>& bytes) {

@@ -611,3 +611,24 @@ TEST_CASE("channels keep their file index when a channel without a target node c
     nosampler.j["animations"][0]["channels"][1].erase("sampler");
     require_error(nosampler, "no_sampler.gltf", "animation 0 channel 1: sampler is missing or not an index");
 }
+
+TEST_CASE("one-key tracks (constant) load for every interpolation") {
+    for (const char* interp : {"LINEAR", "STEP", "CUBICSPLINE"}) {
+        INFO(interp);
+        GltfWriter w;
+        w.add_node();
+        int t = w.add_floats({0.25f}, "SCALAR");
+        bool cubic = std::string(interp) == "CUBICSPLINE";
+        int r = w.add_floats(cubic ? std::vector<float>{0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0} : std::vector<float>{0, 0, 1, 0},
+                             "VEC4");
+        w.add_animation({{0, "rotation", t, r, interp}});
+        gltf::Asset a = gltf::load(w.write_glb(std::string("one_key_") + interp + ".glb"));
+        CHECK(a.clips[0].start_time == 0.25f);
+        CHECK(a.clips[0].end_time == 0.25f);
+        anim::AnimationSet set{{a.skeleton}, a.clips};
+        std::vector<anim::Instance> inst = {{0, 0, 0.0f, anim::WrapMode::clamp}, {0, 0, 3.0f, anim::WrapMode::clamp}};
+        anim::PoseBatch pose = anim::sample_cpu(set, inst);
+        CHECK(std::abs(pose.local[0].rotation.z) == Approx(1).margin(1e-6));
+        CHECK(std::abs(pose.local[1].rotation.z) == Approx(1).margin(1e-6));
+    }
+}
