@@ -29,7 +29,7 @@ constexpr std::size_t kMaxVerified = std::size_t(1) << 22;
 struct BatchArgs {
     std::string op = "interpolate";
     std::optional<std::string> mode;
-    long long n = -1;
+    std::string n;  // an integer, or an exact integer in scientific notation ("4e6")
     std::uint32_t seed = 1;
     std::string device = "gpu";
     bool verify = false;
@@ -197,6 +197,26 @@ Verification verify(GpuOp op, GpuMode mode, const Inputs& full_in, const Outputs
     return v;
 }
 
+// "4000000", "4e6", "2^26"; anything else, negative or fractional is a UsageError.
+std::size_t parse_count(const std::string& text) {
+    double v = -1;
+    std::size_t used = 0;
+    try {
+        if (text.rfind("2^", 0) == 0) {
+            v = std::ldexp(1.0, std::stoi(text.substr(2), &used));
+            used += 2;
+        } else {
+            v = std::stod(text, &used);
+        }
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != text.size() || text.empty()) throw UsageError("--n '" + text + "' is not a number");
+    if (!(v >= 0)) throw UsageError("--n must be 0 or more");
+    if (v != std::floor(v) || v > 1e15) throw UsageError("--n '" + text + "' is not a whole number of elements");
+    return static_cast<std::size_t>(v);
+}
+
 double rate(std::size_t n, double seconds) { return seconds > 0 ? static_cast<double>(n) / seconds : 0.0; }
 
 int run_batch(const BatchArgs& args) {
@@ -210,10 +230,9 @@ int run_batch(const BatchArgs& args) {
     }
     if (args.mode && op != GpuOp::interpolate)
         throw UsageError("--mode applies to --op interpolate only");
-    if (args.n < 0) throw UsageError("--n must be 0 or more");
+    const std::size_t n = parse_count(args.n);
     if (args.device != "gpu" && args.device != "cpu")
         throw UsageError("--device must be gpu or cpu, got '" + args.device + "'");
-    const std::size_t n = static_cast<std::size_t>(args.n);
     const bool on_gpu = args.device == "gpu";
 
     Inputs in = random_inputs(op, n, args.seed);
@@ -278,8 +297,8 @@ int run_batch(const BatchArgs& args) {
         std::printf("batch %s%s%s, n = %zu, seed %u, on %s (%s)\n", std::string(gpu_op_name(op)).c_str(),
                     mode_text.empty() ? "" : " ", mode_text.c_str(), n, args.seed, args.device.c_str(),
                     device_name.c_str());
-        std::printf("  whole call:     %10.2f M elements/s  (%.3f ms, copies included)\n", rate(n, call_s) / 1e6,
-                    call_s * 1e3);
+        std::printf("  whole call:     %10.2f M elements/s  (%.3f ms%s)\n", rate(n, call_s) / 1e6, call_s * 1e3,
+                    on_gpu ? ", copies in and out included" : "");
         std::printf("  dispatch alone: %10.2f M elements/s  (%.3f ms%s)\n", rate(n, dispatch_s) / 1e6,
                     dispatch_s * 1e3, on_gpu ? ", device timestamps" : "");
         if (v) {
@@ -349,7 +368,7 @@ void add_gpu_commands(CLI::App& app, Action& action) {
     b->add_option("--op", args->op, "interpolate, compose, rotate, to-matrix, normalize")->required();
     b->add_option("--mode", args->mode,
                   "interpolation mode: lerp, nlerp, slerp (default), slerp-fast, slerp-trig, matrix-power");
-    b->add_option("--n", args->n, "number of elements")->required();
+    b->add_option("--n", args->n, "number of elements: 4000000, 4e6 or 2^26")->required();
     b->add_option("--random-seed", args->seed, "seed of the random input (default 1)");
     b->add_option("--device", args->device, "gpu (default) or cpu (the CPU library, one thread)");
     b->add_flag("--verify", args->verify,

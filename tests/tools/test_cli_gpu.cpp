@@ -81,6 +81,12 @@ TEST_CASE("cli batch: every interpolation mode, and the CPU device", "[cli][gpu]
     CHECK(text.out.find("M elements/s") != std::string::npos);
     CHECK(text.out.find("within") != std::string::npos);
 
+    auto sci = run_cli({"batch", "--op", "compose", "--n", "1e3", "--json"});
+    CHECK(sci.exit_code == 0);
+    CHECK(nlohmann::json::parse(sci.out)["n"] == 1000);
+    auto pow2 = run_cli({"batch", "--op", "compose", "--n", "2^10", "--json"});
+    CHECK(nlohmann::json::parse(pow2.out)["n"] == 1024);
+
     auto zero = run_cli({"batch", "--op", "rotate", "--n", "0", "--json"});
     CHECK(zero.exit_code == 0);
     CHECK(nlohmann::json::parse(zero.out)["n"] == 0);
@@ -97,6 +103,8 @@ TEST_CASE("cli batch: bad input is one line on stderr and exit 2", "[cli][gpu]")
         {{"batch", "--op", "compose", "--n", "-5"}, "--n must be 0 or more"},
         {{"batch", "--op", "compose", "--n", "3", "--device", "tpu"}, "--device must be gpu or cpu"},
         {{"batch", "--op", "compose"}, "--n"},
+        {{"batch", "--op", "compose", "--n", "abc"}, "--n 'abc' is not a number"},
+        {{"batch", "--op", "compose", "--n", "2.5"}, "not a whole number"},
     };
     for (const auto& c : cases) {
         auto r = run_cli(c.args);
