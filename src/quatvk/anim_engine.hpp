@@ -12,10 +12,11 @@
 // the engine's mapped buffers (PoseView), valid until the next sample()/upload(). No allocation,
 // pipeline or descriptor-pool creation per call once the output buffers are big enough.
 //
-// Tolerances vs sample_cpu() (measured on lavapipe over generated crowds, tests/anim): local
-// rotations 1e-6 rad (polynomial slerp: multiplies and adds only, so driver-independent),
-// translations and matrix elements 1e-5 relative to the skeleton's extent (the hierarchy
-// accumulates float rounding along a chain). A bigger difference is a bug.
+// Tolerances vs sample_cpu() (tests/anim/test_gpu_sampler.cpp, lavapipe; measured maxima in
+// brackets): local rotations 1e-6 rad [1.3e-7] (polynomial slerp: multiplies and adds only, so
+// the bound does not depend on the driver's acos), local translations and scales 1e-6 [4.5e-8],
+// model and skinning matrix elements 1e-5 relative to the matrix's largest element, at least 1
+// [2e-6] (float rounding accumulates along a chain). A bigger difference is a bug.
 //
 // An engine is used by one thread at a time. Vulkan headers are not needed (pimpl).
 #pragma once

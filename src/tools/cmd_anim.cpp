@@ -14,8 +14,12 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <sys/resource.h>
 
 namespace quatvk::tools {
 
@@ -77,6 +81,14 @@ Comparison compare(const PoseBatch& gpu, const PoseBatch& cpu) {
     return c;
 }
 
+// CPU seconds of the process, every thread (lavapipe's workers included): on a shared machine
+// this says what a call costs better than the wall clock, which includes waiting for a core.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
@@ -128,8 +140,10 @@ int run_crowd(const CrowdArgs& a) {
         device_name = engine->device().name;
         effective = engine->effective_scheme();
     }
+    double cpu_time = 0;
     for (long long c = 0; c < a.calls + warmup; ++c) {
         randomize_times(crowd, static_cast<std::uint32_t>(a.seed + c));
+        const double cpu0 = cpu_seconds();
         double s;
         if (engine) {
             engine->sample(crowd.instances);
@@ -139,8 +153,12 @@ int run_crowd(const CrowdArgs& a) {
             const PoseBatch p = sample_cpu(crowd.set, crowd.instances);
             s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
-        if (c >= warmup) seconds.push_back(s);
+        if (c >= warmup) {
+            seconds.push_back(s);
+            cpu_time += cpu_seconds() - cpu0;
+        }
     }
+    cpu_time /= static_cast<double>(a.calls);
     const double call = median(seconds);
     const double fastest = *std::min_element(seconds.begin(), seconds.end());
     const double jps = total_joints / call;
@@ -169,6 +187,7 @@ int run_crowd(const CrowdArgs& a) {
                             {"calls", a.calls},
                             {"call_seconds_median", call},
                             {"call_seconds_fastest", fastest},
+                            {"cpu_seconds_per_call", cpu_time},
                             {"joints_per_second", jps}};
         if (engine) {
             j["scheme"] = std::string(hierarchy_scheme_name(effective));
@@ -198,6 +217,11 @@ int run_crowd(const CrowdArgs& a) {
                     call * 1e3, fastest * 1e3, a.calls);
         std::printf("joints per second: %.1f M (median call), %.1f M (fastest)\n", jps / 1e6,
                     total_joints / fastest / 1e6);
+        double load[1] = {0};
+        const bool has_load = getloadavg(load, 1) == 1;
+        std::printf("CPU time per call, all threads: %.3f ms", cpu_time * 1e3);
+        if (has_load) std::printf(" (machine load average %.2f over %u cores)", load[0], std::thread::hardware_concurrency());
+        std::printf("\n");
         if (a.verify)
             std::printf("GPU vs CPU reference: max rotation angle %.3g rad (tolerance %.3g), max translation %.3g "
                         "(tolerance %.3g), max matrix element %.3g (tolerance %.3g): %s\n",

@@ -2,9 +2,10 @@
 // and hand-made edge cases; bad input; validation-layer messages (ctest runs with
 // QUATVK_VALIDATION=1 and every case expects none).
 //
-// Tolerances (measured on lavapipe, Mesa 22.3.6; the measured maxima are printed by the
-// "measured" case): local rotation angle 1e-6 rad, local translation 1e-6, model/skinning
-// matrix elements 1e-5 (60-level chains: 2e-5).
+// Tolerances (measured on lavapipe, Mesa 22.3.6; the measured maxima are printed as "measured
+// GPU vs CPU ..." lines): local rotation angle 1e-6 rad, local translation and scale 1e-6,
+// model/skinning matrix elements 1e-5 relative to the matrix's largest element (at least 1);
+// 2e-5 for the 60-level chain / 1200-joint batch.
 #include "anim/anim_test_util.hpp"
 
 #include <quatvk/anim_engine.hpp>
@@ -31,6 +32,15 @@ struct Diff {
     double angle = 0, translation = 0, scale = 0, model = 0, skinning = 0;
 };
 
+// Matrix differences are relative to the matrix's largest element, at least 1 (scale tracks and
+// long chains make elements large; float rounding grows with them).
+double magnitude(const Mat3x4& m) {
+    double a = 1;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) a = std::max(a, std::abs(double(m.rows[r][c])));
+    return a;
+}
+
 Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) {
     REQUIRE(gpu.first_joint == cpu.first_joint);
     REQUIRE(gpu.local.size() == cpu.local.size());
@@ -40,8 +50,8 @@ Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) {
         d.angle = std::max(d.angle, angle_between(gpu.local[j].rotation, cpu.local[j].rotation));
         d.translation = std::max(d.translation, double(glm::distance(gpu.local[j].translation, cpu.local[j].translation)));
         d.scale = std::max(d.scale, double(glm::distance(gpu.local[j].scale, cpu.local[j].scale)));
-        d.model = std::max(d.model, max_abs_diff(gpu.model[j], cpu.model[j]));
-        d.skinning = std::max(d.skinning, max_abs_diff(gpu.skinning[j], cpu.skinning[j]));
+        d.model = std::max(d.model, max_abs_diff(gpu.model[j], cpu.model[j]) / magnitude(cpu.model[j]));
+        d.skinning = std::max(d.skinning, max_abs_diff(gpu.skinning[j], cpu.skinning[j]) / magnitude(cpu.skinning[j]));
     }
     return d;
 }
@@ -160,8 +170,13 @@ TEST_CASE("the three hierarchy schemes give identical results", "[anim][gpu][hie
 TEST_CASE("GPU: STEP, LINEAR, CUBICSPLINE, late and single keys, scale, skinning match the CPU", "[anim][gpu]") {
     const AnimationSet set = mixed_set(64, 5);
     const auto in = times_over(2, -1.0f, 3.5f, 181);
-    for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level})
-        check_within(gpu_vs_cpu(set, in, s));
+    for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
+        const Diff d = gpu_vs_cpu(set, in, s);
+        std::printf("measured GPU vs CPU (%s, mixed STEP/LINEAR/CUBICSPLINE set, 64 joints): rotation %.3g rad, "
+                    "translation %.3g, scale %.3g, model %.3g, skinning %.3g\n",
+                    std::string(hierarchy_scheme_name(s)).c_str(), d.angle, d.translation, d.scale, d.model, d.skinning);
+        check_within(d);
+    }
     check_no_validation_messages();
 }
 
