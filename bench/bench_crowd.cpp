@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     const double cpu = median(cpu_times);
     std::printf("%-34s %9.3f ms  %8.1f M joints/s\n", "CPU reference (1 thread, GLM)", cpu * 1e3, joints / cpu / 1e6);
 
+    double serial_general = 0;  // for the scheme ratios: the serial scheme on the general path
     const char* only = std::getenv("BENCH_ONLY");  // e.g. "serial": one scheme, model only
     for (int variant = 0; variant < 4; ++variant) {
         // 0, 1: model matrices only, with / without the grid-clip fast path; 2, 3: + local transforms.
@@ -94,10 +95,13 @@ int main(int argc, char** argv) {
             const Result r = run_gpu(e, crowd, reps);
             const std::string name = "GPU " + std::string(hierarchy_scheme_name(s)) + (grid ? " grid" : " general") +
                                      (local ? " +local" : " model");
+            if (!grid && !local && s == HierarchyScheme::serial) serial_general = r.call;
             std::printf("%-34s %9.3f ms  %8.1f M joints/s  (fastest %.3f ms; device %.3f ms; CPU time %.3f ms; "
-                        "%.1fx CPU ref)\n",
+                        "%.1fx CPU ref",
                         name.c_str(), r.call * 1e3, joints / r.call / 1e6, r.fastest * 1e3, r.device * 1e3,
                         r.cpu * 1e3, cpu / r.call);
+            if (!grid && !local && serial_general > 0) std::printf("; %.1fx serial's time", r.call / serial_general);
+            std::printf(")\n");
         }
     }
     return 0;
