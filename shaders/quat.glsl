@@ -79,22 +79,38 @@ vec4 slerp_fast(vec4 a, vec4 b, float t) {
     return normalize(slerp_polynomial(a, b, t));
 }
 
-// slerp: shortest path; inputs normalized first (as quatvk::slerp). The half-angle reduction
-// makes the polynomial's domain small (angle ≤ 45° in quaternion space, cos ≥ 0.707): with the
-// midpoint h = (a+b)/|a+b|, slerp(a,b,t) = slerp(a,h,2t) for t ≤ ½ and slerp(h,b,2t−1) above.
-// Outside [0,1] it first steps along the great circle by whole multiples of the angle with the
-// Chebyshev recurrence p_{k+1} = 2(a·b)·p_k − p_{k−1} (exact in exact arithmetic; error grows
-// with |t|: 2.2e-7 rad for t in [−1,2], 1e-6 for [−3,4]; at most 1024 steps).
-// Error for t in [0,1]: 2.4e-7 rad worst (float emulation over 2e6 random pairs), no built-in
-// other than sqrt/inversesqrt, so the bound is the same on any conformant driver.
-vec4 slerp(vec4 a, vec4 b, float t) {
+// slerp_unit_interval: the core of slerp for unit a, b with a·b ≥ 0 and t in [0,1]. The
+// half-angle reduction makes the polynomial's domain small (angle ≤ 45° in quaternion space,
+// cos ≥ 0.707): with the midpoint h = (a+b)/|a+b|, slerp(a,b,t) = slerp(a,h,2t) for t ≤ ½ and
+// slerp(h,b,2t−1) above.
+vec4 slerp_unit_interval(vec4 a, vec4 b, float t) {
+    vec4 h = normalize(a + b);
+    // Choose the half first, then evaluate the polynomial once (both halves would cost twice
+    // on a SIMD device, where both sides of a branch run).
+    bool first_half = t <= 0.5;
+    vec4 p = first_half ? a : h;
+    vec4 q = first_half ? h : b;
+    float s = first_half ? 2.0 * t : 2.0 * t - 1.0;
+    return normalize(slerp_polynomial(p, q, s));
+}
+
+// Shortest-path a and b, normalized (b → −b when a·b < 0): what slerp works on.
+void shortest_pair(inout vec4 a, inout vec4 b) {
     a = normalize(a);
     b = normalize(b);
-    float x = dot(a, b);
-    float side = x < 0.0 ? -1.0 : 1.0;  // a select, not a branch
-    b *= side;
-    x *= side;
+    b *= dot(a, b) < 0.0 ? -1.0 : 1.0;  // a select, not a branch
+}
+
+// slerp: shortest path; inputs normalized first (as quatvk::slerp). For t outside [0,1] it first
+// steps along the great circle by whole multiples of the angle with the Chebyshev recurrence
+// p_{k+1} = 2(a·b)·p_k − p_{k−1} (exact in exact arithmetic; the error grows with |t|:
+// 4.8e-7 rad for t in [−1,2]; at most 1024 steps), then uses slerp_unit_interval.
+// Error for t in [0,1]: 3.1e-7 rad worst (tests/gpu); no built-in other than sqrt/inversesqrt,
+// so the bound is the same on any conformant driver.
+vec4 slerp(vec4 a, vec4 b, float t) {
+    shortest_pair(a, b);
     if (t < 0.0 || t > 1.0) {
+        float x = dot(a, b);
         float k = floor(t);
         int steps = int(clamp(abs(k), 0.0, 1024.0));
         vec4 p0 = a, p1 = b;  // p_j, p_{j+1} along the great circle through a and b
@@ -115,14 +131,7 @@ vec4 slerp(vec4 a, vec4 b, float t) {
         b = normalize(p1);
         t = t - k;
     }
-    vec4 h = normalize(a + b);
-    // Choose the half first, then evaluate the polynomial once (both halves would cost twice
-    // on a SIMD device, where both sides of a branch run).
-    bool first_half = t <= 0.5;
-    vec4 p = first_half ? a : h;
-    vec4 q = first_half ? h : b;
-    float s = first_half ? 2.0 * t : 2.0 * t - 1.0;
-    return normalize(slerp_polynomial(p, q, s));
+    return slerp_unit_interval(a, b, t);
 }
 
 // slerp_trig: the textbook formula with the driver's acos and sin (sin((1−t)θ)a + sin(tθ)b)/sin θ,
@@ -143,5 +152,12 @@ vec4 slerp_trig(vec4 a, vec4 b, float t) {
 
 // matrix_power: R1·(R1⁻¹R2)^t has the same rotation as slerp(q1, q2, t); computed with slerp.
 vec4 matrix_power(vec4 a, vec4 b, float t) { return slerp(a, b, t); }
+
+// slerp for t known to be in [0,1] (the engine checks on the host and picks this pipeline):
+// the same results as slerp there, without the extrapolation code (≈15 % faster on lavapipe).
+vec4 slerp_no_extrapolation(vec4 a, vec4 b, float t) {
+    shortest_pair(a, b);
+    return slerp_unit_interval(a, b, t);
+}
 
 #endif

@@ -200,6 +200,9 @@ double gpu_tolerance(GpuOp op, GpuMode mode) {
 struct Engine::Impl {
     struct Job {
         const gpu::ComputePipeline* pipeline = nullptr;
+        // A faster pipeline for chunks where unit_interval(first, count) says every t is in [0,1].
+        const gpu::ComputePipeline* pipeline_unit_t = nullptr;
+        std::function<bool(std::size_t first, std::size_t count)> unit_interval;
         std::vector<Stream> streams;
         Push push;
         std::size_t n = 0;
@@ -213,7 +216,8 @@ struct Engine::Impl {
     EngineOptions options;
     gpu::Context ctx;
     // Pipelines and buffers are destroyed before ctx (members in reverse order).
-    std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate;  // index = GpuMode
+    std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate;         // index = GpuMode
+    std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate_unit_t;  // t known in [0,1]
     std::unique_ptr<gpu::ComputePipeline> compose, rotate, to_matrix, normalize;
     gpu::Buffer placeholder;  // bound where a shader has a binding it does not read
     std::vector<Slot> slots;
@@ -228,7 +232,11 @@ struct Engine::Impl {
         for (GpuMode m : kModes)
             interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
                 ctx, code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
-                gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m)}}));
+                gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 1}}));
+        for (GpuMode m : kModes)
+            interpolate_unit_t.push_back(std::make_unique<gpu::ComputePipeline>(
+                ctx, code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
+                gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 0}}));
         compose = std::make_unique<gpu::ComputePipeline>(
             ctx, code(quatvk_spv_compose, quatvk_spv_compose_words), gpu::PipelineDesc{3, sizeof(Push)});
         rotate = std::make_unique<gpu::ComputePipeline>(
@@ -293,6 +301,8 @@ struct Engine::Impl {
         slot.count = count;
         while (slot.buffers.size() < job.streams.size()) slot.buffers.emplace_back(ctx);
         gpu::Commands& cmd = *slot.commands;
+        const gpu::ComputePipeline* pipeline = job.pipeline;
+        if (job.pipeline_unit_t && job.unit_interval && job.unit_interval(first, count)) pipeline = job.pipeline_unit_t;
         cmd.begin();
         std::vector<gpu::Buffer::Range> ranges;
         for (std::size_t b = 0; b < job.streams.size(); ++b) {
@@ -314,7 +324,7 @@ struct Engine::Impl {
                                    Push p = job.push;
                                    p.base = static_cast<std::uint32_t>(base);
                                    p.count = static_cast<std::uint32_t>(n);
-                                   dispatch(cmd, ranges, p, gpu::group_count(n, kLocalSize));
+                                   dispatch(cmd, *pipeline, ranges, p, gpu::group_count(n, kLocalSize));
                                    ++timing.dispatches;
                                });
         for (std::size_t b = 0; b < job.streams.size(); ++b)
@@ -324,11 +334,11 @@ struct Engine::Impl {
         ++timing.chunks;
     }
 
-    void dispatch(gpu::Commands& cmd, const std::vector<gpu::Buffer::Range>& r, const Push& p,
-                  std::uint32_t groups) {
+    void dispatch(gpu::Commands& cmd, const gpu::ComputePipeline& pipeline,
+                  const std::vector<gpu::Buffer::Range>& r, const Push& p, std::uint32_t groups) {
         switch (r.size()) {
-            case 3: cmd.dispatch(*job.pipeline, {r[0], r[1], r[2]}, &p, sizeof p, groups); break;
-            case 4: cmd.dispatch(*job.pipeline, {r[0], r[1], r[2], r[3]}, &p, sizeof p, groups); break;
+            case 3: cmd.dispatch(pipeline, {r[0], r[1], r[2]}, &p, sizeof p, groups); break;
+            case 4: cmd.dispatch(pipeline, {r[0], r[1], r[2], r[3]}, &p, sizeof p, groups); break;
             default: throw Error("GPU engine: a job with " + std::to_string(r.size()) + " bindings");
         }
     }
@@ -395,6 +405,12 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     j.streams = {input_copy(a), input_copy(b), input_copy(t), output_copy(out)};
     j.push.flags = 1;  // t per element
+    j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
+    j.unit_interval = [t](std::size_t first, std::size_t count) {
+        bool inside = true;  // NaN is not inside
+        for (std::size_t i = first; i < first + count; ++i) inside &= (t[i] >= 0.0f) & (t[i] <= 1.0f);
+        return inside;
+    };
     j.n = n;
     impl_->start(std::move(j));
 }
@@ -408,6 +424,8 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     j.streams = {input_copy(a), input_copy(b), unused(), output_copy(out)};
     j.push.param[0] = t;
+    j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
+    j.unit_interval = [t](std::size_t, std::size_t) { return t >= 0.0f && t <= 1.0f; };
     j.n = n;
     impl_->start(std::move(j));
 }

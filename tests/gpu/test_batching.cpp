@@ -105,6 +105,28 @@ TEST_CASE("batching: forced small dispatches and chunks give the same results", 
     watch.check();
 }
 
+TEST_CASE("batching: chunks with t outside [0,1] take the extrapolating pipeline, same results", "[gpu][batching]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        const std::size_t n = 30000;
+        auto a = random_quats(n, 661), b = random_quats(n, 662);
+        auto t = random_floats(n, 663, 0.0f, 1.0f);
+        std::vector<glm::quat> unit(n), mixed(n);
+        auto gpu = make_engine();
+        gpu->interpolate(GpuMode::slerp, a, b, t, unit);  // every t in [0,1]: the lean pipeline
+        auto t2 = t;
+        t2[n - 1] = 1.5f;  // one chunk, so the whole batch takes the extrapolating pipeline
+        gpu->interpolate(GpuMode::slerp, a, b, t2, mixed);
+        for (std::size_t i = 0; i + 1 < n; ++i) REQUIRE(unit[i] == mixed[i]);
+        std::vector<glm::dquat> f64(1), alt(1);
+        reference_interpolate(GpuMode::slerp, std::span(a).last(1), std::span(b).last(1), std::span(t2).last(1),
+                              f64, alt);
+        CHECK(compare(std::span<const glm::quat>(mixed).last(1), f64, alt).max_error <= 8e-7);
+    }
+    watch.check();
+}
+
 TEST_CASE("batching: thousands of dispatches in one chunk reuse one descriptor set", "[gpu][batching]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
