@@ -63,6 +63,8 @@ void main() {
     for (uint j = 0u; j < s0.y; ++j) {
         uint g = j < table ? grid_joints[c1.w + j] : 0u;
         uint jj = s0.x + j;
+        vec4 jt = joints[jj].translation;  // rest translation, parent in .w
+        int parent = int(jt.w);
         vec4 r, tr, sc;
         if ((g & 1u) != 0u) {
             vec4 a = values[row0 + j];
@@ -74,7 +76,7 @@ void main() {
             vec4 a = values[row0 + block_t * table + j], b = values[row1 + block_t * table + j];
             tr = vec4((a + (b - a) * u).xyz, 0.0);
         } else {
-            tr = joints[jj].translation;
+            tr = vec4(jt.xyz, 0.0);
         }
         if (!HAS_SCALE) {
             sc = vec4(1.0, 1.0, 1.0, 0.0);
@@ -90,7 +92,6 @@ void main() {
             local_out[3u * o + 1u] = tr;
             local_out[3u * o + 2u] = sc;
         }
-        int parent = joints[jj].info.x;
         vec4 p0 = q0, p1 = q1, p2 = q2;
         if (parent >= 0 && uint(parent) + 1u != j) {
             uint po = 3u * (inst.w + uint(parent));

@@ -9,8 +9,8 @@
 // Per skeleton, two uvec4: (first joint in Joints, joint count, offset in Levels, depth),
 // (first matrix in Binds or NO_BIND, widest level, 0, 0).
 layout(std430, binding = 0) readonly buffer Skeletons { uvec4 skeletons[]; };
-// Per joint: rest rotation (x,y,z,w, normalized), rest translation (.w 0), rest scale (.w 0),
-// (parent joint or −1, depth level, 0, 0).
+// Per joint: rest rotation (x,y,z,w, normalized), rest translation (.w = the parent joint or −1,
+// as a float: one load gives both), rest scale (.w 0), (parent joint or −1, depth level, 0, 0).
 struct Joint { vec4 rotation; vec4 translation; vec4 scale; ivec4 info; };
 layout(std430, binding = 1) readonly buffer Joints { Joint joints[]; };
 // Inverse bind matrices: three rows per joint.
@@ -208,22 +208,28 @@ void compose_and_store(uint out0, uint o, int parent, uint bind, uint j, vec4 r,
 // rows = parent model · [R·S | T], skinning rows = model · inverse bind.
 // s0 = skeletons[2·skeleton], bind = skeletons[2·skeleton + 1].x, c = clips[2·clip], t = clip time.
 void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
-    Joint jd = joints[s0.x + j];
-    vec4 r = jd.rotation, tr = jd.translation, sc = jd.scale;
+    uint jj = s0.x + j;
+    vec4 jt = joints[jj].translation;  // rest translation, parent in .w
+    int parent = int(jt.w);
+    uvec4 rt = uvec4(0u), tt = uvec4(0u), st = uvec4(0u);
     if (j < c.y) {
         uint d = c.x + 3u * j;
-        uvec4 rt = tracks[d], tt = tracks[d + 1u], st = ANIM_HAS_SCALE ? tracks[d + 2u] : uvec4(0u);
-        if ((rt.z & 0xffffffu) != 0u) r = anim_sample_track(rt, t, true);
-        if ((tt.z & 0xffffffu) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0);
-        if (ANIM_HAS_SCALE && (st.z & 0xffffffu) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0);
+        rt = tracks[d];
+        tt = tracks[d + 1u];
+        if (ANIM_HAS_SCALE) st = tracks[d + 2u];
     }
+    // Rest values are read only where a path has no track.
+    vec4 r, tr, sc;
+    if ((rt.z & 0xffffffu) != 0u) r = anim_sample_track(rt, t, true); else r = joints[jj].rotation;
+    if ((tt.z & 0xffffffu) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0); else tr = vec4(jt.xyz, 0.0);
+    if ((st.z & 0xffffffu) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0); else sc = joints[jj].scale;
     uint o = inst.w + j;
     if (ANIM_WRITE_LOCAL) {
         local_out[3u * o] = r;
         local_out[3u * o + 1u] = tr;
         local_out[3u * o + 2u] = sc;
     }
-    compose_and_store(inst.w, o, jd.info.x, bind, j, r, tr, sc);
+    compose_and_store(inst.w, o, parent, bind, j, r, tr, sc);
 }
 
 void pose_joint(uvec4 inst, uint j) {

@@ -163,6 +163,7 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
             throw InvalidInput("skeleton " + std::to_string(s) + ": " + e.what());
         }
         const std::size_t n = skel.joint_count();
+        if (n >= (1u << 24)) throw InvalidInput("skeleton " + std::to_string(s) + ": over 2^24 joints");
         max_joints = std::max(max_joints, n);
         std::vector<std::uint32_t> depth(n);
         std::uint32_t d_max = 0;
@@ -187,7 +188,8 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
             const Transform& t = skel.rest_pose[j];
             glm::vec4 q(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w);
             q /= std::sqrt(glm::dot(q, q));
-            jt.push_back({q, glm::vec4(t.translation, 0), glm::vec4(t.scale, 0),
+            // translation.w = the parent (exact in a float below 2^24): one load gives both.
+            jt.push_back({q, glm::vec4(t.translation, static_cast<float>(skel.parents[j])), glm::vec4(t.scale, 0),
                           glm::ivec4(skel.parents[j], static_cast<int>(depth[j]), 0, 0)});
             if (bind0 != kNoBind) {
                 const Mat3x4 m = to_mat3x4(skel.inverse_bind[j]);
