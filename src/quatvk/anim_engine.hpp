@@ -32,7 +32,14 @@
 namespace quatvk::anim {
 
 // How the GPU walks the hierarchy (all compose model[j] = model[parent[j]] · local[j] after
-// sampling joint j in the same invocation; they differ in which invocation poses which joint):
+// sampling joint j in the same invocation; they differ in which invocation poses which joint).
+// Measured on lavapipe (bench_crowd, 1000 × 64 joints, same sampling code, CPU time per call):
+// serial 3.6–4.4 ms, dispatch_per_level 15–27 ms, levels 25–46 ms. On lavapipe masked-off lanes
+// still execute and a barrier switches coroutines, so the narrow levels of a skeleton cost as
+// much as full ones; one invocation per instance keeps all 8 lanes busy with no barrier. The
+// model matrices live in the output buffer, never in shared memory, so every scheme takes any
+// joint count (no shared-memory fallback needed). Pointer jumping was not built: it does
+// O(J·log depth) work and needs two buffers, more than levels on the same barriers.
 enum class HierarchyScheme {
     automatic,           // what measured fastest (README): serial
     serial,              // one invocation per instance walks its joints in parent-before-child order
