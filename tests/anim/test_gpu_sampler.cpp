@@ -318,3 +318,22 @@ TEST_CASE("GPU grid-clip fast path gives the same results as the general path", 
     check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
     check_no_validation_messages();
 }
+
+TEST_CASE("GPU sampler through staging buffers (the discrete-GPU path) matches the CPU", "[anim][gpu]") {
+    AnimationEngineOptions o;
+    o.context.force_staging = true;
+    AnimationEngine staged(o);
+    const AnimationSet set = mixed_set(40, 8);
+    const auto in = times_over(2, -0.5f, 3.0f, 50);
+    staged.upload(set);
+    PoseBatch p;
+    staged.sample(in, p);
+    check_within(compare(p, sample_cpu(set, in)));
+    CrowdOptions co;
+    co.instances = 30;
+    const Crowd crowd = generate_crowd(co);
+    staged.upload(crowd.set);
+    staged.sample(crowd.instances, p);
+    check_within(compare(p, sample_cpu(crowd.set, crowd.instances)));
+    check_no_validation_messages();
+}
