@@ -24,11 +24,8 @@ QUATVK_ANIM_SPIRV(anim_pose_grid)
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <optional>
 #include <map>
 #include <memory>
-#include <cstdio>
-#include <cstdlib>
 
 namespace quatvk::anim {
 
@@ -491,7 +488,7 @@ const PoseView& AnimationEngine::sample(std::span<const Instance> instances) {
 
 void AnimationEngine::sample(std::span<const Instance> instances, PoseBatch& out) {
     impl_->sample(instances);
-    // The skeletons' bind flags are on the device side only; to_pose_batch needs them per instance.
+    // As to_pose_batch, with the engine's own record of which skeletons have inverse binds.
     out.first_joint.assign(impl_->view.first_joint.begin(), impl_->view.first_joint.end());
     const std::size_t total = impl_->view.model.size();
     out.model.assign(impl_->view.model.begin(), impl_->view.model.end());
