@@ -52,7 +52,7 @@ endfunction()
 
 quatvk_part(quatvk_math math)
 quatvk_part(quatvk_gpu gpu Vulkan::Vulkan quatvk_shaders Threads::Threads)
-quatvk_part(quatvk_anim anim)
+quatvk_part(quatvk_anim anim quatvk_shaders)
 quatvk_part(quatvk_import import TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
 # The library is the union of the parts' object files.

@@ -7,17 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-// The embedded SPIR-V (cmake/EmbedShaders.cmake). Declared here rather than through the generated
-// <quatvk_shaders.hpp>: the quatvk_anim part is not linked to quatvk_shaders in CMakeLists.txt
-// (the symbols come with quatvk_gpu when the library links).
-#define QUATVK_ANIM_SPIRV(name) \
-    extern const std::uint32_t quatvk_spv_##name[]; \
-    extern const std::size_t quatvk_spv_##name##_words;
-QUATVK_ANIM_SPIRV(anim_pose_serial)
-QUATVK_ANIM_SPIRV(anim_pose_levels)
-QUATVK_ANIM_SPIRV(anim_pose_level)
-QUATVK_ANIM_SPIRV(anim_pose_grid)
-#undef QUATVK_ANIM_SPIRV
+#include <quatvk_shaders.hpp>  // the embedded SPIR-V (cmake/EmbedShaders.cmake)
 
 #include <algorithm>
 #include <bit>
@@ -332,8 +322,13 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
 void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     const auto start = std::chrono::steady_clock::now();
     if (!uploaded) throw InvalidInput("nothing uploaded: call AnimationEngine::upload first");
-    if (in.empty()) throw InvalidInput("no instances to sample");
     if (cmd.pending()) cmd.wait();
+    if (in.empty()) {  // a frame with nobody to pose: nothing to submit
+        view = PoseView{};
+        timing = SampleTiming{};
+        timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return;
+    }
     const std::size_t n = in.size();
     const HierarchyScheme scheme = effective();
     const bool use_grid = scheme == HierarchyScheme::serial && options.grid_fast_path;

@@ -71,7 +71,6 @@ glm::vec4 sample_track(const Track& tr, float t) {
 }  // namespace
 
 PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instances) {
-    if (instances.empty()) throw InvalidInput("no instances to sample");
     PoseBatch out;
     out.first_joint.resize(instances.size());
     std::vector<char> checked(set.skeletons.size(), 0);

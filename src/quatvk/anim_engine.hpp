@@ -95,8 +95,9 @@ public:
     // InvalidInput naming the skeleton/clip.
     void upload(const AnimationSet& set);
 
-    // Samples every instance. Throws InvalidInput for an empty batch, a skeleton or clip index out
-    // of range, a NaN time (infinite with loop), a clip that animates joints the skeleton lacks.
+    // Samples every instance; an empty batch gives an empty pose. Throws InvalidInput for a
+    // skeleton or clip index out of range, a NaN time (infinite with loop), a clip that animates
+    // joints the skeleton lacks.
     const PoseView& sample(std::span<const Instance> instances);
     // The same, copied into the CPU reference's layout (skinning = model without inverse binds).
     void sample(std::span<const Instance> instances, PoseBatch& out);

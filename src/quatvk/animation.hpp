@@ -113,8 +113,8 @@ float clip_time(const Clip& clip, float time, WrapMode wrap);
 // The CPU reference: the same semantics as the GPU sampler (quatvk/anim_engine.hpp), on GLM,
 // float. LINEAR rotations: the path by the sign of the dot product, then glm::slerp (within
 // 3.5e-7 rad of a float64 slerp), normalized. Skeletons are validated (Skeleton::validate).
-// Throws InvalidInput for an empty batch, an instance whose skeleton or clip index is out of
-// range, a NaN time, or a clip that animates a joint the instance's skeleton does not have.
+// An empty batch gives an empty pose. Throws InvalidInput for an instance whose skeleton or clip
+// index is out of range, a NaN time, or a clip that animates a joint the instance's skeleton does not have.
 PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instances);
 
 }  // namespace quatvk::anim

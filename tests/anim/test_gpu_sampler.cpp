@@ -240,7 +240,11 @@ TEST_CASE("GPU sampler rejects bad input and keeps working", "[anim][gpu][valida
     AnimationEngine& e = engine();
     e.upload(crowd.set);
     std::vector<Instance> in = crowd.instances;
-    CHECK_THROWS_WITH(e.sample(std::span<const Instance>()), Contains("no instances"));
+    // An empty batch (nobody on screen) is no error: an empty pose, nothing submitted.
+    const PoseView& none = e.sample(std::span<const Instance>());
+    CHECK(none.first_joint.empty());
+    CHECK(none.model.empty());
+    CHECK(none.local.empty());
     in[2].clip = 99;
     CHECK_THROWS_WITH(e.sample(in), Contains("instance 2: clip 99 out of range"));
     in[2] = crowd.instances[2];

@@ -163,7 +163,9 @@ TEST_CASE("sample_cpu rejects bad batches", "[anim][validation]") {
     set.clips.push_back(Clip::build("c", {make_track(1, T, Interpolation::linear, {0, 1}, {0, 0, 0, 1, 1, 1})}, 2));
     std::vector<Instance> in{{0, 0, 0.5f, WrapMode::clamp}};
     CHECK_NOTHROW(sample_cpu(set, in));
-    CHECK_THROWS_WITH(sample_cpu(set, std::span<const Instance>()), Contains("no instances"));
+    const PoseBatch none = sample_cpu(set, std::span<const Instance>());  // empty batch: empty pose
+    CHECK(none.first_joint.empty());
+    CHECK(none.model.empty());
     in[0].clip = 1;
     CHECK_THROWS_WITH(sample_cpu(set, in), Contains("instance 0") && Contains("clip 1 out of range"));
     in[0] = {3, 0, 0.5f, WrapMode::clamp};
