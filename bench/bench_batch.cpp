@@ -112,6 +112,30 @@ int main(int argc, char** argv) {
             engine_row(e, "engine interpolate " + std::string(gpu_mode_name(m)),
                        [&] { e.interpolate(m, a, b, t, out); });
         engine_row(e, "engine interpolate slerp, one t", [&] { e.interpolate(GpuMode::slerp, a, b, 0.3f, out); });
+        {
+            // Copies vs zero-copy, interleaved so both see the same machine load. Zero-copy: the
+            // caller's a, b, t already live in the engine's mapped buffers (filled untimed, as the
+            // vectors of every other row are) and out is read there.
+            Engine::MappedInterpolate m = e.map_interpolate(n);
+            std::copy(a.begin(), a.end(), m.a.begin());
+            std::copy(b.begin(), b.end(), m.b.begin());
+            std::copy(t.begin(), t.end(), m.t.begin());
+            e.interpolate(GpuMode::slerp, a, b, t, out);
+            e.interpolate_mapped(GpuMode::slerp);  // warm-up: buffers touched, shaders compiled
+            std::vector<double> cc, cd, zc, zd;
+            for (int r = 0; r < runs; ++r) {
+                e.interpolate(GpuMode::slerp, a, b, t, out);
+                cc.push_back(e.last_timing().call_seconds);
+                cd.push_back(e.last_timing().dispatch_seconds);
+                e.interpolate_mapped(GpuMode::slerp);
+                zc.push_back(e.last_timing().call_seconds);
+                zd.push_back(e.last_timing().dispatch_seconds);
+            }
+            print({"A/B: engine slerp, copies in and out", median(cc), median(cd)});
+            print({"A/B: engine slerp, zero-copy (map_interpolate)", median(zc), median(zd)});
+            bool same = std::equal(out.begin(), out.end(), m.out.begin());
+            std::printf("zero-copy results equal the copying call's: %s\n", same ? "yes" : "NO");
+        }
         engine_row(e, "engine compose a⊗b", [&] { e.compose(a, b, out); });
 
         // Accuracy of the default slerp on this batch.
@@ -129,6 +153,13 @@ int main(int argc, char** argv) {
         o.max_elements_per_chunk = chunk;
         Engine e(o);
         engine_row(e, "engine slerp, chunk 2^" + std::to_string(__builtin_ctzll(chunk)),
+                   [&] { e.interpolate(GpuMode::slerp, a, b, t, out); });
+    }
+    for (std::size_t sets : {1, 3}) {  // buffer sets in flight (default 2): copy/GPU overlap
+        EngineOptions o;
+        o.chunks_in_flight = sets;
+        Engine e(o);
+        engine_row(e, "engine slerp, chunk 2^19, " + std::to_string(sets) + " set(s) in flight",
                    [&] { e.interpolate(GpuMode::slerp, a, b, t, out); });
     }
 

@@ -227,6 +227,11 @@ struct Engine::Impl {
     bool pending = false;
     std::chrono::steady_clock::time_point started;
     BatchTiming timing, last;
+    // Zero-copy interpolation (map_interpolate): buffers a, b, t, out of `mapped_n` elements.
+    std::vector<gpu::Buffer> mapped;
+    std::unique_ptr<gpu::Commands> mapped_commands;
+    std::size_t mapped_n = 0;
+    bool mapped_in_flight = false;
 
     explicit Impl(const EngineOptions& o) : options(o), ctx(o.context), placeholder(ctx) {
         for (GpuMode m : kModes)
@@ -246,6 +251,8 @@ struct Engine::Impl {
         normalize = std::make_unique<gpu::ComputePipeline>(
             ctx, code(quatvk_spv_normalize, quatvk_spv_normalize_words), gpu::PipelineDesc{3, sizeof(Push)});
         placeholder.resize(256);
+        for (int b = 0; b < 4; ++b) mapped.emplace_back(ctx);
+        mapped_commands = std::make_unique<gpu::Commands>(ctx);
         std::size_t count = std::max<std::size_t>(1, options.chunks_in_flight);
         for (std::size_t i = 0; i < count; ++i) {
             Slot s;
@@ -261,6 +268,67 @@ struct Engine::Impl {
                 s.commands->wait();
             } catch (...) {
             }
+        }
+        try {
+            mapped_commands->wait();
+        } catch (...) {
+        }
+    }
+
+    Engine::MappedInterpolate map_interpolate(std::size_t n) {
+        finish();
+        const std::size_t strides[4] = {16, 16, 4, 16};
+        for (int b = 0; b < 4; ++b) mapped[b].resize(std::max<std::size_t>(1, n) * strides[b]);
+        mapped_n = n;
+        return {{mapped[0].as<glm::quat>(), n}, {mapped[1].as<glm::quat>(), n},
+                {mapped[2].as<float>(), n}, {mapped[3].as<glm::quat>(), n}};
+    }
+
+    // One command buffer over the mapped buffers: bindings of at most maxStorageBufferRange
+    // (offsets a multiple of 1024 elements, so 4 KiB for t: aligned on any device), each split
+    // into dispatches; per binding range the lean pipeline where every t is in [0,1].
+    void submit_mapped(GpuMode mode) {
+        finish();
+        const std::size_t n = mapped_n;
+        started = std::chrono::steady_clock::now();
+        timing = BatchTiming{};
+        timing.elements = n;
+        pending = true;
+        if (n == 0) return;
+        try {
+            std::size_t chunk = ctx.limits().maxStorageBufferRange / 16;
+            if (options.max_elements_per_chunk) chunk = std::min(chunk, options.max_elements_per_chunk);
+            chunk = std::max<std::size_t>(1024, chunk / 1024 * 1024);
+            const float* t = mapped[2].as<float>();
+            gpu::Commands& cmd = *mapped_commands;
+            cmd.begin();
+            for (int b = 0; b < 3; ++b) cmd.upload(mapped[b]);
+            for (std::size_t first = 0; first < n; first += chunk) {
+                const std::size_t count = std::min(chunk, n - first);
+                bool inside = true;  // NaN is not inside
+                for (std::size_t i = first; i < first + count; ++i) inside &= (t[i] >= 0.0f) & (t[i] <= 1.0f);
+                const gpu::ComputePipeline& pipeline =
+                    *(inside ? interpolate_unit_t : interpolate).at(static_cast<std::size_t>(mode));
+                const std::vector<gpu::Buffer::Range> ranges = {
+                    mapped[0].range(first * 16, count * 16), mapped[1].range(first * 16, count * 16),
+                    mapped[2].range(first * 4, count * 4), mapped[3].range(first * 16, count * 16)};
+                gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
+                                       [&](std::size_t base, std::size_t m) {
+                                           Push p;
+                                           p.flags = 1;  // t per element
+                                           p.base = static_cast<std::uint32_t>(base);
+                                           p.count = static_cast<std::uint32_t>(m);
+                                           dispatch(cmd, pipeline, ranges, p, gpu::group_count(m, kLocalSize));
+                                           ++timing.dispatches;
+                                       });
+                ++timing.chunks;
+            }
+            cmd.download(mapped[3]);
+            cmd.submit();
+            mapped_in_flight = true;
+        } catch (...) {
+            abandon();
+            throw;
         }
     }
 
@@ -358,6 +426,11 @@ struct Engine::Impl {
         if (!pending) return;
         try {
             while (!in_flight.empty()) complete_oldest();
+            if (mapped_in_flight) {
+                mapped_in_flight = false;
+                mapped_commands->wait();
+                timing.dispatch_seconds += mapped_commands->device_seconds();
+            }
         } catch (...) {
             abandon();
             throw;
@@ -378,6 +451,13 @@ struct Engine::Impl {
             }
         }
         in_flight.clear();
+        if (mapped_in_flight) {
+            try {
+                mapped_commands->wait();
+            } catch (...) {
+            }
+            mapped_in_flight = false;
+        }
         pending = false;
         job = Job{};
     }
@@ -428,6 +508,13 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     j.unit_interval = [t](std::size_t, std::size_t) { return t >= 0.0f && t <= 1.0f; };
     j.n = n;
     impl_->start(std::move(j));
+}
+
+Engine::MappedInterpolate Engine::map_interpolate(std::size_t n) { return impl_->map_interpolate(n); }
+void Engine::submit_interpolate_mapped(GpuMode mode) { impl_->submit_mapped(mode); }
+void Engine::interpolate_mapped(GpuMode mode) {
+    submit_interpolate_mapped(mode);
+    wait();
 }
 
 void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out) {

@@ -203,6 +203,23 @@ public:
                           std::span<RigidMatrix3x4> out);
     void submit_normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
                           std::span<NormalizeStatus> status);
+    // Zero-copy interpolation: the engine's own buffers for n pairs, mapped, which the caller
+    // fills in place (a, b, t) and reads in place (out) — no copy in or out where memory is
+    // unified (lavapipe, integrated GPUs); on a discrete GPU the spans are staging memory and the
+    // engine copies on the device. Same shaders and results as interpolate(). map_interpolate
+    // first finishes any pending batch; the spans stay valid until the next map_interpolate()
+    // or the engine's end (contents are kept while n does not grow), and must not be touched
+    // between submit_interpolate_mapped() and wait(). The buffers are one allocation each (
+    // 16·n bytes for a, b, out): n is bounded by device memory (quatvk::Error when it does not fit).
+    struct MappedInterpolate {
+        std::span<glm::quat> a, b;
+        std::span<float> t;
+        std::span<glm::quat> out;
+    };
+    MappedInterpolate map_interpolate(std::size_t n);
+    void interpolate_mapped(GpuMode mode);         // out[i] = mode(a[i], b[i], t[i]), blocking
+    void submit_interpolate_mapped(GpuMode mode);  // the same, finished by wait()
+
     void wait();       // no-op when nothing is pending; rethrows a device error of the batch
     bool pending() const;
 

@@ -2,6 +2,8 @@
 // the staging path of discrete GPUs (forced on lavapipe).
 #include "gpu/gpu_test_support.hpp"
 
+#include <algorithm>
+
 using namespace quatvk;
 using namespace quatvk::test;
 
@@ -241,6 +243,58 @@ TEST_CASE("batching: staging path (device-local buffers + copies) as on a discre
         CHECK(same(direct, staged));
         CHECK(same(nd, ns));
         CHECK(sd == ss);
+    }
+    watch.check();
+}
+
+TEST_CASE("batching: zero-copy map_interpolate gives the results of interpolate, bit for bit", "[gpu][batching][mapped]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    for (bool staging : {false, true}) {
+        EngineOptions o;
+        o.context.force_staging = staging;  // the discrete-GPU path: staging spans, device copies
+        o.max_elements_per_chunk = 5000;    // bindings of 4096 elements (multiples of 1024)
+        o.max_elements_per_dispatch = 1024;
+        auto gpu = make_engine(o);
+        for (std::size_t n : {0, 1, 65, 4096, 20001}) {
+            auto a = random_quats(n, 771), b = random_quats(n, 772);
+            auto t = random_floats(n, 773, 0.0f, 1.0f);
+            if (n > 10000) t[10000] = -0.25f;  // one binding range takes the extrapolating pipeline
+            for (GpuMode mode : {GpuMode::slerp, GpuMode::nlerp, GpuMode::lerp}) {
+                std::vector<glm::quat> expect(n);
+                gpu->interpolate(mode, a, b, t, expect);
+                Engine::MappedInterpolate m = gpu->map_interpolate(n);
+                REQUIRE(m.a.size() == n);
+                REQUIRE(m.out.size() == n);
+                std::copy(a.begin(), a.end(), m.a.begin());
+                std::copy(b.begin(), b.end(), m.b.begin());
+                std::copy(t.begin(), t.end(), m.t.begin());
+                gpu->submit_interpolate_mapped(mode);
+                CHECK(gpu->pending());
+                gpu->wait();
+                CHECK(gpu->last_timing().elements == n);
+                INFO("n = " << n << ", " << gpu_mode_name(mode) << (staging ? ", staging" : ""));
+                CHECK(same(std::vector<glm::quat>(m.out.begin(), m.out.end()), expect));
+                // Inputs stay in place: a second call over the same spans gives the same out.
+                std::fill(m.out.begin(), m.out.end(), glm::quat(7, 7, 7, 7));
+                gpu->interpolate_mapped(mode);
+                CHECK(same(std::vector<glm::quat>(m.out.begin(), m.out.end()), expect));
+            }
+        }
+        // A copy-path batch after a mapped one, and the reverse, on the same engine.
+        const std::size_t n = 3000;
+        auto a = random_quats(n, 781), b = random_quats(n, 782);
+        auto t = random_floats(n, 783, 0.0f, 1.0f);
+        std::vector<glm::quat> expect(n), got(n);
+        gpu->interpolate(GpuMode::slerp, a, b, t, expect);
+        Engine::MappedInterpolate m = gpu->map_interpolate(n);
+        std::copy(a.begin(), a.end(), m.a.begin());
+        std::copy(b.begin(), b.end(), m.b.begin());
+        std::copy(t.begin(), t.end(), m.t.begin());
+        gpu->submit_interpolate_mapped(GpuMode::slerp);
+        gpu->interpolate(GpuMode::slerp, a, b, t, got);  // waits for the mapped batch first
+        CHECK(same(got, expect));
+        CHECK(same(std::vector<glm::quat>(m.out.begin(), m.out.end()), expect));
     }
     watch.check();
 }
