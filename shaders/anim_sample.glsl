@@ -161,12 +161,9 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     return rotation ? anim_normalize_or_identity(p) : p;
 }
 
-// model rows = parent model · [R·S | T] (the parent, at output joint out0 + parent, is posed
-// already), skinning rows = model · inverse bind; written at output joint o.
-// model rows = parent rows · [R·S | T] (parent rows: p0..p2, or none for a root), skinning rows
-// = model · inverse bind; written at output joint o. Returns the model rows in m0..m2.
-void compose_store_rows(uint o, bool has_parent, vec4 p0, vec4 p1, vec4 p2, uint bind, uint j, vec4 r, vec4 tr,
-                        vec4 sc, out vec4 m0, out vec4 m1, out vec4 m2) {
+// model rows = parent rows · [R·S | T] (parent rows: p0..p2, or none for a root), in m0..m2.
+void compose_rows(bool has_parent, vec4 p0, vec4 p1, vec4 p2, vec4 r, vec4 tr, vec4 sc, out vec4 m0, out vec4 m1,
+                  out vec4 m2) {
     // [R·S | T] from a unit quaternion: as to_mat3x4(Transform) in src/anim/animation.cpp.
     float xx = r.x * r.x, yy = r.y * r.y, zz = r.z * r.z;
     float xy = r.x * r.y, xz = r.x * r.z, yz = r.y * r.z;
@@ -181,15 +178,27 @@ void compose_store_rows(uint o, bool has_parent, vec4 p0, vec4 p1, vec4 p2, uint
         vec4 n2 = p2.x * m0 + p2.y * m1 + p2.z * m2 + vec4(0.0, 0.0, 0.0, p2.w);
         m0 = n0; m1 = n1; m2 = n2;
     }
+}
+
+// Row of model · inverse bind (b0..b2: the inverse bind's rows).
+vec4 skin_row(vec4 m, vec4 b0, vec4 b1, vec4 b2) {
+    return m.x * b0 + m.y * b1 + m.z * b2 + vec4(0.0, 0.0, 0.0, m.w);
+}
+
+// compose_rows, then the model rows and the skinning rows = model · inverse bind written at
+// output joint o. Returns the model rows in m0..m2.
+void compose_store_rows(uint o, bool has_parent, vec4 p0, vec4 p1, vec4 p2, uint bind, uint j, vec4 r, vec4 tr,
+                        vec4 sc, out vec4 m0, out vec4 m1, out vec4 m2) {
+    compose_rows(has_parent, p0, p1, p2, r, tr, sc, m0, m1, m2);
     model_out[3u * o] = m0;
     model_out[3u * o + 1u] = m1;
     model_out[3u * o + 2u] = m2;
     if (ANIM_HAS_BIND && bind != NO_BIND) {
         uint b = 3u * (bind + j);
         vec4 b0 = binds[b], b1 = binds[b + 1u], b2 = binds[b + 2u];
-        skin_out[3u * o] = m0.x * b0 + m0.y * b1 + m0.z * b2 + vec4(0.0, 0.0, 0.0, m0.w);
-        skin_out[3u * o + 1u] = m1.x * b0 + m1.y * b1 + m1.z * b2 + vec4(0.0, 0.0, 0.0, m1.w);
-        skin_out[3u * o + 2u] = m2.x * b0 + m2.y * b1 + m2.z * b2 + vec4(0.0, 0.0, 0.0, m2.w);
+        skin_out[3u * o] = skin_row(m0, b0, b1, b2);
+        skin_out[3u * o + 1u] = skin_row(m1, b0, b1, b2);
+        skin_out[3u * o + 2u] = skin_row(m2, b0, b1, b2);
     }
 }
 

@@ -13,6 +13,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -288,11 +289,18 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
         for (const Track& t : c.tracks) scale_used = scale_used || t.path == TrackPath::scale;
     for (const Skeleton& skel : set.skeletons)
         for (const Transform& t : skel.rest_pose) scale_used = scale_used || t.scale != glm::vec3(1.0f);
-    const std::uint32_t key = (options.write_local ? 1u : 0u) | (bind_seen ? 2u : 0u) | (scale_used ? 4u : 0u);
+    // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
+    // QUATVK_ANIM_INT64=0 takes the 32-bit shader anyway (tests compare the two).
+    const char* int64_env = std::getenv("QUATVK_ANIM_INT64");
+    const bool int64 = ctx.shader_int64() && !(int64_env && std::string_view(int64_env) == "0");
+    const std::uint32_t key =
+        (options.write_local ? 1u : 0u) | (bind_seen ? 2u : 0u) | (scale_used ? 4u : 0u) | (int64 ? 8u : 0u);
     auto& variant = grid_variants[key];
     if (!variant)
         variant = std::make_unique<gpu::ComputePipeline>(
-            ctx, gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
+            ctx,
+            (key & 8u) ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
+                       : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
             gpu::PipelineDesc{.buffers = kBuffers,
                               .push_constant_bytes = sizeof(Push),
                               .specialization = {key & 1u, (key >> 1) & 1u, (key >> 2) & 1u}});

@@ -299,10 +299,18 @@ Context::Context(const ContextOptions& options) {
         qi.queueFamilyIndex = queue_family_;
         qi.queueCount = 1;
         qi.pQueuePriorities = &priority;
+        // Optional features, enabled where the device has them (shaders keep a fallback).
+        VkPhysicalDeviceFeatures supported{}, enabled{};
+        if (auto get_features = reinterpret_cast<PFN_vkGetPhysicalDeviceFeatures>(
+                vkGetInstanceProcAddr(instance_, "vkGetPhysicalDeviceFeatures")))
+            get_features(physical_, &supported);
+        enabled.shaderInt64 = supported.shaderInt64;
+        shader_int64_ = supported.shaderInt64 == VK_TRUE;
         VkDeviceCreateInfo di{};
         di.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
         di.queueCreateInfoCount = 1;
         di.pQueueCreateInfos = &qi;
+        di.pEnabledFeatures = &enabled;
         check(vkCreateDevice(physical_, &di, nullptr, &device_), "vkCreateDevice");
         vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
 

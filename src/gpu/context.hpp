@@ -56,6 +56,9 @@ public:
 
     bool validation_enabled() const { return validation_; }
 
+    // Optional device features enabled at creation where the device supports them.
+    bool shader_int64() const { return shader_int64_; }  // 64-bit integers in shaders
+
 private:
     void pick_device(const std::string& request);
     void destroy() noexcept;
@@ -77,6 +80,7 @@ private:
     std::mutex queue_mutex_;
     bool unified_memory_ = false;
     bool validation_ = false;
+    bool shader_int64_ = false;
     double timestamp_period_s_ = 0;
     DeviceInfo info_;
 };

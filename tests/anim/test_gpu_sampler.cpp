@@ -13,6 +13,7 @@
 #include <catch2/catch.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 
 using namespace anim_test;
 using Catch::Matchers::Contains;
@@ -318,6 +319,45 @@ TEST_CASE("GPU grid-clip fast path gives the same results as the general path", 
         CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
         CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
         CHECK(angle_between(a.local[j].rotation, b.local[j].rotation) == 0.0);
+    }
+    check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shaders agree bitwise", "[anim][gpu]") {
+    CrowdOptions co;
+    co.instances = 100;
+    co.seed = 12;
+    co.character.inverse_bind = true;
+    Crowd crowd = generate_crowd(co);
+    crowd.instances[0].time = 0.0f;
+    crowd.instances[1].time = 2.0f;
+    crowd.instances[2].time = -1.0f;
+    // A rest scale other than 1 and a joint without a rotation track: the scale and rest paths.
+    crowd.set.skeletons[0].rest_pose[5].scale = glm::vec3(1.5f, 0.5f, 2.0f);
+    for (Clip& c : crowd.set.clips) {
+        std::vector<Track> tracks;
+        for (const Track& t : c.tracks)
+            if (!(t.joint == 7 && t.path == TrackPath::rotation)) tracks.push_back(t);
+        c = Clip::build(c.name, std::move(tracks), 64);
+    }
+    AnimationEngineOptions o;  // write_local on
+    AnimationEngine wide(o);
+    ::setenv("QUATVK_ANIM_INT64", "0", 1);  // read by upload()
+    AnimationEngine narrow(o);
+    narrow.upload(crowd.set);
+    ::unsetenv("QUATVK_ANIM_INT64");
+    wide.upload(crowd.set);
+    PoseBatch a, b;
+    wide.sample(crowd.instances, a);
+    narrow.sample(crowd.instances, b);
+    REQUIRE(a.model.size() == b.model.size());
+    for (std::size_t j = 0; j < a.model.size(); ++j) {
+        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
+        CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
+        CHECK(angle_between(a.local[j].rotation, b.local[j].rotation) == 0.0);
+        CHECK(a.local[j].translation == b.local[j].translation);
+        CHECK(a.local[j].scale == b.local[j].scale);
     }
     check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
     check_no_validation_messages();

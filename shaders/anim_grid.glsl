@@ -1,0 +1,135 @@
+// The body of anim_pose_grid.comp and anim_pose_grid64.comp (see there).
+// Specialization constants, chosen per uploaded set (src/anim/gpu_sampler.cpp): code that a set
+// does not need is compiled out instead of running masked off (which costs on lavapipe).
+layout(constant_id = 0) const bool WRITE_LOCAL_OUTPUT = true;  // the engine's write_local option
+layout(constant_id = 1) const bool HAS_BIND = true;    // some skeleton has inverse bind matrices
+layout(constant_id = 2) const bool HAS_SCALE = true;   // some grid clip animates scale, or some
+                                                       // rest scale is not (1, 1, 1)
+#define ANIM_HAS_BIND HAS_BIND
+#include "anim_sample.glsl"
+
+// Buffer access: as vec4 (32-bit components), or, in anim_pose_grid64.comp (devices with
+// shaderInt64), as two 64-bit words per vec4 through aliases of the same bindings: on lavapipe
+// each buffer access is a loop over the lanes per component, so half the components is cheaper
+// (measured: -12 % CPU time per call on the default crowd). Same bits either way.
+#ifdef ANIM_GRID_INT64
+layout(std430, binding = 1) readonly buffer Joints64 { u64vec2 joints64[]; };  // four per Joint
+layout(std430, binding = 2) readonly buffer Binds64 { u64vec2 binds64[]; };
+layout(std430, binding = 7) readonly buffer Values64 { u64vec2 values64[]; };
+layout(std430, binding = 9) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
+layout(std430, binding = 10) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
+layout(std430, binding = 11) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
+vec4 grid_unpack(u64vec2 v) { return vec4(uintBitsToFloat(unpackUint2x32(v.x)), uintBitsToFloat(unpackUint2x32(v.y))); }
+u64vec2 grid_pack(vec4 v) { return u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw))); }
+vec4 grid_value(uint i) { return grid_unpack(values64[i]); }
+vec4 grid_rest_rotation(uint jj) { return grid_unpack(joints64[4u * jj]); }
+vec4 grid_rest_translation(uint jj) { return grid_unpack(joints64[4u * jj + 1u]); }
+vec4 grid_rest_scale(uint jj) { return grid_unpack(joints64[4u * jj + 2u]); }
+vec4 grid_model(uint i) { return grid_unpack(model_out64[i]); }
+void grid_store_model(uint i, vec4 v) { model_out64[i] = grid_pack(v); }
+void grid_store_local(uint i, vec4 v) { local_out64[i] = grid_pack(v); }
+void grid_store_skin(uint i, vec4 v) { skin_out64[i] = grid_pack(v); }
+vec4 grid_bind(uint i) { return grid_unpack(binds64[i]); }
+#else
+vec4 grid_value(uint i) { return values[i]; }
+vec4 grid_rest_rotation(uint jj) { return joints[jj].rotation; }
+vec4 grid_rest_translation(uint jj) { return joints[jj].translation; }
+vec4 grid_rest_scale(uint jj) { return joints[jj].scale; }
+vec4 grid_model(uint i) { return model_out[i]; }
+void grid_store_model(uint i, vec4 v) { model_out[i] = v; }
+void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
+void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
+vec4 grid_bind(uint i) { return binds[i]; }
+#endif
+layout(local_size_x = 8) in;
+void main() {
+    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * 8u;
+    if (i >= pc.instance_count) return;
+    uvec4 inst = instances[i];
+    uvec4 s0 = skeletons[2u * inst.x];
+    uint bind = skeletons[2u * inst.x + 1u].x;
+    uvec4 c0 = clips[2u * inst.y];
+    uvec4 c1 = clips[2u * inst.y + 1u];
+    float t = uintBitsToFloat(inst.z);
+    // The key interval [k, k1] and the weight u, once for every track (t is inside the clip).
+    uint count = c1.y;
+    uint k = 0u;
+    float u = 0.0;
+    // Held at the first / last key: the stored key itself, as anim_sample_track returns it.
+    bool hold = count == 1u || t <= times[c1.x];
+    if (!hold) {
+        uint lo = 0u, hi = count - 1u;
+        if (t >= times[c1.x + hi]) {
+            lo = hi;
+            hold = true;
+        } else {
+            while (hi - lo > 1u) {  // times[lo] ≤ t < times[hi]
+                uint mid = (lo + hi) >> 1;
+                if (times[c1.x + mid] <= t) lo = mid; else hi = mid;
+            }
+            float t0 = times[c1.x + lo], t1 = times[c1.x + lo + 1u];
+            u = (t - t0) / (t1 - t0);
+        }
+        k = lo;
+    }
+    uint k1 = min(k + 1u, count - 1u);
+    uint table = c0.y;
+    uint present = c0.z;
+    uint blocks = bitCount(present);
+    uint block_t = present & 1u;
+    uint block_s = block_t + ((present >> 1) & 1u);
+    uint row0 = c1.z + k * blocks * table;   // first value of key k
+    uint row1 = c1.z + k1 * blocks * table;  // first value of key k1
+    // The previous joint's model rows: in a depth-first skeleton most joints follow their parent
+    // directly (a limb is a chain), and then the parent is not read back from memory.
+    vec4 q0 = vec4(0.0), q1 = vec4(0.0), q2 = vec4(0.0);
+    for (uint j = 0u; j < s0.y; ++j) {
+        uint g = j < table ? grid_joints[c1.w + j] : 0u;
+        uint jj = s0.x + j;
+        vec4 jt = grid_rest_translation(jj);  // rest translation, parent in .w
+        int parent = int(jt.w);
+        vec4 r, tr, sc;
+        if ((g & 1u) != 0u) {
+            vec4 a = grid_value(row0 + j);
+            r = hold ? a : anim_normalize_or_identity(anim_slerp_shortest(a, grid_value(row1 + j), u));
+        } else {
+            r = grid_rest_rotation(jj);
+        }
+        if ((g & 2u) != 0u) {
+            vec4 a = grid_value(row0 + block_t * table + j), b = grid_value(row1 + block_t * table + j);
+            tr = vec4((a + (b - a) * u).xyz, 0.0);
+        } else {
+            tr = vec4(jt.xyz, 0.0);
+        }
+        if (!HAS_SCALE) {
+            sc = vec4(1.0, 1.0, 1.0, 0.0);
+        } else if ((g & 4u) != 0u) {
+            vec4 a = grid_value(row0 + block_s * table + j), b = grid_value(row1 + block_s * table + j);
+            sc = vec4((a + (b - a) * u).xyz, 0.0);
+        } else {
+            sc = grid_rest_scale(jj);
+        }
+        uint o = inst.w + j;
+        if (WRITE_LOCAL_OUTPUT) {
+            grid_store_local(3u * o, r);
+            grid_store_local(3u * o + 1u, tr);
+            grid_store_local(3u * o + 2u, sc);
+        }
+        vec4 p0 = q0, p1 = q1, p2 = q2;
+        if (parent >= 0 && uint(parent) + 1u != j) {
+            uint po = 3u * (inst.w + uint(parent));
+            p0 = grid_model(po); p1 = grid_model(po + 1u); p2 = grid_model(po + 2u);
+        }
+        compose_rows(parent >= 0, p0, p1, p2, r, tr, sc, q0, q1, q2);
+        grid_store_model(3u * o, q0);
+        grid_store_model(3u * o + 1u, q1);
+        grid_store_model(3u * o + 2u, q2);
+        if (HAS_BIND && bind != NO_BIND) {
+            uint b = 3u * (bind + j);
+            vec4 b0 = grid_bind(b), b1 = grid_bind(b + 1u), b2 = grid_bind(b + 2u);
+            grid_store_skin(3u * o, skin_row(q0, b0, b1, b2));
+            grid_store_skin(3u * o + 1u, skin_row(q1, b0, b1, b2));
+            grid_store_skin(3u * o + 2u, skin_row(q2, b0, b1, b2));
+        }
+    }
+}
