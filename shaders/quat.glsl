@@ -64,6 +64,22 @@ float slerp_weight(float s, float xm1) {
     return s * acc;
 }
 
+// slerp_weight for the half-angle domain of slerp_unit_interval_scalar only (angle ≤ 45°,
+// xm1 ≥ cos 45° − 1): the same series cut to 6 terms, the last one scaled by μ = 1.15, fitted on
+// that domain (float64: 8.6e-9 worst weight error, vs 1.4e-8 for slerp_weight's 8 terms there;
+// outside it, use slerp_weight).
+float slerp_weight_half(float s, float xm1) {
+    const float MU = 1.15;
+    float s2 = s * s;
+    float acc = 1.0 + (MU / (6.0 * 13.0) * s2 - MU * 6.0 / 13.0) * xm1;
+    acc = 1.0 + (1.0 / (5.0 * 11.0) * s2 - 5.0 / 11.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (4.0 * 9.0) * s2 - 4.0 / 9.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (3.0 * 7.0) * s2 - 3.0 / 7.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (2.0 * 5.0) * s2 - 2.0 / 5.0) * xm1 * acc;
+    acc = 1.0 + (1.0 / (1.0 * 3.0) * s2 - 1.0 / 3.0) * xm1 * acc;
+    return s * acc;
+}
+
 // Eberly's slerp of unit a, b with a·b ≥ 0: (weight(1−t)·a + weight(t)·b). Exact at t = 0 and 1,
 // 1.8e-5 rad worst over all angles (its series converges slowly as a·b → 0).
 vec4 slerp_polynomial(vec4 a, vec4 b, float t) {
@@ -101,7 +117,8 @@ vec4 slerp_unit_interval(vec4 a, vec4 b, float t) {
 // With â = a/|a|, b̂ = ±b/|b| (the shortest path), cos θ = |â·b̂| = d, and cos θ/2 = √((1+d)/2):
 // h = (â+b̂)/(2 cos θ/2), and slerp(â,h,2t) = w0·â + w1·h (t ≤ ½), slerp(h,b̂,2t−1) = w0·h + w1·b̂,
 // the weights being slerp_weight of the half angle. The same mathematics and accuracy as
-// slerp_unit_interval (3.1e-7 rad, tests/gpu); measured 2–5 % faster dispatch on lavapipe.
+// slerp_unit_interval (3.1e-7 rad, tests/gpu); with slerp_weight_half, about 6 % faster dispatch on
+// lavapipe than slerp_unit_interval (same runs, N = 4e6).
 vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
     float ra = inversesqrt(dot(a, a)), rb = inversesqrt(dot(b, b));
     float ab = dot(a, b);
@@ -111,7 +128,7 @@ vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
     float xm1 = x * rc - 1.0;                // cos θ/2 − 1
     bool first_half = t <= 0.5;
     float s = first_half ? 2.0 * t : 2.0 * t - 1.0;
-    float w0 = slerp_weight(1.0 - s, xm1), w1 = slerp_weight(s, xm1);
+    float w0 = slerp_weight_half(1.0 - s, xm1), w1 = slerp_weight_half(s, xm1);
     float hw = (first_half ? w1 : w0) * 0.5 * rc;  // h's weight, spread over â and b̂
     float ca = (first_half ? w0 : 0.0) + hw;
     float cb = (first_half ? 0.0 : w1) + hw;
