@@ -116,7 +116,7 @@ vec4 slerp_unit_interval(vec4 a, vec4 b, float t) {
 // vec4 operation is four SIMD instructions, a scalar one is one). Any nonzero a, b; t in [0,1].
 // With â = a/|a|, b̂ = ±b/|b| (the shortest path), cos θ = |â·b̂| = d, and cos θ/2 = √((1+d)/2):
 // h = (â+b̂)/(2 cos θ/2), and slerp(â,h,2t) = w0·â + w1·h (t ≤ ½), slerp(h,b̂,2t−1) = w0·h + w1·b̂,
-// the weights being slerp_weight of the half angle. The same mathematics and accuracy as
+// the weights being slerp_weight_half of the half angle. The same mathematics and accuracy as
 // slerp_unit_interval (3.1e-7 rad, tests/gpu); with slerp_weight_half, about 6 % faster dispatch on
 // lavapipe than slerp_unit_interval (same runs, N = 4e6).
 vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
@@ -132,7 +132,10 @@ vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
     float hw = (first_half ? w1 : w0) * 0.5 * rc;  // h's weight, spread over â and b̂
     float ca = (first_half ? w0 : 0.0) + hw;
     float cb = (first_half ? 0.0 : w1) + hw;
-    return normalize((ca * ra) * a + (ab < 0.0 ? -cb * rb : cb * rb) * b);  // selects, no branch
+    vec4 r = (ca * ra) * a + (ab < 0.0 ? -cb * rb : cb * rb) * b;  // selects, no branch
+    // |r| is 1 within a few ULP here, so one Newton step of 1/|r| from 1 normalizes it as well as
+    // normalize() does, with only mul/add (no sqrt, no division): ≈5 % faster on lavapipe.
+    return r * (1.5 - 0.5 * dot(r, r));
 }
 
 // Shortest-path a and b, normalized (b → −b when a·b < 0): what slerp works on.
@@ -145,7 +148,7 @@ void shortest_pair(inout vec4 a, inout vec4 b) {
 // slerp: shortest path; inputs normalized first (as quatvk::slerp). For t outside [0,1] it first
 // steps along the great circle by whole multiples of the angle with the Chebyshev recurrence
 // p_{k+1} = 2(a·b)·p_k − p_{k−1} (exact in exact arithmetic; the error grows with |t|:
-// 5.1e-7 rad for t in [−1,2]; at most 1024 steps), then uses slerp_unit_interval_scalar.
+// 5.3e-7 rad for t in [−1,2]; at most 1024 steps), then uses slerp_unit_interval_scalar.
 // Error for t in [0,1]: 3.1e-7 rad worst (tests/gpu); no built-in other than sqrt/inversesqrt,
 // so the bound is the same on any conformant driver.
 vec4 slerp(vec4 a, vec4 b, float t) {

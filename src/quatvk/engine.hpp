@@ -89,7 +89,7 @@ enum class GpuMode {
                    // float64 nlerp (it is not slerp: up to 0.14 rad from it at 180°)
     slerp,         // shortest-path slerp, polynomial (Eberly 2011) after a half-angle reduction:
                    // only mul/add/sqrt, so the same error on any conformant driver. The default.
-                   // 3.1e-7 rad (5.1e-7 for t in [−1,2])
+                   // 3.1e-7 rad (5.3e-7 for t in [−1,2])
     slerp_fast,    // the same polynomial without the half-angle reduction. 1.7e-5 rad
     slerp_trig,    // textbook slerp with the driver's acos and sin. 2.0e-5 rad on lavapipe
                    // (its acos is off by 1.6e-4); the Vulkan spec allows far worse elsewhere

@@ -113,7 +113,7 @@ TEST_CASE("interpolate: t outside [0,1] extrapolates", "[gpu][interpolate]") {
         const std::size_t n = 50000;
         auto a = random_quats(n, 31), b = random_quats(n, 32);
         auto t = random_floats(n, 33, -1.0f, 2.0f);
-        // Measured on [−1,2]: lerp 3.6e-7, nlerp 3.2e-7, slerp 5.1e-7 (Chebyshev steps, then the
+        // Measured on [−1,2]: lerp 3.6e-7, nlerp 3.2e-7, slerp 5.3e-7 (Chebyshev steps, then the
         // polynomial; the error grows with |t|), slerp-trig 5.7e-4 (sin of angles beyond π/2
         // with lavapipe's acos error amplified). slerp-fast is not meant for extrapolation.
         struct Case {
