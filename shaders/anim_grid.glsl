@@ -5,7 +5,9 @@ layout(constant_id = 0) const bool WRITE_LOCAL_OUTPUT = true;  // the engine's w
 layout(constant_id = 1) const bool HAS_BIND = true;    // some skeleton has inverse bind matrices
 layout(constant_id = 2) const bool HAS_SCALE = true;   // some grid clip animates scale, or some
                                                        // rest scale is not (1, 1, 1)
+layout(constant_id = 3) const int SLERP_TERMS = 8;    // terms of the slerp series (anim_sample.glsl)
 #define ANIM_HAS_BIND HAS_BIND
+#define ANIM_SLERP_TERMS SLERP_TERMS
 #include "anim_sample.glsl"
 
 // Buffer access: as vec4 (32-bit components), or, in anim_pose_grid64.comp (devices with

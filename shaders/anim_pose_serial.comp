@@ -11,6 +11,8 @@ layout(constant_id = 2) const bool HAS_STEP = true;
 layout(constant_id = 3) const bool HAS_CUBIC = true;
 layout(constant_id = 4) const bool HAS_SEARCH = true;
 layout(constant_id = 5) const bool HAS_SCALE = true;
+layout(constant_id = 6) const int SLERP_TERMS = 8;
+#define ANIM_SLERP_TERMS SLERP_TERMS
 #define ANIM_WRITE_LOCAL WRITE_LOCAL_OUTPUT
 #define ANIM_HAS_BIND HAS_BIND
 #define ANIM_HAS_STEP HAS_STEP

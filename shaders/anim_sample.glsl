@@ -69,6 +69,11 @@ layout(push_constant) uniform Push {
 #ifndef ANIM_HAS_SCALE
 #define ANIM_HAS_SCALE true
 #endif
+//   ANIM_SLERP_TERMS terms of the slerp series (1–8; the engine computes how many the set's
+//                    LINEAR rotation keys need for a truncation error below 2e-9, see slerp_terms())
+#ifndef ANIM_SLERP_TERMS
+#define ANIM_SLERP_TERMS 8
+#endif
 #ifndef ANIM_WRITE_LOCAL
 #define ANIM_WRITE_LOCAL ((pc.flags & WRITE_LOCAL) != 0u)
 #endif
@@ -79,7 +84,8 @@ const uint INTERP_STEP = 0u, INTERP_LINEAR = 1u, INTERP_CUBIC = 2u;
 const uint TRACK_UNIFORM = 4u;  // keys at a constant rate: guess the interval, then correct it
 
 // sin(t·θ)/sin(θ) and sin((1−t)·θ)/sin(θ) for x = cos θ in [cos(π/4), 1]: the series of
-// D. Eberly ("A Fast and Accurate Algorithm for Computing SLERP", 2011) in (x − 1), 8 terms,
+// D. Eberly ("A Fast and Accurate Algorithm for Computing SLERP", 2011) in (x − 1), 8 terms
+// (ANIM_SLERP_TERMS, fewer where the keys are close enough for the same truncation error),
 // c_i = t²/(i(2i+1)) − i/(2i+1): only multiplies and adds, so the result does not depend on the
 // driver's acos/sin (lavapipe's acos is off by 1.6e-4). Truncation error < 1e-8 on that range.
 // Both weights in one pass (they share x − 1).
@@ -92,7 +98,9 @@ vec2 anim_sin_ratios(float t, float x) {
     vec2 w = vec2(t, 1.0 - t);
     vec2 w2 = w * w;
     vec2 acc = vec2(1.0);
-    [[unroll]] for (int i = 7; i >= 0; --i) acc = 1.0 + (U[i] * w2 - V[i]) * xm1 * acc;
+    // Only the first ANIM_SLERP_TERMS terms (a constant: the loop unrolls, the rest folds away).
+    [[unroll]] for (int i = 7; i >= 0; --i)
+        if (i < ANIM_SLERP_TERMS) acc = 1.0 + (U[i] * w2 - V[i]) * xm1 * acc;
     return w * acc;
 }
 

@@ -363,6 +363,29 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     check_no_validation_messages();
 }
 
+TEST_CASE("GPU slerp series shortened for close keys stays within tolerance at every key rate", "[anim][gpu]") {
+    // The engine takes 1–8 terms of the slerp series by the largest angle between adjacent keys:
+    // 2 at 30 keys/s, more at lower rates (wider angles), 8 for arbitrary keys (mixed_set).
+    for (float rate : {0.7f, 1.5f, 3.0f, 6.0f, 12.0f, 30.0f, 120.0f}) {
+        CrowdOptions co;
+        co.instances = 60;
+        co.character.keys_per_second = rate;
+        co.seed = 5;
+        const Crowd crowd = generate_crowd(co);
+        for (const bool grid : {true, false}) {
+            AnimationEngineOptions o;
+            o.grid_fast_path = grid;
+            AnimationEngine e(o);
+            e.upload(crowd.set);
+            PoseBatch p;
+            e.sample(crowd.instances, p);
+            INFO("keys per second " << rate << (grid ? " grid" : " general"));
+            check_within(compare(p, sample_cpu(crowd.set, crowd.instances)));
+        }
+    }
+    check_no_validation_messages();
+}
+
 TEST_CASE("GPU sampler through staging buffers (the discrete-GPU path) matches the CPU", "[anim][gpu]") {
     AnimationEngineOptions o;
     o.context.force_staging = true;
