@@ -155,6 +155,25 @@ int main(int argc, char** argv) {
         engine_row(e, "engine slerp, chunk 2^" + std::to_string(__builtin_ctzll(chunk)),
                    [&] { e.interpolate(GpuMode::slerp, a, b, t, out); });
     }
+    {
+        // 64-bit vs 32-bit buffer accesses in the interpolate shader, interleaved (same load).
+        EngineOptions o;
+        o.int64_access = false;
+        Engine wide, narrow(o);
+        wide.interpolate(GpuMode::slerp, a, b, t, out);
+        narrow.interpolate(GpuMode::slerp, a, b, t, out);
+        std::vector<double> wc, wd, nc, nd;
+        for (int r = 0; r < runs; ++r) {
+            narrow.interpolate(GpuMode::slerp, a, b, t, out);
+            nc.push_back(narrow.last_timing().call_seconds);
+            nd.push_back(narrow.last_timing().dispatch_seconds);
+            wide.interpolate(GpuMode::slerp, a, b, t, out);
+            wc.push_back(wide.last_timing().call_seconds);
+            wd.push_back(wide.last_timing().dispatch_seconds);
+        }
+        print({"A/B: engine slerp, 32-bit buffer accesses", median(nc), median(nd)});
+        print({"A/B: engine slerp, 64-bit buffer accesses", median(wc), median(wd)});
+    }
     for (std::size_t sets : {1, 3}) {  // buffer sets in flight (default 2): copy/GPU overlap
         EngineOptions o;
         o.chunks_in_flight = sets;

@@ -234,14 +234,16 @@ struct Engine::Impl {
     bool mapped_in_flight = false;
 
     explicit Impl(const EngineOptions& o) : options(o), ctx(o.context), placeholder(ctx) {
+        // 64-bit buffer accesses where the device allows them (same bits, fewer accesses).
+        const auto interp = o.int64_access && ctx.shader_int64()
+                                ? code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words)
+                                : code(quatvk_spv_interpolate, quatvk_spv_interpolate_words);
         for (GpuMode m : kModes)
             interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
-                gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 1}}));
+                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 1}}));
         for (GpuMode m : kModes)
             interpolate_unit_t.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
-                gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 0}}));
+                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 0}}));
         compose = std::make_unique<gpu::ComputePipeline>(
             ctx, code(quatvk_spv_compose, quatvk_spv_compose_words), gpu::PipelineDesc{3, sizeof(Push)});
         rotate = std::make_unique<gpu::ComputePipeline>(

@@ -140,6 +140,9 @@ struct EngineOptions {
     std::size_t max_elements_per_chunk = 0;     // elements per buffer set; default: 2^19, and
                                                 // never more than maxStorageBufferRange allows
     std::size_t chunks_in_flight = 2;           // buffer sets used round-robin (≥ 1)
+    // interpolate: shaders with 64-bit buffer accesses where the device has shaderInt64 (same
+    // results; faster on lavapipe, where each access costs per component). false: 32-bit ones.
+    bool int64_access = true;
 };
 
 // Time of the last completed batch.

@@ -232,3 +232,33 @@ TEST_CASE("interpolate: non-unit inputs", "[gpu][interpolate]") {
     }
     watch.check();
 }
+
+TEST_CASE("interpolate: 64-bit and 32-bit buffer-access shaders agree bit for bit", "[gpu][interpolate]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        auto wide = make_engine();
+        EngineOptions o;
+        o.int64_access = false;
+        auto narrow = make_engine(o);
+        const std::size_t n = 30001;
+        auto a = random_quats(n, 91), b = random_quats(n, 92);
+        for (auto range : {std::pair{0.0f, 1.0f}, std::pair{-1.0f, 2.0f}}) {
+            auto t = random_floats(n, 93, range.first, range.second);
+            for (GpuMode mode : gpu_modes()) {
+                std::vector<glm::quat> x(n), y(n);
+                wide->interpolate(mode, a, b, t, x);
+                narrow->interpolate(mode, a, b, t, y);
+                bool same = true;
+                for (std::size_t i = 0; i < n; ++i) same = same && std::memcmp(&x[i], &y[i], sizeof x[i]) == 0;
+                INFO(gpu_mode_name(mode) << ", t in [" << range.first << ", " << range.second << "]");
+                CHECK(same);
+            }
+        }
+        std::vector<glm::quat> x(n), y(n);
+        wide->interpolate(GpuMode::slerp, a, b, 0.3f, x);
+        narrow->interpolate(GpuMode::slerp, a, b, 0.3f, y);
+        CHECK(std::memcmp(x.data(), y.data(), n * sizeof x[0]) == 0);
+    }
+    watch.check();
+}

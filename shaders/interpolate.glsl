@@ -1,0 +1,55 @@
+// The body of interpolate.comp (32-bit buffer accesses) and interpolate64.comp (the same with
+// 64-bit accesses, QUATVK_INT64): out[i] = MODE(a[i], b[i], t[i] or one t). One pipeline per mode
+// (specialization constant).
+//
+// Why 64-bit accesses: lavapipe turns every SSBO load or store into a loop over the 8 lanes with
+// one bounds-checked scalar access per component, so a vec4 read as two 64-bit words costs about
+// half as much as four floats. The bits are the same, so both shaders give the same results; the
+// engine uses interpolate64 where the device has shaderInt64 (measured on lavapipe, N = 4e6, same
+// run: dispatch 122 -> 138 M/s; a copy shader 233 -> 272 M/s).
+#ifndef QUATVK_INTERPOLATE_GLSL
+#define QUATVK_INTERPOLATE_GLSL
+
+#include "quat.glsl"
+#include "batch.glsl"
+
+// Same numbering as quatvk::GpuMode.
+layout(constant_id = 0) const uint MODE = 2;
+// 0 when the engine has checked that every t of the chunk is in [0,1]: slerp and matrix-power
+// then skip the extrapolation code (same results).
+layout(constant_id = 1) const uint EXTRAPOLATE = 1;
+const uint MODE_LERP = 0, MODE_NLERP = 1, MODE_SLERP = 2, MODE_SLERP_FAST = 3, MODE_SLERP_TRIG = 4,
+           MODE_MATRIX_POWER = 5;
+const uint FLAG_T_PER_ELEMENT = 1;
+
+#ifdef QUATVK_INT64
+#define QUAT_WORDS u64vec2
+vec4 load_quat(u64vec2 v) { return vec4(uintBitsToFloat(unpack32(v.x)), uintBitsToFloat(unpack32(v.y))); }
+u64vec2 store_quat(vec4 q) { return u64vec2(pack64(floatBitsToUint(q.xy)), pack64(floatBitsToUint(q.zw))); }
+#else
+#define QUAT_WORDS vec4
+vec4 load_quat(vec4 v) { return v; }
+vec4 store_quat(vec4 q) { return q; }
+#endif
+
+layout(std430, binding = 0) readonly buffer A { QUAT_WORDS a[]; };
+layout(std430, binding = 1) readonly buffer B { QUAT_WORDS b[]; };
+layout(std430, binding = 2) readonly buffer T { float ts[]; };
+layout(std430, binding = 3) writeonly buffer Out { QUAT_WORDS result[]; };
+
+void main() {
+    uint i = element_index();
+    if (i == 0xFFFFFFFFu) return;
+    float t = (pc.flags & FLAG_T_PER_ELEMENT) != 0 ? ts[i] : pc.param.x;
+    vec4 qa = load_quat(a[i]), qb = load_quat(b[i]), r;
+    if (MODE == MODE_LERP) r = lerp(qa, qb, t);
+    else if (MODE == MODE_NLERP) r = nlerp(qa, qb, t);
+    else if (MODE == MODE_SLERP_FAST) r = slerp_fast(qa, qb, t);
+    else if (MODE == MODE_SLERP_TRIG) r = slerp_trig(qa, qb, t);
+    else if (EXTRAPOLATE == 0) r = slerp_no_extrapolation(qa, qb, t);  // slerp, matrix-power
+    else if (MODE == MODE_MATRIX_POWER) r = matrix_power(qa, qb, t);
+    else r = slerp(qa, qb, t);
+    result[i] = store_quat(r);
+}
+
+#endif
