@@ -1,4 +1,13 @@
 // The body of anim_pose_grid.comp and anim_pose_grid64.comp (see there).
+//
+// Where the time goes (lavapipe, default crowd, 64-bit shader, 2 slerp terms; each part removed
+// in turn, CPU time per call, December 2026): the fixed cost of a call (an empty shader: submit,
+// lavapipe's queue and worker threads waking, fence) about 0.4 of 1.7–1.9 ms; the two rotation
+// key loads about 20 % of the call; the joint record and the parent re-reads 14 %; the slerp and
+// normalization 10 %; the masked translation loads 5 %; the model stores 3 %. Tried and not kept:
+// 16 instances per workgroup (same within noise; 4 is 40 % slower, 32 and 64 slower), keys k and
+// k+1 side by side for one 4×64-bit load (−2.5 %, for twice the key memory), the key-table
+// bounds test on grid_joints padded away (no measurable change).
 // Specialization constants, chosen per uploaded set (src/anim/gpu_sampler.cpp): code that a set
 // does not need is compiled out instead of running masked off (which costs on lavapipe).
 layout(constant_id = 0) const bool WRITE_LOCAL_OUTPUT = true;  // the engine's write_local option
@@ -43,7 +52,7 @@ void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
 void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
 vec4 grid_bind(uint i) { return binds[i]; }
 #endif
-layout(local_size_x = 8) in;
+layout(local_size_x = 8) in;  // = kLocalSize in src/anim/gpu_sampler.cpp
 void main() {
     uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * 8u;
     if (i >= pc.instance_count) return;
