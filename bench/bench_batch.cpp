@@ -1,11 +1,13 @@
 // Batch slerp on the GPU engine (lavapipe here) against scalar glm::slerp on one thread, plus the
 // other modes, chunk sizes, buffer layouts and elements per invocation. Medians of several runs.
 //
-//   build-gpu/bench_batch [N=4000000] [runs=5]
+//   build/bench_batch [N=4000000] [runs=5]
 //
 // Every GPU figure is a steady-state call (buffers allocated and shaders compiled by a warm-up).
 // "call" = the whole blocking Engine call, copies in and out included; "dispatch" = device
-// timestamps around the dispatches. Ratios are against scalar glm::slerp, one thread.
+// timestamps around the dispatches. Ratios are against scalar glm::slerp, one thread. "A/B" rows
+// alternate their two variants run by run, so both see the same machine load (machines here are
+// shared: compare rows of one run only, and note `uptime`).
 #include <quatvk/compare.hpp>
 #include <quatvk/engine.hpp>
 

@@ -9,6 +9,12 @@
 //   quatvk::Engine gpu;                                  // picks a device, builds all pipelines
 //   gpu.interpolate(quatvk::GpuMode::slerp, a, b, t, out);   // blocking
 //   gpu.submit_compose(a, b, out); ...other work...; gpu.wait();   // or asynchronous
+//   auto m = gpu.map_interpolate(n); /* fill m.a, m.b, m.t */ gpu.interpolate_mapped(mode);
+//                                                        // zero-copy: read m.out in place
+//
+// Speed on lavapipe (2 cores, N = 4e6, bench_batch): a whole slerp call is bounded by the CPU
+// time of the shader (lavapipe runs it on the same two cores) plus the host copies, 52 bytes per
+// element; map_interpolate removes the copies. See bench/bench_batch.cpp for the measurements.
 //
 // Any N from 0 up: the engine splits a batch into dispatches of at most 65535 workgroups and into
 // chunks whose buffers stay within maxStorageBufferRange, and streams chunks through a fixed set of
