@@ -7,7 +7,9 @@
 // normalization 10 %; the masked translation loads 5 %; the model stores 3 %. Tried and not kept:
 // 16 instances per workgroup (same within noise; 4 is 40 % slower, 32 and 64 slower), keys k and
 // k+1 side by side for one 4×64-bit load (−2.5 %, for twice the key memory), the key-table
-// bounds test on grid_joints padded away (no measurable change).
+// bounds test on grid_joints padded away (no measurable change). Kept: one record per joint
+// (rest translation, parent, animated paths) instead of the joint's rest record plus the clip's
+// path flags (−3 % call time, −3..−5 % CPU time, same bits).
 // Specialization constants, chosen per uploaded set (src/anim/gpu_sampler.cpp): code that a set
 // does not need is compiled out instead of running masked off (which costs on lavapipe).
 layout(constant_id = 0) const bool WRITE_LOCAL_OUTPUT = true;  // the engine's write_local option
@@ -26,6 +28,7 @@ layout(constant_id = 3) const int SLERP_TERMS = 8;    // terms of the slerp seri
 #ifdef ANIM_GRID_INT64
 layout(std430, binding = 1) readonly buffer Joints64 { u64vec2 joints64[]; };  // four per Joint
 layout(std430, binding = 2) readonly buffer Binds64 { u64vec2 binds64[]; };
+layout(std430, binding = 12) readonly buffer GridJoints64 { u64vec2 grid_joints64[]; };
 layout(std430, binding = 7) readonly buffer Values64 { u64vec2 values64[]; };
 layout(std430, binding = 9) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
 layout(std430, binding = 10) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
@@ -33,8 +36,8 @@ layout(std430, binding = 11) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; 
 vec4 grid_unpack(u64vec2 v) { return vec4(uintBitsToFloat(unpackUint2x32(v.x)), uintBitsToFloat(unpackUint2x32(v.y))); }
 u64vec2 grid_pack(vec4 v) { return u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw))); }
 vec4 grid_value(uint i) { return grid_unpack(values64[i]); }
+uvec4 grid_joint(uint i) { u64vec2 v = grid_joints64[i]; return uvec4(unpackUint2x32(v.x), unpackUint2x32(v.y)); }
 vec4 grid_rest_rotation(uint jj) { return grid_unpack(joints64[4u * jj]); }
-vec4 grid_rest_translation(uint jj) { return grid_unpack(joints64[4u * jj + 1u]); }
 vec4 grid_rest_scale(uint jj) { return grid_unpack(joints64[4u * jj + 2u]); }
 vec4 grid_model(uint i) { return grid_unpack(model_out64[i]); }
 void grid_store_model(uint i, vec4 v) { model_out64[i] = grid_pack(v); }
@@ -43,8 +46,8 @@ void grid_store_skin(uint i, vec4 v) { skin_out64[i] = grid_pack(v); }
 vec4 grid_bind(uint i) { return grid_unpack(binds64[i]); }
 #else
 vec4 grid_value(uint i) { return values[i]; }
+uvec4 grid_joint(uint i) { return grid_joints[i]; }
 vec4 grid_rest_rotation(uint jj) { return joints[jj].rotation; }
-vec4 grid_rest_translation(uint jj) { return joints[jj].translation; }
 vec4 grid_rest_scale(uint jj) { return joints[jj].scale; }
 vec4 grid_model(uint i) { return model_out[i]; }
 void grid_store_model(uint i, vec4 v) { model_out[i] = v; }
@@ -95,10 +98,12 @@ void main() {
     // directly (a limb is a chain), and then the parent is not read back from memory.
     vec4 q0 = vec4(0.0), q1 = vec4(0.0), q2 = vec4(0.0);
     for (uint j = 0u; j < s0.y; ++j) {
-        uint g = j < table ? grid_joints[c1.w + j] : 0u;
         uint jj = s0.x + j;
-        vec4 jt = grid_rest_translation(jj);  // rest translation, parent in .w
-        int parent = int(jt.w);
+        // One record: the rest translation, the parent and which paths the clip animates.
+        uvec4 rec = grid_joint(c1.w + jj);
+        uint g = rec.w >> 24;
+        int parent = int(rec.w & 0xffffffu) - 1;
+        vec3 rest_translation = uintBitsToFloat(rec.xyz);
         vec4 r, tr, sc;
         if ((g & 1u) != 0u) {
             vec4 a = grid_value(row0 + j);
@@ -110,7 +115,7 @@ void main() {
             vec4 a = grid_value(row0 + block_t * table + j), b = grid_value(row1 + block_t * table + j);
             tr = vec4((a + (b - a) * u).xyz, 0.0);
         } else {
-            tr = vec4(jt.xyz, 0.0);
+            tr = vec4(rest_translation, 0.0);
         }
         if (!HAS_SCALE) {
             sc = vec4(1.0, 1.0, 1.0, 0.0);

@@ -18,7 +18,7 @@ layout(std430, binding = 2) readonly buffer Binds { vec4 binds[]; };
 // Per skeleton at its offset: depth + 1 level starts, then the joints ordered by level.
 layout(std430, binding = 3) readonly buffer Levels { uint levels[]; };
 // Per clip, two uvec4: (first track descriptor, joints in its track table, 0, 0) and, for a grid
-// clip, (first key time, key count, first value, first grid_joints entry); see anim_pose_grid.comp.
+// clip, (first key time, key count, first value, first GridJoints record); see anim_pose_grid.comp.
 layout(std430, binding = 4) readonly buffer Clips { uvec4 clips[]; };
 // Track table: three descriptors per joint (rotation, translation, scale):
 // (first time in Times, first value in Values, key count | flags << 24, bits of 1/key interval).
@@ -36,9 +36,10 @@ layout(std430, binding = 8) readonly buffer Instances { uvec4 instances[]; };
 layout(std430, binding = 9) writeonly buffer LocalOut { vec4 local_out[]; };
 layout(std430, binding = 10) coherent buffer ModelOut { vec4 model_out[]; };
 layout(std430, binding = 11) writeonly buffer SkinOut { vec4 skin_out[]; };
-// Grid clips (every track LINEAR on one shared key-time array): per joint of the clip's table,
-// which paths it animates (bit 0 rotation, 1 translation, 2 scale). See anim_pose_grid.comp.
-layout(std430, binding = 12) readonly buffer GridJoints { uint grid_joints[]; };
+// Grid clips (every track LINEAR on one shared key-time array): per clip, one record per joint
+// of every skeleton (in Joints' order): the rest translation's bits and (parent + 1) | the paths
+// the clip animates << 24 (bit 0 rotation, 1 translation, 2 scale). See anim_pose_grid.comp.
+layout(std430, binding = 12) readonly buffer GridJoints { uvec4 grid_joints[]; };
 
 layout(push_constant) uniform Push {
     uint instance_count;

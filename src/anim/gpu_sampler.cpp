@@ -46,6 +46,7 @@ constexpr std::uint32_t kUniform = 4u;
 constexpr std::uint32_t kLocalSize = 8;  // local_size_x of the anim_pose_* shaders
 constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
 constexpr std::uint32_t kBuffers = 13;
+constexpr std::size_t kGridRecordBytes = std::size_t(32) << 20;  // grid joint records, all clips
 
 struct Push {
     std::uint32_t instance_count, groups_x, level, flags;
@@ -163,6 +164,7 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     if (cmd.pending()) cmd.wait();
     std::vector<glm::uvec4> sk;
     std::vector<JointGpu> jt;
+    std::vector<std::uint32_t> joint_local;  // per entry of jt: its index in its skeleton
     std::vector<glm::vec4> bd;
     std::vector<std::uint32_t> lv;
     std::vector<SkeletonInfo> sinfo;
@@ -203,6 +205,7 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
             glm::vec4 q(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w);
             q /= std::sqrt(glm::dot(q, q));
             // translation.w = the parent (exact in a float below 2^24): one load gives both.
+            joint_local.push_back(static_cast<std::uint32_t>(j));
             jt.push_back({q, glm::vec4(t.translation, static_cast<float>(skel.parents[j])), glm::vec4(t.scale, 0),
                           glm::ivec4(skel.parents[j], static_cast<int>(depth[j]), 0, 0)});
             if (bind0 != kNoBind) {
@@ -219,7 +222,9 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     std::vector<glm::uvec4> cl, tr;
     std::vector<float> tm;
     std::vector<glm::vec4> vl;
-    std::vector<std::uint32_t> gj;
+    // Grid clips: per clip, one record per joint of every skeleton (jt's order): rest translation
+    // bits and (parent + 1) | animated paths << 24, so the grid shader reads one record per joint.
+    std::vector<glm::uvec4> gj;
     std::vector<ClipInfo> cinfo;
     bool any_step = false, any_cubic = false, any_search = false, any_scale = false;
     double slerp_x_min = 1;  // smallest half-angle cosine between adjacent LINEAR rotation keys
@@ -272,7 +277,8 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
                 vl.emplace_back(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
             }
         }
-        const bool grid_clip = is_grid_clip(checked);
+        // The grid path while its joint records stay small (else the general path, same results).
+        const bool grid_clip = is_grid_clip(checked) && (gj.size() + jt.size()) * sizeof(glm::uvec4) <= kGridRecordBytes;
         glm::uvec4 grid_record(0);
         std::uint32_t present = 0;
         if (grid_clip) {
@@ -281,19 +287,27 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
             const std::uint32_t blocks = static_cast<std::uint32_t>(std::popcount(present));
             const std::size_t keys = checked.tracks.front().times.size();
             const std::uint32_t gj0 = static_cast<std::uint32_t>(gj.size());
-            gj.resize(gj.size() + table, 0);
+            std::vector<std::uint32_t> paths(table, 0);
             const std::size_t v0 = vl.size();
             vl.resize(v0 + keys * blocks * table, glm::vec4(0));
             for (const Track& t : checked.tracks) {
                 const std::uint32_t path = static_cast<std::uint32_t>(t.path);
                 const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(present & ((1u << path) - 1u)));
-                gj[gj0 + static_cast<std::uint32_t>(t.joint)] |= 1u << path;
+                paths[static_cast<std::size_t>(t.joint)] |= 1u << path;
                 const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
                 for (std::size_t k = 0; k < keys; ++k) {
                     const float* p = t.values.data() + k * comps;
                     vl[v0 + (k * blocks + block) * table + static_cast<std::size_t>(t.joint)] =
                         glm::vec4(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
                 }
+            }
+            for (std::size_t J = 0; J < jt.size(); ++J) {
+                const std::uint32_t j = joint_local[J];
+                const std::uint32_t g = j < table ? paths[j] : 0u;
+                gj.push_back(glm::uvec4(std::bit_cast<std::uint32_t>(jt[J].translation.x),
+                                        std::bit_cast<std::uint32_t>(jt[J].translation.y),
+                                        std::bit_cast<std::uint32_t>(jt[J].translation.z),
+                                        static_cast<std::uint32_t>(jt[J].info.x + 1) | (g << 24)));
             }
             // The shared key times: the first track's copy.
             grid_record = glm::uvec4(tr[first_track + 3u * static_cast<std::uint32_t>(checked.tracks.front().joint) +

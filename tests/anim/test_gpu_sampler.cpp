@@ -363,6 +363,40 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     check_no_validation_messages();
 }
 
+TEST_CASE("GPU grid-clip fast path with several skeletons: clips shared across skeletons of other sizes", "[anim][gpu]") {
+    GeneratorOptions a, b;
+    a.joints = 64;
+    b.joints = 40;
+    b.shape = TreeShape::random;
+    b.seed = 3;
+    b.keys_per_second = 10;
+    AnimationSet set;
+    set.skeletons = {generate_skeleton(a), generate_skeleton(b)};
+    set.clips = {generate_clip(set.skeletons[0], a, 1), generate_clip(set.skeletons[1], b, 2)};
+    std::vector<Instance> in;
+    for (int i = 0; i < 90; ++i) {
+        const int kind = i % 3;  // (skeleton 0, clip 0), (skeleton 0, clip 1), (skeleton 1, clip 1)
+        in.push_back({kind == 2 ? 1u : 0u, kind == 0 ? 0u : 1u, -0.5f + 0.037f * float(i),
+                      i % 2 ? WrapMode::loop : WrapMode::clamp});
+    }
+    AnimationEngineOptions general;
+    general.grid_fast_path = false;
+    AnimationEngine slow(general), fast;
+    slow.upload(set);
+    fast.upload(set);
+    PoseBatch p, q;
+    fast.sample(in, p);
+    slow.sample(in, q);
+    REQUIRE(p.model.size() == q.model.size());
+    for (std::size_t j = 0; j < p.model.size(); ++j) {
+        CHECK(max_abs_diff(p.model[j], q.model[j]) == 0.0);
+        CHECK(angle_between(p.local[j].rotation, q.local[j].rotation) == 0.0);
+        CHECK(p.local[j].translation == q.local[j].translation);
+    }
+    check_within(compare(p, sample_cpu(set, in)));
+    check_no_validation_messages();
+}
+
 TEST_CASE("GPU slerp series shortened for close keys stays within tolerance at every key rate", "[anim][gpu]") {
     // The engine takes 1–8 terms of the slerp series by the largest angle between adjacent keys:
     // 2 at 30 keys/s, more at lower rates (wider angles), 8 for arbitrary keys (mixed_set).
