@@ -21,7 +21,11 @@ function(quatvk_test_part name dir)
   # The prefix lets ctest select a part: ctest -R '^test_gpu:'.
   catch_discover_tests(${name}
     TEST_PREFIX "${name}: "
-    PROPERTIES ENVIRONMENT "QUATVK_VALIDATION=1;MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa-shader-cache"
+    # (One variable only: catch_discover_tests splits property values at ';'.)
+    PROPERTIES ENVIRONMENT "QUATVK_VALIDATION=1"
+    # A test that cannot run here (no ../shared models, no Vulkan device) says so with a Catch2
+    # WARN "skipped: …"; ctest then lists it as skipped instead of passed.
+    SKIP_REGULAR_EXPRESSION "(skipped|SKIPPED): "
     TIMEOUT 300)
 endfunction()
 
