@@ -390,7 +390,9 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     const HierarchyScheme scheme = effective();
     const bool use_grid = scheme == HierarchyScheme::serial && options.grid_fast_path;
     // Instances whose outputs fit one binding (maxStorageBufferRange) form a chunk.
-    const std::size_t max_joints_per_chunk = ctx.limits().maxStorageBufferRange / kJointBytes;
+    std::size_t max_joints_per_chunk = ctx.limits().maxStorageBufferRange / kJointBytes;
+    if (options.max_joints_per_binding != 0)
+        max_joints_per_chunk = std::min(max_joints_per_chunk, options.max_joints_per_binding);
     const std::size_t max_instances_per_chunk = std::size_t(65535) * 8 * 65535;
     if (first_joint.size() < n) {
         first_joint.resize(n);

@@ -74,6 +74,10 @@ struct AnimationEngineOptions {
     // resampling exporters make them) take a leaner shader with the serial scheme: one key lookup
     // per instance instead of per track, dense key values. Same results. Off: the general path.
     bool grid_fast_path = true;
+    // Most joints one output binding covers; 0: what maxStorageBufferRange allows (2.8 M joints
+    // on lavapipe). Larger batches are split into chunks, one set of bindings each; a small value
+    // lets tests exercise that split without gigabytes.
+    std::size_t max_joints_per_binding = 0;
 };
 
 struct SampleTiming {

@@ -438,3 +438,42 @@ TEST_CASE("GPU sampler through staging buffers (the discrete-GPU path) matches t
     check_within(compare(p, sample_cpu(crowd.set, crowd.instances)));
     check_no_validation_messages();
 }
+
+TEST_CASE("GPU sampler splits a batch whose outputs exceed one binding into chunks, same results", "[anim][gpu][chunks]") {
+    // 100 instances × 64 joints with at most 1000 joints per binding: 7 chunks of 15 instances
+    // (the last one 10), so every chunk boundary falls inside the batch. Each scheme, grid and
+    // general path, is compared bitwise with the unsplit engine and within tolerance with the CPU.
+    CrowdOptions co;
+    co.instances = 100;
+    co.seed = 21;
+    co.character.inverse_bind = true;
+    const Crowd crowd = generate_crowd(co);
+    const PoseBatch cpu = sample_cpu(crowd.set, crowd.instances);
+    for (const HierarchyScheme scheme : {HierarchyScheme::serial, HierarchyScheme::levels,
+                                         HierarchyScheme::dispatch_per_level}) {
+        for (const bool grid : {true, false}) {
+            INFO("scheme " << hierarchy_scheme_name(scheme) << ", grid fast path " << grid);
+            AnimationEngineOptions whole_o, split_o;
+            whole_o.scheme = split_o.scheme = scheme;
+            whole_o.grid_fast_path = split_o.grid_fast_path = grid;
+            split_o.max_joints_per_binding = 1000;
+            AnimationEngine whole(whole_o), split(split_o);
+            whole.upload(crowd.set);
+            split.upload(crowd.set);
+            PoseBatch a, b;
+            whole.sample(crowd.instances, a);
+            split.sample(crowd.instances, b);
+            CHECK(split.last_timing().dispatches > whole.last_timing().dispatches);
+            REQUIRE(a.model.size() == b.model.size());
+            double diff = 0;
+            for (std::size_t j = 0; j < a.model.size(); ++j) {
+                diff = std::max(diff, max_abs_diff(a.model[j], b.model[j]));
+                diff = std::max(diff, max_abs_diff(a.skinning[j], b.skinning[j]));
+                diff = std::max(diff, double(angle_between(a.local[j].rotation, b.local[j].rotation)));
+            }
+            CHECK(diff == 0.0);
+            check_within(compare(b, cpu));
+        }
+    }
+    check_no_validation_messages();
+}
