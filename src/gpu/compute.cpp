@@ -289,8 +289,11 @@ void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<B
         }
         VkDescriptorSet set = sets[sets_used_[n]++];
 
-        std::vector<VkDescriptorBufferInfo> infos;
-        std::vector<VkWriteDescriptorSet> writes;
+        // reserve(n) before the loop: writes point into infos, which must not reallocate.
+        std::vector<VkDescriptorBufferInfo>& infos = infos_;
+        std::vector<VkWriteDescriptorSet>& writes = writes_;
+        infos.clear();
+        writes.clear();
         infos.reserve(n);
         writes.reserve(n);
         std::uint32_t i = 0;

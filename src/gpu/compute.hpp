@@ -169,6 +169,9 @@ private:
     const ComputePipeline* bound_pipeline_ = nullptr;
     std::vector<Buffer::Range> bound_ranges_;
     std::vector<VkBuffer> bound_handles_;
+    // Scratch for descriptor writes, kept so a dispatch allocates nothing once warm.
+    std::vector<VkDescriptorBufferInfo> infos_;
+    std::vector<VkWriteDescriptorSet> writes_;
     bool recording_ = false;
     bool pending_ = false;
     double device_seconds_ = 0;
