@@ -45,7 +45,7 @@ function(quatvk_part name dir)
     file(WRITE ${srcs} "// src/${dir} has no sources yet\n")
   endif()
   add_library(${name} OBJECT ${srcs})
-  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(${name} PUBLIC glm::glm ${ARGN})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
@@ -59,7 +59,7 @@ quatvk_part(quatvk_import import TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
 file(WRITE ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp "// quatvk: see src/*/ for the parts\n")
 add_library(quatvk STATIC ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp)
 target_link_libraries(quatvk PUBLIC quatvk_math quatvk_gpu quatvk_anim quatvk_import)
-target_include_directories(quatvk PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(quatvk PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
 add_library(quatvk::quatvk ALIAS quatvk)
 
 # --- The command-line tool.
