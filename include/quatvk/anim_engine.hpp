@@ -18,11 +18,12 @@
 // model and skinning matrix elements 1e-5 relative to the matrix's largest element, at least 1
 // [2e-6] (float rounding accumulates along a chain). A bigger difference is a bug.
 //
-// An engine is used by one thread at a time. Vulkan headers are not needed (pimpl).
+// An engine is used by one thread at a time. Vulkan headers are not needed (pimpl). The pose as
+// VkBuffer ranges, and recording into the caller's command buffer: quatvk/vulkan.hpp.
 #pragma once
 
 #include <quatvk/animation.hpp>
-#include <quatvk/engine.hpp>  // ContextOptions, validation_counts()
+#include <quatvk/device.hpp>
 
 #include <memory>
 #include <span>
@@ -67,7 +68,7 @@ struct PoseView {
 };
 
 struct AnimationEngineOptions {
-    ContextOptions context;
+    ContextOptions context;  // for an engine that makes its own device (ignored with a Device)
     HierarchyScheme scheme = HierarchyScheme::automatic;
     bool write_local = true;  // also write the local transforms (48 bytes per joint)
     // Grid clips (every track LINEAR on one shared key-time array, as the generator and
@@ -89,7 +90,8 @@ struct SampleTiming {
 
 class AnimationEngine {
 public:
-    explicit AnimationEngine(const AnimationEngineOptions& options = {});
+    explicit AnimationEngine(const AnimationEngineOptions& options = {});  // on a device of its own
+    explicit AnimationEngine(const Device& device, const AnimationEngineOptions& options = {});
     ~AnimationEngine();
     AnimationEngine(const AnimationEngine&) = delete;
     AnimationEngine& operator=(const AnimationEngine&) = delete;
@@ -113,11 +115,13 @@ public:
     HierarchyScheme effective_scheme() const;   // what sample() runs
     SampleTiming last_timing() const;
     const DeviceInfo& device() const;
+    Device shared_device() const;  // the device it runs on (a handle: shares ownership)
     bool validation_enabled() const;
 
     struct Impl;
 
 private:
+    friend struct ::quatvk::detail::ImplAccess;
     std::unique_ptr<Impl> impl_;
 };
 

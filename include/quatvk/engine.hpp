@@ -21,9 +21,11 @@
 // reused buffers, so a batch larger than device memory works. A call never creates a pipeline,
 // a descriptor pool, or waits for the whole device. An Engine is used by one thread at a time.
 //
-// Vulkan headers are not needed to use this header (the engine is a pimpl).
+// Vulkan headers are not needed to use this header (the engine is a pimpl). The engine's buffers
+// as VkBuffer ranges, and recording into the caller's command buffer: quatvk/vulkan.hpp.
 #pragma once
 
+#include <quatvk/device.hpp>
 #include <quatvk/rotation.hpp>
 
 #include <glm/glm.hpp>
@@ -39,49 +41,6 @@
 #include <vector>
 
 namespace quatvk {
-
-// ---------------------------------------------------------------------------------------------
-// Devices and the Vulkan context
-// ---------------------------------------------------------------------------------------------
-struct DeviceInfo {
-    std::uint32_t index = 0;        // position in the loader's list (what QUATVK_DEVICE=<n> picks)
-    std::string name;               // "llvmpipe (LLVM 15.0.6, 256 bits)"
-    std::string type;               // "discrete", "integrated", "virtual", "cpu", "other"
-    std::string api_version;        // "1.3.230"
-    std::string driver;             // driver name and version, e.g. "llvmpipe Mesa 22.3.6"
-    std::uint32_t max_workgroup_count[3] = {0, 0, 0};
-    std::uint32_t max_workgroup_size[3] = {0, 0, 0};
-    std::uint32_t max_workgroup_invocations = 0;
-    std::uint64_t max_storage_buffer_range = 0;  // bytes one storage-buffer binding may cover
-    std::uint32_t subgroup_size = 0;
-    std::uint64_t device_local_bytes = 0;        // size of the largest device-local heap
-    bool has_compute_queue = false;
-};
-
-struct ContextOptions {
-    // Device by index ("1") or by a substring of its name ("llvmpipe"); empty: the environment
-    // variable QUATVK_DEVICE, else discrete > integrated > virtual > CPU.
-    std::string device;
-    // Khronos validation layer with messages on stderr; default: QUATVK_VALIDATION=1.
-    std::optional<bool> validation;
-    // Device-local buffers with staging copies even where memory is host-visible, so the path a
-    // discrete GPU takes can be tested on lavapipe.
-    bool force_staging = false;
-};
-
-// Every device the Vulkan loader reports. Throws quatvk::Error when the loader or a driver is
-// missing (the message names the Debian package: libvulkan1, mesa-vulkan-drivers).
-std::vector<DeviceInfo> list_devices();
-
-// Validation-layer messages (and Vulkan debug messages of warning level or worse) counted over the
-// whole process, by every context, including those reported while a device is destroyed (objects
-// leaked). Tests read them after destroying their engine and expect no change.
-struct ValidationCounts {
-    std::uint64_t errors = 0;
-    std::uint64_t warnings = 0;
-    std::uint64_t total() const { return errors + warnings; }
-};
-ValidationCounts validation_counts();
 
 // ---------------------------------------------------------------------------------------------
 // Interpolation modes on the GPU. Names as the CPU library and the command line spell them:
@@ -139,7 +98,7 @@ enum class NormalizeStatus : std::uint8_t {
 // The engine
 // ---------------------------------------------------------------------------------------------
 struct EngineOptions {
-    ContextOptions context;
+    ContextOptions context;  // for an engine that makes its own device (ignored with a Device)
     // Splitting limits; 0 = what the device allows. Tests set them small to exercise splitting
     // and streaming without gigabytes.
     std::size_t max_elements_per_dispatch = 0;  // default: 65535 workgroups × 64
@@ -162,12 +121,14 @@ struct BatchTiming {
 
 class Engine {
 public:
-    explicit Engine(const EngineOptions& options = {});
+    explicit Engine(const EngineOptions& options = {});  // on a device of its own
+    explicit Engine(const Device& device, const EngineOptions& options = {});  // on a shared one
     ~Engine();
     Engine(Engine&&) noexcept;
     Engine& operator=(Engine&&) noexcept;
 
     const DeviceInfo& device() const;
+    Device shared_device() const;  // the device it runs on (a handle: shares ownership)
     bool validation_enabled() const;
     bool unified_memory() const;  // buffers written in place (no staging)
 
@@ -237,6 +198,7 @@ public:
     struct Impl;
 
 private:
+    friend struct ::quatvk::detail::ImplAccess;
     std::unique_ptr<Impl> impl_;
 };
 

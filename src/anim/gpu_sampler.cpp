@@ -3,6 +3,7 @@
 #include <quatvk/anim_engine.hpp>
 
 #include "gpu/compute.hpp"
+#include "gpu/impl_access.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -44,7 +45,9 @@ constexpr std::uint32_t kNoBind = 0xffffffffu;
 constexpr std::uint32_t kWriteLocal = 1u;
 constexpr std::uint32_t kUniform = 4u;
 constexpr std::uint32_t kLocalSize = 8;  // local_size_x of the anim_pose_* shaders
+}  // namespace
 constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
+namespace {
 constexpr std::uint32_t kBuffers = 13;
 constexpr std::size_t kGridRecordBytes = std::size_t(32) << 20;  // grid joint records, all clips
 
@@ -116,7 +119,8 @@ template <class T> void write(gpu::Buffer& b, const std::vector<T>& v) {
 }  // namespace
 
 struct AnimationEngine::Impl {
-    gpu::Context ctx;
+    std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
+    gpu::Context& ctx;
     gpu::ComputePipeline levels, level;
     // anim_pose_serial variants by specialization (write_local, has_bind, has_step, has_cubic,
     // has_search, has_scale), made by upload() for the set it uploads, kept for later uploads.
@@ -129,6 +133,7 @@ struct AnimationEngine::Impl {
     gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints;
     gpu::Buffer instances, local, model, skin;
     gpu::Commands cmd;
+    std::unique_ptr<gpu::Commands> external_cmd;  // recording into the caller's command buffers
     AnimationEngineOptions options;
     std::vector<SkeletonInfo> skeleton_info;
     std::vector<ClipInfo> clip_info;
@@ -140,9 +145,11 @@ struct AnimationEngine::Impl {
     std::vector<Chunk> chunks;
     PoseView view;
     SampleTiming timing;
+    std::size_t batch_joints = 0;  // output joints of the last prepared batch
 
-    explicit Impl(const AnimationEngineOptions& o)
-        : ctx(o.context),
+    Impl(const Device& device, const AnimationEngineOptions& o)
+        : context(device.context()),
+          ctx(*context),
           levels(ctx, gpu::spirv(quatvk_spv_anim_pose_levels, quatvk_spv_anim_pose_levels_words),
                  {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
           level(ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words),
@@ -158,6 +165,14 @@ struct AnimationEngine::Impl {
 
     void upload(const AnimationSet& set);
     void sample(std::span<const Instance> in);
+    // The parts of a frame: prepare() validates and writes the instances and sizes the outputs
+    // (false for an empty batch), record() records the instance upload and every dispatch.
+    bool prepare(std::span<const Instance> in);
+    void record(gpu::Commands& c);
+    void record_downloads(gpu::Commands& c);
+    void wait_pending() {
+        if (cmd.pending()) cmd.wait();
+    }
 };
 
 void AnimationEngine::Impl::upload(const AnimationSet& set) {
@@ -378,14 +393,40 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
 
 void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     const auto start = std::chrono::steady_clock::now();
-    if (!uploaded) throw InvalidInput("nothing uploaded: call AnimationEngine::upload first");
-    if (cmd.pending()) cmd.wait();
-    if (in.empty()) {  // a frame with nobody to pose: nothing to submit
+    wait_pending();
+    if (!prepare(in)) {  // a frame with nobody to pose: nothing to submit
         view = PoseView{};
         timing = SampleTiming{};
         timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         return;
     }
+    const std::size_t n = in.size(), total = batch_joints;
+    cmd.begin();
+    record(cmd);
+    record_downloads(cmd);
+    cmd.run();
+
+    view.first_joint = {first_joint.data(), n};
+    view.local = options.write_local ? std::span<const GpuTransform>(local.as<GpuTransform>(), total)
+                                     : std::span<const GpuTransform>();
+    view.model = {model.as<Mat3x4>(), total};
+    view.skinning = any_bind ? std::span<const Mat3x4>(skin.as<Mat3x4>(), total) : view.model;
+    timing.instances = n;
+    timing.joints = total;
+    timing.device_seconds = cmd.device_seconds();
+    timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void AnimationEngine::Impl::record_downloads(gpu::Commands& c) {
+    if (options.write_local) c.download(local);
+    c.download(model);
+    if (any_bind) c.download(skin);
+}
+
+bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
+    if (!uploaded) throw InvalidInput("nothing uploaded: call AnimationEngine::upload first");
+    batch_joints = 0;
+    if (in.empty()) return false;
     const std::size_t n = in.size();
     const HierarchyScheme scheme = effective();
     const bool use_grid = scheme == HierarchyScheme::serial && options.grid_fast_path;
@@ -462,13 +503,17 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
         }
     }
 
-    const bool write_local = options.write_local;
     if (model.size() < total * kJointBytes) model.resize(total * kJointBytes);
-    if (write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);
+    if (options.write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);
     if (any_bind && skin.size() < total * kJointBytes) skin.resize(total * kJointBytes);
+    batch_joints = total;
+    return true;
+}
 
+void AnimationEngine::Impl::record(gpu::Commands& cmd) {
+    const HierarchyScheme scheme = effective();
+    const bool write_local = options.write_local;
     std::size_t dispatches = 0;
-    cmd.begin();
     cmd.upload(instances);
     const std::uint32_t flags = write_local ? kWriteLocal : 0u;
     for (const Chunk& ch : chunks) {
@@ -513,24 +558,13 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
             }
         }
     }
-    if (write_local) cmd.download(local);
-    cmd.download(model);
-    if (any_bind) cmd.download(skin);
-    cmd.run();
-
-    view.first_joint = {first_joint.data(), n};
-    view.local = write_local ? std::span<const GpuTransform>(local.as<GpuTransform>(), total)
-                             : std::span<const GpuTransform>();
-    view.model = {model.as<Mat3x4>(), total};
-    view.skinning = any_bind ? std::span<const Mat3x4>(skin.as<Mat3x4>(), total) : view.model;
-    timing.instances = n;
-    timing.joints = total;
     timing.dispatches = dispatches;
-    timing.device_seconds = cmd.device_seconds();
-    timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-AnimationEngine::AnimationEngine(const AnimationEngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+AnimationEngine::AnimationEngine(const AnimationEngineOptions& options)
+    : AnimationEngine(Device(options.context), options) {}
+AnimationEngine::AnimationEngine(const Device& device, const AnimationEngineOptions& options)
+    : impl_(std::make_unique<Impl>(device, options)) {}
 AnimationEngine::~AnimationEngine() = default;
 
 void AnimationEngine::upload(const AnimationSet& set) { impl_->upload(set); }
@@ -584,6 +618,60 @@ HierarchyScheme AnimationEngine::scheme() const { return impl_->options.scheme; 
 HierarchyScheme AnimationEngine::effective_scheme() const { return impl_->effective(); }
 SampleTiming AnimationEngine::last_timing() const { return impl_->timing; }
 const DeviceInfo& AnimationEngine::device() const { return impl_->ctx.info(); }
+Device AnimationEngine::shared_device() const { return Device(impl_->context); }
 bool AnimationEngine::validation_enabled() const { return impl_->ctx.validation_enabled(); }
 
 }  // namespace quatvk::anim
+
+namespace quatvk::vulkan {
+
+PoseBuffers pose_buffers(const anim::AnimationEngine& engine) {
+    const anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
+    PoseBuffers out;
+    const std::size_t bytes = impl.batch_joints * anim::kJointBytes;
+    if (bytes == 0) return out;
+    out.first_joint = {impl.first_joint.data(), impl.timing.instances};
+    if (impl.options.write_local) out.local = {impl.local.handle(), 0, bytes};
+    out.model = {impl.model.handle(), 0, bytes};
+    out.skinning = impl.any_bind ? BufferRange{impl.skin.handle(), 0, bytes} : out.model;
+    return out;
+}
+
+PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
+                          std::span<const anim::Instance> instances) {
+    anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
+    impl.wait_pending();
+    impl.view = anim::PoseView{};  // the host view is not written by recorded work
+    impl.timing = anim::SampleTiming{};
+    if (!impl.prepare(instances)) return {};
+    if (!impl.external_cmd) impl.external_cmd = std::make_unique<gpu::Commands>(impl.ctx);
+    impl.external_cmd->begin_external(cmd);
+    try {
+        impl.record(*impl.external_cmd);
+    } catch (...) {
+        impl.external_cmd->end_external();
+        throw;
+    }
+    impl.external_cmd->end_external();
+    impl.timing.instances = instances.size();
+    impl.timing.joints = impl.batch_joints;
+    return pose_buffers(engine);
+}
+
+PoseBuffers submit_sample(anim::AnimationEngine& engine, std::span<const anim::Instance> instances,
+                          const SubmitSync& sync) {
+    anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
+    impl.wait_pending();
+    impl.view = anim::PoseView{};  // readable on the host only once the frame has finished
+    impl.timing = anim::SampleTiming{};
+    if (!impl.prepare(instances)) return {};
+    impl.cmd.begin();
+    impl.record(impl.cmd);
+    impl.record_downloads(impl.cmd);
+    impl.cmd.submit({sync.wait, sync.wait_value, sync.wait_stage, sync.signal, sync.signal_value});
+    impl.timing.instances = instances.size();
+    impl.timing.joints = impl.batch_joints;
+    return pose_buffers(engine);
+}
+
+}  // namespace quatvk::vulkan

@@ -2,6 +2,7 @@
 #include "gpu/compute.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -25,20 +26,20 @@ Allocation allocate(Context& ctx, std::size_t bytes, VkBufferUsageFlags usage,
     bi.size = bytes;
     bi.usage = usage;
     bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    check(vkCreateBuffer(ctx.device(), &bi, nullptr, &a.buffer), "vkCreateBuffer");
+    check(ctx.fn().vkCreateBuffer(ctx.device(), &bi, nullptr, &a.buffer), "vkCreateBuffer");
     VkMemoryRequirements req{};
-    vkGetBufferMemoryRequirements(ctx.device(), a.buffer, &req);
+    ctx.fn().vkGetBufferMemoryRequirements(ctx.device(), a.buffer, &req);
     VkMemoryAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
     ai.allocationSize = req.size;
     try {
         ai.memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, required, preferred);
-        check(vkAllocateMemory(ctx.device(), &ai, nullptr, &a.memory),
+        check(ctx.fn().vkAllocateMemory(ctx.device(), &ai, nullptr, &a.memory),
               ("vkAllocateMemory of " + std::to_string(bytes) + " bytes").c_str());
-        check(vkBindBufferMemory(ctx.device(), a.buffer, a.memory, 0), "vkBindBufferMemory");
+        check(ctx.fn().vkBindBufferMemory(ctx.device(), a.buffer, a.memory, 0), "vkBindBufferMemory");
     } catch (...) {
-        if (a.memory) vkFreeMemory(ctx.device(), a.memory, nullptr);
-        vkDestroyBuffer(ctx.device(), a.buffer, nullptr);
+        if (a.memory) ctx.fn().vkFreeMemory(ctx.device(), a.memory, nullptr);
+        ctx.fn().vkDestroyBuffer(ctx.device(), a.buffer, nullptr);
         throw;
     }
     return a;
@@ -75,10 +76,10 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 void Buffer::release() noexcept {
     if (!ctx_) return;
     VkDevice d = ctx_->device();
-    if (staging_) vkDestroyBuffer(d, staging_, nullptr);
-    if (staging_memory_) vkFreeMemory(d, staging_memory_, nullptr);  // unmaps
-    if (buffer_) vkDestroyBuffer(d, buffer_, nullptr);
-    if (memory_) vkFreeMemory(d, memory_, nullptr);
+    if (staging_) ctx_->fn().vkDestroyBuffer(d, staging_, nullptr);
+    if (staging_memory_) ctx_->fn().vkFreeMemory(d, staging_memory_, nullptr);  // unmaps
+    if (buffer_) ctx_->fn().vkDestroyBuffer(d, buffer_, nullptr);
+    if (memory_) ctx_->fn().vkFreeMemory(d, memory_, nullptr);
     staging_ = buffer_ = VK_NULL_HANDLE;
     staging_memory_ = memory_ = VK_NULL_HANDLE;
     mapped_ = nullptr;
@@ -97,7 +98,7 @@ void Buffer::resize(std::size_t bytes) {
         buffer_ = a.buffer;
         memory_ = a.memory;
         size_ = bytes;
-        check(vkMapMemory(ctx_->device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+        check(ctx_->fn().vkMapMemory(ctx_->device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
     } else {
         Allocation a = allocate(*ctx_, bytes, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0);
         buffer_ = a.buffer;
@@ -108,7 +109,7 @@ void Buffer::resize(std::size_t bytes) {
                                 kHostMemory, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
         staging_ = s.buffer;
         staging_memory_ = s.memory;
-        check(vkMapMemory(ctx_->device(), staging_memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
+        check(ctx_->fn().vkMapMemory(ctx_->device(), staging_memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
     }
 }
 
@@ -127,16 +128,16 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> co
     li.pSetLayouts = &set_layout;
     li.pushConstantRangeCount = desc.push_constant_bytes ? 1 : 0;
     li.pPushConstantRanges = &push;
-    check(vkCreatePipelineLayout(d, &li, nullptr, &layout_), "vkCreatePipelineLayout");
+    check(ctx.fn().vkCreatePipelineLayout(d, &li, nullptr, &layout_), "vkCreatePipelineLayout");
 
     VkShaderModule module = VK_NULL_HANDLE;
     VkShaderModuleCreateInfo mi{};
     mi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
     mi.codeSize = code.size() * sizeof(std::uint32_t);
     mi.pCode = code.data();
-    VkResult r = vkCreateShaderModule(d, &mi, nullptr, &module);
+    VkResult r = ctx.fn().vkCreateShaderModule(d, &mi, nullptr, &module);
     if (r != VK_SUCCESS) {
-        vkDestroyPipelineLayout(d, layout_, nullptr);
+        ctx.fn().vkDestroyPipelineLayout(d, layout_, nullptr);
         check(r, "vkCreateShaderModule");
     }
     std::vector<VkSpecializationMapEntry> entries(desc.specialization.size());
@@ -156,88 +157,128 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> co
     ci.stage.pName = "main";
     ci.stage.pSpecializationInfo = entries.empty() ? nullptr : &si;
     ci.layout = layout_;
-    r = vkCreateComputePipelines(d, ctx.pipeline_cache(), 1, &ci, nullptr, &pipeline_);
-    vkDestroyShaderModule(d, module, nullptr);
+    r = ctx.fn().vkCreateComputePipelines(d, ctx.pipeline_cache(), 1, &ci, nullptr, &pipeline_);
+    ctx.fn().vkDestroyShaderModule(d, module, nullptr);
     if (r != VK_SUCCESS) {
-        vkDestroyPipelineLayout(d, layout_, nullptr);
+        ctx.fn().vkDestroyPipelineLayout(d, layout_, nullptr);
         check(r, "vkCreateComputePipelines");
     }
 }
 
 ComputePipeline::~ComputePipeline() {
-    vkDestroyPipeline(ctx_.device(), pipeline_, nullptr);
-    vkDestroyPipelineLayout(ctx_.device(), layout_, nullptr);
+    ctx_.fn().vkDestroyPipeline(ctx_.device(), pipeline_, nullptr);
+    ctx_.fn().vkDestroyPipelineLayout(ctx_.device(), layout_, nullptr);
 }
 
 // ---------------------------------------------------------------------------------------------
 // Commands
 // ---------------------------------------------------------------------------------------------
 Commands::Commands(Context& ctx) : ctx_(ctx) {
+    const Functions& fn = ctx.fn();
+    // A pool per Commands: command pools are externally synchronized, and engines sharing a
+    // device may record on different threads.
+    VkCommandPoolCreateInfo pi{};
+    pi.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+    pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pi.queueFamilyIndex = ctx.queue_family();
+    check(fn.vkCreateCommandPool(ctx.device(), &pi, nullptr, &pool_), "vkCreateCommandPool");
     VkCommandBufferAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
-    ai.commandPool = ctx.command_pool();
+    ai.commandPool = pool_;
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
-    check(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_), "vkAllocateCommandBuffers");
-    VkFenceCreateInfo fi{};
-    fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-    VkResult r = vkCreateFence(ctx.device(), &fi, nullptr, &fence_);
+    VkResult r = fn.vkAllocateCommandBuffers(ctx.device(), &ai, &cmd_);
+    if (r == VK_SUCCESS) {
+        VkFenceCreateInfo fi{};
+        fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+        r = fn.vkCreateFence(ctx.device(), &fi, nullptr, &fence_);
+    }
     if (r != VK_SUCCESS) {
-        vkFreeCommandBuffers(ctx.device(), ctx.command_pool(), 1, &cmd_);
-        check(r, "vkCreateFence");
+        fn.vkDestroyCommandPool(ctx.device(), pool_, nullptr);  // frees cmd_
+        check(r, "vkAllocateCommandBuffers / vkCreateFence");
     }
     if (ctx.timestamp_period_s() > 0) {
         VkQueryPoolCreateInfo qi{};
         qi.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
         qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
         qi.queryCount = 2;
-        if (vkCreateQueryPool(ctx.device(), &qi, nullptr, &queries_) != VK_SUCCESS) queries_ = VK_NULL_HANDLE;
+        if (fn.vkCreateQueryPool(ctx.device(), &qi, nullptr, &queries_) != VK_SUCCESS) queries_ = VK_NULL_HANDLE;
     }
 }
 
 Commands::~Commands() {
+    const Functions& fn = ctx_.fn();
     if (pending_) {
         // Never leave the destructor with work in flight on objects about to be destroyed.
-        vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE,
-                        static_cast<std::uint64_t>(wait_timeout_seconds * 1e9));
+        fn.vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, static_cast<std::uint64_t>(wait_timeout_seconds * 1e9));
     }
     VkDevice d = ctx_.device();
-    for (auto& sets : sets_)
-        if (!sets.empty())
-            vkFreeDescriptorSets(d, ctx_.descriptor_pool(), static_cast<std::uint32_t>(sets.size()), sets.data());
-    if (queries_) vkDestroyQueryPool(d, queries_, nullptr);
-    vkDestroyFence(d, fence_, nullptr);
-    vkFreeCommandBuffers(d, ctx_.command_pool(), 1, &cmd_);
+    {
+        std::lock_guard lock(ctx_.descriptor_mutex());
+        for (auto& sets : sets_)
+            if (!sets.empty())
+                fn.vkFreeDescriptorSets(d, ctx_.descriptor_pool(), static_cast<std::uint32_t>(sets.size()), sets.data());
+    }
+    if (queries_) fn.vkDestroyQueryPool(d, queries_, nullptr);
+    fn.vkDestroyFence(d, fence_, nullptr);
+    fn.vkDestroyCommandPool(d, pool_, nullptr);  // frees cmd_
 }
 
-void Commands::begin() {
-    if (pending_) wait();
-    check(vkResetCommandBuffer(cmd_, 0), "vkResetCommandBuffer");
-    VkCommandBufferBeginInfo bi{};
-    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    check(vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer");
+void Commands::start_recording() {
     std::fill(sets_used_.begin(), sets_used_.end(), 0);
     bound_pipeline_ = nullptr;
     bound_ranges_.clear();
     bound_handles_.clear();
     recording_ = true;
+}
+
+void Commands::begin() {
+    if (pending_) wait();
+    const Functions& fn = ctx_.fn();
+    check(fn.vkResetCommandBuffer(cmd_, 0), "vkResetCommandBuffer");
+    VkCommandBufferBeginInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    check(fn.vkBeginCommandBuffer(cmd_, &bi), "vkBeginCommandBuffer");
+    rec_ = cmd_;
+    external_ = false;
+    start_recording();
     if (queries_) {
-        vkCmdResetQueryPool(cmd_, queries_, 0, 2);
-        vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+        fn.vkCmdResetQueryPool(rec_, queries_, 0, 2);
+        fn.vkCmdWriteTimestamp(rec_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
     }
+}
+
+void Commands::begin_external(VkCommandBuffer cmd) {
+    if (cmd == VK_NULL_HANDLE) throw InvalidInput("record: the command buffer is VK_NULL_HANDLE");
+    if (pending_) wait();
+    rec_ = cmd;
+    external_ = true;
+    start_recording();
+    // After everything the caller recorded before (reads of these buffers included: write after
+    // read needs only an execution dependency).
+    ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
+                                   VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0,
+                                   nullptr, 0, nullptr, 0, nullptr);
+}
+
+void Commands::end_external() {
+    if (!recording_ || !external_) throw Error("gpu::Commands::end_external without begin_external()");
+    recording_ = false;
+    external_ = false;
+    rec_ = VK_NULL_HANDLE;
 }
 
 void Commands::upload(const Buffer& b) {
     if (!recording_) throw Error("gpu::Commands::upload outside begin()/submit()");
     if (!b.staged()) return;
     VkBufferCopy region{0, 0, b.size()};
-    vkCmdCopyBuffer(cmd_, b.staging_, b.buffer_, 1, &region);
+    ctx_.fn().vkCmdCopyBuffer(rec_, b.staging_, b.buffer_, 1, &region);
     VkMemoryBarrier mb{};
     mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
     mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0,
+    ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0,
                          1, &mb, 0, nullptr, 0, nullptr);
 }
 
@@ -284,7 +325,10 @@ void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<B
             ai.descriptorSetCount = 1;
             ai.pSetLayouts = &layout;
             VkDescriptorSet set = VK_NULL_HANDLE;
-            check(vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
+            {
+                std::lock_guard lock(ctx_.descriptor_mutex());
+                check(ctx_.fn().vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
+            }
             sets.push_back(set);
         }
         VkDescriptorSet set = sets[sets_used_[n]++];
@@ -318,18 +362,18 @@ void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<B
             writes.push_back(w);
             ++i;
         }
-        vkUpdateDescriptorSets(ctx_.device(), n, writes.data(), 0, nullptr);
-        vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
-        vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0, 1, &set, 0, nullptr);
+        ctx_.fn().vkUpdateDescriptorSets(ctx_.device(), n, writes.data(), 0, nullptr);
+        ctx_.fn().vkCmdBindPipeline(rec_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
+        ctx_.fn().vkCmdBindDescriptorSets(rec_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0, 1, &set, 0, nullptr);
         bound_pipeline_ = &pipeline;
         bound_ranges_.assign(bindings.begin(), bindings.end());
         bound_handles_.clear();
         for (const auto& r : bindings) bound_handles_.push_back(r.buffer->handle());
     }
     if (push_bytes)
-        vkCmdPushConstants(cmd_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
+        ctx_.fn().vkCmdPushConstants(rec_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
                            static_cast<std::uint32_t>(push_bytes), push);
-    vkCmdDispatch(cmd_, gx, gy, gz);
+    ctx_.fn().vkCmdDispatch(rec_, gx, gy, gz);
 }
 
 void Commands::barrier() {
@@ -337,7 +381,7 @@ void Commands::barrier() {
     mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+    ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                          0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
@@ -348,40 +392,59 @@ void Commands::download(const Buffer& b) {
     if (b.staged()) {
         mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
         mb.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
+        ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
                              1, &mb, 0, nullptr, 0, nullptr);
         VkBufferCopy region{0, 0, b.size()};
-        vkCmdCopyBuffer(cmd_, b.buffer_, b.staging_, 1, &region);
+        ctx_.fn().vkCmdCopyBuffer(rec_, b.buffer_, b.staging_, 1, &region);
         mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
         mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0,
+        ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0,
                              nullptr, 0, nullptr);
     } else {
         mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
         mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+        ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
                              &mb, 0, nullptr, 0, nullptr);
     }
 }
 
-void Commands::submit() {
-    if (!recording_) throw Error("gpu::Commands::submit without begin()");
-    if (queries_) vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
+void Commands::submit() { submit(Semaphores{}); }
+
+void Commands::submit(const Semaphores& sync) {
+    if (!recording_ || external_) throw Error("gpu::Commands::submit without begin()");
+    if (queries_) ctx_.fn().vkCmdWriteTimestamp(rec_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
     recording_ = false;
-    check(vkEndCommandBuffer(cmd_), "vkEndCommandBuffer");
-    check(vkResetFences(ctx_.device(), 1, &fence_), "vkResetFences");
+    check(ctx_.fn().vkEndCommandBuffer(cmd_), "vkEndCommandBuffer");
+    check(ctx_.fn().vkResetFences(ctx_.device(), 1, &fence_), "vkResetFences");
     VkSubmitInfo si{};
     si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
     si.commandBufferCount = 1;
     si.pCommandBuffers = &cmd_;
+    // Semaphores of the caller's frame: binary, or timeline where a value is given.
+    VkTimelineSemaphoreSubmitInfo ti{};
+    ti.sType = VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO;
+    if (sync.wait) {
+        si.waitSemaphoreCount = 1;
+        si.pWaitSemaphores = &sync.wait;
+        si.pWaitDstStageMask = &sync.wait_stage;
+        ti.waitSemaphoreValueCount = 1;
+        ti.pWaitSemaphoreValues = &sync.wait_value;
+    }
+    if (sync.signal) {
+        si.signalSemaphoreCount = 1;
+        si.pSignalSemaphores = &sync.signal;
+        ti.signalSemaphoreValueCount = 1;
+        ti.pSignalSemaphoreValues = &sync.signal_value;
+    }
+    if ((sync.wait && sync.wait_value) || (sync.signal && sync.signal_value)) si.pNext = &ti;
     std::lock_guard lock(ctx_.queue_mutex());
-    check(vkQueueSubmit(ctx_.queue(), 1, &si, fence_), "vkQueueSubmit");
+    check(ctx_.fn().vkQueueSubmit(ctx_.queue(), 1, &si, fence_), "vkQueueSubmit");
     pending_ = true;
 }
 
 void Commands::wait() {
     if (!pending_) return;
-    VkResult r = vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE,
+    VkResult r = ctx_.fn().vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE,
                                  static_cast<std::uint64_t>(wait_timeout_seconds * 1e9));
     if (r == VK_TIMEOUT) {
         // The work may still be running and using its buffers: keep pending_ so the destructor
@@ -394,7 +457,7 @@ void Commands::wait() {
     device_seconds_ = 0;
     if (queries_) {
         std::uint64_t ts[2] = {0, 0};
-        if (vkGetQueryPoolResults(ctx_.device(), queries_, 0, 2, sizeof ts, ts, sizeof(std::uint64_t),
+        if (ctx_.fn().vkGetQueryPoolResults(ctx_.device(), queries_, 0, 2, sizeof ts, ts, sizeof(std::uint64_t),
                                   VK_QUERY_RESULT_64_BIT) == VK_SUCCESS && ts[1] >= ts[0])
             device_seconds_ = static_cast<double>(ts[1] - ts[0]) * ctx_.timestamp_period_s();
     }

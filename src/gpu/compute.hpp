@@ -1,9 +1,10 @@
 // quatvk's internal Vulkan compute layer: what every GPU operation is built on.
 //
-//   Context          instance, device, compute queue, pools (context.hpp)
+//   Context          instance, device, compute queue, entry points, shared pools (context.hpp)
 //   Buffer           a growable storage buffer with a host pointer
 //   ComputePipeline  one compute shader (embedded SPIR-V) with N storage buffers + push constants
-//   Commands         a command buffer + fence + descriptor sets: record dispatches, submit, wait
+//   Commands         a command pool + buffer + fence + descriptor sets: record dispatches, submit,
+//                    wait (or record into the caller's command buffer: begin_external)
 //
 // A new GPU operation is a shader plus a few lines:
 //
@@ -137,13 +138,28 @@ public:
     Commands& operator=(const Commands&) = delete;
 
     void begin();  // starts recording (waits for this object's previous submission first)
+    // Records into the caller's command buffer instead (already begun; the caller submits it):
+    // no timestamps, no submit; starts with an execution barrier after what was recorded before.
+    // The caller must have waited for the previous use of these descriptor sets and buffers.
+    void begin_external(VkCommandBuffer cmd);
+    void end_external();
     void upload(const Buffer& buffer);    // staging → device, then a barrier before compute reads
     void dispatch(const ComputePipeline& pipeline, std::initializer_list<Buffer::Range> bindings,
                   const void* push, std::size_t push_bytes, std::uint32_t groups_x,
                   std::uint32_t groups_y = 1, std::uint32_t groups_z = 1);
     void barrier();                       // compute writes → later compute reads/writes
     void download(const Buffer& buffer);  // compute writes → host reads (+ copy when staged)
-    void submit();                        // ends recording and submits (with the fence)
+    // Semaphores of the caller's frame for submit(): wait before, signal after (timeline
+    // semaphores where a value is non-zero, binary ones otherwise).
+    struct Semaphores {
+        VkSemaphore wait = VK_NULL_HANDLE;
+        std::uint64_t wait_value = 0;
+        VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+        VkSemaphore signal = VK_NULL_HANDLE;
+        std::uint64_t signal_value = 0;
+    };
+    void submit(const Semaphores& sync);  // ends recording and submits (with the fence)
+    void submit();
     void wait();                          // waits for the fence; throws on device loss/timeout
     void run() { submit(); wait(); }
     bool pending() const { return pending_; }
@@ -156,8 +172,12 @@ public:
     static constexpr double wait_timeout_seconds = 120.0;
 
 private:
+    void start_recording();
     Context& ctx_;
-    VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+    VkCommandPool pool_ = VK_NULL_HANDLE;
+    VkCommandBuffer cmd_ = VK_NULL_HANDLE;  // our own
+    VkCommandBuffer rec_ = VK_NULL_HANDLE;  // what is being recorded: cmd_ or the caller's
+    bool external_ = false;
     VkFence fence_ = VK_NULL_HANDLE;
     VkQueryPool queries_ = VK_NULL_HANDLE;
     // Descriptor sets kept between recordings: sets_[n] for pipelines with n bindings; the k-th

@@ -14,7 +14,7 @@
 namespace quatvk::gpu {
 
 #define QUATVK_VK_DEFINE(name) PFN_##name name = nullptr;
-QUATVK_VK_FUNCTIONS(QUATVK_VK_DEFINE)
+QUATVK_VK_LOADER_FUNCTIONS(QUATVK_VK_DEFINE)
 #undef QUATVK_VK_DEFINE
 
 namespace {
@@ -51,10 +51,26 @@ void load_vulkan() {
     if (!name && failure.empty())                                                 \
         failure = std::string("Vulkan loader libvulkan.so.1 lacks ") + #name +    \
                   ": it is older than Vulkan 1.1; upgrade the Debian package libvulkan1";
-        QUATVK_VK_FUNCTIONS(QUATVK_VK_LOAD)
+        QUATVK_VK_LOADER_FUNCTIONS(QUATVK_VK_LOAD)
 #undef QUATVK_VK_LOAD
     });
     if (!failure.empty()) throw Error(failure);
+}
+
+void Functions::load_instance(PFN_vkGetInstanceProcAddr gipa, VkInstance instance) {
+#define QUATVK_VK_LOAD(name)                                                               \
+    name = reinterpret_cast<PFN_##name>(gipa(instance, #name));                            \
+    if (!name) throw Error(std::string("Vulkan instance lacks ") + #name + " (quatvk needs Vulkan 1.1)");
+    QUATVK_VK_INSTANCE_FUNCTIONS(QUATVK_VK_LOAD)
+#undef QUATVK_VK_LOAD
+}
+
+void Functions::load_device(VkDevice device) {
+#define QUATVK_VK_LOAD(name)                                                               \
+    name = reinterpret_cast<PFN_##name>(vkGetDeviceProcAddr(device, #name));               \
+    if (!name) throw Error(std::string("Vulkan device lacks ") + #name + " (quatvk needs Vulkan 1.1)");
+    QUATVK_VK_DEVICE_FUNCTIONS(QUATVK_VK_LOAD)
+#undef QUATVK_VK_LOAD
 }
 
 const char* result_name(VkResult r) {
@@ -150,11 +166,11 @@ int type_rank(VkPhysicalDeviceType t) {
 }
 
 // Index of a queue family with compute (preferring one without graphics), or -1.
-int compute_family(VkPhysicalDevice pd) {
+int compute_family(const Functions& fn, VkPhysicalDevice pd) {
     std::uint32_t n = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
+    fn.vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, nullptr);
     std::vector<VkQueueFamilyProperties> fams(n);
-    vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, fams.data());
+    fn.vkGetPhysicalDeviceQueueFamilyProperties(pd, &n, fams.data());
     int best = -1;
     for (std::uint32_t i = 0; i < n; ++i) {
         if (!(fams[i].queueFlags & VK_QUEUE_COMPUTE_BIT) || fams[i].queueCount == 0) continue;
@@ -163,7 +179,7 @@ int compute_family(VkPhysicalDevice pd) {
     return best;
 }
 
-DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
+DeviceInfo describe(const Functions& fn, VkPhysicalDevice pd, std::uint32_t index) {
     VkPhysicalDeviceSubgroupProperties subgroup{};
     subgroup.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES;
     VkPhysicalDeviceDriverProperties driver{};
@@ -171,11 +187,11 @@ DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
     VkPhysicalDeviceProperties2 p2{};
     p2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
     VkPhysicalDeviceProperties p{};
-    vkGetPhysicalDeviceProperties(pd, &p);
+    fn.vkGetPhysicalDeviceProperties(pd, &p);
     p2.pNext = &subgroup;
     // VkPhysicalDeviceDriverProperties is core in 1.2 only.
     if (p.apiVersion >= VK_API_VERSION_1_2) subgroup.pNext = &driver;
-    vkGetPhysicalDeviceProperties2(pd, &p2);
+    fn.vkGetPhysicalDeviceProperties2(pd, &p2);
 
     DeviceInfo info;
     info.index = index;
@@ -194,11 +210,11 @@ DeviceInfo describe(VkPhysicalDevice pd, std::uint32_t index) {
     info.max_storage_buffer_range = p.limits.maxStorageBufferRange;
     info.subgroup_size = subgroup.subgroupSize;
     VkPhysicalDeviceMemoryProperties mem{};
-    vkGetPhysicalDeviceMemoryProperties(pd, &mem);
+    fn.vkGetPhysicalDeviceMemoryProperties(pd, &mem);
     for (std::uint32_t h = 0; h < mem.memoryHeapCount; ++h)
         if (mem.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
             info.device_local_bytes = std::max<std::uint64_t>(info.device_local_bytes, mem.memoryHeaps[h].size);
-    info.has_compute_queue = compute_family(pd) >= 0;
+    info.has_compute_queue = compute_family(fn, pd) >= 0;
     return info;
 }
 
@@ -235,11 +251,11 @@ VkInstance create_instance(bool validation, VkDebugUtilsMessengerCreateInfoEXT* 
     return instance;
 }
 
-std::vector<VkPhysicalDevice> physical_devices(VkInstance instance) {
+std::vector<VkPhysicalDevice> physical_devices(const Functions& fn, VkInstance instance) {
     std::uint32_t n = 0;
-    check(vkEnumeratePhysicalDevices(instance, &n, nullptr), "vkEnumeratePhysicalDevices");
+    check(fn.vkEnumeratePhysicalDevices(instance, &n, nullptr), "vkEnumeratePhysicalDevices");
     std::vector<VkPhysicalDevice> pds(n);
-    check(vkEnumeratePhysicalDevices(instance, &n, pds.data()), "vkEnumeratePhysicalDevices");
+    check(fn.vkEnumeratePhysicalDevices(instance, &n, pds.data()), "vkEnumeratePhysicalDevices");
     pds.resize(n);
     return pds;
 }
@@ -249,14 +265,16 @@ std::vector<VkPhysicalDevice> physical_devices(VkInstance instance) {
 std::vector<DeviceInfo> enumerate_devices() {
     VkInstance instance = create_instance(false, nullptr);
     std::vector<DeviceInfo> out;
+    Functions fn;
     try {
-        auto pds = physical_devices(instance);
-        for (std::uint32_t i = 0; i < pds.size(); ++i) out.push_back(describe(pds[i], i));
+        fn.load_instance(vkGetInstanceProcAddr, instance);
+        auto pds = physical_devices(fn, instance);
+        for (std::uint32_t i = 0; i < pds.size(); ++i) out.push_back(describe(fn, pds[i], i));
     } catch (...) {
-        vkDestroyInstance(instance, nullptr);
+        if (fn.vkDestroyInstance) fn.vkDestroyInstance(instance, nullptr);
         throw;
     }
-    vkDestroyInstance(instance, nullptr);
+    fn.vkDestroyInstance(instance, nullptr);
     return out;
 }
 
@@ -279,6 +297,7 @@ Context::Context(const ContextOptions& options) {
     mi.pfnUserCallback = debug_callback;
     instance_ = create_instance(validation, &mi);
     try {
+        fn_.load_instance(vkGetInstanceProcAddr, instance_);
         if (validation) {
             auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
                 vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
@@ -291,7 +310,6 @@ Context::Context(const ContextOptions& options) {
         if (request.empty())
             if (const char* env = std::getenv("QUATVK_DEVICE")) request = env;
         pick_device(request);
-        info_.has_compute_queue = true;
 
         float priority = 1.0f;
         VkDeviceQueueCreateInfo qi{};
@@ -301,9 +319,7 @@ Context::Context(const ContextOptions& options) {
         qi.pQueuePriorities = &priority;
         // Optional features, enabled where the device has them (shaders keep a fallback).
         VkPhysicalDeviceFeatures supported{}, enabled{};
-        if (auto get_features = reinterpret_cast<PFN_vkGetPhysicalDeviceFeatures>(
-                vkGetInstanceProcAddr(instance_, "vkGetPhysicalDeviceFeatures")))
-            get_features(physical_, &supported);
+        fn_.vkGetPhysicalDeviceFeatures(physical_, &supported);
         enabled.shaderInt64 = supported.shaderInt64;
         shader_int64_ = supported.shaderInt64 == VK_TRUE;
         VkDeviceCreateInfo di{};
@@ -311,37 +327,11 @@ Context::Context(const ContextOptions& options) {
         di.queueCreateInfoCount = 1;
         di.pQueueCreateInfos = &qi;
         di.pEnabledFeatures = &enabled;
-        check(vkCreateDevice(physical_, &di, nullptr, &device_), "vkCreateDevice");
-        vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
-
-        VkCommandPoolCreateInfo pi{};
-        pi.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
-        pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-        pi.queueFamilyIndex = queue_family_;
-        check(vkCreateCommandPool(device_, &pi, nullptr, &command_pool_), "vkCreateCommandPool");
-
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4096};
-        VkDescriptorPoolCreateInfo dpi{};
-        dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-        dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-        dpi.maxSets = 1024;
-        dpi.poolSizeCount = 1;
-        dpi.pPoolSizes = &size;
-        check(vkCreateDescriptorPool(device_, &dpi, nullptr, &descriptor_pool_), "vkCreateDescriptorPool");
-
-        VkPipelineCacheCreateInfo ci{};
-        ci.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO;
-        check(vkCreatePipelineCache(device_, &ci, nullptr, &pipeline_cache_), "vkCreatePipelineCache");
-
-        vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
-        bool host_coherent = false;
-        for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i) {
-            auto f = memory_.memoryTypes[i].propertyFlags;
-            if ((f & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) && (f & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT))
-                host_coherent = true;
-        }
-        unified_memory_ = host_coherent && !options.force_staging &&
-                          properties_.deviceType != VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;
+        check(fn_.vkCreateDevice(physical_, &di, nullptr, &device_), "vkCreateDevice");
+        fn_.load_device(device_);
+        fn_.vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+        unified_memory_ = has_unified_memory(options.force_staging);
+        create_shared_objects();
         validation_ = validation;
     } catch (...) {
         destroy();
@@ -349,15 +339,91 @@ Context::Context(const ContextOptions& options) {
     }
 }
 
+Context::Context(const AdoptInfo& a) : adopted_(true) {
+    if (!a.instance || !a.physical_device || !a.device || !a.queue)
+        throw InvalidInput("Device::adopt: instance, physical_device, device and queue must all be given");
+    PFN_vkGetInstanceProcAddr gipa = a.get_instance_proc_addr;
+    if (!gipa) {
+        load_vulkan();
+        gipa = vkGetInstanceProcAddr;
+    }
+    instance_ = a.instance;
+    physical_ = a.physical_device;
+    device_ = a.device;
+    queue_ = a.queue;
+    queue_family_ = a.queue_family;
+    if (a.queue_mutex) queue_mutex_ = a.queue_mutex;
+    try {
+        fn_.load_instance(gipa, instance_);
+        VkPhysicalDeviceProperties p{};
+        fn_.vkGetPhysicalDeviceProperties(physical_, &p);
+        if (p.apiVersion < VK_API_VERSION_1_1)
+            throw InvalidInput(std::string("Device::adopt: ") + p.deviceName + " supports only Vulkan " +
+                               version_text(p.apiVersion) + ", quatvk needs 1.1");
+        std::uint32_t n = 0;
+        fn_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
+        std::vector<VkQueueFamilyProperties> fams(n);
+        fn_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, fams.data());
+        if (queue_family_ >= n)
+            throw InvalidInput("Device::adopt: queue family " + std::to_string(queue_family_) + " does not exist (" +
+                               std::to_string(n) + " families)");
+        if (!(fams[queue_family_].queueFlags & VK_QUEUE_COMPUTE_BIT))
+            throw InvalidInput("Device::adopt: queue family " + std::to_string(queue_family_) +
+                               " has no compute (VK_QUEUE_COMPUTE_BIT); quatvk runs compute shaders only, "
+                               "give it a family with compute");
+        // The index in the loader's list, for DeviceInfo (what QUATVK_DEVICE=<n> would pick).
+        std::uint32_t index = 0;
+        for (auto pd : physical_devices(fn_, instance_)) {
+            if (pd == physical_) break;
+            ++index;
+        }
+        info_ = describe(fn_, physical_, index);
+        describe_device();
+        fn_.load_device(device_);
+        shader_int64_ = a.shader_int64;
+        unified_memory_ = has_unified_memory(a.force_staging);
+        create_shared_objects();
+    } catch (...) {
+        destroy();
+        throw;
+    }
+}
+
+bool Context::has_unified_memory(bool force_staging) {
+    fn_.vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
+    bool host_coherent = false;
+    for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i) {
+        auto f = memory_.memoryTypes[i].propertyFlags;
+        if ((f & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) && (f & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT))
+            host_coherent = true;
+    }
+    return host_coherent && !force_staging && properties_.deviceType != VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;
+}
+
+void Context::create_shared_objects() {
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4096};
+    VkDescriptorPoolCreateInfo dpi{};
+    dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+    dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+    dpi.maxSets = 1024;
+    dpi.poolSizeCount = 1;
+    dpi.pPoolSizes = &size;
+    check(fn_.vkCreateDescriptorPool(device_, &dpi, nullptr, &descriptor_pool_), "vkCreateDescriptorPool");
+
+    VkPipelineCacheCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO;
+    check(fn_.vkCreatePipelineCache(device_, &ci, nullptr, &pipeline_cache_), "vkCreatePipelineCache");
+}
+
 void Context::pick_device(const std::string& request) {
-    auto pds = physical_devices(instance_);
+    auto pds = physical_devices(fn_, instance_);
     if (pds.empty())
         throw Error(std::string("no Vulkan device: the loader found no driver; ") + kDriverHint);
     std::vector<DeviceInfo> infos;
-    for (std::uint32_t i = 0; i < pds.size(); ++i) infos.push_back(describe(pds[i], i));
+    for (std::uint32_t i = 0; i < pds.size(); ++i) infos.push_back(describe(fn_, pds[i], i));
     auto usable = [&](std::uint32_t i) {
         VkPhysicalDeviceProperties p{};
-        vkGetPhysicalDeviceProperties(pds[i], &p);
+        fn_.vkGetPhysicalDeviceProperties(pds[i], &p);
         return infos[i].has_compute_queue && p.apiVersion >= VK_API_VERSION_1_1;
     };
     int chosen = -1;
@@ -383,7 +449,7 @@ void Context::pick_device(const std::string& request) {
         for (std::uint32_t i = 0; i < pds.size(); ++i) {
             if (!usable(i)) continue;
             VkPhysicalDeviceProperties p{};
-            vkGetPhysicalDeviceProperties(pds[i], &p);
+            fn_.vkGetPhysicalDeviceProperties(pds[i], &p);
             if (type_rank(p.deviceType) > best_rank) {
                 best_rank = type_rank(p.deviceType);
                 chosen = static_cast<int>(i);
@@ -395,12 +461,16 @@ void Context::pick_device(const std::string& request) {
     }
     physical_ = pds[chosen];
     info_ = infos[chosen];
-    vkGetPhysicalDeviceProperties(physical_, &properties_);
-    queue_family_ = static_cast<std::uint32_t>(compute_family(physical_));
+    queue_family_ = static_cast<std::uint32_t>(compute_family(fn_, physical_));
+    describe_device();
+}
+
+void Context::describe_device() {
+    fn_.vkGetPhysicalDeviceProperties(physical_, &properties_);
     std::uint32_t n = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
+    fn_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
     std::vector<VkQueueFamilyProperties> fams(n);
-    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, fams.data());
+    fn_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, fams.data());
     if (fams[queue_family_].timestampValidBits > 0)
         timestamp_period_s_ = static_cast<double>(properties_.limits.timestampPeriod) * 1e-9;
 }
@@ -431,27 +501,31 @@ VkDescriptorSetLayout Context::storage_set_layout(std::uint32_t n) {
         ci.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
         ci.bindingCount = n;
         ci.pBindings = b.data();
-        check(vkCreateDescriptorSetLayout(device_, &ci, nullptr, &set_layouts_[n]),
+        check(fn_.vkCreateDescriptorSetLayout(device_, &ci, nullptr, &set_layouts_[n]),
               "vkCreateDescriptorSetLayout");
     }
     return set_layouts_[n];
 }
 
 void Context::destroy() noexcept {
-    if (device_) {
+    if (device_ && fn_.vkDestroyDevice) {
         for (auto l : set_layouts_)
-            if (l) vkDestroyDescriptorSetLayout(device_, l, nullptr);
+            if (l) fn_.vkDestroyDescriptorSetLayout(device_, l, nullptr);
         set_layouts_.clear();
-        if (pipeline_cache_) vkDestroyPipelineCache(device_, pipeline_cache_, nullptr);
-        if (descriptor_pool_) vkDestroyDescriptorPool(device_, descriptor_pool_, nullptr);
-        if (command_pool_) vkDestroyCommandPool(device_, command_pool_, nullptr);
+        if (pipeline_cache_) fn_.vkDestroyPipelineCache(device_, pipeline_cache_, nullptr);
+        if (descriptor_pool_) fn_.vkDestroyDescriptorPool(device_, descriptor_pool_, nullptr);
         // Leaks of objects made on this device are reported here, while the messenger still lives.
-        vkDestroyDevice(device_, nullptr);
-        device_ = VK_NULL_HANDLE;
+        if (!adopted_) fn_.vkDestroyDevice(device_, nullptr);
+    }
+    device_ = VK_NULL_HANDLE;
+    if (adopted_) {  // the caller's instance and device: theirs to destroy
+        instance_ = VK_NULL_HANDLE;
+        return;
     }
     if (messenger_ && destroy_messenger_) destroy_messenger_(instance_, messenger_, nullptr);
     messenger_ = VK_NULL_HANDLE;
-    if (instance_) vkDestroyInstance(instance_, nullptr);
+    if (instance_ && fn_.vkDestroyInstance) fn_.vkDestroyInstance(instance_, nullptr);
+    else if (instance_) reinterpret_cast<PFN_vkDestroyInstance>(vkGetInstanceProcAddr(instance_, "vkDestroyInstance"))(instance_, nullptr);
     instance_ = VK_NULL_HANDLE;
 }
 
@@ -466,5 +540,24 @@ ValidationCounts validation_counts() {
 }
 
 std::vector<DeviceInfo> list_devices() { return gpu::enumerate_devices(); }
+
+std::string vulkan_loader_version() {
+    gpu::load_vulkan();
+    std::uint32_t version = VK_API_VERSION_1_0;
+    if (gpu::vkEnumerateInstanceVersion) gpu::vkEnumerateInstanceVersion(&version);
+    return gpu::version_text(version);
+}
+
+Device::Device(const ContextOptions& options) : context_(std::make_shared<gpu::Context>(options)) {}
+Device::Device(std::shared_ptr<gpu::Context> context) : context_(std::move(context)) {
+    if (!context_) throw InvalidInput("quatvk::Device: no context");
+}
+Device Device::adopt(const AdoptInfo& info) { return Device(std::make_shared<gpu::Context>(info)); }
+const DeviceInfo& Device::info() const { return context_->info(); }
+bool Device::validation_enabled() const { return context_->validation_enabled(); }
+bool Device::unified_memory() const { return context_->unified_memory(); }
+bool Device::shader_int64() const { return context_->shader_int64(); }
+bool Device::adopted() const { return context_->adopted(); }
+long Device::use_count() const { return context_.use_count(); }
 
 }  // namespace quatvk

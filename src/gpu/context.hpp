@@ -1,11 +1,13 @@
-// quatvk::gpu::Context: one Vulkan instance + device + compute queue, and the pools every GPU job
-// shares (command pool, descriptor pool, pipeline cache). See compute.hpp for how to run work.
-// Internal header (Vulkan types); the public API is src/quatvk/engine.hpp.
+// quatvk::gpu::Context: one Vulkan instance + device + compute queue, its entry points, and what
+// every GPU job on it shares (descriptor pool, pipeline cache, set layouts). Made by quatvk, or
+// built on the host application's objects (adopted: quatvk destroys only what it created). See
+// compute.hpp for how to run work. Internal header; the public face is quatvk::Device.
 #pragma once
 
 #include "gpu/vk.hpp"
 
-#include <quatvk/engine.hpp>  // DeviceInfo, ContextOptions, validation counters
+#include <quatvk/device.hpp>
+#include <quatvk/vulkan.hpp>  // AdoptInfo
 
 #include <cstdint>
 #include <mutex>
@@ -20,16 +22,21 @@ public:
     // integrated > virtual > CPU), a compute queue and the pools. Throws quatvk::Error naming what
     // is missing (loader, driver, compute queue) and the Debian package that brings it.
     explicit Context(const ContextOptions& options = {});
-    ~Context();  // destroys device, then the debug messenger, then the instance
+    // On the caller's instance, device and queue, through the caller's vkGetInstanceProcAddr.
+    // Throws quatvk::Error for missing handles, a queue family without compute, Vulkan < 1.1.
+    explicit Context(const AdoptInfo& adopt);
+    // Own: destroys device, then the debug messenger, then the instance. Adopted: only the pools,
+    // cache and layouts made here.
+    ~Context();
     Context(const Context&) = delete;
     Context& operator=(const Context&) = delete;
 
+    const Functions& fn() const { return fn_; }  // this instance's and device's entry points
     VkInstance instance() const { return instance_; }
     VkPhysicalDevice physical_device() const { return physical_; }
     VkDevice device() const { return device_; }
     VkQueue queue() const { return queue_; }
     std::uint32_t queue_family() const { return queue_family_; }
-    VkCommandPool command_pool() const { return command_pool_; }
     VkDescriptorPool descriptor_pool() const { return descriptor_pool_; }
     VkPipelineCache pipeline_cache() const { return pipeline_cache_; }
     const VkPhysicalDeviceLimits& limits() const { return properties_.limits; }
@@ -48,8 +55,12 @@ public:
     // and shared by every pipeline with n buffers, so descriptor sets are interchangeable.
     VkDescriptorSetLayout storage_set_layout(std::uint32_t n);
 
-    // Serializes vkQueueSubmit (the queue is externally synchronized in Vulkan).
-    std::mutex& queue_mutex() { return queue_mutex_; }
+    // Serializes vkQueueSubmit (the queue is externally synchronized in Vulkan); for an adopted
+    // device the host application's mutex when it gave one (AdoptInfo::queue_mutex).
+    std::mutex& queue_mutex() { return *queue_mutex_; }
+    // Serializes allocation from the shared descriptor pool (externally synchronized too).
+    std::mutex& descriptor_mutex() { return descriptor_mutex_; }
+    bool adopted() const { return adopted_; }
 
     // Seconds per timestamp tick (0 when the queue has no timestamps).
     double timestamp_period_s() const { return timestamp_period_s_; }
@@ -61,7 +72,13 @@ public:
 
 private:
     void pick_device(const std::string& request);
+    void describe_device();       // properties, limits, memory, timestamps of physical_
+    void create_shared_objects();  // descriptor pool, pipeline cache
+    bool has_unified_memory(bool force_staging);  // reads memory_ too
     void destroy() noexcept;
+
+    Functions fn_;
+    bool adopted_ = false;
 
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
@@ -72,12 +89,13 @@ private:
     VkDevice device_ = VK_NULL_HANDLE;
     VkQueue queue_ = VK_NULL_HANDLE;
     std::uint32_t queue_family_ = 0;
-    VkCommandPool command_pool_ = VK_NULL_HANDLE;
     VkDescriptorPool descriptor_pool_ = VK_NULL_HANDLE;
     VkPipelineCache pipeline_cache_ = VK_NULL_HANDLE;
     std::vector<VkDescriptorSetLayout> set_layouts_;  // index = number of bindings
     std::mutex layout_mutex_;
-    std::mutex queue_mutex_;
+    std::mutex own_queue_mutex_;
+    std::mutex* queue_mutex_ = &own_queue_mutex_;
+    std::mutex descriptor_mutex_;
     bool unified_memory_ = false;
     bool validation_ = false;
     bool shader_int64_ = false;

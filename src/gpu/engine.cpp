@@ -4,6 +4,7 @@
 #include <quatvk/engine.hpp>
 
 #include "gpu/compute.hpp"
+#include "gpu/impl_access.hpp"
 
 #include <quatvk_shaders.hpp>
 
@@ -214,7 +215,8 @@ struct Engine::Impl {
     };
 
     EngineOptions options;
-    gpu::Context ctx;
+    std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
+    gpu::Context& ctx;
     // Pipelines and buffers are destroyed before ctx (members in reverse order).
     std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate;         // index = GpuMode
     std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate_unit_t;  // t known in [0,1]
@@ -230,10 +232,12 @@ struct Engine::Impl {
     // Zero-copy interpolation (map_interpolate): buffers a, b, t, out of `mapped_n` elements.
     std::vector<gpu::Buffer> mapped;
     std::unique_ptr<gpu::Commands> mapped_commands;
+    std::unique_ptr<gpu::Commands> external_commands;  // recording into the caller's buffers
     std::size_t mapped_n = 0;
     bool mapped_in_flight = false;
 
-    explicit Impl(const EngineOptions& o) : options(o), ctx(o.context), placeholder(ctx) {
+    Impl(const Device& device, const EngineOptions& o)
+        : options(o), context(device.context()), ctx(*context), placeholder(ctx) {
         // 64-bit buffer accesses where the device allows them (same bits, fewer accesses).
         const auto interp = o.int64_access && ctx.shader_int64()
                                 ? code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words)
@@ -291,46 +295,65 @@ struct Engine::Impl {
     // into dispatches; per binding range the lean pipeline where every t is in [0,1].
     void submit_mapped(GpuMode mode) {
         finish();
-        const std::size_t n = mapped_n;
         started = std::chrono::steady_clock::now();
         timing = BatchTiming{};
-        timing.elements = n;
+        timing.elements = mapped_n;
         pending = true;
-        if (n == 0) return;
+        if (mapped_n == 0) return;
         try {
-            std::size_t chunk = ctx.limits().maxStorageBufferRange / 16;
-            if (options.max_elements_per_chunk) chunk = std::min(chunk, options.max_elements_per_chunk);
-            chunk = std::max<std::size_t>(1024, chunk / 1024 * 1024);
-            const float* t = mapped[2].as<float>();
             gpu::Commands& cmd = *mapped_commands;
             cmd.begin();
-            for (int b = 0; b < 3; ++b) cmd.upload(mapped[b]);
-            for (std::size_t first = 0; first < n; first += chunk) {
-                const std::size_t count = std::min(chunk, n - first);
-                bool inside = true;  // NaN is not inside
-                for (std::size_t i = first; i < first + count; ++i) inside &= (t[i] >= 0.0f) & (t[i] <= 1.0f);
-                const gpu::ComputePipeline& pipeline =
-                    *(inside ? interpolate_unit_t : interpolate).at(static_cast<std::size_t>(mode));
-                const std::vector<gpu::Buffer::Range> ranges = {
-                    mapped[0].range(first * 16, count * 16), mapped[1].range(first * 16, count * 16),
-                    mapped[2].range(first * 4, count * 4), mapped[3].range(first * 16, count * 16)};
-                gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
-                                       [&](std::size_t base, std::size_t m) {
-                                           Push p;
-                                           p.flags = 1;  // t per element
-                                           p.base = static_cast<std::uint32_t>(base);
-                                           p.count = static_cast<std::uint32_t>(m);
-                                           dispatch(cmd, pipeline, ranges, p, gpu::group_count(m, kLocalSize));
-                                           ++timing.dispatches;
-                                       });
-                ++timing.chunks;
-            }
+            record_mapped(cmd, mode);
             cmd.download(mapped[3]);
             cmd.submit();
             mapped_in_flight = true;
         } catch (...) {
             abandon();
             throw;
+        }
+    }
+
+    // The same work into the caller's command buffer; out stays on the device.
+    void record_mapped_external(VkCommandBuffer external, GpuMode mode) {
+        finish();
+        if (mapped_n == 0) return;
+        if (!external_commands) external_commands = std::make_unique<gpu::Commands>(ctx);
+        external_commands->begin_external(external);
+        try {
+            record_mapped(*external_commands, mode);
+        } catch (...) {
+            external_commands->end_external();
+            throw;
+        }
+        external_commands->end_external();
+    }
+
+    void record_mapped(gpu::Commands& cmd, GpuMode mode) {
+        const std::size_t n = mapped_n;
+        std::size_t chunk = ctx.limits().maxStorageBufferRange / 16;
+        if (options.max_elements_per_chunk) chunk = std::min(chunk, options.max_elements_per_chunk);
+        chunk = std::max<std::size_t>(1024, chunk / 1024 * 1024);
+        const float* t = mapped[2].as<float>();
+        for (int b = 0; b < 3; ++b) cmd.upload(mapped[b]);
+        for (std::size_t first = 0; first < n; first += chunk) {
+            const std::size_t count = std::min(chunk, n - first);
+            bool inside = true;  // NaN is not inside
+            for (std::size_t i = first; i < first + count; ++i) inside &= (t[i] >= 0.0f) & (t[i] <= 1.0f);
+            const gpu::ComputePipeline& pipeline =
+                *(inside ? interpolate_unit_t : interpolate).at(static_cast<std::size_t>(mode));
+            const std::vector<gpu::Buffer::Range> ranges = {
+                mapped[0].range(first * 16, count * 16), mapped[1].range(first * 16, count * 16),
+                mapped[2].range(first * 4, count * 4), mapped[3].range(first * 16, count * 16)};
+            gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
+                                   [&](std::size_t base, std::size_t m) {
+                                       Push p;
+                                       p.flags = 1;  // t per element
+                                       p.base = static_cast<std::uint32_t>(base);
+                                       p.count = static_cast<std::uint32_t>(m);
+                                       dispatch(cmd, pipeline, ranges, p, gpu::group_count(m, kLocalSize));
+                                       ++timing.dispatches;
+                                   });
+            ++timing.chunks;
         }
     }
 
@@ -465,12 +488,14 @@ struct Engine::Impl {
     }
 };
 
-Engine::Engine(const EngineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Engine::Engine(const EngineOptions& options) : Engine(Device(options.context), options) {}
+Engine::Engine(const Device& device, const EngineOptions& options) : impl_(std::make_unique<Impl>(device, options)) {}
 Engine::~Engine() = default;
 Engine::Engine(Engine&&) noexcept = default;
 Engine& Engine::operator=(Engine&&) noexcept = default;
 
 const DeviceInfo& Engine::device() const { return impl_->ctx.info(); }
+Device Engine::shared_device() const { return Device(impl_->context); }
 bool Engine::validation_enabled() const { return impl_->ctx.validation_enabled(); }
 bool Engine::unified_memory() const { return impl_->ctx.unified_memory(); }
 bool Engine::pending() const { return impl_->pending; }
@@ -632,4 +657,20 @@ void Engine::normalize(std::span<const glm::quat> q, std::span<glm::quat> out, s
     wait();
 }
 
+namespace vulkan {
+
+InterpolateBuffers mapped_buffers(const Engine& engine) {
+    const Engine::Impl& impl = detail::ImplAccess::of(engine);
+    const std::size_t n = impl.mapped_n;
+    if (n == 0) return {};
+    auto range = [](const gpu::Buffer& b, std::size_t bytes) { return BufferRange{b.handle(), 0, bytes}; };
+    return {range(impl.mapped[0], n * 16), range(impl.mapped[1], n * 16), range(impl.mapped[2], n * 4),
+            range(impl.mapped[3], n * 16)};
+}
+
+void record_interpolate_mapped(Engine& engine, VkCommandBuffer cmd, GpuMode mode) {
+    detail::ImplAccess::of(engine).record_mapped_external(cmd, mode);
+}
+
+}  // namespace vulkan
 }  // namespace quatvk

@@ -4,7 +4,7 @@
 // package (libvulkan1) instead of a program that does not start.
 //
 // Internal header: only src/gpu/*.cpp and other parts' GPU code include it, never src/quatvk/*.hpp.
-// Code inside namespace quatvk::gpu calls vkCreateBuffer(...) as usual and gets these pointers.
+// Code in namespace quatvk::gpu calls ctx.fn().vkCreateBuffer(...): the context's own table.
 #pragma once
 
 #ifndef VK_NO_PROTOTYPES
@@ -14,20 +14,31 @@
 
 namespace quatvk::gpu {
 
-// Every core entry point the GPU layer uses; add one here (one line) to use it anywhere.
-#define QUATVK_VK_FUNCTIONS(X)                  \
+// Entry points by level. The loader-level ones are process-wide, from libvulkan.so.1 (or
+// $QUATVK_VULKAN_LIBRARY) opened at run time. Instance- and device-level ones live in a table per
+// Context (Functions), filled through vkGetInstanceProcAddr / vkGetDeviceProcAddr of that
+// context's instance and device: an adopted device (quatvk/vulkan.hpp) is driven through the
+// host application's loader functions (volk, a static loader, layers), never through a global
+// table that another device filled. Add an entry point here (one line) to use it anywhere.
+#define QUATVK_VK_LOADER_FUNCTIONS(X)           \
     X(vkGetInstanceProcAddr)                    \
     X(vkEnumerateInstanceVersion)               \
     X(vkEnumerateInstanceLayerProperties)       \
     X(vkEnumerateInstanceExtensionProperties)   \
-    X(vkCreateInstance)                         \
+    X(vkCreateInstance)
+
+#define QUATVK_VK_INSTANCE_FUNCTIONS(X)         \
     X(vkDestroyInstance)                        \
     X(vkEnumeratePhysicalDevices)               \
     X(vkGetPhysicalDeviceProperties)            \
     X(vkGetPhysicalDeviceProperties2)           \
+    X(vkGetPhysicalDeviceFeatures)              \
     X(vkGetPhysicalDeviceMemoryProperties)      \
     X(vkGetPhysicalDeviceQueueFamilyProperties) \
     X(vkCreateDevice)                           \
+    X(vkGetDeviceProcAddr)
+
+#define QUATVK_VK_DEVICE_FUNCTIONS(X)           \
     X(vkDestroyDevice)                          \
     X(vkGetDeviceQueue)                         \
     X(vkDeviceWaitIdle)                         \
@@ -81,10 +92,22 @@ namespace quatvk::gpu {
     X(vkGetQueryPoolResults)
 
 #define QUATVK_VK_DECLARE(name) extern PFN_##name name;
-QUATVK_VK_FUNCTIONS(QUATVK_VK_DECLARE)
+QUATVK_VK_LOADER_FUNCTIONS(QUATVK_VK_DECLARE)
 #undef QUATVK_VK_DECLARE
 
-// Opens libvulkan.so.1 (or $QUATVK_VULKAN_LIBRARY) and fills the pointers above (once;
+// The instance- and device-level entry points of one instance and device.
+struct Functions {
+#define QUATVK_VK_MEMBER(name) PFN_##name name = nullptr;
+    QUATVK_VK_INSTANCE_FUNCTIONS(QUATVK_VK_MEMBER)
+    QUATVK_VK_DEVICE_FUNCTIONS(QUATVK_VK_MEMBER)
+#undef QUATVK_VK_MEMBER
+    // Fills the instance-level pointers through `gipa` (throws quatvk::Error naming a missing one).
+    void load_instance(PFN_vkGetInstanceProcAddr gipa, VkInstance instance);
+    // Fills the device-level pointers through vkGetDeviceProcAddr (load_instance first).
+    void load_device(VkDevice device);
+};
+
+// Opens libvulkan.so.1 (or $QUATVK_VULKAN_LIBRARY) and fills the loader-level pointers (once;
 // thread-safe). Throws quatvk::Error "Vulkan loader libvulkan.so.1 not found: install the Debian
 // package libvulkan1 ..." when it is missing.
 void load_vulkan();

@@ -86,7 +86,7 @@ TEST_CASE("context: the validation counter sees a leak reported at device destru
         bi.size = 256;
         bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
         VkBuffer leaked = VK_NULL_HANDLE;
-        REQUIRE(gpu::vkCreateBuffer(ctx.device(), &bi, nullptr, &leaked) == VK_SUCCESS);
+        REQUIRE(ctx.fn().vkCreateBuffer(ctx.device(), &bi, nullptr, &leaked) == VK_SUCCESS);
         WARN("an intentional leak follows: the validation layer should report one VkBuffer at vkDestroyDevice");
     }
     if (!layer) {

@@ -1,0 +1,133 @@
+// quatvk on the host application's Vulkan device, with results that stay on the GPU.
+//
+// The only public header that includes <vulkan/vulkan.h> (define VK_NO_PROTOTYPES before it when
+// you use volk). Everything here is optional: the other headers work without it.
+//
+//   quatvk::AdoptInfo info{};                    // the renderer's own objects; it keeps them
+//   info.instance = instance; info.physical_device = gpu; info.device = device;
+//   info.queue_family = family; info.queue = queue;   // a family with VK_QUEUE_COMPUTE_BIT
+//   info.get_instance_proc_addr = vkGetInstanceProcAddr;  // volk's, a static loader's, ...
+//   info.shader_int64 = enabled_features.shaderInt64;     // what the device was created with
+//   quatvk::Device device = quatvk::Device::adopt(info);
+//   quatvk::anim::AnimationEngine crowd(device);
+//   crowd.upload(set);
+//   // per frame, in the renderer's command buffer (after the previous frame's fence):
+//   quatvk::vulkan::PoseBuffers pose = quatvk::vulkan::record_sample(crowd, cmd, instances);
+//   quatvk::vulkan::barrier_before_read(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT);
+//   // bind pose.skinning.buffer / offset / range as a storage buffer and draw
+//
+// Requirements on an adopted device: Vulkan 1.1, a queue family with compute (the one given), the
+// core storage-buffer support every Vulkan device has. Optional: shaderInt64 (faster shaders on
+// lavapipe, same results), timestamp queries (timings only). No extension is needed.
+//
+// Synchronisation of GPU-resident results, two ways:
+//  1. quatvk submits: Engine and AnimationEngine calls submit to the given queue and wait on a
+//     fence of their own before they return (sample(), interpolate_mapped()), or, with
+//     submit_sample(), return at once and signal the caller's semaphore (binary, or timeline with
+//     a value) for the renderer's submission to wait on.
+//  2. quatvk records: record_sample() / record_interpolate_mapped() put quatvk's work into the
+//     caller's command buffer (uploads on a discrete GPU included; nothing is submitted). Before
+//     anything reads the results, the caller records the barrier barrier_before_read() records:
+//     compute-shader write → the reader's stage, shader read (vertex shader, compute shader, or
+//     transfer). quatvk's recorded work begins with an execution barrier after everything recorded
+//     before it, so earlier reads of the same buffers in that command buffer are safe.
+// Either way the engine's buffers are single-buffered: the work of one frame must have completed
+// (the frame's fence) before the same engine records, submits or samples again, and the instance
+// records are written by the host during record_sample(). A renderer with several frames in
+// flight uses one AnimationEngine per frame slot.
+#pragma once
+
+#include <quatvk/anim_engine.hpp>
+#include <quatvk/device.hpp>
+#include <quatvk/engine.hpp>
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <mutex>
+#include <span>
+
+namespace quatvk {
+
+// The host application's Vulkan objects for Device::adopt. They must outlive every quatvk Device
+// handle and engine made from them; quatvk destroys none of them.
+struct AdoptInfo {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkPhysicalDevice physical_device = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    std::uint32_t queue_family = 0;  // must have VK_QUEUE_COMPUTE_BIT
+    VkQueue queue = VK_NULL_HANDLE;  // a queue of that family
+    // The caller's loader entry point; nullptr: the one of libvulkan.so.1. Every other function
+    // quatvk calls is obtained through it and vkGetDeviceProcAddr.
+    PFN_vkGetInstanceProcAddr get_instance_proc_addr = nullptr;
+    // Features the caller enabled at vkCreateDevice that quatvk may use.
+    bool shader_int64 = false;
+    // Held around every vkQueueSubmit of quatvk's when the caller submits to the same queue from
+    // other threads; nullptr: quatvk's own mutex (the caller then must not submit to the queue
+    // while a quatvk call runs on another thread).
+    std::mutex* queue_mutex = nullptr;
+    // Device-local buffers with staging even where memory is host-visible (tests the discrete path).
+    bool force_staging = false;
+};
+
+namespace vulkan {
+
+// A storage-buffer range: bind it as VkDescriptorBufferInfo{buffer, offset, range}.
+struct BufferRange {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceSize offset = 0;
+    VkDeviceSize range = 0;
+};
+
+// The raw handles of a Device (for the caller's own work on quatvk's device).
+VkInstance instance(const Device& device);
+VkPhysicalDevice physical_device(const Device& device);
+VkDevice device(const Device& device);
+VkQueue queue(const Device& device);
+std::uint32_t queue_family(const Device& device);
+
+// Records the barrier that makes quatvk's compute-shader writes visible to shader reads (or
+// transfer reads) at `reader_stages` later in the same queue: the one rule a reader must follow.
+void barrier_before_read(const Device& device, VkCommandBuffer cmd, VkPipelineStageFlags reader_stages);
+
+// ---- Animation: the pose of the last sample / record_sample / submit_sample ------------------
+// Each output holds three vec4 rows per joint ([R | T] as Mat3x4 / GpuTransform), joints of
+// instance i from first_joint[i]; ranges cover exactly the joints of that batch. `local` is empty
+// (VK_NULL_HANDLE) unless write_local; `skinning` equals `model` where no skeleton has inverse
+// binds. The buffers stay valid until the next call that samples, or upload().
+struct PoseBuffers {
+    std::span<const std::uint32_t> first_joint;
+    BufferRange local, model, skinning;
+};
+PoseBuffers pose_buffers(const anim::AnimationEngine& engine);
+
+// Validates the instances (as sample(); throws InvalidInput), writes them, and records the whole
+// frame (instance upload where staged, sampling, hierarchy, skinning) into `cmd`, which the caller
+// submits. The host view of sample() is not updated. Returns pose_buffers().
+PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
+                          std::span<const anim::Instance> instances);
+
+// quatvk submits the frame itself and returns without waiting: `signal` (if not null) is signalled
+// when the pose is written — a timeline semaphore to `signal_value` when that is non-zero, else a
+// binary one; `wait` (if not null) is waited on at `wait_stage` before the frame starts (value
+// `wait_value` for a timeline semaphore). The next call on the engine waits for the frame first.
+struct SubmitSync {
+    VkSemaphore wait = VK_NULL_HANDLE;
+    std::uint64_t wait_value = 0;
+    VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+    VkSemaphore signal = VK_NULL_HANDLE;
+    std::uint64_t signal_value = 0;
+};
+PoseBuffers submit_sample(anim::AnimationEngine& engine, std::span<const anim::Instance> instances,
+                          const SubmitSync& sync);
+
+// ---- Batch engine: the buffers of map_interpolate(n) -----------------------------------------
+struct InterpolateBuffers {
+    BufferRange a, b, t, out;  // 16, 16, 4 and 16 bytes per element
+};
+InterpolateBuffers mapped_buffers(const Engine& engine);
+// Records interpolate_mapped(mode) into `cmd` (uploads where staged); out stays on the GPU.
+void record_interpolate_mapped(Engine& engine, VkCommandBuffer cmd, GpuMode mode);
+
+}  // namespace vulkan
+}  // namespace quatvk

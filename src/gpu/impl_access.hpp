@@ -1,0 +1,14 @@
+// The pimpl of a public engine, for quatvk's own code that extends it in another file (the
+// Vulkan interop functions of quatvk/vulkan.hpp). Internal header.
+#pragma once
+
+#include <quatvk/device.hpp>
+
+namespace quatvk::detail {
+
+struct ImplAccess {
+    template <class Engine> static auto& of(Engine& engine) { return *engine.impl_; }
+    template <class Engine> static const auto& of(const Engine& engine) { return *engine.impl_; }
+};
+
+}  // namespace quatvk::detail
