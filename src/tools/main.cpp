@@ -1,7 +1,9 @@
 // quatvk: command-line front end of the library. See commands.hpp for the error policy.
 #include "tools/commands.hpp"
 
+#include <quatvk/device.hpp>
 #include <quatvk/rotation.hpp>
+#include <quatvk/version.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -46,12 +48,30 @@ std::string format_float(double value) {
     return std::string(buf, ptr);
 }
 
+// `quatvk --version`: the library's version, and the Vulkan loader and driver quatvk would use
+// (the device a plain Device() picks). Without a loader or driver it says so and still succeeds.
+std::string version_text() {
+    std::string text = std::string("quatvk ") + quatvk::version_string;
+    try {
+        text += "\nVulkan loader " + quatvk::vulkan_loader_version();
+        quatvk::ContextOptions options;
+        options.validation = false;
+        const quatvk::Device device(options);
+        const quatvk::DeviceInfo& d = device.info();
+        text += "\ndevice " + d.name + " (" + d.type + ", Vulkan " + d.api_version + "), driver " + d.driver;
+    } catch (const quatvk::Error& e) {
+        text += std::string("\nVulkan not available: ") + e.what();
+    }
+    return text;
+}
+
 }  // namespace quatvk::tools
 
 int main(int argc, char** argv) {
     using namespace quatvk::tools;
     CLI::App app{"quatvk: bulk rotation interpolation and composition on Vulkan compute, with a CPU reference"};
     app.require_subcommand(0, 1);
+    app.set_version_flag("--version", [] { return version_text(); }, "Print the version, the Vulkan loader and the driver in use");
     Action action;
     add_math_commands(app, action);
     add_gpu_commands(app, action);
@@ -62,6 +82,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::string what = e.what();

@@ -2,6 +2,7 @@
 #include "tools/run_cli.hpp"
 
 #include <quatvk/engine.hpp>
+#include <quatvk/version.hpp>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -132,4 +133,24 @@ TEST_CASE("cli batch: a missing device is exit 2 with the reason", "[cli][gpu]")
     CHECK(no_loader.exit_code == 2);
     CHECK(no_loader.err_lines() == 1);
     CHECK(no_loader.err.find("libvulkan1") != std::string::npos);
+}
+
+TEST_CASE("cli --version: the library version, the Vulkan loader and the driver in use", "[cli][gpu]") {
+    const std::string want = std::string("quatvk ") + quatvk::version_string + "\n";
+    auto r = run_cli({"--version"});
+    INFO(r.out << r.err);
+    CHECK(r.exit_code == 0);
+    REQUIRE(r.out.rfind(want, 0) == 0);  // first line
+    if (no_device()) {
+        CHECK(r.out.find("Vulkan not available") != std::string::npos);
+    } else {
+        CHECK(r.out.find("Vulkan loader 1.") != std::string::npos);
+        CHECK(r.out.find("driver ") != std::string::npos);
+        CHECK(r.out.find(quatvk::list_devices().front().name.substr(0, 8)) != std::string::npos);
+    }
+    // Without a loader it still prints the version, and says why there is no Vulkan.
+    auto no_loader = run_cli({"--version"}, {"QUATVK_VULKAN_LIBRARY=/nonexistent/libvulkan.so.1"});
+    CHECK(no_loader.exit_code == 0);
+    CHECK(no_loader.out.rfind(want, 0) == 0);
+    CHECK(no_loader.out.find("Vulkan not available: Vulkan loader") != std::string::npos);
 }

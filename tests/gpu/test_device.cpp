@@ -1,0 +1,88 @@
+// quatvk::Device: one instance, device and queue shared by a batch Engine and an AnimationEngine,
+// and its ownership rule (shared: the device lives while any handle or engine does).
+#include "gpu/gpu_test_support.hpp"
+
+#include <quatvk/anim_engine.hpp>
+#include <quatvk/generator.hpp>
+
+#include <optional>
+
+using namespace quatvk;
+using namespace quatvk::test;
+
+namespace {
+
+double max_abs_matrix_diff(std::span<const anim::Mat3x4> got, std::span<const anim::Mat3x4> want) {
+    REQUIRE(got.size() == want.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < got.size(); ++i)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c)
+                worst = std::max(worst, std::abs(double(got[i].rows[r][c]) - double(want[i].rows[r][c])));
+    return worst;
+}
+
+// Slerps on the GPU and returns the worst angle (rad) from the float64 CPU library.
+double slerp_error(Engine& engine, std::uint32_t seed) {
+    const std::size_t n = 3000;
+    const auto a = random_quats(n, seed), b = random_quats(n, seed + 1);
+    const auto t = random_floats(n, seed + 2, 0.0f, 1.0f);
+    std::vector<glm::quat> out(n);
+    engine.interpolate(GpuMode::slerp, a, b, t, out);
+    double worst = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        worst = std::max(worst, angle_between(glm::dquat(out[i]),
+                                              quatvk::slerp(glm::dquat(a[i]), glm::dquat(b[i]), double(t[i]))));
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("device: one Device serves an Engine and an AnimationEngine at once", "[gpu][device]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    anim::CrowdOptions co;
+    co.instances = 30;
+    co.character.joints = 20;
+    co.seed = 11;  // fixed seed: instances, clips, times
+    const anim::Crowd crowd = anim::generate_crowd(co);
+    const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
+    // Matrix elements here are ≤ ~3 in size: the README's 1e-5 relative bound, as absolute.
+    constexpr double kMatrixTolerance = 3e-5;
+    {
+        std::optional<Device> device(std::in_place);
+        CHECK(device->use_count() == 1);
+        CHECK_FALSE(device->adopted());
+        Engine batch(*device);
+        anim::AnimationEngine crowd_engine(*device);
+        CHECK(device->use_count() == 3);  // the handle and both engines
+        // The same instance, device and queue behind both.
+        CHECK(batch.shared_device().context() == device->context());
+        CHECK(crowd_engine.shared_device().context() == device->context());
+        CHECK(batch.device().name == device->info().name);
+        crowd_engine.upload(crowd.set);
+        // Interleaved use of both engines.
+        CHECK(slerp_error(batch, 100) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+        CHECK(max_abs_matrix_diff(crowd_engine.sample(crowd.instances).model, want.model) <= kMatrixTolerance);
+        CHECK(slerp_error(batch, 200) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+
+        // Shared ownership: dropping the Device object while engines live destroys nothing.
+        device.reset();
+        CHECK(batch.shared_device().use_count() == 3);  // both engines + the temporary handle
+        CHECK(max_abs_matrix_diff(crowd_engine.sample(crowd.instances).model, want.model) <= kMatrixTolerance);
+        CHECK(slerp_error(batch, 300) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+    }  // the last engine takes the device with it: leaks would be reported now
+    watch.check();
+}
+
+TEST_CASE("device: engines made without a Device still make their own", "[gpu][device]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        Engine a, b;
+        CHECK(a.shared_device().context() != b.shared_device().context());
+        CHECK(a.shared_device().use_count() == 2);  // the engine and the temporary handle
+        CHECK(slerp_error(a, 400) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+    }
+    watch.check();
+}

@@ -1,0 +1,472 @@
+// The embedding interface (quatvk/vulkan.hpp) as a host renderer uses it: the test makes its own
+// Vulkan instance and device with plain Vulkan calls (through its own dlopen of the loader, so
+// quatvk runs on the caller's vkGetInstanceProcAddr), adopts them, samples a crowd and slerps a
+// batch, and reads quatvk's result buffers with its own compute shader (tests/shaders/
+// test_copy_words.comp) — no host read-back of quatvk's outputs. Validation: the test's own
+// messenger counts every message, up to and including the destruction of its device, which
+// happens after quatvk is gone (quatvk must not destroy it, and must leave nothing behind).
+#include "gpu/gpu_test_support.hpp"
+
+#include <quatvk/generator.hpp>
+#include <quatvk/vulkan.hpp>
+
+#include <quatvk_test_shaders.hpp>
+
+#include <dlfcn.h>
+
+#include <atomic>
+#include <cstring>
+#include <optional>
+#include <string>
+
+using namespace quatvk;
+using namespace quatvk::test;
+
+namespace {
+
+std::atomic<int> g_messages{0};
+
+VKAPI_ATTR VkBool32 VKAPI_CALL count_message(VkDebugUtilsMessageSeverityFlagBitsEXT,
+                                             VkDebugUtilsMessageTypeFlagsEXT,
+                                             const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
+    ++g_messages;
+    std::fprintf(stderr, "host renderer's messenger: %s\n", data && data->pMessage ? data->pMessage : "?");
+    return VK_FALSE;
+}
+
+// The host application: its own loader, instance, device, queue, pools and a copy pipeline.
+struct HostRenderer {
+    void* lib = nullptr;
+    PFN_vkGetInstanceProcAddr gipa = nullptr;
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    std::uint32_t family = 0;
+    VkQueue queue = VK_NULL_HANDLE;
+    bool int64 = false;
+    bool validation = false;
+    VkCommandPool pool = VK_NULL_HANDLE;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkPipeline copy = VK_NULL_HANDLE;
+    VkDescriptorPool dpool = VK_NULL_HANDLE;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    VkBuffer dst = VK_NULL_HANDLE;
+    VkDeviceMemory dst_memory = VK_NULL_HANDLE;
+    void* dst_mapped = nullptr;
+    VkDeviceSize dst_bytes = 0;
+
+    template <class F> F instance_fn(const char* name) const {
+        return reinterpret_cast<F>(gipa(instance, name));
+    }
+    template <class F> F device_fn(const char* name) const {
+        auto gdpa = instance_fn<PFN_vkGetDeviceProcAddr>("vkGetDeviceProcAddr");
+        return reinterpret_cast<F>(gdpa(device, name));
+    }
+#define HOST_DEVICE_FN(name) device_fn<PFN_##name>(#name)
+
+    explicit HostRenderer(VkDeviceSize output_bytes) {
+        lib = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
+        REQUIRE(lib);
+        gipa = reinterpret_cast<PFN_vkGetInstanceProcAddr>(dlsym(lib, "vkGetInstanceProcAddr"));
+        REQUIRE(gipa);
+        auto create_instance = reinterpret_cast<PFN_vkCreateInstance>(gipa(VK_NULL_HANDLE, "vkCreateInstance"));
+        auto layers = reinterpret_cast<PFN_vkEnumerateInstanceLayerProperties>(
+            gipa(VK_NULL_HANDLE, "vkEnumerateInstanceLayerProperties"));
+        std::uint32_t n = 0;
+        layers(&n, nullptr);
+        std::vector<VkLayerProperties> props(n);
+        layers(&n, props.data());
+        for (const auto& l : props) validation = validation || std::strcmp(l.layerName, "VK_LAYER_KHRONOS_validation") == 0;
+        if (!validation) WARN("validation layer not installed: the host renderer does not validate");
+
+        VkDebugUtilsMessengerCreateInfoEXT mi{};
+        mi.sType = VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT;
+        mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+        mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                         VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+        mi.pfnUserCallback = count_message;
+        VkApplicationInfo app{};
+        app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
+        app.pApplicationName = "quatvk interop test";
+        app.apiVersion = VK_API_VERSION_1_2;
+        const char* layer = "VK_LAYER_KHRONOS_validation";
+        const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+        VkInstanceCreateInfo ci{};
+        ci.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
+        ci.pApplicationInfo = &app;
+        if (validation) {
+            ci.enabledLayerCount = 1;
+            ci.ppEnabledLayerNames = &layer;
+            ci.enabledExtensionCount = 1;
+            ci.ppEnabledExtensionNames = &ext;
+            ci.pNext = &mi;
+        }
+        REQUIRE(create_instance(&ci, nullptr, &instance) == VK_SUCCESS);
+        if (validation)
+            REQUIRE(instance_fn<PFN_vkCreateDebugUtilsMessengerEXT>("vkCreateDebugUtilsMessengerEXT")(
+                        instance, &mi, nullptr, &messenger) == VK_SUCCESS);
+
+        auto enumerate = instance_fn<PFN_vkEnumeratePhysicalDevices>("vkEnumeratePhysicalDevices");
+        std::uint32_t count = 0;
+        enumerate(instance, &count, nullptr);
+        std::vector<VkPhysicalDevice> pds(count);
+        enumerate(instance, &count, pds.data());
+        auto families = instance_fn<PFN_vkGetPhysicalDeviceQueueFamilyProperties>("vkGetPhysicalDeviceQueueFamilyProperties");
+        for (VkPhysicalDevice pd : pds) {
+            std::uint32_t nf = 0;
+            families(pd, &nf, nullptr);
+            std::vector<VkQueueFamilyProperties> fams(nf);
+            families(pd, &nf, fams.data());
+            for (std::uint32_t f = 0; f < nf && !physical; ++f)
+                if (fams[f].queueFlags & VK_QUEUE_COMPUTE_BIT) {
+                    physical = pd;
+                    family = f;
+                }
+        }
+        REQUIRE(physical);
+        VkPhysicalDeviceFeatures supported{}, enabled{};
+        instance_fn<PFN_vkGetPhysicalDeviceFeatures>("vkGetPhysicalDeviceFeatures")(physical, &supported);
+        enabled.shaderInt64 = supported.shaderInt64;
+        int64 = supported.shaderInt64 == VK_TRUE;
+        float priority = 1;
+        VkDeviceQueueCreateInfo qi{};
+        qi.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
+        qi.queueFamilyIndex = family;
+        qi.queueCount = 1;
+        qi.pQueuePriorities = &priority;
+        VkDeviceCreateInfo di{};
+        di.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
+        di.queueCreateInfoCount = 1;
+        di.pQueueCreateInfos = &qi;
+        di.pEnabledFeatures = &enabled;
+        REQUIRE(instance_fn<PFN_vkCreateDevice>("vkCreateDevice")(physical, &di, nullptr, &device) == VK_SUCCESS);
+        HOST_DEVICE_FN(vkGetDeviceQueue)(device, family, 0, &queue);
+
+        VkCommandPoolCreateInfo pi{};
+        pi.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
+        pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pi.queueFamilyIndex = family;
+        REQUIRE(HOST_DEVICE_FN(vkCreateCommandPool)(device, &pi, nullptr, &pool) == VK_SUCCESS);
+        VkCommandBufferAllocateInfo ai{};
+        ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+        ai.commandPool = pool;
+        ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        ai.commandBufferCount = 1;
+        REQUIRE(HOST_DEVICE_FN(vkAllocateCommandBuffers)(device, &ai, &cmd) == VK_SUCCESS);
+        VkFenceCreateInfo fi{};
+        fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+        REQUIRE(HOST_DEVICE_FN(vkCreateFence)(device, &fi, nullptr, &fence) == VK_SUCCESS);
+
+        // The copy pipeline: binding 0 = a quatvk buffer, binding 1 = ours.
+        VkDescriptorSetLayoutBinding b[2]{};
+        for (std::uint32_t i = 0; i < 2; ++i) {
+            b[i].binding = i;
+            b[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            b[i].descriptorCount = 1;
+            b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+        }
+        VkDescriptorSetLayoutCreateInfo li{};
+        li.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+        li.bindingCount = 2;
+        li.pBindings = b;
+        REQUIRE(HOST_DEVICE_FN(vkCreateDescriptorSetLayout)(device, &li, nullptr, &set_layout) == VK_SUCCESS);
+        VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, 4};
+        VkPipelineLayoutCreateInfo pli{};
+        pli.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+        pli.setLayoutCount = 1;
+        pli.pSetLayouts = &set_layout;
+        pli.pushConstantRangeCount = 1;
+        pli.pPushConstantRanges = &push;
+        REQUIRE(HOST_DEVICE_FN(vkCreatePipelineLayout)(device, &pli, nullptr, &layout) == VK_SUCCESS);
+        VkShaderModuleCreateInfo smi{};
+        smi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+        smi.codeSize = quatvk_spv_test_copy_words_words * 4;
+        smi.pCode = quatvk_spv_test_copy_words;
+        VkShaderModule module = VK_NULL_HANDLE;
+        REQUIRE(HOST_DEVICE_FN(vkCreateShaderModule)(device, &smi, nullptr, &module) == VK_SUCCESS);
+        VkComputePipelineCreateInfo cpi{};
+        cpi.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+        cpi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+        cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        cpi.stage.module = module;
+        cpi.stage.pName = "main";
+        cpi.layout = layout;
+        REQUIRE(HOST_DEVICE_FN(vkCreateComputePipelines)(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &copy) == VK_SUCCESS);
+        HOST_DEVICE_FN(vkDestroyShaderModule)(device, module, nullptr);
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2};
+        VkDescriptorPoolCreateInfo dpi{};
+        dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+        dpi.maxSets = 1;
+        dpi.poolSizeCount = 1;
+        dpi.pPoolSizes = &size;
+        REQUIRE(HOST_DEVICE_FN(vkCreateDescriptorPool)(device, &dpi, nullptr, &dpool) == VK_SUCCESS);
+        VkDescriptorSetAllocateInfo dai{};
+        dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+        dai.descriptorPool = dpool;
+        dai.descriptorSetCount = 1;
+        dai.pSetLayouts = &set_layout;
+        REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &set) == VK_SUCCESS);
+
+        // Our own destination buffer, host-visible so the test can check it.
+        dst_bytes = output_bytes;
+        VkBufferCreateInfo bi{};
+        bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+        bi.size = dst_bytes;
+        bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        REQUIRE(HOST_DEVICE_FN(vkCreateBuffer)(device, &bi, nullptr, &dst) == VK_SUCCESS);
+        VkMemoryRequirements req{};
+        HOST_DEVICE_FN(vkGetBufferMemoryRequirements)(device, dst, &req);
+        VkPhysicalDeviceMemoryProperties mem{};
+        instance_fn<PFN_vkGetPhysicalDeviceMemoryProperties>("vkGetPhysicalDeviceMemoryProperties")(physical, &mem);
+        const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        VkMemoryAllocateInfo mai{};
+        mai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+        mai.allocationSize = req.size;
+        mai.memoryTypeIndex = ~0u;
+        for (std::uint32_t i = 0; i < mem.memoryTypeCount && mai.memoryTypeIndex == ~0u; ++i)
+            if ((req.memoryTypeBits & (1u << i)) && (mem.memoryTypes[i].propertyFlags & want) == want) mai.memoryTypeIndex = i;
+        REQUIRE(mai.memoryTypeIndex != ~0u);
+        REQUIRE(HOST_DEVICE_FN(vkAllocateMemory)(device, &mai, nullptr, &dst_memory) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkBindBufferMemory)(device, dst, dst_memory, 0) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkMapMemory)(device, dst_memory, 0, VK_WHOLE_SIZE, 0, &dst_mapped) == VK_SUCCESS);
+        std::memset(dst_mapped, 0xff, dst_bytes);  // NaN everywhere until the copy writes it
+    }
+
+    AdoptInfo adopt_info() const {
+        AdoptInfo a;
+        a.instance = instance;
+        a.physical_device = physical;
+        a.device = device;
+        a.queue_family = family;
+        a.queue = queue;
+        a.get_instance_proc_addr = gipa;
+        a.shader_int64 = int64;
+        return a;
+    }
+
+    void begin() {
+        REQUIRE(HOST_DEVICE_FN(vkResetCommandBuffer)(cmd, 0) == VK_SUCCESS);
+        VkCommandBufferBeginInfo bi{};
+        bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+        bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+        REQUIRE(HOST_DEVICE_FN(vkBeginCommandBuffer)(cmd, &bi) == VK_SUCCESS);
+    }
+
+    // Our own pass: copy `range` of a quatvk buffer into dst, then make it host-readable.
+    void record_copy(const vulkan::BufferRange& src) {
+        REQUIRE(src.buffer != VK_NULL_HANDLE);
+        REQUIRE(src.range <= dst_bytes);
+        VkDescriptorBufferInfo infos[2] = {{src.buffer, src.offset, src.range}, {dst, 0, src.range}};
+        VkWriteDescriptorSet w[2]{};
+        for (int i = 0; i < 2; ++i) {
+            w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            w[i].dstSet = set;
+            w[i].dstBinding = static_cast<std::uint32_t>(i);
+            w[i].descriptorCount = 1;
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w[i].pBufferInfo = &infos[i];
+        }
+        HOST_DEVICE_FN(vkUpdateDescriptorSets)(device, 2, w, 0, nullptr);
+        HOST_DEVICE_FN(vkCmdBindPipeline)(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, copy);
+        HOST_DEVICE_FN(vkCmdBindDescriptorSets)(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+        const std::uint32_t words = static_cast<std::uint32_t>(src.range / 4);
+        HOST_DEVICE_FN(vkCmdPushConstants)(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &words);
+        HOST_DEVICE_FN(vkCmdDispatch)(cmd, (words + 63) / 64, 1, 1);
+        VkMemoryBarrier mb{};
+        mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+        mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+        mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+        HOST_DEVICE_FN(vkCmdPipelineBarrier)(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                                             &mb, 0, nullptr, 0, nullptr);
+    }
+
+    void submit_and_wait(VkSemaphore wait = VK_NULL_HANDLE) {
+        REQUIRE(HOST_DEVICE_FN(vkEndCommandBuffer)(cmd) == VK_SUCCESS);
+        VkSubmitInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+        si.commandBufferCount = 1;
+        si.pCommandBuffers = &cmd;
+        const VkPipelineStageFlags stage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+        if (wait) {
+            si.waitSemaphoreCount = 1;
+            si.pWaitSemaphores = &wait;
+            si.pWaitDstStageMask = &stage;
+        }
+        REQUIRE(HOST_DEVICE_FN(vkResetFences)(device, 1, &fence) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkQueueSubmit)(queue, 1, &si, fence) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkWaitForFences)(device, 1, &fence, VK_TRUE, 60'000'000'000ull) == VK_SUCCESS);
+    }
+
+    VkSemaphore make_semaphore() {
+        VkSemaphoreCreateInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
+        VkSemaphore s = VK_NULL_HANDLE;
+        REQUIRE(HOST_DEVICE_FN(vkCreateSemaphore)(device, &si, nullptr, &s) == VK_SUCCESS);
+        return s;
+    }
+    void destroy_semaphore(VkSemaphore s) { HOST_DEVICE_FN(vkDestroySemaphore)(device, s, nullptr); }
+
+    ~HostRenderer() {
+        if (device) {
+            HOST_DEVICE_FN(vkDeviceWaitIdle)(device);
+            HOST_DEVICE_FN(vkDestroyBuffer)(device, dst, nullptr);
+            HOST_DEVICE_FN(vkFreeMemory)(device, dst_memory, nullptr);
+            HOST_DEVICE_FN(vkDestroyDescriptorPool)(device, dpool, nullptr);
+            HOST_DEVICE_FN(vkDestroyPipeline)(device, copy, nullptr);
+            HOST_DEVICE_FN(vkDestroyPipelineLayout)(device, layout, nullptr);
+            HOST_DEVICE_FN(vkDestroyDescriptorSetLayout)(device, set_layout, nullptr);
+            HOST_DEVICE_FN(vkDestroyFence)(device, fence, nullptr);
+            HOST_DEVICE_FN(vkDestroyCommandPool)(device, pool, nullptr);
+            // Anything quatvk left on the device would be reported here, to our messenger.
+            instance_fn<PFN_vkDestroyDevice>("vkDestroyDevice")(device, nullptr);
+        }
+        if (messenger)
+            instance_fn<PFN_vkDestroyDebugUtilsMessengerEXT>("vkDestroyDebugUtilsMessengerEXT")(instance, messenger, nullptr);
+        if (instance) instance_fn<PFN_vkDestroyInstance>("vkDestroyInstance")(instance, nullptr);
+        if (lib) dlclose(lib);
+    }
+#undef HOST_DEVICE_FN
+};
+
+// Largest element difference of two matrix arrays, relative to each matrix's largest element (≥ 1):
+// the animation tests' matrix metric (tests/anim, README tolerances).
+double max_relative_matrix_error(std::span<const anim::Mat3x4> got, std::span<const anim::Mat3x4> want) {
+    REQUIRE(got.size() == want.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+        double scale = 1, diff = 0;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) {
+                scale = std::max(scale, std::abs(double(want[i].rows[r][c])));
+                const double d = std::abs(double(got[i].rows[r][c]) - double(want[i].rows[r][c]));
+                diff = std::isnan(d) ? 1e30 : std::max(diff, d);
+            }
+        worst = std::max(worst, diff / scale);
+    }
+    return worst;
+}
+
+anim::Crowd small_crowd() {
+    anim::CrowdOptions o;
+    o.instances = 40;
+    o.character.joints = 24;
+    o.character.inverse_bind = true;  // skinning differs from model
+    o.clips = 3;
+    o.seed = 20261215;
+    return anim::generate_crowd(o);
+}
+
+constexpr double kMatrixTolerance = 1e-5;  // README: model/skinning elements, relative (measured 2e-6)
+
+}  // namespace
+
+TEST_CASE("interop: an adopted device samples a crowd; the host's own shader reads the skinning matrices",
+          "[gpu][interop]") {
+    QUATVK_REQUIRE_DEVICE();
+    const anim::Crowd crowd = small_crowd();
+    const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
+    const std::size_t joints = want.model.size();
+    g_messages = 0;
+    {
+        HostRenderer host(joints * sizeof(anim::Mat3x4));
+        {
+            Device device = Device::adopt(host.adopt_info());
+            CHECK(device.adopted());
+            CHECK_FALSE(device.validation_enabled());  // the host's layer and messenger, not quatvk's
+            CHECK(vulkan::device(device) == host.device);
+            CHECK(vulkan::queue(device) == host.queue);
+            anim::AnimationEngine engine(device);
+            engine.upload(crowd.set);
+
+            // 1. quatvk records into the host's command buffer; the host's pass reads the result.
+            host.begin();
+            const vulkan::PoseBuffers pose = vulkan::record_sample(engine, host.cmd, crowd.instances);
+            REQUIRE(pose.first_joint.size() == crowd.instances.size());
+            for (std::size_t i = 0; i < crowd.instances.size(); ++i) CHECK(pose.first_joint[i] == want.first_joint[i]);
+            CHECK(pose.skinning.buffer != pose.model.buffer);
+            CHECK(pose.skinning.range == joints * sizeof(anim::Mat3x4));
+            vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            host.record_copy(pose.skinning);
+            host.submit_and_wait();
+            const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
+            const double err = max_relative_matrix_error({got, joints}, want.skinning);
+            INFO("skinning matrices read by the host's shader vs sample_cpu: " << err);
+            CHECK(err <= kMatrixTolerance);
+
+            // 2. quatvk submits and signals the host's semaphore; the host's submission waits on it.
+            std::memset(host.dst_mapped, 0xff, host.dst_bytes);
+            VkSemaphore done = host.make_semaphore();
+            const vulkan::PoseBuffers pose2 = vulkan::submit_sample(engine, crowd.instances, {.signal = done});
+            host.begin();
+            host.record_copy(pose2.model);
+            host.submit_and_wait(done);
+            const double err2 = max_relative_matrix_error({got, joints}, want.model);
+            INFO("model matrices after submit_sample + semaphore vs sample_cpu: " << err2);
+            CHECK(err2 <= kMatrixTolerance);
+            // The engine's next call waits for its own frame; the host view is whole again.
+            const anim::PoseView& view = engine.sample(crowd.instances);
+            CHECK(max_relative_matrix_error(view.model, want.model) <= kMatrixTolerance);
+            host.destroy_semaphore(done);
+        }  // quatvk gone: engine, then the last Device handle. The host's device lives on.
+        CHECK(host.device != VK_NULL_HANDLE);
+    }  // the host destroys its device and instance
+    INFO("validation messages to the host renderer's messenger (stderr has them)");
+    CHECK(g_messages.load() == 0);
+}
+
+TEST_CASE("interop: the batch engine's mapped buffers are bound by the host and slerped in its command buffer",
+          "[gpu][interop]") {
+    QUATVK_REQUIRE_DEVICE();
+    const std::size_t n = 5000;
+    const auto a = random_quats(n, 71), b = random_quats(n, 72);
+    const auto t = random_floats(n, 73, 0.0f, 1.0f);
+    g_messages = 0;
+    {
+        HostRenderer host(n * sizeof(glm::quat));
+        for (bool staging : {false, true}) {  // staging: the discrete-GPU path, uploads recorded too
+            AdoptInfo info = host.adopt_info();
+            info.force_staging = staging;
+            Device device = Device::adopt(info);
+            CHECK(device.unified_memory() == (!staging && device.info().type != "discrete"));
+            Engine engine(device);
+            auto m = engine.map_interpolate(n);
+            std::copy(a.begin(), a.end(), m.a.begin());
+            std::copy(b.begin(), b.end(), m.b.begin());
+            std::copy(t.begin(), t.end(), m.t.begin());
+            const vulkan::InterpolateBuffers bufs = vulkan::mapped_buffers(engine);
+            CHECK(bufs.out.range == n * 16);
+            CHECK(bufs.t.range == n * 4);
+            host.begin();
+            vulkan::record_interpolate_mapped(engine, host.cmd, GpuMode::slerp);
+            vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            host.record_copy(bufs.out);
+            host.submit_and_wait();
+            const auto* got = static_cast<const glm::quat*>(host.dst_mapped);
+            double worst = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const glm::dquat want = quatvk::slerp(glm::dquat(a[i]), glm::dquat(b[i]), double(t[i]));
+                worst = std::max(worst, angle_between(glm::dquat(got[i]), want));
+            }
+            INFO("staging " << staging << ": slerp read by the host's shader vs float64: " << worst << " rad");
+            CHECK(worst <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+        }
+    }
+    CHECK(g_messages.load() == 0);
+}
+
+TEST_CASE("interop: Device::adopt refuses what it cannot use, naming it", "[gpu][interop]") {
+    QUATVK_REQUIRE_DEVICE();
+    CHECK_THROWS_WITH(Device::adopt(AdoptInfo{}), Catch::Contains("instance, physical_device, device and queue"));
+    g_messages = 0;
+    {
+        HostRenderer host(256);
+        AdoptInfo info = host.adopt_info();
+        info.queue_family = 99;
+        CHECK_THROWS_WITH(Device::adopt(info), Catch::Contains("queue family 99 does not exist"));
+    }
+    CHECK(g_messages.load() == 0);
+}
