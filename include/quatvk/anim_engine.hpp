@@ -79,6 +79,9 @@ struct AnimationEngineOptions {
     // on lavapipe). Larger batches are split into chunks, one set of bindings each; a small value
     // lets tests exercise that split without gigabytes.
     std::size_t max_joints_per_binding = 0;
+    // Grid path: the shader with 64-bit buffer accesses where the device has shaderInt64 (same
+    // results, fewer accesses on lavapipe). false: the 32-bit one (for A/B and tests).
+    bool int64_access = true;
 };
 
 struct SampleTiming {

@@ -352,9 +352,7 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     for (const Skeleton& skel : set.skeletons)
         for (const Transform& t : skel.rest_pose) scale_used = scale_used || t.scale != glm::vec3(1.0f);
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
-    // QUATVK_ANIM_INT64=0 takes the 32-bit shader anyway (tests compare the two).
-    const char* int64_env = std::getenv("QUATVK_ANIM_INT64");
-    const bool int64 = ctx.shader_int64() && !(int64_env && std::string_view(int64_env) == "0");
+    const bool int64 = ctx.shader_int64() && options.int64_access;
     const std::uint32_t terms = slerp_terms_for(slerp_x_min);
     const std::uint32_t key = (options.write_local ? 1u : 0u) | (bind_seen ? 2u : 0u) | (scale_used ? 4u : 0u) |
                               (int64 ? 8u : 0u) | (terms << 4);

@@ -5,6 +5,7 @@
 
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/generator.hpp>
+#include <quatvk/rotation.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -50,13 +51,6 @@ constexpr double kMatrixTolerance = 1e-5;       // × extent
 
 constexpr long long kMaxJointsPerCall = 1ll << 24;
 
-double angle_between(const glm::quat& a, const glm::quat& b) {
-    glm::dquat x = glm::normalize(glm::dquat(a)), y = glm::normalize(glm::dquat(b));
-    if (glm::dot(x, y) < 0) y = -y;
-    const glm::dquat d = x - y, s = x + y;
-    return 2 * std::atan2(std::sqrt(glm::dot(d, d)), std::sqrt(glm::dot(s, s)));
-}
-
 glm::dvec3 position(const Mat3x4& m) { return {m.rows[0].w, m.rows[1].w, m.rows[2].w}; }
 
 struct Comparison {
@@ -70,7 +64,7 @@ struct Comparison {
 Comparison compare(const PoseBatch& gpu, const PoseBatch& cpu) {
     Comparison c;
     for (std::size_t j = 0; j < cpu.model.size(); ++j) {
-        c.angle = std::max(c.angle, angle_between(gpu.local[j].rotation, cpu.local[j].rotation));
+        c.angle = std::max(c.angle, quatvk::angle_between(glm::dquat(gpu.local[j].rotation), glm::dquat(cpu.local[j].rotation)));
         c.translation = std::max({c.translation, glm::distance(position(gpu.model[j]), position(cpu.model[j])),
                                   double(glm::distance(gpu.local[j].translation, cpu.local[j].translation))});
         c.extent = std::max(c.extent, glm::length(position(cpu.model[j])));

@@ -3,6 +3,7 @@
 
 #include <quatvk/animation.hpp>
 #include <quatvk/generator.hpp>
+#include <quatvk/rotation.hpp>
 
 #include <cmath>
 #include <vector>
@@ -11,14 +12,10 @@ namespace anim_test {
 
 using namespace quatvk::anim;
 
-// Angle (rad) between two rotations, q ≡ −q: 2·atan2(|a−b|, |a+b|) after aligning signs, in double.
+// The project's one rotation metric, quatvk::angle_between (the rotation angle, q ≡ −q),
+// evaluated in double so that float inputs are compared without float rounding of their own.
 inline double angle_between(const glm::quat& a, const glm::quat& b) {
-    glm::dquat x(a), y(b);
-    x = glm::normalize(x);
-    y = glm::normalize(y);
-    if (glm::dot(x, y) < 0) y = -y;
-    const glm::dquat d = x - y, s = x + y;
-    return 2 * std::atan2(std::sqrt(glm::dot(d, d)), std::sqrt(glm::dot(s, s)));
+    return quatvk::angle_between(glm::dquat(a), glm::dquat(b));
 }
 
 inline glm::quat quat_xyzw(float x, float y, float z, float w) { return glm::quat(w, x, y, z); }

@@ -7,6 +7,7 @@
 // model/skinning matrix elements 1e-5 relative to the matrix's largest element (at least 1);
 // 2e-5 for the 60-level chain / 1200-joint batch.
 #include "anim/anim_test_util.hpp"
+#include "device_skip.hpp"
 
 #include <quatvk/anim_engine.hpp>
 
@@ -24,10 +25,6 @@ constexpr double kAngleTol = 1e-6;        // rad, local rotations
 constexpr double kTranslationTol = 1e-6;  // local translations and scales
 constexpr double kMatrixTol = 1e-5;       // model and skinning matrix elements
 
-AnimationEngine& engine() {
-    static AnimationEngine e;
-    return e;
-}
 
 struct Diff {
     double angle = 0, translation = 0, scale = 0, model = 0, skinning = 0;
@@ -59,7 +56,7 @@ Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) {
 
 Diff gpu_vs_cpu(const AnimationSet& set, const std::vector<Instance>& in,
                 HierarchyScheme scheme = HierarchyScheme::automatic) {
-    AnimationEngine& e = engine();
+    AnimationEngine e;  // a fresh engine: no state from other cases
     e.set_scheme(scheme);
     e.upload(set);
     PoseBatch gpu;
@@ -136,6 +133,7 @@ std::vector<Instance> times_over(std::uint32_t clips, float from, float to, std:
 }  // namespace
 
 TEST_CASE("GPU crowd matches the CPU reference (seed 7, 300 × 64 joints); measured", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     CrowdOptions co;
     co.instances = 300;
     co.seed = 7;
@@ -150,9 +148,10 @@ TEST_CASE("GPU crowd matches the CPU reference (seed 7, 300 × 64 joints); measu
 }
 
 TEST_CASE("the three hierarchy schemes give identical results", "[anim][gpu][hierarchy]") {
+    QUATVK_REQUIRE_DEVICE();
     const AnimationSet set = mixed_set(150, 3);
     const auto in = times_over(2, -0.5f, 3.0f, 40);
-    AnimationEngine& e = engine();
+    AnimationEngine e;  // a fresh engine: no state from other cases
     e.upload(set);
     PoseBatch a, b, c;
     e.set_scheme(HierarchyScheme::serial);
@@ -169,6 +168,7 @@ TEST_CASE("the three hierarchy schemes give identical results", "[anim][gpu][hie
 }
 
 TEST_CASE("GPU: STEP, LINEAR, CUBICSPLINE, late and single keys, scale, skinning match the CPU", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     const AnimationSet set = mixed_set(64, 5);
     const auto in = times_over(2, -1.0f, 3.5f, 181);
     for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
@@ -182,14 +182,16 @@ TEST_CASE("GPU: STEP, LINEAR, CUBICSPLINE, late and single keys, scale, skinning
 }
 
 TEST_CASE("GPU: BoxAnimated's dot of −4.5e-11 turns the same way as the CPU", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     AnimationSet set;
     set.skeletons.push_back(chain_skeleton(1));
     set.clips.push_back(Clip::build("box180", {make_track(0, TrackPath::rotation, Interpolation::linear, {1.25f, 2.5f},
                                                           {-0.0f, -0.0f, -0.0f, -1.0f, 1.0f, 0.0f, 0.0f, 4.49e-11f})}, 1));
     std::vector<Instance> in{{0, 0, 1.875f, WrapMode::clamp}};
-    engine().upload(set);
+    AnimationEngine e;
+    e.upload(set);
     PoseBatch p;
-    engine().sample(in, p);
+    e.sample(in, p);
     const glm::quat q = p.local[0].rotation;
     CHECK(q.x * q.w > 0.0f);  // +90° about x
     const float h = std::sqrt(0.5f);
@@ -198,6 +200,7 @@ TEST_CASE("GPU: BoxAnimated's dot of −4.5e-11 turns the same way as the CPU", 
 
 TEST_CASE("GPU hierarchy: 60-level chain, 1200-joint skeleton, several roots and skeletons in one batch",
           "[anim][gpu][hierarchy]") {
+    QUATVK_REQUIRE_DEVICE();
     GeneratorOptions o;
     AnimationSet set;
     o.joints = 60;
@@ -235,10 +238,11 @@ TEST_CASE("GPU hierarchy: 60-level chain, 1200-joint skeleton, several roots and
 }
 
 TEST_CASE("GPU sampler rejects bad input and keeps working", "[anim][gpu][validation]") {
+    QUATVK_REQUIRE_DEVICE();
     CrowdOptions co;
     co.instances = 4;
     const Crowd crowd = generate_crowd(co);
-    AnimationEngine& e = engine();
+    AnimationEngine e;  // a fresh engine: no state from other cases
     e.upload(crowd.set);
     std::vector<Instance> in = crowd.instances;
     // An empty batch (nobody on screen) is no error: an empty pose, nothing submitted.
@@ -275,6 +279,7 @@ TEST_CASE("GPU sampler rejects bad input and keeps working", "[anim][gpu][valida
 
 TEST_CASE("GPU sampler: sampling before upload is an error; the validation layer stays silent after destruction",
           "[anim][gpu][validation]") {
+    QUATVK_REQUIRE_DEVICE();
     {
         AnimationEngine e;
         std::vector<Instance> in{{0, 0, 0, WrapMode::clamp}};
@@ -294,6 +299,7 @@ TEST_CASE("GPU sampler: sampling before upload is an error; the validation layer
 }
 
 TEST_CASE("GPU grid-clip fast path gives the same results as the general path", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     CrowdOptions co;
     co.instances = 100;
     co.seed = 11;
@@ -308,8 +314,7 @@ TEST_CASE("GPU grid-clip fast path gives the same results as the general path", 
     AnimationEngineOptions general;
     general.grid_fast_path = false;
     AnimationEngine slow(general);
-    AnimationEngine& fast = engine();
-    fast.set_scheme(HierarchyScheme::automatic);
+    AnimationEngine fast;
     slow.upload(crowd.set);
     fast.upload(crowd.set);
     PoseBatch a, b;
@@ -325,6 +330,7 @@ TEST_CASE("GPU grid-clip fast path gives the same results as the general path", 
 }
 
 TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shaders agree bitwise", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     CrowdOptions co;
     co.instances = 100;
     co.seed = 12;
@@ -343,10 +349,9 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     }
     AnimationEngineOptions o;  // write_local on
     AnimationEngine wide(o);
-    ::setenv("QUATVK_ANIM_INT64", "0", 1);  // read by upload()
+    o.int64_access = false;
     AnimationEngine narrow(o);
     narrow.upload(crowd.set);
-    ::unsetenv("QUATVK_ANIM_INT64");
     wide.upload(crowd.set);
     PoseBatch a, b;
     wide.sample(crowd.instances, a);
@@ -364,6 +369,7 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
 }
 
 TEST_CASE("GPU grid-clip fast path with several skeletons: clips shared across skeletons of other sizes", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     GeneratorOptions a, b;
     a.joints = 64;
     b.joints = 40;
@@ -398,6 +404,7 @@ TEST_CASE("GPU grid-clip fast path with several skeletons: clips shared across s
 }
 
 TEST_CASE("GPU slerp series shortened for close keys stays within tolerance at every key rate", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     // The engine takes 1–8 terms of the slerp series by the largest angle between adjacent keys:
     // 2 at 30 keys/s, more at lower rates (wider angles), 8 for arbitrary keys (mixed_set).
     for (float rate : {0.7f, 1.5f, 3.0f, 6.0f, 12.0f, 30.0f, 120.0f}) {
@@ -421,6 +428,7 @@ TEST_CASE("GPU slerp series shortened for close keys stays within tolerance at e
 }
 
 TEST_CASE("GPU sampler through staging buffers (the discrete-GPU path) matches the CPU", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
     AnimationEngineOptions o;
     o.context.force_staging = true;
     AnimationEngine staged(o);
@@ -440,6 +448,7 @@ TEST_CASE("GPU sampler through staging buffers (the discrete-GPU path) matches t
 }
 
 TEST_CASE("GPU sampler splits a batch whose outputs exceed one binding into chunks, same results", "[anim][gpu][chunks]") {
+    QUATVK_REQUIRE_DEVICE();
     // 100 instances × 64 joints with at most 1000 joints per binding: 7 chunks of 15 instances
     // (the last one 10), so every chunk boundary falls inside the batch. Each scheme, grid and
     // general path, is compared bitwise with the unsplit engine and within tolerance with the CPU.

@@ -1,6 +1,8 @@
 // Shared by the GPU tests: an engine or a visible skip, validation bookkeeping, seeded inputs.
 #pragma once
 
+#include "device_skip.hpp"
+
 #include <quatvk/compare.hpp>
 #include <quatvk/engine.hpp>
 
@@ -14,24 +16,6 @@
 #include <vector>
 
 namespace quatvk::test {
-
-// True when there is no Vulkan device at all (no loader, no driver, or an empty list): the only
-// reason a GPU test may skip. Any other failure to create an engine is a test failure.
-inline bool no_vulkan_device() {
-    try {
-        return list_devices().empty();
-    } catch (const Error&) {
-        return true;
-    }
-}
-
-#define QUATVK_REQUIRE_DEVICE()                                                                 \
-    do {                                                                                         \
-        if (::quatvk::test::no_vulkan_device()) {                                                \
-            WARN("SKIPPED: no Vulkan device (install mesa-vulkan-drivers for lavapipe)");       \
-            return;                                                                              \
-        }                                                                                        \
-    } while (0)
 
 inline bool validation_requested() {
     const char* v = std::getenv("QUATVK_VALIDATION");

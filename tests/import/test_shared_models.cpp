@@ -146,17 +146,7 @@ TEST_CASE("shared models: CPU sampling of every LINEAR rotation channel matches 
             glm::quat q = pose.local[pose.first_joint[k] + std::size_t(track.joint)].rotation;
             double d = diff_up_to_sign(q, r.q);
             max_diff = std::max(max_diff, d);
-            {
-                double dot = q.x * r.q[0] + q.y * r.q[1] + q.z * r.q[2] + q.w * r.q[3];
-                double sg = dot < 0 ? -1 : 1, dm = 0, dp = 0;
-                const double c[4] = {q.x, q.y, q.z, q.w};
-                for (int k = 0; k < 4; ++k) {
-                    dm += (sg * c[k] - r.q[k]) * (sg * c[k] - r.q[k]);
-                    dp += (sg * c[k] + r.q[k]) * (sg * c[k] + r.q[k]);
-                }
-                // Rotation angle between q and the reference: 4·atan2(|q − r|, |q + r|) (twice the arc).
-                max_angle = std::max(max_angle, 4 * std::atan2(std::sqrt(dm), std::sqrt(dp)));
-            }
+            max_angle = std::max(max_angle, quatvk::angle_between(glm::dquat(q), glm::dquat(r.q[3], r.q[0], r.q[1], r.q[2])));
             CHECK(d < reference_tolerance);
         }
         std::printf("reference_rotations.csv %-18s %5zu rows: max component difference (up to sign) %.3g, max rotation angle %.3g rad\n",

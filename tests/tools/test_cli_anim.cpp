@@ -1,5 +1,6 @@
 // quatvk crowd, run as a process (tests/tools/run_cli.hpp): text and JSON output, --verify,
 // --device cpu, the hierarchy schemes, and bad input (exit 2, one line on stderr).
+#include "device_skip.hpp"
 #include "tools/run_cli.hpp"
 
 #include <catch2/catch.hpp>
@@ -9,6 +10,7 @@ using quatvk::clitest::run_cli;
 using Catch::Matchers::Contains;
 
 TEST_CASE("cli crowd --verify --json on a small crowd", "[cli][anim]") {
+    QUATVK_REQUIRE_DEVICE();
     const auto r = run_cli({"crowd", "--instances", "50", "--joints", "20", "--calls", "3", "--verify", "--json"});
     REQUIRE(r.exit_code == 0);
     CHECK(r.err.empty());
@@ -24,25 +26,27 @@ TEST_CASE("cli crowd --verify --json on a small crowd", "[cli][anim]") {
 }
 
 TEST_CASE("cli crowd text output names the call rate and the comparison", "[cli][anim]") {
+    QUATVK_REQUIRE_DEVICE();
     const auto r = run_cli({"crowd", "--instances", "20", "--joints", "10", "--calls", "2", "--verify"});
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(r.out, Contains("joints per second:") && Contains("within tolerance") && Contains("20 instances x 10 joints"));
 }
 
 TEST_CASE("cli crowd: every scheme, the CPU device, random skeletons", "[cli][anim]") {
-    for (const char* scheme : {"serial", "levels", "dispatch-per-level"}) {
-        const auto r = run_cli({"crowd", "--instances", "9", "--joints", "33", "--calls", "2", "--scheme", scheme,
-                                "--shape", "random", "--local", "--verify", "--json"});
-        REQUIRE(r.exit_code == 0);
-        const auto j = nlohmann::json::parse(r.out);
-        CHECK(j["scheme"] == scheme);
-        CHECK(j["within_tolerance"] == true);
-    }
     const auto c = run_cli({"crowd", "--instances", "5", "--joints", "8", "--calls", "2", "--device", "cpu", "--json"});
     REQUIRE(c.exit_code == 0);
     const auto j = nlohmann::json::parse(c.out);
     CHECK(j["device"] == "cpu");
     CHECK_FALSE(j.contains("within_tolerance"));
+    QUATVK_REQUIRE_DEVICE();  // the rest runs on the GPU
+    for (const char* scheme : {"serial", "levels", "dispatch-per-level"}) {
+        const auto r = run_cli({"crowd", "--instances", "9", "--joints", "33", "--calls", "2", "--scheme", scheme,
+                                "--shape", "random", "--local", "--verify", "--json"});
+        REQUIRE(r.exit_code == 0);
+        const auto g = nlohmann::json::parse(r.out);
+        CHECK(g["scheme"] == scheme);
+        CHECK(g["within_tolerance"] == true);
+    }
 }
 
 TEST_CASE("cli crowd rejects bad input with exit 2 and one line", "[cli][anim]") {

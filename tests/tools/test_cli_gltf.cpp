@@ -1,6 +1,7 @@
 // `quatvk sample` and `quatvk info`, run as a process: output format, --csv - and files, and the
 // error policy (bad input: exit 2 and one line on stderr). Uses small glTF files written here;
 // the shared sample models add an end-to-end check against reference_rotations.csv when present.
+#include "device_skip.hpp"
 #include "import/gltf_writer.hpp"
 #include "tools/run_cli.hpp"
 
@@ -164,9 +165,10 @@ TEST_CASE("quatvk sample (cpu and gpu) on the shared BoxAnimated and CesiumMan m
         WARN("skipped: " << shared.string() << " is absent");
         return;
     }
-    for (const char* device : {"cpu", "gpu"})
+    for (const std::string device : {"cpu", "gpu"})
     for (const char* model : {"BoxAnimated", "CesiumMan"}) {
         INFO(model << " --device " << device);
+        if (device == "gpu") QUATVK_REQUIRE_DEVICE();
         auto ref = lines(slurp(shared / model / "reference_rotations.csv"));
         REQUIRE(ref.size() > 1);
         // The 7th time of each channel is its last key; in these two models it is the clip end.
@@ -192,6 +194,7 @@ TEST_CASE("quatvk sample (cpu and gpu) on the shared BoxAnimated and CesiumMan m
 }
 
 TEST_CASE("quatvk sample --device gpu agrees with --device cpu (rotations and model-space matrices)") {
+    QUATVK_REQUIRE_DEVICE();
     std::string file = test_file();
     for (bool model : {false, true}) {
         std::vector<std::string> args = {"sample", file, "--times", "0,0.7,1,1.2,9", "--csv", "-"};

@@ -1,4 +1,5 @@
 // quatvk devices and quatvk batch, run as a process (tests/tools/run_cli.hpp).
+#include "device_skip.hpp"
 #include "tools/run_cli.hpp"
 
 #include <quatvk/engine.hpp>
@@ -9,26 +10,9 @@
 
 using quatvk::clitest::run_cli;
 
-namespace {
-bool no_device() {
-    try {
-        return quatvk::list_devices().empty();
-    } catch (const quatvk::Error&) {
-        return true;
-    }
-}
-}  // namespace
-
-#define REQUIRE_GPU_OR_SKIP()                                                          \
-    do {                                                                                \
-        if (no_device()) {                                                              \
-            WARN("SKIPPED: no Vulkan device (install mesa-vulkan-drivers for lavapipe)"); \
-            return;                                                                     \
-        }                                                                               \
-    } while (0)
 
 TEST_CASE("cli devices lists the Vulkan devices with their limits", "[cli][gpu]") {
-    REQUIRE_GPU_OR_SKIP();
+    QUATVK_REQUIRE_DEVICE();
     auto r = run_cli({"devices"});
     CHECK(r.exit_code == 0);
     CHECK(r.out.find("max storage buffer range") != std::string::npos);
@@ -42,7 +26,7 @@ TEST_CASE("cli devices lists the Vulkan devices with their limits", "[cli][gpu]"
 }
 
 TEST_CASE("cli batch --json --verify: every op within tolerance on the GPU", "[cli][gpu]") {
-    REQUIRE_GPU_OR_SKIP();
+    QUATVK_REQUIRE_DEVICE();
     for (std::string op : {"interpolate", "compose", "rotate", "to-matrix", "normalize"}) {
         auto r = run_cli({"batch", "--op", op, "--n", "20001", "--random-seed", "7", "--verify", "--json"},
                          {"QUATVK_VALIDATION=1"});
@@ -62,7 +46,7 @@ TEST_CASE("cli batch --json --verify: every op within tolerance on the GPU", "[c
 }
 
 TEST_CASE("cli batch: every interpolation mode, and the CPU device", "[cli][gpu]") {
-    REQUIRE_GPU_OR_SKIP();
+    QUATVK_REQUIRE_DEVICE();
     for (std::string mode : {"lerp", "nlerp", "slerp", "slerp-fast", "slerp-trig", "matrix-power"}) {
         auto r = run_cli({"batch", "--op", "interpolate", "--mode", mode, "--n", "5000", "--verify", "--json"});
         INFO(mode << ": " << r.out << r.err);
@@ -141,7 +125,7 @@ TEST_CASE("cli --version: the library version, the Vulkan loader and the driver 
     INFO(r.out << r.err);
     CHECK(r.exit_code == 0);
     REQUIRE(r.out.rfind(want, 0) == 0);  // first line
-    if (no_device()) {
+    if (quatvk::test::no_vulkan_device()) {
         CHECK(r.out.find("Vulkan not available") != std::string::npos);
     } else {
         CHECK(r.out.find("Vulkan loader 1.") != std::string::npos);
