@@ -12,11 +12,12 @@
 // path flags (−3 % call time, −3..−5 % CPU time, same bits).
 // Specialization constants, chosen per uploaded set (src/anim/gpu_sampler.cpp): code that a set
 // does not need is compiled out instead of running masked off (which costs on lavapipe).
-layout(constant_id = 0) const bool WRITE_LOCAL_OUTPUT = true;  // the engine's write_local option
-layout(constant_id = 1) const bool HAS_BIND = true;    // some skeleton has inverse bind matrices
-layout(constant_id = 2) const bool HAS_SCALE = true;   // some grid clip animates scale, or some
-                                                       // rest scale is not (1, 1, 1)
-layout(constant_id = 3) const int SLERP_TERMS = 8;    // terms of the slerp series (anim_sample.glsl)
+#include "shared.h"
+layout(constant_id = QUATVK_GRID_SPEC_WRITE_LOCAL) const bool WRITE_LOCAL_OUTPUT = true;  // write_local option
+layout(constant_id = QUATVK_GRID_SPEC_HAS_BIND) const bool HAS_BIND = true;  // some skeleton has inverse binds
+layout(constant_id = QUATVK_GRID_SPEC_HAS_SCALE) const bool HAS_SCALE = true;  // some grid clip animates scale,
+                                                                            // or a rest scale is not 1
+layout(constant_id = QUATVK_GRID_SPEC_SLERP_TERMS) const int SLERP_TERMS = 8;  // terms of the slerp series
 #define ANIM_HAS_BIND HAS_BIND
 #define ANIM_SLERP_TERMS SLERP_TERMS
 #include "anim_sample.glsl"
@@ -26,13 +27,13 @@ layout(constant_id = 3) const int SLERP_TERMS = 8;    // terms of the slerp seri
 // each buffer access is a loop over the lanes per component, so half the components is cheaper
 // (measured: -12 % CPU time per call on the default crowd). Same bits either way.
 #ifdef ANIM_GRID_INT64
-layout(std430, binding = 1) readonly buffer Joints64 { u64vec2 joints64[]; };  // four per Joint
-layout(std430, binding = 2) readonly buffer Binds64 { u64vec2 binds64[]; };
-layout(std430, binding = 12) readonly buffer GridJoints64 { u64vec2 grid_joints64[]; };
-layout(std430, binding = 7) readonly buffer Values64 { u64vec2 values64[]; };
-layout(std430, binding = 9) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
-layout(std430, binding = 10) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
-layout(std430, binding = 11) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_JOINTS) readonly buffer Joints64 { u64vec2 joints64[]; };  // four per Joint
+layout(std430, binding = QUATVK_ANIM_BINDING_BINDS) readonly buffer Binds64 { u64vec2 binds64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_GRID_JOINTS) readonly buffer GridJoints64 { u64vec2 grid_joints64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values64 { u64vec2 values64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
 vec4 grid_unpack(u64vec2 v) { return vec4(uintBitsToFloat(unpackUint2x32(v.x)), uintBitsToFloat(unpackUint2x32(v.y))); }
 u64vec2 grid_pack(vec4 v) { return u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw))); }
 vec4 grid_value(uint i) { return grid_unpack(values64[i]); }
@@ -55,9 +56,9 @@ void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
 void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
 vec4 grid_bind(uint i) { return binds[i]; }
 #endif
-layout(local_size_x = 8) in;  // = kLocalSize in src/anim/gpu_sampler.cpp
+layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
-    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * 8u;
+    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * QUATVK_ANIM_LOCAL_SIZE;
     if (i >= pc.instance_count) return;
     uvec4 inst = instances[i];
     uvec4 s0 = skeletons[2u * inst.x];

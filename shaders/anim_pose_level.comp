@@ -3,9 +3,9 @@
 // barrier between them; workgroup.y (+ .z) is the instance, x runs over the joints of the level.
 #extension GL_GOOGLE_include_directive : require
 #include "anim_sample.glsl"
-layout(local_size_x = 8) in;
+layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
-    uint i = gl_WorkGroupID.y + gl_WorkGroupID.z * 65535u;
+    uint i = gl_WorkGroupID.y + gl_WorkGroupID.z * QUATVK_MAX_GROUPS;
     if (i >= pc.instance_count) return;
     uvec4 inst = instances[i];
     uvec4 s0 = skeletons[2u * inst.x];

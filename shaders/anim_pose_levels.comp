@@ -5,7 +5,7 @@
 // memory, so no skeleton is too big).
 #extension GL_GOOGLE_include_directive : require
 #include "anim_sample.glsl"
-layout(local_size_x = 8) in;
+layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
     uint i = gl_WorkGroupID.x + gl_WorkGroupID.y * pc.groups_x;
     if (i >= pc.instance_count) return;  // the whole workgroup leaves: barriers stay uniform

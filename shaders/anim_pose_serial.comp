@@ -5,13 +5,14 @@
 // joint at the same time.
 #extension GL_GOOGLE_include_directive : require
 // Specialization constants chosen per uploaded set (see anim_sample.glsl).
-layout(constant_id = 0) const bool WRITE_LOCAL_OUTPUT = true;
-layout(constant_id = 1) const bool HAS_BIND = true;
-layout(constant_id = 2) const bool HAS_STEP = true;
-layout(constant_id = 3) const bool HAS_CUBIC = true;
-layout(constant_id = 4) const bool HAS_SEARCH = true;
-layout(constant_id = 5) const bool HAS_SCALE = true;
-layout(constant_id = 6) const int SLERP_TERMS = 8;
+#include "shared.h"
+layout(constant_id = QUATVK_SERIAL_SPEC_WRITE_LOCAL) const bool WRITE_LOCAL_OUTPUT = true;
+layout(constant_id = QUATVK_SERIAL_SPEC_HAS_BIND) const bool HAS_BIND = true;
+layout(constant_id = QUATVK_SERIAL_SPEC_HAS_STEP) const bool HAS_STEP = true;
+layout(constant_id = QUATVK_SERIAL_SPEC_HAS_CUBIC) const bool HAS_CUBIC = true;
+layout(constant_id = QUATVK_SERIAL_SPEC_HAS_SEARCH) const bool HAS_SEARCH = true;
+layout(constant_id = QUATVK_SERIAL_SPEC_HAS_SCALE) const bool HAS_SCALE = true;
+layout(constant_id = QUATVK_SERIAL_SPEC_SLERP_TERMS) const int SLERP_TERMS = 8;
 #define ANIM_SLERP_TERMS SLERP_TERMS
 #define ANIM_WRITE_LOCAL WRITE_LOCAL_OUTPUT
 #define ANIM_HAS_BIND HAS_BIND
@@ -20,9 +21,9 @@ layout(constant_id = 6) const int SLERP_TERMS = 8;
 #define ANIM_HAS_SEARCH HAS_SEARCH
 #define ANIM_HAS_SCALE HAS_SCALE
 #include "anim_sample.glsl"
-layout(local_size_x = 8) in;
+layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
-    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * 8u;
+    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * QUATVK_ANIM_LOCAL_SIZE;
     if (i >= pc.instance_count) return;
     uvec4 inst = instances[i];
     // What does not change from joint to joint, loaded once.

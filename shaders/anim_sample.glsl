@@ -5,48 +5,47 @@
 // i.e. in how they walk the hierarchy. Layouts are written by src/anim/gpu_sampler.cpp.
 #extension GL_EXT_control_flow_attributes : enable
 
+#include "shared.h"
+
 // --- Resident buffers (uploaded once by AnimationEngine::upload) ---------------------------------
 // Per skeleton, two uvec4: (first joint in Joints, joint count, offset in Levels, depth),
 // (first matrix in Binds or NO_BIND, widest level, 0, 0).
-layout(std430, binding = 0) readonly buffer Skeletons { uvec4 skeletons[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_SKELETONS) readonly buffer Skeletons { uvec4 skeletons[]; };
 // Per joint: rest rotation (x,y,z,w, normalized), rest translation (.w = the parent joint or −1,
 // as a float: one load gives both), rest scale (.w 0), (parent joint or −1, depth level, 0, 0).
 struct Joint { vec4 rotation; vec4 translation; vec4 scale; ivec4 info; };
-layout(std430, binding = 1) readonly buffer Joints { Joint joints[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_JOINTS) readonly buffer Joints { Joint joints[]; };
 // Inverse bind matrices: three rows per joint.
-layout(std430, binding = 2) readonly buffer Binds { vec4 binds[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_BINDS) readonly buffer Binds { vec4 binds[]; };
 // Per skeleton at its offset: depth + 1 level starts, then the joints ordered by level.
-layout(std430, binding = 3) readonly buffer Levels { uint levels[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_LEVELS) readonly buffer Levels { uint levels[]; };
 // Per clip, two uvec4: (first track descriptor, joints in its track table, 0, 0) and, for a grid
 // clip, (first key time, key count, first value, first GridJoints record); see anim_pose_grid.comp.
-layout(std430, binding = 4) readonly buffer Clips { uvec4 clips[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_CLIPS) readonly buffer Clips { uvec4 clips[]; };
 // Track table: three descriptors per joint (rotation, translation, scale):
 // (first time in Times, first value in Values, key count | flags << 24, bits of 1/key interval).
 // key count 0: no track, the rest value is kept.
-layout(std430, binding = 5) readonly buffer Tracks { uvec4 tracks[]; };
-layout(std430, binding = 6) readonly buffer Times { float times[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_TRACKS) readonly buffer Tracks { uvec4 tracks[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_TIMES) readonly buffer Times { float times[]; };
 // One vec4 per key (x,y,z,w rotation or x,y,z,0), three per CUBICSPLINE key (in, value, out).
-layout(std430, binding = 7) readonly buffer Values { vec4 values[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values { vec4 values[]; };
 
 // --- Per call ------------------------------------------------------------------------------------
 // Per instance: (skeleton, clip, bits of the clip time — already clamped/wrapped on the host,
 // first output joint).
-layout(std430, binding = 8) readonly buffer Instances { uvec4 instances[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_INSTANCES) readonly buffer Instances { uvec4 instances[]; };
 // Outputs, per joint: local (rotation, translation, scale), model rows, skinning rows.
-layout(std430, binding = 9) writeonly buffer LocalOut { vec4 local_out[]; };
-layout(std430, binding = 10) coherent buffer ModelOut { vec4 model_out[]; };
-layout(std430, binding = 11) writeonly buffer SkinOut { vec4 skin_out[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut { vec4 local_out[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut { vec4 model_out[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut { vec4 skin_out[]; };
 // Grid clips (every track LINEAR on one shared key-time array): per clip, one record per joint
 // of every skeleton (in Joints' order): the rest translation's bits and (parent + 1) | the paths
 // the clip animates << 24 (bit 0 rotation, 1 translation, 2 scale). See anim_pose_grid.comp.
-layout(std430, binding = 12) readonly buffer GridJoints { uvec4 grid_joints[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_GRID_JOINTS) readonly buffer GridJoints { uvec4 grid_joints[]; };
 
-layout(push_constant) uniform Push {
-    uint instance_count;
-    uint groups_x;   // workgroups per row of the dispatch grid (instances beyond 65535 use .y)
-    uint level;      // anim_pose_level only: the depth level this dispatch poses
-    uint flags;      // WRITE_LOCAL
-} pc;
+// instance_count; groups_x: workgroups per row of the dispatch grid (instances beyond 65535 use
+// .y); level: anim_pose_level only, the depth level this dispatch poses; flags: WRITE_LOCAL.
+layout(push_constant) uniform Push { QUATVK_ANIM_PUSH_FIELDS } pc;
 
 // A shader may define these as specialization constants, set per uploaded set, so that code the
 // set does not need is compiled out (on lavapipe, masked-off code still runs):
@@ -79,10 +78,11 @@ layout(push_constant) uniform Push {
 #define ANIM_WRITE_LOCAL ((pc.flags & WRITE_LOCAL) != 0u)
 #endif
 
-const uint NO_BIND = 0xffffffffu;
-const uint WRITE_LOCAL = 1u;
-const uint INTERP_STEP = 0u, INTERP_LINEAR = 1u, INTERP_CUBIC = 2u;
-const uint TRACK_UNIFORM = 4u;  // keys at a constant rate: guess the interval, then correct it
+const uint NO_BIND = QUATVK_NO_BIND;
+const uint WRITE_LOCAL = QUATVK_ANIM_FLAG_WRITE_LOCAL;
+const uint INTERP_STEP = QUATVK_INTERPOLATION_STEP, INTERP_LINEAR = QUATVK_INTERPOLATION_LINEAR,
+           INTERP_CUBIC = QUATVK_INTERPOLATION_CUBIC;
+const uint TRACK_UNIFORM = QUATVK_TRACK_UNIFORM;  // keys at a constant rate: guess the interval, then correct it
 
 // sin(t·θ)/sin(θ) and sin((1−t)·θ)/sin(θ) for x = cos θ in [cos(π/4), 1]: the series of
 // D. Eberly ("A Fast and Accurate Algorithm for Computing SLERP", 2011) in (x − 1), 8 terms
@@ -128,8 +128,8 @@ vec4 anim_normalize_or_identity(vec4 q) {
 
 // Value of a track at clip time t (see sample_track() in src/anim/sample_cpu.cpp).
 vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
-    uint count = tr.z & 0xffffffu;
-    uint interp = (tr.z >> 24) & 3u;
+    uint count = tr.z & QUATVK_TRACK_KEY_MASK;
+    uint interp = (tr.z >> QUATVK_TRACK_FLAGS_SHIFT) & QUATVK_TRACK_INTERPOLATION_MASK;
     bool cubic = ANIM_HAS_CUBIC && interp == INTERP_CUBIC;
     uint stride = cubic ? 3u : 1u;
     uint at = cubic ? 1u : 0u;
@@ -139,7 +139,7 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     if (t >= last) return values[tr.y + (count - 1u) * stride + at];
     // k: the largest key with times[k] ≤ t, k ≤ count − 2 (first < t < last here).
     uint k;
-    if (!ANIM_HAS_SEARCH || (tr.z & (TRACK_UNIFORM << 24)) != 0u) {
+    if (!ANIM_HAS_SEARCH || (tr.z & (TRACK_UNIFORM << QUATVK_TRACK_FLAGS_SHIFT)) != 0u) {
         float guess = clamp(floor((t - first) * uintBitsToFloat(tr.w)), 0.0, float(count - 2u));
         k = uint(guess);
         while (k > 0u && times[tr.x + k] > t) --k;
@@ -238,9 +238,9 @@ void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     }
     // Rest values are read only where a path has no track.
     vec4 r, tr, sc;
-    if ((rt.z & 0xffffffu) != 0u) r = anim_sample_track(rt, t, true); else r = joints[jj].rotation;
-    if ((tt.z & 0xffffffu) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0); else tr = vec4(jt.xyz, 0.0);
-    if ((st.z & 0xffffffu) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0); else sc = joints[jj].scale;
+    if ((rt.z & QUATVK_TRACK_KEY_MASK) != 0u) r = anim_sample_track(rt, t, true); else r = joints[jj].rotation;
+    if ((tt.z & QUATVK_TRACK_KEY_MASK) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0); else tr = vec4(jt.xyz, 0.0);
+    if ((st.z & QUATVK_TRACK_KEY_MASK) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0); else sc = joints[jj].scale;
     uint o = inst.w + j;
     if (ANIM_WRITE_LOCAL) {
         local_out[3u * o] = r;

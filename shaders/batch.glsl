@@ -4,16 +4,13 @@
 #ifndef QUATVK_BATCH_GLSL
 #define QUATVK_BATCH_GLSL
 
-#define QUATVK_LOCAL_SIZE 64
-layout(local_size_x = QUATVK_LOCAL_SIZE) in;
+#include "shared.h"
 
-layout(push_constant) uniform Push {
-    uint base;    // first element of this dispatch in the bound buffers
-    uint count;   // elements in this dispatch
-    uint flags;   // operation-specific switches
-    uint unused;
-    vec4 param;   // operation-specific constant: t in .x, or a constant quaternion
-} pc;
+layout(local_size_x = QUATVK_BATCH_LOCAL_SIZE) in;
+
+// base: first element of this dispatch in the bound buffers; count: elements in this dispatch;
+// flags: operation-specific switches; param: t in .x, or a constant quaternion (shared.h).
+layout(push_constant) uniform Push { QUATVK_BATCH_PUSH_FIELDS } pc;
 
 // Element index of this invocation in the bound buffers, or ~0u past the end.
 uint element_index() {

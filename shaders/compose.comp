@@ -4,7 +4,7 @@
 #include "quat.glsl"
 #include "batch.glsl"
 
-const uint FLAG_CONSTANT_LEFT = 1, FLAG_CONSTANT_RIGHT = 2;
+const uint FLAG_CONSTANT_LEFT = QUATVK_FLAG_CONSTANT_LEFT, FLAG_CONSTANT_RIGHT = QUATVK_FLAG_CONSTANT_RIGHT;
 
 layout(std430, binding = 0) readonly buffer A { vec4 a[]; };
 layout(std430, binding = 1) readonly buffer B { vec4 b[]; };

@@ -13,14 +13,15 @@
 #include "quat.glsl"
 #include "batch.glsl"
 
-// Same numbering as quatvk::GpuMode.
-layout(constant_id = 0) const uint MODE = 2;
+// Same numbering as quatvk::GpuMode (shared.h).
+layout(constant_id = QUATVK_SPEC_MODE) const uint MODE = QUATVK_MODE_SLERP;
 // 0 when the engine has checked that every t of the chunk is in [0,1]: slerp and matrix-power
 // then skip the extrapolation code (same results).
-layout(constant_id = 1) const uint EXTRAPOLATE = 1;
-const uint MODE_LERP = 0, MODE_NLERP = 1, MODE_SLERP = 2, MODE_SLERP_FAST = 3, MODE_SLERP_TRIG = 4,
-           MODE_MATRIX_POWER = 5;
-const uint FLAG_T_PER_ELEMENT = 1;
+layout(constant_id = QUATVK_SPEC_EXTRAPOLATE) const uint EXTRAPOLATE = 1;
+const uint MODE_LERP = QUATVK_MODE_LERP, MODE_NLERP = QUATVK_MODE_NLERP, MODE_SLERP = QUATVK_MODE_SLERP,
+           MODE_SLERP_FAST = QUATVK_MODE_SLERP_FAST, MODE_SLERP_TRIG = QUATVK_MODE_SLERP_TRIG,
+           MODE_MATRIX_POWER = QUATVK_MODE_MATRIX_POWER;
+const uint FLAG_T_PER_ELEMENT = QUATVK_FLAG_T_PER_ELEMENT;
 
 #ifdef QUATVK_INT64
 #define QUAT_WORDS u64vec2

@@ -8,7 +8,7 @@ layout(std430, binding = 0) readonly buffer Q { vec4 q[]; };
 layout(std430, binding = 1) writeonly buffer Out { vec4 result[]; };
 layout(std430, binding = 2) writeonly buffer Status { uint status[]; };
 
-const uint STATUS_OK = 0, STATUS_ZERO = 1, STATUS_NOT_FINITE = 2;
+const uint STATUS_OK = QUATVK_STATUS_OK, STATUS_ZERO = QUATVK_STATUS_ZERO, STATUS_NOT_FINITE = QUATVK_STATUS_NOT_FINITE;
 
 void main() {
     uint i = element_index();

@@ -4,7 +4,7 @@
 #include "quat.glsl"
 #include "batch.glsl"
 
-const uint FLAG_TRANSLATION = 1;
+const uint FLAG_TRANSLATION = QUATVK_FLAG_TRANSLATION;
 
 layout(std430, binding = 0) readonly buffer Q { vec4 q[]; };
 layout(std430, binding = 1) readonly buffer T { vec4 translation[]; };

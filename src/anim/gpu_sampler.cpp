@@ -10,6 +10,8 @@
 
 #include <quatvk_shaders.hpp>  // the embedded SPIR-V (cmake/EmbedShaders.cmake)
 
+#include "shared.h"  // shaders/shared.h: bindings, push layout, flags, specialization ids
+
 #include <algorithm>
 #include <bit>
 #include <chrono>
@@ -41,19 +43,20 @@ HierarchyScheme parse_hierarchy_scheme(std::string_view name) {
 
 namespace {
 
-constexpr std::uint32_t kNoBind = 0xffffffffu;
-constexpr std::uint32_t kWriteLocal = 1u;
-constexpr std::uint32_t kUniform = 4u;
-constexpr std::uint32_t kLocalSize = 8;  // local_size_x of the anim_pose_* shaders
+constexpr std::uint32_t kNoBind = QUATVK_NO_BIND;
+constexpr std::uint32_t kWriteLocal = QUATVK_ANIM_FLAG_WRITE_LOCAL;
+constexpr std::uint32_t kUniform = QUATVK_TRACK_UNIFORM;
+constexpr std::uint32_t kLocalSize = QUATVK_ANIM_LOCAL_SIZE;
 }  // namespace
 constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
 namespace {
-constexpr std::uint32_t kBuffers = 13;
+constexpr std::uint32_t kBuffers = QUATVK_ANIM_BINDINGS;
 constexpr std::size_t kGridRecordBytes = std::size_t(32) << 20;  // grid joint records, all clips
 
-struct Push {
-    std::uint32_t instance_count, groups_x, level, flags;
-};
+using Push = shader::AnimPush;
+static_assert(static_cast<std::uint32_t>(Interpolation::step) == QUATVK_INTERPOLATION_STEP &&
+              static_cast<std::uint32_t>(Interpolation::linear) == QUATVK_INTERPOLATION_LINEAR &&
+              static_cast<std::uint32_t>(Interpolation::cubic_spline) == QUATVK_INTERPOLATION_CUBIC);
 
 struct JointGpu {
     glm::vec4 rotation, translation, scale;
@@ -105,6 +108,39 @@ std::uint32_t slerp_terms_for(double x_min) {
     return 8;
 }
 
+// What a set needs of anim_pose_serial.comp: code it does not need is compiled out.
+struct SerialVariant {
+    bool write_local = true, has_bind = true, has_step = true, has_cubic = true, has_search = true, has_scale = true;
+    std::uint32_t slerp_terms = 8;
+    auto operator<=>(const SerialVariant&) const = default;
+    std::vector<std::uint32_t> specialization() const {
+        std::vector<std::uint32_t> spec(QUATVK_SERIAL_SPECS);
+        spec[QUATVK_SERIAL_SPEC_WRITE_LOCAL] = write_local;
+        spec[QUATVK_SERIAL_SPEC_HAS_BIND] = has_bind;
+        spec[QUATVK_SERIAL_SPEC_HAS_STEP] = has_step;
+        spec[QUATVK_SERIAL_SPEC_HAS_CUBIC] = has_cubic;
+        spec[QUATVK_SERIAL_SPEC_HAS_SEARCH] = has_search;
+        spec[QUATVK_SERIAL_SPEC_HAS_SCALE] = has_scale;
+        spec[QUATVK_SERIAL_SPEC_SLERP_TERMS] = slerp_terms;
+        return spec;
+    }
+};
+
+// What a set needs of anim_pose_grid.comp (or anim_pose_grid64.comp where int64).
+struct GridVariant {
+    bool write_local = true, has_bind = true, has_scale = true, int64 = false;
+    std::uint32_t slerp_terms = 8;
+    auto operator<=>(const GridVariant&) const = default;
+    std::vector<std::uint32_t> specialization() const {
+        std::vector<std::uint32_t> spec(QUATVK_GRID_SPECS);
+        spec[QUATVK_GRID_SPEC_WRITE_LOCAL] = write_local;
+        spec[QUATVK_GRID_SPEC_HAS_BIND] = has_bind;
+        spec[QUATVK_GRID_SPEC_HAS_SCALE] = has_scale;
+        spec[QUATVK_GRID_SPEC_SLERP_TERMS] = slerp_terms;
+        return spec;
+    }
+};
+
 // One chunk of a batch: instances [first, first + count), output joints [joint0, joint0 + joints);
 // its first `grid` instance records are grid-clip instances.
 struct Chunk {
@@ -122,13 +158,11 @@ struct AnimationEngine::Impl {
     std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
     gpu::Context& ctx;
     gpu::ComputePipeline levels, level;
-    // anim_pose_serial variants by specialization (write_local, has_bind, has_step, has_cubic,
-    // has_search, has_scale), made by upload() for the set it uploads, kept for later uploads.
-    std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
+    // anim_pose_serial variants, made by upload() for the set it uploads, kept for later uploads.
+    std::map<SerialVariant, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
     gpu::ComputePipeline* serial = nullptr;
-    // anim_pose_grid variants by specialization (write_local, has_bind, has_scale), made by
-    // upload() for the set it uploads, kept for later uploads.
-    std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
+    // anim_pose_grid variants, made by upload() for the set it uploads, kept for later uploads.
+    std::map<GridVariant, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
     gpu::ComputePipeline* grid = nullptr;
     gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints;
     gpu::Buffer instances, local, model, skin;
@@ -285,7 +319,7 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
             std::memcpy(&inv_bits, &inv_dt, 4);
             tr[first_track + 3u * static_cast<std::uint32_t>(t.joint) + static_cast<std::uint32_t>(t.path)] =
                 glm::uvec4(static_cast<std::uint32_t>(tm.size()), static_cast<std::uint32_t>(vl.size()),
-                           static_cast<std::uint32_t>(keys) | (flags << 24), inv_bits);
+                           static_cast<std::uint32_t>(keys) | (flags << QUATVK_TRACK_FLAGS_SHIFT), inv_bits);
             tm.insert(tm.end(), t.times.begin(), t.times.end());
             for (std::size_t e = 0; e < elems; ++e) {
                 const float* p = t.values.data() + e * comps;
@@ -352,31 +386,22 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     for (const Skeleton& skel : set.skeletons)
         for (const Transform& t : skel.rest_pose) scale_used = scale_used || t.scale != glm::vec3(1.0f);
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
-    const bool int64 = ctx.shader_int64() && options.int64_access;
     const std::uint32_t terms = slerp_terms_for(slerp_x_min);
-    const std::uint32_t key = (options.write_local ? 1u : 0u) | (bind_seen ? 2u : 0u) | (scale_used ? 4u : 0u) |
-                              (int64 ? 8u : 0u) | (terms << 4);
-    auto& variant = grid_variants[key];
+    const GridVariant gv{options.write_local, bind_seen, scale_used, ctx.shader_int64() && options.int64_access, terms};
+    auto& variant = grid_variants[gv];
     if (!variant)
         variant = std::make_unique<gpu::ComputePipeline>(
             ctx,
-            (key & 8u) ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
-                       : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
-            gpu::PipelineDesc{.buffers = kBuffers,
-                              .push_constant_bytes = sizeof(Push),
-                              .specialization = {key & 1u, (key >> 1) & 1u, (key >> 2) & 1u, terms}});
+            gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
+                     : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
+            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization()});
     grid = variant.get();
-    const std::uint32_t skey = (options.write_local ? 1u : 0u) | (bind_seen ? 2u : 0u) | (any_step ? 4u : 0u) |
-                               (any_cubic ? 8u : 0u) | (any_search ? 16u : 0u) | (any_scale ? 32u : 0u) | (terms << 6);
-    auto& serial_variant = serial_variants[skey];
-    if (!serial_variant) {
-        std::vector<std::uint32_t> spec;
-        for (int b = 0; b < 6; ++b) spec.push_back((skey >> b) & 1u);
-        spec.push_back(terms);
+    const SerialVariant sv{options.write_local, bind_seen, any_step, any_cubic, any_search, any_scale, terms};
+    auto& serial_variant = serial_variants[sv];
+    if (!serial_variant)
         serial_variant = std::make_unique<gpu::ComputePipeline>(
             ctx, gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = spec});
-    }
+            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization()});
     serial = serial_variant.get();
     cmd.begin();
     for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints})
@@ -432,7 +457,7 @@ bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
     std::size_t max_joints_per_chunk = ctx.limits().maxStorageBufferRange / kJointBytes;
     if (options.max_joints_per_binding != 0)
         max_joints_per_chunk = std::min(max_joints_per_chunk, options.max_joints_per_binding);
-    const std::size_t max_instances_per_chunk = std::size_t(65535) * 8 * 65535;
+    const std::size_t max_instances_per_chunk = std::size_t(QUATVK_MAX_GROUPS) * kLocalSize * QUATVK_MAX_GROUPS;
     if (first_joint.size() < n) {
         first_joint.resize(n);
         clip_times.resize(n);
@@ -523,6 +548,14 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
         auto dispatch = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count, std::uint32_t level_,
                             std::uint32_t gx, std::uint32_t gy, std::uint32_t gz, std::uint32_t groups_x) {
             const Push push{static_cast<std::uint32_t>(count), groups_x, level_, flags};
+            // Bindings in the order of shared.h's QUATVK_ANIM_BINDING_* numbers.
+            static_assert(QUATVK_ANIM_BINDING_SKELETONS == 0 && QUATVK_ANIM_BINDING_JOINTS == 1 &&
+                          QUATVK_ANIM_BINDING_BINDS == 2 && QUATVK_ANIM_BINDING_LEVELS == 3 &&
+                          QUATVK_ANIM_BINDING_CLIPS == 4 && QUATVK_ANIM_BINDING_TRACKS == 5 &&
+                          QUATVK_ANIM_BINDING_TIMES == 6 && QUATVK_ANIM_BINDING_VALUES == 7 &&
+                          QUATVK_ANIM_BINDING_INSTANCES == 8 && QUATVK_ANIM_BINDING_LOCAL == 9 &&
+                          QUATVK_ANIM_BINDING_MODEL == 10 && QUATVK_ANIM_BINDING_SKIN == 11 &&
+                          QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDINGS == 13);
             cmd.dispatch(p,
                          {skeletons.range(), joints.range(), binds.range(), level_lists.range(), clips.range(),
                           tracks.range(), times.range(), values.range(), instances.range(first * 16, count * 16),
@@ -535,7 +568,7 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
         auto per_instance = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count) {
             if (count == 0) return;
             const std::size_t groups = (count + kLocalSize - 1) / kLocalSize;
-            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(groups, 65535));
+            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(groups, QUATVK_MAX_GROUPS));
             const std::uint32_t gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
             dispatch(p, first, count, 0, gx, gy, 1, gx);
         };
@@ -544,11 +577,11 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
             per_instance(*grid, ch.first, ch.grid);
             per_instance(*serial, general, general_count);
         } else if (scheme == HierarchyScheme::levels) {
-            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, 65535));
+            const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
             const std::uint32_t gy = static_cast<std::uint32_t>((general_count + gx - 1) / gx);
             dispatch(levels, general, general_count, 0, gx, gy, 1, gx);
         } else {
-            const std::uint32_t gy = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, 65535));
+            const std::uint32_t gy = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
             const std::uint32_t gz = static_cast<std::uint32_t>((general_count + gy - 1) / gy);
             for (std::uint32_t d = 0; d < level_width.size(); ++d) {
                 if (d > 0) cmd.barrier();

@@ -8,6 +8,8 @@
 
 #include <quatvk_shaders.hpp>
 
+#include "shared.h"  // shaders/shared.h: what C++ and the shaders agree on
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -21,22 +23,33 @@ namespace quatvk {
 
 namespace {
 
-constexpr std::uint32_t kLocalSize = 64;  // shaders/batch.glsl QUATVK_LOCAL_SIZE
+constexpr std::uint32_t kLocalSize = QUATVK_BATCH_LOCAL_SIZE;
 // 2^19 elements per buffer set: measured as fast as 2^18..2^21 on lavapipe (bench_batch,
 // within noise), 27 MiB per set for interpolate, so two sets in flight stay small.
 constexpr std::size_t kDefaultChunk = std::size_t(1) << 19;
 constexpr std::array<GpuMode, 6> kModes = {GpuMode::lerp,       GpuMode::nlerp,      GpuMode::slerp,
                                            GpuMode::slerp_fast, GpuMode::slerp_trig, GpuMode::matrix_power};
 
-// shaders/batch.glsl `Push`
-struct Push {
-    std::uint32_t base = 0;
-    std::uint32_t count = 0;
-    std::uint32_t flags = 0;
-    std::uint32_t unused = 0;
-    float param[4] = {0, 0, 0, 0};
-};
-static_assert(sizeof(Push) == 32);
+using Push = shader::BatchPush;
+// The mode numbers the shaders specialize on are GpuMode's values.
+static_assert(static_cast<std::uint32_t>(GpuMode::lerp) == QUATVK_MODE_LERP &&
+              static_cast<std::uint32_t>(GpuMode::nlerp) == QUATVK_MODE_NLERP &&
+              static_cast<std::uint32_t>(GpuMode::slerp) == QUATVK_MODE_SLERP &&
+              static_cast<std::uint32_t>(GpuMode::slerp_fast) == QUATVK_MODE_SLERP_FAST &&
+              static_cast<std::uint32_t>(GpuMode::slerp_trig) == QUATVK_MODE_SLERP_TRIG &&
+              static_cast<std::uint32_t>(GpuMode::matrix_power) == QUATVK_MODE_MATRIX_POWER);
+static_assert(static_cast<std::uint32_t>(NormalizeStatus::ok) == QUATVK_STATUS_OK &&
+              static_cast<std::uint32_t>(NormalizeStatus::zero) == QUATVK_STATUS_ZERO &&
+              static_cast<std::uint32_t>(NormalizeStatus::not_finite) == QUATVK_STATUS_NOT_FINITE);
+
+// Specialization constants of interpolate.glsl for a mode, with or without extrapolation code.
+std::vector<std::uint32_t> interpolate_specialization(GpuMode mode, bool extrapolate) {
+    std::vector<std::uint32_t> spec(2);
+    spec[QUATVK_SPEC_MODE] = static_cast<std::uint32_t>(mode);
+    spec[QUATVK_SPEC_EXTRAPOLATE] = extrapolate ? 1u : 0u;
+    return spec;
+}
+
 
 // One binding of a job: where its elements come from (input) or go to (output).
 struct Stream {
@@ -205,7 +218,7 @@ struct Engine::Impl {
         const gpu::ComputePipeline* pipeline_unit_t = nullptr;
         std::function<bool(std::size_t first, std::size_t count)> unit_interval;
         std::vector<Stream> streams;
-        Push push;
+        Push push{};
         std::size_t n = 0;
     };
     struct Slot {
@@ -244,10 +257,10 @@ struct Engine::Impl {
                                 : code(quatvk_spv_interpolate, quatvk_spv_interpolate_words);
         for (GpuMode m : kModes)
             interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 1}}));
+                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), interpolate_specialization(m, true)}));
         for (GpuMode m : kModes)
             interpolate_unit_t.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), {static_cast<std::uint32_t>(m), 0}}));
+                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), interpolate_specialization(m, false)}));
         compose = std::make_unique<gpu::ComputePipeline>(
             ctx, code(quatvk_spv_compose, quatvk_spv_compose_words), gpu::PipelineDesc{3, sizeof(Push)});
         rotate = std::make_unique<gpu::ComputePipeline>(
@@ -346,8 +359,8 @@ struct Engine::Impl {
                 mapped[2].range(first * 4, count * 4), mapped[3].range(first * 16, count * 16)};
             gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
                                    [&](std::size_t base, std::size_t m) {
-                                       Push p;
-                                       p.flags = 1;  // t per element
+                                       Push p{};
+                                       p.flags = QUATVK_FLAG_T_PER_ELEMENT;
                                        p.base = static_cast<std::uint32_t>(base);
                                        p.count = static_cast<std::uint32_t>(m);
                                        dispatch(cmd, pipeline, ranges, p, gpu::group_count(m, kLocalSize));
@@ -511,7 +524,7 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     Impl::Job j;
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     j.streams = {input_copy(a), input_copy(b), input_copy(t), output_copy(out)};
-    j.push.flags = 1;  // t per element
+    j.push.flags = QUATVK_FLAG_T_PER_ELEMENT;
     j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
     j.unit_interval = [t](std::size_t first, std::size_t count) {
         bool inside = true;  // NaN is not inside
@@ -530,7 +543,7 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     Impl::Job j;
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     j.streams = {input_copy(a), input_copy(b), unused(), output_copy(out)};
-    j.push.param[0] = t;
+    j.push.param.x = t;
     j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
     j.unit_interval = [t](std::size_t, std::size_t) { return t >= 0.0f && t <= 1.0f; };
     j.n = n;
@@ -561,11 +574,8 @@ void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b,
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     j.streams = {unused(), input_copy(b), output_copy(out)};
-    j.push.flags = 1;  // constant on the left
-    j.push.param[0] = left.x;
-    j.push.param[1] = left.y;
-    j.push.param[2] = left.z;
-    j.push.param[3] = left.w;
+    j.push.flags = QUATVK_FLAG_CONSTANT_LEFT;
+    j.push.param = glm::vec4(left.x, left.y, left.z, left.w);
     j.n = n;
     impl_->start(std::move(j));
 }
@@ -576,11 +586,8 @@ void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     j.streams = {input_copy(a), unused(), output_copy(out)};
-    j.push.flags = 2;  // constant on the right
-    j.push.param[0] = right.x;
-    j.push.param[1] = right.y;
-    j.push.param[2] = right.z;
-    j.push.param[3] = right.w;
+    j.push.flags = QUATVK_FLAG_CONSTANT_RIGHT;
+    j.push.param = glm::vec4(right.x, right.y, right.z, right.w);
     j.n = n;
     impl_->start(std::move(j));
 }
@@ -604,7 +611,7 @@ void Engine::submit_to_matrix(std::span<const glm::quat> q, std::span<const glm:
     Impl::Job j;
     j.pipeline = impl_->to_matrix.get();
     j.streams = {input_copy(q), translation.empty() ? unused() : input_vec3(translation), output_copy(out)};
-    j.push.flags = translation.empty() ? 0 : 1;
+    j.push.flags = translation.empty() ? 0u : QUATVK_FLAG_TRANSLATION;
     j.n = n;
     impl_->start(std::move(j));
 }

@@ -1,0 +1,110 @@
+// What the C++ side (src/gpu, src/anim) and the shaders must agree on, written once: local sizes,
+// binding numbers, specialization-constant ids, push-constant layouts and flag bits. Included by
+// GLSL (glslang, #include "shared.h") and by C++ (g++, #include "shared.h" with shaders/ on the
+// private include path). Only #defines and, for C++, the push structs with their size checks.
+#ifndef QUATVK_SHARED_H
+#define QUATVK_SHARED_H
+
+// The spec's guaranteed minimum of maxComputeWorkGroupCount[0..2]: dispatch grids stay within it.
+#define QUATVK_MAX_GROUPS 65535u
+
+// ---- Batch engine (batch.glsl, src/gpu/engine.cpp) -----------------------------------------------
+#define QUATVK_BATCH_LOCAL_SIZE 64u
+// Push constants of every batch shader: the dispatch's first element in the bound buffers, its
+// element count, operation-specific flags, and an operation-specific constant (t in .x, or a
+// constant quaternion).
+#define QUATVK_BATCH_PUSH_FIELDS \
+    uint base;                   \
+    uint count;                  \
+    uint flags;                  \
+    uint unused;                 \
+    vec4 param;
+#define QUATVK_FLAG_T_PER_ELEMENT 1u   // interpolate: t from binding 2, else param.x
+#define QUATVK_FLAG_CONSTANT_LEFT 1u   // compose: param ⊗ b[i]
+#define QUATVK_FLAG_CONSTANT_RIGHT 2u  // compose: a[i] ⊗ param
+#define QUATVK_FLAG_TRANSLATION 1u     // to-matrix: translations from binding 1
+// interpolate.glsl specialization constants, and the modes (the order of quatvk::GpuMode).
+#define QUATVK_SPEC_MODE 0
+#define QUATVK_SPEC_EXTRAPOLATE 1
+#define QUATVK_MODE_LERP 0u
+#define QUATVK_MODE_NLERP 1u
+#define QUATVK_MODE_SLERP 2u
+#define QUATVK_MODE_SLERP_FAST 3u
+#define QUATVK_MODE_SLERP_TRIG 4u
+#define QUATVK_MODE_MATRIX_POWER 5u
+// normalize.comp status words (the values of quatvk::NormalizeStatus).
+#define QUATVK_STATUS_OK 0u
+#define QUATVK_STATUS_ZERO 1u
+#define QUATVK_STATUS_NOT_FINITE 2u
+
+// ---- Animation (anim_sample.glsl, src/anim/gpu_sampler.cpp) --------------------------------------
+#define QUATVK_ANIM_LOCAL_SIZE 8u
+#define QUATVK_ANIM_BINDING_SKELETONS 0
+#define QUATVK_ANIM_BINDING_JOINTS 1
+#define QUATVK_ANIM_BINDING_BINDS 2
+#define QUATVK_ANIM_BINDING_LEVELS 3
+#define QUATVK_ANIM_BINDING_CLIPS 4
+#define QUATVK_ANIM_BINDING_TRACKS 5
+#define QUATVK_ANIM_BINDING_TIMES 6
+#define QUATVK_ANIM_BINDING_VALUES 7
+#define QUATVK_ANIM_BINDING_INSTANCES 8
+#define QUATVK_ANIM_BINDING_LOCAL 9
+#define QUATVK_ANIM_BINDING_MODEL 10
+#define QUATVK_ANIM_BINDING_SKIN 11
+#define QUATVK_ANIM_BINDING_GRID_JOINTS 12
+#define QUATVK_ANIM_BINDINGS 13u
+// Push constants of the anim_pose_* shaders.
+#define QUATVK_ANIM_PUSH_FIELDS \
+    uint instance_count;        \
+    uint groups_x;              \
+    uint level;                 \
+    uint flags;
+#define QUATVK_ANIM_FLAG_WRITE_LOCAL 1u
+// Track descriptors: key count | flags << 24; flags = interpolation (0 step, 1 linear, 2 cubic,
+// the order of anim::Interpolation) | uniform key times.
+#define QUATVK_TRACK_FLAGS_SHIFT 24u
+#define QUATVK_TRACK_KEY_MASK 0xffffffu
+#define QUATVK_TRACK_INTERPOLATION_MASK 3u
+#define QUATVK_TRACK_UNIFORM 4u
+#define QUATVK_INTERPOLATION_STEP 0u
+#define QUATVK_INTERPOLATION_LINEAR 1u
+#define QUATVK_INTERPOLATION_CUBIC 2u
+#define QUATVK_NO_BIND 0xffffffffu  // a skeleton without inverse bind matrices
+// Specialization constants of anim_pose_serial.comp ...
+#define QUATVK_SERIAL_SPEC_WRITE_LOCAL 0
+#define QUATVK_SERIAL_SPEC_HAS_BIND 1
+#define QUATVK_SERIAL_SPEC_HAS_STEP 2
+#define QUATVK_SERIAL_SPEC_HAS_CUBIC 3
+#define QUATVK_SERIAL_SPEC_HAS_SEARCH 4
+#define QUATVK_SERIAL_SPEC_HAS_SCALE 5
+#define QUATVK_SERIAL_SPEC_SLERP_TERMS 6
+#define QUATVK_SERIAL_SPECS 7
+// ... and of anim_pose_grid*.comp.
+#define QUATVK_GRID_SPEC_WRITE_LOCAL 0
+#define QUATVK_GRID_SPEC_HAS_BIND 1
+#define QUATVK_GRID_SPEC_HAS_SCALE 2
+#define QUATVK_GRID_SPEC_SLERP_TERMS 3
+#define QUATVK_GRID_SPECS 4
+
+#ifdef __cplusplus
+#include <glm/vec4.hpp>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace quatvk::shader {
+using uint = std::uint32_t;
+using vec4 = glm::vec4;
+// The push blocks as the shaders declare them (std430: a vec4 at a 16-byte offset).
+struct BatchPush {
+    QUATVK_BATCH_PUSH_FIELDS
+};
+static_assert(sizeof(BatchPush) == 32 && offsetof(BatchPush, flags) == 8 && offsetof(BatchPush, param) == 16);
+struct AnimPush {
+    QUATVK_ANIM_PUSH_FIELDS
+};
+static_assert(sizeof(AnimPush) == 16 && offsetof(AnimPush, flags) == 12);
+}  // namespace quatvk::shader
+#endif
+
+#endif  // QUATVK_SHARED_H
