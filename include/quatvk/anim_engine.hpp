@@ -22,6 +22,7 @@
 // VkBuffer ranges, and recording into the caller's command buffer: quatvk/vulkan.hpp.
 #pragma once
 
+#include <quatvk/anim_build.hpp>
 #include <quatvk/animation.hpp>
 #include <quatvk/device.hpp>
 
@@ -102,7 +103,10 @@ public:
     // Validates (Skeleton::validate; clips re-checked as Clip::build does, against the largest
     // skeleton) and uploads everything sampling reads; replaces what was uploaded before. Throws
     // InvalidInput naming the skeleton/clip.
-    void upload(const AnimationSet& set);
+    void upload(const AnimationSet& set);  // = upload(build(set))
+    // Copies a built set (anim_build.hpp: built once, or loaded from a .qvk file) as it is.
+    // Throws InvalidInput when an array is larger than one binding of this device may cover.
+    void upload(const GpuAnimationSet& set);
 
     // Samples every instance; an empty batch gives an empty pose. Throws InvalidInput for a
     // skeleton or clip index out of range, a NaN time (infinite with loop), a clip that animates

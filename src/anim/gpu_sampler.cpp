@@ -1,5 +1,6 @@
 // AnimationEngine: resident skeleton/clip buffers, per-call instances, one submission.
 // Buffer layouts are documented in shaders/anim_sample.glsl.
+#include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
 
 #include "gpu/compute.hpp"
@@ -43,70 +44,20 @@ HierarchyScheme parse_hierarchy_scheme(std::string_view name) {
 
 namespace {
 
-constexpr std::uint32_t kNoBind = QUATVK_NO_BIND;
 constexpr std::uint32_t kWriteLocal = QUATVK_ANIM_FLAG_WRITE_LOCAL;
-constexpr std::uint32_t kUniform = QUATVK_TRACK_UNIFORM;
 constexpr std::uint32_t kLocalSize = QUATVK_ANIM_LOCAL_SIZE;
 }  // namespace
 constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
 namespace {
 constexpr std::uint32_t kBuffers = QUATVK_ANIM_BINDINGS;
-constexpr std::size_t kGridRecordBytes = std::size_t(32) << 20;  // grid joint records, all clips
 
 using Push = shader::AnimPush;
 static_assert(static_cast<std::uint32_t>(Interpolation::step) == QUATVK_INTERPOLATION_STEP &&
               static_cast<std::uint32_t>(Interpolation::linear) == QUATVK_INTERPOLATION_LINEAR &&
               static_cast<std::uint32_t>(Interpolation::cubic_spline) == QUATVK_INTERPOLATION_CUBIC);
 
-struct JointGpu {
-    glm::vec4 rotation, translation, scale;
-    glm::ivec4 info;
-};
-
-// Per skeleton, on the host: what sample() checks and how outputs are laid out.
-struct SkeletonInfo {
-    std::uint32_t joints = 0;
-    bool has_bind = false;
-};
-struct ClipInfo {
-    float start = 0, end = 0;
-    std::uint32_t min_joints = 0;  // largest animated joint + 1
-    bool grid = false;             // every track LINEAR on one shared key-time array
-};
-
-// A clip whose tracks are all LINEAR with identical key times takes anim_pose_grid.
-bool is_grid_clip(const Clip& c) {
-    if (c.tracks.empty()) return false;
-    for (const Track& t : c.tracks)
-        if (t.interpolation != Interpolation::linear || t.times != c.tracks.front().times) return false;
-    return true;
-}
-
-// Terms of the slerp series (anim_sin_ratios in shaders/anim_sample.glsl) for LINEAR rotation keys
-// whose half-angle cosine x (after the shader's half-angle reduction) is at least x_min: the fewest
-// of the 8 whose truncation error, evaluated here in double against sin(tθ)/sin θ, stays below
-// 2e-9 for every weight t (the error grows as x falls); 8 when none does (8 terms: < 1e-8 on the
-// whole range). Keys 30 per second apart (the default crowd) need 2 terms: results within float
-// rounding of the 8-term series at a quarter of its multiplies (measured −6 % call time).
-std::uint32_t slerp_terms_for(double x_min) {
-    x_min = std::clamp(x_min - 1e-6, 0.0, 1.0);  // margin for the float dot product on the device
-    if (x_min >= 1.0) return 1;
-    const double theta = std::acos(x_min);
-    for (std::uint32_t n = 1; n < 8; ++n) {
-        double worst = 0;
-        for (int k = 0; k <= 64; ++k) {
-            const double t = k / 64.0;
-            double acc = 1;
-            for (int i = static_cast<int>(n) - 1; i >= 0; --i) {
-                const double u = 1.0 / ((i + 1.0) * (2.0 * i + 3.0)), v = (i + 1.0) / (2.0 * i + 3.0);
-                acc = 1 + (u * t * t - v) * (x_min - 1) * acc;
-            }
-            worst = std::max(worst, std::abs(t * acc - std::sin(t * theta) / std::sin(theta)));
-        }
-        if (worst <= 2e-9) return n;
-    }
-    return 8;
-}
+using SkeletonInfo = GpuAnimationSet::SkeletonSummary;
+using ClipInfo = GpuAnimationSet::ClipSummary;
 
 // What a set needs of anim_pose_serial.comp: code it does not need is compiled out.
 struct SerialVariant {
@@ -197,7 +148,7 @@ struct AnimationEngine::Impl {
         return options.scheme == HierarchyScheme::automatic ? HierarchyScheme::serial : options.scheme;
     }
 
-    void upload(const AnimationSet& set);
+    void upload(const GpuAnimationSet& set);
     void sample(std::span<const Instance> in);
     // The parts of a frame: prepare() validates and writes the instances and sizes the outputs
     // (false for an empty batch), record() records the instance upload and every dispatch.
@@ -209,185 +160,28 @@ struct AnimationEngine::Impl {
     }
 };
 
-void AnimationEngine::Impl::upload(const AnimationSet& set) {
+void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     if (cmd.pending()) cmd.wait();
-    std::vector<glm::uvec4> sk;
-    std::vector<JointGpu> jt;
-    std::vector<std::uint32_t> joint_local;  // per entry of jt: its index in its skeleton
-    std::vector<glm::vec4> bd;
-    std::vector<std::uint32_t> lv;
-    std::vector<SkeletonInfo> sinfo;
-    std::vector<std::uint32_t> width;
-    std::size_t max_joints = 0;
-    bool bind_seen = false;
-    for (std::size_t s = 0; s < set.skeletons.size(); ++s) {
-        const Skeleton& skel = set.skeletons[s];
-        try {
-            skel.validate();
-        } catch (const InvalidInput& e) {
-            throw InvalidInput("skeleton " + std::to_string(s) + ": " + e.what());
-        }
-        const std::size_t n = skel.joint_count();
-        if (n >= (1u << 24)) throw InvalidInput("skeleton " + std::to_string(s) + ": over 2^24 joints");
-        max_joints = std::max(max_joints, n);
-        std::vector<std::uint32_t> depth(n);
-        std::uint32_t d_max = 0;
-        for (std::size_t j = 0; j < n; ++j) {
-            depth[j] = skel.parents[j] < 0 ? 0 : depth[static_cast<std::size_t>(skel.parents[j])] + 1;
-            d_max = std::max(d_max, depth[j] + 1);
-        }
-        const std::uint32_t joint0 = static_cast<std::uint32_t>(jt.size());
-        const std::uint32_t bind0 = skel.inverse_bind.empty() ? kNoBind : static_cast<std::uint32_t>(bd.size() / 3);
-        const std::uint32_t level0 = static_cast<std::uint32_t>(lv.size());
-        // Level starts (counting sort by depth), then the joints level by level.
-        std::vector<std::uint32_t> start(d_max + 1, 0);
-        for (std::size_t j = 0; j < n; ++j) ++start[depth[j] + 1];
-        for (std::uint32_t d = 0; d < d_max; ++d) start[d + 1] += start[d];
-        lv.insert(lv.end(), start.begin(), start.end());
-        if (width.size() < d_max) width.resize(d_max, 0);
-        for (std::uint32_t d = 0; d < d_max; ++d) width[d] = std::max(width[d], start[d + 1] - start[d]);
-        std::vector<std::uint32_t> order(n), fill(start.begin(), start.end() - 1);
-        for (std::size_t j = 0; j < n; ++j) order[fill[depth[j]]++] = static_cast<std::uint32_t>(j);
-        lv.insert(lv.end(), order.begin(), order.end());
-        for (std::size_t j = 0; j < n; ++j) {
-            const Transform& t = skel.rest_pose[j];
-            glm::vec4 q(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w);
-            q /= std::sqrt(glm::dot(q, q));
-            // translation.w = the parent (exact in a float below 2^24): one load gives both.
-            joint_local.push_back(static_cast<std::uint32_t>(j));
-            jt.push_back({q, glm::vec4(t.translation, static_cast<float>(skel.parents[j])), glm::vec4(t.scale, 0),
-                          glm::ivec4(skel.parents[j], static_cast<int>(depth[j]), 0, 0)});
-            if (bind0 != kNoBind) {
-                const Mat3x4 m = to_mat3x4(skel.inverse_bind[j]);
-                bd.insert(bd.end(), {m.rows[0], m.rows[1], m.rows[2]});
-            }
-        }
-        sk.push_back({joint0, static_cast<std::uint32_t>(n), level0, d_max});
-        sk.push_back({bind0, 0, 0, 0});
-        sinfo.push_back({static_cast<std::uint32_t>(n), bind0 != kNoBind});
-        bind_seen = bind_seen || bind0 != kNoBind;
-    }
+    const std::size_t limit = ctx.limits().maxStorageBufferRange;
+    if (set.times.size() > (1u << 31) || set.values.size() * sizeof(glm::vec4) > limit ||
+        set.joints.size() * sizeof(GpuJoint) > limit || set.tracks.size() * sizeof(glm::uvec4) > limit ||
+        set.grid_joints.size() * sizeof(glm::uvec4) > limit)
+        throw InvalidInput("animation set too large for one GPU buffer (maxStorageBufferRange " +
+                           std::to_string(limit) + " bytes)");
+    write(skeletons, set.skeletons);
+    write(joints, set.joints);
+    write(binds, set.binds);
+    write(level_lists, set.levels);
+    write(clips, set.clips);
+    write(tracks, set.tracks);
+    write(times, set.times);
+    write(values, set.values);
+    write(grid_joints, set.grid_joints);
 
-    std::vector<glm::uvec4> cl, tr;
-    std::vector<float> tm;
-    std::vector<glm::vec4> vl;
-    // Grid clips: per clip, one record per joint of every skeleton (jt's order): rest translation
-    // bits and (parent + 1) | animated paths << 24, so the grid shader reads one record per joint.
-    std::vector<glm::uvec4> gj;
-    std::vector<ClipInfo> cinfo;
-    bool any_step = false, any_cubic = false, any_search = false, any_scale = false;
-    double slerp_x_min = 1;  // smallest half-angle cosine between adjacent LINEAR rotation keys
-    for (std::size_t c = 0; c < set.clips.size(); ++c) {
-        const Clip& clip = set.clips[c];
-        // Re-check what sampling relies on (a Clip may have been edited after build).
-        const Clip checked = Clip::build(clip.name, clip.tracks, std::max<std::size_t>(max_joints, 1));
-        std::uint32_t table = 0;
-        for (const Track& t : checked.tracks) table = std::max(table, static_cast<std::uint32_t>(t.joint) + 1);
-        const std::uint32_t first_track = static_cast<std::uint32_t>(tr.size());
-        tr.resize(tr.size() + 3u * table, glm::uvec4(0));
-        for (const Track& t : checked.tracks) {
-            const std::size_t keys = t.times.size();
-            const bool cubic = t.interpolation == Interpolation::cubic_spline;
-            const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
-            const std::size_t elems = keys * (cubic ? 3 : 1);
-            if (keys >= (1u << 24)) throw InvalidInput("clip '" + clip.name + "': a track has over 2^24 keys");
-            std::uint32_t flags = static_cast<std::uint32_t>(t.interpolation);
-            any_step = any_step || t.interpolation == Interpolation::step;
-            any_cubic = any_cubic || cubic;
-            any_scale = any_scale || t.path == TrackPath::scale;
-            if (t.path == TrackPath::rotation && t.interpolation == Interpolation::linear)
-                for (std::size_t k = 0; k + 1 < keys; ++k) {
-                    double d = 0;
-                    for (std::size_t e = 0; e < 4; ++e) d += double(t.values[4 * k + e]) * double(t.values[4 * k + 4 + e]);
-                    slerp_x_min = std::min(slerp_x_min, std::sqrt(0.5 + 0.5 * std::min(std::abs(d), 1.0)));
-                }
-            float inv_dt = 0;
-            if (keys >= 2) {
-                const double t0 = t.times.front(), t1 = t.times.back();
-                const double dt = (t1 - t0) / static_cast<double>(keys - 1);
-                bool uniform = dt > 0;
-                for (std::size_t k = 0; k < keys && uniform; ++k)
-                    uniform = std::abs(t.times[k] - (t0 + dt * static_cast<double>(k))) <= 1e-3 * dt;
-                if (uniform) {
-                    flags |= kUniform;
-                    inv_dt = static_cast<float>(1.0 / dt);
-                } else {
-                    any_search = true;
-                }
-            }
-            std::uint32_t inv_bits;
-            std::memcpy(&inv_bits, &inv_dt, 4);
-            tr[first_track + 3u * static_cast<std::uint32_t>(t.joint) + static_cast<std::uint32_t>(t.path)] =
-                glm::uvec4(static_cast<std::uint32_t>(tm.size()), static_cast<std::uint32_t>(vl.size()),
-                           static_cast<std::uint32_t>(keys) | (flags << QUATVK_TRACK_FLAGS_SHIFT), inv_bits);
-            tm.insert(tm.end(), t.times.begin(), t.times.end());
-            for (std::size_t e = 0; e < elems; ++e) {
-                const float* p = t.values.data() + e * comps;
-                vl.emplace_back(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
-            }
-        }
-        // The grid path while its joint records stay small (else the general path, same results).
-        const bool grid_clip = is_grid_clip(checked) && (gj.size() + jt.size()) * sizeof(glm::uvec4) <= kGridRecordBytes;
-        glm::uvec4 grid_record(0);
-        std::uint32_t present = 0;
-        if (grid_clip) {
-            // Dense values, key by key, one block of `table` joints per animated path.
-            for (const Track& t : checked.tracks) present |= 1u << static_cast<std::uint32_t>(t.path);
-            const std::uint32_t blocks = static_cast<std::uint32_t>(std::popcount(present));
-            const std::size_t keys = checked.tracks.front().times.size();
-            const std::uint32_t gj0 = static_cast<std::uint32_t>(gj.size());
-            std::vector<std::uint32_t> paths(table, 0);
-            const std::size_t v0 = vl.size();
-            vl.resize(v0 + keys * blocks * table, glm::vec4(0));
-            for (const Track& t : checked.tracks) {
-                const std::uint32_t path = static_cast<std::uint32_t>(t.path);
-                const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(present & ((1u << path) - 1u)));
-                paths[static_cast<std::size_t>(t.joint)] |= 1u << path;
-                const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
-                for (std::size_t k = 0; k < keys; ++k) {
-                    const float* p = t.values.data() + k * comps;
-                    vl[v0 + (k * blocks + block) * table + static_cast<std::size_t>(t.joint)] =
-                        glm::vec4(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
-                }
-            }
-            for (std::size_t J = 0; J < jt.size(); ++J) {
-                const std::uint32_t j = joint_local[J];
-                const std::uint32_t g = j < table ? paths[j] : 0u;
-                gj.push_back(glm::uvec4(std::bit_cast<std::uint32_t>(jt[J].translation.x),
-                                        std::bit_cast<std::uint32_t>(jt[J].translation.y),
-                                        std::bit_cast<std::uint32_t>(jt[J].translation.z),
-                                        static_cast<std::uint32_t>(jt[J].info.x + 1) | (g << 24)));
-            }
-            // The shared key times: the first track's copy.
-            grid_record = glm::uvec4(tr[first_track + 3u * static_cast<std::uint32_t>(checked.tracks.front().joint) +
-                                        static_cast<std::uint32_t>(checked.tracks.front().path)].x,
-                                     static_cast<std::uint32_t>(keys), static_cast<std::uint32_t>(v0), gj0);
-        }
-        cl.push_back({first_track, table, present, 0});
-        cl.push_back(grid_record);
-        cinfo.push_back({checked.start_time, checked.end_time, table, grid_clip});
-    }
-    if (tm.size() > (1u << 31) || vl.size() * 16 > ctx.limits().maxStorageBufferRange)
-        throw InvalidInput("animation set too large for one GPU buffer");
-
-    write(skeletons, sk);
-    write(joints, jt);
-    write(binds, bd);
-    write(level_lists, lv);
-    write(clips, cl);
-    write(tracks, tr);
-    write(times, tm);
-    write(values, vl);
-    write(grid_joints, gj);
-
-    bool scale_used = false;  // can the grid shader take scale = (1, 1, 1) everywhere?
-    for (const Clip& c : set.clips)
-        for (const Track& t : c.tracks) scale_used = scale_used || t.path == TrackPath::scale;
-    for (const Skeleton& skel : set.skeletons)
-        for (const Transform& t : skel.rest_pose) scale_used = scale_used || t.scale != glm::vec3(1.0f);
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
-    const std::uint32_t terms = slerp_terms_for(slerp_x_min);
-    const GridVariant gv{options.write_local, bind_seen, scale_used, ctx.shader_int64() && options.int64_access, terms};
+    const PipelineFeatures& f = set.features;
+    const GridVariant gv{options.write_local, f.has_bind, f.scale_used, ctx.shader_int64() && options.int64_access,
+                         f.slerp_terms};
     auto& variant = grid_variants[gv];
     if (!variant)
         variant = std::make_unique<gpu::ComputePipeline>(
@@ -396,7 +190,8 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
                      : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
             gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization()});
     grid = variant.get();
-    const SerialVariant sv{options.write_local, bind_seen, any_step, any_cubic, any_search, any_scale, terms};
+    const SerialVariant sv{options.write_local, f.has_bind, f.has_step, f.has_cubic, f.has_search, f.has_scale,
+                           f.slerp_terms};
     auto& serial_variant = serial_variants[sv];
     if (!serial_variant)
         serial_variant = std::make_unique<gpu::ComputePipeline>(
@@ -407,10 +202,10 @@ void AnimationEngine::Impl::upload(const AnimationSet& set) {
     for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints})
         cmd.upload(*b);
     cmd.run();
-    skeleton_info = std::move(sinfo);
-    clip_info = std::move(cinfo);
-    level_width = std::move(width);
-    any_bind = bind_seen;
+    skeleton_info = set.skeleton_summaries;
+    clip_info = set.clip_summaries;
+    level_width = set.level_width;
+    any_bind = f.has_bind;
     uploaded = true;
 }
 
@@ -598,7 +393,8 @@ AnimationEngine::AnimationEngine(const Device& device, const AnimationEngineOpti
     : impl_(std::make_unique<Impl>(device, options)) {}
 AnimationEngine::~AnimationEngine() = default;
 
-void AnimationEngine::upload(const AnimationSet& set) { impl_->upload(set); }
+void AnimationEngine::upload(const AnimationSet& set) { impl_->upload(build(set)); }
+void AnimationEngine::upload(const GpuAnimationSet& set) { impl_->upload(set); }
 
 const PoseView& AnimationEngine::sample(std::span<const Instance> instances) {
     impl_->sample(instances);

@@ -1,0 +1,92 @@
+// quatvk::anim::build: an AnimationSet (editable authoring data) turned once into the immutable,
+// GPU-ready GpuAnimationSet that AnimationEngine::upload copies as it is, as ozz-animation's
+// offline builder turns a RawAnimation into a runtime Animation. Pure CPU: no device needed.
+//
+//   GpuAnimationSet built = anim::build(set);     // validation, level order, packing, grid layout,
+//                                                 // slerp series length, pipeline features
+//   anim::save(built, "crowd.qvk");               // at asset time (quatvk build FILE.gltf -o …)
+//   GpuAnimationSet loaded = anim::load("crowd.qvk");   // at run time: no validation or packing
+//   engine.upload(loaded);
+//
+// The arrays are the bytes the shaders read (layouts: shaders/anim_sample.glsl, shaders/shared.h);
+// the per-skeleton and per-clip summaries are what sample() checks instances against.
+#pragma once
+
+#include <quatvk/animation.hpp>
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace quatvk::anim {
+
+// One joint as the shaders read it: rest rotation (normalized), rest translation (.w = the parent
+// index as a float), rest scale, (parent or −1, depth level, 0, 0).
+struct GpuJoint {
+    glm::vec4 rotation;
+    glm::vec4 translation;
+    glm::vec4 scale;
+    glm::ivec4 info;
+};
+
+// What the set's data needs of the shaders: code a set does not need is compiled out.
+struct PipelineFeatures {
+    bool has_bind = false;     // some skeleton has inverse bind matrices
+    bool has_step = false;     // some track is STEP
+    bool has_cubic = false;    // some track is CUBICSPLINE
+    bool has_search = false;   // some track has key times at no constant rate
+    bool has_scale = false;    // some track animates scale
+    bool scale_used = false;   // some track animates scale, or some rest scale is not (1, 1, 1)
+    std::uint32_t slerp_terms = 8;  // terms of the slerp series the LINEAR rotation keys need (1–8)
+    auto operator<=>(const PipelineFeatures&) const = default;
+};
+
+struct GpuAnimationSet {
+    // Resident buffers, in binding order (shared.h QUATVK_ANIM_BINDING_*).
+    std::vector<glm::uvec4> skeletons;    // two per skeleton
+    std::vector<GpuJoint> joints;         // every skeleton's joints, skeleton after skeleton
+    std::vector<glm::vec4> binds;         // inverse bind matrices, three rows per joint
+    std::vector<std::uint32_t> levels;    // per skeleton: level starts, then joints by level
+    std::vector<glm::uvec4> clips;        // two per clip
+    std::vector<glm::uvec4> tracks;       // three descriptors per animated joint of each clip
+    std::vector<float> times;             // key times
+    std::vector<glm::vec4> values;        // key values (and dense grid blocks)
+    std::vector<glm::uvec4> grid_joints;  // grid clips: one record per joint of every skeleton
+
+    struct SkeletonSummary {
+        std::uint32_t joints = 0;
+        bool has_bind = false;
+        auto operator<=>(const SkeletonSummary&) const = default;
+    };
+    struct ClipSummary {
+        float start = 0, end = 0;      // the clip's time range (clip_time clamps/wraps into it)
+        std::uint32_t min_joints = 0;  // largest animated joint + 1: smaller skeletons are refused
+        bool grid = false;             // every track LINEAR on one key-time array: the grid shader
+        auto operator<=>(const ClipSummary&) const = default;
+    };
+    std::vector<SkeletonSummary> skeleton_summaries;
+    std::vector<ClipSummary> clip_summaries;
+    std::vector<std::uint32_t> level_width;  // per depth level: the widest over the skeletons
+    PipelineFeatures features;
+
+    bool operator==(const GpuAnimationSet&) const;
+};
+
+// Validates every skeleton (Skeleton::validate) and every clip (as Clip::build, against the
+// largest skeleton) and packs them. Throws InvalidInput naming the skeleton, clip, track or key.
+GpuAnimationSet build(const AnimationSet& set);
+
+// The built set as one binary file: a header (magic "QVKANIM", format version, payload size,
+// FNV-1a 64-bit checksum of the payload), then every array with its length. Written and read in
+// little-endian byte order. save throws Error when the file cannot be written; load throws
+// InvalidInput "<file>: …" for a missing file, another format or version, a truncated or corrupt
+// file, or arrays that do not fit together.
+inline constexpr std::uint32_t gpu_animation_format_version = 1;
+void save(const GpuAnimationSet& set, const std::filesystem::path& file);
+GpuAnimationSet load(const std::filesystem::path& file);
+// True when the file starts with the magic of save() (how the CLI tells .qvk from glTF).
+bool is_gpu_animation_file(const std::filesystem::path& file);
+
+}  // namespace quatvk::anim
