@@ -51,17 +51,11 @@ enum class HierarchyScheme {
 std::string_view hierarchy_scheme_name(HierarchyScheme s);  // "auto", "serial", "levels", "dispatch-per-level"
 HierarchyScheme parse_hierarchy_scheme(std::string_view name);  // throws InvalidInput
 
-// A local transform as the GPU stores it: rotation (x,y,z,w), translation and scale (.w = 0).
-struct GpuTransform {
-    glm::vec4 rotation;
-    glm::vec4 translation;
-    glm::vec4 scale;
-};
 
 // The results of the last sample(), in the engine's (mapped) memory.
 struct PoseView {
     std::span<const std::uint32_t> first_joint;  // joints of instance i start here
-    std::span<const GpuTransform> local;         // empty unless AnimationEngineOptions::write_local
+    std::span<const Transform> local;         // empty unless AnimationEngineOptions::write_local
     std::span<const Mat3x4> model;
     // model · inverse bind, written only for instances whose skeleton has inverse bind matrices
     // (for the others it is model: read model, or use to_pose_batch).

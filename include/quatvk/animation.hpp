@@ -15,6 +15,7 @@
 
 #include <quatvk/rotation.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -31,16 +32,19 @@ enum class WrapMode { clamp, loop };
 std::string_view interpolation_name(Interpolation i);  // "STEP", "LINEAR", "CUBICSPLINE"
 std::string_view path_name(TrackPath p);               // "rotation", "translation", "scale"
 
+// A local transform: T · R · S. Its memory is the GPU's layout of a local transform (three vec4:
+// rotation x,y,z,w; translation, 0; scale, 0), so the GPU sampler's local outputs are Transforms.
 struct Transform {
-    glm::vec3 translation{0.0f};
     glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // glm's constructor order is (w, x, y, z)
+    glm::vec3 translation{0.0f};
+    float translation_w = 0;  // padding (the GPU writes 0)
     glm::vec3 scale{1.0f};
+    float scale_w = 0;  // padding (the GPU writes 0)
 };
+static_assert(sizeof(Transform) == 48 && offsetof(Transform, translation) == 16 && offsetof(Transform, scale) == 32);
 
-// A 3×4 affine matrix [R·S | T], three rows of four: rows[r][c] = m_rc (the CSV's m00…m23).
-struct Mat3x4 {
-    glm::vec4 rows[3] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
-};
+// The 3×4 affine matrix [R·S | T] of rotation.hpp: rows[r][c] = m_rc (the CSV's m00…m23).
+using quatvk::Mat3x4;
 Mat3x4 to_mat3x4(const Transform& t);
 Mat3x4 to_mat3x4(const glm::mat4& m);  // drops the last row
 Mat3x4 multiply(const Mat3x4& a, const Mat3x4& b);  // a·b as 4×4 affine matrices

@@ -53,11 +53,11 @@ CompareReport compare_components(std::span<const glm::quat> gpu, std::span<const
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::vec3> ref);
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::dvec3> ref);
 
-struct RigidMatrix3x4d {
+struct Mat3x4d {
     glm::dvec4 rows[3];
 };
-CompareReport compare(std::span<const RigidMatrix3x4> gpu, std::span<const RigidMatrix3x4> ref);
-CompareReport compare(std::span<const RigidMatrix3x4> gpu, std::span<const RigidMatrix3x4d> ref);
+CompareReport compare(std::span<const Mat3x4> gpu, std::span<const Mat3x4> ref);
+CompareReport compare(std::span<const Mat3x4> gpu, std::span<const Mat3x4d> ref);
 
 // ---------------------------------------------------------------------------------------------
 // References: the engine's operations computed on the CPU from the same float inputs.
@@ -68,7 +68,7 @@ void cpu_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const
 void cpu_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out);
 void cpu_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
 void cpu_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                   std::span<RigidMatrix3x4> out);
+                   std::span<Mat3x4> out);
 void cpu_normalize(std::span<const glm::quat> q, std::span<glm::quat> out, std::span<NormalizeStatus> status);
 
 // In float64. For interpolation, `alternative` (may be empty) receives the other equally short
@@ -80,7 +80,7 @@ void reference_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span
 void reference_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::dquat> out);
 void reference_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::dvec3> out);
 void reference_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                         std::span<RigidMatrix3x4d> out);
+                         std::span<Mat3x4d> out);
 void reference_normalize(std::span<const glm::quat> q, std::span<glm::dquat> out,
                          std::span<NormalizeStatus> status);
 

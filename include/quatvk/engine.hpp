@@ -82,10 +82,7 @@ double gpu_tolerance(GpuOp op, GpuMode mode = GpuMode::slerp);
 // ---------------------------------------------------------------------------------------------
 // Batch results that are not quaternions
 // ---------------------------------------------------------------------------------------------
-// The rigid transform [R | T] as three rows (R row r, then T[r]), as skinning shaders read it.
-struct RigidMatrix3x4 {
-    glm::vec4 rows[3];
-};
+// to_matrix writes the rigid transform [R | T] as a Mat3x4 (rotation.hpp): row r = (R row r, T[r]).
 
 // Per-element result of normalize.
 enum class NormalizeStatus : std::uint8_t {
@@ -152,7 +149,7 @@ public:
     // out[i] = [R(q[i]) | T[i]] with q normalized first (as quatvk::matrix_from_quat); an empty
     // translation span means T = 0.
     void to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                   std::span<RigidMatrix3x4> out);
+                   std::span<Mat3x4> out);
     // out[i] = q[i]/|q[i]| and status[i] = ok, or identity and zero/not_finite.
     void normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
                    std::span<NormalizeStatus> status);
@@ -170,7 +167,7 @@ public:
     void submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out);
     void submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
     void submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                          std::span<RigidMatrix3x4> out);
+                          std::span<Mat3x4> out);
     void submit_normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
                           std::span<NormalizeStatus> status);
     // Zero-copy interpolation: the engine's own buffers for n pairs, mapped, which the caller

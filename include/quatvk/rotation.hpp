@@ -98,6 +98,13 @@ template <class T> Mat3<T> rotation_x(T angle);
 template <class T> Mat3<T> rotation_y(T angle);
 template <class T> Mat3<T> rotation_z(T angle);
 
+// A 3×4 affine matrix [R·S | T] as three rows of four (rows[r][c] = m_rc), the layout the shaders
+// write (batch to-matrix, model and skinning matrices): the one matrix type of the GPU results.
+struct Mat3x4 {
+    glm::vec4 rows[3] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+};
+static_assert(sizeof(Mat3x4) == 48);
+
 // [R T; 0 1] for rigid motion: P_w = R · P_obj + T.
 template <class T> struct RigidTransform {
     Mat3<T> rotation{T(1)};

@@ -91,7 +91,7 @@ std::uint32_t queue_family(const Device& device);
 void barrier_before_read(const Device& device, VkCommandBuffer cmd, VkPipelineStageFlags reader_stages);
 
 // ---- Animation: the pose of the last sample / record_sample / submit_sample ------------------
-// Each output holds three vec4 rows per joint ([R | T] as Mat3x4 / GpuTransform), joints of
+// Each output holds three vec4 rows per joint (Mat3x4 rows, or an anim::Transform), joints of
 // instance i from first_joint[i]; ranges cover exactly the joints of that batch. `local` is empty
 // (VK_NULL_HANDLE) unless write_local; `skinning` equals `model` where no skeleton has inverse
 // binds. The buffers stay valid until the next call that samples, or upload().

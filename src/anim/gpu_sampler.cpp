@@ -225,8 +225,8 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     cmd.run();
 
     view.first_joint = {first_joint.data(), n};
-    view.local = options.write_local ? std::span<const GpuTransform>(local.as<GpuTransform>(), total)
-                                     : std::span<const GpuTransform>();
+    view.local = options.write_local ? std::span<const Transform>(local.as<Transform>(), total)
+                                     : std::span<const Transform>();
     view.model = {model.as<Mat3x4>(), total};
     view.skinning = any_bind ? std::span<const Mat3x4>(skin.as<Mat3x4>(), total) : view.model;
     timing.instances = n;
@@ -407,12 +407,7 @@ void AnimationEngine::sample(std::span<const Instance> instances, PoseBatch& out
     out.first_joint.assign(impl_->view.first_joint.begin(), impl_->view.first_joint.end());
     const std::size_t total = impl_->view.model.size();
     out.model.assign(impl_->view.model.begin(), impl_->view.model.end());
-    out.local.resize(impl_->view.local.empty() ? 0 : total);
-    for (std::size_t j = 0; j < out.local.size(); ++j) {
-        const GpuTransform& g = impl_->view.local[j];
-        out.local[j] = {glm::vec3(g.translation), glm::quat(g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z),
-                        glm::vec3(g.scale)};
-    }
+    out.local.assign(impl_->view.local.begin(), impl_->view.local.end());
     out.skinning = out.model;
     for (std::size_t i = 0; i < instances.size(); ++i) {
         const SkeletonInfo& s = impl_->skeleton_info[instances[i].skeleton];
@@ -426,12 +421,7 @@ void AnimationEngine::to_pose_batch(const PoseView& view, const AnimationSet& se
     const std::size_t total = view.model.size();
     out.first_joint.assign(view.first_joint.begin(), view.first_joint.end());
     out.model.assign(view.model.begin(), view.model.end());
-    out.local.resize(view.local.empty() ? 0 : total);
-    for (std::size_t j = 0; j < out.local.size(); ++j) {
-        const GpuTransform& g = view.local[j];
-        out.local[j] = {glm::vec3(g.translation), glm::quat(g.rotation.w, g.rotation.x, g.rotation.y, g.rotation.z),
-                        glm::vec3(g.scale)};
-    }
+    out.local.assign(view.local.begin(), view.local.end());
     out.skinning = out.model;
     for (std::size_t i = 0; i < instances.size() && i < out.first_joint.size(); ++i) {
         const Skeleton& s = set.skeletons.at(instances[i].skeleton);

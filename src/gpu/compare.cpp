@@ -129,7 +129,7 @@ template <class V> CompareReport compare_points(std::span<const glm::vec3> gpu, 
     return acc.finish();
 }
 
-template <class M> CompareReport compare_matrices(std::span<const RigidMatrix3x4> gpu, std::span<const M> ref) {
+template <class M> CompareReport compare_matrices(std::span<const Mat3x4> gpu, std::span<const M> ref) {
     if (gpu.size() != ref.size()) throw InvalidInput("compare: sizes differ");
     Accumulator acc(gpu.size());
     for (std::size_t i = 0; i < gpu.size(); ++i) {
@@ -178,11 +178,11 @@ CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::vec3>
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::dvec3> ref) {
     return compare_points<glm::dvec3>(gpu, ref);
 }
-CompareReport compare(std::span<const RigidMatrix3x4> gpu, std::span<const RigidMatrix3x4> ref) {
-    return compare_matrices<RigidMatrix3x4>(gpu, ref);
+CompareReport compare(std::span<const Mat3x4> gpu, std::span<const Mat3x4> ref) {
+    return compare_matrices<Mat3x4>(gpu, ref);
 }
-CompareReport compare(std::span<const RigidMatrix3x4> gpu, std::span<const RigidMatrix3x4d> ref) {
-    return compare_matrices<RigidMatrix3x4d>(gpu, ref);
+CompareReport compare(std::span<const Mat3x4> gpu, std::span<const Mat3x4d> ref) {
+    return compare_matrices<Mat3x4d>(gpu, ref);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -206,9 +206,9 @@ template <class T> Quat<T> interpolate_one(GpuMode mode, const Quat<T>& a, const
     }
 }
 
-template <class T> RigidMatrix3x4d rigid(const Quat<T>& q, const Vec3<T>& tr) {
+template <class T> Mat3x4d rigid(const Quat<T>& q, const Vec3<T>& tr) {
     Mat3<T> m = matrix_from_quat(q);
-    RigidMatrix3x4d out;
+    Mat3x4d out;
     for (int r = 0; r < 3; ++r) out.rows[r] = glm::dvec4(m[0][r], m[1][r], m[2][r], tr[r]);
     return out;
 }
@@ -251,7 +251,7 @@ void cpu_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std:
 }
 
 void cpu_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                   std::span<RigidMatrix3x4> out) {
+                   std::span<Mat3x4> out) {
     require(out.size(), q.size());
     if (!translation.empty()) require(translation.size(), q.size());
     for (std::size_t i = 0; i < q.size(); ++i) {
@@ -324,7 +324,7 @@ void reference_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p
 }
 
 void reference_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                         std::span<RigidMatrix3x4d> out) {
+                         std::span<Mat3x4d> out) {
     require(out.size(), q.size());
     if (!translation.empty()) require(translation.size(), q.size());
     for (std::size_t i = 0; i < q.size(); ++i)

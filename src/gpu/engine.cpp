@@ -604,7 +604,7 @@ void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::ve
 }
 
 void Engine::submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                              std::span<RigidMatrix3x4> out) {
+                              std::span<Mat3x4> out) {
     const std::size_t n = q.size();
     if (!translation.empty()) expect_size(translation.size(), n, "translation");
     expect_size(out.size(), n, "out");
@@ -655,7 +655,7 @@ void Engine::rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, 
     wait();
 }
 void Engine::to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                       std::span<RigidMatrix3x4> out) {
+                       std::span<Mat3x4> out) {
     submit_to_matrix(q, translation, out);
     wait();
 }

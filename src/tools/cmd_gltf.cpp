@@ -1,15 +1,19 @@
-// glTF subcommands of the quatvk CLI:
+// glTF and built-set subcommands of the quatvk CLI:
 //   quatvk sample FILE [--animation N] --times T1,T2,... [--device gpu|cpu] [--model-space] --csv OUT
 //   quatvk info FILE
+//   quatvk build FILE.gltf -o FILE.qvk
+// FILE is a .gltf/.glb, or a .qvk built set (anim_build.hpp), told apart by the .qvk header.
 // Numbers are printed as the shortest text that reads back as the same float.
 #include "tools/commands.hpp"
 
+#include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/animation.hpp>
 #include <quatvk/gltf.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -79,10 +83,64 @@ anim::PoseBatch sample(const gltf::Asset& asset, int animation, const std::vecto
     return pose;
 }
 
+// A .qvk built set holds what the GPU reads, not the glTF nodes and channels: rows name joints.
+// animation,joint,time,x,y,z,w per animated rotation, or animation,joint,time,m00..m23 per joint.
+int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
+    if (o.device == "cpu")
+        throw UsageError(o.file + " is a built set (GPU data only): --device cpu needs the glTF file it was built from");
+    const anim::GpuAnimationSet set = anim::load(o.file);
+    if (set.clip_summaries.empty()) throw UsageError(o.file + ": the set has no clips");
+    if (set.skeleton_summaries.size() != 1)
+        throw UsageError(o.file + ": " + std::to_string(set.skeleton_summaries.size()) +
+                         " skeletons; quatvk sample reads sets of one skeleton");
+    if (o.animation < 0 || std::size_t(o.animation) >= set.clip_summaries.size())
+        throw UsageError("--animation " + std::to_string(o.animation) + ": " + o.file + " has " +
+                         std::to_string(set.clip_summaries.size()) + " clip(s), 0 to " +
+                         std::to_string(set.clip_summaries.size() - 1));
+    const auto& clip = set.clip_summaries[std::size_t(o.animation)];
+    anim::AnimationEngine gpu;
+    gpu.upload(set);
+    std::vector<anim::Instance> instances;
+    for (float t : times) instances.push_back({0, std::uint32_t(o.animation), t, anim::WrapMode::clamp});
+    const anim::PoseView& pose = gpu.sample(instances);
+    const std::uint32_t joints = set.skeleton_summaries[0].joints;
+    auto clamped = [&](float t) { return format_float(std::clamp(t, clip.start, clip.end)); };
+    std::ostringstream out;
+    if (o.model_space) {
+        out << "animation,joint,time";
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) out << ",m" << r << c;
+        out << '\n';
+        for (std::uint32_t j = 0; j < joints; ++j)
+            for (std::size_t i = 0; i < times.size(); ++i) {
+                const anim::Mat3x4& m = pose.model[pose.first_joint[i] + j];
+                out << o.animation << ',' << j << ',' << clamped(times[i]);
+                for (int r = 0; r < 3; ++r)
+                    for (int c = 0; c < 4; ++c) out << ',' << format_float(m.rows[r][c]);
+                out << '\n';
+            }
+    } else {
+        // Animated rotations: the clip's track table (first descriptor, joints in the table).
+        const glm::uvec4 table = set.clips[2 * std::size_t(o.animation)];
+        out << "animation,joint,time,x,y,z,w\n";
+        for (std::uint32_t j = 0; j < table.y; ++j) {
+            if ((set.tracks[table.x + 3 * j].z & 0xffffffu) == 0) continue;  // no rotation track
+            for (std::size_t i = 0; i < times.size(); ++i) {
+                const glm::vec4& q = pose.local[pose.first_joint[i] + j].rotation;
+                out << o.animation << ',' << j << ',' << clamped(times[i]) << ',' << format_float(q.x) << ','
+                    << format_float(q.y) << ',' << format_float(q.z) << ',' << format_float(q.w) << '\n';
+            }
+        }
+    }
+    write_output(o.csv, out.str());
+    return 0;
+}
+
 int run_sample(const SampleOptions& o) {
     if (o.device != "cpu" && o.device != "gpu")
         throw UsageError("--device: unknown device '" + o.device + "' (expected gpu or cpu)");
     std::vector<float> times = parse_times(o.times);
+    if (anim::is_gpu_animation_file(o.file)) return run_sample_built(o, times);
     gltf::Asset asset = gltf::load(o.file);
     if (asset.clips.empty()) throw UsageError(o.file + ": the file has no animations");
     if (o.animation < 0 || std::size_t(o.animation) >= asset.clips.size())
@@ -132,7 +190,33 @@ int run_sample(const SampleOptions& o) {
     return 0;
 }
 
+int run_info_built(const std::string& file) {
+    const anim::GpuAnimationSet set = anim::load(file);
+    std::ostringstream out;
+    out << file << ": built animation set (format " << anim::gpu_animation_format_version << ")\n";
+    out << "skeletons: " << set.skeleton_summaries.size() << "\n";
+    for (std::size_t s = 0; s < set.skeleton_summaries.size(); ++s)
+        out << "  " << s << ": " << set.skeleton_summaries[s].joints << " joints, depth " << set.skeletons[2 * s].w
+            << (set.skeleton_summaries[s].has_bind ? ", inverse bind matrices" : "") << "\n";
+    out << "clips: " << set.clip_summaries.size() << "\n";
+    for (std::size_t c = 0; c < set.clip_summaries.size(); ++c) {
+        const auto& summary = set.clip_summaries[c];
+        const glm::uvec4 table = set.clips[2 * c];
+        int paths[3] = {0, 0, 0};
+        for (std::uint32_t j = 0; j < table.y; ++j)
+            for (int p = 0; p < 3; ++p) paths[p] += (set.tracks[table.x + 3 * j + std::uint32_t(p)].z & 0xffffffu) != 0;
+        out << "  " << c << ": tracks (rotation " << paths[0] << ", translation " << paths[1] << ", scale "
+            << paths[2] << ")" << (summary.grid ? ", grid (one key-time array)" : "") << "; "
+            << format_float(summary.start) << "-" << format_float(summary.end) << " s (duration "
+            << format_float(summary.end - summary.start) << " s)\n";
+    }
+    out << "slerp series terms: " << set.features.slerp_terms << "\n";
+    std::cout << out.str() << std::flush;
+    return 0;
+}
+
 int run_info(const std::string& file) {
+    if (anim::is_gpu_animation_file(file)) return run_info_built(file);
     gltf::Asset asset = gltf::load(file);
     const anim::Skeleton& sk = asset.skeleton;
     std::size_t roots = std::count(sk.parents.begin(), sk.parents.end(), -1);
@@ -169,12 +253,27 @@ int run_info(const std::string& file) {
     return 0;
 }
 
+int run_build(const std::string& file, const std::string& output) {
+    const gltf::Asset asset = gltf::load(file);
+    if (asset.clips.empty()) throw UsageError(file + ": the file has no animations");
+    const anim::GpuAnimationSet set = anim::build(anim::AnimationSet{{asset.skeleton}, asset.clips});
+    try {
+        anim::save(set, output);
+    } catch (const Error& e) {
+        throw UsageError(std::string("-o ") + e.what());
+    }
+    std::cout << "wrote " << output << ": " << set.skeleton_summaries.size() << " skeleton, "
+              << set.joints.size() << " joints, " << set.clip_summaries.size() << " clip(s), "
+              << std::filesystem::file_size(output) << " bytes\n";
+    return 0;
+}
+
 }  // namespace
 
 void add_gltf_commands(CLI::App& app, Action& action) {
     auto so = std::make_shared<SampleOptions>();
     auto s = app.add_subcommand("sample", "Sample a glTF file's animation at given times and write CSV");
-    s->add_option("file", so->file, ".gltf or .glb file")->required();
+    s->add_option("file", so->file, ".gltf, .glb, or a .qvk built set")->required();
     s->add_option("--animation", so->animation, "animation index, 0-based (default 0)");
     s->add_option("--times", so->times, "comma-separated times in seconds, e.g. 0,0.5,1 (clamped to the clip)")
         ->required();
@@ -186,8 +285,15 @@ void add_gltf_commands(CLI::App& app, Action& action) {
 
     auto file = std::make_shared<std::string>();
     auto i = app.add_subcommand("info", "Print a glTF file's animations, channels, keys, joints and depth");
-    i->add_option("file", *file, ".gltf or .glb file")->required();
+    i->add_option("file", *file, ".gltf, .glb, or a .qvk built set")->required();
     i->callback([&action, file] { action = [file] { return run_info(*file); }; });
+
+    auto bo = std::make_shared<std::pair<std::string, std::string>>();
+    auto b = app.add_subcommand("build", "Validate and pack a glTF file's skeleton and animations into a .qvk file "
+                                         "that the GPU sampler loads without re-checking (anim::build, anim::save)");
+    b->add_option("file", bo->first, ".gltf or .glb file")->required();
+    b->add_option("-o,--output", bo->second, "output .qvk file")->required();
+    b->callback([&action, bo] { action = [bo] { return run_build(bo->first, bo->second); }; });
 }
 
 }  // namespace quatvk::tools

@@ -78,7 +78,7 @@ Inputs random_inputs(GpuOp op, std::size_t n, std::uint32_t seed) {
 struct Outputs {
     std::vector<glm::quat> q;
     std::vector<glm::vec3> p;
-    std::vector<RigidMatrix3x4> m;
+    std::vector<Mat3x4> m;
     std::vector<NormalizeStatus> status;
 };
 
@@ -173,9 +173,9 @@ Verification verify(GpuOp op, GpuMode mode, const Inputs& full_in, const Outputs
             break;
         }
         case GpuOp::to_matrix: {
-            std::vector<RigidMatrix3x4d> f64(m);
+            std::vector<Mat3x4d> f64(m);
             reference_to_matrix(in.a, in.p, f64);
-            v.vs_cpu = compare(got.m, std::span<const RigidMatrix3x4>(cpu.m));
+            v.vs_cpu = compare(got.m, std::span<const Mat3x4>(cpu.m));
             v.vs_f64 = compare(got.m, f64);
             v.unit = "matrix entry";
             break;

@@ -27,7 +27,7 @@ using Action = std::function<int()>;
 void add_math_commands(CLI::App& app, Action& action);   // tour, convert, check, interp
 void add_gpu_commands(CLI::App& app, Action& action);    // devices, batch
 void add_anim_commands(CLI::App& app, Action& action);   // crowd
-void add_gltf_commands(CLI::App& app, Action& action);   // sample, info
+void add_gltf_commands(CLI::App& app, Action& action);   // sample, info, build
 
 // What `quatvk` with no arguments runs: the main job on its built-in default.
 int run_default_job();

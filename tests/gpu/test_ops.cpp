@@ -96,13 +96,13 @@ TEST_CASE("to_matrix: quaternions (and translations) to 3x4 rigid matrices", "[g
         const std::size_t n = 100003;
         auto q = random_quats(n, 301);
         auto tr = random_points(n, 302, 100.0f);
-        std::vector<RigidMatrix3x4> out(n), cpu(n);
-        std::vector<RigidMatrix3x4d> f64(n);
+        std::vector<Mat3x4> out(n), cpu(n);
+        std::vector<Mat3x4d> f64(n);
 
         gpu->to_matrix(q, {}, out);
         cpu_to_matrix(q, {}, cpu);
         reference_to_matrix(q, {}, f64);
-        auto r64 = compare(out, f64), rc = compare(out, std::span<const RigidMatrix3x4>(cpu));
+        auto r64 = compare(out, f64), rc = compare(out, std::span<const Mat3x4>(cpu));
         report("to-matrix (T = 0)", r64, rc);
         INFO(r64.summary());
         CHECK(r64.max_error <= gpu_tolerance(GpuOp::to_matrix));

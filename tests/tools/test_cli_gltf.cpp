@@ -223,3 +223,68 @@ TEST_CASE("quatvk sample --device gpu agrees with --device cpu (rotations and mo
         }
     }
 }
+
+TEST_CASE("quatvk build writes a .qvk that info and sample read; sample gives the glTF file's results") {
+    const std::string file = test_file();
+    const std::string qvk = (temp_dir() / "cli.qvk").string();
+    CliResult b = run_quatvk({"build", file, "-o", qvk});
+    INFO(b.err);
+    REQUIRE(b.exit_code == 0);
+    CHECK(b.out.find("wrote " + qvk + ": 1 skeleton, 2 joints, 2 clip(s)") != std::string::npos);
+
+    CliResult i = run_quatvk({"info", qvk});
+    REQUIRE(i.exit_code == 0);
+    CHECK(i.out.find("built animation set (format 1)") != std::string::npos);
+    CHECK(i.out.find("0: 2 joints, depth 2") != std::string::npos);
+    CHECK(i.out.find("0: tracks (rotation 1, translation 1, scale 0), grid (one key-time array); 0.5-1.5 s") !=
+          std::string::npos);
+    CHECK(i.out.find("1: tracks (rotation 1, translation 0, scale 0); 0.5-1.5 s") != std::string::npos);
+
+    QUATVK_REQUIRE_DEVICE();  // sampling a built set runs on the GPU
+    // Nodes of this file are joints in the same order, so rows line up one to one.
+    for (bool model : {false, true}) {
+        std::vector<std::string> args = {"--times", "0,0.7,1,1.2,9", "--csv", "-"};
+        if (model) args.push_back("--model-space");
+        auto from_qvk = args, from_gltf = args;
+        from_qvk.insert(from_qvk.begin(), {"sample", qvk});
+        from_gltf.insert(from_gltf.begin(), {"sample", file});
+        CliResult q = run_quatvk(from_qvk), g = run_quatvk(from_gltf);
+        INFO("qvk: " << q.err << " gltf: " << g.err);
+        REQUIRE(q.exit_code == 0);
+        REQUIRE(g.exit_code == 0);
+        const auto ql = lines(q.out), gl = lines(g.out);
+        REQUIRE(ql.size() == gl.size());
+        CHECK(ql[0] == (model ? "animation,joint,time,m00,m01,m02,m03,m10,m11,m12,m13,m20,m21,m22,m23"
+                              : "animation,joint,time,x,y,z,w"));
+        for (std::size_t k = 1; k < ql.size(); ++k) {
+            const auto a = fields(ql[k]), c = fields(gl[k]);
+            // (glTF rotation rows have a channel column before the node.)
+            const std::size_t skip = model ? 0 : 1;
+            REQUIRE(a.size() + skip == c.size());
+            CHECK(a[1] == c[1 + skip]);  // joint = node
+            for (std::size_t f = 2; f < a.size(); ++f) CHECK(a[f] == c[f + skip]);  // the same GPU bits
+        }
+    }
+}
+
+TEST_CASE("quatvk build, info and sample: bad or damaged files exit 2 with one line") {
+    const std::string file = test_file();
+    const std::string qvk = (temp_dir() / "cli_bad.qvk").string();
+    REQUIRE(run_quatvk({"build", file, "-o", qvk}).exit_code == 0);
+    require_usage_error(run_quatvk({"sample", qvk, "--times", "0", "--device", "cpu", "--csv", "-"}),
+                        "--device cpu needs the glTF file");
+    require_usage_error(run_quatvk({"sample", qvk, "--times", "0", "--animation", "5", "--csv", "-"}),
+                        "has 2 clip(s)");
+    std::string bytes = slurp(qvk);
+    bytes[bytes.size() - 3] ^= 0x01;
+    const std::string damaged = (temp_dir() / "cli_damaged.qvk").string();
+    std::ofstream(damaged, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+    require_usage_error(run_quatvk({"info", damaged}), damaged + ": corrupt (checksum mismatch)");
+    require_usage_error(run_quatvk({"sample", damaged, "--times", "0", "--csv", "-"}), "checksum mismatch");
+    require_usage_error(run_quatvk({"build", file, "-o", (temp_dir() / "no/such/dir.qvk").string()}),
+                        "cannot open for writing");
+    require_usage_error(run_quatvk({"build", (temp_dir() / "nope.glb").string(), "-o", qvk}), "cannot open file");
+    GltfWriter none;
+    none.add_node();
+    require_usage_error(run_quatvk({"build", none.write_gltf("cli_build_still.gltf"), "-o", qvk}), "has no animations");
+}
