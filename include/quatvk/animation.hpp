@@ -113,6 +113,7 @@ struct PoseBatch {
 // loop: start + fmod(time − start, duration), made non-negative (a zero-length clip: start).
 // Throws InvalidInput for a NaN time, and for an infinite time with WrapMode::loop.
 float clip_time(const Clip& clip, float time, WrapMode wrap);
+float clip_time(float start_time, float end_time, float time, WrapMode wrap);  // the same on a range
 
 // The CPU reference: the same semantics as the GPU sampler (quatvk/anim_engine.hpp), on GLM,
 // float. LINEAR rotations: the path by the sign of the dot product, then glm::slerp (within

@@ -28,18 +28,11 @@ std::string_view path_name(TrackPath p) {
 int components(TrackPath p) { return p == TrackPath::rotation ? 4 : 3; }
 
 Mat3x4 to_mat3x4(const Transform& t) {
-    // The same expressions as affine_from_trs() in shaders/anim_sample.glsl.
-    const glm::quat& q = t.rotation;
-    const float x = q.x, y = q.y, z = q.z, w = q.w;
-    const float xx = x * x, yy = y * y, zz = z * z;
-    const float xy = x * y, xz = x * z, yz = y * z, wx = w * x, wy = w * y, wz = w * z;
+    // [R·S | T] with R from the CPU library (glm::mat3 is column-major: r[c][row]).
+    const glm::mat3 r = matrix_from_quat(t.rotation);
     Mat3x4 m;
-    m.rows[0] = {(1 - 2 * (yy + zz)) * t.scale.x, 2 * (xy - wz) * t.scale.y, 2 * (xz + wy) * t.scale.z,
-                 t.translation.x};
-    m.rows[1] = {2 * (xy + wz) * t.scale.x, (1 - 2 * (xx + zz)) * t.scale.y, 2 * (yz - wx) * t.scale.z,
-                 t.translation.y};
-    m.rows[2] = {2 * (xz - wy) * t.scale.x, 2 * (yz + wx) * t.scale.y, (1 - 2 * (xx + yy)) * t.scale.z,
-                 t.translation.z};
+    for (int row = 0; row < 3; ++row)
+        m.rows[row] = {r[0][row] * t.scale.x, r[1][row] * t.scale.y, r[2][row] * t.scale.z, t.translation[row]};
     return m;
 }
 
@@ -192,16 +185,20 @@ Clip Clip::build(std::string name, std::vector<Track> tracks, std::size_t joint_
 }
 
 float clip_time(const Clip& clip, float time, WrapMode wrap) {
+    return clip_time(clip.start_time, clip.end_time, time, wrap);
+}
+
+float clip_time(float start, float end, float time, WrapMode wrap) {
     if (std::isnan(time)) throw InvalidInput("time is NaN");
     if (wrap == WrapMode::loop) {
         if (std::isinf(time)) throw InvalidInput("time is infinite (cannot loop it)");
-        const float duration = clip.end_time - clip.start_time;
-        if (!(duration > 0)) return clip.start_time;
-        float r = std::fmod(time - clip.start_time, duration);
+        const float duration = end - start;
+        if (!(duration > 0)) return start;
+        float r = std::fmod(time - start, duration);
         if (r < 0) r += duration;
-        return std::min(clip.start_time + r, clip.end_time);
+        return std::min(start + r, end);
     }
-    return std::clamp(time, clip.start_time, clip.end_time);
+    return std::clamp(time, start, end);
 }
 
 }  // namespace quatvk::anim

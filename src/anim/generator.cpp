@@ -25,11 +25,10 @@ struct Rng {
     std::size_t below(std::size_t n) { return static_cast<std::size_t>(uniform() * static_cast<double>(n)); }
 };
 
+// Intrinsic XYZ: Rot(x, a) · Rot(y, b) · Rot(z, c), from the CPU library.
 glm::dquat quat_from_euler_xyz(double a, double b, double c) {
-    const glm::dquat qx = glm::angleAxis(a, glm::dvec3(1, 0, 0));
-    const glm::dquat qy = glm::angleAxis(b, glm::dvec3(0, 1, 0));
-    const glm::dquat qz = glm::angleAxis(c, glm::dvec3(0, 0, 1));
-    return qx * qy * qz;
+    static const EulerSequence xyz = EulerSequence::parse("XYZ");
+    return quat_from_euler(xyz, glm::dvec3(a, b, c));
 }
 
 void check(const GeneratorOptions& o) {

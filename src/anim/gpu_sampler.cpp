@@ -5,6 +5,7 @@
 
 #include "gpu/compute.hpp"
 #include "gpu/impl_access.hpp"
+#include "anim/instance_check.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -263,36 +264,11 @@ bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
     std::size_t total = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const Instance& x = in[i];
-        if (x.skeleton >= skeleton_info.size())
-            throw InvalidInput("instance " + std::to_string(i) + ": skeleton " + std::to_string(x.skeleton) +
-                               " out of range (" + std::to_string(skeleton_info.size()) + " skeletons)");
-        if (x.clip >= clip_info.size())
-            throw InvalidInput("instance " + std::to_string(i) + ": clip " + std::to_string(x.clip) +
-                               " out of range (" + std::to_string(clip_info.size()) + " clips)");
+        detail::check_instance_indices(i, x, skeleton_info.size(), clip_info.size());
         const SkeletonInfo& s = skeleton_info[x.skeleton];
         const ClipInfo& c = clip_info[x.clip];
-        if (c.min_joints > s.joints)
-            throw InvalidInput("instance " + std::to_string(i) + ": clip " + std::to_string(x.clip) +
-                               " animates joint " + std::to_string(c.min_joints - 1) + " but skeleton " +
-                               std::to_string(x.skeleton) + " has " + std::to_string(s.joints) + " joints");
-        float t;
-        if (std::isnan(x.time)) throw InvalidInput("instance " + std::to_string(i) + ": time is NaN");
-        if (x.wrap == WrapMode::loop) {
-            if (std::isinf(x.time)) throw InvalidInput("instance " + std::to_string(i) + ": time is infinite");
-            // clip_time() without a Clip at hand: the same expressions.
-            const float duration = c.end - c.start;
-            if (!(duration > 0)) {
-                t = c.start;
-            } else {
-                float r = std::fmod(x.time - c.start, duration);
-                if (r < 0) r += duration;
-                t = std::min(c.start + r, c.end);
-            }
-        } else if (x.wrap == WrapMode::clamp) {
-            t = std::clamp(x.time, c.start, c.end);
-        } else {
-            throw InvalidInput("instance " + std::to_string(i) + ": unknown wrap mode");
-        }
+        detail::check_instance_joints(i, x, c.min_joints, s.joints);
+        const float t = detail::instance_time(i, x, c.start, c.end);
         if (chunk.joints + s.joints > max_joints_per_chunk || chunk.count == max_instances_per_chunk) {
             chunks.push_back(chunk);
             chunk = Chunk{i, 0, total, 0, 0};
@@ -405,7 +381,6 @@ void AnimationEngine::sample(std::span<const Instance> instances, PoseBatch& out
     impl_->sample(instances);
     // As to_pose_batch, with the engine's own record of which skeletons have inverse binds.
     out.first_joint.assign(impl_->view.first_joint.begin(), impl_->view.first_joint.end());
-    const std::size_t total = impl_->view.model.size();
     out.model.assign(impl_->view.model.begin(), impl_->view.model.end());
     out.local.assign(impl_->view.local.begin(), impl_->view.local.end());
     out.skinning = out.model;
@@ -418,7 +393,6 @@ void AnimationEngine::sample(std::span<const Instance> instances, PoseBatch& out
 
 void AnimationEngine::to_pose_batch(const PoseView& view, const AnimationSet& set, std::span<const Instance> instances,
                                     PoseBatch& out) {
-    const std::size_t total = view.model.size();
     out.first_joint.assign(view.first_joint.begin(), view.first_joint.end());
     out.model.assign(view.model.begin(), view.model.end());
     out.local.assign(view.local.begin(), view.local.end());

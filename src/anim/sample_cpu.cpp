@@ -1,6 +1,10 @@
-// The CPU reference sampler: glTF 2.0 animation semantics on GLM, one instance after another.
-// shaders/anim_sample.glsl computes the same expressions in the same order.
+// The CPU reference sampler: glTF 2.0 animation semantics, one instance after another, on the
+// project's CPU library (rotation.hpp: slerp, matrix_from_quat), in float. It does not mirror the
+// shader's order of operations: the GPU's slerp series and the CPU's sin-based slerp are
+// independent computations, compared within the README's tolerances.
 #include <quatvk/animation.hpp>
+
+#include "anim/instance_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,13 +16,11 @@ namespace {
 glm::vec4 load4(const float* p) { return {p[0], p[1], p[2], p[3]}; }
 glm::vec4 load3(const float* p) { return {p[0], p[1], p[2], 0.0f}; }
 
-// Shortest-path slerp of unit quaternions stored as (x,y,z,w) vec4s. The path is chosen by the
-// sign of the dot product alone: no |dot| < ε special case (BoxAnimated's 180° turn has
-// dot = −4.5e-11 and must keep its direction). glm::slerp below 4.9e-4 rad is a lerp.
-glm::vec4 slerp_shortest(const glm::vec4& a, glm::vec4 b, float u) {
-    if (glm::dot(a, b) < 0.0f) b = -b;
-    const glm::quat qa(a.w, a.x, a.y, a.z), qb(b.w, b.x, b.y, b.z);
-    const glm::quat r = glm::slerp(qa, qb, u);
+// quatvk::slerp on (x,y,z,w) vec4s: the shortest path chosen by the sign of the dot product
+// alone, no |dot| < ε special case (BoxAnimated's 180° turn has dot = −4.5e-11 and must keep
+// its direction). Keys are unit (Clip::build normalizes them).
+glm::vec4 slerp_shortest(const glm::vec4& a, const glm::vec4& b, float u) {
+    const glm::quat r = quatvk::slerp(glm::quat(a.w, a.x, a.y, a.z), glm::quat(b.w, b.x, b.y, b.z), u);
     return {r.x, r.y, r.z, r.w};
 }
 
@@ -74,28 +76,24 @@ PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instance
     PoseBatch out;
     out.first_joint.resize(instances.size());
     std::vector<char> checked(set.skeletons.size(), 0);
+    std::vector<float> times(instances.size());
     std::size_t total = 0;
     for (std::size_t i = 0; i < instances.size(); ++i) {
         const Instance& in = instances[i];
-        const std::string where = "instance " + std::to_string(i) + ": ";
-        if (in.skeleton >= set.skeletons.size())
-            throw InvalidInput(where + "skeleton " + std::to_string(in.skeleton) + " out of range (" +
-                               std::to_string(set.skeletons.size()) + " skeletons)");
-        if (in.clip >= set.clips.size())
-            throw InvalidInput(where + "clip " + std::to_string(in.clip) + " out of range (" +
-                               std::to_string(set.clips.size()) + " clips)");
+        detail::check_instance_indices(i, in, set.skeletons.size(), set.clips.size());
         if (!checked[in.skeleton]) {
             set.skeletons[in.skeleton].validate();
             checked[in.skeleton] = 1;
         }
-        if (std::isnan(in.time)) throw InvalidInput(where + "time is NaN");
-        if (in.wrap != WrapMode::clamp && in.wrap != WrapMode::loop) throw InvalidInput(where + "unknown wrap mode");
+        const Clip& clip = set.clips[in.clip];
+        times[i] = detail::instance_time(i, in, clip.start_time, clip.end_time);
         const std::size_t joints = set.skeletons[in.skeleton].joint_count();
-        for (const Track& tr : set.clips[in.clip].tracks)
-            if (tr.joint < 0 || static_cast<std::size_t>(tr.joint) >= joints)
-                throw InvalidInput(where + "clip " + std::to_string(in.clip) + " animates joint " +
-                                   std::to_string(tr.joint) + " but skeleton " + std::to_string(in.skeleton) +
-                                   " has " + std::to_string(joints) + " joints");
+        int animated = 0;  // largest animated joint + 1
+        for (const Track& tr : clip.tracks) {
+            if (tr.joint < 0) throw InvalidInput(detail::instance_prefix(i) + "clip " + std::to_string(in.clip) + " animates joint " + std::to_string(tr.joint));
+            animated = std::max(animated, tr.joint + 1);
+        }
+        detail::check_instance_joints(i, in, static_cast<std::size_t>(animated), joints);
         out.first_joint[i] = static_cast<std::uint32_t>(total);
         total += joints;
     }
@@ -112,7 +110,7 @@ PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instance
         track_of.assign(n * 3, nullptr);
         for (const Track& tr : clip.tracks)
             track_of[static_cast<std::size_t>(tr.joint) * 3 + static_cast<std::size_t>(tr.path)] = &tr;
-        const float t = clip_time(clip, in.time, in.wrap);
+        const float t = times[i];
         const std::size_t base = out.first_joint[i];
         for (std::size_t j = 0; j < n; ++j) {
             Transform local = sk.rest_pose[j];
