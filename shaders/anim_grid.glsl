@@ -34,10 +34,11 @@ layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values64 { 
 layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
-vec4 grid_unpack(u64vec2 v) { return vec4(uintBitsToFloat(unpackUint2x32(v.x)), uintBitsToFloat(unpackUint2x32(v.y))); }
-u64vec2 grid_pack(vec4 v) { return u64vec2(packUint2x32(floatBitsToUint(v.xy)), packUint2x32(floatBitsToUint(v.zw))); }
+#include "words64.glsl"
+vec4 grid_unpack(u64vec2 v) { return vec4_from_words(v); }
+u64vec2 grid_pack(vec4 v) { return words_from_vec4(v); }
 vec4 grid_value(uint i) { return grid_unpack(values64[i]); }
-uvec4 grid_joint(uint i) { u64vec2 v = grid_joints64[i]; return uvec4(unpackUint2x32(v.x), unpackUint2x32(v.y)); }
+uvec4 grid_joint(uint i) { return uvec4_from_words(grid_joints64[i]); }
 vec4 grid_rest_rotation(uint jj) { return grid_unpack(joints64[4u * jj]); }
 vec4 grid_rest_scale(uint jj) { return grid_unpack(joints64[4u * jj + 2u]); }
 vec4 grid_model(uint i) { return grid_unpack(model_out64[i]); }
@@ -102,8 +103,8 @@ void main() {
         uint jj = s0.x + j;
         // One record: the rest translation, the parent and which paths the clip animates.
         uvec4 rec = grid_joint(c1.w + jj);
-        uint g = rec.w >> 24;
-        int parent = int(rec.w & 0xffffffu) - 1;
+        uint g = rec.w >> QUATVK_TRACK_FLAGS_SHIFT;  // animated paths (the grid record's top byte)
+        int parent = int(rec.w & QUATVK_TRACK_KEY_MASK) - 1;
         vec3 rest_translation = uintBitsToFloat(rec.xyz);
         vec4 r, tr, sc;
         if ((g & 1u) != 0u) {

@@ -6,6 +6,7 @@
 #extension GL_EXT_control_flow_attributes : enable
 
 #include "shared.h"
+#include "quat.glsl"
 
 // --- Resident buffers (uploaded once by AnimationEngine::upload) ---------------------------------
 // Per skeleton, two uvec4: (first joint in Joints, joint count, offset in Levels, depth),
@@ -84,26 +85,11 @@ const uint INTERP_STEP = QUATVK_INTERPOLATION_STEP, INTERP_LINEAR = QUATVK_INTER
            INTERP_CUBIC = QUATVK_INTERPOLATION_CUBIC;
 const uint TRACK_UNIFORM = QUATVK_TRACK_UNIFORM;  // keys at a constant rate: guess the interval, then correct it
 
-// sin(t·θ)/sin(θ) and sin((1−t)·θ)/sin(θ) for x = cos θ in [cos(π/4), 1]: the series of
-// D. Eberly ("A Fast and Accurate Algorithm for Computing SLERP", 2011) in (x − 1), 8 terms
-// (ANIM_SLERP_TERMS, fewer where the keys are close enough for the same truncation error),
-// c_i = t²/(i(2i+1)) − i/(2i+1): only multiplies and adds, so the result does not depend on the
-// driver's acos/sin (lavapipe's acos is off by 1.6e-4). Truncation error < 1e-8 on that range.
-// Both weights in one pass (they share x − 1).
-vec2 anim_sin_ratios(float t, float x) {
-    const float U[8] = float[8](1.0 / 3.0, 1.0 / 10.0, 1.0 / 21.0, 1.0 / 36.0, 1.0 / 55.0, 1.0 / 78.0,
-                                1.0 / 105.0, 1.0 / 136.0);
-    const float V[8] = float[8](1.0 / 3.0, 2.0 / 5.0, 3.0 / 7.0, 4.0 / 9.0, 5.0 / 11.0, 6.0 / 13.0,
-                                7.0 / 15.0, 8.0 / 17.0);
-    float xm1 = x - 1.0;
-    vec2 w = vec2(t, 1.0 - t);
-    vec2 w2 = w * w;
-    vec2 acc = vec2(1.0);
-    // Only the first ANIM_SLERP_TERMS terms (a constant: the loop unrolls, the rest folds away).
-    [[unroll]] for (int i = 7; i >= 0; --i)
-        if (i < ANIM_SLERP_TERMS) acc = 1.0 + (U[i] * w2 - V[i]) * xm1 * acc;
-    return w * acc;
-}
+// sin(t·θ)/sin(θ) and sin((1−t)·θ)/sin(θ) for x = cos θ in [cos(π/4), 1]: quat.glsl's series
+// with ANIM_SLERP_TERMS terms (fewer where the keys are close enough for the same truncation
+// error, chosen by anim::build) and no μ correction: truncation error < 1e-8 on that range with
+// all 8. Only multiplies and adds, so the result does not depend on the driver's acos/sin.
+vec2 anim_sin_ratios(float t, float x) { return slerp_series(vec2(t, 1.0 - t), x - 1.0, ANIM_SLERP_TERMS, 1.0); }
 
 // Shortest-path slerp of unit quaternions (x,y,z,w). The path is chosen by the sign of the dot
 // product alone (BoxAnimated's 180° turn has dot −4.5e-11). Half-angle reduction: slerp to or
@@ -173,13 +159,11 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
 // model rows = parent rows · [R·S | T] (parent rows: p0..p2, or none for a root), in m0..m2.
 void compose_rows(bool has_parent, vec4 p0, vec4 p1, vec4 p2, vec4 r, vec4 tr, vec4 sc, out vec4 m0, out vec4 m1,
                   out vec4 m2) {
-    // [R·S | T] from a unit quaternion: as to_mat3x4(Transform) in src/anim/animation.cpp.
-    float xx = r.x * r.x, yy = r.y * r.y, zz = r.z * r.z;
-    float xy = r.x * r.y, xz = r.x * r.z, yz = r.y * r.z;
-    float wx = r.w * r.x, wy = r.w * r.y, wz = r.w * r.z;
-    m0 = vec4((1.0 - 2.0 * (yy + zz)) * sc.x, 2.0 * (xy - wz) * sc.y, 2.0 * (xz + wy) * sc.z, tr.x);
-    m1 = vec4(2.0 * (xy + wz) * sc.x, (1.0 - 2.0 * (xx + zz)) * sc.y, 2.0 * (yz - wx) * sc.z, tr.y);
-    m2 = vec4(2.0 * (xz - wy) * sc.x, 2.0 * (yz + wx) * sc.y, (1.0 - 2.0 * (xx + yy)) * sc.z, tr.z);
+    // [R·S | T] from a unit quaternion (quat.glsl's matrix_from_quat; columns: R[c][r]).
+    mat3 R = matrix_from_quat(r);
+    m0 = vec4(R[0][0] * sc.x, R[1][0] * sc.y, R[2][0] * sc.z, tr.x);
+    m1 = vec4(R[0][1] * sc.x, R[1][1] * sc.y, R[2][1] * sc.z, tr.y);
+    m2 = vec4(R[0][2] * sc.x, R[1][2] * sc.y, R[2][2] * sc.z, tr.z);
     if (has_parent) {
         // Row r of P·L = P_r0·L_0 + P_r1·L_1 + P_r2·L_2 + (0,0,0,P_r3), as multiply() on the CPU.
         vec4 n0 = p0.x * m0 + p0.y * m1 + p0.z * m2 + vec4(0.0, 0.0, 0.0, p0.w);

@@ -25,8 +25,9 @@ const uint FLAG_T_PER_ELEMENT = QUATVK_FLAG_T_PER_ELEMENT;
 
 #ifdef QUATVK_INT64
 #define QUAT_WORDS u64vec2
-vec4 load_quat(u64vec2 v) { return vec4(uintBitsToFloat(unpack32(v.x)), uintBitsToFloat(unpack32(v.y))); }
-u64vec2 store_quat(vec4 q) { return u64vec2(pack64(floatBitsToUint(q.xy)), pack64(floatBitsToUint(q.zw))); }
+#include "words64.glsl"
+vec4 load_quat(u64vec2 v) { return vec4_from_words(v); }
+u64vec2 store_quat(vec4 q) { return words_from_vec4(q); }
 #else
 #define QUAT_WORDS vec4
 vec4 load_quat(vec4 v) { return v; }

@@ -8,6 +8,9 @@
 // `precise` keeps the compiler from fusing or reordering where the result depends on it.
 #ifndef QUATVK_QUAT_GLSL
 #define QUATVK_QUAT_GLSL
+#extension GL_EXT_control_flow_attributes : enable
+
+#include "shared.h"
 
 const vec4 QUAT_IDENTITY = vec4(0.0, 0.0, 0.0, 1.0);
 
@@ -46,45 +49,36 @@ vec4 nlerp(vec4 a, vec4 b, float t) {
     return normalize((1.0 - t) * a + t * b);
 }
 
-// sin(s·θ)/sin(θ) · ... : Eberly's polynomial for the slerp weight of parameter s, given
-// xm1 = cos θ − 1 (D. Eberly, "A Fast and Accurate Algorithm for Computing SLERP", 2011):
-// s · Π-nested Σ (u_i s² − v_i)(x−1), u_i = 1/(i(2i+1)), v_i = i/(2i+1), i = 1..8, the last
-// term scaled by μ = 1.85298109240830 (the paper's correction for the truncation).
-float slerp_weight(float s, float xm1) {
-    const float MU = 1.85298109240830;
-    float s2 = s * s;
-    float acc = 1.0 + (MU / (8.0 * 17.0) * s2 - MU * 8.0 / 17.0) * xm1;
-    acc = 1.0 + (1.0 / (7.0 * 15.0) * s2 - 7.0 / 15.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (6.0 * 13.0) * s2 - 6.0 / 13.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (5.0 * 11.0) * s2 - 5.0 / 11.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (4.0 * 9.0) * s2 - 4.0 / 9.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (3.0 * 7.0) * s2 - 3.0 / 7.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (2.0 * 5.0) * s2 - 2.0 / 5.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (1.0 * 3.0) * s2 - 1.0 / 3.0) * xm1 * acc;
+// The slerp series, the project's only one (D. Eberly, "A Fast and Accurate Algorithm for
+// Computing SLERP", 2011; coefficients in shared.h, which src/anim/build.cpp uses too): the slerp
+// weights sin(sθ)/sin θ of both parameters in s, given xm1 = cos θ − 1, as
+// s · (1 + c_1·xm1·(1 + c_2·xm1·(1 + …))), c_i = U(i)·s² − V(i), cut after `terms` terms, the last
+// one scaled by `mu` (the paper's correction for the truncation; 1: none). Only multiplies and
+// adds. `terms` and `mu` must be constants: the loop unrolls and the unused terms fold away.
+vec2 slerp_series(vec2 s, float xm1, int terms, float mu) {
+    vec2 s2 = s * s;
+    vec2 acc = vec2(1.0);
+    [[unroll]] for (int i = QUATVK_SLERP_MAX_TERMS; i >= 1; --i) {
+        if (i > terms) continue;
+        float m = i == terms ? mu : 1.0;
+        acc = 1.0 + (m * QUATVK_SLERP_U(i) * s2 - m * QUATVK_SLERP_V(i)) * xm1 * acc;
+    }
     return s * acc;
 }
 
-// slerp_weight for the half-angle domain of slerp_unit_interval_scalar only (angle ≤ 45°,
-// xm1 ≥ cos 45° − 1): the same series cut to 6 terms, the last one scaled by μ = 1.15, fitted on
-// that domain (float64: 8.6e-9 worst weight error, vs 1.4e-8 for slerp_weight's 8 terms there;
-// outside it, use slerp_weight).
-float slerp_weight_half(float s, float xm1) {
-    const float MU = 1.15;
-    float s2 = s * s;
-    float acc = 1.0 + (MU / (6.0 * 13.0) * s2 - MU * 6.0 / 13.0) * xm1;
-    acc = 1.0 + (1.0 / (5.0 * 11.0) * s2 - 5.0 / 11.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (4.0 * 9.0) * s2 - 4.0 / 9.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (3.0 * 7.0) * s2 - 3.0 / 7.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (2.0 * 5.0) * s2 - 2.0 / 5.0) * xm1 * acc;
-    acc = 1.0 + (1.0 / (1.0 * 3.0) * s2 - 1.0 / 3.0) * xm1 * acc;
-    return s * acc;
-}
+// The full-range weights: 8 terms, μ = 1.85298109240830 (the paper's value).
+vec2 slerp_weights(vec2 s, float xm1) { return slerp_series(s, xm1, 8, 1.85298109240830); }
+
+// The weights on the half-angle domain of slerp_unit_interval_scalar only (angle ≤ 45°,
+// xm1 ≥ cos 45° − 1): 6 terms, μ = 1.15, fitted on that domain (float64: 8.6e-9 worst weight
+// error, vs 1.4e-8 for slerp_weights' 8 terms there; outside it, use slerp_weights).
+vec2 slerp_weights_half(vec2 s, float xm1) { return slerp_series(s, xm1, 6, 1.15); }
 
 // Eberly's slerp of unit a, b with a·b ≥ 0: (weight(1−t)·a + weight(t)·b). Exact at t = 0 and 1,
 // 1.8e-5 rad worst over all angles (its series converges slowly as a·b → 0).
 vec4 slerp_polynomial(vec4 a, vec4 b, float t) {
-    float xm1 = dot(a, b) - 1.0;
-    return slerp_weight(1.0 - t, xm1) * a + slerp_weight(t, xm1) * b;
+    vec2 w = slerp_weights(vec2(1.0 - t, t), dot(a, b) - 1.0);
+    return w.x * a + w.y * b;
 }
 
 // slerp_fast: the polynomial on the whole angle, shortest path. 1.8e-5 rad.
@@ -116,8 +110,8 @@ vec4 slerp_unit_interval(vec4 a, vec4 b, float t) {
 // vec4 operation is four SIMD instructions, a scalar one is one). Any nonzero a, b; t in [0,1].
 // With â = a/|a|, b̂ = ±b/|b| (the shortest path), cos θ = |â·b̂| = d, and cos θ/2 = √((1+d)/2):
 // h = (â+b̂)/(2 cos θ/2), and slerp(â,h,2t) = w0·â + w1·h (t ≤ ½), slerp(h,b̂,2t−1) = w0·h + w1·b̂,
-// the weights being slerp_weight_half of the half angle. The same mathematics and accuracy as
-// slerp_unit_interval (3.1e-7 rad, tests/gpu); with slerp_weight_half, about 6 % faster dispatch on
+// the weights being slerp_weights_half of the half angle. The same mathematics and accuracy as
+// slerp_unit_interval (3.1e-7 rad, tests/gpu); with slerp_weights_half, about 6 % faster dispatch on
 // lavapipe than slerp_unit_interval (same runs, N = 4e6).
 vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
     float ra = inversesqrt(dot(a, a)), rb = inversesqrt(dot(b, b));
@@ -128,7 +122,8 @@ vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
     float xm1 = x * rc - 1.0;                // cos θ/2 − 1
     bool first_half = t <= 0.5;
     float s = first_half ? 2.0 * t : 2.0 * t - 1.0;
-    float w0 = slerp_weight_half(1.0 - s, xm1), w1 = slerp_weight_half(s, xm1);
+    vec2 w = slerp_weights_half(vec2(1.0 - s, s), xm1);
+    float w0 = w.x, w1 = w.y;
     float hw = (first_half ? w1 : w0) * 0.5 * rc;  // h's weight, spread over â and b̂
     float ca = (first_half ? w0 : 0.0) + hw;
     float cb = (first_half ? 0.0 : w1) + hw;

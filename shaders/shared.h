@@ -37,6 +37,13 @@
 #define QUATVK_STATUS_ZERO 1u
 #define QUATVK_STATUS_NOT_FINITE 2u
 
+// ---- The slerp series (quat.glsl slerp_series; src/anim/build.cpp picks its length) ------------
+// D. Eberly, "A Fast and Accurate Algorithm for Computing SLERP" (2011): for x = cos θ,
+// sin(sθ)/sin θ = s·(1 + c_1(x−1)(1 + c_2(x−1)(1 + …))), c_i = U(i)·s² − V(i), i = 1, 2, …
+#define QUATVK_SLERP_U(i) (1.0 / ((i) * (2.0 * (i) + 1.0)))
+#define QUATVK_SLERP_V(i) ((i) / (2.0 * (i) + 1.0))
+#define QUATVK_SLERP_MAX_TERMS 8
+
 // ---- Animation (anim_sample.glsl, src/anim/gpu_sampler.cpp) --------------------------------------
 #define QUATVK_ANIM_LOCAL_SIZE 8u
 #define QUATVK_ANIM_BINDING_SKELETONS 0

@@ -43,7 +43,7 @@ std::uint32_t slerp_terms_for(double x_min) {
             const double t = k / 64.0;
             double acc = 1;
             for (int i = static_cast<int>(n) - 1; i >= 0; --i) {
-                const double u = 1.0 / ((i + 1.0) * (2.0 * i + 3.0)), v = (i + 1.0) / (2.0 * i + 3.0);
+                const double u = QUATVK_SLERP_U(i + 1.0), v = QUATVK_SLERP_V(i + 1.0);  // shared.h
                 acc = 1 + (u * t * t - v) * (x_min - 1) * acc;
             }
             worst = std::max(worst, std::abs(t * acc - std::sin(t * theta) / std::sin(theta)));
