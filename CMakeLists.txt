@@ -32,10 +32,7 @@ include(cmake/EmbedShaders.cmake)
 
 # --- Shaders: GLSL -> SPIR-V (glslangValidator) -> spirv-val -> C++ arrays in the library.
 file(GLOB QUATVK_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
-file(GLOB QUATVK_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.glsl)
-quatvk_embed_shaders(quatvk_shaders
-  SOURCES ${QUATVK_SHADERS}
-  INCLUDES ${QUATVK_SHADER_INCLUDES})
+quatvk_embed_shaders(quatvk_shaders SOURCES ${QUATVK_SHADERS})
 
 # --- One object library per part, so each part builds and is tested on its own.
 function(quatvk_part name dir)
@@ -55,9 +52,9 @@ quatvk_part(quatvk_gpu gpu Vulkan::Vulkan quatvk_shaders Threads::Threads)
 quatvk_part(quatvk_anim anim quatvk_shaders)
 quatvk_part(quatvk_import import TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
-# The library is the union of the parts' object files.
+# The library is the union of the parts' object files and the embedded SPIR-V.
 file(WRITE ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp "// quatvk: see src/*/ for the parts\n")
-add_library(quatvk STATIC ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp)
+add_library(quatvk STATIC ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp $<TARGET_OBJECTS:quatvk_shaders>)
 target_link_libraries(quatvk PUBLIC quatvk_math quatvk_gpu quatvk_anim quatvk_import)
 target_include_directories(quatvk PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
 add_library(quatvk::quatvk ALIAS quatvk)
@@ -68,12 +65,14 @@ add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES})
 set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
 target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-# --- Benchmarks (built, not run by ctest).
+# --- Benchmarks (built, not run by ctest). Their own shaders stay out of the library.
+file(GLOB QUATVK_BENCH_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/shaders/*.comp)
+quatvk_embed_shaders(quatvk_bench_shaders SOURCES ${QUATVK_BENCH_SHADERS})
 file(GLOB QUATVK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 foreach(src ${QUATVK_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE quatvk::quatvk)
+  target_link_libraries(${name} PRIVATE quatvk::quatvk quatvk_bench_shaders)
 endforeach()
 
 if(QUATVK_BUILD_TESTS)

@@ -13,7 +13,7 @@
 
 #include "gpu/compute.hpp"
 
-#include <quatvk_shaders.hpp>
+#include <quatvk_bench_shaders.hpp>  // bench/shaders/*.comp
 
 #include <glm/gtc/quaternion.hpp>
 

@@ -5,6 +5,11 @@ include(Catch)
 add_library(quatvk_catch_main OBJECT catch_main.cpp)
 target_link_libraries(quatvk_catch_main PUBLIC Catch2::Catch2)
 
+# Shaders of the tests' own compute passes (what a host renderer runs beside quatvk's), as
+# <quatvk_test_shaders.hpp>. They include quatvk's shaders/*.glsl like any other shader folder.
+file(GLOB QUATVK_TEST_SHADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.comp)
+quatvk_embed_shaders(quatvk_test_shaders SOURCES ${QUATVK_TEST_SHADERS})
+
 # One test program per part; tests mirror src/: tests/math ↔ src/math, tests/gpu ↔ src/gpu, ...
 function(quatvk_test_part name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -30,10 +35,10 @@ function(quatvk_test_part name dir)
 endfunction()
 
 quatvk_test_part(test_math math)
-quatvk_test_part(test_gpu gpu)
-quatvk_test_part(test_anim anim)
-quatvk_test_part(test_import import TinyGLTF::TinyGLTF)
-quatvk_test_part(test_tools tools nlohmann_json::nlohmann_json)
+quatvk_test_part(test_gpu gpu quatvk_test_shaders)
+quatvk_test_part(test_anim anim quatvk_test_shaders)
+quatvk_test_part(test_import import quatvk_test_shaders TinyGLTF::TinyGLTF)
+quatvk_test_part(test_tools tools quatvk_test_shaders nlohmann_json::nlohmann_json)
 if(TARGET test_tools)
   add_dependencies(test_tools quatvk_cli)
 endif()
