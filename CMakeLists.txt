@@ -1,79 +1,135 @@
 cmake_minimum_required(VERSION 3.25)
-project(quatvk VERSION 0.1.0 LANGUAGES CXX)
+project(quatvk VERSION 0.1.0
+  DESCRIPTION "Rotation interpolation on the GPU with Vulkan compute shaders"
+  LANGUAGES CXX)
 
+# Every path below is relative to this project (PROJECT_*/CMAKE_CURRENT_*), never CMAKE_SOURCE_DIR:
+# quatvk also builds inside another project through add_subdirectory.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+# As a sub-project the parent chooses the build type.
+get_property(QUATVK_MULTI_CONFIG GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+if(PROJECT_IS_TOP_LEVEL AND NOT QUATVK_MULTI_CONFIG AND NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
 option(QUATVK_WERROR "Treat warnings as errors (CI)" OFF)
-option(QUATVK_BUILD_TESTS "Build the test suite" ON)
+# Programs and tests by default only when quatvk is the project being built, not a dependency.
+option(QUATVK_BUILD_TOOLS "Build the quatvk command-line tool" ${PROJECT_IS_TOP_LEVEL})
+option(QUATVK_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(QUATVK_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 
-add_compile_options(-Wall -Wextra -Wpedantic)
-if(QUATVK_WERROR)
-  add_compile_options(-Werror)
-endif()
+include(GNUInstallDirs)
 
 # Everything from Debian's packages, nothing vendored or downloaded.
 find_package(glm REQUIRED)
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)
-
-# GLM: radians everywhere, quaternions x,y,z,w in memory (GLM's default layout).
-add_compile_definitions(GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+if(QUATVK_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+endif()
 
 include(cmake/EmbedShaders.cmake)
 
-# --- Shaders: GLSL -> SPIR-V (glslangValidator) -> spirv-val -> C++ arrays in the library.
-file(GLOB QUATVK_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
-quatvk_embed_shaders(quatvk_shaders SOURCES ${QUATVK_SHADERS})
+# Warnings on quatvk's own targets only, not on a parent project's.
+function(quatvk_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${QUATVK_WERROR}>:-Werror>)
+endfunction()
 
-# --- One object library per part, so each part builds and is tested on its own.
+# What code including <quatvk/...> needs, so a consumer compiles the headers as the library does.
+function(quatvk_public_usage target)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # GLM: radians everywhere, quaternions x,y,z,w in memory (GLM's default layout).
+  target_compile_definitions(${target} PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_link_libraries(${target} PUBLIC glm::glm)
+endfunction()
+
+# --- Shaders: GLSL -> SPIR-V (glslangValidator) -> spirv-val -> C++ arrays in the library.
+file(GLOB QUATVK_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.comp)
+quatvk_embed_shaders(quatvk_shaders SOURCES ${QUATVK_SHADERS})
+quatvk_warnings(quatvk_shaders)
+
+# --- One object library per part, so each part builds and is tested on its own. src/ (internal
+# headers such as "gpu/compute.hpp") is private to the parts; only include/ is public.
 function(quatvk_part name dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${dir}/*.cpp)
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${dir}/*.cpp)
   if(NOT srcs)  # a part still being written
-    set(srcs ${CMAKE_BINARY_DIR}/generated/empty_${name}.cpp)
+    set(srcs ${PROJECT_BINARY_DIR}/generated/empty_${name}.cpp)
     file(WRITE ${srcs} "// src/${dir} has no sources yet\n")
   endif()
   add_library(${name} OBJECT ${srcs})
-  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(${name} PUBLIC glm::glm ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  quatvk_public_usage(${name})
+  quatvk_warnings(${name})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
+# Each part links what its sources use: the CPU library needs GLM only (no Vulkan).
 quatvk_part(quatvk_math math)
-quatvk_part(quatvk_gpu gpu Vulkan::Vulkan quatvk_shaders Threads::Threads)
-quatvk_part(quatvk_anim anim quatvk_shaders)
-quatvk_part(quatvk_import import TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+# The GPU layer needs Vulkan's headers only (Vulkan::Headers, FindVulkan since CMake 3.21): it
+# dlopens libvulkan at run time (src/gpu/vk.hpp).
+# compare.cpp uses the CPU library.
+quatvk_part(quatvk_gpu gpu)
+target_link_libraries(quatvk_gpu
+  PUBLIC quatvk_math Vulkan::Headers
+  PRIVATE quatvk_shaders Threads::Threads ${CMAKE_DL_LIBS})
+# The GPU sampler runs its own shaders through "gpu/compute.hpp".
+quatvk_part(quatvk_anim anim)
+target_link_libraries(quatvk_anim PUBLIC quatvk_math PRIVATE quatvk_gpu quatvk_shaders)
+# The importer builds anim::Clip and anim::Skeleton.
+quatvk_part(quatvk_import import)
+target_link_libraries(quatvk_import
+  PUBLIC quatvk_anim quatvk_math
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 
-# The library is the union of the parts' object files and the embedded SPIR-V.
-file(WRITE ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp "// quatvk: see src/*/ for the parts\n")
-add_library(quatvk STATIC ${CMAKE_BINARY_DIR}/generated/quatvk_library.cpp $<TARGET_OBJECTS:quatvk_shaders>)
-target_link_libraries(quatvk PUBLIC quatvk_math quatvk_gpu quatvk_anim quatvk_import)
-target_include_directories(quatvk PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+# The library: every part's object files and the embedded SPIR-V in one libquatvk.a, so an
+# installed quatvk needs no shader files and no other quatvk library. The object libraries are
+# internal (not installed); quatvk states its own usage requirements and link dependencies.
+add_library(quatvk STATIC)
+target_sources(quatvk PRIVATE
+  $<TARGET_OBJECTS:quatvk_math> $<TARGET_OBJECTS:quatvk_gpu> $<TARGET_OBJECTS:quatvk_anim>
+  $<TARGET_OBJECTS:quatvk_import> $<TARGET_OBJECTS:quatvk_shaders>)
+set_target_properties(quatvk PROPERTIES LINKER_LANGUAGE CXX POSITION_INDEPENDENT_CODE ON)
+quatvk_public_usage(quatvk)
+# Vulkan::Headers is public for <quatvk/vulkan.hpp> (Vulkan handles at the API); the private
+# libraries appear in the export as $<LINK_ONLY:...> (quatvkConfig.cmake finds them).
+target_link_libraries(quatvk
+  PUBLIC Vulkan::Headers
+  PRIVATE TinyGLTF::TinyGLTF Threads::Threads ${CMAKE_DL_LIBS})
 add_library(quatvk::quatvk ALIAS quatvk)
 
-# --- The command-line tool.
-file(GLOB QUATVK_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/tools/*.cpp)
-add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES})
-set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
-target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk CLI11::CLI11 nlohmann_json::nlohmann_json)
+# --- The command-line tool (built as build/quatvk).
+if(QUATVK_BUILD_TOOLS)
+  file(GLOB QUATVK_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp)
+  add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES})
+  set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
+  target_include_directories(quatvk_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk CLI11::CLI11 nlohmann_json::nlohmann_json)
+  quatvk_warnings(quatvk_cli)
+endif()
 
-# --- Benchmarks (built, not run by ctest). Their own shaders stay out of the library.
-file(GLOB QUATVK_BENCH_SHADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/shaders/*.comp)
-quatvk_embed_shaders(quatvk_bench_shaders SOURCES ${QUATVK_BENCH_SHADERS})
-file(GLOB QUATVK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
-foreach(src ${QUATVK_BENCH_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE quatvk::quatvk quatvk_bench_shaders)
-endforeach()
+# --- Benchmarks (built, not run by ctest). Their own shaders stay out of the installed library.
+if(QUATVK_BUILD_BENCH)
+  file(GLOB QUATVK_BENCH_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/shaders/*.comp)
+  quatvk_embed_shaders(quatvk_bench_shaders SOURCES ${QUATVK_BENCH_SHADERS})
+  quatvk_warnings(quatvk_bench_shaders)
+  file(GLOB QUATVK_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+  foreach(src ${QUATVK_BENCH_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    # bench_batch runs a pipeline of its own through the internal "gpu/compute.hpp".
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(${name} PRIVATE quatvk::quatvk quatvk_bench_shaders)
+    quatvk_warnings(${name})
+  endforeach()
+endif()
 
 if(QUATVK_BUILD_TESTS)
   enable_testing()
