@@ -19,6 +19,10 @@ option(QUATVK_WERROR "Treat warnings as errors (CI)" OFF)
 option(QUATVK_BUILD_TOOLS "Build the quatvk command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(QUATVK_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(QUATVK_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+# Install rules by default, as a sub-project too (meshoptimizer's rule: MESHOPT_INSTALL is ON):
+# a parent that installs and exports a target linking quatvk::quatvk needs quatvk in an export
+# set. A parent that ships nothing of quatvk sets QUATVK_INSTALL OFF before add_subdirectory.
+option(QUATVK_INSTALL "Install the library, its headers, CMake package and quatvk.pc" ON)
 
 include(GNUInstallDirs)
 
@@ -44,12 +48,15 @@ endfunction()
 function(quatvk_public_usage target)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>  # quatvk/version.hpp
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   # GLM: radians everywhere, quaternions x,y,z,w in memory (GLM's default layout).
   target_compile_definitions(${target} PUBLIC GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_link_libraries(${target} PUBLIC glm::glm)
 endfunction()
+
+configure_file(include/quatvk/version.hpp.in ${PROJECT_BINARY_DIR}/include/quatvk/version.hpp @ONLY)
 
 # --- Shaders: GLSL -> SPIR-V (glslangValidator) -> spirv-val -> C++ arrays in the library.
 file(GLOB QUATVK_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.comp)
@@ -134,4 +141,8 @@ endif()
 if(QUATVK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(QUATVK_INSTALL)
+  include(cmake/Install.cmake)
 endif()
