@@ -54,3 +54,41 @@ if(TARGET quatvk_cli)
 else()
   message(STATUS "quatvk: QUATVK_BUILD_TOOLS is OFF: tests/tools (they run the quatvk program) are not built")
 endif()
+
+# --- A program outside quatvk built against it three ways (tests/consumer/run.sh): against the
+# installed package with find_package, with add_subdirectory of this source tree, and with a
+# plain compiler command line from `pkg-config --cflags --libs quatvk`. Each runs a GPU slerp
+# batch checked against the CPU library, and again with --corrupt, which must fail.
+if(QUATVK_INSTALL)
+  find_package(PkgConfig QUIET)
+  set(consumer_dir ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+  # name=value arguments, so an empty one (config without a build type) keeps its place.
+  set(consumer_args
+    source=${PROJECT_SOURCE_DIR} build=${PROJECT_BINARY_DIR} prefix=${consumer_dir}/prefix
+    generator=${CMAKE_GENERATOR} cxx=${CMAKE_CXX_COMPILER} config=$<CONFIG>
+    pkg_config=${PKG_CONFIG_EXECUTABLE})
+  set(consumer_run bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh)
+  add_test(NAME "consumer: install"
+    COMMAND ${consumer_run} install ${consumer_args})
+  set_tests_properties("consumer: install" PROPERTIES FIXTURES_SETUP quatvk_installed TIMEOUT 120)
+  set(modes find_package add_subdirectory)
+  if(PKG_CONFIG_FOUND)
+    list(APPEND modes pkg-config)
+  else()
+    message(STATUS "quatvk: pkg-config not found: the test 'consumer: pkg-config' is not registered")
+  endif()
+  foreach(mode ${modes})
+    add_test(NAME "consumer: ${mode}"
+      COMMAND ${consumer_run} ${mode} work=${consumer_dir}/${mode} ${consumer_args})
+    set_tests_properties("consumer: ${mode}" PROPERTIES
+      ENVIRONMENT QUATVK_VALIDATION=1
+      SKIP_REGULAR_EXPRESSION "skipped: "
+      TIMEOUT 600)
+    if(mode STREQUAL "add_subdirectory")
+      # Builds quatvk itself (a minute): no installed tree needed, and started first under -j.
+      set_tests_properties("consumer: ${mode}" PROPERTIES COST 1000)
+    else()
+      set_tests_properties("consumer: ${mode}" PROPERTIES FIXTURES_REQUIRED quatvk_installed)
+    endif()
+  endforeach()
+endif()
