@@ -60,16 +60,17 @@ case $mode in
     echo "installed tree under $prefix:"
     (cd "$prefix" && find . \( -type f -o -type l \) | sed 's|^\./||' | sort)
     # Only the public headers, and every one of them.
-    expected=$( (cd "$source/include" && find quatvk -name '*.hpp'; echo quatvk/version.hpp) | sort)
+    expected=$( (cd "$source" && find include/quatvk -name '*.hpp'; echo include/quatvk/version.hpp) | sort)
     actual=$(cd "$prefix" && find . \( -name '*.h' -o -name '*.hpp' \) | sed 's|^\./||' | sort)
-    diff <(sed 's|^|include/|' <<<"$expected") <(echo "$actual") ||
+    diff <(echo "$expected") <(echo "$actual") ||
       fail "installed headers differ from include/quatvk/*.hpp + version.hpp (< expected, > installed)"
     # No shader sources or SPIR-V files: the shaders are compiled into libquatvk.a.
     shader_files=$(find "$prefix" \( -name '*.comp' -o -name '*.glsl' -o -name '*.spv' -o -name '*shaders*' \))
     [ -z "$shader_files" ] || fail "shader files installed: $shader_files"
     libs=$(find "$prefix" \( -name '*.a' -o -name '*.so*' \))
-    [ "$(wc -l <<<"$libs")" -eq 1 ] && [ "$(basename "$libs")" = libquatvk.a ] ||
+    if [ "$(wc -l <<<"$libs")" -ne 1 ] || [ "$(basename "$libs")" != libquatvk.a ]; then
       fail "expected libquatvk.a as the only library, found: $libs"
+    fi
     members=$(ar t "$libs")
     for comp in "$source"/shaders/*.comp; do
       grep -qx "$(basename "$comp" .comp).spv.cpp.o" <<<"$members" || fail "libquatvk.a lacks $(basename "$comp")"
