@@ -37,7 +37,7 @@ if(QUATVK_BUILD_TOOLS)
   find_package(CLI11 REQUIRED)
 endif()
 
-include(cmake/EmbedShaders.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake)
 
 # Warnings on quatvk's own targets only, not on a parent project's.
 function(quatvk_warnings target)
@@ -56,7 +56,7 @@ function(quatvk_public_usage target)
   target_link_libraries(${target} PUBLIC glm::glm)
 endfunction()
 
-configure_file(include/quatvk/version.hpp.in ${PROJECT_BINARY_DIR}/include/quatvk/version.hpp @ONLY)
+configure_file(${PROJECT_SOURCE_DIR}/include/quatvk/version.hpp.in ${PROJECT_BINARY_DIR}/include/quatvk/version.hpp @ONLY)
 
 # --- Shaders: GLSL -> SPIR-V (glslangValidator) -> spirv-val -> C++ arrays in the library.
 file(GLOB QUATVK_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.comp)
@@ -144,5 +144,5 @@ if(QUATVK_BUILD_TESTS)
 endif()
 
 if(QUATVK_INSTALL)
-  include(cmake/Install.cmake)
+  include(${PROJECT_SOURCE_DIR}/cmake/Install.cmake)
 endif()
