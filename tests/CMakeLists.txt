@@ -4,19 +4,26 @@ include(Catch)
 # One Catch2 main for every test program (Catch2 v2's main is slow to compile: build it once).
 add_library(quatvk_catch_main OBJECT catch_main.cpp)
 target_link_libraries(quatvk_catch_main PUBLIC Catch2::Catch2)
+quatvk_warnings(quatvk_catch_main)
+
+# Shaders of the tests' own compute passes (what a host renderer runs beside quatvk's), as
+# <quatvk_test_shaders.hpp>. They include quatvk's shaders/*.glsl like any other shader folder.
+file(GLOB QUATVK_TEST_SHADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.comp)
+quatvk_embed_shaders(quatvk_test_shaders SOURCES ${QUATVK_TEST_SHADERS})
+quatvk_warnings(quatvk_test_shaders)
 
 # One test program per part; tests mirror src/: tests/math ↔ src/math, tests/gpu ↔ src/gpu, ...
+# The tests are white-box: src/'s internal headers are on their include path (not the library's).
 function(quatvk_test_part name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT srcs)
     return()
   endif()
   add_executable(${name} ${srcs} $<TARGET_OBJECTS:quatvk_catch_main>)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE quatvk::quatvk Catch2::Catch2 ${ARGN})
-  target_compile_definitions(${name} PRIVATE
-    QUATVK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    QUATVK_CLI_PATH="$<TARGET_FILE:quatvk_cli>")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARGN})
+  target_compile_definitions(${name} PRIVATE QUATVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  quatvk_warnings(${name})
   # Validation layer on for every test (the GPU tests fail on any message it reports).
   # The prefix lets ctest select a part: ctest -R '^test_gpu:'.
   catch_discover_tests(${name}
@@ -29,11 +36,59 @@ function(quatvk_test_part name dir)
     TIMEOUT 300)
 endfunction()
 
-quatvk_test_part(test_math math)
-quatvk_test_part(test_gpu gpu)
-quatvk_test_part(test_anim anim)
-quatvk_test_part(test_import import TinyGLTF::TinyGLTF)
-quatvk_test_part(test_tools tools nlohmann_json::nlohmann_json)
-if(TARGET test_tools)
-  add_dependencies(test_tools quatvk_cli)
+# The CPU library alone: that it builds, links and passes without Vulkan is checked here.
+quatvk_test_part(test_math math quatvk_math)
+quatvk_test_part(test_gpu gpu quatvk::quatvk quatvk_test_shaders)
+if(TARGET test_gpu)
+  # tests/gpu builds pipelines of quatvk's own shaders through "gpu/compute.hpp".
+  target_include_directories(test_gpu PRIVATE $<TARGET_PROPERTY:quatvk_shaders,INTERFACE_INCLUDE_DIRECTORIES>)
+endif()
+quatvk_test_part(test_anim anim quatvk::quatvk quatvk_test_shaders)
+quatvk_test_part(test_import import quatvk::quatvk quatvk_test_shaders nlohmann_json::nlohmann_json)
+if(TARGET quatvk_cli)
+  quatvk_test_part(test_tools tools quatvk::quatvk quatvk_test_shaders nlohmann_json::nlohmann_json)
+  if(TARGET test_tools)
+    target_compile_definitions(test_tools PRIVATE QUATVK_CLI_PATH="$<TARGET_FILE:quatvk_cli>")
+    add_dependencies(test_tools quatvk_cli)
+  endif()
+else()
+  message(STATUS "quatvk: QUATVK_BUILD_TOOLS is OFF: tests/tools (they run the quatvk program) are not built")
+endif()
+
+# --- A program outside quatvk built against it three ways (tests/consumer/run.sh): against the
+# installed package with find_package, with add_subdirectory of this source tree, and with a
+# plain compiler command line from `pkg-config --cflags --libs quatvk`. Each runs a GPU slerp
+# batch checked against the CPU library, and again with --corrupt, which must fail.
+if(QUATVK_INSTALL)
+  find_package(PkgConfig QUIET)
+  set(consumer_dir ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+  # name=value arguments, so an empty one (config without a build type) keeps its place.
+  set(consumer_args
+    source=${PROJECT_SOURCE_DIR} build=${PROJECT_BINARY_DIR} prefix=${consumer_dir}/prefix
+    generator=${CMAKE_GENERATOR} cxx=${CMAKE_CXX_COMPILER} config=$<CONFIG>
+    pkg_config=${PKG_CONFIG_EXECUTABLE})
+  set(consumer_run bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh)
+  add_test(NAME "consumer: install"
+    COMMAND ${consumer_run} install ${consumer_args})
+  set_tests_properties("consumer: install" PROPERTIES FIXTURES_SETUP quatvk_installed TIMEOUT 120)
+  set(modes find_package add_subdirectory)
+  if(PKG_CONFIG_FOUND)
+    list(APPEND modes pkg-config)
+  else()
+    message(STATUS "quatvk: pkg-config not found: the test 'consumer: pkg-config' is not registered")
+  endif()
+  foreach(mode ${modes})
+    add_test(NAME "consumer: ${mode}"
+      COMMAND ${consumer_run} ${mode} work=${consumer_dir}/${mode} ${consumer_args})
+    set_tests_properties("consumer: ${mode}" PROPERTIES
+      ENVIRONMENT QUATVK_VALIDATION=1
+      SKIP_REGULAR_EXPRESSION "skipped: "
+      TIMEOUT 600)
+    if(mode STREQUAL "add_subdirectory")
+      # Builds quatvk itself (a minute): no installed tree needed, and started first under -j.
+      set_tests_properties("consumer: ${mode}" PROPERTIES COST 1000)
+    else()
+      set_tests_properties("consumer: ${mode}" PROPERTIES FIXTURES_REQUIRED quatvk_installed)
+    endif()
+  endforeach()
 endif()
