@@ -64,7 +64,8 @@ quatvk_embed_shaders(quatvk_shaders SOURCES ${QUATVK_SHADERS})
 quatvk_warnings(quatvk_shaders)
 
 # --- One object library per part, so each part builds and is tested on its own. src/ (internal
-# headers such as "gpu/compute.hpp") is private to the parts; only include/ is public.
+# headers such as "gpu/compute.hpp") and shaders/ (shared.h) are private to the parts; only
+# include/ is public.
 function(quatvk_part name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${dir}/*.cpp)
   if(NOT srcs)  # a part still being written
@@ -72,7 +73,8 @@ function(quatvk_part name dir)
     file(WRITE ${srcs} "// src/${dir} has no sources yet\n")
   endif()
   add_library(${name} OBJECT ${srcs})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  # shaders/ for shared.h, the constants C++ and GLSL agree on.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
   quatvk_public_usage(${name})
   quatvk_warnings(${name})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)

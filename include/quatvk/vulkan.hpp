@@ -88,6 +88,8 @@ std::uint32_t queue_family(const Device& device);
 
 // Records the barrier that makes quatvk's compute-shader writes visible to shader reads (or
 // transfer reads) at `reader_stages` later in the same queue: the one rule a reader must follow.
+// reader_stages: shader stages (VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, ..._COMPUTE_SHADER_BIT, ...)
+// and/or VK_PIPELINE_STAGE_TRANSFER_BIT; the access mask follows from them.
 void barrier_before_read(const Device& device, VkCommandBuffer cmd, VkPipelineStageFlags reader_stages);
 
 // ---- Animation: the pose of the last sample / record_sample / submit_sample ------------------

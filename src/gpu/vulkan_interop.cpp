@@ -17,7 +17,10 @@ void barrier_before_read(const Device& d, VkCommandBuffer cmd, VkPipelineStageFl
     VkMemoryBarrier mb{};
     mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+    // Only the access types the reader's stages support (the validation layer checks this).
+    const VkPipelineStageFlags transfer = reader_stages & VK_PIPELINE_STAGE_TRANSFER_BIT;
+    if (transfer) mb.dstAccessMask |= VK_ACCESS_TRANSFER_READ_BIT;
+    if (reader_stages & ~transfer) mb.dstAccessMask |= VK_ACCESS_SHADER_READ_BIT;
     d.context()->fn().vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, reader_stages, 0, 1, &mb, 0,
                                            nullptr, 0, nullptr);
 }

@@ -126,7 +126,7 @@ int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
         for (std::uint32_t j = 0; j < table.y; ++j) {
             if ((set.tracks[table.x + 3 * j].z & 0xffffffu) == 0) continue;  // no rotation track
             for (std::size_t i = 0; i < times.size(); ++i) {
-                const glm::vec4& q = pose.local[pose.first_joint[i] + j].rotation;
+                const glm::quat& q = pose.local[pose.first_joint[i] + j].rotation;
                 out << o.animation << ',' << j << ',' << clamped(times[i]) << ',' << format_float(q.x) << ','
                     << format_float(q.y) << ',' << format_float(q.z) << ',' << format_float(q.w) << '\n';
             }
