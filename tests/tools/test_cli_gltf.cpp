@@ -86,7 +86,7 @@ TEST_CASE("quatvk sample: rotation rows per channel and time, clamped times, --c
     CHECK(l[3].rfind("0,1,1,1.5,", 0) == 0);
     CHECK(l[4].rfind("0,1,1,1.5,", 0) == 0);  // 7 s clamped to the end
 
-    CliResult step = run_quatvk({"sample", file, "--animation", "1", "--times", "0.9", "--csv", "-"});
+    CliResult step = run_quatvk({"sample", file, "--animation", "1", "--times", "0.9", "--device", "cpu", "--csv", "-"});
     REQUIRE(step.exit_code == 0);
     CHECK(lines(step.out) == std::vector<std::string>{"animation,channel,node,time,x,y,z,w", "1,0,0,0.9,0,0,0,1"});
 }
@@ -144,7 +144,8 @@ TEST_CASE("quatvk sample and info: bad input exits 2 with one line on stderr") {
                         "unknown device 'tpu'");
     require_usage_error(run_quatvk({"sample", file, "--csv", "-"}), "--times");
     require_usage_error(run_quatvk({"sample", file, "--times", "0"}), "--csv");
-    require_usage_error(run_quatvk({"sample", file, "--times", "0", "--csv", (temp_dir() / "no/such/dir.csv").string()}),
+    require_usage_error(run_quatvk({"sample", file, "--times", "0", "--device", "cpu", "--csv",
+                                    (temp_dir() / "no/such/dir.csv").string()}),
                         "cannot open for writing");
 
     GltfWriter bad;

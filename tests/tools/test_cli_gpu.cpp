@@ -101,11 +101,13 @@ TEST_CASE("cli batch: bad input is one line on stderr and exit 2", "[cli][gpu]")
 }
 
 TEST_CASE("cli batch: a missing device is exit 2 with the reason", "[cli][gpu]") {
-    // A device name that matches nothing: the same path as a machine without a driver.
-    auto r = run_cli({"batch", "--op", "compose", "--n", "10"}, {"QUATVK_DEVICE=no-such-gpu"});
-    CHECK(r.exit_code == 2);
-    CHECK(r.err_lines() == 1);
-    CHECK(r.err.find("no Vulkan device") != std::string::npos);
+    // A device name that matches nothing (where there are devices to match).
+    if (!quatvk::test::no_vulkan_device()) {
+        auto r = run_cli({"batch", "--op", "compose", "--n", "10"}, {"QUATVK_DEVICE=no-such-gpu"});
+        CHECK(r.exit_code == 2);
+        CHECK(r.err_lines() == 1);
+        CHECK(r.err.find("no Vulkan device has that in its name") != std::string::npos);
+    }
     // No driver at all: point the loader at an empty ICD list.
     auto none = run_cli({"devices"}, {"VK_ICD_FILENAMES=/nonexistent.json", "VK_DRIVER_FILES=/nonexistent.json"});
     CHECK(none.exit_code == 2);

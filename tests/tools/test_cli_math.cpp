@@ -1,5 +1,6 @@
 // `quatvk convert`, `check`, `interp` and the tour, run as a process: exact output formats and the
 // error policy (bad input: one line on stderr, exit 2; a failed check: exit 1).
+#include "device_skip.hpp"
 #include "tools/run_cli.hpp"
 
 #include <catch2/catch.hpp>
@@ -239,6 +240,13 @@ TEST_CASE("cli tour prints the notes' examples", "[cli][math]") {
 }
 
 TEST_CASE("cli with no arguments runs the main job: the default crowd, verified", "[cli][anim]") {
+    if (quatvk::test::no_vulkan_device()) {  // then it says what is missing, as any GPU command does
+        const CliRun r = run_cli({});
+        CHECK(r.exit_code == 2);
+        CHECK(r.err_lines() == 1);
+        CHECK(r.err.find("mesa-vulkan-drivers") != std::string::npos);
+        QUATVK_REQUIRE_DEVICE();
+    }
     const CliRun d = ok({});
     CHECK(d.out.find("1000 instances") != std::string::npos);
     CHECK(d.out.find("within tolerance") != std::string::npos);
