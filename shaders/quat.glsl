@@ -1,4 +1,4 @@
-// Quaternion functions of the GPU engine: the GLSL twins of src/quatvk/rotation.hpp, with the same
+// Quaternion functions of the GPU engine: the GLSL twins of include/quatvk/rotation.hpp, with the same
 // names and conventions. A quaternion is a vec4 (x, y, z, w) = w + xi + yj + zk, as glm::quat is in
 // memory; Hamilton product (i·j = k); a unit q rotates p as q ⊗ (0,p) ⊗ q̄.
 //

@@ -3,7 +3,7 @@
 // time. A machine without the Vulkan loader therefore gets a quatvk::Error naming the missing
 // package (libvulkan1) instead of a program that does not start.
 //
-// Internal header: only src/gpu/*.cpp and other parts' GPU code include it, never src/quatvk/*.hpp.
+// Internal header: only src/gpu/*.cpp and other parts' GPU code include it, never include/quatvk/*.hpp.
 // Code in namespace quatvk::gpu calls ctx.fn().vkCreateBuffer(...): the context's own table.
 #pragma once
 

@@ -1,5 +1,5 @@
 // glTF 2.0 import: turns a detail::Document (tinygltf's parse, copied out) into an Asset, checking
-// every index, count and number on the way. See src/quatvk/gltf.hpp for the contract.
+// every index, count and number on the way. See include/quatvk/gltf.hpp for the contract.
 #include <quatvk/gltf.hpp>
 
 #include "import/accessor.hpp"

@@ -45,7 +45,7 @@ struct CrowdArgs {
 // Tolerances of --verify (README): angle between local rotations; distance between joint
 // positions (model translation) and local translations, and model matrix elements, both
 // relative to the crowd's extent (the largest joint distance from its root, at least 1).
-constexpr double kAngleTolerance = 2e-6;        // rad
+constexpr double kAngleTolerance = 1e-6;        // rad (the rotation angle, quatvk::angle_between)
 constexpr double kTranslationTolerance = 1e-5;  // × extent
 constexpr double kMatrixTolerance = 1e-5;       // × extent
 

@@ -20,7 +20,7 @@ TEST_CASE("cli crowd --verify --json on a small crowd", "[cli][anim]") {
     CHECK(j["device"] == "gpu");
     CHECK(j["joints_per_second"].get<double>() > 0);
     CHECK(j["within_tolerance"] == true);
-    CHECK(j["max_angle_vs_cpu"].get<double>() < 2e-6);
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1e-6);  // the --verify tolerance (README)
     CHECK(j["max_translation_vs_cpu"].get<double>() < 1e-4);
     CHECK(j["scheme"] == "serial");
 }
