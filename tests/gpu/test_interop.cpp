@@ -45,6 +45,7 @@ struct HostRenderer {
     std::uint32_t family = 0;
     VkQueue queue = VK_NULL_HANDLE;
     bool int64 = false;
+    bool timeline = false;  // timeline semaphores enabled (Vulkan 1.2 feature)
     bool validation = false;
     VkCommandPool pool = VK_NULL_HANDLE;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
@@ -132,6 +133,17 @@ struct HostRenderer {
         instance_fn<PFN_vkGetPhysicalDeviceFeatures>("vkGetPhysicalDeviceFeatures")(physical, &supported);
         enabled.shaderInt64 = supported.shaderInt64;
         int64 = supported.shaderInt64 == VK_TRUE;
+        VkPhysicalDeviceProperties device_props{};
+        instance_fn<PFN_vkGetPhysicalDeviceProperties>("vkGetPhysicalDeviceProperties")(physical, &device_props);
+        VkPhysicalDeviceTimelineSemaphoreFeatures tl{};
+        tl.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_TIMELINE_SEMAPHORE_FEATURES;
+        if (device_props.apiVersion >= VK_API_VERSION_1_2) {
+            VkPhysicalDeviceFeatures2 f2{};
+            f2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2;
+            f2.pNext = &tl;
+            instance_fn<PFN_vkGetPhysicalDeviceFeatures2>("vkGetPhysicalDeviceFeatures2")(physical, &f2);
+        }
+        timeline = tl.timelineSemaphore == VK_TRUE;
         float priority = 1;
         VkDeviceQueueCreateInfo qi{};
         qi.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
@@ -143,6 +155,10 @@ struct HostRenderer {
         di.queueCreateInfoCount = 1;
         di.pQueueCreateInfos = &qi;
         di.pEnabledFeatures = &enabled;
+        VkPhysicalDeviceTimelineSemaphoreFeatures want_tl{};
+        want_tl.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_TIMELINE_SEMAPHORE_FEATURES;
+        want_tl.timelineSemaphore = VK_TRUE;
+        if (timeline) di.pNext = &want_tl;
         REQUIRE(instance_fn<PFN_vkCreateDevice>("vkCreateDevice")(physical, &di, nullptr, &device) == VK_SUCCESS);
         HOST_DEVICE_FN(vkGetDeviceQueue)(device, family, 0, &queue);
 
@@ -284,26 +300,37 @@ struct HostRenderer {
                                              &mb, 0, nullptr, 0, nullptr);
     }
 
-    void submit_and_wait(VkSemaphore wait = VK_NULL_HANDLE) {
+    void submit_and_wait(VkSemaphore wait = VK_NULL_HANDLE, std::uint64_t wait_value = 0) {
         REQUIRE(HOST_DEVICE_FN(vkEndCommandBuffer)(cmd) == VK_SUCCESS);
         VkSubmitInfo si{};
         si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
         si.commandBufferCount = 1;
         si.pCommandBuffers = &cmd;
         const VkPipelineStageFlags stage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+        VkTimelineSemaphoreSubmitInfo ti{};
+        ti.sType = VK_STRUCTURE_TYPE_TIMELINE_SEMAPHORE_SUBMIT_INFO;
         if (wait) {
             si.waitSemaphoreCount = 1;
             si.pWaitSemaphores = &wait;
             si.pWaitDstStageMask = &stage;
+            if (wait_value) {
+                ti.waitSemaphoreValueCount = 1;
+                ti.pWaitSemaphoreValues = &wait_value;
+                si.pNext = &ti;
+            }
         }
         REQUIRE(HOST_DEVICE_FN(vkResetFences)(device, 1, &fence) == VK_SUCCESS);
         REQUIRE(HOST_DEVICE_FN(vkQueueSubmit)(queue, 1, &si, fence) == VK_SUCCESS);
         REQUIRE(HOST_DEVICE_FN(vkWaitForFences)(device, 1, &fence, VK_TRUE, 60'000'000'000ull) == VK_SUCCESS);
     }
 
-    VkSemaphore make_semaphore() {
+    VkSemaphore make_semaphore(bool timeline_type = false) {
+        VkSemaphoreTypeCreateInfo ti{};
+        ti.sType = VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO;
+        ti.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
         VkSemaphoreCreateInfo si{};
         si.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO;
+        if (timeline_type) si.pNext = &ti;
         VkSemaphore s = VK_NULL_HANDLE;
         REQUIRE(HOST_DEVICE_FN(vkCreateSemaphore)(device, &si, nullptr, &s) == VK_SUCCESS);
         return s;
@@ -407,6 +434,22 @@ TEST_CASE("interop: an adopted device samples a crowd; the host's own shader rea
             const double err2 = max_relative_matrix_error({got, joints}, want.model);
             INFO("model matrices after submit_sample + semaphore vs sample_cpu: " << err2);
             CHECK(err2 <= kMatrixTolerance);
+            // 3. The same with a timeline semaphore and a value, where the device has them.
+            if (host.timeline) {
+                std::memset(host.dst_mapped, 0xff, host.dst_bytes);
+                VkSemaphore tl = host.make_semaphore(true);
+                const vulkan::PoseBuffers pose3 =
+                    vulkan::submit_sample(engine, crowd.instances, {.signal = tl, .signal_value = 5});
+                host.begin();
+                host.record_copy(pose3.skinning);
+                host.submit_and_wait(tl, 5);
+                const double err3 = max_relative_matrix_error({got, joints}, want.skinning);
+                INFO("skinning matrices after submit_sample + timeline semaphore (value 5): " << err3);
+                CHECK(err3 <= kMatrixTolerance);
+                host.destroy_semaphore(tl);
+            } else {
+                WARN("SKIPPED timeline part: the device has no timeline semaphores");
+            }
             // The engine's next call waits for its own frame; the host view is whole again.
             const anim::PoseView& view = engine.sample(crowd.instances);
             CHECK(max_relative_matrix_error(view.model, want.model) <= kMatrixTolerance);
