@@ -56,13 +56,15 @@ std::uint32_t slerp_terms_for(double x_min) {
 }  // namespace
 
 GpuAnimationSet build(const AnimationSet& set) {
-    std::vector<glm::uvec4> sk;
-    std::vector<GpuJoint> jt;
+    GpuAnimationSet out;
+    // The arrays are written in place (short names: the packing below reads as the layouts do).
+    auto& sk = out.skeletons;
+    auto& jt = out.joints;
     std::vector<std::uint32_t> joint_local;  // per entry of jt: its index in its skeleton
-    std::vector<glm::vec4> bd;
-    std::vector<std::uint32_t> lv;
-    std::vector<GpuAnimationSet::SkeletonSummary> sinfo;
-    std::vector<std::uint32_t> width;
+    auto& bd = out.binds;
+    auto& lv = out.levels;
+    auto& sinfo = out.skeleton_summaries;
+    auto& width = out.level_width;
     std::size_t max_joints = 0;
     bool bind_seen = false;
     for (std::size_t s = 0; s < set.skeletons.size(); ++s) {
@@ -113,13 +115,14 @@ GpuAnimationSet build(const AnimationSet& set) {
         bind_seen = bind_seen || bind0 != kNoBind;
     }
 
-    std::vector<glm::uvec4> cl, tr;
-    std::vector<float> tm;
-    std::vector<glm::vec4> vl;
+    auto& cl = out.clips;
+    auto& tr = out.tracks;
+    auto& tm = out.times;
+    auto& vl = out.values;
     // Grid clips: per clip, one record per joint of every skeleton (jt's order): rest translation
     // bits and (parent + 1) | animated paths << 24, so the grid shader reads one record per joint.
-    std::vector<glm::uvec4> gj;
-    std::vector<GpuAnimationSet::ClipSummary> cinfo;
+    auto& gj = out.grid_joints;
+    auto& cinfo = out.clip_summaries;
     bool any_step = false, any_cubic = false, any_search = false, any_scale = false;
     double slerp_x_min = 1;  // smallest half-angle cosine between adjacent LINEAR rotation keys
     for (std::size_t c = 0; c < set.clips.size(); ++c) {
@@ -218,19 +221,6 @@ GpuAnimationSet build(const AnimationSet& set) {
     for (const Skeleton& skel : set.skeletons)
         for (const Transform& t : skel.rest_pose) scale_used = scale_used || t.scale != glm::vec3(1.0f);
 
-    GpuAnimationSet out;
-    out.skeletons = std::move(sk);
-    out.joints = std::move(jt);
-    out.binds = std::move(bd);
-    out.levels = std::move(lv);
-    out.clips = std::move(cl);
-    out.tracks = std::move(tr);
-    out.times = std::move(tm);
-    out.values = std::move(vl);
-    out.grid_joints = std::move(gj);
-    out.skeleton_summaries = std::move(sinfo);
-    out.clip_summaries = std::move(cinfo);
-    out.level_width = std::move(width);
     out.features = {bind_seen, any_step, any_cubic, any_search, any_scale, scale_used, slerp_terms_for(slerp_x_min)};
     return out;
 }

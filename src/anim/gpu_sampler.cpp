@@ -459,7 +459,7 @@ PoseBuffers submit_sample(anim::AnimationEngine& engine, std::span<const anim::I
     impl.cmd.begin();
     impl.record(impl.cmd);
     impl.record_downloads(impl.cmd);
-    impl.cmd.submit({sync.wait, sync.wait_value, sync.wait_stage, sync.signal, sync.signal_value});
+    impl.cmd.submit(sync);
     impl.timing.instances = instances.size();
     impl.timing.joints = impl.batch_joints;
     return pose_buffers(engine);

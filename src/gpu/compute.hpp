@@ -150,14 +150,8 @@ public:
     void barrier();                       // compute writes → later compute reads/writes
     void download(const Buffer& buffer);  // compute writes → host reads (+ copy when staged)
     // Semaphores of the caller's frame for submit(): wait before, signal after (timeline
-    // semaphores where a value is non-zero, binary ones otherwise).
-    struct Semaphores {
-        VkSemaphore wait = VK_NULL_HANDLE;
-        std::uint64_t wait_value = 0;
-        VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
-        VkSemaphore signal = VK_NULL_HANDLE;
-        std::uint64_t signal_value = 0;
-    };
+    // semaphores where a value is non-zero, binary ones otherwise): quatvk/vulkan.hpp's.
+    using Semaphores = vulkan::SubmitSync;
     void submit(const Semaphores& sync);  // ends recording and submits (with the fence)
     void submit();
     void wait();                          // waits for the fence; throws on device loss/timeout

@@ -5,6 +5,8 @@
 #include <quatvk/generator.hpp>
 #include <quatvk/rotation.hpp>
 
+#include <catch2/catch.hpp>
+
 #include <cmath>
 #include <vector>
 
@@ -54,6 +56,22 @@ inline double max_abs_diff(const Mat3x4& a, const Mat3x4& b) {
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 4; ++c) m = std::max(m, std::abs(double(a.rows[r][c]) - double(b.rows[r][c])));
     return m;
+}
+
+// Two poses of the same batch are the same bits (matrices, local rotations, translations, scales).
+inline void check_bitwise_equal(const PoseBatch& a, const PoseBatch& b) {
+    REQUIRE(a.first_joint == b.first_joint);
+    REQUIRE(a.model.size() == b.model.size());
+    REQUIRE(a.local.size() == b.local.size());
+    for (std::size_t j = 0; j < a.model.size(); ++j) {
+        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
+        CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
+    }
+    for (std::size_t j = 0; j < a.local.size(); ++j) {
+        CHECK(angle_between(a.local[j].rotation, b.local[j].rotation) == 0.0);
+        CHECK(a.local[j].translation == b.local[j].translation);
+        CHECK(a.local[j].scale == b.local[j].scale);
+    }
 }
 
 }  // namespace anim_test

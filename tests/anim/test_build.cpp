@@ -241,10 +241,6 @@ TEST_CASE("build file: a loaded set samples the same bits on the GPU as the set 
     PoseBatch a, b;
     direct.sample(crowd.instances, a);
     loaded.sample(crowd.instances, b);
-    REQUIRE(a.model.size() == b.model.size());
-    for (std::size_t j = 0; j < a.model.size(); ++j) {
-        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
-        CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
-    }
+    check_bitwise_equal(a, b);
     std::filesystem::remove(file);
 }

@@ -160,10 +160,8 @@ TEST_CASE("the three hierarchy schemes give identical results", "[anim][gpu][hie
     e.sample(in, b);
     e.set_scheme(HierarchyScheme::dispatch_per_level);
     e.sample(in, c);
-    for (std::size_t j = 0; j < a.model.size(); ++j) {
-        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
-        CHECK(max_abs_diff(a.model[j], c.model[j]) == 0.0);
-    }
+    check_bitwise_equal(a, b);
+    check_bitwise_equal(a, c);
     check_no_validation_messages();
 }
 
@@ -320,11 +318,7 @@ TEST_CASE("GPU grid-clip fast path gives the same results as the general path", 
     PoseBatch a, b;
     fast.sample(crowd.instances, a);
     slow.sample(crowd.instances, b);
-    for (std::size_t j = 0; j < a.model.size(); ++j) {
-        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
-        CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
-        CHECK(angle_between(a.local[j].rotation, b.local[j].rotation) == 0.0);
-    }
+    check_bitwise_equal(a, b);
     check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
     check_no_validation_messages();
 }
@@ -356,14 +350,7 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     PoseBatch a, b;
     wide.sample(crowd.instances, a);
     narrow.sample(crowd.instances, b);
-    REQUIRE(a.model.size() == b.model.size());
-    for (std::size_t j = 0; j < a.model.size(); ++j) {
-        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
-        CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
-        CHECK(angle_between(a.local[j].rotation, b.local[j].rotation) == 0.0);
-        CHECK(a.local[j].translation == b.local[j].translation);
-        CHECK(a.local[j].scale == b.local[j].scale);
-    }
+    check_bitwise_equal(a, b);
     check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
     check_no_validation_messages();
 }
