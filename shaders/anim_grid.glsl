@@ -18,6 +18,7 @@ layout(constant_id = QUATVK_GRID_SPEC_HAS_BIND) const bool HAS_BIND = true;  // 
 layout(constant_id = QUATVK_GRID_SPEC_HAS_SCALE) const bool HAS_SCALE = true;  // some grid clip animates scale,
                                                                             // or a rest scale is not 1
 layout(constant_id = QUATVK_GRID_SPEC_SLERP_TERMS) const int SLERP_TERMS = 8;  // terms of the slerp series
+layout(constant_id = QUATVK_GRID_SPEC_HIERARCHY) const bool HIERARCHY = true;  // false: local only
 #define ANIM_HAS_BIND HAS_BIND
 #define ANIM_SLERP_TERMS SLERP_TERMS
 #include "anim_sample.glsl"
@@ -133,6 +134,7 @@ void main() {
             grid_store_local(3u * o + 1u, tr);
             grid_store_local(3u * o + 2u, sc);
         }
+        if (!HIERARCHY) continue;  // the sample stage alone: local transforms only
         vec4 p0 = q0, p1 = q1, p2 = q2;
         if (parent >= 0 && uint(parent) + 1u != j) {
             uint po = 3u * (inst.w + uint(parent));

@@ -13,6 +13,8 @@ layout(constant_id = QUATVK_SERIAL_SPEC_HAS_CUBIC) const bool HAS_CUBIC = true;
 layout(constant_id = QUATVK_SERIAL_SPEC_HAS_SEARCH) const bool HAS_SEARCH = true;
 layout(constant_id = QUATVK_SERIAL_SPEC_HAS_SCALE) const bool HAS_SCALE = true;
 layout(constant_id = QUATVK_SERIAL_SPEC_SLERP_TERMS) const int SLERP_TERMS = 8;
+layout(constant_id = QUATVK_SERIAL_SPEC_HIERARCHY) const bool HIERARCHY = true;  // false: local only
+#define ANIM_HIERARCHY HIERARCHY
 #define ANIM_SLERP_TERMS SLERP_TERMS
 #define ANIM_WRITE_LOCAL WRITE_LOCAL_OUTPUT
 #define ANIM_HAS_BIND HAS_BIND

@@ -85,13 +85,58 @@
 #define QUATVK_SERIAL_SPEC_HAS_SEARCH 4
 #define QUATVK_SERIAL_SPEC_HAS_SCALE 5
 #define QUATVK_SERIAL_SPEC_SLERP_TERMS 6
-#define QUATVK_SERIAL_SPECS 7
+#define QUATVK_SERIAL_SPEC_HIERARCHY 7  // false: local transforms only (the sample stage)
+#define QUATVK_SERIAL_SPECS 8
 // ... and of anim_pose_grid*.comp.
 #define QUATVK_GRID_SPEC_WRITE_LOCAL 0
 #define QUATVK_GRID_SPEC_HAS_BIND 1
 #define QUATVK_GRID_SPEC_HAS_SCALE 2
 #define QUATVK_GRID_SPEC_SLERP_TERMS 3
-#define QUATVK_GRID_SPECS 4
+#define QUATVK_GRID_SPEC_HIERARCHY 4
+#define QUATVK_GRID_SPECS 5
+
+// ---- Animation stages (anim_jobs.hpp; anim_blend.comp, anim_local_to_model.comp, anim_skin.comp) ---
+// Every pose buffer holds three vec4 per joint (a Transform, or Mat3x4 rows); its records are
+// the instance records above (skeleton, clip, time bits, first joint in the buffer).
+#define QUATVK_STAGE_LOCAL_SIZE 8u
+#define QUATVK_MAX_BLEND_LAYERS 8
+#define QUATVK_BLEND_BINDING_SKELETONS 0
+#define QUATVK_BLEND_BINDING_JOINTS 1        // rest pose (the fallback below the threshold)
+#define QUATVK_BLEND_BINDING_OUT_RECORDS 2
+#define QUATVK_BLEND_BINDING_OUT 3
+#define QUATVK_BLEND_BINDING_LAYER_RECORDS 4
+#define QUATVK_BLEND_BINDING_LAYERS 5
+#define QUATVK_BLEND_BINDING_ADDITIVE_RECORDS 6
+#define QUATVK_BLEND_BINDING_ADDITIVE 7
+#define QUATVK_BLEND_BINDING_WEIGHTS 8       // (layers + additive) × instances, layer-major
+#define QUATVK_BLEND_BINDING_MASKS 9         // (layers + additive) × output joints, where masked
+#define QUATVK_BLEND_BINDINGS 10u
+#define QUATVK_BLEND_PUSH_FIELDS                      \
+    uint instance_count;                              \
+    uint groups_x;                                    \
+    uint layers;                                      \
+    uint additive;                                    \
+    uint flags;                                       \
+    float threshold;                                  \
+    uint total_joints;                                \
+    uint unused;                                      \
+    uint layer_first[QUATVK_MAX_BLEND_LAYERS];        \
+    uint additive_first[QUATVK_MAX_BLEND_LAYERS];
+#define QUATVK_BLEND_FLAG_MASKS 1u
+#define QUATVK_HIERARCHY_BINDING_SKELETONS 0
+#define QUATVK_HIERARCHY_BINDING_JOINTS 1
+#define QUATVK_HIERARCHY_BINDING_BINDS 2
+#define QUATVK_HIERARCHY_BINDING_RECORDS 3
+#define QUATVK_HIERARCHY_BINDING_IN 4        // local transforms (local-to-model) or model rows (skin)
+#define QUATVK_HIERARCHY_BINDING_ROOTS 5     // one Mat3x4 per instance (local-to-model, optional)
+#define QUATVK_HIERARCHY_BINDING_OUT 6
+#define QUATVK_HIERARCHY_BINDINGS 7u
+#define QUATVK_HIERARCHY_PUSH_FIELDS \
+    uint instance_count;             \
+    uint groups_x;                   \
+    uint flags;                      \
+    uint unused;
+#define QUATVK_HIERARCHY_FLAG_ROOTS 1u
 
 #ifdef __cplusplus
 #include <glm/vec4.hpp>
@@ -111,6 +156,14 @@ struct AnimPush {
     QUATVK_ANIM_PUSH_FIELDS
 };
 static_assert(sizeof(AnimPush) == 16 && offsetof(AnimPush, flags) == 12);
+struct BlendPush {
+    QUATVK_BLEND_PUSH_FIELDS
+};
+static_assert(sizeof(BlendPush) == 96 && offsetof(BlendPush, threshold) == 20 && offsetof(BlendPush, layer_first) == 32);
+struct HierarchyPush {
+    QUATVK_HIERARCHY_PUSH_FIELDS
+};
+static_assert(sizeof(HierarchyPush) == 16);
 }  // namespace quatvk::shader
 #endif
 

@@ -3,16 +3,12 @@
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
 
-#include "gpu/compute.hpp"
-#include "gpu/impl_access.hpp"
+#include "anim/engine_impl.hpp"
 #include "anim/instance_check.hpp"
+#include "gpu/impl_access.hpp"
 
 #include <cstddef>
 #include <cstdint>
-
-#include <quatvk_shaders.hpp>  // the embedded SPIR-V (cmake/EmbedShaders.cmake)
-
-#include "shared.h"  // shaders/shared.h: bindings, push layout, flags, specialization ids
 
 #include <algorithm>
 #include <bit>
@@ -43,124 +39,6 @@ HierarchyScheme parse_hierarchy_scheme(std::string_view name) {
                        "' (known: auto, serial, levels, dispatch-per-level)");
 }
 
-namespace {
-
-constexpr std::uint32_t kWriteLocal = QUATVK_ANIM_FLAG_WRITE_LOCAL;
-constexpr std::uint32_t kLocalSize = QUATVK_ANIM_LOCAL_SIZE;
-}  // namespace
-constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
-namespace {
-constexpr std::uint32_t kBuffers = QUATVK_ANIM_BINDINGS;
-
-using Push = shader::AnimPush;
-static_assert(static_cast<std::uint32_t>(Interpolation::step) == QUATVK_INTERPOLATION_STEP &&
-              static_cast<std::uint32_t>(Interpolation::linear) == QUATVK_INTERPOLATION_LINEAR &&
-              static_cast<std::uint32_t>(Interpolation::cubic_spline) == QUATVK_INTERPOLATION_CUBIC);
-
-using SkeletonInfo = GpuAnimationSet::SkeletonSummary;
-using ClipInfo = GpuAnimationSet::ClipSummary;
-
-// What a set needs of anim_pose_serial.comp: code it does not need is compiled out.
-struct SerialVariant {
-    bool write_local = true, has_bind = true, has_step = true, has_cubic = true, has_search = true, has_scale = true;
-    std::uint32_t slerp_terms = 8;
-    auto operator<=>(const SerialVariant&) const = default;
-    std::vector<std::uint32_t> specialization() const {
-        std::vector<std::uint32_t> spec(QUATVK_SERIAL_SPECS);
-        spec[QUATVK_SERIAL_SPEC_WRITE_LOCAL] = write_local;
-        spec[QUATVK_SERIAL_SPEC_HAS_BIND] = has_bind;
-        spec[QUATVK_SERIAL_SPEC_HAS_STEP] = has_step;
-        spec[QUATVK_SERIAL_SPEC_HAS_CUBIC] = has_cubic;
-        spec[QUATVK_SERIAL_SPEC_HAS_SEARCH] = has_search;
-        spec[QUATVK_SERIAL_SPEC_HAS_SCALE] = has_scale;
-        spec[QUATVK_SERIAL_SPEC_SLERP_TERMS] = slerp_terms;
-        return spec;
-    }
-};
-
-// What a set needs of anim_pose_grid.comp (or anim_pose_grid64.comp where int64).
-struct GridVariant {
-    bool write_local = true, has_bind = true, has_scale = true, int64 = false;
-    std::uint32_t slerp_terms = 8;
-    auto operator<=>(const GridVariant&) const = default;
-    std::vector<std::uint32_t> specialization() const {
-        std::vector<std::uint32_t> spec(QUATVK_GRID_SPECS);
-        spec[QUATVK_GRID_SPEC_WRITE_LOCAL] = write_local;
-        spec[QUATVK_GRID_SPEC_HAS_BIND] = has_bind;
-        spec[QUATVK_GRID_SPEC_HAS_SCALE] = has_scale;
-        spec[QUATVK_GRID_SPEC_SLERP_TERMS] = slerp_terms;
-        return spec;
-    }
-};
-
-// One chunk of a batch: instances [first, first + count), output joints [joint0, joint0 + joints);
-// its first `grid` instance records are grid-clip instances.
-struct Chunk {
-    std::size_t first = 0, count = 0, joint0 = 0, joints = 0, grid = 0;
-};
-
-template <class T> void write(gpu::Buffer& b, const std::vector<T>& v) {
-    b.resize(std::max<std::size_t>(v.size() * sizeof(T), 16));
-    if (!v.empty()) std::memcpy(b.data(), v.data(), v.size() * sizeof(T));
-}
-
-}  // namespace
-
-struct AnimationEngine::Impl {
-    std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
-    gpu::Context& ctx;
-    gpu::ComputePipeline levels, level;
-    // anim_pose_serial variants, made by upload() for the set it uploads, kept for later uploads.
-    std::map<SerialVariant, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
-    gpu::ComputePipeline* serial = nullptr;
-    // anim_pose_grid variants, made by upload() for the set it uploads, kept for later uploads.
-    std::map<GridVariant, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
-    gpu::ComputePipeline* grid = nullptr;
-    gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints;
-    gpu::Buffer instances, local, model, skin;
-    gpu::Commands cmd;
-    std::unique_ptr<gpu::Commands> external_cmd;  // recording into the caller's command buffers
-    AnimationEngineOptions options;
-    std::vector<SkeletonInfo> skeleton_info;
-    std::vector<ClipInfo> clip_info;
-    std::vector<std::uint32_t> level_width;  // per depth level: widest over the skeletons
-    bool uploaded = false;
-    bool any_bind = false;
-    std::vector<std::uint32_t> first_joint;
-    std::vector<float> clip_times;  // per instance, after clamping / wrapping
-    std::vector<Chunk> chunks;
-    PoseView view;
-    SampleTiming timing;
-    std::size_t batch_joints = 0;  // output joints of the last prepared batch
-
-    Impl(const Device& device, const AnimationEngineOptions& o)
-        : context(device.context()),
-          ctx(*context),
-          levels(ctx, gpu::spirv(quatvk_spv_anim_pose_levels, quatvk_spv_anim_pose_levels_words),
-                 {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
-          level(ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words),
-                {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
-          skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clips(ctx), tracks(ctx), times(ctx),
-          values(ctx), grid_joints(ctx), instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o) {
-        for (gpu::Buffer* b : {&instances, &local, &model, &skin}) b->resize(256);
-    }
-
-    HierarchyScheme effective() const {
-        return options.scheme == HierarchyScheme::automatic ? HierarchyScheme::serial : options.scheme;
-    }
-
-    void upload(const GpuAnimationSet& set);
-    void sample(std::span<const Instance> in);
-    // The parts of a frame: prepare() validates and writes the instances and sizes the outputs
-    // (false for an empty batch), record() records the instance upload and every dispatch.
-    bool prepare(std::span<const Instance> in);
-    void record(gpu::Commands& c);
-    void record_downloads(gpu::Commands& c);
-    void wait_pending() {
-        if (cmd.pending()) cmd.wait();
-    }
-};
-
 void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     if (cmd.pending()) cmd.wait();
     const std::size_t limit = ctx.limits().maxStorageBufferRange;
@@ -179,26 +57,10 @@ void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     write(values, set.values);
     write(grid_joints, set.grid_joints);
 
-    // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
-    const PipelineFeatures& f = set.features;
-    const GridVariant gv{options.write_local, f.has_bind, f.scale_used, ctx.shader_int64() && options.int64_access,
-                         f.slerp_terms};
-    auto& variant = grid_variants[gv];
-    if (!variant)
-        variant = std::make_unique<gpu::ComputePipeline>(
-            ctx,
-            gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
-                     : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization()});
-    grid = variant.get();
-    const SerialVariant sv{options.write_local, f.has_bind, f.has_step, f.has_cubic, f.has_search, f.has_scale,
-                           f.slerp_terms};
-    auto& serial_variant = serial_variants[sv];
-    if (!serial_variant)
-        serial_variant = std::make_unique<gpu::ComputePipeline>(
-            ctx, gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization()});
-    serial = serial_variant.get();
+    features = set.features;
+    ++generation;  // pose buffers made for the previous set are refused from now on
+    grid = &grid_pipeline(true, options.write_local);
+    serial = &serial_pipeline(true, options.write_local);
     cmd.begin();
     for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints})
         cmd.upload(*b);
@@ -206,8 +68,35 @@ void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     skeleton_info = set.skeleton_summaries;
     clip_info = set.clip_summaries;
     level_width = set.level_width;
-    any_bind = f.has_bind;
+    any_bind = set.features.has_bind;
     uploaded = true;
+}
+
+gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool write_local) {
+    // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
+    const PipelineFeatures& f = features;
+    const GridVariant gv{write_local, f.has_bind, f.scale_used, ctx.shader_int64() && options.int64_access,
+                         f.slerp_terms, hierarchy};
+    auto& variant = grid_variants[gv];
+    if (!variant)
+        variant = std::make_unique<gpu::ComputePipeline>(
+            ctx,
+            gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
+                     : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
+            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization()});
+    return *variant;
+}
+
+gpu::ComputePipeline& AnimationEngine::Impl::serial_pipeline(bool hierarchy, bool write_local) {
+    const PipelineFeatures& f = features;
+    const SerialVariant sv{write_local, f.has_bind, f.has_step, f.has_cubic, f.has_search, f.has_scale,
+                           f.slerp_terms, hierarchy};
+    auto& variant = serial_variants[sv];
+    if (!variant)
+        variant = std::make_unique<gpu::ComputePipeline>(
+            ctx, gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
+            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization()});
+    return *variant;
 }
 
 void AnimationEngine::Impl::sample(std::span<const Instance> in) {

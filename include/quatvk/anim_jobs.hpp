@@ -1,0 +1,186 @@
+// Animation as stages on the GPU: sample → blend → local-to-model → skin, each a job with its
+// inputs and caller-visible outputs, recorded one after another into one submission (a Frame),
+// as ozz-animation's SamplingJob, BlendingJob and LocalToModelJob are run one after another.
+//
+//   anim::AnimationEngine engine;  engine.upload(set);
+//   // once: buffers for a layout of instances (their skeletons), reused every frame
+//   anim::LocalPoses sampled = engine.make_local_poses(layers_layout);   // K × N instances
+//   anim::LocalPoses blended = engine.make_local_poses(layout);          // N instances
+//   anim::ModelPoses model = engine.make_model_poses(layout), skin = engine.make_model_poses(layout);
+//   anim::Frame frame(engine);
+//   // per frame:
+//   frame.begin();
+//   frame.add(anim::SampleJob{layer_instances, &sampled});
+//   frame.add(anim::BlendJob{{layers}, {additive}, &blended});
+//   frame.add(anim::LocalToModelJob{&blended, roots, &model});
+//   frame.add(anim::SkinJob{&model, &skin});
+//   frame.run();                                  // one submission; outputs readable on the host
+//   skin.matrices()[skin.first_joint()[i] + j]    // or as VkBuffers (quatvk/vulkan.hpp)
+//
+// Each job's validate() returns a JobResult (no exception: the per-frame path need not throw);
+// Frame::add validates and returns the same result, recording nothing when it fails. Between
+// two jobs of a frame, the barrier that makes the first one's writes visible is recorded. A job
+// may read what an earlier job of the same frame wrote, or what the caller wrote into a pose's
+// host view before run() (for instance IK edits of `blended` between frames, or a caller-made
+// pose as a blend layer).
+//
+// AnimationEngine::sample() stays the one-call convenience: the fused sampler, whose results the
+// stages reproduce bit for bit (tests/anim/test_jobs.cpp).
+#pragma once
+
+#include <quatvk/anim_engine.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace quatvk::anim {
+
+struct JobResult {
+    bool ok = true;
+    std::string message;  // what is wrong, naming the job and the argument
+    explicit operator bool() const { return ok; }
+    static JobResult failure(std::string why) { return {false, std::move(why)}; }
+};
+
+namespace detail {
+struct PoseBuffer;  // src/anim/jobs.cpp
+}
+
+// One local transform (anim::Transform) per joint of each instance of a layout: the instances'
+// skeletons fix the joint counts; instance i starts at first_joint()[i]. Made by an engine, tied
+// to its upload (a new upload invalidates it); movable, not copyable.
+class LocalPoses {
+public:
+    LocalPoses();
+    ~LocalPoses();
+    LocalPoses(LocalPoses&&) noexcept;
+    LocalPoses& operator=(LocalPoses&&) noexcept;
+
+    std::size_t instances() const;
+    std::size_t joints() const;
+    std::span<const std::uint32_t> first_joint() const;
+    std::span<const std::uint32_t> skeletons() const;  // the layout: skeleton of each instance
+    // Host view: the results of the last Frame::run() that wrote it; what the caller writes here
+    // before run() is what the frame's jobs read (uploaded first on a discrete GPU).
+    std::span<Transform> transforms();
+    std::span<const Transform> transforms() const;
+
+private:
+    friend struct ::quatvk::detail::ImplAccess;
+    friend class AnimationEngine;
+    std::unique_ptr<detail::PoseBuffer> buffer_;
+};
+
+// One 3×4 matrix per joint of each instance of a layout (model or skinning matrices).
+class ModelPoses {
+public:
+    ModelPoses();
+    ~ModelPoses();
+    ModelPoses(ModelPoses&&) noexcept;
+    ModelPoses& operator=(ModelPoses&&) noexcept;
+
+    std::size_t instances() const;
+    std::size_t joints() const;
+    std::span<const std::uint32_t> first_joint() const;
+    std::span<const std::uint32_t> skeletons() const;
+    std::span<Mat3x4> matrices();
+    std::span<const Mat3x4> matrices() const;
+
+private:
+    friend struct ::quatvk::detail::ImplAccess;
+    friend class AnimationEngine;
+    std::unique_ptr<detail::PoseBuffer> buffer_;
+};
+
+// sample: the instances' clips at their times (clamped or wrapped as sample() does) → local
+// transforms. instances[i].skeleton must be output's layout skeleton i.
+struct SampleJob {
+    std::span<const Instance> instances;
+    LocalPoses* output = nullptr;
+    JobResult validate() const;
+};
+
+// One layer of a blend: instances [first_instance, first_instance + N) of `pose` (N = the
+// output's instances, same skeletons), a weight per output instance, and optionally a weight per
+// output joint (a mask: 0 leaves the joint to the other layers), both ≥ 0 and finite.
+struct BlendLayer {
+    const LocalPoses* pose = nullptr;
+    std::size_t first_instance = 0;
+    std::span<const float> weights;        // one per output instance
+    std::span<const float> joint_weights;  // empty, or one per output joint (output.joints())
+};
+
+// blend: normalized-weight blending of the layers (rotations: weighted nlerp of sign-aligned
+// quaternions; translations and scales: weighted means), the rest pose filling up to `threshold`
+// of total weight (ozz's fallback: weights summing to ~0 give the rest pose), then the additive
+// layers on top: rotation ← nlerp(identity, q, w) ⊗ rotation, translation += w·t,
+// scale ∘= lerp(1, s, w). At most QUATVK_MAX_BLEND_LAYERS (8) layers of each kind; all normal
+// layers read one LocalPoses, all additive layers one LocalPoses (sub-ranges by first_instance),
+// and neither may be the output.
+struct BlendJob {
+    std::vector<BlendLayer> layers;
+    std::vector<BlendLayer> additive;
+    LocalPoses* output = nullptr;
+    float threshold = 0.1f;
+    JobResult validate() const;
+};
+
+// local-to-model: model[j] = model[parent[j]] · [R·S | T](local[j]); a root's parent is
+// roots[i] where roots is given (one per instance), else the identity.
+struct LocalToModelJob {
+    const LocalPoses* input = nullptr;
+    std::span<const Mat3x4> roots;
+    ModelPoses* output = nullptr;
+    JobResult validate() const;
+};
+
+// skin: output[j] = input[j] · inverse bind[j] of the instance's skeleton (input[j] where it has
+// no inverse binds).
+struct SkinJob {
+    const ModelPoses* input = nullptr;
+    ModelPoses* output = nullptr;
+    JobResult validate() const;
+};
+
+// The CPU reference of BlendJob on host data: the layers' and the output's transforms as spans
+// laid out like their LocalPoses (first_joint per instance), rest poses from the set's skeletons.
+// Same formulas as the shader (shaders/anim_blend.comp), on the CPU library.
+struct BlendLayerCpu {
+    std::span<const Transform> pose;             // the layer's instances' transforms
+    std::span<const std::uint32_t> first_joint;  // where instance i of the layer starts in `pose`
+    std::span<const float> weights;
+    std::span<const float> joint_weights;
+};
+void blend_cpu(const AnimationSet& set, std::span<const std::uint32_t> skeletons,
+               std::span<const std::uint32_t> first_joint, std::span<const BlendLayerCpu> layers,
+               std::span<const BlendLayerCpu> additive, float threshold, std::span<Transform> output);
+
+// The jobs of one submission, recorded in the order added. Reusable: begin() starts the next
+// frame (waiting for the previous one), so nothing is allocated per frame once the jobs' small
+// buffers (weights, masks, roots) are big enough.
+class Frame {
+public:
+    explicit Frame(AnimationEngine& engine);
+    ~Frame();
+    Frame(const Frame&) = delete;
+    Frame& operator=(const Frame&) = delete;
+
+    void begin();
+    JobResult add(const SampleJob& job);
+    JobResult add(const BlendJob& job);
+    JobResult add(const LocalToModelJob& job);
+    JobResult add(const SkinJob& job);
+    void run();  // submits and waits; every output's host view is then current
+    double device_seconds() const;  // of the last run (timestamps; 0 where the queue has none)
+
+    struct Impl;
+
+private:
+    friend struct ::quatvk::detail::ImplAccess;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace quatvk::anim
