@@ -33,6 +33,9 @@
 
 namespace quatvk::anim {
 
+class LocalPoses;  // quatvk/anim_jobs.hpp
+class ModelPoses;
+
 // How the GPU walks the hierarchy (all compose model[j] = model[parent[j]] · local[j] after
 // sampling joint j in the same invocation; they differ in which invocation poses which joint).
 // Measured on lavapipe (bench_crowd, 1000 × 64 joints, same sampling code, CPU time per call):
@@ -110,6 +113,12 @@ public:
     void sample(std::span<const Instance> instances, PoseBatch& out);
     static void to_pose_batch(const PoseView& view, const AnimationSet& set,
                               std::span<const Instance> instances, PoseBatch& out);
+
+    // Buffers for the stages (quatvk/anim_jobs.hpp), laid out for these instances' skeletons (only
+    // .skeleton is read), identity until written. Made once, reused every frame. Throws
+    // InvalidInput before upload(), for a skeleton out of range, or over one storage binding.
+    LocalPoses make_local_poses(std::span<const Instance> layout);
+    ModelPoses make_model_poses(std::span<const Instance> layout);
 
     void set_scheme(HierarchyScheme scheme);
     HierarchyScheme scheme() const;             // as set (may be automatic)

@@ -38,6 +38,7 @@
 #pragma once
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
 #include <quatvk/device.hpp>
 #include <quatvk/engine.hpp>
 
@@ -122,6 +123,16 @@ struct SubmitSync {
 };
 PoseBuffers submit_sample(anim::AnimationEngine& engine, std::span<const anim::Instance> instances,
                           const SubmitSync& sync);
+
+// ---- Animation stages (anim_jobs.hpp) ---------------------------------------------------------
+// A pose buffer as a storage-buffer range (three vec4 per joint; instance i from first_joint()[i]).
+BufferRange buffer(const anim::LocalPoses& poses);
+BufferRange buffer(const anim::ModelPoses& poses);
+// A frame recorded into the caller's command buffer: begin_frame instead of Frame::begin, the
+// jobs added as usual, end_frame instead of Frame::run (nothing submitted, no read-back: the
+// outputs stay on the GPU; the host views are not updated).
+void begin_frame(anim::Frame& frame, VkCommandBuffer cmd);
+void end_frame(anim::Frame& frame);
 
 // ---- Batch engine: the buffers of map_interpolate(n) -----------------------------------------
 struct InterpolateBuffers {

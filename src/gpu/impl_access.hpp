@@ -9,6 +9,8 @@ namespace quatvk::detail {
 struct ImplAccess {
     template <class Engine> static auto& of(Engine& engine) { return *engine.impl_; }
     template <class Engine> static const auto& of(const Engine& engine) { return *engine.impl_; }
+    // The buffer behind an anim::LocalPoses / ModelPoses (null for a default-made one).
+    template <class Poses> static auto* pose(const Poses& poses) { return poses.buffer_.get(); }
 };
 
 }  // namespace quatvk::detail

@@ -1,0 +1,529 @@
+// The animation stages (quatvk/anim_jobs.hpp): pose buffers, the jobs' validation, and Frame,
+// which records each job's dispatch into one command buffer with a barrier between jobs.
+#include <quatvk/anim_jobs.hpp>
+#include <quatvk/vulkan.hpp>
+
+#include "anim/engine_impl.hpp"
+#include "anim/instance_check.hpp"
+#include "gpu/impl_access.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+namespace quatvk::anim {
+
+namespace detail {
+
+// A pose buffer of a layout: three vec4 per joint (data) and one instance record per instance
+// (records: skeleton, 0, 0, first joint — the layout the stage shaders read).
+struct PoseBuffer {
+    AnimationEngine::Impl* engine = nullptr;
+    std::uint64_t generation = 0;  // the engine's upload it was made for
+    gpu::Buffer data, records;
+    std::vector<std::uint32_t> first_joint, skeletons;
+    std::size_t joints = 0;
+    PoseBuffer(AnimationEngine::Impl& e) : engine(&e), generation(e.generation), data(e.ctx), records(e.ctx) {}
+};
+
+}  // namespace detail
+
+namespace {
+
+using detail::PoseBuffer;
+
+JobResult fail(const std::string& job, const std::string& why) { return JobResult::failure(job + ": " + why); }
+
+std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout) {
+    if (!e.uploaded) throw InvalidInput("pose buffers: nothing uploaded: call AnimationEngine::upload first");
+    auto b = std::make_unique<PoseBuffer>(e);
+    b->first_joint.reserve(layout.size());
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+        if (layout[i].skeleton >= e.skeleton_info.size())
+            throw InvalidInput("pose buffers: instance " + std::to_string(i) + ": skeleton " +
+                               std::to_string(layout[i].skeleton) + " out of range (" +
+                               std::to_string(e.skeleton_info.size()) + " skeletons)");
+        b->first_joint.push_back(static_cast<std::uint32_t>(b->joints));
+        b->skeletons.push_back(layout[i].skeleton);
+        b->joints += e.skeleton_info[layout[i].skeleton].joints;
+    }
+    const std::size_t bytes = b->joints * kJointBytes;
+    if (bytes > e.ctx.limits().maxStorageBufferRange || b->joints >= (std::size_t(1) << 31))
+        throw InvalidInput("pose buffers: " + std::to_string(b->joints) + " joints (" + std::to_string(bytes) +
+                           " bytes) are more than one storage binding of this device covers (" +
+                           std::to_string(e.ctx.limits().maxStorageBufferRange) + "): split the batch");
+    b->data.resize(bytes);
+    b->records.resize(layout.size() * sizeof(glm::uvec4));
+    auto* r = b->records.as<glm::uvec4>();
+    for (std::size_t i = 0; i < layout.size(); ++i) r[i] = glm::uvec4(b->skeletons[i], 0, 0, b->first_joint[i]);
+    // Identity transforms / matrices until something writes them (never garbage).
+    auto* v = b->data.as<glm::vec4>();
+    for (std::size_t j = 0; j < b->joints; ++j) {
+        v[3 * j] = glm::vec4(0, 0, 0, 1);
+        v[3 * j + 1] = glm::vec4(0);
+        v[3 * j + 2] = glm::vec4(1, 1, 1, 0);
+    }
+    return b;
+}
+
+// Common checks of a pose argument.
+JobResult check_pose(const std::string& job, const char* what, const PoseBuffer* p) {
+    if (!p) return fail(job, std::string(what) + " is missing (null, or a pose buffer made by default)");
+    if (p->generation != p->engine->generation)
+        return fail(job, std::string(what) + " was made before the engine's last upload(): make it again");
+    return {};
+}
+
+bool finite_nonnegative(float w) { return std::isfinite(w) && w >= 0.0f; }
+
+JobResult check_layer(const std::string& job, const std::string& name, const BlendLayer& l, const PoseBuffer& out,
+                      const PoseBuffer* shared) {
+    const PoseBuffer* p = l.pose ? ::quatvk::detail::ImplAccess::pose(*l.pose) : nullptr;
+    if (JobResult r = check_pose(job, name.c_str(), p); !r) return r;
+    if (p->engine != out.engine) return fail(job, name + " belongs to another engine");
+    if (shared && p != shared)
+        return fail(job, name + " reads another LocalPoses than the first layer of its kind: all layers of a kind "
+                         "read one LocalPoses (sub-ranges by first_instance)");
+    if (p == &out) return fail(job, name + " is the output: blend into another LocalPoses");
+    const std::size_t n = out.skeletons.size();
+    if (l.first_instance > p->skeletons.size() || p->skeletons.size() - l.first_instance < n)
+        return fail(job, name + ": instances [" + std::to_string(l.first_instance) + ", " +
+                             std::to_string(l.first_instance + n) + ") of a pose of " +
+                             std::to_string(p->skeletons.size()) + " instances");
+    for (std::size_t i = 0; i < n; ++i)
+        if (p->skeletons[l.first_instance + i] != out.skeletons[i])
+            return fail(job, name + ": instance " + std::to_string(i) + " has skeleton " +
+                                 std::to_string(p->skeletons[l.first_instance + i]) + ", the output's has " +
+                                 std::to_string(out.skeletons[i]));
+    if (l.weights.size() != n)
+        return fail(job, name + ": " + std::to_string(l.weights.size()) + " weights for " + std::to_string(n) +
+                             " instances");
+    for (std::size_t i = 0; i < n; ++i)
+        if (!finite_nonnegative(l.weights[i]))
+            return fail(job, name + ": weight " + std::to_string(i) + " is " + std::to_string(l.weights[i]) +
+                                 " (weights are finite and ≥ 0)");
+    if (!l.joint_weights.empty()) {
+        if (l.joint_weights.size() != out.joints)
+            return fail(job, name + ": " + std::to_string(l.joint_weights.size()) + " joint weights for " +
+                                 std::to_string(out.joints) + " output joints");
+        for (std::size_t j = 0; j < l.joint_weights.size(); ++j)
+            if (!finite_nonnegative(l.joint_weights[j]))
+                return fail(job, name + ": joint weight " + std::to_string(j) + " is " +
+                                     std::to_string(l.joint_weights[j]) + " (weights are finite and ≥ 0)");
+    }
+    return {};
+}
+
+// One invocation per instance, eight per workgroup, rows of at most 65535 workgroups.
+void per_instance_groups(std::size_t n, std::uint32_t& gx, std::uint32_t& gy) {
+    const std::size_t groups = std::max<std::size_t>(1, (n + QUATVK_STAGE_LOCAL_SIZE - 1) / QUATVK_STAGE_LOCAL_SIZE);
+    gx = static_cast<std::uint32_t>(std::min<std::size_t>(groups, QUATVK_MAX_GROUPS));
+    gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Pose buffers
+// ---------------------------------------------------------------------------------------------
+#define QUATVK_POSES_COMMON(Type)                                                                                \
+    Type::Type() = default;                                                                                      \
+    Type::~Type() = default;                                                                                     \
+    Type::Type(Type&&) noexcept = default;                                                                       \
+    Type& Type::operator=(Type&&) noexcept = default;                                                            \
+    std::size_t Type::instances() const { return buffer_ ? buffer_->skeletons.size() : 0; }                     \
+    std::size_t Type::joints() const { return buffer_ ? buffer_->joints : 0; }                                  \
+    std::span<const std::uint32_t> Type::first_joint() const {                                                  \
+        return buffer_ ? std::span<const std::uint32_t>(buffer_->first_joint) : std::span<const std::uint32_t>(); \
+    }                                                                                                            \
+    std::span<const std::uint32_t> Type::skeletons() const {                                                    \
+        return buffer_ ? std::span<const std::uint32_t>(buffer_->skeletons) : std::span<const std::uint32_t>();   \
+    }
+QUATVK_POSES_COMMON(LocalPoses)
+QUATVK_POSES_COMMON(ModelPoses)
+#undef QUATVK_POSES_COMMON
+
+std::span<Transform> LocalPoses::transforms() {
+    return buffer_ ? std::span<Transform>(buffer_->data.as<Transform>(), buffer_->joints) : std::span<Transform>();
+}
+std::span<const Transform> LocalPoses::transforms() const {
+    return buffer_ ? std::span<const Transform>(buffer_->data.as<Transform>(), buffer_->joints)
+                   : std::span<const Transform>();
+}
+std::span<Mat3x4> ModelPoses::matrices() {
+    return buffer_ ? std::span<Mat3x4>(buffer_->data.as<Mat3x4>(), buffer_->joints) : std::span<Mat3x4>();
+}
+std::span<const Mat3x4> ModelPoses::matrices() const {
+    return buffer_ ? std::span<const Mat3x4>(buffer_->data.as<Mat3x4>(), buffer_->joints) : std::span<const Mat3x4>();
+}
+
+LocalPoses AnimationEngine::make_local_poses(std::span<const Instance> layout) {
+    LocalPoses p;
+    p.buffer_ = make_buffer(*impl_, layout);
+    return p;
+}
+ModelPoses AnimationEngine::make_model_poses(std::span<const Instance> layout) {
+    ModelPoses p;
+    p.buffer_ = make_buffer(*impl_, layout);
+    return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation
+// ---------------------------------------------------------------------------------------------
+JobResult SampleJob::validate() const {
+    const std::string job = "SampleJob";
+    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    if (JobResult r = check_pose(job, "output", out); !r) return r;
+    if (instances.size() != out->skeletons.size())
+        return fail(job, std::to_string(instances.size()) + " instances for an output of " +
+                             std::to_string(out->skeletons.size()));
+    const AnimationEngine::Impl& e = *out->engine;
+    try {
+        for (std::size_t i = 0; i < instances.size(); ++i) {
+            const Instance& x = instances[i];
+            if (x.skeleton != out->skeletons[i])
+                return fail(job, "instance " + std::to_string(i) + " has skeleton " + std::to_string(x.skeleton) +
+                                     ", the output's layout has " + std::to_string(out->skeletons[i]));
+            anim::detail::check_instance_indices(i, x, e.skeleton_info.size(), e.clip_info.size());
+            anim::detail::check_instance_joints(i, x, e.clip_info[x.clip].min_joints, e.skeleton_info[x.skeleton].joints);
+            anim::detail::instance_time(i, x, e.clip_info[x.clip].start, e.clip_info[x.clip].end);
+        }
+    } catch (const InvalidInput& err) {
+        return fail(job, err.what());
+    }
+    return {};
+}
+
+JobResult BlendJob::validate() const {
+    const std::string job = "BlendJob";
+    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    if (JobResult r = check_pose(job, "output", out); !r) return r;
+    if (layers.empty()) return fail(job, "no layers (at least one normal layer blends)");
+    if (layers.size() > QUATVK_MAX_BLEND_LAYERS || additive.size() > QUATVK_MAX_BLEND_LAYERS)
+        return fail(job, std::to_string(layers.size()) + " layers and " + std::to_string(additive.size()) +
+                             " additive layers: at most " + std::to_string(QUATVK_MAX_BLEND_LAYERS) + " of each");
+    if (!std::isfinite(threshold) || !(threshold > 0.0f))
+        return fail(job, "threshold " + std::to_string(threshold) + " (it must be finite and > 0)");
+    const PoseBuffer* first = nullptr;
+    for (std::size_t l = 0; l < layers.size(); ++l) {
+        if (JobResult r = check_layer(job, "layer " + std::to_string(l), layers[l], *out, first); !r) return r;
+        first = ::quatvk::detail::ImplAccess::pose(*layers[l].pose);
+    }
+    first = nullptr;
+    for (std::size_t a = 0; a < additive.size(); ++a) {
+        if (JobResult r = check_layer(job, "additive layer " + std::to_string(a), additive[a], *out, first); !r)
+            return r;
+        first = ::quatvk::detail::ImplAccess::pose(*additive[a].pose);
+    }
+    return {};
+}
+
+JobResult LocalToModelJob::validate() const {
+    const std::string job = "LocalToModelJob";
+    const PoseBuffer* in = input ? ::quatvk::detail::ImplAccess::pose(*input) : nullptr;
+    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    if (JobResult r = check_pose(job, "input", in); !r) return r;
+    if (JobResult r = check_pose(job, "output", out); !r) return r;
+    if (in->engine != out->engine) return fail(job, "input and output belong to different engines");
+    if (in->skeletons != out->skeletons) return fail(job, "input and output have different layouts (skeletons per instance)");
+    if (!roots.empty()) {
+        if (roots.size() != out->skeletons.size())
+            return fail(job, std::to_string(roots.size()) + " root matrices for " +
+                                 std::to_string(out->skeletons.size()) + " instances");
+        for (std::size_t i = 0; i < roots.size(); ++i)
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 4; ++c)
+                    if (!std::isfinite(roots[i].rows[r][c]))
+                        return fail(job, "root matrix " + std::to_string(i) + " is not finite");
+    }
+    return {};
+}
+
+JobResult SkinJob::validate() const {
+    const std::string job = "SkinJob";
+    const PoseBuffer* in = input ? ::quatvk::detail::ImplAccess::pose(*input) : nullptr;
+    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    if (JobResult r = check_pose(job, "input", in); !r) return r;
+    if (JobResult r = check_pose(job, "output", out); !r) return r;
+    if (in == out) return fail(job, "input and output are the same ModelPoses: skin into another");
+    if (in->engine != out->engine) return fail(job, "input and output belong to different engines");
+    if (in->skeletons != out->skeletons) return fail(job, "input and output have different layouts (skeletons per instance)");
+    return {};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Frame
+// ---------------------------------------------------------------------------------------------
+struct Frame::Impl {
+    AnimationEngine::Impl& engine;
+    gpu::Commands own;
+    gpu::Commands* cmd = &own;  // own, or the one recording into the caller's command buffer
+    std::unique_ptr<gpu::Commands> external;
+    std::vector<std::unique_ptr<gpu::Buffer>> scratch;  // the jobs' small buffers, reused
+    std::size_t scratch_used = 0;
+    std::vector<const PoseBuffer*> touched;  // inputs uploaded or outputs written this frame
+    std::vector<const PoseBuffer*> outputs;
+    bool recording = false;
+    std::size_t jobs = 0;
+    double device_seconds = 0;
+
+    explicit Impl(AnimationEngine::Impl& e) : engine(e), own(e.ctx) {}
+
+    gpu::Buffer& next_scratch(std::size_t bytes) {
+        if (scratch_used == scratch.size()) scratch.push_back(std::make_unique<gpu::Buffer>(engine.ctx));
+        gpu::Buffer& b = *scratch[scratch_used++];
+        b.resize(bytes);
+        return b;
+    }
+    void upload_scratch(gpu::Buffer& b) { cmd->upload(b); }
+
+    // Before a job: inputs the host may have written are uploaded (no-op on unified memory), and
+    // the previous job's writes are made visible.
+    void before_job(std::initializer_list<const PoseBuffer*> inputs) {
+        if (!recording) throw InvalidInput("anim::Frame: add() before begin()");
+        if (jobs > 0) cmd->barrier();
+        for (const PoseBuffer* p : inputs) {
+            if (!p || std::find(touched.begin(), touched.end(), p) != touched.end()) continue;
+            cmd->upload(p->records);
+            cmd->upload(p->data);
+            touched.push_back(p);
+        }
+    }
+    void wrote(const PoseBuffer* p) {
+        if (std::find(touched.begin(), touched.end(), p) == touched.end()) {
+            cmd->upload(p->records);  // the records are host-written at creation
+            touched.push_back(p);
+        }
+        if (std::find(outputs.begin(), outputs.end(), p) == outputs.end()) outputs.push_back(p);
+        ++jobs;
+    }
+    void start(gpu::Commands& c) {
+        if (engine.cmd.pending()) engine.cmd.wait();  // sample()/submit_sample() share the engine's buffers
+        cmd = &c;
+        scratch_used = 0;
+        touched.clear();
+        outputs.clear();
+        jobs = 0;
+        recording = true;
+    }
+};
+
+Frame::Frame(AnimationEngine& engine) : impl_(std::make_unique<Impl>(::quatvk::detail::ImplAccess::of(engine))) {}
+Frame::~Frame() = default;
+double Frame::device_seconds() const { return impl_->device_seconds; }
+
+void Frame::begin() {
+    impl_->own.begin();  // waits for the previous run of this frame
+    impl_->start(impl_->own);
+}
+
+JobResult Frame::add(const SampleJob& job) {
+    if (JobResult r = job.validate(); !r) return r;
+    Impl& f = *impl_;
+    AnimationEngine::Impl& e = f.engine;
+    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    if (&e != out.engine) return JobResult::failure("SampleJob: the output belongs to another engine");
+    const std::size_t n = job.instances.size();
+    f.before_job({});
+    // Instance records: grid-clip instances first (the grid shader), then the others.
+    gpu::Buffer& records = f.next_scratch(std::max<std::size_t>(1, n) * sizeof(glm::uvec4));
+    auto* dst = records.as<glm::uvec4>();
+    std::size_t grid = 0;
+    for (const Instance& x : job.instances) grid += e.options.grid_fast_path && e.clip_info[x.clip].grid;
+    std::size_t g = 0, o = grid;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Instance& x = job.instances[i];
+        const float t = anim::detail::instance_time(i, x, e.clip_info[x.clip].start, e.clip_info[x.clip].end);
+        const bool is_grid = e.options.grid_fast_path && e.clip_info[x.clip].grid;
+        dst[is_grid ? g++ : o++] = glm::uvec4(x.skeleton, x.clip, std::bit_cast<std::uint32_t>(t), out.first_joint[i]);
+    }
+    f.upload_scratch(records);
+    auto dispatch = [&](gpu::ComputePipeline& p, std::size_t first, std::size_t count) {
+        if (count == 0) return;
+        std::uint32_t gx = 0, gy = 0;
+        per_instance_groups(count, gx, gy);
+        const Push push{static_cast<std::uint32_t>(count), gx, 0, kWriteLocal};
+        f.cmd->dispatch(p,
+                        {e.skeletons.range(), e.joints.range(), e.binds.range(), e.level_lists.range(), e.clips.range(),
+                         e.tracks.range(), e.times.range(), e.values.range(),
+                         records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), out.data.range(),
+                         e.placeholder.range(), e.placeholder.range(), e.grid_joints.range()},
+                        &push, sizeof push, gx, gy);
+    };
+    dispatch(e.grid_pipeline(false, true), 0, grid);
+    dispatch(e.serial_pipeline(false, true), grid, n - grid);
+    f.wrote(&out);
+    return {};
+}
+
+JobResult Frame::add(const BlendJob& job) {
+    if (JobResult r = job.validate(); !r) return r;
+    Impl& f = *impl_;
+    AnimationEngine::Impl& e = f.engine;
+    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    if (&e != out.engine) return JobResult::failure("BlendJob: the output belongs to another engine");
+    const PoseBuffer& layers = *::quatvk::detail::ImplAccess::pose(*job.layers.front().pose);
+    const PoseBuffer* additive = job.additive.empty() ? nullptr : ::quatvk::detail::ImplAccess::pose(*job.additive.front().pose);
+    f.before_job({&layers, additive});
+    const std::size_t n = out.skeletons.size(), total = job.layers.size() + job.additive.size();
+    // Weights (layer-major) and, where any layer has a mask, every layer's joint weights (1 unmasked).
+    gpu::Buffer& weights = f.next_scratch(std::max<std::size_t>(1, total * n) * sizeof(float));
+    bool masks = false;
+    for (const auto* kind : {&job.layers, &job.additive})
+        for (const BlendLayer& l : *kind) masks = masks || !l.joint_weights.empty();
+    gpu::Buffer& mask = masks ? f.next_scratch(total * out.joints * sizeof(float)) : e.placeholder;
+    float* w = weights.as<float>();
+    float* m = masks ? mask.as<float>() : nullptr;
+    std::size_t k = 0;
+    shader::BlendPush push{};
+    for (const auto* kind : {&job.layers, &job.additive})
+        for (const BlendLayer& l : *kind) {
+            std::copy(l.weights.begin(), l.weights.end(), w + k * n);
+            if (m) {
+                if (l.joint_weights.empty()) std::fill_n(m + k * out.joints, out.joints, 1.0f);
+                else std::copy(l.joint_weights.begin(), l.joint_weights.end(), m + k * out.joints);
+            }
+            ++k;
+        }
+    for (std::size_t l = 0; l < job.layers.size(); ++l) push.layer_first[l] = static_cast<std::uint32_t>(job.layers[l].first_instance);
+    for (std::size_t a = 0; a < job.additive.size(); ++a) push.additive_first[a] = static_cast<std::uint32_t>(job.additive[a].first_instance);
+    f.upload_scratch(weights);
+    if (masks) f.upload_scratch(mask);
+    if (!e.blend)
+        e.blend = std::make_unique<gpu::ComputePipeline>(
+            e.ctx, gpu::spirv(quatvk_spv_anim_blend, quatvk_spv_anim_blend_words),
+            gpu::PipelineDesc{.buffers = QUATVK_BLEND_BINDINGS, .push_constant_bytes = sizeof(shader::BlendPush)});
+    per_instance_groups(n, push.groups_x, push.unused);
+    const std::uint32_t gy = push.unused;
+    push.unused = 0;
+    push.instance_count = static_cast<std::uint32_t>(n);
+    push.layers = static_cast<std::uint32_t>(job.layers.size());
+    push.additive = static_cast<std::uint32_t>(job.additive.size());
+    push.flags = masks ? QUATVK_BLEND_FLAG_MASKS : 0u;
+    push.threshold = job.threshold;
+    push.total_joints = static_cast<std::uint32_t>(out.joints);
+    static_assert(QUATVK_BLEND_BINDING_SKELETONS == 0 && QUATVK_BLEND_BINDING_JOINTS == 1 &&
+                  QUATVK_BLEND_BINDING_OUT_RECORDS == 2 && QUATVK_BLEND_BINDING_OUT == 3 &&
+                  QUATVK_BLEND_BINDING_LAYER_RECORDS == 4 && QUATVK_BLEND_BINDING_LAYERS == 5 &&
+                  QUATVK_BLEND_BINDING_ADDITIVE_RECORDS == 6 && QUATVK_BLEND_BINDING_ADDITIVE == 7 &&
+                  QUATVK_BLEND_BINDING_WEIGHTS == 8 && QUATVK_BLEND_BINDING_MASKS == 9 && QUATVK_BLEND_BINDINGS == 10);
+    f.cmd->dispatch(*e.blend,
+                    {e.skeletons.range(), e.joints.range(), out.records.range(), out.data.range(),
+                     layers.records.range(), layers.data.range(),
+                     additive ? additive->records.range() : e.placeholder.range(),
+                     additive ? additive->data.range() : e.placeholder.range(), weights.range(), mask.range()},
+                    &push, sizeof push, push.groups_x, gy);
+    f.wrote(&out);
+    return {};
+}
+
+namespace {
+
+// local-to-model and skin: the same bindings (shared.h QUATVK_HIERARCHY_BINDING_*).
+void record_hierarchy_stage(Frame::Impl& f, gpu::ComputePipeline& pipeline, const PoseBuffer& in, PoseBuffer& out,
+                            gpu::Buffer* roots) {
+    AnimationEngine::Impl& e = f.engine;
+    const std::size_t n = out.skeletons.size();
+    shader::HierarchyPush push{};
+    std::uint32_t gy = 0;
+    per_instance_groups(n, push.groups_x, gy);
+    push.instance_count = static_cast<std::uint32_t>(n);
+    push.flags = roots ? QUATVK_HIERARCHY_FLAG_ROOTS : 0u;
+    static_assert(QUATVK_HIERARCHY_BINDING_SKELETONS == 0 && QUATVK_HIERARCHY_BINDING_JOINTS == 1 &&
+                  QUATVK_HIERARCHY_BINDING_BINDS == 2 && QUATVK_HIERARCHY_BINDING_RECORDS == 3 &&
+                  QUATVK_HIERARCHY_BINDING_IN == 4 && QUATVK_HIERARCHY_BINDING_ROOTS == 5 &&
+                  QUATVK_HIERARCHY_BINDING_OUT == 6 && QUATVK_HIERARCHY_BINDINGS == 7);
+    f.cmd->dispatch(pipeline,
+                    {e.skeletons.range(), e.joints.range(), e.binds.range(), out.records.range(), in.data.range(),
+                     roots ? roots->range() : e.placeholder.range(), out.data.range()},
+                    &push, sizeof push, push.groups_x, gy);
+}
+
+gpu::ComputePipeline& hierarchy_pipeline(AnimationEngine::Impl& e, std::unique_ptr<gpu::ComputePipeline>& slot,
+                                         std::span<const std::uint32_t> code) {
+    if (!slot)
+        slot = std::make_unique<gpu::ComputePipeline>(
+            e.ctx, code,
+            gpu::PipelineDesc{.buffers = QUATVK_HIERARCHY_BINDINGS, .push_constant_bytes = sizeof(shader::HierarchyPush)});
+    return *slot;
+}
+
+}  // namespace
+
+JobResult Frame::add(const LocalToModelJob& job) {
+    if (JobResult r = job.validate(); !r) return r;
+    Impl& f = *impl_;
+    AnimationEngine::Impl& e = f.engine;
+    const PoseBuffer& in = *::quatvk::detail::ImplAccess::pose(*job.input);
+    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    if (&e != out.engine) return JobResult::failure("LocalToModelJob: the output belongs to another engine");
+    f.before_job({&in});
+    gpu::Buffer* roots = nullptr;
+    if (!job.roots.empty()) {
+        roots = &f.next_scratch(job.roots.size() * sizeof(Mat3x4));
+        std::memcpy(roots->data(), job.roots.data(), job.roots.size() * sizeof(Mat3x4));
+        f.upload_scratch(*roots);
+    }
+    record_hierarchy_stage(f, hierarchy_pipeline(e, e.local_to_model, gpu::spirv(quatvk_spv_anim_local_to_model,
+                                                                                   quatvk_spv_anim_local_to_model_words)),
+                           in, out, roots);
+    f.wrote(&out);
+    return {};
+}
+
+JobResult Frame::add(const SkinJob& job) {
+    if (JobResult r = job.validate(); !r) return r;
+    Impl& f = *impl_;
+    AnimationEngine::Impl& e = f.engine;
+    const PoseBuffer& in = *::quatvk::detail::ImplAccess::pose(*job.input);
+    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    if (&e != out.engine) return JobResult::failure("SkinJob: the output belongs to another engine");
+    f.before_job({&in});
+    record_hierarchy_stage(f, hierarchy_pipeline(e, e.skin_stage, gpu::spirv(quatvk_spv_anim_skin, quatvk_spv_anim_skin_words)),
+                           in, out, nullptr);
+    f.wrote(&out);
+    return {};
+}
+
+void Frame::run() {
+    Impl& f = *impl_;
+    if (!f.recording || f.cmd != &f.own) throw InvalidInput("anim::Frame::run without begin()");
+    for (const PoseBuffer* p : f.outputs) f.own.download(p->data);
+    f.recording = false;
+    f.own.run();
+    f.device_seconds = f.own.device_seconds();
+}
+
+}  // namespace quatvk::anim
+
+namespace quatvk::vulkan {
+
+void begin_frame(anim::Frame& frame, VkCommandBuffer cmd) {
+    anim::Frame::Impl& f = ::quatvk::detail::ImplAccess::of(frame);
+    if (!f.external) f.external = std::make_unique<gpu::Commands>(f.engine.ctx);
+    if (f.own.pending()) f.own.wait();
+    f.external->begin_external(cmd);
+    f.start(*f.external);
+}
+
+void end_frame(anim::Frame& frame) {
+    anim::Frame::Impl& f = ::quatvk::detail::ImplAccess::of(frame);
+    if (!f.recording || f.cmd != f.external.get()) throw InvalidInput("vulkan::end_frame without begin_frame()");
+    f.recording = false;
+    f.external->end_external();
+    f.cmd = &f.own;
+}
+
+namespace {
+BufferRange range_of(const anim::detail::PoseBuffer* p) {
+    if (!p) return {};
+    return {p->data.handle(), 0, p->joints * anim::kJointBytes};
+}
+}  // namespace
+
+BufferRange buffer(const anim::LocalPoses& poses) { return range_of(::quatvk::detail::ImplAccess::pose(poses)); }
+BufferRange buffer(const anim::ModelPoses& poses) { return range_of(::quatvk::detail::ImplAccess::pose(poses)); }
+
+}  // namespace quatvk::vulkan
