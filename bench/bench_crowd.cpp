@@ -5,6 +5,7 @@
 //
 //   bench_crowd [instances] [joints] [repetitions] [limbs|random]
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
 #include <quatvk/generator.hpp>
 
 #include <algorithm>
@@ -103,6 +104,59 @@ int main(int argc, char** argv) {
             if (!grid && !local && serial_general > 0) std::printf("; %.1fx serial's time", r.call / serial_general);
             std::printf(")\n");
         }
+    }
+
+    // The stages (anim_jobs.hpp), one Frame per row, rows interleaved call by call so that every
+    // row sees the same machine load: what each stage costs, and the blended path of crowd --blend.
+    {
+        AnimationEngine e;
+        e.upload(crowd.set);
+        const std::size_t n = crowd.instances.size();
+        std::vector<Instance> two(2 * n);
+        LocalPoses local = e.make_local_poses(crowd.instances), layers, blended = e.make_local_poses(crowd.instances);
+        ModelPoses model = e.make_model_poses(crowd.instances);
+        std::vector<float> half(n, 0.5f);
+        auto retime = [&] {
+            for (std::size_t i = 0; i < n; ++i) {
+                two[i] = two[n + i] = crowd.instances[i];
+                two[n + i].clip = (two[n + i].clip + 1) % static_cast<std::uint32_t>(crowd.set.clips.size());
+            }
+        };
+        retime();
+        layers = e.make_local_poses(two);
+        Frame frame(e);
+        const char* names[] = {"stages: sample", "stages: sample, local-to-model", "stages: sample x2, blend",
+                               "stages: sample x2, blend, l2m", "fused sample() (same run)"};
+        std::vector<double> call[5], device[5];
+        for (int r = 0; r < reps + 5; ++r) {
+            randomize_times(crowd, static_cast<std::uint32_t>(r));
+            retime();
+            for (int row = 0; row < 5; ++row) {
+                const auto t0 = std::chrono::steady_clock::now();
+                double dev = 0;
+                if (row == 4) {
+                    e.sample(crowd.instances);
+                    dev = e.last_timing().device_seconds;
+                } else {
+                    frame.begin();
+                    if (row < 2) frame.add(SampleJob{crowd.instances, &local});
+                    if (row == 1) frame.add(LocalToModelJob{&local, {}, &model});
+                    if (row >= 2) {
+                        frame.add(SampleJob{two, &layers});
+                        frame.add(BlendJob{{{&layers, 0, half, {}}, {&layers, n, half, {}}}, {}, &blended});
+                    }
+                    if (row == 3) frame.add(LocalToModelJob{&blended, {}, &model});
+                    frame.run();
+                    dev = frame.device_seconds();
+                }
+                if (r < 5) continue;
+                call[row].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+                device[row].push_back(dev);
+            }
+        }
+        for (int row = 0; row < 5; ++row)
+            std::printf("%-34s %9.3f ms  %8.1f M joints/s  (device %.3f ms)\n", names[row], median(call[row]) * 1e3,
+                        joints / median(call[row]) / 1e6, median(device[row]) * 1e3);
     }
     return 0;
 }

@@ -26,27 +26,31 @@ layout(std430, binding = QUATVK_BLEND_BINDING_MASKS) readonly buffer Masks { flo
 
 layout(push_constant) uniform Push { QUATVK_BLEND_PUSH_FIELDS } pc;
 
-// Weight of layer `l` (0-based over normal then additive layers) for instance i, joint o.
-float layer_weight(uint l, uint i, uint o) {
-    float w = weights[l * pc.instance_count + i];
-    if ((pc.flags & QUATVK_BLEND_FLAG_MASKS) != 0u) w *= masks[l * pc.total_joints + o];
-    return w;
-}
-
 void main() {
     uint i = stage_instance(pc.groups_x);
     if (i >= pc.instance_count) return;
     uvec4 rec = out_records[i];
     uvec4 s0 = skeletons[2u * rec.x];
+    // Per layer, what does not change from joint to joint, read once (on lavapipe every buffer
+    // access is a loop over the lanes): the instance weight and where its pose starts.
+    uint count = pc.layers + pc.additive;
+    float lw[2 * QUATVK_MAX_BLEND_LAYERS];
+    uint base[2 * QUATVK_MAX_BLEND_LAYERS];
+    for (uint l = 0u; l < count; ++l) {
+        lw[l] = weights[l * pc.instance_count + i];
+        base[l] = l < pc.layers ? layer_records[pc.layer_first[l] + i].w
+                                : additive_records[pc.additive_first[l - pc.layers] + i].w;
+    }
+    bool masked = (pc.flags & QUATVK_BLEND_FLAG_MASKS) != 0u;
     for (uint j = 0u; j < s0.y; ++j) {
         uint o = rec.w + j;
         vec4 q = vec4(0.0);
         vec3 t = vec3(0.0), s = vec3(0.0);
         float sum = 0.0;
         for (uint l = 0u; l < pc.layers; ++l) {
-            float w = layer_weight(l, i, o);
+            float w = masked ? lw[l] * masks[l * pc.total_joints + o] : lw[l];
             if (!(w > 0.0)) continue;
-            uint src = 3u * (layer_records[pc.layer_first[l] + i].w + j);
+            uint src = 3u * (base[l] + j);
             vec4 lq = layers[src];
             if (dot(q, lq) < 0.0) lq = -lq;
             q += w * lq;
@@ -68,10 +72,10 @@ void main() {
         q = n2 > 0.0 ? q * inversesqrt(n2) : QUAT_IDENTITY;
         t /= sum;
         s /= sum;
-        for (uint a = 0u; a < pc.additive; ++a) {
-            float w = layer_weight(pc.layers + a, i, o);
+        for (uint l = pc.layers; l < count; ++l) {
+            float w = masked ? lw[l] * masks[l * pc.total_joints + o] : lw[l];
             if (!(w > 0.0)) continue;
-            uint src = 3u * (additive_records[pc.additive_first[a] + i].w + j);
+            uint src = 3u * (base[l] + j);
             vec4 aq = additive[src];
             if (aq.w < 0.0) aq = -aq;  // the short way from the identity
             vec4 d = mix(QUAT_IDENTITY, aq, w);

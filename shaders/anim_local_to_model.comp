@@ -23,17 +23,19 @@ void main() {
     uvec4 rec = records[i];
     uvec4 s0 = skeletons[2u * rec.x];
     bool rooted = (pc.flags & QUATVK_HIERARCHY_FLAG_ROOTS) != 0u;
+    // The previous joint's rows: in a depth-first skeleton most joints follow their parent
+    // directly, and then the parent is not read back from memory (as the grid sampler does).
+    vec4 m0 = vec4(0.0), m1 = vec4(0.0), m2 = vec4(0.0);
     for (uint j = 0u; j < s0.y; ++j) {
         int parent = int(joints[s0.x + j].translation.w);
         uint o = rec.w + j;
-        vec4 p0 = vec4(0.0), p1 = vec4(0.0), p2 = vec4(0.0);
-        if (parent >= 0) {
+        vec4 p0 = m0, p1 = m1, p2 = m2;
+        if (parent >= 0 && uint(parent) + 1u != j) {
             uint po = 3u * (rec.w + uint(parent));
             p0 = pose_out[po]; p1 = pose_out[po + 1u]; p2 = pose_out[po + 2u];
-        } else if (rooted) {
+        } else if (parent < 0 && rooted) {
             p0 = roots[3u * i]; p1 = roots[3u * i + 1u]; p2 = roots[3u * i + 2u];
         }
-        vec4 m0, m1, m2;
         compose_rows(parent >= 0 || rooted, p0, p1, p2, pose_in[3u * o], pose_in[3u * o + 1u], pose_in[3u * o + 2u],
                      m0, m1, m2);
         pose_out[3u * o] = m0;

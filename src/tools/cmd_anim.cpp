@@ -4,6 +4,7 @@
 #include "tools/commands.hpp"
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
 #include <quatvk/generator.hpp>
 #include <quatvk/rotation.hpp>
 
@@ -40,6 +41,8 @@ struct CrowdArgs {
     bool local = false;
     bool verify = false;
     bool json = false;
+    long long blend = 0;    // clips blended per instance through the stages (0: the plain path only)
+    bool additive = false;  // an additive layer on top
 };
 
 // Tolerances of --verify (README): angle between local rotations; distance between joint
@@ -88,6 +91,88 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+// The blended path through the stages: per instance `blend` clips at its time with random
+// weights, optionally an additive layer, blended, then the hierarchy. Buffers made once.
+struct BlendedCrowd {
+    std::size_t layers = 0;
+    std::vector<Instance> sampled_instances;  // layer-major: layer l of instance i at l·N + i
+    std::vector<std::vector<float>> weights;  // per layer (normal ones, then the additive one)
+    LocalPoses sampled, blended;
+    ModelPoses model;
+    BlendJob job;
+    std::unique_ptr<Frame> frame;
+
+    BlendedCrowd(AnimationEngine& engine, const Crowd& crowd, std::size_t k, bool additive, std::uint32_t seed)
+        : layers(k) {
+        const std::size_t n = crowd.instances.size();
+        std::uint64_t state = seed * 0x9E3779B97F4A7C15ull + 1;
+        auto uniform = [&state] {  // a fixed-seed generator, the same on every machine
+            state = state * 6364136223846793005ull + 1442695040888963407ull;
+            return static_cast<float>(static_cast<double>(state >> 11) * 0x1.0p-53);
+        };
+        for (std::size_t l = 0; l < k + (additive ? 1 : 0); ++l) {
+            weights.emplace_back(n);
+            for (float& w : weights.back()) w = uniform();
+        }
+        retime(crowd);
+        sampled = engine.make_local_poses(sampled_instances);
+        blended = engine.make_local_poses(crowd.instances);
+        model = engine.make_model_poses(crowd.instances);
+        for (std::size_t l = 0; l < k; ++l) job.layers.push_back({&sampled, l * n, weights[l], {}});
+        if (additive) job.additive.push_back({&sampled, k * n, weights[k], {}});
+        job.output = &blended;
+        frame = std::make_unique<Frame>(engine);
+    }
+    // The crowd's times, each layer on another clip.
+    void retime(const Crowd& crowd) {
+        const std::size_t n = crowd.instances.size(), clips = crowd.set.clips.size();
+        sampled_instances.resize(n * weights.size());
+        for (std::size_t l = 0; l < weights.size(); ++l)
+            for (std::size_t i = 0; i < n; ++i) {
+                Instance x = crowd.instances[i];
+                x.clip = static_cast<std::uint32_t>((x.clip + l) % clips);
+                sampled_instances[l * n + i] = x;
+            }
+    }
+    void run(const Crowd& crowd) {
+        retime(crowd);
+        frame->begin();
+        for (const JobResult& r : {frame->add(SampleJob{sampled_instances, &sampled}), frame->add(job),
+                                   frame->add(LocalToModelJob{&blended, {}, &model})})
+            if (!r) throw Error("crowd --blend: " + r.message);
+        frame->run();
+    }
+    // The same on the CPU: sample_cpu of every layer, blend_cpu, the hierarchy with multiply().
+    Comparison verify(const Crowd& crowd) const {
+        const PoseBatch layers_cpu = sample_cpu(crowd.set, sampled_instances);
+        const std::size_t n = crowd.instances.size();
+        std::vector<BlendLayerCpu> normal, add;
+        for (std::size_t l = 0; l < weights.size(); ++l) {
+            const BlendLayerCpu layer{layers_cpu.local, std::span<const std::uint32_t>(layers_cpu.first_joint).subspan(l * n, n),
+                                      weights[l], {}};
+            (l < layers ? normal : add).push_back(layer);
+        }
+        PoseBatch cpu;
+        cpu.first_joint.assign(blended.first_joint().begin(), blended.first_joint().end());
+        cpu.local.resize(blended.joints());
+        blend_cpu(crowd.set, blended.skeletons(), blended.first_joint(), normal, add, job.threshold, cpu.local);
+        cpu.model.resize(cpu.local.size());
+        for (std::size_t i = 0; i < n; ++i) {
+            const Skeleton& sk = crowd.set.skeletons[crowd.instances[i].skeleton];
+            const std::size_t f = cpu.first_joint[i];
+            for (std::size_t j = 0; j < sk.joint_count(); ++j) {
+                const Mat3x4 m = to_mat3x4(cpu.local[f + j]);
+                const int p = sk.parents[j];
+                cpu.model[f + j] = p < 0 ? m : multiply(cpu.model[f + std::size_t(p)], m);
+            }
+        }
+        PoseBatch gpu = cpu;
+        gpu.local.assign(blended.transforms().begin(), blended.transforms().end());
+        gpu.model.assign(model.matrices().begin(), model.matrices().end());
+        return compare(gpu, cpu);
+    }
+};
+
 int run_crowd(const CrowdArgs& a) {
     if (a.instances < 1) throw UsageError("--instances must be 1 or more, got " + std::to_string(a.instances));
     if (a.joints < 1 || a.joints > 65536)
@@ -102,6 +187,12 @@ int run_crowd(const CrowdArgs& a) {
     if (a.calls < 1 || a.calls > 100000) throw UsageError("--calls must be between 1 and 100000");
     if (a.shape != "limbs" && a.shape != "random")
         throw UsageError("--shape must be limbs or random, got '" + a.shape + "'");
+    if (a.blend < 0 || a.blend > 8)
+        throw UsageError("--blend must be between 1 and 8 clips per instance, got " + std::to_string(a.blend));
+    if (a.additive && a.blend == 0) throw UsageError("--additive needs --blend K (the layers it is added to)");
+    if ((a.blend || a.additive) && a.device != "gpu") throw UsageError("--blend runs on the GPU stages: --device gpu");
+    if (a.blend && a.instances * (a.blend + (a.additive ? 1 : 0)) > kMaxJointsPerCall / a.joints)
+        throw UsageError("--instances × --joints × layers must be at most " + std::to_string(kMaxJointsPerCall));
     HierarchyScheme scheme;
     try {
         scheme = parse_hierarchy_scheme(a.scheme);
@@ -134,9 +225,19 @@ int run_crowd(const CrowdArgs& a) {
         device_name = engine->device().name;
         effective = engine->effective_scheme();
     }
+    // --blend: the blended path timed in the same run, each call right after a plain one.
+    std::unique_ptr<BlendedCrowd> blended;
+    if (a.blend) blended = std::make_unique<BlendedCrowd>(*engine, crowd, std::size_t(a.blend), a.additive, a.seed);
+    std::vector<double> blended_seconds;
     double cpu_time = 0;
     for (long long c = 0; c < a.calls + warmup; ++c) {
         randomize_times(crowd, static_cast<std::uint32_t>(a.seed + c));
+        if (blended) {
+            const auto t0 = std::chrono::steady_clock::now();
+            blended->run(crowd);
+            if (c >= warmup)
+                blended_seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
         const double cpu0 = cpu_seconds();
         double s;
         if (engine) {
@@ -158,7 +259,9 @@ int run_crowd(const CrowdArgs& a) {
     const double jps = total_joints / call;
 
     Comparison cmp;
-    if (a.verify) {
+    if (a.verify && blended) {
+        cmp = blended->verify(crowd);  // the last batch of the blended path against the CPU
+    } else if (a.verify) {
         // The last batch again, with local transforms, on both paths.
         AnimationEngineOptions eo;
         eo.scheme = scheme;
@@ -186,6 +289,12 @@ int run_crowd(const CrowdArgs& a) {
         if (engine) {
             j["scheme"] = std::string(hierarchy_scheme_name(effective));
             j["local_output"] = a.local;
+        }
+        if (blended) {
+            j["blend"] = a.blend;
+            j["additive"] = a.additive;
+            j["blended_call_seconds_median"] = median(blended_seconds);
+            j["blended_joints_per_second"] = total_joints / median(blended_seconds);
         }
         if (a.verify) {
             j["max_angle_vs_cpu"] = cmp.angle;
@@ -216,10 +325,15 @@ int run_crowd(const CrowdArgs& a) {
         std::printf("CPU time per call, all threads: %.3f ms", cpu_time * 1e3);
         if (has_load) std::printf(" (machine load average %.2f over %u cores)", load[0], std::thread::hardware_concurrency());
         std::printf("\n");
+        if (blended)
+            std::printf("blended (stages: sample %lld clip(s)%s per instance, blend, local-to-model), same run: "
+                        "median %.3f ms, %.1f M joints per second (plain path above: %.1f M)\n",
+                        a.blend, a.additive ? " + 1 additive" : "", median(blended_seconds) * 1e3,
+                        total_joints / median(blended_seconds) / 1e6, jps / 1e6);
         if (a.verify)
-            std::printf("GPU vs CPU reference: max rotation angle %.3g rad (tolerance %.3g), max translation %.3g "
+            std::printf("%sGPU vs CPU reference: max rotation angle %.3g rad (tolerance %.3g), max translation %.3g "
                         "(tolerance %.3g), max matrix element %.3g (tolerance %.3g): %s\n",
-                        cmp.angle, kAngleTolerance, cmp.translation, kTranslationTolerance * cmp.extent, cmp.matrix,
+                        blended ? "blended: " : "", cmp.angle, kAngleTolerance, cmp.translation, kTranslationTolerance * cmp.extent, cmp.matrix,
                         kMatrixTolerance * cmp.extent, cmp.within() ? "within tolerance" : "OVER TOLERANCE");
     }
     return a.verify && !cmp.within() ? 1 : 0;
@@ -249,6 +363,10 @@ void add_anim_commands(CLI::App& app, Action& action) {
     c->add_option("--shape", args->shape, "skeleton shape: limbs (default, chains like a rig) or random");
     c->add_option("--seed", args->seed, "seed of the clips' choice and the times (default 7)");
     c->add_flag("--local", args->local, "also write the local transforms in the timed calls");
+    c->add_option("--blend", args->blend,
+                  "also time the stages blending K clips per instance (random weights; 1-8) in the same run; "
+                  "--verify then checks the blended poses");
+    c->add_flag("--additive", args->additive, "with --blend: one more clip as an additive layer");
     c->callback([&action, args] { action = [args] { return run_crowd(*args); }; });
 }
 
