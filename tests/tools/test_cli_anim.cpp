@@ -49,6 +49,25 @@ TEST_CASE("cli crowd: every scheme, the CPU device, random skeletons", "[cli][an
     }
 }
 
+TEST_CASE("cli crowd --blend K --additive: the stages beside the plain path, verified", "[cli][anim]") {
+    QUATVK_REQUIRE_DEVICE();
+    const auto r = run_cli({"crowd", "--instances", "30", "--joints", "12", "--calls", "2", "--blend", "3", "--additive",
+                            "--verify", "--json"}, {"QUATVK_VALIDATION=1"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["blend"] == 3);
+    CHECK(j["additive"] == true);
+    CHECK(j["blended_joints_per_second"].get<double>() > 0);
+    CHECK(j["joints_per_second"].get<double>() > 0);
+    CHECK(j["within_tolerance"] == true);
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1e-6);
+    const auto text = run_cli({"crowd", "--instances", "10", "--joints", "5", "--calls", "2", "--blend", "2", "--verify"});
+    REQUIRE(text.exit_code == 0);
+    CHECK_THAT(text.out, Contains("blended (stages: sample 2 clip(s) per instance") && Contains("blended: GPU vs CPU"));
+}
+
 TEST_CASE("cli crowd rejects bad input with exit 2 and one line", "[cli][anim]") {
     const std::vector<std::vector<std::string>> bad = {
         {"crowd", "--instances", "0"},
@@ -62,6 +81,10 @@ TEST_CASE("cli crowd rejects bad input with exit 2 and one line", "[cli][anim]")
         {"crowd", "--scheme", "magic"},
         {"crowd", "--instances", "100000000", "--joints", "64"},
         {"crowd", "--calls", "0"},
+        {"crowd", "--blend", "9"},
+        {"crowd", "--blend", "-1"},
+        {"crowd", "--additive", "--calls", "2"},
+        {"crowd", "--blend", "2", "--device", "cpu"},
     };
     for (const auto& args : bad) {
         const auto r = run_cli(args);
