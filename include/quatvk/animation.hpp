@@ -35,6 +35,9 @@ std::string_view path_name(TrackPath p);               // "rotation", "translati
 // A local transform: T · R · S. Its memory is the GPU's layout of a local transform (three vec4:
 // rotation x,y,z,w; translation, 0; scale, 0), so the GPU sampler's local outputs are Transforms.
 struct Transform {
+    Transform() = default;
+    explicit Transform(const glm::quat& r, const glm::vec3& t = glm::vec3(0.0f), const glm::vec3& s = glm::vec3(1.0f))
+        : rotation(r), translation(t), scale(s) {}
     glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // glm's constructor order is (w, x, y, z)
     glm::vec3 translation{0.0f};
     float translation_w = 0;  // padding (the GPU writes 0)

@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <random>
 
 using namespace anim_test;
@@ -241,6 +243,39 @@ TEST_CASE("jobs: local-to-model with root matrices", "[anim][gpu][jobs]") {
         CHECK(max_abs_diff(model.matrices()[f0], m0) <= 2e-6);  // 1e-5 relative to elements ≤ ~16
         CHECK(max_abs_diff(model.matrices()[f0 + 1], m1) <= 2e-5);
     }
+    watch.check();
+}
+
+TEST_CASE("jobs: local-to-model and skin of local transforms the caller wrote", "[anim][gpu][jobs]") {
+    QUATVK_REQUIRE_DEVICE();
+    quatvk::test::ValidationWatch watch;
+    AnimationSet set;
+    set.skeletons.push_back(two_joints());
+    set.skeletons[0].inverse_bind = {glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), glm::vec3(0, -1, 0))};
+    set.clips.push_back(still_clip("identity", glm::quat(1, 0, 0, 0), glm::vec3(0), glm::vec3(1)));
+    AnimationEngine e;
+    e.upload(set);
+    const std::vector<Instance> one = {{0, 0, 0.0f, WrapMode::clamp}};
+    LocalPoses local = e.make_local_poses(one);
+    ModelPoses model = e.make_model_poses(one), skin = e.make_model_poses(one);
+    // An IK-like edit: the root turned 90° about z, the child 2 along x, scaled 2.
+    local.transforms()[0] = Transform{quat_xyzw(0, 0, h, h), glm::vec3(0), glm::vec3(1)};
+    local.transforms()[1] = Transform{glm::quat(1, 0, 0, 0), glm::vec3(2, 0, 0), glm::vec3(2)};
+    Frame frame(e);
+    frame.begin();
+    REQUIRE(frame.add(LocalToModelJob{&local, {}, &model}));
+    REQUIRE(frame.add(SkinJob{&model, &skin}));
+    frame.run();
+    // Child: at R_z(90°)·(2, 0, 0) = (0, 2, 0), rotated 90° about z, scaled 2.
+    Mat3x4 want;
+    want.rows[0] = {0, -2, 0, 0};
+    want.rows[1] = {2, 0, 0, 2};
+    want.rows[2] = {0, 0, 2, 0};
+    CHECK(max_abs_diff(model.matrices()[1], want) <= 1e-6);
+    // Skinning: model · inverse bind (translate by (0, −1, 0)): T column += model·(0, −1, 0).
+    want.rows[0].w += 2;
+    CHECK(max_abs_diff(skin.matrices()[1], want) <= 1e-6);
+    CHECK(max_abs_diff(skin.matrices()[0], model.matrices()[0]) == 0.0);  // identity bind
     watch.check();
 }
 

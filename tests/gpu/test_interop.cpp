@@ -461,6 +461,40 @@ TEST_CASE("interop: an adopted device samples a crowd; the host's own shader rea
     CHECK(g_messages.load() == 0);
 }
 
+TEST_CASE("interop: the animation stages recorded into the host's command buffer (begin_frame / end_frame)",
+          "[gpu][interop]") {
+    QUATVK_REQUIRE_DEVICE();
+    const anim::Crowd crowd = small_crowd();
+    const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
+    const std::size_t joints = want.model.size();
+    g_messages = 0;
+    {
+        HostRenderer host(joints * sizeof(anim::Mat3x4));
+        {
+            Device device = Device::adopt(host.adopt_info());
+            anim::AnimationEngine engine(device);
+            engine.upload(crowd.set);
+            anim::LocalPoses local = engine.make_local_poses(crowd.instances);
+            anim::ModelPoses model = engine.make_model_poses(crowd.instances), skin = engine.make_model_poses(crowd.instances);
+            anim::Frame frame(engine);
+            host.begin();
+            vulkan::begin_frame(frame, host.cmd);
+            REQUIRE(frame.add(anim::SampleJob{crowd.instances, &local}));
+            REQUIRE(frame.add(anim::LocalToModelJob{&local, {}, &model}));
+            REQUIRE(frame.add(anim::SkinJob{&model, &skin}));
+            vulkan::end_frame(frame);
+            vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            host.record_copy(vulkan::buffer(skin));
+            host.submit_and_wait();
+            const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
+            const double err = max_relative_matrix_error({got, joints}, want.skinning);
+            INFO("skinning matrices of the recorded stages, read by the host's shader, vs sample_cpu: " << err);
+            CHECK(err <= kMatrixTolerance);
+        }
+    }
+    CHECK(g_messages.load() == 0);
+}
+
 TEST_CASE("interop: the batch engine's mapped buffers are bound by the host and slerped in its command buffer",
           "[gpu][interop]") {
     QUATVK_REQUIRE_DEVICE();
