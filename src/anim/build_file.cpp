@@ -9,6 +9,8 @@
 //          32  payload
 #include <quatvk/anim_build.hpp>
 
+#include "shared.h"  // shaders/shared.h: the track descriptor bits
+
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -84,6 +86,63 @@ struct ClipWords {
     float start, end;
     std::uint32_t min_joints, grid;
 };
+
+// Every index the shaders follow stays inside its array: a file with a valid checksum may still
+// be hostile, and the GPU must never read out of bounds.
+void check_indices(const GpuAnimationSet& set, const std::string& file) {
+    auto bad = [&](const std::string& what) { throw InvalidInput(file + ": corrupt: " + what); };
+    auto within = [](std::uint64_t first, std::uint64_t count, std::uint64_t size) {
+        return first <= size && count <= size - first;
+    };
+    std::uint64_t joint0 = 0;
+    for (std::size_t s = 0; s < set.skeleton_summaries.size(); ++s) {
+        const glm::uvec4 a = set.skeletons[2 * s], b = set.skeletons[2 * s + 1];
+        const std::uint32_t n = set.skeleton_summaries[s].joints;
+        if (a.x != joint0 || a.y != n) bad("skeleton " + std::to_string(s) + " joint range");
+        if (!within(a.z, std::uint64_t(a.w) + 1 + n, set.levels.size()) || a.w > n || set.level_width.size() < a.w)
+            bad("skeleton " + std::to_string(s) + " levels");
+        for (std::uint32_t k = 0; k <= a.w; ++k)
+            if (set.levels[a.z + k] > n) bad("skeleton " + std::to_string(s) + " level starts");
+        for (std::uint32_t k = 0; k < n; ++k)
+            if (set.levels[a.z + a.w + 1 + k] >= n) bad("skeleton " + std::to_string(s) + " level order");
+        const bool has_bind = b.x != QUATVK_NO_BIND;
+        if (has_bind != set.skeleton_summaries[s].has_bind || (has_bind && !within(3ull * b.x, 3ull * n, set.binds.size())))
+            bad("skeleton " + std::to_string(s) + " inverse binds");
+        for (std::uint32_t k = 0; k < n; ++k) {
+            const GpuJoint& j = set.joints[joint0 + k];
+            const float parent = j.translation.w;
+            if (!(parent >= -1.0f && parent < float(k)) || float(j.info.x) != parent)
+                bad("skeleton " + std::to_string(s) + " joint " + std::to_string(k) + " parent");
+        }
+        joint0 += n;
+    }
+    for (std::size_t c = 0; c < set.clip_summaries.size(); ++c) {
+        const glm::uvec4 a = set.clips[2 * c], g = set.clips[2 * c + 1];
+        const auto& summary = set.clip_summaries[c];
+        if (a.y != summary.min_joints || !within(a.x, 3ull * a.y, set.tracks.size()) || (a.z & ~7u))
+            bad("clip " + std::to_string(c) + " track table");
+        for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
+            const glm::uvec4 t = set.tracks[a.x + d];
+            const std::uint32_t keys = t.z & QUATVK_TRACK_KEY_MASK, flags = t.z >> QUATVK_TRACK_FLAGS_SHIFT;
+            if (keys == 0) continue;
+            const std::uint32_t interp = flags & QUATVK_TRACK_INTERPOLATION_MASK;
+            if (interp > QUATVK_INTERPOLATION_CUBIC || !within(t.x, keys, set.times.size()) ||
+                !within(t.y, std::uint64_t(keys) * (interp == QUATVK_INTERPOLATION_CUBIC ? 3 : 1), set.values.size()))
+                bad("clip " + std::to_string(c) + " track " + std::to_string(d) + " keys");
+        }
+        if (summary.grid) {
+            const std::uint64_t blocks = static_cast<std::uint64_t>(std::popcount(a.z));
+            if (g.y == 0 || !within(g.x, g.y, set.times.size()) || !within(g.z, g.y * blocks * a.y, set.values.size()) ||
+                !within(g.w, set.joints.size(), set.grid_joints.size()))
+                bad("clip " + std::to_string(c) + " grid record");
+            std::size_t k = 0;  // records follow the joints, skeleton after skeleton
+            for (const auto& sk : set.skeleton_summaries)
+                for (std::uint32_t local = 0; local < sk.joints; ++local, ++k)
+                    if ((set.grid_joints[g.w + k].w & QUATVK_TRACK_KEY_MASK) > local)  // parent + 1 ≤ local
+                        bad("clip " + std::to_string(c) + " grid joint " + std::to_string(k) + " parent");
+        }
+    }
+}
 
 }  // namespace
 
@@ -182,6 +241,7 @@ GpuAnimationSet load(const std::filesystem::path& path) {
     for (const auto& s : set.skeleton_summaries) joints += s.joints;
     if (joints != set.joints.size() || set.features.slerp_terms < 1 || set.features.slerp_terms > 8)
         throw InvalidInput(file + ": corrupt: joint counts or features out of range");
+    check_indices(set, file);
     return set;
 }
 

@@ -221,6 +221,22 @@ TEST_CASE("build file: save and load give back the same set; damaged files are r
     CHECK_THROWS_WITH(load(write_variant("glTF and more")), Contains("not a quatvk animation file"));
     CHECK_FALSE(is_gpu_animation_file(write_variant("glTF")));
     CHECK_THROWS_WITH(load(temp_file("missing.qvk")), Contains("cannot open file"));
+    // A valid checksum over hostile contents: every index the shaders follow is checked.
+    auto tampered = [&](auto&& edit) {
+        GpuAnimationSet t = b;
+        edit(t);
+        const auto f = temp_file("tampered.qvk");
+        save(t, f);
+        return f;
+    };
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].x = 1u << 30; })), Contains("keys"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].z = (t.tracks[0].z & 0xff000000u) | 0xffffffu; })),
+                      Contains("keys"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.joints[3].translation.w = 7.0f; })), Contains("parent"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.clips[1].z = 1u << 28; })), Contains("grid record"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.skeletons[1].x = 5; })), Contains("inverse binds"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.levels.back() = 999; })), Contains("level order"));
+    std::filesystem::remove(temp_file("tampered.qvk"));
     std::filesystem::remove(temp_file("damaged.qvk"));
     std::filesystem::remove(file);
 }
