@@ -55,20 +55,19 @@ std::uint32_t slerp_terms_for(double x_min) {
 
 }  // namespace
 
-GpuAnimationSet build(const AnimationSet& set) {
+namespace {
+
+// The packing of one set, a step per part; `out` is written in place.
+struct Builder {
     GpuAnimationSet out;
-    // The arrays are written in place (short names: the packing below reads as the layouts do).
-    auto& sk = out.skeletons;
-    auto& jt = out.joints;
-    std::vector<std::uint32_t> joint_local;  // per entry of jt: its index in its skeleton
-    auto& bd = out.binds;
-    auto& lv = out.levels;
-    auto& sinfo = out.skeleton_summaries;
-    auto& width = out.level_width;
+    std::vector<std::uint32_t> joint_local;  // per joint record: its index in its skeleton
     std::size_t max_joints = 0;
-    bool bind_seen = false;
-    for (std::size_t s = 0; s < set.skeletons.size(); ++s) {
-        const Skeleton& skel = set.skeletons[s];
+    PipelineFeatures& f = out.features;
+    double slerp_x_min = 1;  // smallest half-angle cosine between adjacent LINEAR rotation keys
+
+    // Joints in their skeleton's order (translation.w = the parent, exact in a float below 2^24:
+    // one load gives both), level starts by a counting sort on depth, then joints level by level.
+    void add_skeleton(std::size_t s, const Skeleton& skel) {
         try {
             skel.validate();
         } catch (const InvalidInput& e) {
@@ -83,146 +82,152 @@ GpuAnimationSet build(const AnimationSet& set) {
             depth[j] = skel.parents[j] < 0 ? 0 : depth[static_cast<std::size_t>(skel.parents[j])] + 1;
             d_max = std::max(d_max, depth[j] + 1);
         }
-        const std::uint32_t joint0 = static_cast<std::uint32_t>(jt.size());
-        const std::uint32_t bind0 = skel.inverse_bind.empty() ? kNoBind : static_cast<std::uint32_t>(bd.size() / 3);
-        const std::uint32_t level0 = static_cast<std::uint32_t>(lv.size());
-        // Level starts (counting sort by depth), then the joints level by level.
+        const std::uint32_t joint0 = static_cast<std::uint32_t>(out.joints.size());
+        const std::uint32_t bind0 =
+            skel.inverse_bind.empty() ? kNoBind : static_cast<std::uint32_t>(out.binds.size() / 3);
+        const std::uint32_t level0 = static_cast<std::uint32_t>(out.levels.size());
         std::vector<std::uint32_t> start(d_max + 1, 0);
         for (std::size_t j = 0; j < n; ++j) ++start[depth[j] + 1];
         for (std::uint32_t d = 0; d < d_max; ++d) start[d + 1] += start[d];
-        lv.insert(lv.end(), start.begin(), start.end());
+        out.levels.insert(out.levels.end(), start.begin(), start.end());
+        auto& width = out.level_width;
         if (width.size() < d_max) width.resize(d_max, 0);
         for (std::uint32_t d = 0; d < d_max; ++d) width[d] = std::max(width[d], start[d + 1] - start[d]);
         std::vector<std::uint32_t> order(n), fill(start.begin(), start.end() - 1);
         for (std::size_t j = 0; j < n; ++j) order[fill[depth[j]]++] = static_cast<std::uint32_t>(j);
-        lv.insert(lv.end(), order.begin(), order.end());
+        out.levels.insert(out.levels.end(), order.begin(), order.end());
         for (std::size_t j = 0; j < n; ++j) {
             const Transform& t = skel.rest_pose[j];
             glm::vec4 q(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w);
             q /= std::sqrt(glm::dot(q, q));
-            // translation.w = the parent (exact in a float below 2^24): one load gives both.
             joint_local.push_back(static_cast<std::uint32_t>(j));
-            jt.push_back({q, glm::vec4(t.translation, static_cast<float>(skel.parents[j])), glm::vec4(t.scale, 0),
-                          glm::ivec4(skel.parents[j], static_cast<int>(depth[j]), 0, 0)});
+            out.joints.push_back({q, glm::vec4(t.translation, static_cast<float>(skel.parents[j])),
+                                  glm::vec4(t.scale, 0), glm::ivec4(skel.parents[j], static_cast<int>(depth[j]), 0, 0)});
             if (bind0 != kNoBind) {
                 const Mat3x4 m = to_mat3x4(skel.inverse_bind[j]);
-                bd.insert(bd.end(), {m.rows[0], m.rows[1], m.rows[2]});
+                out.binds.insert(out.binds.end(), {m.rows[0], m.rows[1], m.rows[2]});
             }
+            f.scale_used = f.scale_used || t.scale != glm::vec3(1.0f);
         }
-        sk.push_back({joint0, static_cast<std::uint32_t>(n), level0, d_max});
-        sk.push_back({bind0, 0, 0, 0});
-        sinfo.push_back({static_cast<std::uint32_t>(n), bind0 != kNoBind});
-        bind_seen = bind_seen || bind0 != kNoBind;
+        out.skeletons.push_back({joint0, static_cast<std::uint32_t>(n), level0, d_max});
+        out.skeletons.push_back({bind0, 0, 0, 0});
+        out.skeleton_summaries.push_back({static_cast<std::uint32_t>(n), bind0 != kNoBind});
+        f.has_bind = f.has_bind || bind0 != kNoBind;
     }
 
-    auto& cl = out.clips;
-    auto& tr = out.tracks;
-    auto& tm = out.times;
-    auto& vl = out.values;
-    // Grid clips: per clip, one record per joint of every skeleton (jt's order): rest translation
-    // bits and (parent + 1) | animated paths << 24, so the grid shader reads one record per joint.
-    auto& gj = out.grid_joints;
-    auto& cinfo = out.clip_summaries;
-    bool any_step = false, any_cubic = false, any_search = false, any_scale = false;
-    double slerp_x_min = 1;  // smallest half-angle cosine between adjacent LINEAR rotation keys
-    for (std::size_t c = 0; c < set.clips.size(); ++c) {
-        const Clip& clip = set.clips[c];
-        // Re-check what sampling relies on (a Clip may have been edited after build).
+    // One track: its keys and values, and the descriptor (first time, first value,
+    // keys | flags << 24, 1 / key interval where the keys come at a constant rate).
+    glm::uvec4 add_track(const std::string& clip, const Track& t) {
+        const std::size_t keys = t.times.size();
+        const bool cubic = t.interpolation == Interpolation::cubic_spline;
+        const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
+        if (keys >= (1u << 24)) throw InvalidInput("clip '" + clip + "': a track has over 2^24 keys");
+        std::uint32_t flags = static_cast<std::uint32_t>(t.interpolation);
+        f.has_step = f.has_step || t.interpolation == Interpolation::step;
+        f.has_cubic = f.has_cubic || cubic;
+        f.has_scale = f.has_scale || t.path == TrackPath::scale;
+        f.scale_used = f.scale_used || t.path == TrackPath::scale;
+        if (t.path == TrackPath::rotation && t.interpolation == Interpolation::linear)
+            for (std::size_t k = 0; k + 1 < keys; ++k) {
+                double d = 0;
+                for (std::size_t e = 0; e < 4; ++e) d += double(t.values[4 * k + e]) * double(t.values[4 * k + 4 + e]);
+                slerp_x_min = std::min(slerp_x_min, std::sqrt(0.5 + 0.5 * std::min(std::abs(d), 1.0)));
+            }
+        float inv_dt = 0;
+        if (keys >= 2) {
+            const double t0 = t.times.front(), t1 = t.times.back();
+            const double dt = (t1 - t0) / static_cast<double>(keys - 1);
+            bool uniform = dt > 0;
+            for (std::size_t k = 0; k < keys && uniform; ++k)
+                uniform = std::abs(t.times[k] - (t0 + dt * static_cast<double>(k))) <= 1e-3 * dt;
+            if (uniform) {
+                flags |= kUniform;
+                inv_dt = static_cast<float>(1.0 / dt);
+            } else {
+                f.has_search = true;
+            }
+        }
+        const glm::uvec4 descriptor(static_cast<std::uint32_t>(out.times.size()), static_cast<std::uint32_t>(out.values.size()),
+                                    static_cast<std::uint32_t>(keys) | (flags << QUATVK_TRACK_FLAGS_SHIFT),
+                                    std::bit_cast<std::uint32_t>(inv_dt));
+        out.times.insert(out.times.end(), t.times.begin(), t.times.end());
+        for (std::size_t e = 0; e < keys * (cubic ? 3 : 1); ++e) {
+            const float* p = t.values.data() + e * comps;
+            out.values.emplace_back(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
+        }
+        return descriptor;
+    }
+
+    // A grid clip's dense values (key by key, one block of `table` joints per animated path) and
+    // its records, one per joint of every skeleton: rest translation bits and
+    // (parent + 1) | animated paths << 24, so the grid shader reads one record per joint.
+    glm::uvec4 add_grid(const Clip& clip, std::uint32_t table, std::uint32_t present, std::uint32_t first_time) {
+        const std::uint32_t blocks = static_cast<std::uint32_t>(std::popcount(present));
+        const std::size_t keys = clip.tracks.front().times.size();
+        const std::uint32_t gj0 = static_cast<std::uint32_t>(out.grid_joints.size());
+        std::vector<std::uint32_t> paths(table, 0);
+        const std::size_t v0 = out.values.size();
+        out.values.resize(v0 + keys * blocks * table, glm::vec4(0));
+        for (const Track& t : clip.tracks) {
+            const std::uint32_t path = static_cast<std::uint32_t>(t.path);
+            const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(present & ((1u << path) - 1u)));
+            paths[static_cast<std::size_t>(t.joint)] |= 1u << path;
+            const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
+            for (std::size_t k = 0; k < keys; ++k) {
+                const float* p = t.values.data() + k * comps;
+                out.values[v0 + (k * blocks + block) * table + static_cast<std::size_t>(t.joint)] =
+                    glm::vec4(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
+            }
+        }
+        for (std::size_t J = 0; J < out.joints.size(); ++J) {
+            const std::uint32_t j = joint_local[J];
+            const std::uint32_t g = j < table ? paths[j] : 0u;
+            const GpuJoint& jt = out.joints[J];
+            out.grid_joints.push_back(glm::uvec4(std::bit_cast<std::uint32_t>(jt.translation.x),
+                                                 std::bit_cast<std::uint32_t>(jt.translation.y),
+                                                 std::bit_cast<std::uint32_t>(jt.translation.z),
+                                                 static_cast<std::uint32_t>(jt.info.x + 1) | (g << QUATVK_TRACK_FLAGS_SHIFT)));
+        }
+        return glm::uvec4(first_time, static_cast<std::uint32_t>(keys), static_cast<std::uint32_t>(v0), gj0);
+    }
+
+    // A clip: re-checked as Clip::build does against the largest skeleton (it may have been
+    // edited after its build), its track table, and the grid layout where it qualifies.
+    void add_clip(const Clip& clip) {
         const Clip checked = Clip::build(clip.name, clip.tracks, std::max<std::size_t>(max_joints, 1));
         std::uint32_t table = 0;
         for (const Track& t : checked.tracks) table = std::max(table, static_cast<std::uint32_t>(t.joint) + 1);
-        const std::uint32_t first_track = static_cast<std::uint32_t>(tr.size());
-        tr.resize(tr.size() + 3u * table, glm::uvec4(0));
-        for (const Track& t : checked.tracks) {
-            const std::size_t keys = t.times.size();
-            const bool cubic = t.interpolation == Interpolation::cubic_spline;
-            const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
-            const std::size_t elems = keys * (cubic ? 3 : 1);
-            if (keys >= (1u << 24)) throw InvalidInput("clip '" + clip.name + "': a track has over 2^24 keys");
-            std::uint32_t flags = static_cast<std::uint32_t>(t.interpolation);
-            any_step = any_step || t.interpolation == Interpolation::step;
-            any_cubic = any_cubic || cubic;
-            any_scale = any_scale || t.path == TrackPath::scale;
-            if (t.path == TrackPath::rotation && t.interpolation == Interpolation::linear)
-                for (std::size_t k = 0; k + 1 < keys; ++k) {
-                    double d = 0;
-                    for (std::size_t e = 0; e < 4; ++e) d += double(t.values[4 * k + e]) * double(t.values[4 * k + 4 + e]);
-                    slerp_x_min = std::min(slerp_x_min, std::sqrt(0.5 + 0.5 * std::min(std::abs(d), 1.0)));
-                }
-            float inv_dt = 0;
-            if (keys >= 2) {
-                const double t0 = t.times.front(), t1 = t.times.back();
-                const double dt = (t1 - t0) / static_cast<double>(keys - 1);
-                bool uniform = dt > 0;
-                for (std::size_t k = 0; k < keys && uniform; ++k)
-                    uniform = std::abs(t.times[k] - (t0 + dt * static_cast<double>(k))) <= 1e-3 * dt;
-                if (uniform) {
-                    flags |= kUniform;
-                    inv_dt = static_cast<float>(1.0 / dt);
-                } else {
-                    any_search = true;
-                }
-            }
-            std::uint32_t inv_bits;
-            std::memcpy(&inv_bits, &inv_dt, 4);
-            tr[first_track + 3u * static_cast<std::uint32_t>(t.joint) + static_cast<std::uint32_t>(t.path)] =
-                glm::uvec4(static_cast<std::uint32_t>(tm.size()), static_cast<std::uint32_t>(vl.size()),
-                           static_cast<std::uint32_t>(keys) | (flags << QUATVK_TRACK_FLAGS_SHIFT), inv_bits);
-            tm.insert(tm.end(), t.times.begin(), t.times.end());
-            for (std::size_t e = 0; e < elems; ++e) {
-                const float* p = t.values.data() + e * comps;
-                vl.emplace_back(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
-            }
-        }
+        const std::uint32_t first_track = static_cast<std::uint32_t>(out.tracks.size());
+        out.tracks.resize(out.tracks.size() + 3u * table, glm::uvec4(0));
+        for (const Track& t : checked.tracks)
+            out.tracks[first_track + 3u * static_cast<std::uint32_t>(t.joint) + static_cast<std::uint32_t>(t.path)] =
+                add_track(clip.name, t);
         // The grid path while its joint records stay small (else the general path, same results).
-        const bool grid_clip = is_grid_clip(checked) && (gj.size() + jt.size()) * sizeof(glm::uvec4) <= kGridRecordBytes;
+        const bool grid = is_grid_clip(checked) &&
+                          (out.grid_joints.size() + out.joints.size()) * sizeof(glm::uvec4) <= kGridRecordBytes;
         glm::uvec4 grid_record(0);
         std::uint32_t present = 0;
-        if (grid_clip) {
-            // Dense values, key by key, one block of `table` joints per animated path.
+        if (grid) {
             for (const Track& t : checked.tracks) present |= 1u << static_cast<std::uint32_t>(t.path);
-            const std::uint32_t blocks = static_cast<std::uint32_t>(std::popcount(present));
-            const std::size_t keys = checked.tracks.front().times.size();
-            const std::uint32_t gj0 = static_cast<std::uint32_t>(gj.size());
-            std::vector<std::uint32_t> paths(table, 0);
-            const std::size_t v0 = vl.size();
-            vl.resize(v0 + keys * blocks * table, glm::vec4(0));
-            for (const Track& t : checked.tracks) {
-                const std::uint32_t path = static_cast<std::uint32_t>(t.path);
-                const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(present & ((1u << path) - 1u)));
-                paths[static_cast<std::size_t>(t.joint)] |= 1u << path;
-                const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
-                for (std::size_t k = 0; k < keys; ++k) {
-                    const float* p = t.values.data() + k * comps;
-                    vl[v0 + (k * blocks + block) * table + static_cast<std::size_t>(t.joint)] =
-                        glm::vec4(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
-                }
-            }
-            for (std::size_t J = 0; J < jt.size(); ++J) {
-                const std::uint32_t j = joint_local[J];
-                const std::uint32_t g = j < table ? paths[j] : 0u;
-                gj.push_back(glm::uvec4(std::bit_cast<std::uint32_t>(jt[J].translation.x),
-                                        std::bit_cast<std::uint32_t>(jt[J].translation.y),
-                                        std::bit_cast<std::uint32_t>(jt[J].translation.z),
-                                        static_cast<std::uint32_t>(jt[J].info.x + 1) | (g << QUATVK_TRACK_FLAGS_SHIFT)));
-            }
-            // The shared key times: the first track's copy.
-            grid_record = glm::uvec4(tr[first_track + 3u * static_cast<std::uint32_t>(checked.tracks.front().joint) +
-                                        static_cast<std::uint32_t>(checked.tracks.front().path)].x,
-                                     static_cast<std::uint32_t>(keys), static_cast<std::uint32_t>(v0), gj0);
+            const Track& first = checked.tracks.front();
+            const std::uint32_t shared_times =  // the shared key times: the first track's copy
+                out.tracks[first_track + 3u * static_cast<std::uint32_t>(first.joint) + static_cast<std::uint32_t>(first.path)].x;
+            grid_record = add_grid(checked, table, present, shared_times);
         }
-        cl.push_back({first_track, table, present, 0});
-        cl.push_back(grid_record);
-        cinfo.push_back({checked.start_time, checked.end_time, table, grid_clip});
+        out.clips.push_back({first_track, table, present, 0});
+        out.clips.push_back(grid_record);
+        out.clip_summaries.push_back({checked.start_time, checked.end_time, table, grid});
     }
-    bool scale_used = false;  // can the grid shader take scale = (1, 1, 1) everywhere?
-    for (const Clip& c : set.clips)
-        for (const Track& t : c.tracks) scale_used = scale_used || t.path == TrackPath::scale;
-    for (const Skeleton& skel : set.skeletons)
-        for (const Transform& t : skel.rest_pose) scale_used = scale_used || t.scale != glm::vec3(1.0f);
+};
 
-    out.features = {bind_seen, any_step, any_cubic, any_search, any_scale, scale_used, slerp_terms_for(slerp_x_min)};
-    return out;
+}  // namespace
+
+GpuAnimationSet build(const AnimationSet& set) {
+    Builder b;
+    for (std::size_t s = 0; s < set.skeletons.size(); ++s) b.add_skeleton(s, set.skeletons[s]);
+    for (const Clip& clip : set.clips) b.add_clip(clip);
+    b.f.slerp_terms = slerp_terms_for(b.slerp_x_min);
+    return std::move(b.out);
 }
 
 bool GpuAnimationSet::operator==(const GpuAnimationSet& o) const {
