@@ -6,6 +6,7 @@
 #include <quatvk/generator.hpp>
 
 #include <optional>
+#include <thread>
 
 using namespace quatvk;
 using namespace quatvk::test;
@@ -83,6 +84,33 @@ TEST_CASE("device: engines made without a Device still make their own", "[gpu][d
         CHECK(a.shared_device().context() != b.shared_device().context());
         CHECK(a.shared_device().use_count() == 2);  // the engine and the temporary handle
         CHECK(slerp_error(a, 400) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+    }
+    watch.check();
+}
+
+TEST_CASE("device: engines sharing a Device run on two threads at once", "[gpu][device][threads]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;  // the layer's thread checks report concurrent use of a command pool or queue
+    anim::CrowdOptions co;
+    co.instances = 40;
+    co.character.joints = 16;
+    co.seed = 13;
+    const anim::Crowd crowd = anim::generate_crowd(co);
+    const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
+    {
+        Device device;
+        Engine batch(device);
+        anim::AnimationEngine crowd_engine(device);
+        crowd_engine.upload(crowd.set);
+        double worst_slerp = 0, worst_matrix = 0;
+        std::thread other([&] {
+            for (int k = 0; k < 20; ++k) worst_slerp = std::max(worst_slerp, slerp_error(batch, 500 + k));
+        });
+        for (int k = 0; k < 20; ++k)
+            worst_matrix = std::max(worst_matrix, max_abs_matrix_diff(crowd_engine.sample(crowd.instances).model, want.model));
+        other.join();
+        CHECK(worst_slerp <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+        CHECK(worst_matrix <= 3e-5);
     }
     watch.check();
 }
