@@ -6,7 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -357,6 +360,206 @@ int run_interp(const InterpArgs& a) {
     return 0;
 }
 
+// ----- plot ------------------------------------------------------------------------------------
+
+// A rotation given as one argument: "x y z w" (or commas), or "REPR:numbers" with any of
+// convert's representations, e.g. "euler-ZYX:30,0,45" (with --degrees), "axis-angle:0,0,1,1.57".
+Q parse_rotation_argument(const std::string& text, double unit, const std::string& option) {
+    std::string repr = "quat", numbers = text;
+    if (const std::size_t colon = text.find(':'); colon != std::string::npos) {
+        repr = text.substr(0, colon);
+        numbers = text.substr(colon + 1);
+    }
+    Repr r;
+    try {
+        r = parse_repr(repr, option);
+    } catch (const InvalidInput& e) {  // a bad Euler sequence
+        throw UsageError(option + ": " + e.what());
+    }
+    std::vector<std::string> parts;
+    std::string cur;
+    for (char c : numbers + " ") {
+        if (c == ' ' || c == ',') {
+            if (!cur.empty()) parts.push_back(cur);
+            cur.clear();
+        } else {
+            cur += c;
+        }
+    }
+    std::vector<double> v;
+    try {
+        v = parse_numbers(parts);
+        expect_count(v, r.count(), option + " " + repr);
+    } catch (const UsageError& e) {
+        throw UsageError(option + ": " + e.what());
+    }
+    try {
+        return read_rotation(r, v, unit);
+    } catch (const UsageError& e) {
+        throw UsageError(option + ": " + e.what());
+    } catch (const InvalidInput& e) {
+        throw UsageError(option + ": " + e.what());
+    }
+}
+
+// Shortest text that reads back as the same double ("nan" where undefined).
+std::string format_double(double v) {
+    if (std::isnan(v)) return "nan";
+    char buf[64];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    (void)ec;
+    return std::string(buf, end);
+}
+
+struct PlotArgs {
+    std::string from, to, seq = "XYZ", out;
+    int steps = 64;
+    bool degrees = false;
+};
+
+// One chart as an SVG file: a polyline per series over t in [0, 1], axes with ticks, a legend.
+struct Series {
+    std::string name, color;
+    bool dashed = false;    // drawn over another curve (lerp's angle is nlerp's)
+    std::vector<double> y;  // at t = i / steps; NaN where undefined (drawn as a gap)
+};
+
+std::string svg_chart(const std::string& title, const std::string& y_label, const std::vector<Series>& series) {
+    const double W = 720, H = 440, left = 70, right = 170, top = 40, bottom = 50;
+    double lo = 0, hi = 0;
+    for (const Series& s : series)
+        for (double y : s.y)
+            if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
+    if (hi - lo < 1e-12) hi = lo + 1;
+    const double pw = W - left - right, ph = H - top - bottom;
+    auto X = [&](double t) { return left + t * pw; };
+    auto Y = [&](double y) { return top + (hi - y) / (hi - lo) * ph; };
+    std::ostringstream o;
+    o.setf(std::ios::fixed);
+    o.precision(2);
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
+      << " " << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+    o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    o << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << title << "</text>\n";
+    o << "<g stroke=\"#888\" stroke-width=\"1\">\n";
+    o << "<line x1=\"" << X(0) << "\" y1=\"" << Y(lo) << "\" x2=\"" << X(1) << "\" y2=\"" << Y(lo) << "\"/>\n";
+    o << "<line x1=\"" << X(0) << "\" y1=\"" << Y(lo) << "\" x2=\"" << X(0) << "\" y2=\"" << Y(hi) << "\"/>\n</g>\n";
+    for (int k = 0; k <= 4; ++k) {
+        const double t = k / 4.0, y = lo + (hi - lo) * k / 4.0;
+        o << "<text x=\"" << X(t) << "\" y=\"" << Y(lo) + 18 << "\" text-anchor=\"middle\">" << t << "</text>\n";
+        o << "<text x=\"" << X(0) - 8 << "\" y=\"" << Y(y) + 4 << "\" text-anchor=\"end\">" << y << "</text>\n";
+    }
+    o << "<text x=\"" << X(0.5) << "\" y=\"" << H - 10 << "\" text-anchor=\"middle\">t</text>\n";
+    o << "<text x=\"16\" y=\"" << top + ph / 2 << "\" transform=\"rotate(-90 16 " << top + ph / 2
+      << ")\" text-anchor=\"middle\">" << y_label << "</text>\n";
+    for (std::size_t k = 0; k < series.size(); ++k) {
+        const Series& s = series[k];
+        const std::size_t n = s.y.size();
+        // One polyline per unbroken run of defined values.
+        std::string points;
+        auto flush = [&] {
+            if (!points.empty())
+                o << "<polyline data-series=\"" << s.name << "\" fill=\"none\" stroke=\"" << s.color
+                  << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6 5\"" : "") << " points=\"" << points
+                  << "\"/>\n";
+            points.clear();
+        };
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!std::isfinite(s.y[i])) {
+                flush();
+                continue;
+            }
+            std::ostringstream pt;
+            pt.setf(std::ios::fixed);
+            pt.precision(2);
+            pt << X(double(i) / double(n - 1)) << "," << Y(s.y[i]) << " ";
+            points += pt.str();
+        }
+        flush();
+        const double ly = top + 16 + 20.0 * double(k);
+        o << "<line x1=\"" << W - right + 16 << "\" y1=\"" << ly - 4 << "\" x2=\"" << W - right + 40 << "\" y2=\"" << ly - 4
+          << "\" stroke=\"" << s.color << "\" stroke-width=\"3\"/>\n";
+        o << "<text x=\"" << W - right + 46 << "\" y=\"" << ly << "\">" << s.name << "</text>\n";
+    }
+    o << "</svg>\n";
+    return o.str();
+}
+
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.close();
+    if (!f) throw UsageError("-o: cannot write " + path.string());
+}
+
+// The notes' lessons as charts: the angle travelled from the start against t for every mode
+// (slerp's and the matrix power's are straight lines), and what the raw lerps lose: the norm
+// of the lerped quaternion and the determinant of the lerped matrix (the object shrinks).
+int run_plot(const PlotArgs& a) {
+    const double unit = a.degrees ? kDegree : 1.0;
+    const Q q1 = parse_rotation_argument(a.from, unit, "--from"), q2 = parse_rotation_argument(a.to, unit, "--to");
+    if (a.steps < 2 || a.steps > 100000) throw UsageError("--steps must be between 2 and 100000");
+    if (a.out.empty()) throw UsageError("-o DIR: the folder to write the charts into");
+    std::error_code ec;
+    std::filesystem::create_directories(a.out, ec);
+    if (!std::filesystem::is_directory(a.out)) throw UsageError("-o " + a.out + ": cannot create the folder");
+    EulerSequence seq;
+    try {
+        seq = EulerSequence::parse(a.seq);
+    } catch (const InvalidInput& e) {
+        throw UsageError(std::string("--seq: ") + e.what());
+    }
+    const struct {
+        InterpMode mode;
+        const char* color;
+    } modes[] = {{InterpMode::lerp, "#d62728"},       {InterpMode::nlerp, "#ff7f0e"},
+                 {InterpMode::slerp, "#2ca02c"},      {InterpMode::matrix_lerp, "#9467bd"},
+                 {InterpMode::matrix_power, "#1f77b4"}, {InterpMode::euler_lerp, "#8c564b"}};
+    std::vector<Series> angles;
+    std::ostringstream csv;
+    csv << "t";
+    for (const auto& m : modes) csv << "," << mode_name(m.mode);
+    csv << ",lerp_norm,matrix_lerp_det\n";
+    std::vector<std::vector<double>> columns(8);
+    for (const auto& m : modes) {
+        Interpolator in{m.mode, q1, q2, std::nullopt};
+        if (m.mode == InterpMode::euler_lerp) {
+            in.seq = seq;
+            in.e1 = euler_from_quat(seq, q1).angles;
+            in.e2 = euler_from_quat(seq, q2).angles;
+        }
+        Series s{std::string(mode_name(m.mode)) + (m.mode == InterpMode::euler_lerp ? " " + seq.name() : ""), m.color,
+                 m.mode == InterpMode::lerp || m.mode == InterpMode::matrix_power, {}};
+        const std::optional<Q> start = in.at(0.0).second;
+        for (int i = 0; i <= a.steps; ++i) {
+            const std::optional<Q> r = in.at(double(i) / a.steps).second;
+            s.y.push_back(r && start ? angle_between(*start, *r) / unit : std::nan(""));
+        }
+        angles.push_back(std::move(s));
+    }
+    Series norm{"|lerp(q1, q2, t)|", "#d62728", false, {}}, det{"det((1-t) R1 + t R2)", "#9467bd", false, {}};
+    for (int i = 0; i <= a.steps; ++i) {
+        const double t = double(i) / a.steps;
+        norm.y.push_back(quatvk::norm(lerp(q1, q2, t)));
+        det.y.push_back(glm::determinant(matrix_lerp(matrix_from_quat(q1), matrix_from_quat(q2), t)));
+    }
+    for (int i = 0; i <= a.steps; ++i) {
+        csv << format_double(double(i) / a.steps);
+        for (const Series& s : angles) csv << "," << format_double(s.y[std::size_t(i)]);
+        csv << "," << format_double(norm.y[std::size_t(i)]) << "," << format_double(det.y[std::size_t(i)]) << "\n";
+    }
+    const std::string unit_name = a.degrees ? "degrees" : "rad";
+    const std::filesystem::path dir(a.out);
+    write_text_file(dir / "angle.svg", svg_chart("Angle travelled from the start against t, per mode",
+                                                 "angle (" + unit_name + ")", angles));
+    write_text_file(dir / "norm.svg", svg_chart("What the raw lerps lose: the quaternion's norm, the matrix's determinant",
+                                                "norm / determinant", {norm, det}));
+    write_text_file(dir / "plot.csv", csv.str());
+    std::cout << "wrote " << (dir / "angle.svg").string() << ", " << (dir / "norm.svg").string() << ", "
+              << (dir / "plot.csv").string() << "\n";
+    return 0;
+}
+
 // ----- tour ------------------------------------------------------------------------------------
 
 std::string matrix_text(const M& m) {
@@ -472,6 +675,17 @@ void add_math_commands(CLI::App& app, Action& action) {
     k->add_flag("--json", chk->json, "print JSON");
     k->add_option("numbers", chk->numbers, "nine numbers, row-major (after --)");
     k->callback([&action, chk] { action = [chk] { return run_check(*chk); }; });
+
+    auto pa = std::make_shared<PlotArgs>();
+    auto pl = app.add_subcommand("plot", "Write SVG charts of interpolating one rotation into another: the angle "
+                                         "travelled per mode, the lerped quaternion's norm and matrix's determinant");
+    pl->add_option("--from", pa->from, "the start: \"x y z w\", or REPR:numbers (e.g. euler-ZYX:30,0,45)")->required();
+    pl->add_option("--to", pa->to, "the end, in the same forms")->required();
+    pl->add_option("--seq", pa->seq, "Euler sequence of the euler-lerp curve (default XYZ)");
+    pl->add_option("--steps", pa->steps, "samples of t in [0, 1] (default 64)");
+    pl->add_flag("--degrees", pa->degrees, "angles in degrees (input and charts)");
+    pl->add_option("-o,--output", pa->out, "folder for angle.svg, norm.svg and plot.csv")->required();
+    pl->callback([&action, pa] { action = [pa] { return run_plot(*pa); }; });
 
     auto ip = std::make_shared<InterpArgs>();
     auto i = app.add_subcommand("interp", "Interpolate between two quaternions (x y z w each)");

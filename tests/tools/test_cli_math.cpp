@@ -6,7 +6,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using quatvk::clitest::CliRun;
 using quatvk::clitest::numbers_of;
@@ -290,4 +293,70 @@ TEST_CASE("cli math commands: every kind of bad input is one line on stderr and 
     // command-line syntax (CLI11): unknown option, missing required option
     bad({"convert", "--frm", "quat", "--to", "matrix", "--", "0", "0", "0", "1"}, "see quatvk --help");
     bad({"convert", "--to", "matrix", "--", "0", "0", "0", "1"}, "--from");
+}
+
+std::string commas_to_spaces(std::string s) {
+    std::replace(s.begin(), s.end(), ',', ' ');
+    return s;
+}
+
+TEST_CASE("cli plot: the angle travelled per mode, the lerped norm and determinant, as SVG and CSV", "[cli][math][plot]") {
+    const auto dir = std::filesystem::temp_directory_path() / "quatvk_test_plot";
+    std::filesystem::remove_all(dir);
+    // From the identity to 90° about z, given as a quaternion and as Euler angles in degrees.
+    for (const std::string to : {"0 0 0.70710678118654752 0.70710678118654752", "euler-ZYX:90,0,0"}) {
+        const CliRun r = run_cli({"plot", "--from", "0 0 0 1", "--to", to, "--degrees", "--steps", "4", "-o", dir.string()});
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        std::ifstream csv(dir / "plot.csv");
+        std::string header, line;
+        std::getline(csv, header);
+        CHECK(header == "t,lerp,nlerp,slerp,matrix-lerp,matrix-power,euler-lerp,lerp_norm,matrix_lerp_det");
+        std::vector<std::vector<double>> rows;
+        while (std::getline(csv, line)) rows.push_back(numbers_of(commas_to_spaces(line)));
+        REQUIRE(rows.size() == 5);
+        const double s = std::sqrt(0.5), kDeg = 180.0 / 3.14159265358979323846;
+        for (std::size_t i = 0; i < 5; ++i) {
+            const double t = double(i) / 4;
+            CHECK(rows[i][0] == Approx(t));
+            CHECK(rows[i][3] == Approx(90 * t).margin(1e-9));  // slerp: constant speed
+            CHECK(rows[i][5] == Approx(90 * t).margin(1e-9));  // matrix power: the same rotations
+            // nlerp (and lerp: the same rotation): 2·atan2(t·s, (1 − t) + t·s), by hand.
+            CHECK(rows[i][2] == Approx(2 * std::atan2(t * s, 1 - t + t * s) * kDeg).margin(1e-9));
+            CHECK(rows[i][1] == Approx(rows[i][2]).margin(1e-9));
+            // |lerp| = |(0, 0, t·s, 1 − t + t·s)|; det of (1−t)I + t·Rz(90°) = (1−t)² + t² (z row: 1).
+            CHECK(rows[i][7] == Approx(std::hypot(t * s, 1 - t + t * s)).margin(1e-12));
+            CHECK(rows[i][8] == Approx((1 - t) * (1 - t) + t * t).margin(1e-12));
+        }
+        CHECK(rows[1][2] < rows[1][3]);  // nlerp lags slerp in the first half ...
+        CHECK(rows[3][2] > rows[3][3]);  // ... and leads it in the second
+        CHECK(rows[2][8] == Approx(0.5));  // the matrix lerp's object has half its volume at t = ½
+    }
+    // The charts: one polyline per series, slerp's points on one straight line.
+    const std::string angle = quatvk::clitest::read_file(dir / "angle.svg");
+    CHECK(angle.rfind("<svg", 0) == 0);
+    for (const char* series : {"lerp", "nlerp", "slerp", "matrix-lerp", "matrix-power", "euler-lerp XYZ"})
+        CHECK(angle.find(std::string("data-series=\"") + series + "\"") != std::string::npos);
+    const std::size_t at = angle.find("data-series=\"slerp\"");
+    const std::size_t p0 = angle.find("points=\"", at) + 8;
+    const std::vector<double> xy = numbers_of(commas_to_spaces(angle.substr(p0, angle.find('"', p0) - p0)));
+    REQUIRE(xy.size() == 10);
+    for (std::size_t k = 2; k < 5; ++k)  // equal steps in x and in y
+        CHECK((xy[2 * k + 1] - xy[2 * k - 1]) == Approx(xy[3] - xy[1]).margin(0.02));
+    CHECK(quatvk::clitest::read_file(dir / "norm.svg").find("det((1-t) R1 + t R2)") != std::string::npos);
+    std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("cli plot: bad input is one line on stderr and exit 2", "[cli][math][plot][errors]") {
+    const auto dir = (std::filesystem::temp_directory_path() / "quatvk_test_plot_bad").string();
+    bad({"plot", "--from", "0 0 1", "--to", "0 0 0 1", "-o", dir}, "--from: --from quat needs 4 numbers, got 3");
+    bad({"plot", "--from", "0 0 0 0", "--to", "0 0 0 1", "-o", dir}, "--from: quaternion: quaternion is zero");
+    bad({"plot", "--from", "0 0 0 1", "--to", "euler-XXY:1,2,3", "-o", dir}, "--to");
+    bad({"plot", "--from", "0 0 0 1", "--to", "cube:1", "-o", dir}, "unknown representation 'cube'");
+    bad({"plot", "--from", "0 0 0 1", "--to", "0 0 0 1", "--steps", "1", "-o", dir}, "--steps");
+    bad({"plot", "--from", "0 0 0 1", "--to", "0 0 nan 1", "-o", dir}, "NaN");
+    const auto file = std::filesystem::temp_directory_path() / "quatvk_test_plot_file";
+    std::ofstream(file) << "x";
+    bad({"plot", "--from", "0 0 0 1", "--to", "0 0 0 1", "-o", (file / "sub").string()}, "cannot create the folder");
+    std::filesystem::remove(file);
 }
