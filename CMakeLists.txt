@@ -116,11 +116,20 @@ add_library(quatvk::quatvk ALIAS quatvk)
 
 # --- The command-line tool (built as build/quatvk).
 if(QUATVK_BUILD_TOOLS)
-  file(GLOB QUATVK_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp)
+  # The renderer (src/render) is the tool's: a host application of quatvk's embedding interface,
+  # with its own shaders, not part of the library.
+  find_path(QUATVK_STB_INCLUDE stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+  find_library(QUATVK_STB_LIBRARY stb REQUIRED)
+  file(GLOB QUATVK_RENDER_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/render/*.vert
+       ${PROJECT_SOURCE_DIR}/shaders/render/*.frag)
+  quatvk_embed_shaders(quatvk_render_shaders SOURCES ${QUATVK_RENDER_SHADERS})
+  quatvk_warnings(quatvk_render_shaders)
+  file(GLOB QUATVK_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp ${PROJECT_SOURCE_DIR}/src/render/*.cpp)
   add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES})
   set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
-  target_include_directories(quatvk_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_include_directories(quatvk_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${QUATVK_STB_INCLUDE})
+  target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk quatvk_render_shaders CLI11::CLI11 nlohmann_json::nlohmann_json
+                        ${QUATVK_STB_LIBRARY} ${CMAKE_DL_LIBS})
   quatvk_warnings(quatvk_cli)
 endif()
 

@@ -362,9 +362,11 @@ int run_interp(const InterpArgs& a) {
 
 // ----- plot ------------------------------------------------------------------------------------
 
+}  // namespace
+
 // A rotation given as one argument: "x y z w" (or commas), or "REPR:numbers" with any of
 // convert's representations, e.g. "euler-ZYX:30,0,45" (with --degrees), "axis-angle:0,0,1,1.57".
-Q parse_rotation_argument(const std::string& text, double unit, const std::string& option) {
+Quat<double> parse_rotation_argument(const std::string& text, double unit, const std::string& option) {
     std::string repr = "quat", numbers = text;
     if (const std::size_t colon = text.find(':'); colon != std::string::npos) {
         repr = text.substr(0, colon);
@@ -401,6 +403,8 @@ Q parse_rotation_argument(const std::string& text, double unit, const std::strin
         throw UsageError(option + ": " + e.what());
     }
 }
+
+namespace {
 
 // Shortest text that reads back as the same double ("nan" where undefined).
 std::string format_double(double v) {

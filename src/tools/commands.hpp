@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <quatvk/rotation.hpp>
+
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -28,6 +30,7 @@ void add_math_commands(CLI::App& app, Action& action);   // tour, convert, check
 void add_gpu_commands(CLI::App& app, Action& action);    // devices, batch
 void add_anim_commands(CLI::App& app, Action& action);   // crowd
 void add_gltf_commands(CLI::App& app, Action& action);   // sample, info, build
+void add_render_commands(CLI::App& app, Action& action); // render
 
 // What `quatvk` with no arguments runs: the main job on its built-in default.
 int run_default_job();
@@ -37,6 +40,10 @@ int run_default_job();
 std::vector<double> parse_numbers(const std::vector<std::string>& args);
 // Throws UsageError unless there are exactly `expected` numbers ("convert --from quat needs 4 numbers, got 3").
 void expect_count(const std::vector<double>& numbers, std::size_t expected, const std::string& what);
+// A rotation given as one argument: "x y z w" (or commas), or "REPR:numbers" in any of
+// convert's representations (quat, matrix, axis-angle, rotvec, euler-SEQ), angles × unit.
+// Throws UsageError naming `option` and the problem.
+Quat<double> parse_rotation_argument(const std::string& text, double unit, const std::string& option);
 // Shortest text that reads back as the same float (for round-tripping output).
 std::string format_float(double value);
 

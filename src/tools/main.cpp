@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
     add_gpu_commands(app, action);
     add_anim_commands(app, action);
     add_gltf_commands(app, action);
+    add_render_commands(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,659 @@
+// The offscreen renderer (offscreen.hpp): a host application's Vulkan code, on its own loader
+// entry points, with quatvk adopted onto its device.
+#include "render/offscreen.hpp"
+
+#include <quatvk/vulkan.hpp>
+
+#include <quatvk_render_shaders.hpp>
+
+#include <dlfcn.h>
+
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace quatvk::render {
+
+namespace {
+
+// The entry points this host application uses, loaded from its own dlopen of the loader.
+#define QUATVK_RENDER_FUNCTIONS(X)                                                                        \
+    X(vkDestroyInstance) X(vkEnumeratePhysicalDevices) X(vkGetPhysicalDeviceProperties)                 \
+    X(vkGetPhysicalDeviceQueueFamilyProperties) X(vkGetPhysicalDeviceMemoryProperties)                  \
+    X(vkGetPhysicalDeviceFeatures) X(vkGetPhysicalDeviceFormatProperties) X(vkCreateDevice)             \
+    X(vkGetDeviceProcAddr) X(vkDestroyDevice) X(vkGetDeviceQueue) X(vkDeviceWaitIdle) X(vkQueueSubmit)  \
+    X(vkCreateCommandPool) X(vkDestroyCommandPool) X(vkAllocateCommandBuffers) X(vkBeginCommandBuffer)  \
+    X(vkEndCommandBuffer) X(vkResetCommandBuffer) X(vkCreateFence) X(vkDestroyFence)                    \
+    X(vkWaitForFences) X(vkResetFences) X(vkCreateBuffer) X(vkDestroyBuffer)                            \
+    X(vkGetBufferMemoryRequirements) X(vkAllocateMemory) X(vkFreeMemory) X(vkBindBufferMemory)          \
+    X(vkMapMemory) X(vkCreateImage) X(vkDestroyImage) X(vkGetImageMemoryRequirements)                   \
+    X(vkBindImageMemory) X(vkCreateImageView) X(vkDestroyImageView) X(vkCreateRenderPass)               \
+    X(vkDestroyRenderPass) X(vkCreateFramebuffer) X(vkDestroyFramebuffer) X(vkCreateShaderModule)       \
+    X(vkDestroyShaderModule) X(vkCreatePipelineLayout) X(vkDestroyPipelineLayout)                       \
+    X(vkCreateDescriptorSetLayout) X(vkDestroyDescriptorSetLayout) X(vkCreateGraphicsPipelines)         \
+    X(vkDestroyPipeline) X(vkCreateDescriptorPool) X(vkDestroyDescriptorPool)                           \
+    X(vkAllocateDescriptorSets) X(vkUpdateDescriptorSets) X(vkCmdBeginRenderPass)                       \
+    X(vkCmdEndRenderPass) X(vkCmdBindPipeline) X(vkCmdBindDescriptorSets) X(vkCmdBindVertexBuffers)     \
+    X(vkCmdPushConstants) X(vkCmdDraw) X(vkCmdCopyImageToBuffer) X(vkCmdPipelineBarrier)                \
+    X(vkCmdSetViewport) X(vkCmdSetScissor)
+
+struct Fn {
+    PFN_vkGetInstanceProcAddr gipa = nullptr;
+#define QUATVK_RENDER_MEMBER(name) PFN_##name name = nullptr;
+    QUATVK_RENDER_FUNCTIONS(QUATVK_RENDER_MEMBER)
+#undef QUATVK_RENDER_MEMBER
+};
+
+std::atomic<std::uint64_t> g_messages{0};
+
+VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
+                                          const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
+    ++g_messages;
+    std::fprintf(stderr, "quatvk render: vulkan: %s\n", data && data->pMessage ? data->pMessage : "(no message)");
+    return VK_FALSE;
+}
+
+void ok(VkResult r, const char* what) {
+    if (r != VK_SUCCESS) throw Error(std::string("render: ") + what + " failed (VkResult " + std::to_string(r) + ")");
+}
+
+// A Vulkan create-info with its sType and everything else zero.
+template <class T> T info(VkStructureType type) {
+    T t{};
+    t.sType = type;
+    return t;
+}
+
+struct Allocation {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    void* mapped = nullptr;
+};
+
+}  // namespace
+
+struct Offscreen::Impl {
+    Fn fn;
+    void* lib = nullptr;
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkPhysicalDeviceProperties properties{};
+    VkPhysicalDeviceMemoryProperties memory{};
+    VkDevice dev = VK_NULL_HANDLE;
+    std::uint32_t family = 0;
+    VkQueue queue = VK_NULL_HANDLE;
+    std::uint32_t width, height;
+    VkImage color = VK_NULL_HANDLE, depth = VK_NULL_HANDLE;
+    VkDeviceMemory color_memory = VK_NULL_HANDLE, depth_memory = VK_NULL_HANDLE;
+    VkImageView color_view = VK_NULL_HANDLE, depth_view = VK_NULL_HANDLE;
+    VkRenderPass pass = VK_NULL_HANDLE;
+    VkFramebuffer framebuffer = VK_NULL_HANDLE;
+    VkDescriptorSetLayout mesh_layout = VK_NULL_HANDLE, bones_layout = VK_NULL_HANDLE;
+    VkPipelineLayout mesh_pipeline_layout = VK_NULL_HANDLE, bones_pipeline_layout = VK_NULL_HANDLE;
+    VkPipeline mesh_pipeline = VK_NULL_HANDLE, bones_pipeline = VK_NULL_HANDLE;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    VkDescriptorSet mesh_set = VK_NULL_HANDLE, bones_set = VK_NULL_HANDLE;
+    VkCommandPool command_pool = VK_NULL_HANDLE;
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    std::vector<Allocation> buffers;  // vertex, instance, bone-end and read-back buffers
+    std::unique_ptr<Device> quatvk;   // adopted; destroyed before the device
+
+    Impl(std::uint32_t w, std::uint32_t h) : width(w), height(h) {}
+
+    std::uint32_t memory_type(std::uint32_t bits, VkMemoryPropertyFlags want) const {
+        for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i)
+            if ((bits & (1u << i)) && (memory.memoryTypes[i].propertyFlags & want) == want) return i;
+        throw Error("render: no memory type for a buffer or image");
+    }
+
+    Allocation host_buffer(VkDeviceSize bytes, VkBufferUsageFlags usage) {
+        Allocation a;
+        auto bi = info<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
+        bi.size = std::max<VkDeviceSize>(bytes, 16);
+        bi.usage = usage;
+        ok(fn.vkCreateBuffer(dev, &bi, nullptr, &a.buffer), "vkCreateBuffer");
+        VkMemoryRequirements req{};
+        fn.vkGetBufferMemoryRequirements(dev, a.buffer, &req);
+        auto ai = info<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+        ai.allocationSize = req.size;
+        ai.memoryTypeIndex =
+            memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+        ok(fn.vkAllocateMemory(dev, &ai, nullptr, &a.memory), "vkAllocateMemory");
+        ok(fn.vkBindBufferMemory(dev, a.buffer, a.memory, 0), "vkBindBufferMemory");
+        ok(fn.vkMapMemory(dev, a.memory, 0, VK_WHOLE_SIZE, 0, &a.mapped), "vkMapMemory");
+        buffers.push_back(a);
+        return a;
+    }
+
+    void image(VkFormat format, VkImageUsageFlags usage, VkImageAspectFlags aspect, VkImage& img,
+               VkDeviceMemory& mem, VkImageView& view) {
+        auto ii = info<VkImageCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO);
+        ii.imageType = VK_IMAGE_TYPE_2D;
+        ii.format = format;
+        ii.extent = {width, height, 1};
+        ii.mipLevels = 1;
+        ii.arrayLayers = 1;
+        ii.samples = VK_SAMPLE_COUNT_1_BIT;
+        ii.tiling = VK_IMAGE_TILING_OPTIMAL;
+        ii.usage = usage;
+        ok(fn.vkCreateImage(dev, &ii, nullptr, &img), "vkCreateImage");
+        VkMemoryRequirements req{};
+        fn.vkGetImageMemoryRequirements(dev, img, &req);
+        auto ai = info<VkMemoryAllocateInfo>(VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO);
+        ai.allocationSize = req.size;
+        ai.memoryTypeIndex = memory_type(req.memoryTypeBits, 0);
+        ok(fn.vkAllocateMemory(dev, &ai, nullptr, &mem), "vkAllocateMemory");
+        ok(fn.vkBindImageMemory(dev, img, mem, 0), "vkBindImageMemory");
+        auto vi = info<VkImageViewCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO);
+        vi.image = img;
+        vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+        vi.format = format;
+        vi.subresourceRange = {aspect, 0, 1, 0, 1};
+        ok(fn.vkCreateImageView(dev, &vi, nullptr, &view), "vkCreateImageView");
+    }
+
+    VkShaderModule module(const std::uint32_t* code, std::size_t words) {
+        auto mi = info<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
+        mi.codeSize = words * 4;
+        mi.pCode = code;
+        VkShaderModule m = VK_NULL_HANDLE;
+        ok(fn.vkCreateShaderModule(dev, &mi, nullptr, &m), "vkCreateShaderModule");
+        return m;
+    }
+
+    VkDescriptorSetLayout storage_layout(std::uint32_t bindings) {
+        std::vector<VkDescriptorSetLayoutBinding> b(bindings);
+        for (std::uint32_t i = 0; i < bindings; ++i) b[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr};
+        auto li = info<VkDescriptorSetLayoutCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO);
+        li.bindingCount = bindings;
+        li.pBindings = b.data();
+        VkDescriptorSetLayout l = VK_NULL_HANDLE;
+        ok(fn.vkCreateDescriptorSetLayout(dev, &li, nullptr, &l), "vkCreateDescriptorSetLayout");
+        return l;
+    }
+
+    VkPipeline pipeline(VkPipelineLayout layout, VkShaderModule vert, VkShaderModule frag, VkPrimitiveTopology topology,
+                        bool vertex_input, bool depth_test) {
+        VkPipelineShaderStageCreateInfo stages[2] = {info<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO),
+                                                     info<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO)};
+        stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+        stages[0].module = vert;
+        stages[0].pName = "main";
+        stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+        stages[1].module = frag;
+        stages[1].pName = "main";
+        const VkVertexInputBindingDescription binding{0, 2 * sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX};
+        const VkVertexInputAttributeDescription attributes[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                                                                 {1, 0, VK_FORMAT_R32G32B32_SFLOAT, sizeof(glm::vec3)}};
+        auto vin = info<VkPipelineVertexInputStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO);
+        if (vertex_input) {
+            vin.vertexBindingDescriptionCount = 1;
+            vin.pVertexBindingDescriptions = &binding;
+            vin.vertexAttributeDescriptionCount = 2;
+            vin.pVertexAttributeDescriptions = attributes;
+        }
+        auto ia = info<VkPipelineInputAssemblyStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO);
+        ia.topology = topology;
+        auto vp = info<VkPipelineViewportStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO);
+        vp.viewportCount = 1;
+        vp.scissorCount = 1;
+        auto rs = info<VkPipelineRasterizationStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO);
+        rs.polygonMode = VK_POLYGON_MODE_FILL;
+        rs.cullMode = VK_CULL_MODE_NONE;
+        rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+        rs.lineWidth = 1.0f;
+        auto ms = info<VkPipelineMultisampleStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO);
+        ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+        auto ds = info<VkPipelineDepthStencilStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO);
+        ds.depthTestEnable = depth_test;
+        ds.depthWriteEnable = depth_test;
+        ds.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+        VkPipelineColorBlendAttachmentState blend{};
+        blend.colorWriteMask = 0xf;
+        auto cb = info<VkPipelineColorBlendStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO);
+        cb.attachmentCount = 1;
+        cb.pAttachments = &blend;
+        const VkDynamicState dynamic[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+        auto dy = info<VkPipelineDynamicStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO);
+        dy.dynamicStateCount = 2;
+        dy.pDynamicStates = dynamic;
+        auto pi = info<VkGraphicsPipelineCreateInfo>(VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO);
+        pi.stageCount = 2;
+        pi.pStages = stages;
+        pi.pVertexInputState = &vin;
+        pi.pInputAssemblyState = &ia;
+        pi.pViewportState = &vp;
+        pi.pRasterizationState = &rs;
+        pi.pMultisampleState = &ms;
+        pi.pDepthStencilState = &ds;
+        pi.pColorBlendState = &cb;
+        pi.pDynamicState = &dy;
+        pi.layout = layout;
+        pi.renderPass = pass;
+        VkPipeline p = VK_NULL_HANDLE;
+        ok(fn.vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &pi, nullptr, &p), "vkCreateGraphicsPipelines");
+        return p;
+    }
+
+    void create();
+    void destroy() noexcept;
+};
+
+void Offscreen::Impl::create() {
+    lib = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
+    if (!lib) throw Error("render: Vulkan loader libvulkan.so.1 not found: install the Debian package libvulkan1");
+    fn.gipa = reinterpret_cast<PFN_vkGetInstanceProcAddr>(dlsym(lib, "vkGetInstanceProcAddr"));
+    auto create_instance = reinterpret_cast<PFN_vkCreateInstance>(fn.gipa(VK_NULL_HANDLE, "vkCreateInstance"));
+    auto layers = reinterpret_cast<PFN_vkEnumerateInstanceLayerProperties>(fn.gipa(VK_NULL_HANDLE, "vkEnumerateInstanceLayerProperties"));
+    const char* v = std::getenv("QUATVK_VALIDATION");
+    bool validation = v && *v && std::strcmp(v, "0") != 0;
+    if (validation) {
+        std::uint32_t n = 0;
+        layers(&n, nullptr);
+        std::vector<VkLayerProperties> props(n);
+        layers(&n, props.data());
+        validation = std::any_of(props.begin(), props.end(),
+                                 [](const VkLayerProperties& l) { return std::strcmp(l.layerName, "VK_LAYER_KHRONOS_validation") == 0; });
+    }
+    auto mi = info<VkDebugUtilsMessengerCreateInfoEXT>(VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT);
+    mi.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    mi.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
+    mi.pfnUserCallback = on_message;
+    auto app = info<VkApplicationInfo>(VK_STRUCTURE_TYPE_APPLICATION_INFO);
+    app.pApplicationName = "quatvk render";
+    app.apiVersion = VK_API_VERSION_1_1;
+    const char* layer = "VK_LAYER_KHRONOS_validation";
+    const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+    auto ci = info<VkInstanceCreateInfo>(VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO);
+    ci.pApplicationInfo = &app;
+    if (validation) {
+        ci.enabledLayerCount = 1;
+        ci.ppEnabledLayerNames = &layer;
+        ci.enabledExtensionCount = 1;
+        ci.ppEnabledExtensionNames = &ext;
+        ci.pNext = &mi;
+    }
+    VkResult r = create_instance(&ci, nullptr, &instance);
+    if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
+        throw Error("render: no Vulkan driver found: install mesa-vulkan-drivers (lavapipe) or your GPU's driver");
+    ok(r, "vkCreateInstance");
+#define QUATVK_RENDER_LOAD(name) fn.name = reinterpret_cast<PFN_##name>(fn.gipa(instance, #name));
+    QUATVK_RENDER_FUNCTIONS(QUATVK_RENDER_LOAD)
+#undef QUATVK_RENDER_LOAD
+    if (validation) {
+        auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(fn.gipa(instance, "vkCreateDebugUtilsMessengerEXT"));
+        if (create) ok(create(instance, &mi, nullptr, &messenger), "vkCreateDebugUtilsMessengerEXT");
+    }
+    // A device with one queue family for graphics and compute: discrete > integrated > virtual > CPU.
+    std::uint32_t count = 0;
+    fn.vkEnumeratePhysicalDevices(instance, &count, nullptr);
+    std::vector<VkPhysicalDevice> pds(count);
+    fn.vkEnumeratePhysicalDevices(instance, &count, pds.data());
+    int best = -1;
+    for (VkPhysicalDevice pd : pds) {
+        VkPhysicalDeviceProperties p{};
+        fn.vkGetPhysicalDeviceProperties(pd, &p);
+        if (p.apiVersion < VK_API_VERSION_1_1) continue;
+        std::uint32_t nf = 0;
+        fn.vkGetPhysicalDeviceQueueFamilyProperties(pd, &nf, nullptr);
+        std::vector<VkQueueFamilyProperties> fams(nf);
+        fn.vkGetPhysicalDeviceQueueFamilyProperties(pd, &nf, fams.data());
+        const int rank = p.deviceType == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU     ? 4
+                         : p.deviceType == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 3
+                         : p.deviceType == VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU    ? 2
+                                                                                  : 1;
+        for (std::uint32_t f = 0; f < nf; ++f) {
+            const VkQueueFlags want = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+            if ((fams[f].queueFlags & want) == want && rank > best) {
+                best = rank;
+                physical = pd;
+                family = f;
+            }
+        }
+    }
+    if (!physical) throw Error("render: no Vulkan 1.1 device with a graphics and compute queue family");
+    fn.vkGetPhysicalDeviceProperties(physical, &properties);
+    fn.vkGetPhysicalDeviceMemoryProperties(physical, &memory);
+    const std::uint32_t limit = properties.limits.maxImageDimension2D;
+    if (width == 0 || height == 0 || width > limit || height > limit)
+        throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is outside 1.." + std::to_string(limit) + " (this device's maxImageDimension2D)");
+    VkPhysicalDeviceFeatures supported{}, enabled{};
+    fn.vkGetPhysicalDeviceFeatures(physical, &supported);
+    enabled.shaderInt64 = supported.shaderInt64;  // quatvk's faster shaders where there is int64
+    float priority = 1;
+    auto qi = info<VkDeviceQueueCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO);
+    qi.queueFamilyIndex = family;
+    qi.queueCount = 1;
+    qi.pQueuePriorities = &priority;
+    auto di = info<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO);
+    di.queueCreateInfoCount = 1;
+    di.pQueueCreateInfos = &qi;
+    di.pEnabledFeatures = &enabled;
+    ok(fn.vkCreateDevice(physical, &di, nullptr, &dev), "vkCreateDevice");
+#define QUATVK_RENDER_LOAD_DEVICE(name)                                                      \
+    if (auto p = reinterpret_cast<PFN_##name>(fn.vkGetDeviceProcAddr(dev, #name))) fn.name = p;
+    QUATVK_RENDER_FUNCTIONS(QUATVK_RENDER_LOAD_DEVICE)
+#undef QUATVK_RENDER_LOAD_DEVICE
+    fn.vkGetDeviceQueue(dev, family, 0, &queue);
+
+    // quatvk on this device, as any runtime would take it.
+    AdoptInfo adopt;
+    adopt.instance = instance;
+    adopt.physical_device = physical;
+    adopt.device = dev;
+    adopt.queue_family = family;
+    adopt.queue = queue;
+    adopt.get_instance_proc_addr = fn.gipa;
+    adopt.shader_int64 = enabled.shaderInt64 == VK_TRUE;
+    quatvk = std::make_unique<Device>(Device::adopt(adopt));
+
+    // Colour (read back) and depth, a render pass that leaves colour ready for the copy.
+    image(VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+          VK_IMAGE_ASPECT_COLOR_BIT, color, color_memory, color_view);
+    image(VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, depth, depth_memory,
+          depth_view);
+    VkAttachmentDescription att[2]{};
+    att[0].format = VK_FORMAT_R8G8B8A8_UNORM;
+    att[0].samples = VK_SAMPLE_COUNT_1_BIT;
+    att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    att[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    att[1] = att[0];
+    att[1].format = VK_FORMAT_D32_SFLOAT;
+    att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    const VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    const VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription sub{};
+    sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    sub.colorAttachmentCount = 1;
+    sub.pColorAttachments = &color_ref;
+    sub.pDepthStencilAttachment = &depth_ref;
+    VkSubpassDependency deps[2]{};
+    deps[0] = {VK_SUBPASS_EXTERNAL, 0,
+               VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                   VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+               VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                   VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT,
+               VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+               VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                   VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
+               0};
+    deps[1] = {0, VK_SUBPASS_EXTERNAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+               VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, 0};
+    auto rp = info<VkRenderPassCreateInfo>(VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO);
+    rp.attachmentCount = 2;
+    rp.pAttachments = att;
+    rp.subpassCount = 1;
+    rp.pSubpasses = &sub;
+    rp.dependencyCount = 2;
+    rp.pDependencies = deps;
+    ok(fn.vkCreateRenderPass(dev, &rp, nullptr, &pass), "vkCreateRenderPass");
+    const VkImageView views[2] = {color_view, depth_view};
+    auto fb = info<VkFramebufferCreateInfo>(VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO);
+    fb.renderPass = pass;
+    fb.attachmentCount = 2;
+    fb.pAttachments = views;
+    fb.width = width;
+    fb.height = height;
+    fb.layers = 1;
+    ok(fn.vkCreateFramebuffer(dev, &fb, nullptr, &framebuffer), "vkCreateFramebuffer");
+
+    // Pipelines: the mesh (instances from a storage buffer), the bones (quatvk's model matrices).
+    mesh_layout = storage_layout(1);
+    bones_layout = storage_layout(2);
+    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4) + sizeof(glm::vec4)};
+    auto pl = info<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
+    pl.setLayoutCount = 1;
+    pl.pushConstantRangeCount = 1;
+    pl.pPushConstantRanges = &push;
+    pl.pSetLayouts = &mesh_layout;
+    push.size = sizeof(glm::mat4);
+    ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &mesh_pipeline_layout), "vkCreatePipelineLayout");
+    pl.pSetLayouts = &bones_layout;
+    push.size = sizeof(glm::mat4) + sizeof(glm::vec4);
+    ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &bones_pipeline_layout), "vkCreatePipelineLayout");
+    VkShaderModule mesh_vert = module(quatvk_spv_render_mesh, quatvk_spv_render_mesh_words);
+    VkShaderModule bones_vert = module(quatvk_spv_render_bones, quatvk_spv_render_bones_words);
+    VkShaderModule flat = module(quatvk_spv_render_flat, quatvk_spv_render_flat_words);
+    mesh_pipeline = pipeline(mesh_pipeline_layout, mesh_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true, true);
+    bones_pipeline = pipeline(bones_pipeline_layout, bones_vert, flat, VK_PRIMITIVE_TOPOLOGY_LINE_LIST, false, false);
+    for (VkShaderModule m : {mesh_vert, bones_vert, flat}) fn.vkDestroyShaderModule(dev, m, nullptr);
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3};
+    auto dp = info<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
+    dp.maxSets = 2;
+    dp.poolSizeCount = 1;
+    dp.pPoolSizes = &size;
+    ok(fn.vkCreateDescriptorPool(dev, &dp, nullptr, &pool), "vkCreateDescriptorPool");
+    const VkDescriptorSetLayout set_layouts[2] = {mesh_layout, bones_layout};
+    auto da = info<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
+    da.descriptorPool = pool;
+    da.descriptorSetCount = 2;
+    da.pSetLayouts = set_layouts;
+    VkDescriptorSet sets[2];
+    ok(fn.vkAllocateDescriptorSets(dev, &da, sets), "vkAllocateDescriptorSets");
+    mesh_set = sets[0];
+    bones_set = sets[1];
+
+    auto cp = info<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
+    cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    cp.queueFamilyIndex = family;
+    ok(fn.vkCreateCommandPool(dev, &cp, nullptr, &command_pool), "vkCreateCommandPool");
+    auto ca = info<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
+    ca.commandPool = command_pool;
+    ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ca.commandBufferCount = 1;
+    ok(fn.vkAllocateCommandBuffers(dev, &ca, &cmd), "vkAllocateCommandBuffers");
+    auto fi = info<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
+    ok(fn.vkCreateFence(dev, &fi, nullptr, &fence), "vkCreateFence");
+}
+
+void Offscreen::Impl::destroy() noexcept {
+    if (dev) {
+        fn.vkDeviceWaitIdle(dev);
+        quatvk.reset();  // quatvk's objects first: the device is ours
+        for (const Allocation& a : buffers) {
+            fn.vkDestroyBuffer(dev, a.buffer, nullptr);
+            fn.vkFreeMemory(dev, a.memory, nullptr);
+        }
+        if (fence) fn.vkDestroyFence(dev, fence, nullptr);
+        if (command_pool) fn.vkDestroyCommandPool(dev, command_pool, nullptr);
+        if (pool) fn.vkDestroyDescriptorPool(dev, pool, nullptr);
+        for (VkPipeline p : {mesh_pipeline, bones_pipeline})
+            if (p) fn.vkDestroyPipeline(dev, p, nullptr);
+        for (VkPipelineLayout l : {mesh_pipeline_layout, bones_pipeline_layout})
+            if (l) fn.vkDestroyPipelineLayout(dev, l, nullptr);
+        for (VkDescriptorSetLayout l : {mesh_layout, bones_layout})
+            if (l) fn.vkDestroyDescriptorSetLayout(dev, l, nullptr);
+        if (framebuffer) fn.vkDestroyFramebuffer(dev, framebuffer, nullptr);
+        if (pass) fn.vkDestroyRenderPass(dev, pass, nullptr);
+        for (VkImageView v : {color_view, depth_view})
+            if (v) fn.vkDestroyImageView(dev, v, nullptr);
+        for (VkImage i : {color, depth})
+            if (i) fn.vkDestroyImage(dev, i, nullptr);
+        for (VkDeviceMemory m : {color_memory, depth_memory})
+            if (m) fn.vkFreeMemory(dev, m, nullptr);
+        fn.vkDestroyDevice(dev, nullptr);
+    }
+    if (messenger) {
+        auto destroy_messenger =
+            reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(fn.gipa(instance, "vkDestroyDebugUtilsMessengerEXT"));
+        if (destroy_messenger) destroy_messenger(instance, messenger, nullptr);
+    }
+    if (instance) fn.vkDestroyInstance(instance, nullptr);
+    if (lib) dlclose(lib);
+}
+
+Offscreen::Offscreen(std::uint32_t width, std::uint32_t height) : impl_(std::make_unique<Impl>(width, height)) {
+    try {
+        impl_->create();
+    } catch (...) {
+        impl_->destroy();
+        throw;
+    }
+}
+
+Offscreen::~Offscreen() { impl_->destroy(); }
+Device& Offscreen::device() { return *impl_->quatvk; }
+std::string Offscreen::device_name() const { return impl_->properties.deviceName; }
+std::uint64_t Offscreen::validation_messages() const { return g_messages.load(); }
+
+Image Offscreen::draw(const Scene& scene) {
+    Impl& r = *impl_;
+    const Fn& fn = r.fn;
+    ok(fn.vkResetCommandBuffer(r.cmd, 0), "vkResetCommandBuffer");
+    auto bi = info<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    ok(fn.vkBeginCommandBuffer(r.cmd, &bi), "vkBeginCommandBuffer");
+
+    // quatvk samples into its buffers in this command buffer; the vertex shader reads them after
+    // the barrier the embedding interface prescribes.
+    vulkan::PoseBuffers pose;
+    Allocation ends{};
+    if (scene.engine && !scene.animated.empty() && !scene.bone_ends.empty()) {
+        pose = vulkan::record_sample(*scene.engine, r.cmd, scene.animated);
+        vulkan::barrier_before_read(*r.quatvk, r.cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT);
+        ends = r.host_buffer(scene.bone_ends.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        std::memcpy(ends.mapped, scene.bone_ends.data(), scene.bone_ends.size() * sizeof(std::uint32_t));
+        const VkDescriptorBufferInfo infos[2] = {{pose.model.buffer, pose.model.offset, pose.model.range},
+                                                 {ends.buffer, 0, VK_WHOLE_SIZE}};
+        VkWriteDescriptorSet w[2] = {info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET),
+                                     info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET)};
+        for (std::uint32_t i = 0; i < 2; ++i) {
+            w[i].dstSet = r.bones_set;
+            w[i].dstBinding = i;
+            w[i].descriptorCount = 1;
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w[i].pBufferInfo = &infos[i];
+        }
+        fn.vkUpdateDescriptorSets(r.dev, 2, w, 0, nullptr);
+    }
+    Allocation vertices{}, instances{};
+    const bool meshes = scene.mesh && !scene.mesh->positions.empty() && !scene.instances.empty();
+    if (meshes) {
+        const Mesh& m = *scene.mesh;
+        vertices = r.host_buffer(m.positions.size() * 2 * sizeof(glm::vec3), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+        auto* v = static_cast<glm::vec3*>(vertices.mapped);
+        for (std::size_t i = 0; i < m.positions.size(); ++i) {
+            v[2 * i] = m.positions[i];
+            v[2 * i + 1] = m.normals[i];
+        }
+        instances = r.host_buffer(scene.instances.size() * sizeof(MeshInstance), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        std::memcpy(instances.mapped, scene.instances.data(), scene.instances.size() * sizeof(MeshInstance));
+        const VkDescriptorBufferInfo buffer_info{instances.buffer, 0, VK_WHOLE_SIZE};
+        auto w = info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+        w.dstSet = r.mesh_set;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w.pBufferInfo = &buffer_info;
+        fn.vkUpdateDescriptorSets(r.dev, 1, &w, 0, nullptr);
+    }
+
+    VkClearValue clear[2]{};
+    std::memcpy(clear[0].color.float32, &scene.background, sizeof(float) * 4);
+    clear[1].depthStencil = {1.0f, 0};
+    auto rb = info<VkRenderPassBeginInfo>(VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO);
+    rb.renderPass = r.pass;
+    rb.framebuffer = r.framebuffer;
+    rb.renderArea = {{0, 0}, {r.width, r.height}};
+    rb.clearValueCount = 2;
+    rb.pClearValues = clear;
+    fn.vkCmdBeginRenderPass(r.cmd, &rb, VK_SUBPASS_CONTENTS_INLINE);
+    // Vulkan's y points down; flipping the viewport makes +y up, as in the notes' figures.
+    const VkViewport viewport{0, float(r.height), float(r.width), -float(r.height), 0, 1};
+    const VkRect2D scissor{{0, 0}, {r.width, r.height}};
+    fn.vkCmdSetViewport(r.cmd, 0, 1, &viewport);
+    fn.vkCmdSetScissor(r.cmd, 0, 1, &scissor);
+    if (meshes) {
+        fn.vkCmdBindPipeline(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline);
+        fn.vkCmdBindDescriptorSets(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline_layout, 0, 1, &r.mesh_set, 0, nullptr);
+        const VkDeviceSize offset = 0;
+        fn.vkCmdBindVertexBuffers(r.cmd, 0, 1, &vertices.buffer, &offset);
+        fn.vkCmdPushConstants(r.cmd, r.mesh_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4),
+                              &scene.view_projection);
+        fn.vkCmdDraw(r.cmd, static_cast<std::uint32_t>(scene.mesh->positions.size()),
+                     static_cast<std::uint32_t>(scene.instances.size()), 0, 0);
+    }
+    if (ends.buffer) {
+        fn.vkCmdBindPipeline(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.bones_pipeline);
+        fn.vkCmdBindDescriptorSets(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.bones_pipeline_layout, 0, 1, &r.bones_set, 0,
+                                   nullptr);
+        struct {
+            glm::mat4 vp;
+            glm::vec4 color;
+        } push{scene.view_projection, scene.bone_color};
+        fn.vkCmdPushConstants(r.cmd, r.bones_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+        fn.vkCmdDraw(r.cmd, static_cast<std::uint32_t>(scene.bone_ends.size()), 1, 0, 0);
+    }
+    fn.vkCmdEndRenderPass(r.cmd);
+
+    // Read the picture back.
+    Allocation readback = r.host_buffer(VkDeviceSize(r.width) * r.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {r.width, r.height, 1};
+    fn.vkCmdCopyImageToBuffer(r.cmd, r.color, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, 1, &region);
+    auto mb = info<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
+    mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    fn.vkCmdPipelineBarrier(r.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    ok(fn.vkEndCommandBuffer(r.cmd), "vkEndCommandBuffer");
+    auto si = info<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &r.cmd;
+    ok(fn.vkResetFences(r.dev, 1, &r.fence), "vkResetFences");
+    ok(fn.vkQueueSubmit(r.queue, 1, &si, r.fence), "vkQueueSubmit");
+    ok(fn.vkWaitForFences(r.dev, 1, &r.fence, VK_TRUE, 60'000'000'000ull), "vkWaitForFences");
+    Image out;
+    out.width = r.width;
+    out.height = r.height;
+    const auto* px = static_cast<const std::uint8_t*>(readback.mapped);
+    out.rgba.assign(px, px + std::size_t(r.width) * r.height * 4);
+    // The per-draw buffers go now (this frame has finished).
+    for (Allocation* a : {&readback, &ends, &vertices, &instances}) {
+        if (!a->buffer) continue;
+        auto it = std::find_if(r.buffers.begin(), r.buffers.end(), [&](const Allocation& b) { return b.buffer == a->buffer; });
+        fn.vkDestroyBuffer(r.dev, it->buffer, nullptr);
+        fn.vkFreeMemory(r.dev, it->memory, nullptr);
+        r.buffers.erase(it);
+    }
+    return out;
+}
+
+void Image::save_png(const std::filesystem::path& file) const {
+    if (!stbi_write_png(file.string().c_str(), int(width), int(height), 4, rgba.data(), int(width * 4)))
+        throw Error(file.string() + ": cannot write the PNG");
+}
+
+// A block letter F in the xy plane, 1 tall and 0.2 deep, centred near the origin: a bar, a long
+// arm at the top and a short one in the middle, so every rotation of it can be told apart.
+Mesh letter_f() {
+    Mesh m;
+    auto box = [&m](glm::vec3 lo, glm::vec3 hi) {
+        const glm::vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                                {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+        const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+        const glm::vec3 normals[6] = {{0, 0, -1}, {0, 0, 1}, {0, -1, 0}, {0, 1, 0}, {1, 0, 0}, {-1, 0, 0}};
+        for (int f = 0; f < 6; ++f)
+            for (int k : {0, 1, 2, 0, 2, 3}) {
+                m.positions.push_back(c[faces[f][k]]);
+                m.normals.push_back(normals[f]);
+            }
+    };
+    box({-0.3f, -0.5f, -0.1f}, {-0.1f, 0.5f, 0.1f});  // the bar
+    box({-0.1f, 0.3f, -0.1f}, {0.4f, 0.5f, 0.1f});    // the top arm
+    box({-0.1f, -0.05f, -0.1f}, {0.2f, 0.15f, 0.1f}); // the middle arm
+    return m;
+}
+
+}  // namespace quatvk::render

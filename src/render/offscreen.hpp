@@ -1,0 +1,73 @@
+// quatvk's own renderer (`quatvk render`): a host application of the embedding interface. It
+// makes its Vulkan instance and device with plain Vulkan calls (a queue family with graphics and
+// compute), hands them to quatvk (Device::adopt), samples with quatvk's engines into GPU buffers,
+// and draws from those buffers in the same command buffer — no read-back of quatvk's results.
+// The image it draws is read back and written as PNG.
+#pragma once
+
+#include <quatvk/anim_engine.hpp>
+#include <quatvk/device.hpp>
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace quatvk::render {
+
+struct Image {
+    std::uint32_t width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;  // row-major, top row first
+    void save_png(const std::filesystem::path& file) const;  // throws Error naming the file
+};
+
+// One copy of the mesh: its [R·S | T] rows and colour (linear RGBA).
+struct MeshInstance {
+    Mat3x4 model;
+    glm::vec4 color{1.0f};
+};
+
+// A triangle mesh: positions and normals, three vertices a triangle.
+struct Mesh {
+    std::vector<glm::vec3> positions, normals;
+};
+Mesh letter_f();  // an asymmetric shape (a block letter F, 1 tall) for the comparison scene
+
+// What one picture shows: copies of a mesh, and the bones of the pose the engine last sampled
+// (record_sample in the same frame; `bone_ends` lists joint pairs of the batch).
+struct Scene {
+    glm::mat4 view_projection{1.0f};
+    glm::vec4 background{0.96f, 0.96f, 0.94f, 1.0f};
+    const Mesh* mesh = nullptr;
+    std::vector<MeshInstance> instances;
+    anim::AnimationEngine* engine = nullptr;  // with the instances to sample
+    std::span<const anim::Instance> animated;
+    std::vector<std::uint32_t> bone_ends;
+    glm::vec4 bone_color{0.1f, 0.1f, 0.1f, 1.0f};
+};
+
+class Offscreen {
+public:
+    // Throws quatvk::Error: no Vulkan, no device with a graphics + compute queue, a size of 0
+    // or over the device's image limit (the message names it).
+    Offscreen(std::uint32_t width, std::uint32_t height);
+    ~Offscreen();
+    Offscreen(const Offscreen&) = delete;
+    Offscreen& operator=(const Offscreen&) = delete;
+
+    Device& device();  // quatvk's view of the renderer's device (adopted)
+    std::string device_name() const;
+    Image draw(const Scene& scene);
+    std::uint64_t validation_messages() const;  // reported to the renderer's own messenger
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace quatvk::render

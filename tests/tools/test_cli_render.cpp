@@ -1,0 +1,150 @@
+// `quatvk render`, run as a process: pictures of known scenes checked pixel by pixel — the size,
+// not empty, the matrix lerp's object smaller than slerp's at t = ½, bones where the CPU
+// reference's joint positions project — and its bad input (exit 2, one line).
+#include "device_skip.hpp"
+#include "import/gltf_writer.hpp"
+#include "tools/run_cli.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <stb_image.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+
+using quatvk::clitest::run_cli;
+using quatvk::test::GltfWriter;
+using quatvk::test::temp_dir;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct Picture {
+    int width = 0, height = 0;
+    std::vector<unsigned char> rgba;
+    // Anything but the background (0.96, 0.96, 0.94) in 8 bits.
+    bool drawn(int x, int y) const {
+        const unsigned char* p = &rgba[4 * (std::size_t(y) * std::size_t(width) + std::size_t(x))];
+        return std::abs(p[0] - 245) > 6 || std::abs(p[1] - 245) > 6 || std::abs(p[2] - 240) > 6;
+    }
+};
+
+Picture load_png(const std::filesystem::path& file) {
+    Picture p;
+    int channels = 0;
+    std::unique_ptr<unsigned char, void (*)(void*)> data(stbi_load(file.string().c_str(), &p.width, &p.height, &channels, 4),
+                                                         stbi_image_free);
+    REQUIRE(data);
+    p.rgba.assign(data.get(), data.get() + std::size_t(p.width) * std::size_t(p.height) * 4);
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("cli render --scene compare: the matrix lerp's object shrinks, the rotations keep their area", "[cli][render]") {
+    QUATVK_REQUIRE_DEVICE();
+    const auto png = temp_dir() / "compare.png";
+    // Identity to 150° about z, t = ½, no ghosts: one copy per mode, a row each.
+    const auto r = run_cli({"render", "--scene", "compare", "--to", "euler-ZYX:150,0,0", "--time", "0.5", "--ghosts", "0",
+                            "--size", "480x270", "-o", png.string()},
+                           {"QUATVK_VALIDATION=1"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());  // no validation message
+    const Picture p = load_png(png);
+    REQUIRE(p.width == 480);
+    REQUIRE(p.height == 270);
+    // The rows' centres in world units are y = 2.6, 1.3, 0, −1.3, −2.6 (1.3 apart), and the view
+    // spans x ∈ [−7, 6] widened to the aspect: half height 6.5 / (480/270) = 3.656 around y = 0.
+    const double half_h = 6.5 / (480.0 / 270.0);
+    std::vector<long> area(5, 0);
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x)
+            if (p.drawn(x, y)) {
+                const double world_y = half_h - (y + 0.5) / p.height * 2 * half_h;
+                const int row = static_cast<int>(std::lround((2.6 - world_y) / 1.3));
+                REQUIRE(row >= 0);
+                REQUIRE(row < 5);
+                ++area[std::size_t(row)];
+            }
+    INFO("areas (matrix-lerp, nlerp, slerp, euler-lerp, matrix-power): " << area[0] << " " << area[1] << " " << area[2]
+                                                                        << " " << area[3] << " " << area[4]);
+    // By hand: the F's front is 0.2·1 + 0.5·0.2 + 0.3·0.2 = 0.36 square units, and a unit is
+    // 270 / (2 · 3.656) = 36.9 pixels: 491 pixels (rasterization: within 5 %).
+    const double unit_px = 270.0 / (2 * half_h), f_area = 0.36 * unit_px * unit_px;
+    CHECK(std::abs(double(area[2]) - f_area) <= 0.05 * f_area);
+    // The matrix lerp's (I + R(150°))/2 scales the plane's areas by its determinant
+    // (1 + cos 150°)/2 = 0.067: 33 pixels (a small shape: within 40 %), far below slerp's.
+    const double shrunk = 0.5 * (1 + std::cos(150.0 * 3.14159265358979323846 / 180.0)) * f_area;
+    CHECK(std::abs(double(area[0]) - shrunk) <= 0.4 * shrunk);
+    CHECK(double(area[0]) < 0.5 * double(area[2]));
+    // The other modes draw the same rotation here (about one axis): the same area within 5 %.
+    for (int row : {1, 3, 4}) CHECK(std::abs(double(area[std::size_t(row)]) - double(area[2])) <= 0.05 * double(area[2]));
+}
+
+TEST_CASE("cli render FILE: the bones, posed on the GPU, where the CPU reference's joints project", "[cli][render]") {
+    QUATVK_REQUIRE_DEVICE();
+    // Node 0 moves to x = 2 by t = 1.5, node 1 sits 1 above it: one bone from (2,0,0) to (2,1,0).
+    GltfWriter w;
+    w.add_node({{"name", "root"}, {"children", {1}}});
+    w.add_node({{"name", "child"}, {"translation", {0, 1, 0}}});
+    const int t = w.add_floats({0.5f, 1.5f}, "SCALAR");
+    const int tr = w.add_floats({0, 0, 0, 2, 0, 0}, "VEC3");
+    w.add_animation({{0, "translation", t, tr}}, "move");
+    const std::string file = w.write_glb("render.glb");
+    const auto png = temp_dir() / "bones.png";
+    const auto r = run_cli({"render", file, "--time", "1.5", "--size", "200x200", "-o", png.string()}, {"QUATVK_VALIDATION=1"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const Picture p = load_png(png);
+    // Framing: the joints' box (x = 2, y from 0 to 1) centred, half height 0.6 × its height:
+    // y = 0 at pixel row (0.6 + 0.5) / 1.2 × 200 ≈ 183, y = 1 at ≈ 17, x = 2 at column 100.
+    int hits = 0, strays = 0;
+    for (int y = 25; y <= 175; y += 10) {
+        bool near = false;
+        for (int x = 97; x <= 103; ++x) near = near || p.drawn(x, y);
+        hits += near;
+    }
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x)
+            if (p.drawn(x, y) && (std::abs(x - 100) > 3 || y < 13 || y > 187)) ++strays;
+    CHECK(hits == 16);   // the bone is drawn along its whole length
+    CHECK(strays == 0);  // and nowhere else
+}
+
+TEST_CASE("cli render --frames-at writes one picture per time", "[cli][render]") {
+    QUATVK_REQUIRE_DEVICE();
+    const auto dir = temp_dir() / "frames";
+    const auto r = run_cli({"render", "--scene", "compare", "--frames-at", "0,0.5,1", "--size", "96x54", "-o", dir.string()});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    for (const char* name : {"frame_000.png", "frame_001.png", "frame_002.png"}) {
+        const Picture p = load_png(dir / name);
+        CHECK(p.width == 96);
+        CHECK(p.height == 54);
+    }
+}
+
+TEST_CASE("cli render: bad input is one line on stderr and exit 2", "[cli][render][errors]") {
+    auto bad = [](std::vector<std::string> args, const std::string& needle) {
+        const auto r = run_cli(args);
+        INFO(r.err);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err_lines() == 1);
+        CHECK_THAT(r.err, Contains(needle));
+    };
+    const std::string out = (temp_dir() / "bad.png").string();
+    bad({"render", "-o", out}, "render needs a glTF FILE or --scene compare");
+    bad({"render", "--scene", "cube", "-o", out}, "unknown scene 'cube'");
+    bad({"render", "--scene", "compare", "--size", "0x10", "-o", out}, "--size '0x10'");
+    bad({"render", "--scene", "compare", "--size", "wide", "-o", out}, "expected WxH");
+    bad({"render", "--scene", "compare", "--time", "0,1", "-o", out}, "--time takes one time");
+    bad({"render", "--scene", "compare", "--to", "0 0 0 0", "-o", out}, "--to: quaternion");
+    bad({"render", (temp_dir() / "missing.glb").string(), "-o", out}, "cannot open file");
+    QUATVK_REQUIRE_DEVICE();  // the rest reaches the device
+    bad({"render", "--scene", "compare", "--size", "60000x10", "-o", out}, "maxImageDimension2D");
+    bad({"render", "--scene", "compare", "--size", "32x32", "-o", (temp_dir() / "no/such/dir.png").string()},
+        "cannot write the PNG");
+}
