@@ -4,7 +4,7 @@
 //   ... --frames-at T1,T2,... -o DIR      one PNG per time (frame_000.png, ...)
 #include "tools/commands.hpp"
 
-#include "render/offscreen.hpp"
+#include "render/renderer.hpp"
 
 #include <quatvk/animation.hpp>
 #include <quatvk/gltf.hpp>

@@ -1,6 +1,6 @@
 // The offscreen renderer (offscreen.hpp): a host application's Vulkan code, on its own loader
 // entry points, with quatvk adopted onto its device.
-#include "render/offscreen.hpp"
+#include "render/renderer.hpp"
 
 #include <quatvk/vulkan.hpp>
 
@@ -11,6 +11,7 @@
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <functional>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -39,7 +40,10 @@ namespace {
     X(vkAllocateDescriptorSets) X(vkUpdateDescriptorSets) X(vkCmdBeginRenderPass)                       \
     X(vkCmdEndRenderPass) X(vkCmdBindPipeline) X(vkCmdBindDescriptorSets) X(vkCmdBindVertexBuffers)     \
     X(vkCmdPushConstants) X(vkCmdDraw) X(vkCmdCopyImageToBuffer) X(vkCmdPipelineBarrier)                \
-    X(vkCmdSetViewport) X(vkCmdSetScissor)
+    X(vkCmdSetViewport) X(vkCmdSetScissor) X(vkCreateSemaphore) X(vkDestroySemaphore)                  \
+    X(vkGetPhysicalDeviceSurfaceSupportKHR) X(vkGetPhysicalDeviceSurfaceCapabilitiesKHR)                \
+    X(vkGetPhysicalDeviceSurfaceFormatsKHR) X(vkDestroySurfaceKHR) X(vkCreateSwapchainKHR)              \
+    X(vkDestroySwapchainKHR) X(vkGetSwapchainImagesKHR) X(vkAcquireNextImageKHR) X(vkQueuePresentKHR)
 
 struct Fn {
     PFN_vkGetInstanceProcAddr gipa = nullptr;
@@ -72,11 +76,14 @@ struct Allocation {
     VkBuffer buffer = VK_NULL_HANDLE;
     VkDeviceMemory memory = VK_NULL_HANDLE;
     void* mapped = nullptr;
+    VkDeviceSize size = 0;
 };
 
 }  // namespace
 
-struct Offscreen::Impl {
+// What both targets share: the renderer's instance and device with quatvk adopted onto it, a
+// render pass and pipelines for one colour format, and the scene's buffers (kept, grown as needed).
+struct Core {
     Fn fn;
     void* lib = nullptr;
     VkInstance instance = VK_NULL_HANDLE;
@@ -87,12 +94,7 @@ struct Offscreen::Impl {
     VkDevice dev = VK_NULL_HANDLE;
     std::uint32_t family = 0;
     VkQueue queue = VK_NULL_HANDLE;
-    std::uint32_t width, height;
-    VkImage color = VK_NULL_HANDLE, depth = VK_NULL_HANDLE;
-    VkDeviceMemory color_memory = VK_NULL_HANDLE, depth_memory = VK_NULL_HANDLE;
-    VkImageView color_view = VK_NULL_HANDLE, depth_view = VK_NULL_HANDLE;
     VkRenderPass pass = VK_NULL_HANDLE;
-    VkFramebuffer framebuffer = VK_NULL_HANDLE;
     VkDescriptorSetLayout mesh_layout = VK_NULL_HANDLE, bones_layout = VK_NULL_HANDLE;
     VkPipelineLayout mesh_pipeline_layout = VK_NULL_HANDLE, bones_pipeline_layout = VK_NULL_HANDLE;
     VkPipeline mesh_pipeline = VK_NULL_HANDLE, bones_pipeline = VK_NULL_HANDLE;
@@ -101,10 +103,8 @@ struct Offscreen::Impl {
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
-    std::vector<Allocation> buffers;  // vertex, instance, bone-end and read-back buffers
-    std::unique_ptr<Device> quatvk;   // adopted; destroyed before the device
-
-    Impl(std::uint32_t w, std::uint32_t h) : width(w), height(h) {}
+    Allocation vertices, instances, ends, readback;
+    std::unique_ptr<Device> quatvk;  // adopted; destroyed before the device
 
     std::uint32_t memory_type(std::uint32_t bits, VkMemoryPropertyFlags want) const {
         for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i)
@@ -112,10 +112,13 @@ struct Offscreen::Impl {
         throw Error("render: no memory type for a buffer or image");
     }
 
-    Allocation host_buffer(VkDeviceSize bytes, VkBufferUsageFlags usage) {
-        Allocation a;
+    // A host-visible buffer of at least `bytes`, reallocated only when it must grow.
+    Allocation& ensure(Allocation& a, VkDeviceSize bytes, VkBufferUsageFlags usage) {
+        bytes = std::max<VkDeviceSize>(bytes, 256);
+        if (a.buffer && a.size >= bytes) return a;
+        release(a);
         auto bi = info<VkBufferCreateInfo>(VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO);
-        bi.size = std::max<VkDeviceSize>(bytes, 16);
+        bi.size = bytes;
         bi.usage = usage;
         ok(fn.vkCreateBuffer(dev, &bi, nullptr, &a.buffer), "vkCreateBuffer");
         VkMemoryRequirements req{};
@@ -127,16 +130,21 @@ struct Offscreen::Impl {
         ok(fn.vkAllocateMemory(dev, &ai, nullptr, &a.memory), "vkAllocateMemory");
         ok(fn.vkBindBufferMemory(dev, a.buffer, a.memory, 0), "vkBindBufferMemory");
         ok(fn.vkMapMemory(dev, a.memory, 0, VK_WHOLE_SIZE, 0, &a.mapped), "vkMapMemory");
-        buffers.push_back(a);
+        a.size = bytes;
         return a;
     }
+    void release(Allocation& a) noexcept {
+        if (a.buffer) fn.vkDestroyBuffer(dev, a.buffer, nullptr);
+        if (a.memory) fn.vkFreeMemory(dev, a.memory, nullptr);
+        a = Allocation{};
+    }
 
-    void image(VkFormat format, VkImageUsageFlags usage, VkImageAspectFlags aspect, VkImage& img,
+    void image(VkExtent2D extent, VkFormat format, VkImageUsageFlags usage, VkImageAspectFlags aspect, VkImage& img,
                VkDeviceMemory& mem, VkImageView& view) {
         auto ii = info<VkImageCreateInfo>(VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO);
         ii.imageType = VK_IMAGE_TYPE_2D;
         ii.format = format;
-        ii.extent = {width, height, 1};
+        ii.extent = {extent.width, extent.height, 1};
         ii.mipLevels = 1;
         ii.arrayLayers = 1;
         ii.samples = VK_SAMPLE_COUNT_1_BIT;
@@ -241,11 +249,16 @@ struct Offscreen::Impl {
         return p;
     }
 
-    void create();
+    void create_instance(const std::vector<const char*>& extensions);
+    void create_device(bool present, const std::function<bool(VkPhysicalDevice, std::uint32_t)>& can_present);
+    void create_pipelines(VkFormat color, VkImageLayout final_layout);
+    void record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene);
+    void copy_to_readback(VkImage image, VkExtent2D extent);
+    Image read_back(VkExtent2D extent, bool bgra) const;
     void destroy() noexcept;
 };
 
-void Offscreen::Impl::create() {
+void Core::create_instance(const std::vector<const char*>& wanted) {
     lib = dlopen("libvulkan.so.1", RTLD_NOW | RTLD_LOCAL);
     if (!lib) throw Error("render: Vulkan loader libvulkan.so.1 not found: install the Debian package libvulkan1");
     fn.gipa = reinterpret_cast<PFN_vkGetInstanceProcAddr>(dlsym(lib, "vkGetInstanceProcAddr"));
@@ -269,19 +282,22 @@ void Offscreen::Impl::create() {
     app.pApplicationName = "quatvk render";
     app.apiVersion = VK_API_VERSION_1_1;
     const char* layer = "VK_LAYER_KHRONOS_validation";
-    const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+    std::vector<const char*> extensions = wanted;
+    if (validation) extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     auto ci = info<VkInstanceCreateInfo>(VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO);
     ci.pApplicationInfo = &app;
+    ci.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
+    ci.ppEnabledExtensionNames = extensions.data();
     if (validation) {
         ci.enabledLayerCount = 1;
         ci.ppEnabledLayerNames = &layer;
-        ci.enabledExtensionCount = 1;
-        ci.ppEnabledExtensionNames = &ext;
         ci.pNext = &mi;
     }
     VkResult r = create_instance(&ci, nullptr, &instance);
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
         throw Error("render: no Vulkan driver found: install mesa-vulkan-drivers (lavapipe) or your GPU's driver");
+    if (r == VK_ERROR_EXTENSION_NOT_PRESENT)
+        throw Error("render: the Vulkan loader lacks the window-system extensions (no Vulkan surface support)");
     ok(r, "vkCreateInstance");
 #define QUATVK_RENDER_LOAD(name) fn.name = reinterpret_cast<PFN_##name>(fn.gipa(instance, #name));
     QUATVK_RENDER_FUNCTIONS(QUATVK_RENDER_LOAD)
@@ -290,7 +306,11 @@ void Offscreen::Impl::create() {
         auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(fn.gipa(instance, "vkCreateDebugUtilsMessengerEXT"));
         if (create) ok(create(instance, &mi, nullptr, &messenger), "vkCreateDebugUtilsMessengerEXT");
     }
-    // A device with one queue family for graphics and compute: discrete > integrated > virtual > CPU.
+}
+
+void Core::create_device(bool present, const std::function<bool(VkPhysicalDevice, std::uint32_t)>& can_present) {
+    // A device with one queue family for graphics and compute (and presenting, for a window):
+    // discrete > integrated > virtual > CPU.
     std::uint32_t count = 0;
     fn.vkEnumeratePhysicalDevices(instance, &count, nullptr);
     std::vector<VkPhysicalDevice> pds(count);
@@ -310,20 +330,18 @@ void Offscreen::Impl::create() {
                                                                                   : 1;
         for (std::uint32_t f = 0; f < nf; ++f) {
             const VkQueueFlags want = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
-            if ((fams[f].queueFlags & want) == want && rank > best) {
+            if ((fams[f].queueFlags & want) == want && rank > best && (!present || can_present(pd, f))) {
                 best = rank;
                 physical = pd;
                 family = f;
             }
         }
     }
-    if (!physical) throw Error("render: no Vulkan 1.1 device with a graphics and compute queue family");
+    if (!physical)
+        throw Error(present ? "render: no Vulkan 1.1 device with a queue family for graphics, compute and this window"
+                            : "render: no Vulkan 1.1 device with a graphics and compute queue family");
     fn.vkGetPhysicalDeviceProperties(physical, &properties);
     fn.vkGetPhysicalDeviceMemoryProperties(physical, &memory);
-    const std::uint32_t limit = properties.limits.maxImageDimension2D;
-    if (width == 0 || height == 0 || width > limit || height > limit)
-        throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) +
-                    " is outside 1.." + std::to_string(limit) + " (this device's maxImageDimension2D)");
     VkPhysicalDeviceFeatures supported{}, enabled{};
     fn.vkGetPhysicalDeviceFeatures(physical, &supported);
     enabled.shaderInt64 = supported.shaderInt64;  // quatvk's faster shaders where there is int64
@@ -332,10 +350,15 @@ void Offscreen::Impl::create() {
     qi.queueFamilyIndex = family;
     qi.queueCount = 1;
     qi.pQueuePriorities = &priority;
+    const char* swapchain = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
     auto di = info<VkDeviceCreateInfo>(VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO);
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
     di.pEnabledFeatures = &enabled;
+    if (present) {
+        di.enabledExtensionCount = 1;
+        di.ppEnabledExtensionNames = &swapchain;
+    }
     ok(fn.vkCreateDevice(physical, &di, nullptr, &dev), "vkCreateDevice");
 #define QUATVK_RENDER_LOAD_DEVICE(name)                                                      \
     if (auto p = reinterpret_cast<PFN_##name>(fn.vkGetDeviceProcAddr(dev, #name))) fn.name = p;
@@ -354,20 +377,30 @@ void Offscreen::Impl::create() {
     adopt.shader_int64 = enabled.shaderInt64 == VK_TRUE;
     quatvk = std::make_unique<Device>(Device::adopt(adopt));
 
-    // Colour (read back) and depth, a render pass that leaves colour ready for the copy.
-    image(VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-          VK_IMAGE_ASPECT_COLOR_BIT, color, color_memory, color_view);
-    image(VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, depth, depth_memory,
-          depth_view);
+    auto cp = info<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
+    cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    cp.queueFamilyIndex = family;
+    ok(fn.vkCreateCommandPool(dev, &cp, nullptr, &command_pool), "vkCreateCommandPool");
+    auto ca = info<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
+    ca.commandPool = command_pool;
+    ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ca.commandBufferCount = 1;
+    ok(fn.vkAllocateCommandBuffers(dev, &ca, &cmd), "vkAllocateCommandBuffers");
+    auto fi = info<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
+    fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;  // the first frame waits for nothing
+    ok(fn.vkCreateFence(dev, &fi, nullptr, &fence), "vkCreateFence");
+}
+
+void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
     VkAttachmentDescription att[2]{};
-    att[0].format = VK_FORMAT_R8G8B8A8_UNORM;
+    att[0].format = color_format;
     att[0].samples = VK_SAMPLE_COUNT_1_BIT;
     att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
     att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    att[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    att[0].finalLayout = final_layout;
     att[1] = att[0];
     att[1].format = VK_FORMAT_D32_SFLOAT;
     att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
@@ -399,26 +432,16 @@ void Offscreen::Impl::create() {
     rp.dependencyCount = 2;
     rp.pDependencies = deps;
     ok(fn.vkCreateRenderPass(dev, &rp, nullptr, &pass), "vkCreateRenderPass");
-    const VkImageView views[2] = {color_view, depth_view};
-    auto fb = info<VkFramebufferCreateInfo>(VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO);
-    fb.renderPass = pass;
-    fb.attachmentCount = 2;
-    fb.pAttachments = views;
-    fb.width = width;
-    fb.height = height;
-    fb.layers = 1;
-    ok(fn.vkCreateFramebuffer(dev, &fb, nullptr, &framebuffer), "vkCreateFramebuffer");
 
-    // Pipelines: the mesh (instances from a storage buffer), the bones (quatvk's model matrices).
+    // The mesh (instances from a storage buffer) and the bones (quatvk's model matrices).
     mesh_layout = storage_layout(1);
     bones_layout = storage_layout(2);
-    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4) + sizeof(glm::vec4)};
+    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4)};
     auto pl = info<VkPipelineLayoutCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO);
     pl.setLayoutCount = 1;
     pl.pushConstantRangeCount = 1;
     pl.pPushConstantRanges = &push;
     pl.pSetLayouts = &mesh_layout;
-    push.size = sizeof(glm::mat4);
     ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &mesh_pipeline_layout), "vkCreatePipelineLayout");
     pl.pSetLayouts = &bones_layout;
     push.size = sizeof(glm::mat4) + sizeof(glm::vec4);
@@ -444,28 +467,116 @@ void Offscreen::Impl::create() {
     ok(fn.vkAllocateDescriptorSets(dev, &da, sets), "vkAllocateDescriptorSets");
     mesh_set = sets[0];
     bones_set = sets[1];
-
-    auto cp = info<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
-    cp.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-    cp.queueFamilyIndex = family;
-    ok(fn.vkCreateCommandPool(dev, &cp, nullptr, &command_pool), "vkCreateCommandPool");
-    auto ca = info<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
-    ca.commandPool = command_pool;
-    ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ca.commandBufferCount = 1;
-    ok(fn.vkAllocateCommandBuffers(dev, &ca, &cmd), "vkAllocateCommandBuffers");
-    auto fi = info<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
-    ok(fn.vkCreateFence(dev, &fi, nullptr, &fence), "vkCreateFence");
 }
 
-void Offscreen::Impl::destroy() noexcept {
+// Records the frame into `cmd` (begun): quatvk samples into its buffers, the barrier the
+// embedding interface prescribes, then the render pass reading them in the vertex shader.
+void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene) {
+    bool bones = false;
+    if (scene.engine && !scene.animated.empty() && !scene.bone_ends.empty()) {
+        const vulkan::PoseBuffers pose = vulkan::record_sample(*scene.engine, cmd, scene.animated);
+        vulkan::barrier_before_read(*quatvk, cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT);
+        ensure(ends, scene.bone_ends.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        std::memcpy(ends.mapped, scene.bone_ends.data(), scene.bone_ends.size() * sizeof(std::uint32_t));
+        const VkDescriptorBufferInfo infos[2] = {{pose.model.buffer, pose.model.offset, pose.model.range},
+                                                 {ends.buffer, 0, VK_WHOLE_SIZE}};
+        VkWriteDescriptorSet w[2] = {info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET),
+                                     info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET)};
+        for (std::uint32_t i = 0; i < 2; ++i) {
+            w[i].dstSet = bones_set;
+            w[i].dstBinding = i;
+            w[i].descriptorCount = 1;
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w[i].pBufferInfo = &infos[i];
+        }
+        fn.vkUpdateDescriptorSets(dev, 2, w, 0, nullptr);
+        bones = true;
+    }
+    const bool meshes = scene.mesh && !scene.mesh->positions.empty() && !scene.instances.empty();
+    if (meshes) {
+        const Mesh& m = *scene.mesh;
+        ensure(vertices, m.positions.size() * 2 * sizeof(glm::vec3), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+        auto* v = static_cast<glm::vec3*>(vertices.mapped);
+        for (std::size_t i = 0; i < m.positions.size(); ++i) {
+            v[2 * i] = m.positions[i];
+            v[2 * i + 1] = m.normals[i];
+        }
+        ensure(instances, scene.instances.size() * sizeof(MeshInstance), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+        std::memcpy(instances.mapped, scene.instances.data(), scene.instances.size() * sizeof(MeshInstance));
+        const VkDescriptorBufferInfo buffer_info{instances.buffer, 0, VK_WHOLE_SIZE};
+        auto w = info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+        w.dstSet = mesh_set;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w.pBufferInfo = &buffer_info;
+        fn.vkUpdateDescriptorSets(dev, 1, &w, 0, nullptr);
+    }
+    VkClearValue clear[2]{};
+    std::memcpy(clear[0].color.float32, &scene.background, sizeof(float) * 4);
+    clear[1].depthStencil = {1.0f, 0};
+    auto rb = info<VkRenderPassBeginInfo>(VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO);
+    rb.renderPass = pass;
+    rb.framebuffer = framebuffer;
+    rb.renderArea = {{0, 0}, extent};
+    rb.clearValueCount = 2;
+    rb.pClearValues = clear;
+    fn.vkCmdBeginRenderPass(cmd, &rb, VK_SUBPASS_CONTENTS_INLINE);
+    // Vulkan's y points down; flipping the viewport makes +y up, as in the notes' figures.
+    const VkViewport viewport{0, float(extent.height), float(extent.width), -float(extent.height), 0, 1};
+    const VkRect2D scissor{{0, 0}, extent};
+    fn.vkCmdSetViewport(cmd, 0, 1, &viewport);
+    fn.vkCmdSetScissor(cmd, 0, 1, &scissor);
+    if (meshes) {
+        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mesh_pipeline);
+        fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mesh_pipeline_layout, 0, 1, &mesh_set, 0, nullptr);
+        const VkDeviceSize offset = 0;
+        fn.vkCmdBindVertexBuffers(cmd, 0, 1, &vertices.buffer, &offset);
+        fn.vkCmdPushConstants(cmd, mesh_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4), &scene.view_projection);
+        fn.vkCmdDraw(cmd, static_cast<std::uint32_t>(scene.mesh->positions.size()),
+                     static_cast<std::uint32_t>(scene.instances.size()), 0, 0);
+    }
+    if (bones) {
+        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bones_pipeline);
+        fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bones_pipeline_layout, 0, 1, &bones_set, 0, nullptr);
+        struct {
+            glm::mat4 vp;
+            glm::vec4 color;
+        } push{scene.view_projection, scene.bone_color};
+        fn.vkCmdPushConstants(cmd, bones_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+        fn.vkCmdDraw(cmd, static_cast<std::uint32_t>(scene.bone_ends.size()), 1, 0, 0);
+    }
+    fn.vkCmdEndRenderPass(cmd);
+}
+
+// The colour image (in TRANSFER_SRC_OPTIMAL) into the read-back buffer, host-readable after.
+void Core::copy_to_readback(VkImage image, VkExtent2D extent) {
+    ensure(readback, VkDeviceSize(extent.width) * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {extent.width, extent.height, 1};
+    fn.vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, 1, &region);
+    auto mb = info<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
+    mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    fn.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+Image Core::read_back(VkExtent2D extent, bool bgra) const {
+    Image out;
+    out.width = extent.width;
+    out.height = extent.height;
+    const auto* px = static_cast<const std::uint8_t*>(readback.mapped);
+    out.rgba.assign(px, px + std::size_t(extent.width) * extent.height * 4);
+    if (bgra)
+        for (std::size_t i = 0; i < out.rgba.size(); i += 4) std::swap(out.rgba[i], out.rgba[i + 2]);
+    return out;
+}
+
+void Core::destroy() noexcept {
     if (dev) {
         fn.vkDeviceWaitIdle(dev);
         quatvk.reset();  // quatvk's objects first: the device is ours
-        for (const Allocation& a : buffers) {
-            fn.vkDestroyBuffer(dev, a.buffer, nullptr);
-            fn.vkFreeMemory(dev, a.memory, nullptr);
-        }
+        for (Allocation* a : {&vertices, &instances, &ends, &readback}) release(*a);
         if (fence) fn.vkDestroyFence(dev, fence, nullptr);
         if (command_pool) fn.vkDestroyCommandPool(dev, command_pool, nullptr);
         if (pool) fn.vkDestroyDescriptorPool(dev, pool, nullptr);
@@ -475,159 +586,107 @@ void Offscreen::Impl::destroy() noexcept {
             if (l) fn.vkDestroyPipelineLayout(dev, l, nullptr);
         for (VkDescriptorSetLayout l : {mesh_layout, bones_layout})
             if (l) fn.vkDestroyDescriptorSetLayout(dev, l, nullptr);
-        if (framebuffer) fn.vkDestroyFramebuffer(dev, framebuffer, nullptr);
         if (pass) fn.vkDestroyRenderPass(dev, pass, nullptr);
-        for (VkImageView v : {color_view, depth_view})
-            if (v) fn.vkDestroyImageView(dev, v, nullptr);
-        for (VkImage i : {color, depth})
-            if (i) fn.vkDestroyImage(dev, i, nullptr);
-        for (VkDeviceMemory m : {color_memory, depth_memory})
-            if (m) fn.vkFreeMemory(dev, m, nullptr);
         fn.vkDestroyDevice(dev, nullptr);
+        dev = VK_NULL_HANDLE;
     }
     if (messenger) {
         auto destroy_messenger =
             reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(fn.gipa(instance, "vkDestroyDebugUtilsMessengerEXT"));
         if (destroy_messenger) destroy_messenger(instance, messenger, nullptr);
+        messenger = VK_NULL_HANDLE;
     }
     if (instance) fn.vkDestroyInstance(instance, nullptr);
+    instance = VK_NULL_HANDLE;
     if (lib) dlclose(lib);
+    lib = nullptr;
 }
 
-Offscreen::Offscreen(std::uint32_t width, std::uint32_t height) : impl_(std::make_unique<Impl>(width, height)) {
+void begin_commands(Core& c) {
+    ok(c.fn.vkWaitForFences(c.dev, 1, &c.fence, VK_TRUE, 60'000'000'000ull), "vkWaitForFences");
+    ok(c.fn.vkResetCommandBuffer(c.cmd, 0), "vkResetCommandBuffer");
+    auto bi = info<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    ok(c.fn.vkBeginCommandBuffer(c.cmd, &bi), "vkBeginCommandBuffer");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Offscreen
+// ---------------------------------------------------------------------------------------------
+struct Offscreen::Impl {
+    Core core;
+    VkExtent2D extent{};
+    VkImage color = VK_NULL_HANDLE, depth = VK_NULL_HANDLE;
+    VkDeviceMemory color_memory = VK_NULL_HANDLE, depth_memory = VK_NULL_HANDLE;
+    VkImageView color_view = VK_NULL_HANDLE, depth_view = VK_NULL_HANDLE;
+    VkFramebuffer framebuffer = VK_NULL_HANDLE;
+
+    void destroy() noexcept {
+        Core& c = core;
+        if (c.dev) {
+            c.fn.vkDeviceWaitIdle(c.dev);
+            if (framebuffer) c.fn.vkDestroyFramebuffer(c.dev, framebuffer, nullptr);
+            for (VkImageView v : {color_view, depth_view})
+                if (v) c.fn.vkDestroyImageView(c.dev, v, nullptr);
+            for (VkImage i : {color, depth})
+                if (i) c.fn.vkDestroyImage(c.dev, i, nullptr);
+            for (VkDeviceMemory m : {color_memory, depth_memory})
+                if (m) c.fn.vkFreeMemory(c.dev, m, nullptr);
+        }
+        c.destroy();
+    }
+};
+
+Offscreen::Offscreen(std::uint32_t width, std::uint32_t height) : impl_(std::make_unique<Impl>()) {
+    Impl& r = *impl_;
+    Core& c = r.core;
     try {
-        impl_->create();
+        c.create_instance({});
+        c.create_device(false, {});
+        const std::uint32_t limit = c.properties.limits.maxImageDimension2D;
+        if (width == 0 || height == 0 || width > limit || height > limit)
+            throw Error("render: image size " + std::to_string(width) + "x" + std::to_string(height) + " is outside 1.." +
+                        std::to_string(limit) + " (this device's maxImageDimension2D)");
+        r.extent = {width, height};
+        c.create_pipelines(VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+        c.image(r.extent, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                VK_IMAGE_ASPECT_COLOR_BIT, r.color, r.color_memory, r.color_view);
+        c.image(r.extent, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT,
+                r.depth, r.depth_memory, r.depth_view);
+        const VkImageView views[2] = {r.color_view, r.depth_view};
+        auto fb = info<VkFramebufferCreateInfo>(VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO);
+        fb.renderPass = c.pass;
+        fb.attachmentCount = 2;
+        fb.pAttachments = views;
+        fb.width = width;
+        fb.height = height;
+        fb.layers = 1;
+        ok(c.fn.vkCreateFramebuffer(c.dev, &fb, nullptr, &r.framebuffer), "vkCreateFramebuffer");
     } catch (...) {
-        impl_->destroy();
+        r.destroy();
         throw;
     }
 }
 
 Offscreen::~Offscreen() { impl_->destroy(); }
-Device& Offscreen::device() { return *impl_->quatvk; }
-std::string Offscreen::device_name() const { return impl_->properties.deviceName; }
+Device& Offscreen::device() { return *impl_->core.quatvk; }
+std::string Offscreen::device_name() const { return impl_->core.properties.deviceName; }
 std::uint64_t Offscreen::validation_messages() const { return g_messages.load(); }
 
 Image Offscreen::draw(const Scene& scene) {
     Impl& r = *impl_;
-    const Fn& fn = r.fn;
-    ok(fn.vkResetCommandBuffer(r.cmd, 0), "vkResetCommandBuffer");
-    auto bi = info<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
-    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    ok(fn.vkBeginCommandBuffer(r.cmd, &bi), "vkBeginCommandBuffer");
-
-    // quatvk samples into its buffers in this command buffer; the vertex shader reads them after
-    // the barrier the embedding interface prescribes.
-    vulkan::PoseBuffers pose;
-    Allocation ends{};
-    if (scene.engine && !scene.animated.empty() && !scene.bone_ends.empty()) {
-        pose = vulkan::record_sample(*scene.engine, r.cmd, scene.animated);
-        vulkan::barrier_before_read(*r.quatvk, r.cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT);
-        ends = r.host_buffer(scene.bone_ends.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-        std::memcpy(ends.mapped, scene.bone_ends.data(), scene.bone_ends.size() * sizeof(std::uint32_t));
-        const VkDescriptorBufferInfo infos[2] = {{pose.model.buffer, pose.model.offset, pose.model.range},
-                                                 {ends.buffer, 0, VK_WHOLE_SIZE}};
-        VkWriteDescriptorSet w[2] = {info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET),
-                                     info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET)};
-        for (std::uint32_t i = 0; i < 2; ++i) {
-            w[i].dstSet = r.bones_set;
-            w[i].dstBinding = i;
-            w[i].descriptorCount = 1;
-            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            w[i].pBufferInfo = &infos[i];
-        }
-        fn.vkUpdateDescriptorSets(r.dev, 2, w, 0, nullptr);
-    }
-    Allocation vertices{}, instances{};
-    const bool meshes = scene.mesh && !scene.mesh->positions.empty() && !scene.instances.empty();
-    if (meshes) {
-        const Mesh& m = *scene.mesh;
-        vertices = r.host_buffer(m.positions.size() * 2 * sizeof(glm::vec3), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-        auto* v = static_cast<glm::vec3*>(vertices.mapped);
-        for (std::size_t i = 0; i < m.positions.size(); ++i) {
-            v[2 * i] = m.positions[i];
-            v[2 * i + 1] = m.normals[i];
-        }
-        instances = r.host_buffer(scene.instances.size() * sizeof(MeshInstance), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-        std::memcpy(instances.mapped, scene.instances.data(), scene.instances.size() * sizeof(MeshInstance));
-        const VkDescriptorBufferInfo buffer_info{instances.buffer, 0, VK_WHOLE_SIZE};
-        auto w = info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
-        w.dstSet = r.mesh_set;
-        w.descriptorCount = 1;
-        w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        w.pBufferInfo = &buffer_info;
-        fn.vkUpdateDescriptorSets(r.dev, 1, &w, 0, nullptr);
-    }
-
-    VkClearValue clear[2]{};
-    std::memcpy(clear[0].color.float32, &scene.background, sizeof(float) * 4);
-    clear[1].depthStencil = {1.0f, 0};
-    auto rb = info<VkRenderPassBeginInfo>(VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO);
-    rb.renderPass = r.pass;
-    rb.framebuffer = r.framebuffer;
-    rb.renderArea = {{0, 0}, {r.width, r.height}};
-    rb.clearValueCount = 2;
-    rb.pClearValues = clear;
-    fn.vkCmdBeginRenderPass(r.cmd, &rb, VK_SUBPASS_CONTENTS_INLINE);
-    // Vulkan's y points down; flipping the viewport makes +y up, as in the notes' figures.
-    const VkViewport viewport{0, float(r.height), float(r.width), -float(r.height), 0, 1};
-    const VkRect2D scissor{{0, 0}, {r.width, r.height}};
-    fn.vkCmdSetViewport(r.cmd, 0, 1, &viewport);
-    fn.vkCmdSetScissor(r.cmd, 0, 1, &scissor);
-    if (meshes) {
-        fn.vkCmdBindPipeline(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline);
-        fn.vkCmdBindDescriptorSets(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.mesh_pipeline_layout, 0, 1, &r.mesh_set, 0, nullptr);
-        const VkDeviceSize offset = 0;
-        fn.vkCmdBindVertexBuffers(r.cmd, 0, 1, &vertices.buffer, &offset);
-        fn.vkCmdPushConstants(r.cmd, r.mesh_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(glm::mat4),
-                              &scene.view_projection);
-        fn.vkCmdDraw(r.cmd, static_cast<std::uint32_t>(scene.mesh->positions.size()),
-                     static_cast<std::uint32_t>(scene.instances.size()), 0, 0);
-    }
-    if (ends.buffer) {
-        fn.vkCmdBindPipeline(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.bones_pipeline);
-        fn.vkCmdBindDescriptorSets(r.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.bones_pipeline_layout, 0, 1, &r.bones_set, 0,
-                                   nullptr);
-        struct {
-            glm::mat4 vp;
-            glm::vec4 color;
-        } push{scene.view_projection, scene.bone_color};
-        fn.vkCmdPushConstants(r.cmd, r.bones_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
-        fn.vkCmdDraw(r.cmd, static_cast<std::uint32_t>(scene.bone_ends.size()), 1, 0, 0);
-    }
-    fn.vkCmdEndRenderPass(r.cmd);
-
-    // Read the picture back.
-    Allocation readback = r.host_buffer(VkDeviceSize(r.width) * r.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {r.width, r.height, 1};
-    fn.vkCmdCopyImageToBuffer(r.cmd, r.color, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, 1, &region);
-    auto mb = info<VkMemoryBarrier>(VK_STRUCTURE_TYPE_MEMORY_BARRIER);
-    mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    fn.vkCmdPipelineBarrier(r.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
-    ok(fn.vkEndCommandBuffer(r.cmd), "vkEndCommandBuffer");
+    Core& c = r.core;
+    begin_commands(c);
+    c.record(r.framebuffer, r.extent, scene);
+    c.copy_to_readback(r.color, r.extent);
+    ok(c.fn.vkEndCommandBuffer(c.cmd), "vkEndCommandBuffer");
     auto si = info<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
     si.commandBufferCount = 1;
-    si.pCommandBuffers = &r.cmd;
-    ok(fn.vkResetFences(r.dev, 1, &r.fence), "vkResetFences");
-    ok(fn.vkQueueSubmit(r.queue, 1, &si, r.fence), "vkQueueSubmit");
-    ok(fn.vkWaitForFences(r.dev, 1, &r.fence, VK_TRUE, 60'000'000'000ull), "vkWaitForFences");
-    Image out;
-    out.width = r.width;
-    out.height = r.height;
-    const auto* px = static_cast<const std::uint8_t*>(readback.mapped);
-    out.rgba.assign(px, px + std::size_t(r.width) * r.height * 4);
-    // The per-draw buffers go now (this frame has finished).
-    for (Allocation* a : {&readback, &ends, &vertices, &instances}) {
-        if (!a->buffer) continue;
-        auto it = std::find_if(r.buffers.begin(), r.buffers.end(), [&](const Allocation& b) { return b.buffer == a->buffer; });
-        fn.vkDestroyBuffer(r.dev, it->buffer, nullptr);
-        fn.vkFreeMemory(r.dev, it->memory, nullptr);
-        r.buffers.erase(it);
-    }
-    return out;
+    si.pCommandBuffers = &c.cmd;
+    ok(c.fn.vkResetFences(c.dev, 1, &c.fence), "vkResetFences");
+    ok(c.fn.vkQueueSubmit(c.queue, 1, &si, c.fence), "vkQueueSubmit");
+    ok(c.fn.vkWaitForFences(c.dev, 1, &c.fence, VK_TRUE, 60'000'000'000ull), "vkWaitForFences");
+    return c.read_back(r.extent, false);
 }
 
 void Image::save_png(const std::filesystem::path& file) const {

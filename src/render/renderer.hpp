@@ -1,4 +1,5 @@
-// quatvk's own renderer (`quatvk render`): a host application of the embedding interface. It
+// quatvk's own renderer (`quatvk render`, `quatvk view`): a host application of the embedding
+// interface. It
 // makes its Vulkan instance and device with plain Vulkan calls (a queue family with graphics and
 // compute), hands them to quatvk (Device::adopt), samples with quatvk's engines into GPU buffers,
 // and draws from those buffers in the same command buffer — no read-back of quatvk's results.
@@ -50,6 +51,9 @@ struct Scene {
     glm::vec4 bone_color{0.1f, 0.1f, 0.1f, 1.0f};
 };
 
+struct Core;  // renderer.cpp: the instance, device, pipelines shared by both targets
+
+// Pictures into an image that is read back (no window, no display).
 class Offscreen {
 public:
     // Throws quatvk::Error: no Vulkan, no device with a graphics + compute queue, a size of 0
@@ -63,6 +67,42 @@ public:
     std::string device_name() const;
     Image draw(const Scene& scene);
     std::uint64_t validation_messages() const;  // reported to the renderer's own messenger
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+// What the viewer's window reports between frames.
+struct WindowInput {
+    std::vector<int> keys;        // GLFW key codes pressed since the last poll
+    glm::vec2 drag{0.0f};         // mouse movement with the left button held, pixels
+    float scroll = 0;             // wheel steps
+    bool resized = false;
+};
+
+// A GLFW window with a Vulkan surface and swapchain on the renderer's device (the same device
+// quatvk runs on). Resizing recreates the swapchain; a minimized window draws nothing.
+class Window {
+public:
+    // Throws quatvk::Error: no display (use `quatvk render`, or xvfb-run), no Vulkan surface
+    // support, no device that presents to it.
+    Window(std::uint32_t width, std::uint32_t height, const std::string& title);
+    ~Window();
+    Window(const Window&) = delete;
+    Window& operator=(const Window&) = delete;
+
+    Device& device();
+    std::string device_name() const;
+    bool open() const;                       // false once closed (or Esc, as the viewer decides)
+    void close();
+    WindowInput poll();                      // processes events
+    void set_title(const std::string& title);
+    glm::uvec2 size() const;                 // drawable size in pixels (0 when minimized)
+    // Draws one frame and presents it; with `keep` the frame is also read back (screenshot).
+    void draw(const Scene& scene, Image* keep = nullptr);
+    std::uint64_t validation_messages() const;
 
     struct Impl;
 
