@@ -120,6 +120,7 @@ if(QUATVK_BUILD_TOOLS)
   # with its own shaders, not part of the library.
   find_path(QUATVK_STB_INCLUDE stb_image_write.h PATH_SUFFIXES stb REQUIRED)
   find_library(QUATVK_STB_LIBRARY stb REQUIRED)
+  find_package(glfw3 3.3 REQUIRED)  # the viewer's window (quatvk view)
   file(GLOB QUATVK_RENDER_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/render/*.vert
        ${PROJECT_SOURCE_DIR}/shaders/render/*.frag)
   quatvk_embed_shaders(quatvk_render_shaders SOURCES ${QUATVK_RENDER_SHADERS})
@@ -129,7 +130,7 @@ if(QUATVK_BUILD_TOOLS)
   set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
   target_include_directories(quatvk_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${QUATVK_STB_INCLUDE})
   target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk quatvk_render_shaders CLI11::CLI11 nlohmann_json::nlohmann_json
-                        ${QUATVK_STB_LIBRARY} ${CMAKE_DL_LIBS})
+                        ${QUATVK_STB_LIBRARY} glfw ${CMAKE_DL_LIBS})
   quatvk_warnings(quatvk_cli)
 endif()
 

@@ -5,6 +5,7 @@
 #include "tools/commands.hpp"
 
 #include "render/renderer.hpp"
+#include "render/scenes.hpp"
 
 #include <quatvk/animation.hpp>
 #include <quatvk/gltf.hpp>
@@ -65,59 +66,6 @@ std::vector<float> parse_time_list(const std::string& text, const char* option) 
     return out;
 }
 
-Mat3x4 rows_of(const glm::dmat3& m, glm::vec3 offset) {
-    Mat3x4 r;
-    for (int row = 0; row < 3; ++row)
-        r.rows[row] = glm::vec4(float(m[0][row]), float(m[1][row]), float(m[2][row]), offset[row]);
-    return r;
-}
-
-// The comparison scene: the letter F turned from q1 to q2 by each mode, one column per mode,
-// ghosts at t = k / ghosts (lighter, behind) and the copy at `t` in front.
-render::Scene compare_scene(const Q& q1, const Q& q2, const EulerSequence& seq, float t, int ghosts, float aspect,
-                            const render::Mesh& mesh) {
-    struct Column {
-        InterpMode mode;
-        glm::vec3 color;
-    };
-    const Column columns[] = {{InterpMode::matrix_lerp, {0.58f, 0.40f, 0.74f}}, {InterpMode::nlerp, {1.0f, 0.50f, 0.05f}},
-                              {InterpMode::slerp, {0.17f, 0.63f, 0.17f}},       {InterpMode::euler_lerp, {0.55f, 0.34f, 0.29f}},
-                              {InterpMode::matrix_power, {0.12f, 0.47f, 0.71f}}};
-    const glm::dmat3 r1 = matrix_from_quat(q1), r2 = matrix_from_quat(q2);
-    const glm::dvec3 e1 = euler_from_quat(seq, q1).angles, e2 = euler_from_quat(seq, q2).angles;
-    auto matrix = [&](InterpMode mode, double u) -> glm::dmat3 {
-        switch (mode) {
-            case InterpMode::matrix_lerp: return matrix_lerp(r1, r2, u);  // not a rotation: it shrinks
-            case InterpMode::matrix_power: return matrix_power(r1, r2, u);
-            case InterpMode::nlerp: return matrix_from_quat(nlerp(q1, q2, u));
-            case InterpMode::euler_lerp: return matrix_from_quat(quat_from_euler(seq, euler_lerp(e1, e2, u)));
-            default: return matrix_from_quat(slerp(q1, q2, u));
-        }
-    };
-    // One row per mode, top to bottom; in each row the copy at t on the left, then the ghosts at
-    // t = 0, 1/N, ..., 1 left to right, so the spacing of each mode's steps shows.
-    render::Scene scene;
-    scene.mesh = &mesh;
-    const float row_height = 1.3f, ghost_step = ghosts > 0 ? 9.0f / float(ghosts) : 0.0f;
-    for (int c = 0; c < 5; ++c) {
-        const float y = (2.0f - float(c)) * row_height;
-        scene.instances.push_back({rows_of(matrix(columns[c].mode, t), glm::vec3(-6.0f, y, 0.0f)),
-                                   glm::vec4(columns[c].color, 1.0f)});
-        const glm::vec3 pale = glm::mix(columns[c].color, glm::vec3(1.0f), 0.45f);
-        for (int k = 0; k <= ghosts && ghosts > 0; ++k)
-            scene.instances.push_back({rows_of(0.8 * matrix(columns[c].mode, double(k) / ghosts),
-                                               glm::vec3(-4.0f + float(k) * ghost_step, y, 0.0f)),
-                                       glm::vec4(pale, 1.0f)});
-    }
-    // x from −7 to 6, y over the five rows, widened to the picture's aspect.
-    float half_w = 6.5f, half_h = 3.3f;
-    if (half_w / half_h < aspect) half_w = half_h * aspect; else half_h = half_w / aspect;
-    const glm::vec3 centre(-0.5f, 0.0f, 0.0f);
-    scene.view_projection = glm::orthoRH_ZO(-half_w, half_w, -half_h, half_h, 0.1f, 20.0f) *
-                            glm::lookAtRH(centre + glm::vec3(0, 0, 5), centre, glm::vec3(0, 1, 0));
-    return scene;
-}
-
 int run_render(const RenderArgs& a) {
     if (a.file.empty() == a.scene.empty())
         throw UsageError(a.file.empty() ? "render needs a glTF FILE or --scene compare" : "render takes a FILE or --scene, not both");
@@ -173,24 +121,14 @@ int run_render(const RenderArgs& a) {
         render::Scene scene;
         std::vector<anim::Instance> instances;
         if (!asset) {
-            scene = compare_scene(q1, q2, seq, times[k], a.ghosts, float(width) / float(height), mesh);
+            scene = render::compare_scene(q1, q2, seq, times[k], a.ghosts, float(width) / float(height), mesh);
         } else {
             instances = {{0, std::uint32_t(a.animation), times[k], anim::WrapMode::clamp}};
             // Framing from the CPU reference's joint positions (the picture itself is the GPU's).
             const anim::PoseBatch cpu = anim::sample_cpu(set, instances);
-            glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-            for (const Mat3x4& m : cpu.model) {
-                const glm::vec3 p(m.rows[0].w, m.rows[1].w, m.rows[2].w);
-                lo = glm::min(lo, p);
-                hi = glm::max(hi, p);
-            }
-            const glm::vec3 centre = 0.5f * (lo + hi);
-            const float aspect = float(width) / float(height);
-            float half = 0.6f * std::max({hi.y - lo.y, (hi.x - lo.x) / aspect, 1e-3f});
-            const float depth = std::max(hi.z - lo.z, 1e-3f);
-            scene.view_projection =
-                glm::orthoRH_ZO(-half * aspect, half * aspect, -half, half, 0.1f, 4.0f * depth + 10.0f) *
-                glm::lookAtRH(centre + glm::vec3(0, 0, 2.0f * depth + 5.0f), centre, glm::vec3(0, 1, 0));
+            std::vector<glm::vec3> joints;
+            for (const Mat3x4& m : cpu.model) joints.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
+            scene.view_projection = render::frame_points(joints, float(width) / float(height));
             scene.engine = engine.get();
             scene.animated = instances;
             for (std::size_t j = 0; j < asset->skeleton.joint_count(); ++j)

@@ -31,6 +31,7 @@ void add_gpu_commands(CLI::App& app, Action& action);    // devices, batch
 void add_anim_commands(CLI::App& app, Action& action);   // crowd
 void add_gltf_commands(CLI::App& app, Action& action);   // sample, info, build
 void add_render_commands(CLI::App& app, Action& action); // render
+void add_view_commands(CLI::App& app, Action& action);   // view
 
 // What `quatvk` with no arguments runs: the main job on its built-in default.
 int run_default_job();

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
     add_anim_commands(app, action);
     add_gltf_commands(app, action);
     add_render_commands(app, action);
+    add_view_commands(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

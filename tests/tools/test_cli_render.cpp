@@ -148,3 +148,78 @@ TEST_CASE("cli render: bad input is one line on stderr and exit 2", "[cli][rende
     bad({"render", "--scene", "compare", "--size", "32x32", "-o", (temp_dir() / "no/such/dir.png").string()},
         "cannot write the PNG");
 }
+
+namespace {
+// xvfb-run (Debian's xvfb), for the viewer's window without a display of our own.
+std::string xvfb_run() {
+    for (const char* p : {"/usr/bin/xvfb-run", "/bin/xvfb-run"})
+        if (std::filesystem::exists(p)) return p;
+    return {};
+}
+}  // namespace
+
+TEST_CASE("cli view --frames N --screenshot: a window under Xvfb, its last frame saved", "[cli][view]") {
+    QUATVK_REQUIRE_DEVICE();
+    const std::string xvfb = xvfb_run();
+    if (xvfb.empty()) {
+        WARN("SKIPPED: xvfb-run is not installed (Debian package xvfb)");
+        return;
+    }
+    const auto png = temp_dir() / "view.png";
+    const auto r = run_cli({"-a", QUATVK_CLI_PATH, "view", "--frames", "6", "--screenshot", png.string(), "--size", "320x180"},
+                           {"QUATVK_VALIDATION=1"}, xvfb);
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());  // no validation message, from the window's creation to its destruction
+    const Picture p = load_png(png);
+    CHECK(p.width == 320);
+    CHECK(p.height == 180);
+    long drawn = 0;
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x) drawn += p.drawn(x, y);
+    CHECK(drawn > 2000);  // the comparison scene: 5 rows of Fs
+    CHECK(drawn < 320 * 180 / 2);
+
+    // A model: its bone, posed by the GPU sampler every frame, read by the vertex shader.
+    GltfWriter w;
+    w.add_node({{"name", "root"}, {"children", {1}}});
+    w.add_node({{"name", "child"}, {"translation", {0, 1, 0}}});
+    const int t = w.add_floats({0.0f, 1.0f}, "SCALAR");
+    const int tr = w.add_floats({0, 0, 0, 0, 0, 0}, "VEC3");
+    w.add_animation({{0, "translation", t, tr}}, "still");
+    const auto model_png = temp_dir() / "view_model.png";
+    const auto m = run_cli({"-a", QUATVK_CLI_PATH, "view", w.write_glb("view.glb"), "--frames", "3", "--screenshot",
+                            model_png.string(), "--size", "200x200"},
+                           {"QUATVK_VALIDATION=1"}, xvfb);
+    INFO(m.out << m.err);
+    REQUIRE(m.exit_code == 0);
+    CHECK(m.err.empty());
+    const Picture q = load_png(model_png);
+    int hits = 0;  // the bone from (0,0,0) to (0,1,0): the picture's centre column, rows 17..183
+    for (int y = 25; y <= 175; y += 10)
+        for (int x = 97; x <= 103; ++x)
+            if (q.drawn(x, y)) {
+                ++hits;
+                break;
+            }
+    CHECK(hits == 16);
+}
+
+TEST_CASE("cli view: no display, and bad input, are one line on stderr and exit 2", "[cli][view][errors]") {
+    const auto r = run_cli({"view", "--frames", "1"}, {"DISPLAY=", "WAYLAND_DISPLAY="});
+    INFO(r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err_lines() == 1);
+    CHECK_THAT(r.err, Contains("xvfb-run") || Contains("no Vulkan"));
+    for (const auto& [args, needle] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+             {{"view", "--screenshot", "x.png"}, "--screenshot needs --frames N"},
+             {{"view", "--size", "0x5"}, "--size '0x5'"},
+             {{"view", "--to", "euler-XXY:1,2,3"}, "--to"},
+             {{"view", (temp_dir() / "missing.glb").string()}, "cannot open file"}}) {
+        const auto b = run_cli(args);
+        INFO(b.err);
+        CHECK(b.exit_code == 2);
+        CHECK(b.err_lines() == 1);
+        CHECK_THAT(b.err, Contains(needle));
+    }
+}

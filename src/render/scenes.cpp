@@ -1,0 +1,90 @@
+// The scenes of quatvk's renderer (scenes.hpp).
+#include "render/scenes.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace quatvk::render {
+
+namespace {
+
+Mat3x4 rows_of(const glm::dmat3& m, glm::vec3 offset) {
+    Mat3x4 r;
+    for (int row = 0; row < 3; ++row)
+        r.rows[row] = glm::vec4(float(m[0][row]), float(m[1][row]), float(m[2][row]), offset[row]);
+    return r;
+}
+
+}  // namespace
+
+Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerSequence& seq, float t, int ghosts,
+                    float aspect, const Mesh& mesh, int solo, const Orbit& orbit) {
+    struct Column {
+        InterpMode mode;
+        glm::vec3 color;
+    };
+    const Column columns[] = {{InterpMode::matrix_lerp, {0.58f, 0.40f, 0.74f}}, {InterpMode::nlerp, {1.0f, 0.50f, 0.05f}},
+                              {InterpMode::slerp, {0.17f, 0.63f, 0.17f}},       {InterpMode::euler_lerp, {0.55f, 0.34f, 0.29f}},
+                              {InterpMode::matrix_power, {0.12f, 0.47f, 0.71f}}};
+    const glm::dmat3 r1 = matrix_from_quat(q1), r2 = matrix_from_quat(q2);
+    const glm::dvec3 e1 = euler_from_quat(seq, q1).angles, e2 = euler_from_quat(seq, q2).angles;
+    auto matrix = [&](InterpMode mode, double u) -> glm::dmat3 {
+        switch (mode) {
+            case InterpMode::matrix_lerp: return matrix_lerp(r1, r2, u);  // not a rotation: it shrinks
+            case InterpMode::matrix_power: return matrix_power(r1, r2, u);
+            case InterpMode::nlerp: return matrix_from_quat(nlerp(q1, q2, u));
+            case InterpMode::euler_lerp: return matrix_from_quat(quat_from_euler(seq, euler_lerp(e1, e2, u)));
+            default: return matrix_from_quat(slerp(q1, q2, u));
+        }
+    };
+    // One row per mode, top to bottom; in each row the copy at t on the left, then the ghosts at
+    // t = 0, 1/N, ..., 1 left to right, so the spacing of each mode's steps shows.
+    Scene scene;
+    scene.mesh = &mesh;
+    const float row_height = 1.3f, ghost_step = ghosts > 0 ? 9.0f / float(ghosts) : 0.0f;
+    for (int c = 0; c < 5; ++c) {
+        if (solo >= 0 && solo != c) continue;
+        const float y = (2.0f - float(c)) * row_height;
+        scene.instances.push_back({rows_of(matrix(columns[c].mode, t), glm::vec3(-6.0f, y, 0.0f)),
+                                   glm::vec4(columns[c].color, 1.0f)});
+        const glm::vec3 pale = glm::mix(columns[c].color, glm::vec3(1.0f), 0.45f);
+        for (int k = 0; k <= ghosts && ghosts > 0; ++k)
+            scene.instances.push_back({rows_of(0.8 * matrix(columns[c].mode, double(k) / ghosts),
+                                               glm::vec3(-4.0f + float(k) * ghost_step, y, 0.0f)),
+                                       glm::vec4(pale, 1.0f)});
+    }
+    // x from −7 to 6, y over the five rows, widened to the picture's aspect.
+    float half_w = 6.5f, half_h = 3.3f;
+    if (half_w / half_h < aspect) half_w = half_h * aspect; else half_h = half_w / aspect;
+    const glm::vec3 centre(-0.5f, 0.0f, 0.0f);
+    const float zoom = std::exp(-0.1f * orbit.zoom);
+    scene.view_projection = glm::orthoRH_ZO(-half_w * zoom, half_w * zoom, -half_h * zoom, half_h * zoom, 0.1f, 40.0f) *
+                            orbit_view(centre, 12.0f, orbit);
+    return scene;
+}
+
+glm::mat4 orbit_view(glm::vec3 centre, float distance, const Orbit& orbit) {
+    const float pitch = std::clamp(orbit.pitch, -1.5f, 1.5f);
+    const glm::vec3 eye = centre + distance * glm::vec3(std::sin(orbit.yaw) * std::cos(pitch), std::sin(pitch),
+                                                         std::cos(orbit.yaw) * std::cos(pitch));
+    return glm::lookAtRH(eye, centre, glm::vec3(0, 1, 0));
+}
+
+glm::mat4 frame_points(std::span<const glm::vec3> points, float aspect, const Orbit& orbit) {
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& p : points) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    if (points.empty()) lo = hi = glm::vec3(0);
+    const glm::vec3 centre = 0.5f * (lo + hi);
+    const float half = 0.6f * std::max({hi.y - lo.y, (hi.x - lo.x) / aspect, 1e-3f}) * std::exp(-0.1f * orbit.zoom);
+    const float reach = glm::length(hi - lo) + 1.0f;
+    return glm::orthoRH_ZO(-half * aspect, half * aspect, -half, half, 0.01f, 4.0f * reach) *
+           orbit_view(centre, 2.0f * reach, orbit);
+}
+
+}  // namespace quatvk::render

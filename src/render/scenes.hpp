@@ -1,0 +1,29 @@
+// What quatvk's renderer shows: the comparison scene of the notes' lesson and the framing of a
+// posed skeleton, for `quatvk render` and `quatvk view`.
+#pragma once
+
+#include "render/renderer.hpp"
+
+#include <quatvk/rotation.hpp>
+
+#include <span>
+
+namespace quatvk::render {
+
+// An orbit camera: yaw and pitch (radians) about the scene's centre, zoom steps (wheel).
+struct Orbit {
+    float yaw = 0, pitch = 0, zoom = 0;
+};
+glm::mat4 orbit_view(glm::vec3 centre, float distance, const Orbit& orbit);
+
+// The letter F turned from q1 to q2 by matrix-lerp, nlerp, slerp, euler-lerp (seq) and the matrix
+// power, a row each (top to bottom, or only row `solo` ≥ 0): the copy at t on the left, then
+// `ghosts` + 1 copies at t = 0, 1/ghosts, ..., 1. Orthographic, framed for the aspect (w / h).
+Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerSequence& seq, float t, int ghosts,
+                    float aspect, const Mesh& mesh, int solo = -1, const Orbit& orbit = {});
+
+// A view-projection that frames these points (orthographic, the box's height × 1.2 tall, seen
+// from +z, then orbited): what `render FILE` and `view FILE` use for a skeleton.
+glm::mat4 frame_points(std::span<const glm::vec3> points, float aspect, const Orbit& orbit = {});
+
+}  // namespace quatvk::render

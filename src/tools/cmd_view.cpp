@@ -1,0 +1,178 @@
+// quatvk view: a window on the renderer (src/render), the first host renderer of quatvk's
+// embedding interface: the GPU sampler poses a glTF model's skeleton every frame into quatvk's
+// buffers, which the vertex shader reads in the same command buffer; without a file, the
+// comparison scene animates t.
+//   quatvk view [FILE.gltf|.glb] [--animation N] [--from Q1 --to Q2 --seq SEQ --radians]
+//               [--size WxH] [--frames N --screenshot FILE.png]
+// Keys: space pause, ←/→ step, 1–5 solo a mode (compare), 0 all, R reset the camera, +/− speed,
+// Tab next clip, Esc quit. Drag to orbit, wheel to zoom.
+#include "tools/commands.hpp"
+
+#include "render/renderer.hpp"
+#include "render/scenes.hpp"
+
+#include <quatvk/animation.hpp>
+#include <quatvk/gltf.hpp>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace quatvk::tools {
+
+namespace {
+
+struct ViewArgs {
+    std::string file, from = "0 0 0 1", to = "euler-ZYX:150,0,0", seq = "XYZ", size = "960x540", screenshot;
+    int animation = 0;
+    long long frames = 0;  // 0: until closed
+    bool radians = false;
+};
+
+int run_view(const ViewArgs& a) {
+    if (a.frames < 0) throw UsageError("--frames must be 0 or more");
+    if (!a.screenshot.empty() && a.frames == 0) throw UsageError("--screenshot needs --frames N (the frame it saves)");
+    const std::size_t x = a.size.find('x');
+    if (x == std::string::npos) throw UsageError("--size '" + a.size + "': expected WxH, e.g. 960x540");
+    const std::vector<double> wh = parse_numbers({a.size.substr(0, x), a.size.substr(x + 1)});
+    if (wh[0] < 1 || wh[1] < 1 || wh[0] > 16384 || wh[1] > 16384 || wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]))
+        throw UsageError("--size '" + a.size + "': width and height are whole numbers from 1 to 16384");
+    const double unit = a.radians ? 1.0 : 3.14159265358979323846 / 180.0;
+    const Quat<double> q1 = parse_rotation_argument(a.from, unit, "--from"), q2 = parse_rotation_argument(a.to, unit, "--to");
+    EulerSequence seq;
+    try {
+        seq = EulerSequence::parse(a.seq);
+    } catch (const InvalidInput& e) {
+        throw UsageError(std::string("--seq: ") + e.what());
+    }
+    std::optional<gltf::Asset> asset;
+    if (!a.file.empty()) {
+        asset = gltf::load(a.file);
+        if (asset->clips.empty()) throw UsageError(a.file + ": the file has no animations");
+        if (a.animation < 0 || std::size_t(a.animation) >= asset->clips.size())
+            throw UsageError("--animation " + std::to_string(a.animation) + ": " + a.file + " has " +
+                             std::to_string(asset->clips.size()) + " animation(s)");
+    }
+
+    render::Window window{static_cast<std::uint32_t>(wh[0]), static_cast<std::uint32_t>(wh[1]), "quatvk view"};
+    const render::Mesh mesh = render::letter_f();
+    anim::AnimationSet set;
+    std::unique_ptr<anim::AnimationEngine> engine;
+    std::vector<std::uint32_t> bone_ends;
+    if (asset) {
+        set = {{asset->skeleton}, asset->clips};
+        engine = std::make_unique<anim::AnimationEngine>(window.device());
+        engine->upload(set);
+        for (std::size_t j = 0; j < asset->skeleton.joint_count(); ++j)
+            if (asset->skeleton.parents[j] >= 0) {
+                bone_ends.push_back(std::uint32_t(asset->skeleton.parents[j]));
+                bone_ends.push_back(std::uint32_t(j));
+            }
+    }
+    std::uint32_t clip = std::uint32_t(a.animation);
+    render::Orbit orbit;
+    double t = 0, speed = 1;
+    bool paused = false;
+    int solo = -1;
+    render::Image last;
+    auto previous = std::chrono::steady_clock::now();
+    double frame_seconds = 0;
+    for (long long frame = 0; window.open() && (a.frames == 0 || frame < a.frames); ++frame) {
+        const render::WindowInput in = window.poll();
+        const double duration = asset ? std::max(1e-3f, set.clips[clip].duration()) : 2.0;  // compare: t over 2 s
+        for (int key : in.keys) {
+            if (key == GLFW_KEY_ESCAPE) window.close();
+            else if (key == GLFW_KEY_SPACE) paused = !paused;
+            else if (key == GLFW_KEY_RIGHT) t += duration / 30;
+            else if (key == GLFW_KEY_LEFT) t -= duration / 30;
+            else if (key == GLFW_KEY_R) orbit = render::Orbit{};
+            else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) speed *= 1.5;
+            else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) speed /= 1.5;
+            else if (key == GLFW_KEY_TAB && asset) clip = (clip + 1) % std::uint32_t(set.clips.size());
+            else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5 && !asset) solo = key - GLFW_KEY_1;
+            else if (key == GLFW_KEY_0) solo = -1;
+        }
+        orbit.yaw -= 0.01f * in.drag.x;
+        orbit.pitch += 0.01f * in.drag.y;
+        orbit.zoom += in.scroll;
+        const auto now = std::chrono::steady_clock::now();
+        frame_seconds = std::chrono::duration<double>(now - previous).count();
+        previous = now;
+        if (!paused && frame > 0) t += frame_seconds * speed;
+        const glm::uvec2 size = window.size();
+        const float aspect = size.y ? float(size.x) / float(size.y) : 1.0f;
+        render::Scene scene;
+        std::vector<anim::Instance> instances;
+        std::string what;
+        if (asset) {
+            const anim::Clip& c = set.clips[clip];
+            const float time = c.start_time + float(std::fmod(std::fmod(t, duration) + duration, duration));
+            instances = {{0, clip, time, anim::WrapMode::clamp}};
+            const anim::PoseBatch cpu = anim::sample_cpu(set, instances);  // framing only
+            std::vector<glm::vec3> joints;
+            for (const Mat3x4& m : cpu.model) joints.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
+            scene.view_projection = render::frame_points(joints, aspect, orbit);
+            scene.engine = engine.get();
+            scene.animated = instances;
+            scene.bone_ends = bone_ends;
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "%s, animation %u '%s', %.3f s", a.file.c_str(), clip, c.name.c_str(), double(time));
+            what = buf;
+        } else {
+            const float u = float(std::fmod(std::fmod(t, 2 * duration) + 2 * duration, 2 * duration) / duration);
+            const float tt = u <= 1 ? u : 2 - u;  // 0 → 1 → 0
+            scene = render::compare_scene(q1, q2, seq, tt, 8, aspect, mesh, solo, orbit);
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "compare (top to bottom: matrix-lerp, nlerp, slerp, euler-lerp %s, matrix-power), t = %.2f",
+                          seq.name().c_str(), double(tt));
+            what = buf;
+        }
+        const bool keep = !a.screenshot.empty() && a.frames > 0 && frame == a.frames - 1;
+        window.draw(scene, keep ? &last : nullptr);
+        char title[320];
+        const double joints = asset ? double(asset->skeleton.joint_count()) : 0.0;
+        std::snprintf(title, sizeof title, "quatvk view - %s - %.1f ms/frame%s", what.c_str(), frame_seconds * 1e3,
+                      asset ? (", " + std::to_string(std::lround(joints / std::max(frame_seconds, 1e-6) / 1e3)) + " k joints/s").c_str()
+                            : "");
+        window.set_title(title);
+    }
+    if (!a.screenshot.empty()) {
+        if (last.rgba.empty()) throw UsageError("--screenshot: the window closed before frame " + std::to_string(a.frames));
+        try {
+            last.save_png(a.screenshot);
+        } catch (const Error& e) {
+            throw UsageError(std::string("--screenshot ") + e.what());
+        }
+        std::cout << "wrote " << a.screenshot << " (" << last.width << "x" << last.height << ", frame " << a.frames
+                  << ", " << window.device_name() << ")\n";
+    }
+    if (window.validation_messages() != 0)
+        throw Error("view: the validation layer reported " + std::to_string(window.validation_messages()) + " message(s) (on stderr)");
+    return 0;
+}
+
+}  // namespace
+
+void add_view_commands(CLI::App& app, Action& action) {
+    auto va = std::make_shared<ViewArgs>();
+    auto v = app.add_subcommand("view", "Open a window: a glTF model's skeleton posed every frame by the GPU sampler, or "
+                                        "without a file the comparison scene (keys: space, arrows, 1-5, 0, R, +/-, Tab, Esc)");
+    v->add_option("file", va->file, ".gltf or .glb file (none: the comparison scene)");
+    v->add_option("--animation", va->animation, "animation index to start with (default 0; Tab: the next)");
+    v->add_option("--from", va->from, "compare: the start rotation, \"x y z w\" or REPR:numbers (default identity)");
+    v->add_option("--to", va->to, "compare: the end rotation (default euler-ZYX:150,0,0)");
+    v->add_option("--seq", va->seq, "compare: the Euler sequence of euler-lerp (default XYZ)");
+    v->add_flag("--radians", va->radians, "compare: angles of --from/--to in radians (default degrees)");
+    v->add_option("--size", va->size, "window size WxH (default 960x540)");
+    v->add_option("--frames", va->frames, "draw N frames, then exit (0: until closed)");
+    v->add_option("--screenshot", va->screenshot, "with --frames N: save frame N as PNG");
+    v->callback([&action, va] { action = [va] { return run_view(*va); }; });
+}
+
+}  // namespace quatvk::tools
