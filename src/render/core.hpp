@@ -74,6 +74,16 @@ struct Allocation {
     VkDeviceSize size = 0;
 };
 
+// The push constants of render_bones.vert.
+struct LinePush {
+    glm::mat4 view_projection;
+    glm::vec4 color;
+    glm::vec4 grid;
+    std::uint32_t mode;
+    float triad;
+};
+static_assert(sizeof(LinePush) == 104);
+
 // What both targets share: the renderer's instance and device with quatvk adopted onto it, a
 // render pass and pipelines for one colour format, and the scene's buffers (kept, grown as needed).
 struct Core {

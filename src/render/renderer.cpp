@@ -205,7 +205,7 @@ void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
     pl.pSetLayouts = &mesh_layout;
     ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &mesh_pipeline_layout), "vkCreatePipelineLayout");
     pl.pSetLayouts = &bones_layout;
-    push.size = sizeof(glm::mat4) + sizeof(glm::vec4);
+    push.size = sizeof(LinePush);
     ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &bones_pipeline_layout), "vkCreatePipelineLayout");
     VkShaderModule mesh_vert = module(quatvk_spv_render_mesh, quatvk_spv_render_mesh_words);
     VkShaderModule bones_vert = module(quatvk_spv_render_bones, quatvk_spv_render_bones_words);
@@ -297,14 +297,18 @@ void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& sce
                      static_cast<std::uint32_t>(scene.instances.size()), 0, 0);
     }
     if (bones) {
+        // Lines from quatvk's buffer: the ground grid, the bones, the joints' axis triads.
         fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bones_pipeline);
         fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bones_pipeline_layout, 0, 1, &bones_set, 0, nullptr);
-        struct {
-            glm::mat4 vp;
-            glm::vec4 color;
-        } push{scene.view_projection, scene.bone_color};
-        fn.vkCmdPushConstants(cmd, bones_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
-        fn.vkCmdDraw(cmd, static_cast<std::uint32_t>(scene.bone_ends.size()), 1, 0, 0);
+        LinePush push{scene.view_projection, scene.bone_color, scene.grid, 0, scene.triad};
+        auto lines = [&](std::uint32_t mode, std::uint32_t vertices) {
+            push.mode = mode;
+            fn.vkCmdPushConstants(cmd, bones_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+            fn.vkCmdDraw(cmd, vertices, 1, 0, 0);
+        };
+        if (scene.grid.w > 0) lines(2, 2 * 42);
+        lines(0, static_cast<std::uint32_t>(scene.bone_ends.size()));
+        if (scene.triad > 0) lines(1, 6 * static_cast<std::uint32_t>(scene.animated_joints));
     }
     fn.vkCmdEndRenderPass(cmd);
 }

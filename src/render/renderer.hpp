@@ -49,6 +49,9 @@ struct Scene {
     std::span<const anim::Instance> animated;
     std::vector<std::uint32_t> bone_ends;
     glm::vec4 bone_color{0.1f, 0.1f, 0.1f, 1.0f};
+    float triad = 0;         // > 0: an axis triad of this length at each of the first animated_joints joints
+    std::size_t animated_joints = 0;
+    glm::vec4 grid{0.0f};    // w > 0: a ground grid at y = grid.y around (grid.x, grid.z), half size w
 };
 
 struct Core;  // renderer.cpp: the instance, device, pipelines shared by both targets

@@ -73,6 +73,27 @@ glm::mat4 orbit_view(glm::vec3 centre, float distance, const Orbit& orbit) {
     return glm::lookAtRH(eye, centre, glm::vec3(0, 1, 0));
 }
 
+bool compare_preset(const std::string& name, std::string& from, std::string& to, std::string& seq) {
+    if (name != "gimbal") return false;
+    from = "euler-XYX:20,0,30";
+    to = "euler-XYX:20,60,30";
+    seq = "XYX";
+    return true;
+}
+
+void add_grid_and_triads(Scene& scene, std::span<const glm::vec3> points) {
+    if (points.empty()) return;
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    for (const glm::vec3& p : points) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const float extent = std::max(glm::length(hi - lo), 1e-3f);
+    scene.grid = glm::vec4(0.5f * (lo.x + hi.x), lo.y, 0.5f * (lo.z + hi.z), extent);
+    scene.triad = 0.05f * extent;
+    scene.animated_joints = points.size();
+}
+
 glm::mat4 frame_points(std::span<const glm::vec3> points, float aspect, const Orbit& orbit) {
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
     for (const glm::vec3& p : points) {

@@ -14,6 +14,12 @@ namespace quatvk::render {
 struct Orbit {
     float yaw = 0, pitch = 0, zoom = 0;
 };
+
+// A named pair of rotations for the comparison scene ("gimbal": from the notes' gimbal lock
+// XYX(20, 0, 30), where the first and third axes coincide and the decomposition reads (50, 0, 0),
+// to XYX(20, 60, 30): Euler-angle lerp takes another path than slerp). Sets from, to, seq; false
+// when the name is unknown.
+bool compare_preset(const std::string& name, std::string& from, std::string& to, std::string& seq);
 glm::mat4 orbit_view(glm::vec3 centre, float distance, const Orbit& orbit);
 
 // The letter F turned from q1 to q2 by matrix-lerp, nlerp, slerp, euler-lerp (seq) and the matrix
@@ -25,5 +31,9 @@ Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerS
 // A view-projection that frames these points (orthographic, the box's height × 1.2 tall, seen
 // from +z, then orbited): what `render FILE` and `view FILE` use for a skeleton.
 glm::mat4 frame_points(std::span<const glm::vec3> points, float aspect, const Orbit& orbit = {});
+
+// Sets the scene's ground grid (in the plane of the lowest point, around the points) and axis
+// triads (a twentieth of the points' extent) for a skeleton of `joints` joints.
+void add_grid_and_triads(Scene& scene, std::span<const glm::vec3> points);
 
 }  // namespace quatvk::render

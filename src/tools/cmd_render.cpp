@@ -34,6 +34,8 @@ struct RenderArgs {
     int animation = 0;
     int ghosts = 8;
     bool radians = false;
+    std::string preset;
+    bool plain = false;  // bones only: no ground grid, no axis triads
 };
 
 std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text) {
@@ -66,7 +68,10 @@ std::vector<float> parse_time_list(const std::string& text, const char* option) 
     return out;
 }
 
-int run_render(const RenderArgs& a) {
+int run_render(const RenderArgs& args) {
+    RenderArgs a = args;
+    if (!a.preset.empty() && !render::compare_preset(a.preset, a.from, a.to, a.seq))
+        throw UsageError("--preset: unknown preset '" + a.preset + "' (known: gimbal)");
     if (a.file.empty() == a.scene.empty())
         throw UsageError(a.file.empty() ? "render needs a glTF FILE or --scene compare" : "render takes a FILE or --scene, not both");
     if (!a.scene.empty() && a.scene != "compare") throw UsageError("--scene: unknown scene '" + a.scene + "' (known: compare)");
@@ -129,6 +134,7 @@ int run_render(const RenderArgs& a) {
             std::vector<glm::vec3> joints;
             for (const Mat3x4& m : cpu.model) joints.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
             scene.view_projection = render::frame_points(joints, float(width) / float(height));
+            if (!a.plain) render::add_grid_and_triads(scene, joints);
             scene.engine = engine.get();
             scene.animated = instances;
             for (std::size_t j = 0; j < asset->skeleton.joint_count(); ++j)
@@ -163,9 +169,11 @@ void add_render_commands(CLI::App& app, Action& action) {
     r->add_option("--from", ra->from, "compare: the start rotation, \"x y z w\" or REPR:numbers (default identity)");
     r->add_option("--to", ra->to, "compare: the end rotation (default euler-ZYX:150,0,0)");
     r->add_option("--seq", ra->seq, "compare: the Euler sequence of euler-lerp (default XYZ)");
+    r->add_option("--preset", ra->preset, "compare: gimbal (near the XYZ lock, where Euler lerp detours); sets --from/--to/--seq");
     r->add_flag("--radians", ra->radians, "compare: angles of --from/--to in radians (default degrees)");
     r->add_option("--ghosts", ra->ghosts, "compare: ghost copies at t = k/N (default 8; 0: none)");
     r->add_option("--animation", ra->animation, "FILE: animation index (default 0)");
+    r->add_flag("--plain", ra->plain, "FILE: the bones only (no ground grid, no axis triads at the joints)");
     r->add_option("--time", ra->time, "the time (FILE: seconds, clamped to the clip) or t (compare), default 0.5");
     r->add_option("--frames-at", ra->frames_at, "several times T1,T2,...: one PNG per time into the folder -o");
     r->add_option("--size", ra->size, "WxH in pixels (default 960x540)");

@@ -33,9 +33,13 @@ struct ViewArgs {
     int animation = 0;
     long long frames = 0;  // 0: until closed
     bool radians = false;
+    std::string preset;
 };
 
-int run_view(const ViewArgs& a) {
+int run_view(const ViewArgs& args) {
+    ViewArgs a = args;
+    if (!a.preset.empty() && !render::compare_preset(a.preset, a.from, a.to, a.seq))
+        throw UsageError("--preset: unknown preset '" + a.preset + "' (known: gimbal)");
     if (a.frames < 0) throw UsageError("--frames must be 0 or more");
     if (!a.screenshot.empty() && a.frames == 0) throw UsageError("--screenshot needs --frames N (the frame it saves)");
     const std::size_t x = a.size.find('x');
@@ -76,7 +80,9 @@ int run_view(const ViewArgs& a) {
             }
     }
     std::uint32_t clip = std::uint32_t(a.animation);
-    render::Orbit orbit;
+    // Models seen a little from above and the side (the ground grid shows); the comparison head-on.
+    const render::Orbit start = asset ? render::Orbit{0.5f, 0.3f, 0.0f} : render::Orbit{};
+    render::Orbit orbit = start;
     double t = 0, speed = 1;
     bool paused = false;
     int solo = -1;
@@ -91,7 +97,7 @@ int run_view(const ViewArgs& a) {
             else if (key == GLFW_KEY_SPACE) paused = !paused;
             else if (key == GLFW_KEY_RIGHT) t += duration / 30;
             else if (key == GLFW_KEY_LEFT) t -= duration / 30;
-            else if (key == GLFW_KEY_R) orbit = render::Orbit{};
+            else if (key == GLFW_KEY_R) orbit = start;
             else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) speed *= 1.5;
             else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) speed /= 1.5;
             else if (key == GLFW_KEY_TAB && asset) clip = (clip + 1) % std::uint32_t(set.clips.size());
@@ -118,6 +124,7 @@ int run_view(const ViewArgs& a) {
             std::vector<glm::vec3> joints;
             for (const Mat3x4& m : cpu.model) joints.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
             scene.view_projection = render::frame_points(joints, aspect, orbit);
+            render::add_grid_and_triads(scene, joints);
             scene.engine = engine.get();
             scene.animated = instances;
             scene.bone_ends = bone_ends;
@@ -168,6 +175,7 @@ void add_view_commands(CLI::App& app, Action& action) {
     v->add_option("--from", va->from, "compare: the start rotation, \"x y z w\" or REPR:numbers (default identity)");
     v->add_option("--to", va->to, "compare: the end rotation (default euler-ZYX:150,0,0)");
     v->add_option("--seq", va->seq, "compare: the Euler sequence of euler-lerp (default XYZ)");
+    v->add_option("--preset", va->preset, "compare: gimbal (near the XYZ lock, where Euler lerp detours); sets --from/--to/--seq");
     v->add_flag("--radians", va->radians, "compare: angles of --from/--to in radians (default degrees)");
     v->add_option("--size", va->size, "window size WxH (default 960x540)");
     v->add_option("--frames", va->frames, "draw N frames, then exit (0: until closed)");

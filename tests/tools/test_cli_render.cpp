@@ -94,7 +94,8 @@ TEST_CASE("cli render FILE: the bones, posed on the GPU, where the CPU reference
     w.add_animation({{0, "translation", t, tr}}, "move");
     const std::string file = w.write_glb("render.glb");
     const auto png = temp_dir() / "bones.png";
-    const auto r = run_cli({"render", file, "--time", "1.5", "--size", "200x200", "-o", png.string()}, {"QUATVK_VALIDATION=1"});
+    const auto r = run_cli({"render", file, "--time", "1.5", "--size", "200x200", "--plain", "-o", png.string()},
+                           {"QUATVK_VALIDATION=1"});
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     CHECK(r.err.empty());
@@ -112,6 +113,22 @@ TEST_CASE("cli render FILE: the bones, posed on the GPU, where the CPU reference
             if (p.drawn(x, y) && (std::abs(x - 100) > 3 || y < 13 || y > 187)) ++strays;
     CHECK(hits == 16);   // the bone is drawn along its whole length
     CHECK(strays == 0);  // and nowhere else
+    // With the ground grid and the joints' axis triads: the grid is the plane y = 0 seen edge-on
+    // (pixel row ≈ 183), the triads' x axes (red) reach right from each joint.
+    const auto full = temp_dir() / "bones_full.png";
+    REQUIRE(run_cli({"render", file, "--time", "1.5", "--size", "200x200", "-o", full.string()}).exit_code == 0);
+    const Picture f = load_png(full);
+    int grid = 0;
+    for (int x = 10; x < 190; x += 10) grid += f.drawn(x, 183) || f.drawn(x, 182) || f.drawn(x, 184);
+    CHECK(grid >= 17);
+    // Joint 1 at (100, 17): its x axis, 0.05 long (8 pixels), reaches right in red.
+    bool red = false;
+    for (int y = 14; y <= 20; ++y)
+        for (int x = 103; x <= 106; ++x) {
+            const unsigned char* px = &f.rgba[4 * (std::size_t(y) * 200 + std::size_t(x))];
+            red = red || (px[0] > 200 && px[1] < 100 && px[2] < 100);
+        }
+    CHECK(red);
 }
 
 TEST_CASE("cli render --frames-at writes one picture per time", "[cli][render]") {
