@@ -3,6 +3,8 @@
 
 #include <quatvk/animation.hpp>
 
+#include <glm/glm.hpp>
+
 #include <string>
 #include <vector>
 
@@ -27,6 +29,18 @@ struct Asset {
     std::vector<anim::Clip> clips;   // one per glTF animation, same order
     std::vector<AnimationSummary> animations;
     std::size_t skin_count = 0;      // glTF skins; their inverse bind matrices are in skeleton
+    // Skinned triangle meshes (primitives with JOINTS_0 and WEIGHTS_0 on a node with a skin), in
+    // bind space: a vertex's pose is Σ weights[k] · skinning[joints[k]] · position, with our joint
+    // indices and the skeleton's skinning matrices (model · inverse bind). Unskinned meshes are
+    // not kept (a note says so).
+    struct SkinnedMesh {
+        std::string name;
+        std::vector<glm::vec3> positions, normals;  // normals: from the file, else per face
+        std::vector<glm::uvec4> joints;
+        std::vector<glm::vec4> weights;
+        std::vector<std::uint32_t> indices;  // three per triangle
+    };
+    std::vector<SkinnedMesh> meshes;
     std::vector<std::string> notes;  // what was ignored, e.g. weights channels
 };
 

@@ -165,9 +165,15 @@ std::vector<float> read_accessor(const Document& doc, int index, const AccessorR
         req.component_types.end())
         fail(path, where + " has componentType " + component_type_name(a.component_type) + ", expected " +
                        join_types(req.component_types));
-    if (a.component_type != component_float && !a.normalized)
+    if (req.integers && a.normalized)
+        fail(path, where + " is marked normalized, but holds indices (integers)");
+    if (!req.integers && a.component_type != component_float && !a.normalized)
         fail(path, where + " has componentType " + component_type_name(a.component_type) +
                        " but is not marked normalized");
+    // Integers as their values (exact in a float below 2^24), else the normalized reading.
+    auto component = [&](const unsigned char* p) {
+        return req.integers ? static_cast<float>(read_index(p, a.component_type)) : read_component(p, a.component_type);
+    };
     if (a.count == 0) fail(path, where + " has count 0");
 
     const std::size_t csize = component_size(a.component_type);
@@ -187,7 +193,7 @@ std::vector<float> read_accessor(const Document& doc, int index, const AccessorR
         out.resize(a.count * ncomp);
         for (std::size_t i = 0; i < a.count; ++i) {
             const unsigned char* e = s.data + i * s.stride;
-            for (std::size_t c = 0; c < ncomp; ++c) out[i * ncomp + c] = read_component(e + c * csize, a.component_type);
+            for (std::size_t c = 0; c < ncomp; ++c) out[i * ncomp + c] = component(e + c * csize);
         }
     }
 
@@ -215,7 +221,7 @@ std::vector<float> read_accessor(const Document& doc, int index, const AccessorR
             previous = idx;
             const unsigned char* e = vs.data + k * vs.stride;
             for (std::size_t c = 0; c < ncomp; ++c)
-                out[std::size_t(idx) * ncomp + c] = read_component(e + c * csize, a.component_type);
+                out[std::size_t(idx) * ncomp + c] = component(e + c * csize);
         }
     }
     return out;

@@ -19,6 +19,8 @@ struct AccessorRequest {
     // (BYTE max(c/127, −1), UNSIGNED_BYTE c/255, SHORT max(c/32767, −1), UNSIGNED_SHORT c/65535)
     // and must be marked normalized in the file.
     std::initializer_list<int> component_types = {component_float};
+    // Integer components as their values (joint indices, vertex indices): not normalized in the file.
+    bool integers = false;
 };
 
 // Reads accessor `index` as count × components floats. `what` names it in errors, e.g.

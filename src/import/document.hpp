@@ -59,6 +59,17 @@ struct Node {
     std::vector<double> rotation;     // empty or 4 (x, y, z, w)
     std::vector<double> scale;        // empty or 3
     int skin = -1;
+    int mesh = -1;
+};
+
+struct Primitive {
+    int mode = 4;  // 4 TRIANGLES
+    int indices = -1;
+    int position = -1, normal = -1, joints = -1, weights = -1;  // accessors of the _0 attributes
+};
+struct Mesh {
+    std::string name;
+    std::vector<Primitive> primitives;
 };
 
 struct Skin {
@@ -92,6 +103,7 @@ struct Document {
     std::vector<Accessor> accessors;
     std::vector<Node> nodes;
     std::vector<Skin> skins;
+    std::vector<Mesh> meshes;
     std::vector<Animation> animations;
     std::vector<std::string> extensions_required;
 };

@@ -371,6 +371,98 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset) {
 }  // namespace
 }  // namespace detail
 
+namespace detail {
+
+// Skinned triangle primitives: every attribute bounds-checked (accessor.cpp), joint indices
+// mapped through the node's skin to our joints, vertex indices checked against the vertices.
+void read_meshes(const Document& doc, Asset& asset) {
+    std::size_t unskinned = 0, other_modes = 0;
+    for (std::size_t n = 0; n < doc.nodes.size(); ++n) {
+        const Node& node = doc.nodes[n];
+        if (node.mesh == -1) continue;
+        if (node.mesh < 0 || std::size_t(node.mesh) >= doc.meshes.size())
+            fail(doc.path, node_name(int(n)) + " refers to mesh " + std::to_string(node.mesh) + ", which does not exist");
+        const Mesh& mesh = doc.meshes[std::size_t(node.mesh)];
+        for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const Primitive& prim = mesh.primitives[p];
+            const std::string who = "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(p);
+            if (node.skin < 0 || prim.joints < 0 || prim.weights < 0 || prim.position < 0) {
+                ++unskinned;
+                continue;
+            }
+            if (prim.mode != 4) {
+                ++other_modes;
+                continue;
+            }
+            const Skin& skin = doc.skins[std::size_t(node.skin)];
+            Asset::SkinnedMesh out;
+            out.name = mesh.name;
+            const std::vector<float> pos = read_accessor(doc, prim.position, {3, {component_float}}, who + " POSITION");
+            const std::size_t count = pos.size() / 3;
+            if (count >= (std::size_t(1) << 24)) fail(doc.path, who + " has over 2^24 vertices");
+            auto same_count = [&](int accessor, const char* what) {
+                if (accessor_count(doc, accessor, who + " " + what) != count)
+                    fail(doc.path, who + " " + what + " has another count than POSITION (" + std::to_string(count) + ")");
+            };
+            same_count(prim.joints, "JOINTS_0");
+            same_count(prim.weights, "WEIGHTS_0");
+            const std::vector<float> jt =
+                read_accessor(doc, prim.joints, {4, {component_unsigned_byte, component_unsigned_short}, true}, who + " JOINTS_0");
+            const std::vector<float> wt = read_accessor(
+                doc, prim.weights, {4, {component_float, component_unsigned_byte, component_unsigned_short}}, who + " WEIGHTS_0");
+            std::vector<float> nrm;
+            if (prim.normal >= 0) {
+                same_count(prim.normal, "NORMAL");
+                nrm = read_accessor(doc, prim.normal, {3, {component_float}}, who + " NORMAL");
+            }
+            std::vector<float> idx;
+            if (prim.indices >= 0)
+                idx = read_accessor(doc, prim.indices,
+                                    {1, {component_unsigned_byte, component_unsigned_short, component_unsigned_int}, true},
+                                    who + " indices");
+            else
+                for (std::size_t i = 0; i < count; ++i) idx.push_back(float(i));
+            if (idx.size() % 3) fail(doc.path, who + " indices: " + std::to_string(idx.size()) + " is not a whole number of triangles");
+            for (std::size_t i = 0; i < count; ++i) {
+                out.positions.emplace_back(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+                glm::uvec4 j;
+                for (int k = 0; k < 4; ++k) {
+                    const std::size_t s = std::size_t(jt[4 * i + std::size_t(k)]);
+                    if (s >= skin.joints.size())
+                        fail(doc.path, who + " JOINTS_0 of vertex " + std::to_string(i) + " names skin joint " +
+                                           std::to_string(s) + " (the skin has " + std::to_string(skin.joints.size()) + ")");
+                    j[k] = std::uint32_t(asset.joint_of_node[std::size_t(skin.joints[s])]);
+                }
+                out.joints.push_back(j);
+                const glm::vec4 w(wt[4 * i], wt[4 * i + 1], wt[4 * i + 2], wt[4 * i + 3]);
+                if (!std::isfinite(w.x + w.y + w.z + w.w))
+                    fail(doc.path, who + " WEIGHTS_0 of vertex " + std::to_string(i) + " is not finite");
+                out.weights.push_back(w);
+                if (!nrm.empty()) out.normals.emplace_back(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
+            }
+            for (float f : idx) {
+                if (f >= float(count)) fail(doc.path, who + " index " + std::to_string(std::size_t(f)) + " is out of range (" +
+                                                      std::to_string(count) + " vertices)");
+                out.indices.push_back(std::uint32_t(f));
+            }
+            if (out.normals.empty()) {  // per face: area-weighted, from the triangles
+                out.normals.assign(count, glm::vec3(0.0f));
+                for (std::size_t t = 0; t + 2 < out.indices.size(); t += 3) {
+                    const glm::vec3 a = out.positions[out.indices[t]], b = out.positions[out.indices[t + 1]],
+                                    c = out.positions[out.indices[t + 2]];
+                    const glm::vec3 f = glm::cross(b - a, c - a);
+                    for (int k = 0; k < 3; ++k) out.normals[out.indices[t + std::size_t(k)]] += f;
+                }
+            }
+            asset.meshes.push_back(std::move(out));
+        }
+    }
+    if (unskinned) asset.notes.push_back(std::to_string(unskinned) + " mesh primitive(s) without a skin ignored");
+    if (other_modes) asset.notes.push_back(std::to_string(other_modes) + " skinned primitive(s) not of triangles ignored");
+}
+
+}  // namespace detail
+
 Asset load(const std::string& path) {
     detail::Document doc = detail::read_document(path);
     Asset asset;
@@ -388,6 +480,7 @@ Asset load(const std::string& path) {
         detail::fail(path, e.what());
     }
     for (std::size_t a = 0; a < doc.animations.size(); ++a) detail::read_animation(doc, a, asset);
+    detail::read_meshes(doc, asset);
     return asset;
 }
 

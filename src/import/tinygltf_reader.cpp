@@ -295,7 +295,21 @@ Document read_document(const std::string& path) {
         out.rotation = std::move(n.rotation);
         out.scale = std::move(n.scale);
         out.skin = n.skin;
+        out.mesh = n.mesh;
         doc.nodes.push_back(std::move(out));
+    }
+    for (auto& m : model.meshes) {
+        Mesh out;
+        out.name = std::move(m.name);
+        for (auto& p : m.primitives) {
+            auto attribute = [&p](const char* name) {
+                auto it = p.attributes.find(name);
+                return it == p.attributes.end() ? -1 : it->second;
+            };
+            out.primitives.push_back({p.mode < 0 ? 4 : p.mode, p.indices, attribute("POSITION"), attribute("NORMAL"),
+                                      attribute("JOINTS_0"), attribute("WEIGHTS_0")});
+        }
+        doc.meshes.push_back(std::move(out));
     }
     for (auto& s : model.skins)
         doc.skins.push_back({std::move(s.name), std::move(s.joints), s.inverseBindMatrices});

@@ -8,6 +8,7 @@
 #include <quatvk/vulkan.hpp>
 
 #include <atomic>
+#include <cstddef>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -35,7 +36,7 @@ namespace quatvk::render {
     X(vkAllocateDescriptorSets) X(vkUpdateDescriptorSets) X(vkCmdBeginRenderPass)                       \
     X(vkCmdEndRenderPass) X(vkCmdBindPipeline) X(vkCmdBindDescriptorSets) X(vkCmdBindVertexBuffers)     \
     X(vkCmdPushConstants) X(vkCmdDraw) X(vkCmdCopyImageToBuffer) X(vkCmdPipelineBarrier)                \
-    X(vkCmdSetViewport) X(vkCmdSetScissor) X(vkCreateSemaphore) X(vkDestroySemaphore)                  \
+    X(vkCmdSetViewport) X(vkCmdSetScissor) X(vkCmdBindIndexBuffer) X(vkCmdDrawIndexed) X(vkCreateSemaphore) X(vkDestroySemaphore)                  \
     X(vkGetPhysicalDeviceSurfaceSupportKHR) X(vkGetPhysicalDeviceSurfaceCapabilitiesKHR)                \
     X(vkGetPhysicalDeviceSurfaceFormatsKHR) X(vkDestroySurfaceKHR) X(vkCreateSwapchainKHR)              \
     X(vkDestroySwapchainKHR) X(vkGetSwapchainImagesKHR) X(vkAcquireNextImageKHR) X(vkQueuePresentKHR)
@@ -74,6 +75,14 @@ struct Allocation {
     VkDeviceSize size = 0;
 };
 
+// One vertex of a skinned mesh as render_skinned.vert reads it.
+struct SkinnedVertex {
+    glm::vec3 position, normal;
+    glm::uvec4 joints;
+    glm::vec4 weights;
+};
+static_assert(sizeof(SkinnedVertex) == 56);
+
 // The push constants of render_bones.vert.
 struct LinePush {
     glm::mat4 view_projection;
@@ -100,13 +109,19 @@ struct Core {
     VkRenderPass pass = VK_NULL_HANDLE;
     VkDescriptorSetLayout mesh_layout = VK_NULL_HANDLE, bones_layout = VK_NULL_HANDLE;
     VkPipelineLayout mesh_pipeline_layout = VK_NULL_HANDLE, bones_pipeline_layout = VK_NULL_HANDLE;
-    VkPipeline mesh_pipeline = VK_NULL_HANDLE, bones_pipeline = VK_NULL_HANDLE;
+    VkPipeline mesh_pipeline = VK_NULL_HANDLE, bones_pipeline = VK_NULL_HANDLE, skinned_pipeline = VK_NULL_HANDLE;
+    VkPipelineLayout skinned_pipeline_layout = VK_NULL_HANDLE;
+    VkDescriptorSet skinned_set = VK_NULL_HANDLE;
+    Allocation skinned_vertices, skinned_indices;
+    const void* skinned_uploaded = nullptr;  // the meshes now in skinned_vertices / skinned_indices
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> skinned_ranges;  // (first index, count) per mesh
     VkDescriptorPool pool = VK_NULL_HANDLE;
     VkDescriptorSet mesh_set = VK_NULL_HANDLE, bones_set = VK_NULL_HANDLE;
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     Allocation vertices, instances, ends, readback;
+    enum class Input { none, mesh, skinned };
     std::unique_ptr<Device> quatvk;  // adopted; destroyed before the device
 
     std::uint32_t memory_type(std::uint32_t bits, VkMemoryPropertyFlags want) const {
@@ -190,7 +205,7 @@ struct Core {
     }
 
     VkPipeline pipeline(VkPipelineLayout layout, VkShaderModule vert, VkShaderModule frag, VkPrimitiveTopology topology,
-                        bool vertex_input, bool depth_test) {
+                        Input input, bool depth_test) {
         VkPipelineShaderStageCreateInfo stages[2] = {info<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO),
                                                      info<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO)};
         stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -199,14 +214,20 @@ struct Core {
         stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
         stages[1].module = frag;
         stages[1].pName = "main";
-        const VkVertexInputBindingDescription binding{0, 2 * sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX};
-        const VkVertexInputAttributeDescription attributes[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-                                                                 {1, 0, VK_FORMAT_R32G32B32_SFLOAT, sizeof(glm::vec3)}};
+        // mesh: position, normal; skinned: position, normal, four joints, four weights (SkinnedVertex).
+        const VkVertexInputBindingDescription binding{
+            0, input == Input::skinned ? std::uint32_t(sizeof(SkinnedVertex)) : std::uint32_t(2 * sizeof(glm::vec3)),
+            VK_VERTEX_INPUT_RATE_VERTEX};
+        const VkVertexInputAttributeDescription attributes[4] = {
+            {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, sizeof(glm::vec3)},
+            {2, 0, VK_FORMAT_R32G32B32A32_UINT, offsetof(SkinnedVertex, joints)},
+            {3, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(SkinnedVertex, weights)}};
         auto vin = info<VkPipelineVertexInputStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO);
-        if (vertex_input) {
+        if (input != Input::none) {
             vin.vertexBindingDescriptionCount = 1;
             vin.pVertexBindingDescriptions = &binding;
-            vin.vertexAttributeDescriptionCount = 2;
+            vin.vertexAttributeDescriptionCount = input == Input::skinned ? 4 : 2;
             vin.pVertexAttributeDescriptions = attributes;
         }
         auto ia = info<VkPipelineInputAssemblyStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO);

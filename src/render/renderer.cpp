@@ -210,32 +210,69 @@ void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
     VkShaderModule mesh_vert = module(quatvk_spv_render_mesh, quatvk_spv_render_mesh_words);
     VkShaderModule bones_vert = module(quatvk_spv_render_bones, quatvk_spv_render_bones_words);
     VkShaderModule flat = module(quatvk_spv_render_flat, quatvk_spv_render_flat_words);
-    mesh_pipeline = pipeline(mesh_pipeline_layout, mesh_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true, true);
-    bones_pipeline = pipeline(bones_pipeline_layout, bones_vert, flat, VK_PRIMITIVE_TOPOLOGY_LINE_LIST, false, false);
-    for (VkShaderModule m : {mesh_vert, bones_vert, flat}) fn.vkDestroyShaderModule(dev, m, nullptr);
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3};
+    pl.pSetLayouts = &mesh_layout;  // one storage buffer: the skinning matrices
+    push.size = sizeof(glm::mat4) + sizeof(glm::vec4);
+    ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &skinned_pipeline_layout), "vkCreatePipelineLayout");
+    VkShaderModule skinned_vert = module(quatvk_spv_render_skinned, quatvk_spv_render_skinned_words);
+    mesh_pipeline = pipeline(mesh_pipeline_layout, mesh_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, Input::mesh, true);
+    bones_pipeline = pipeline(bones_pipeline_layout, bones_vert, flat, VK_PRIMITIVE_TOPOLOGY_LINE_LIST, Input::none, false);
+    skinned_pipeline =
+        pipeline(skinned_pipeline_layout, skinned_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, Input::skinned, true);
+    for (VkShaderModule m : {mesh_vert, bones_vert, flat, skinned_vert}) fn.vkDestroyShaderModule(dev, m, nullptr);
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4};
     auto dp = info<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
-    dp.maxSets = 2;
+    dp.maxSets = 3;
     dp.poolSizeCount = 1;
     dp.pPoolSizes = &size;
     ok(fn.vkCreateDescriptorPool(dev, &dp, nullptr, &pool), "vkCreateDescriptorPool");
-    const VkDescriptorSetLayout set_layouts[2] = {mesh_layout, bones_layout};
+    const VkDescriptorSetLayout set_layouts[3] = {mesh_layout, bones_layout, mesh_layout};
     auto da = info<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
     da.descriptorPool = pool;
-    da.descriptorSetCount = 2;
+    da.descriptorSetCount = 3;
     da.pSetLayouts = set_layouts;
-    VkDescriptorSet sets[2];
+    VkDescriptorSet sets[3];
     ok(fn.vkAllocateDescriptorSets(dev, &da, sets), "vkAllocateDescriptorSets");
     mesh_set = sets[0];
     bones_set = sets[1];
+    skinned_set = sets[2];
 }
 
 // Records the frame into `cmd` (begun): quatvk samples into its buffers, the barrier the
 // embedding interface prescribes, then the render pass reading them in the vertex shader.
 void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene) {
-    bool bones = false;
+    bool bones = false, skinned = false;
     if (scene.engine && !scene.animated.empty() && !scene.bone_ends.empty()) {
         const vulkan::PoseBuffers pose = vulkan::record_sample(*scene.engine, cmd, scene.animated);
+        if (!scene.skinned.empty()) {
+            // The meshes go up once (while the same ones are drawn); the skinning buffer is quatvk's.
+            if (skinned_uploaded != scene.skinned.data()) {
+                std::size_t nv = 0, ni = 0;
+                for (const auto& m : scene.skinned) nv += m.positions.size(), ni += m.indices.size();
+                ensure(skinned_vertices, nv * sizeof(SkinnedVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+                ensure(skinned_indices, ni * sizeof(std::uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+                auto* v = static_cast<SkinnedVertex*>(skinned_vertices.mapped);
+                auto* x = static_cast<std::uint32_t*>(skinned_indices.mapped);
+                skinned_ranges.clear();
+                std::uint32_t base = 0, first = 0;
+                for (const auto& m : scene.skinned) {
+                    for (std::size_t i = 0; i < m.positions.size(); ++i)
+                        *v++ = {m.positions[i], m.normals[i], m.joints[i], m.weights[i]};
+                    for (std::uint32_t k : m.indices) *x++ = base + k;
+                    skinned_ranges.emplace_back(first, std::uint32_t(m.indices.size()));
+                    base += std::uint32_t(m.positions.size());
+                    first += std::uint32_t(m.indices.size());
+                }
+                skinned_uploaded = scene.skinned.data();
+            }
+            const VkDescriptorBufferInfo skin_info{pose.skinning.buffer, pose.skinning.offset, pose.skinning.range};
+            auto w = info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
+            w.dstSet = skinned_set;
+            w.descriptorCount = 1;
+            w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w.pBufferInfo = &skin_info;
+            fn.vkUpdateDescriptorSets(dev, 1, &w, 0, nullptr);
+            skinned = true;
+        }
         vulkan::barrier_before_read(*quatvk, cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT);
         ensure(ends, scene.bone_ends.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
         std::memcpy(ends.mapped, scene.bone_ends.data(), scene.bone_ends.size() * sizeof(std::uint32_t));
@@ -296,6 +333,20 @@ void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& sce
         fn.vkCmdDraw(cmd, static_cast<std::uint32_t>(scene.mesh->positions.size()),
                      static_cast<std::uint32_t>(scene.instances.size()), 0, 0);
     }
+    if (skinned) {
+        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, skinned_pipeline);
+        fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, skinned_pipeline_layout, 0, 1, &skinned_set, 0,
+                                   nullptr);
+        const VkDeviceSize offset = 0;
+        fn.vkCmdBindVertexBuffers(cmd, 0, 1, &skinned_vertices.buffer, &offset);
+        fn.vkCmdBindIndexBuffer(cmd, skinned_indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+        struct {
+            glm::mat4 vp;
+            glm::vec4 color;
+        } push{scene.view_projection, scene.skin_color};
+        fn.vkCmdPushConstants(cmd, skinned_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+        for (const auto& [first, count] : skinned_ranges) fn.vkCmdDrawIndexed(cmd, count, 1, first, 0, 0);
+    }
     if (bones) {
         // Lines from quatvk's buffer: the ground grid, the bones, the joints' axis triads.
         fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bones_pipeline);
@@ -341,13 +392,13 @@ void Core::destroy() noexcept {
     if (dev) {
         fn.vkDeviceWaitIdle(dev);
         quatvk.reset();  // quatvk's objects first: the device is ours
-        for (Allocation* a : {&vertices, &instances, &ends, &readback}) release(*a);
+        for (Allocation* a : {&vertices, &instances, &ends, &readback, &skinned_vertices, &skinned_indices}) release(*a);
         if (fence) fn.vkDestroyFence(dev, fence, nullptr);
         if (command_pool) fn.vkDestroyCommandPool(dev, command_pool, nullptr);
         if (pool) fn.vkDestroyDescriptorPool(dev, pool, nullptr);
-        for (VkPipeline p : {mesh_pipeline, bones_pipeline})
+        for (VkPipeline p : {mesh_pipeline, bones_pipeline, skinned_pipeline})
             if (p) fn.vkDestroyPipeline(dev, p, nullptr);
-        for (VkPipelineLayout l : {mesh_pipeline_layout, bones_pipeline_layout})
+        for (VkPipelineLayout l : {mesh_pipeline_layout, bones_pipeline_layout, skinned_pipeline_layout})
             if (l) fn.vkDestroyPipelineLayout(dev, l, nullptr);
         for (VkDescriptorSetLayout l : {mesh_layout, bones_layout})
             if (l) fn.vkDestroyDescriptorSetLayout(dev, l, nullptr);

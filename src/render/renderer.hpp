@@ -7,6 +7,7 @@
 #pragma once
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/gltf.hpp>
 #include <quatvk/device.hpp>
 
 #include <glm/glm.hpp>
@@ -49,6 +50,9 @@ struct Scene {
     std::span<const anim::Instance> animated;
     std::vector<std::uint32_t> bone_ends;
     glm::vec4 bone_color{0.1f, 0.1f, 0.1f, 1.0f};
+    // Skinned meshes of instance 0's skeleton, drawn by its skinning matrices (the same buffer).
+    std::span<const gltf::Asset::SkinnedMesh> skinned;
+    glm::vec4 skin_color{0.80f, 0.72f, 0.62f, 1.0f};
     float triad = 0;         // > 0: an axis triad of this length at each of the first animated_joints joints
     std::size_t animated_joints = 0;
     glm::vec4 grid{0.0f};    // w > 0: a ground grid at y = grid.y around (grid.x, grid.z), half size w

@@ -81,6 +81,24 @@ bool compare_preset(const std::string& name, std::string& from, std::string& to,
     return true;
 }
 
+std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<const gltf::Asset::SkinnedMesh> meshes) {
+    std::vector<glm::vec3> out;
+    for (const Mat3x4& m : cpu.model) out.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
+    const std::size_t joints = out.size();
+    for (const auto& mesh : meshes)
+        for (std::size_t i = 0; i < mesh.positions.size(); i += 8) {
+            const glm::vec4 p(mesh.positions[i], 1.0f);
+            glm::vec3 q(0.0f);
+            for (int k = 0; k < 4; ++k) {
+                const Mat3x4& s = cpu.skinning.at(mesh.joints[i][k]);
+                q += mesh.weights[i][k] * glm::vec3(glm::dot(s.rows[0], p), glm::dot(s.rows[1], p), glm::dot(s.rows[2], p));
+            }
+            out.push_back(q);
+        }
+    out.resize(std::max(out.size(), joints));
+    return out;
+}
+
 void add_grid_and_triads(Scene& scene, std::span<const glm::vec3> points) {
     if (points.empty()) return;
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());

@@ -32,6 +32,10 @@ Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerS
 // from +z, then orbited): what `render FILE` and `view FILE` use for a skeleton.
 glm::mat4 frame_points(std::span<const glm::vec3> points, float aspect, const Orbit& orbit = {});
 
+// What to frame for a posed model: its joints' positions and, posed on the CPU by the same
+// skinning matrices (sample_cpu's), every 8th vertex of its skinned meshes.
+std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<const gltf::Asset::SkinnedMesh> meshes);
+
 // Sets the scene's ground grid (in the plane of the lowest point, around the points) and axis
 // triads (a twentieth of the points' extent) for a skeleton of `joints` joints.
 void add_grid_and_triads(Scene& scene, std::span<const glm::vec3> points);

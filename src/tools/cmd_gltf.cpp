@@ -225,6 +225,10 @@ int run_info(const std::string& file) {
     out << "joints: " << sk.joint_count() << " (all nodes), roots " << roots << ", depth " << sk.depth()
         << ", skins " << asset.skin_count << (sk.inverse_bind.empty() ? "" : " (inverse bind matrices per joint)")
         << "\n";
+    std::size_t vertices = 0, triangles = 0;
+    for (const auto& m : asset.meshes) vertices += m.positions.size(), triangles += m.indices.size() / 3;
+    if (!asset.meshes.empty())
+        out << "skinned meshes: " << asset.meshes.size() << " (" << vertices << " vertices, " << triangles << " triangles)\n";
     out << "animations: " << asset.animations.size() << "\n";
     for (std::size_t i = 0; i < asset.animations.size(); ++i) {
         const gltf::AnimationSummary& s = asset.animations[i];

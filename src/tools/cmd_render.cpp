@@ -131,12 +131,12 @@ int run_render(const RenderArgs& args) {
             instances = {{0, std::uint32_t(a.animation), times[k], anim::WrapMode::clamp}};
             // Framing from the CPU reference's joint positions (the picture itself is the GPU's).
             const anim::PoseBatch cpu = anim::sample_cpu(set, instances);
-            std::vector<glm::vec3> joints;
-            for (const Mat3x4& m : cpu.model) joints.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
-            scene.view_projection = render::frame_points(joints, float(width) / float(height));
-            if (!a.plain) render::add_grid_and_triads(scene, joints);
+            const std::vector<glm::vec3> points = render::framing_points(cpu, asset->meshes);
+            scene.view_projection = render::frame_points(points, float(width) / float(height));
+            if (!a.plain) render::add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
             scene.engine = engine.get();
             scene.animated = instances;
+            scene.skinned = asset->meshes;
             for (std::size_t j = 0; j < asset->skeleton.joint_count(); ++j)
                 if (asset->skeleton.parents[j] >= 0) {
                     scene.bone_ends.push_back(std::uint32_t(asset->skeleton.parents[j]));

@@ -121,12 +121,12 @@ int run_view(const ViewArgs& args) {
             const float time = c.start_time + float(std::fmod(std::fmod(t, duration) + duration, duration));
             instances = {{0, clip, time, anim::WrapMode::clamp}};
             const anim::PoseBatch cpu = anim::sample_cpu(set, instances);  // framing only
-            std::vector<glm::vec3> joints;
-            for (const Mat3x4& m : cpu.model) joints.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
-            scene.view_projection = render::frame_points(joints, aspect, orbit);
-            render::add_grid_and_triads(scene, joints);
+            const std::vector<glm::vec3> points = render::framing_points(cpu, asset->meshes);
+            scene.view_projection = render::frame_points(points, aspect, orbit);
+            render::add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
             scene.engine = engine.get();
             scene.animated = instances;
+            scene.skinned = asset->meshes;
             scene.bone_ends = bone_ends;
             char buf[160];
             std::snprintf(buf, sizeof buf, "%s, animation %u '%s', %.3f s", a.file.c_str(), clip, c.name.c_str(), double(time));

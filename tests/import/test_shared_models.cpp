@@ -307,3 +307,59 @@ TEST_CASE("InterpolationTest: STEP and CUBICSPLINE rotations against hand comput
         }
     }
 }
+
+TEST_CASE("shared models: the skinned meshes of CesiumMan and RiggedFigure", "[import][shared][mesh]") {
+    if (!std::filesystem::is_directory(shared_dir)) {
+        WARN("skipped: " << shared_dir.string() << " is absent");
+        return;
+    }
+    for (const char* name : {"CesiumMan", "RiggedFigure"}) {
+        INFO(name);
+        const gltf::Asset asset = gltf::load((shared_dir / name / (std::string(name) + ".glb")).string());
+        REQUIRE_FALSE(asset.meshes.empty());
+        for (const auto& m : asset.meshes) {
+            const std::size_t n = m.positions.size();
+            CHECK(n > 100);
+            CHECK(m.normals.size() == n);
+            CHECK(m.joints.size() == n);
+            CHECK(m.weights.size() == n);
+            CHECK(m.indices.size() % 3 == 0);
+            CHECK(m.indices.size() >= n);
+            for (std::uint32_t i : m.indices) REQUIRE(i < n);
+            double worst = 0;
+            for (std::size_t v = 0; v < n; ++v) {
+                // Weights of a vertex sum to 1 (glTF requires it; stored here as 8- or 32-bit values).
+                const glm::vec4 w = m.weights[v];
+                worst = std::max(worst, std::abs(double(w.x + w.y + w.z + w.w) - 1.0));
+                for (int k = 0; k < 4; ++k) REQUIRE(m.joints[v][k] < asset.skeleton.joint_count());
+            }
+            CHECK(worst < 1e-2);
+        }
+        // In the bind pose (every joint at its inverse bind's inverse), skinning is the identity:
+        // model · inverse bind = I for a rest pose that matches the bind pose; here only that the
+        // skinned vertices stay finite and near the skeleton at time 0.
+        anim::AnimationSet set{{asset.skeleton}, asset.clips};
+        const std::vector<anim::Instance> in = {{0, 0, 0.0f, anim::WrapMode::clamp}};
+        const anim::PoseBatch pose = anim::sample_cpu(set, in);
+        glm::vec3 lo(1e30f), hi(-1e30f);
+        for (const anim::Mat3x4& j : pose.model) {
+            const glm::vec3 p(j.rows[0].w, j.rows[1].w, j.rows[2].w);
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+        const float reach = glm::length(hi - lo);
+        std::size_t outside = 0;
+        const auto& m = asset.meshes.front();
+        for (std::size_t v = 0; v < m.positions.size(); ++v) {
+            glm::vec3 q(0.0f);
+            for (int k = 0; k < 4; ++k) {
+                const anim::Mat3x4& s = pose.skinning[m.joints[v][k]];
+                const glm::vec4 p(m.positions[v], 1.0f);
+                q += m.weights[v][k] * glm::vec3(glm::dot(s.rows[0], p), glm::dot(s.rows[1], p), glm::dot(s.rows[2], p));
+            }
+            REQUIRE(std::isfinite(q.x + q.y + q.z));
+            outside += glm::distance(q, glm::clamp(q, lo, hi)) > 0.5f * reach;
+        }
+        CHECK(outside == 0);  // every skinned vertex within half the skeleton's size of its box
+    }
+}

@@ -240,3 +240,38 @@ TEST_CASE("cli view: no display, and bad input, are one line on stderr and exit 
         CHECK_THAT(b.err, Contains(needle));
     }
 }
+
+TEST_CASE("cli render: CesiumMan's skinned mesh, posed by the GPU sampler's skinning matrices", "[cli][render][mesh]") {
+    QUATVK_REQUIRE_DEVICE();
+    const auto model = std::filesystem::path(QUATVK_SOURCE_DIR) / ".." / "shared" / "gltf" / "CesiumMan" / "CesiumMan.glb";
+    if (!std::filesystem::exists(model)) {
+        WARN("skipped: " << model.string() << " is absent");
+        return;
+    }
+    std::vector<std::vector<bool>> skin;
+    for (const char* time : {"0.3", "1.1"}) {
+        const auto png = temp_dir() / (std::string("cesium_") + time + ".png");
+        const auto r = run_cli({"render", model.string(), "--time", time, "--size", "200x250", "--plain", "-o", png.string()},
+                               {"QUATVK_VALIDATION=1"});
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.err.empty());
+        const Picture p = load_png(png);
+        std::vector<bool> mask(std::size_t(p.width * p.height));
+        long count = 0;
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x) {
+                // The mesh's colour (0.80, 0.72, 0.62) under any light: red above green above blue.
+                const unsigned char* c = &p.rgba[4 * (std::size_t(y) * 200 + std::size_t(x))];
+                const bool s = p.drawn(x, y) && c[0] > c[1] + 4 && c[1] > c[2] + 4;
+                mask[std::size_t(y * p.width + x)] = s;
+                count += s;
+            }
+        INFO("mesh pixels at t = " << time << ": " << count);
+        CHECK(count > 4000);  // the figure fills a good part of the frame
+        skin.push_back(mask);
+    }
+    long changed = 0;
+    for (std::size_t i = 0; i < skin[0].size(); ++i) changed += skin[0][i] != skin[1][i];
+    CHECK(changed > 500);  // it walks: the silhouette moves between the two times
+}
