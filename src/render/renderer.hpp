@@ -106,6 +106,9 @@ public:
     void close();
     WindowInput poll();                      // processes events
     void set_title(const std::string& title);
+    void resize(std::uint32_t width, std::uint32_t height);  // as the user would (tests)
+    void minimize();
+    void restore();
     glm::uvec2 size() const;                 // drawable size in pixels (0 when minimized)
     // Draws one frame and presents it; with `keep` the frame is also read back (screenshot).
     void draw(const Scene& scene, Image* keep = nullptr);

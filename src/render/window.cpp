@@ -199,6 +199,18 @@ std::string Window::device_name() const { return impl_->core.properties.deviceNa
 bool Window::open() const { return !glfwWindowShouldClose(impl_->window); }
 void Window::close() { glfwSetWindowShouldClose(impl_->window, GLFW_TRUE); }
 void Window::set_title(const std::string& title) { glfwSetWindowTitle(impl_->window, title.c_str()); }
+void Window::resize(std::uint32_t width, std::uint32_t height) {
+    glfwSetWindowSize(impl_->window, int(width), int(height));
+    impl_->stale = true;
+}
+void Window::minimize() {
+    glfwIconifyWindow(impl_->window);
+    impl_->stale = true;
+}
+void Window::restore() {
+    glfwRestoreWindow(impl_->window);
+    impl_->stale = true;
+}
 glm::uvec2 Window::size() const { return {impl_->extent.width, impl_->extent.height}; }
 std::uint64_t Window::validation_messages() const { return g_messages.load(); }
 

@@ -33,6 +33,7 @@ struct ViewArgs {
     int animation = 0;
     long long frames = 0;  // 0: until closed
     bool radians = false;
+    bool exercise = false;  // resize, minimize, restore the window during the run (tests)
     std::string preset;
 };
 
@@ -140,6 +141,12 @@ int run_view(const ViewArgs& args) {
                           seq.name().c_str(), double(tt));
             what = buf;
         }
+        if (a.exercise) {  // what a user does to a window, each on its own frame
+            if (frame == 1) window.resize(std::uint32_t(wh[0]) / 2, std::uint32_t(wh[1]) / 2);
+            if (frame == 2) window.minimize();
+            if (frame == 3) window.restore();
+            if (frame == 4) window.resize(std::uint32_t(wh[0]), std::uint32_t(wh[1]));
+        }
         const bool keep = !a.screenshot.empty() && a.frames > 0 && frame == a.frames - 1;
         window.draw(scene, keep ? &last : nullptr);
         char title[320];
@@ -180,6 +187,7 @@ void add_view_commands(CLI::App& app, Action& action) {
     v->add_option("--size", va->size, "window size WxH (default 960x540)");
     v->add_option("--frames", va->frames, "draw N frames, then exit (0: until closed)");
     v->add_option("--screenshot", va->screenshot, "with --frames N: save frame N as PNG");
+    v->add_flag("--exercise-window", va->exercise, "resize, minimize and restore the window in the first frames (tests)");
     v->callback([&action, va] { action = [va] { return run_view(*va); }; });
 }
 

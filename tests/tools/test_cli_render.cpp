@@ -222,6 +222,25 @@ TEST_CASE("cli view --frames N --screenshot: a window under Xvfb, its last frame
     CHECK(hits == 16);
 }
 
+TEST_CASE("cli view: a window resized, minimized, restored and closed reports no validation message", "[cli][view]") {
+    QUATVK_REQUIRE_DEVICE();
+    const std::string xvfb = xvfb_run();
+    if (xvfb.empty()) {
+        WARN("SKIPPED: xvfb-run is not installed (Debian package xvfb)");
+        return;
+    }
+    const auto png = temp_dir() / "view_exercised.png";
+    const auto r = run_cli({"-a", QUATVK_CLI_PATH, "view", "--frames", "8", "--exercise-window", "--screenshot", png.string(),
+                            "--size", "300x200"},
+                           {"QUATVK_VALIDATION=1"}, xvfb);
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const Picture p = load_png(png);
+    CHECK(p.width == 300);  // back to its size after the half-size frames
+    CHECK(p.height == 200);
+}
+
 TEST_CASE("cli view: no display, and bad input, are one line on stderr and exit 2", "[cli][view][errors]") {
     const auto r = run_cli({"view", "--frames", "1"}, {"DISPLAY=", "WAYLAND_DISPLAY="});
     INFO(r.err);
