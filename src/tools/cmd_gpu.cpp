@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -197,6 +198,35 @@ Verification verify(GpuOp op, GpuMode mode, const Inputs& full_in, const Outputs
     return v;
 }
 
+// Host bytes one element of `op` takes in the inputs and outputs `batch` keeps.
+std::size_t host_bytes_per_element(GpuOp op) {
+    switch (op) {
+        case GpuOp::interpolate: return 16 + 16 + 4 + 16;
+        case GpuOp::compose: return 16 + 16 + 16;
+        case GpuOp::rotate: return 16 + 12 + 12;
+        case GpuOp::to_matrix: return 16 + 48;
+        case GpuOp::normalize: return 16 + 16 + 1;
+    }
+    return 64;
+}
+
+// MemAvailable from /proc/meminfo (0 when unknown).
+double available_host_bytes() {
+    std::ifstream in("/proc/meminfo");
+    std::string key;
+    double kib = 0;
+    std::string unit;
+    while (in >> key >> kib >> unit)
+        if (key == "MemAvailable:") return kib * 1024.0;
+    return 0;
+}
+
+std::string gib(double bytes) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f GiB", bytes / double(1ull << 30));
+    return buf;
+}
+
 // "4000000", "4e6", "2^26"; anything else, negative or fractional is a UsageError.
 std::size_t parse_count(const std::string& text) {
     double v = -1;
@@ -235,6 +265,11 @@ int run_batch(const BatchArgs& args) {
         throw UsageError("--device must be gpu or cpu, got '" + args.device + "'");
     const bool on_gpu = args.device == "gpu";
 
+    // A batch the host cannot hold is refused before anything is allocated (never bad_alloc).
+    const double needed = double(n) * double(host_bytes_per_element(op)), available = available_host_bytes();
+    if (available > 0 && needed > 0.8 * available)
+        throw UsageError("--n " + args.n + ": the batch needs about " + gib(needed) + " of host memory for its inputs and " +
+                         "outputs, and this machine has " + gib(available) + " available");
     Inputs in = random_inputs(op, n, args.seed);
     Outputs out;
     allocate(op, n, out);

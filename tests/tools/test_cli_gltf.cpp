@@ -289,3 +289,22 @@ TEST_CASE("quatvk build, info and sample: bad or damaged files exit 2 with one l
     none.add_node();
     require_usage_error(run_quatvk({"build", none.write_gltf("cli_build_still.gltf"), "-o", qvk}), "has no animations");
 }
+
+TEST_CASE("error messages are printable: bytes from a file escaped, long messages cut") {
+    // A JSON string with bytes that are not UTF-8: tinygltf's message quotes them.
+    const auto file = temp_dir() / "not_utf8.gltf";
+    std::ofstream(file, std::ios::binary) << "{\"asset\":{\"version\":\"2.0\"}, \"x\": \"\xee\x80\"}";
+    const CliResult r = run_quatvk({"info", file.string()});
+    INFO(r.err);
+    CHECK(r.exit_code == 2);
+    REQUIRE(lines(r.err).size() == 1);
+    CHECK(r.err.find("\\xee\\x80") != std::string::npos);  // escaped, as text
+    for (unsigned char c : r.err) CHECK((c == '\n' || (c >= 0x20 && c < 0x7f)));  // nothing raw reaches the terminal
+    // A message over 400 characters (a long file name) is cut.
+    const std::string long_name = (temp_dir() / std::string(600, 'a')).string() + ".glb";
+    const CliResult l = run_quatvk({"info", long_name});
+    CHECK(l.exit_code == 2);
+    REQUIRE(lines(l.err).size() == 1);
+    CHECK(lines(l.err)[0].size() <= 420);
+    CHECK(lines(l.err)[0].find("...") != std::string::npos);
+}

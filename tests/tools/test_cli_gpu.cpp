@@ -100,6 +100,15 @@ TEST_CASE("cli batch: bad input is one line on stderr and exit 2", "[cli][gpu]")
     }
 }
 
+TEST_CASE("cli batch: a batch larger than host memory is refused up front, saying how much it needs", "[cli][gpu]") {
+    auto r = run_cli({"batch", "--op", "interpolate", "--n", "2^40"});
+    INFO(r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err_lines() == 1);
+    CHECK(r.err.find("--n 2^40: the batch needs about 53248.0 GiB of host memory") != std::string::npos);
+    CHECK(r.err.find("available") != std::string::npos);
+}
+
 TEST_CASE("cli batch: a missing device is exit 2 with the reason", "[cli][gpu]") {
     // A device name that matches nothing (where there are devices to match).
     if (!quatvk::test::no_vulkan_device()) {
