@@ -176,6 +176,25 @@ int main(int argc, char** argv) {
         print({"A/B: engine slerp, 32-bit buffer accesses", median(nc), median(nd)});
         print({"A/B: engine slerp, 64-bit buffer accesses", median(wc), median(wd)});
     }
+    {
+        // The invalid-input check (counted in the same dispatch) on and off, interleaved: its cost.
+        EngineOptions o;
+        o.check_inputs = false;
+        Engine checked, unchecked(o);
+        checked.interpolate(GpuMode::slerp, a, b, t, out);
+        unchecked.interpolate(GpuMode::slerp, a, b, t, out);
+        std::vector<double> cc, cd, uc, ud;
+        for (int r = 0; r < runs; ++r) {
+            unchecked.interpolate(GpuMode::slerp, a, b, t, out);
+            uc.push_back(unchecked.last_timing().call_seconds);
+            ud.push_back(unchecked.last_timing().dispatch_seconds);
+            checked.interpolate(GpuMode::slerp, a, b, t, out);
+            cc.push_back(checked.last_timing().call_seconds);
+            cd.push_back(checked.last_timing().dispatch_seconds);
+        }
+        print({"A/B: engine slerp, no input check", median(uc), median(ud)});
+        print({"A/B: engine slerp, input check (default)", median(cc), median(cd)});
+    }
     for (std::size_t sets : {1, 3}) {  // buffer sets in flight (default 2): copy/GPU overlap
         EngineOptions o;
         o.chunks_in_flight = sets;

@@ -2,6 +2,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "quat.glsl"
+#include "shared.h"
+#define QUATVK_INVALID_BINDING QUATVK_BATCH_BINDING_INVALID
 #include "batch.glsl"
 
 const uint FLAG_CONSTANT_LEFT = QUATVK_FLAG_CONSTANT_LEFT, FLAG_CONSTANT_RIGHT = QUATVK_FLAG_CONSTANT_RIGHT;
@@ -15,5 +17,10 @@ void main() {
     if (i == 0xFFFFFFFFu) return;
     vec4 l = (pc.flags & FLAG_CONSTANT_LEFT) != 0 ? pc.param : a[i];
     vec4 r = (pc.flags & FLAG_CONSTANT_RIGHT) != 0 ? pc.param : b[i];
+    if (CHECK_INPUTS && !(usable_quat(l) && usable_quat(r))) {
+        report_invalid(i);
+        result[i] = QUAT_IDENTITY;
+        return;
+    }
     result[i] = hamilton(l, r);
 }

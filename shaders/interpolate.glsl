@@ -11,6 +11,8 @@
 #define QUATVK_INTERPOLATE_GLSL
 
 #include "quat.glsl"
+#include "shared.h"
+#define QUATVK_INVALID_BINDING QUATVK_INTERPOLATE_BINDING_INVALID
 #include "batch.glsl"
 
 // Same numbering as quatvk::GpuMode (shared.h).
@@ -44,6 +46,11 @@ void main() {
     if (i == 0xFFFFFFFFu) return;
     float t = (pc.flags & FLAG_T_PER_ELEMENT) != 0 ? ts[i] : pc.param.x;
     vec4 qa = load_quat(a[i]), qb = load_quat(b[i]), r;
+    if (CHECK_INPUTS && !(usable_quat(qa) && usable_quat(qb) && finite4(vec4(t)))) {
+        report_invalid(i);
+        result[i] = store_quat(QUAT_IDENTITY);
+        return;
+    }
     if (MODE == MODE_LERP) r = lerp(qa, qb, t);
     else if (MODE == MODE_NLERP) r = nlerp(qa, qb, t);
     else if (MODE == MODE_SLERP_FAST) r = slerp_fast(qa, qb, t);

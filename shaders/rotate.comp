@@ -2,6 +2,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "quat.glsl"
+#include "shared.h"
+#define QUATVK_INVALID_BINDING QUATVK_BATCH_BINDING_INVALID
 #include "batch.glsl"
 
 layout(std430, binding = 0) readonly buffer Q { vec4 q[]; };
@@ -11,5 +13,11 @@ layout(std430, binding = 2) writeonly buffer Out { vec4 result[]; };
 void main() {
     uint i = element_index();
     if (i == 0xFFFFFFFFu) return;
-    result[i] = vec4(rotate(q[i], p[i].xyz), 0.0);
+    vec4 qi = q[i], pi = vec4(p[i].xyz, 0.0);
+    if (CHECK_INPUTS && !(usable_quat(qi) && finite4(pi))) {
+        report_invalid(i);
+        result[i] = vec4(0.0);
+        return;
+    }
+    result[i] = vec4(rotate(qi, pi.xyz), 0.0);
 }

@@ -26,6 +26,12 @@
 // interpolate.glsl specialization constants, and the modes (the order of quatvk::GpuMode).
 #define QUATVK_SPEC_MODE 0
 #define QUATVK_SPEC_EXTRAPOLATE 1
+// Input checks (every batch shader but normalize): the specialization id of CHECK_INPUTS, and
+// the binding of the counter of invalid elements (uint count, uint first index in the chunk),
+// the last binding of each shader.
+#define QUATVK_SPEC_CHECK_INPUTS 2
+#define QUATVK_INTERPOLATE_BINDING_INVALID 4
+#define QUATVK_BATCH_BINDING_INVALID 3  // compose, rotate, to-matrix
 #define QUATVK_MODE_LERP 0u
 #define QUATVK_MODE_NLERP 1u
 #define QUATVK_MODE_SLERP 2u

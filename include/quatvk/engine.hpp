@@ -105,6 +105,9 @@ struct EngineOptions {
     // interpolate: shaders with 64-bit buffer accesses where the device has shaderInt64 (same
     // results; faster on lavapipe, where each access costs per component). false: 32-bit ones.
     bool int64_access = true;
+    // interpolate, compose, rotate and to-matrix check every element's inputs in the same dispatch
+    // and count the invalid ones (last_invalid()). Off only to measure what the check costs.
+    bool check_inputs = true;
 };
 
 // Time of the last completed batch.
@@ -134,20 +137,24 @@ public:
 
     // out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take
     // the shortest path (b → −b when a·b < 0). Any t works; outside [0,1] they extrapolate.
-    // b = −a is the same rotation: the result is a. Zero or non-finite inputs give NaN where the
-    // CPU library throws: flag them first with normalize().
+    // b = −a is the same rotation: the result is a. An element whose a or b is zero (every
+    // component below FLT_MIN) or non-finite, or whose t is not finite, gets the identity and is
+    // counted in last_invalid() (where the CPU library throws). A constant t that is not finite
+    // throws InvalidInput.
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
                      std::span<const float> t, std::span<glm::quat> out);
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
                      float t, std::span<glm::quat> out);
-    // out[i] = a[i] ⊗ b[i] (Hamilton product, as quatvk::hamilton); no normalization.
+    // out[i] = a[i] ⊗ b[i] (Hamilton product, as quatvk::hamilton); no normalization. Zero or
+    // non-finite operands: the identity, counted (a constant one throws InvalidInput).
     void compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out);
     void compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out);
     void compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out);
-    // out[i] = rotate(q[i], p[i]) for unit q (as quatvk::rotate: p + 2w(v×p) + 2v×(v×p)).
+    // out[i] = rotate(q[i], p[i]) for unit q (as quatvk::rotate: p + 2w(v×p) + 2v×(v×p)). A zero
+    // or non-finite q, or a non-finite p: (0, 0, 0), counted.
     void rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
     // out[i] = [R(q[i]) | T[i]] with q normalized first (as quatvk::matrix_from_quat); an empty
-    // translation span means T = 0.
+    // translation span means T = 0. A zero or non-finite q or translation: [I | 0], counted.
     void to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
                    std::span<Mat3x4> out);
     // out[i] = q[i]/|q[i]| and status[i] = ok, or identity and zero/not_finite.
@@ -191,6 +198,15 @@ public:
     bool pending() const;
 
     BatchTiming last_timing() const;
+
+    // Elements of the last finished batch whose inputs were zero, NaN or infinite (see each
+    // operation): how many, and the first (smallest) index. Not reported for work recorded into
+    // the caller's command buffer (quatvk/vulkan.hpp). normalize reports per element instead.
+    struct InvalidElements {
+        std::size_t count = 0;
+        std::size_t first = 0;  // meaningful when count > 0
+    };
+    InvalidElements last_invalid() const;
 
     struct Impl;
 

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <deque>
 #include <functional>
@@ -43,11 +44,22 @@ static_assert(static_cast<std::uint32_t>(NormalizeStatus::ok) == QUATVK_STATUS_O
               static_cast<std::uint32_t>(NormalizeStatus::not_finite) == QUATVK_STATUS_NOT_FINITE);
 
 // Specialization constants of interpolate.glsl for a mode, with or without extrapolation code.
-std::vector<std::uint32_t> interpolate_specialization(GpuMode mode, bool extrapolate) {
-    std::vector<std::uint32_t> spec(2);
+std::vector<std::uint32_t> interpolate_specialization(GpuMode mode, bool extrapolate, bool check) {
+    std::vector<std::uint32_t> spec(3);
     spec[QUATVK_SPEC_MODE] = static_cast<std::uint32_t>(mode);
     spec[QUATVK_SPEC_EXTRAPOLATE] = extrapolate ? 1u : 0u;
+    spec[QUATVK_SPEC_CHECK_INPUTS] = check ? 1u : 0u;
     return spec;
+}
+// The other checked shaders have CHECK_INPUTS alone (ids 0 and 1 are not theirs: ignored).
+std::vector<std::uint32_t> check_specialization(bool check) { return {0u, 0u, check ? 1u : 0u}; }
+
+// The invalid-element counter a chunk's dispatches share: (count, first index in the chunk).
+constexpr std::size_t kCounterBytes = 256;  // one per chunk, at offsets any device can bind
+void reset_counter(void* at) {
+    auto* c = static_cast<std::uint32_t*>(at);
+    c[0] = 0;
+    c[1] = 0xFFFFFFFFu;
 }
 
 
@@ -118,6 +130,14 @@ Stream output_status(std::span<NormalizeStatus> dst) {
 Stream unused() { return Stream{}; }
 
 std::span<const std::uint32_t> code(const std::uint32_t* w, std::size_t n) { return {w, n}; }
+
+// A constant operand is checked once on the host (per element it would mark every element).
+void check_constant(const glm::quat& q, const char* side) {
+    const bool finite = std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
+    const float m = std::max({std::abs(q.x), std::abs(q.y), std::abs(q.z), std::abs(q.w)});
+    if (!finite || m < 1.17549435e-38f)
+        throw InvalidInput(std::string("GPU batch: the constant ") + side + " quaternion is " + (finite ? "zero" : "not finite"));
+}
 
 void expect_size(std::size_t got, std::size_t n, const char* what) {
     if (got != n)
@@ -218,10 +238,13 @@ struct Engine::Impl {
         const gpu::ComputePipeline* pipeline_unit_t = nullptr;
         std::function<bool(std::size_t first, std::size_t count)> unit_interval;
         std::vector<Stream> streams;
+        bool counted = true;  // the shader has the invalid-element counter (all but normalize)
         Push push{};
         std::size_t n = 0;
     };
     struct Slot {
+        explicit Slot(gpu::Context& c) : counter(c) {}
+        gpu::Buffer counter;  // kCounterBytes: this chunk's invalid elements
         std::vector<gpu::Buffer> buffers;
         std::unique_ptr<gpu::Commands> commands;
         std::size_t first = 0, count = 0;
@@ -242,6 +265,9 @@ struct Engine::Impl {
     bool pending = false;
     std::chrono::steady_clock::time_point started;
     BatchTiming timing, last;
+    Engine::InvalidElements invalid, last_invalid;  // of the batch running, and of the last one
+    gpu::Buffer mapped_counters;                    // the zero-copy path: one counter per chunk
+    std::vector<std::size_t> mapped_firsts;         // first element of each of its chunks
     // Zero-copy interpolation (map_interpolate): buffers a, b, t, out of `mapped_n` elements.
     std::vector<gpu::Buffer> mapped;
     std::unique_ptr<gpu::Commands> mapped_commands;
@@ -250,23 +276,26 @@ struct Engine::Impl {
     bool mapped_in_flight = false;
 
     Impl(const Device& device, const EngineOptions& o)
-        : options(o), context(device.context()), ctx(*context), placeholder(ctx) {
+        : options(o), context(device.context()), ctx(*context), placeholder(ctx), mapped_counters(ctx) {
         // 64-bit buffer accesses where the device allows them (same bits, fewer accesses).
         const auto interp = o.int64_access && ctx.shader_int64()
                                 ? code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words)
                                 : code(quatvk_spv_interpolate, quatvk_spv_interpolate_words);
         for (GpuMode m : kModes)
             interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), interpolate_specialization(m, true)}));
+                ctx, interp, gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, true, o.check_inputs)}));
         for (GpuMode m : kModes)
             interpolate_unit_t.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp, gpu::PipelineDesc{4, sizeof(Push), interpolate_specialization(m, false)}));
+                ctx, interp, gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, false, o.check_inputs)}));
         compose = std::make_unique<gpu::ComputePipeline>(
-            ctx, code(quatvk_spv_compose, quatvk_spv_compose_words), gpu::PipelineDesc{3, sizeof(Push)});
+            ctx, code(quatvk_spv_compose, quatvk_spv_compose_words),
+            gpu::PipelineDesc{4, sizeof(Push), check_specialization(o.check_inputs)});
         rotate = std::make_unique<gpu::ComputePipeline>(
-            ctx, code(quatvk_spv_rotate, quatvk_spv_rotate_words), gpu::PipelineDesc{3, sizeof(Push)});
+            ctx, code(quatvk_spv_rotate, quatvk_spv_rotate_words),
+            gpu::PipelineDesc{4, sizeof(Push), check_specialization(o.check_inputs)});
         to_matrix = std::make_unique<gpu::ComputePipeline>(
-            ctx, code(quatvk_spv_to_matrix, quatvk_spv_to_matrix_words), gpu::PipelineDesc{3, sizeof(Push)});
+            ctx, code(quatvk_spv_to_matrix, quatvk_spv_to_matrix_words),
+            gpu::PipelineDesc{4, sizeof(Push), check_specialization(o.check_inputs)});
         normalize = std::make_unique<gpu::ComputePipeline>(
             ctx, code(quatvk_spv_normalize, quatvk_spv_normalize_words), gpu::PipelineDesc{3, sizeof(Push)});
         placeholder.resize(256);
@@ -274,7 +303,7 @@ struct Engine::Impl {
         mapped_commands = std::make_unique<gpu::Commands>(ctx);
         std::size_t count = std::max<std::size_t>(1, options.chunks_in_flight);
         for (std::size_t i = 0; i < count; ++i) {
-            Slot s;
+            Slot s(ctx);
             s.commands = std::make_unique<gpu::Commands>(ctx);
             slots.push_back(std::move(s));
         }
@@ -310,6 +339,7 @@ struct Engine::Impl {
         finish();
         started = std::chrono::steady_clock::now();
         timing = BatchTiming{};
+        invalid = {};
         timing.elements = mapped_n;
         pending = true;
         if (mapped_n == 0) return;
@@ -317,6 +347,7 @@ struct Engine::Impl {
             gpu::Commands& cmd = *mapped_commands;
             cmd.begin();
             record_mapped(cmd, mode);
+            cmd.download(mapped_counters);
             cmd.download(mapped[3]);
             cmd.submit();
             mapped_in_flight = true;
@@ -348,6 +379,13 @@ struct Engine::Impl {
         chunk = std::max<std::size_t>(1024, chunk / 1024 * 1024);
         const float* t = mapped[2].as<float>();
         for (int b = 0; b < 3; ++b) cmd.upload(mapped[b]);
+        // One invalid-element counter per chunk (their indices are relative to the chunk).
+        mapped_firsts.clear();
+        for (std::size_t first = 0; first < n; first += chunk) mapped_firsts.push_back(first);
+        mapped_counters.resize(mapped_firsts.size() * kCounterBytes);
+        for (std::size_t c = 0; c < mapped_firsts.size(); ++c)
+            reset_counter(static_cast<char*>(mapped_counters.data()) + c * kCounterBytes);
+        cmd.upload(mapped_counters);
         for (std::size_t first = 0; first < n; first += chunk) {
             const std::size_t count = std::min(chunk, n - first);
             bool inside = true;  // NaN is not inside
@@ -356,7 +394,8 @@ struct Engine::Impl {
                 *(inside ? interpolate_unit_t : interpolate).at(static_cast<std::size_t>(mode));
             const std::vector<gpu::Buffer::Range> ranges = {
                 mapped[0].range(first * 16, count * 16), mapped[1].range(first * 16, count * 16),
-                mapped[2].range(first * 4, count * 4), mapped[3].range(first * 16, count * 16)};
+                mapped[2].range(first * 4, count * 4), mapped[3].range(first * 16, count * 16),
+                mapped_counters.range(first / chunk * kCounterBytes, 8)};
             gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
                                    [&](std::size_t base, std::size_t m) {
                                        Push p{};
@@ -384,6 +423,7 @@ struct Engine::Impl {
         job = std::move(j);
         started = std::chrono::steady_clock::now();
         timing = BatchTiming{};
+        invalid = {};
         timing.elements = job.n;
         pending = true;
         try {
@@ -397,6 +437,13 @@ struct Engine::Impl {
             abandon();
             throw;
         }
+    }
+
+    void count_invalid(const void* counter, std::size_t first) {
+        const auto* c = static_cast<const std::uint32_t*>(counter);
+        if (c[0] == 0) return;
+        invalid.first = invalid.count == 0 ? first + c[1] : std::min(invalid.first, first + c[1]);
+        invalid.count += c[0];
     }
 
     void launch(std::size_t first, std::size_t count) {
@@ -425,6 +472,12 @@ struct Engine::Impl {
             }
             ranges.push_back(buf.range(0, count * s.gpu_stride));
         }
+        if (job.counted) {
+            slot.counter.resize(kCounterBytes);
+            reset_counter(slot.counter.data());
+            cmd.upload(slot.counter);
+            ranges.push_back(slot.counter.range(0, 8));
+        }
         gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
                                [&](std::size_t base, std::size_t n) {
                                    Push p = job.push;
@@ -435,6 +488,7 @@ struct Engine::Impl {
                                });
         for (std::size_t b = 0; b < job.streams.size(); ++b)
             if (job.streams[b].kind == Stream::Kind::output) cmd.download(slot.buffers[b]);
+        if (job.counted) cmd.download(slot.counter);
         cmd.submit();
         in_flight.push_back(index);
         ++timing.chunks;
@@ -445,6 +499,7 @@ struct Engine::Impl {
         switch (r.size()) {
             case 3: cmd.dispatch(pipeline, {r[0], r[1], r[2]}, &p, sizeof p, groups); break;
             case 4: cmd.dispatch(pipeline, {r[0], r[1], r[2], r[3]}, &p, sizeof p, groups); break;
+            case 5: cmd.dispatch(pipeline, {r[0], r[1], r[2], r[3], r[4]}, &p, sizeof p, groups); break;
             default: throw Error("GPU engine: a job with " + std::to_string(r.size()) + " bindings");
         }
     }
@@ -458,6 +513,7 @@ struct Engine::Impl {
         for (std::size_t b = 0; b < job.streams.size(); ++b)
             if (job.streams[b].kind == Stream::Kind::output)
                 job.streams[b].unpack(slot.buffers[b].data(), slot.first, slot.count);
+        if (job.counted) count_invalid(slot.counter.data(), slot.first);
     }
 
     void finish() {
@@ -468,6 +524,8 @@ struct Engine::Impl {
                 mapped_in_flight = false;
                 mapped_commands->wait();
                 timing.dispatch_seconds += mapped_commands->device_seconds();
+                for (std::size_t c = 0; c < mapped_firsts.size(); ++c)
+                    count_invalid(static_cast<const char*>(mapped_counters.data()) + c * kCounterBytes, mapped_firsts[c]);
             }
         } catch (...) {
             abandon();
@@ -476,6 +534,7 @@ struct Engine::Impl {
         pending = false;
         timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         last = timing;
+        last_invalid = invalid;
         job = Job{};
     }
 
@@ -513,6 +572,7 @@ bool Engine::validation_enabled() const { return impl_->ctx.validation_enabled()
 bool Engine::unified_memory() const { return impl_->ctx.unified_memory(); }
 bool Engine::pending() const { return impl_->pending; }
 BatchTiming Engine::last_timing() const { return impl_->last; }
+Engine::InvalidElements Engine::last_invalid() const { return impl_->last_invalid; }
 void Engine::wait() { impl_->finish(); }
 
 void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
@@ -542,6 +602,7 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     expect_size(out.size(), n, "out");
     Impl::Job j;
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
+    if (!std::isfinite(t)) throw InvalidInput("GPU batch: interpolation parameter t is not finite");
     j.streams = {input_copy(a), input_copy(b), unused(), output_copy(out)};
     j.push.param.x = t;
     j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
@@ -573,6 +634,7 @@ void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b,
     expect_size(out.size(), n, "out");
     Impl::Job j;
     j.pipeline = impl_->compose.get();
+    check_constant(left, "left");
     j.streams = {unused(), input_copy(b), output_copy(out)};
     j.push.flags = QUATVK_FLAG_CONSTANT_LEFT;
     j.push.param = glm::vec4(left.x, left.y, left.z, left.w);
@@ -585,6 +647,7 @@ void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right
     expect_size(out.size(), n, "out");
     Impl::Job j;
     j.pipeline = impl_->compose.get();
+    check_constant(right, "right");
     j.streams = {input_copy(a), unused(), output_copy(out)};
     j.push.flags = QUATVK_FLAG_CONSTANT_RIGHT;
     j.push.param = glm::vec4(right.x, right.y, right.z, right.w);
@@ -624,6 +687,7 @@ void Engine::submit_normalize(std::span<const glm::quat> q, std::span<glm::quat>
     Impl::Job j;
     j.pipeline = impl_->normalize.get();
     j.streams = {input_copy(q), output_copy(out), output_status(status)};
+    j.counted = false;  // normalize reports per element (status) instead
     j.n = n;
     impl_->start(std::move(j));
 }

@@ -33,8 +33,11 @@ TEST_CASE("context: a pipeline, buffers and commands as compute.hpp shows", "[gp
         gpu::Context ctx(co);
         CHECK(ctx.unified_memory() == (!staging && ctx.info().type != "discrete"));
         // compose.comp with the constant on the left: out[i] = c ⊗ b[i].
-        gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_compose, quatvk_spv_compose_words), {3, 32});
-        gpu::Buffer a(ctx), b(ctx), out(ctx);
+        // compose.comp: a, b, out, and the invalid-element counter (shared.h QUATVK_BATCH_BINDING_INVALID).
+        gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_compose, quatvk_spv_compose_words), {4, 32});
+        gpu::Buffer a(ctx), b(ctx), out(ctx), counter(ctx);
+        counter.resize(256);
+        std::memset(counter.data(), 0, 8);
         const std::uint32_t n = 1000;
         a.resize(16);
         b.resize(n * 16);
@@ -54,7 +57,9 @@ TEST_CASE("context: a pipeline, buffers and commands as compute.hpp shows", "[gp
         for (int round = 0; round < 2; ++round) {  // reuse of the same Commands and descriptor sets
             cmd.begin();
             cmd.upload(b);
-            cmd.dispatch(pipe, {a.range(), b.range(), out.range()}, &push, sizeof push, gpu::group_count(n, 64));
+            cmd.upload(counter);
+            cmd.dispatch(pipe, {a.range(), b.range(), out.range(), counter.range(0, 8)}, &push, sizeof push,
+                         gpu::group_count(n, 64));
             cmd.download(out);
             cmd.run();
             const float* r = out.as<float>();
@@ -64,8 +69,9 @@ TEST_CASE("context: a pipeline, buffers and commands as compute.hpp shows", "[gp
         // Mistakes the layer catches before Vulkan sees them.
         cmd.begin();
         CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range()}, &push, sizeof push, 1), Error);
-        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range()}, &push, 8, 1), Error);
-        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range()}, &push, sizeof push, 70000), Error);
+        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range(), counter.range(0, 8)}, &push, 8, 1), Error);
+        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range(), counter.range(0, 8)}, &push, sizeof push, 70000),
+                        Error);
         cmd.submit();
         cmd.wait();
     }

@@ -1,0 +1,129 @@
+// Bad input never gives a silent wrong result: interpolate, compose, rotate and to-matrix count
+// (and give the documented output for) elements whose inputs are zero, NaN or infinite, in the
+// same dispatch; valid elements are unchanged, bit for bit, against an engine without the check.
+#include "gpu/gpu_test_support.hpp"
+
+#include <cstring>
+#include <limits>
+
+using namespace quatvk;
+using namespace quatvk::test;
+
+namespace {
+
+const float kNaN = std::numeric_limits<float>::quiet_NaN(), kInf = std::numeric_limits<float>::infinity();
+
+bool same_bits(const glm::quat& a, const glm::quat& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool is_identity(const glm::quat& q) { return q.x == 0 && q.y == 0 && q.z == 0 && q.w == 1; }
+
+}  // namespace
+
+TEST_CASE("invalid inputs: interpolate counts them, gives the identity, and leaves the others' bits alone",
+          "[gpu][invalid]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        const std::size_t n = 1000;
+        auto a = random_quats(n, 81), b = random_quats(n, 82);
+        auto t = random_floats(n, 83, 0.0f, 1.0f);
+        a[5].x = kNaN;                                 // NaN component
+        b[17] = glm::quat(0, 0, 0, 0);                 // zero quaternion
+        t[600] = kInf;                                 // infinite t
+        a[999].w = -kInf;                              // infinite component
+        b[700] = glm::quat(1e-39f, 0, 1e-39f, 0);      // every component below FLT_MIN: zero
+        const std::vector<std::size_t> bad = {5, 17, 600, 700, 999};
+        for (const std::size_t chunk : {std::size_t(0), std::size_t(256)}) {  // one chunk, and four
+            EngineOptions checked, unchecked;
+            checked.max_elements_per_chunk = unchecked.max_elements_per_chunk = chunk;
+            unchecked.check_inputs = false;
+            Engine e(checked), plain(unchecked);
+            for (GpuMode mode : {GpuMode::slerp, GpuMode::lerp, GpuMode::nlerp, GpuMode::matrix_power}) {
+                INFO(gpu_mode_name(mode) << ", chunk " << chunk);
+                std::vector<glm::quat> out(n), ref(n);
+                e.interpolate(mode, a, b, t, out);
+                plain.interpolate(mode, a, b, t, ref);
+                CHECK(e.last_invalid().count == bad.size());
+                CHECK(e.last_invalid().first == 5);
+                for (std::size_t i = 0; i < n; ++i) {
+                    const bool invalid = std::find(bad.begin(), bad.end(), i) != bad.end();
+                    if (invalid) CHECK(is_identity(out[i]));
+                    else CHECK(same_bits(out[i], ref[i]));
+                }
+                CHECK(plain.last_invalid().count == 0);  // unchecked: not counted
+            }
+            // A batch whose first bad element lies in a later chunk: its index, not the chunk's.
+            std::vector<glm::quat> a2 = random_quats(n, 84), b2 = random_quats(n, 85), out(n);
+            a2[900].y = kNaN;
+            e.interpolate(GpuMode::slerp, a2, b2, 0.25f, out);
+            CHECK(e.last_invalid().count == 1);
+            CHECK(e.last_invalid().first == 900);  // in the fourth chunk of 256
+        }
+    }
+    watch.check();
+}
+
+TEST_CASE("invalid inputs: the zero-copy path counts them too, chunk by chunk", "[gpu][invalid]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        EngineOptions o;
+        o.max_elements_per_chunk = 2048;  // several chunks in one submission
+        Engine e(o);
+        const std::size_t n = 10000;
+        auto m = e.map_interpolate(n);
+        const auto a = random_quats(n, 91), b = random_quats(n, 92);
+        std::copy(a.begin(), a.end(), m.a.begin());
+        std::copy(b.begin(), b.end(), m.b.begin());
+        for (std::size_t i = 0; i < n; ++i) m.t[i] = 0.5f;
+        m.b[4100] = glm::quat(0, 0, 0, 0);
+        m.t[7000] = kNaN;
+        e.interpolate_mapped(GpuMode::slerp);
+        CHECK(e.last_invalid().count == 2);
+        CHECK(e.last_invalid().first == 4100);
+        CHECK(is_identity(m.out[4100]));
+        CHECK(is_identity(m.out[7000]));
+        CHECK(std::abs(glm::length(m.out[4099]) - 1.0f) < 1e-6f);
+    }
+    watch.check();
+}
+
+TEST_CASE("invalid inputs: compose, rotate and to-matrix count them; constant operands are refused up front",
+          "[gpu][invalid]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        Engine e;
+        const std::size_t n = 300;
+        auto a = random_quats(n, 95), b = random_quats(n, 96);
+        auto p = random_points(n, 97);
+        a[10].z = kInf;
+        b[20] = glm::quat(0, 0, 0, 0);
+        p[30].y = kNaN;
+        std::vector<glm::quat> q(n);
+        e.compose(a, b, q);
+        CHECK(e.last_invalid().count == 2);
+        CHECK(e.last_invalid().first == 10);
+        CHECK(is_identity(q[10]));
+        CHECK(is_identity(q[20]));
+        std::vector<glm::vec3> r(n);
+        e.rotate(a, p, r);
+        CHECK(e.last_invalid().count == 2);  // a[10], p[30]
+        CHECK(e.last_invalid().first == 10);
+        CHECK(r[30] == glm::vec3(0.0f));
+        std::vector<Mat3x4> m(n);
+        e.to_matrix(b, p, m);
+        CHECK(e.last_invalid().count == 2);  // b[20], p[30] as a translation
+        CHECK(e.last_invalid().first == 20);
+        CHECK(m[20].rows[0] == glm::vec4(1, 0, 0, 0));
+        CHECK(m[20].rows[1] == glm::vec4(0, 1, 0, 0));
+        e.compose(random_quats(n, 98), random_quats(n, 99), q);
+        CHECK(e.last_invalid().count == 0);  // reset per batch
+        CHECK_THROWS_AS(e.compose(glm::quat(0, 0, 0, 0), b, q), InvalidInput);
+        CHECK_THROWS_AS(e.compose(a, glm::quat(kNaN, 0, 0, 0), q), InvalidInput);
+        CHECK_THROWS_AS(e.interpolate(GpuMode::slerp, a, b, kNaN, q), InvalidInput);
+        std::vector<glm::quat> good = random_quats(n, 100), out(n);
+        e.interpolate(GpuMode::slerp, good, good, 0.5f, out);  // the engine still works
+        CHECK(e.last_invalid().count == 0);
+    }
+    watch.check();
+}
