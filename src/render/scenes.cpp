@@ -99,6 +99,16 @@ std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<cons
     return out;
 }
 
+std::vector<std::uint32_t> bone_ends(const anim::Skeleton& skeleton) {
+    std::vector<std::uint32_t> out;
+    for (std::size_t j = 0; j < skeleton.joint_count(); ++j)
+        if (skeleton.parents[j] >= 0) {
+            out.push_back(std::uint32_t(skeleton.parents[j]));
+            out.push_back(std::uint32_t(j));
+        }
+    return out;
+}
+
 void add_grid_and_triads(Scene& scene, std::span<const glm::vec3> points) {
     if (points.empty()) return;
     glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());

@@ -36,6 +36,9 @@ glm::mat4 frame_points(std::span<const glm::vec3> points, float aspect, const Or
 // skinning matrices (sample_cpu's), every 8th vertex of its skinned meshes.
 std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<const gltf::Asset::SkinnedMesh> meshes);
 
+// The bones of a skeleton as joint pairs (parent, child) for Scene::bone_ends.
+std::vector<std::uint32_t> bone_ends(const anim::Skeleton& skeleton);
+
 // Sets the scene's ground grid (in the plane of the lowest point, around the points) and axis
 // triads (a twentieth of the points' extent) for a skeleton of `joints` joints.
 void add_grid_and_triads(Scene& scene, std::span<const glm::vec3> points);

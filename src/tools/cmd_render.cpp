@@ -29,12 +29,11 @@ namespace {
 using Q = Quat<double>;
 
 struct RenderArgs {
-    std::string file, scene, from = "0 0 0 1", to = "euler-ZYX:150,0,0", seq = "XYZ", size = "960x540", out;
+    std::string file, scene, size = "960x540", out;
+    CompareArgs compare;
     std::string time = "0.5", frames_at;
     int animation = 0;
     int ghosts = 8;
-    bool radians = false;
-    std::string preset;
     bool plain = false;  // bones only: no ground grid, no axis triads
 };
 
@@ -68,10 +67,7 @@ std::vector<float> parse_time_list(const std::string& text, const char* option) 
     return out;
 }
 
-int run_render(const RenderArgs& args) {
-    RenderArgs a = args;
-    if (!a.preset.empty() && !render::compare_preset(a.preset, a.from, a.to, a.seq))
-        throw UsageError("--preset: unknown preset '" + a.preset + "' (known: gimbal)");
+int run_render(const RenderArgs& a) {
     if (a.file.empty() == a.scene.empty())
         throw UsageError(a.file.empty() ? "render needs a glTF FILE or --scene compare" : "render takes a FILE or --scene, not both");
     if (!a.scene.empty() && a.scene != "compare") throw UsageError("--scene: unknown scene '" + a.scene + "' (known: compare)");
@@ -93,24 +89,12 @@ int run_render(const RenderArgs& args) {
     };
 
     // Inputs first (bad input is named before any device work).
-    const double unit = a.radians ? 1.0 : 3.14159265358979323846 / 180.0;
     std::optional<gltf::Asset> asset;
-    Q q1{}, q2{};
-    EulerSequence seq;
+    CompareRotations rotations;
     if (a.scene == "compare") {
-        q1 = parse_rotation_argument(a.from, unit, "--from");
-        q2 = parse_rotation_argument(a.to, unit, "--to");
-        try {
-            seq = EulerSequence::parse(a.seq);
-        } catch (const InvalidInput& e) {
-            throw UsageError(std::string("--seq: ") + e.what());
-        }
+        rotations = resolve_compare(a.compare);
     } else {
-        asset = gltf::load(a.file);
-        if (asset->clips.empty()) throw UsageError(a.file + ": the file has no animations");
-        if (a.animation < 0 || std::size_t(a.animation) >= asset->clips.size())
-            throw UsageError("--animation " + std::to_string(a.animation) + ": " + a.file + " has " +
-                             std::to_string(asset->clips.size()) + " animation(s)");
+        asset = load_animated_model(a.file, a.animation);
     }
 
     render::Offscreen renderer(width, height);
@@ -126,7 +110,8 @@ int run_render(const RenderArgs& args) {
         render::Scene scene;
         std::vector<anim::Instance> instances;
         if (!asset) {
-            scene = render::compare_scene(q1, q2, seq, times[k], a.ghosts, float(width) / float(height), mesh);
+            scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, times[k], a.ghosts,
+                                          float(width) / float(height), mesh);
         } else {
             instances = {{0, std::uint32_t(a.animation), times[k], anim::WrapMode::clamp}};
             // Framing from the CPU reference's joint positions (the picture itself is the GPU's).
@@ -137,11 +122,7 @@ int run_render(const RenderArgs& args) {
             scene.engine = engine.get();
             scene.animated = instances;
             scene.skinned = asset->meshes;
-            for (std::size_t j = 0; j < asset->skeleton.joint_count(); ++j)
-                if (asset->skeleton.parents[j] >= 0) {
-                    scene.bone_ends.push_back(std::uint32_t(asset->skeleton.parents[j]));
-                    scene.bone_ends.push_back(std::uint32_t(j));
-                }
+            scene.bone_ends = render::bone_ends(asset->skeleton);
         }
         try {
             renderer.draw(scene).save_png(output(k));
@@ -159,6 +140,39 @@ int run_render(const RenderArgs& args) {
 
 }  // namespace
 
+gltf::Asset load_animated_model(const std::string& file, int animation) {
+    gltf::Asset asset = gltf::load(file);
+    if (asset.clips.empty()) throw UsageError(file + ": the file has no animations");
+    if (animation < 0 || std::size_t(animation) >= asset.clips.size())
+        throw UsageError("--animation " + std::to_string(animation) + ": " + file + " has " +
+                         std::to_string(asset.clips.size()) + " animation(s)");
+    return asset;
+}
+
+void add_compare_options(CLI::App* c, CompareArgs& a) {
+    c->add_option("--from", a.from, "compare: the start rotation, \"x y z w\" or REPR:numbers (default identity)");
+    c->add_option("--to", a.to, "compare: the end rotation (default euler-ZYX:150,0,0)");
+    c->add_option("--seq", a.seq, "compare: the Euler sequence of euler-lerp (default XYZ)");
+    c->add_option("--preset", a.preset, "compare: gimbal (the notes' lock XYX(20,0,30) to XYX(20,60,30)); sets --from/--to/--seq");
+    c->add_flag("--radians", a.radians, "compare: angles of --from/--to in radians (default degrees)");
+}
+
+CompareRotations resolve_compare(const CompareArgs& args) {
+    CompareArgs a = args;
+    if (!a.preset.empty() && !render::compare_preset(a.preset, a.from, a.to, a.seq))
+        throw UsageError("--preset: unknown preset '" + a.preset + "' (known: gimbal)");
+    const double unit = a.radians ? 1.0 : 3.14159265358979323846 / 180.0;
+    CompareRotations r;
+    r.q1 = parse_rotation_argument(a.from, unit, "--from");
+    r.q2 = parse_rotation_argument(a.to, unit, "--to");
+    try {
+        r.seq = EulerSequence::parse(a.seq);
+    } catch (const InvalidInput& e) {
+        throw UsageError(std::string("--seq: ") + e.what());
+    }
+    return r;
+}
+
 void add_render_commands(CLI::App& app, Action& action) {
     auto ra = std::make_shared<RenderArgs>();
     auto r = app.add_subcommand("render", "Render a picture offscreen (no window, no display) with quatvk's renderer: "
@@ -166,11 +180,7 @@ void add_render_commands(CLI::App& app, Action& action) {
     r->add_option("file", ra->file, ".gltf or .glb file (or use --scene)");
     r->add_option("--scene", ra->scene, "compare: the letter F turned by matrix-lerp, nlerp, slerp, euler-lerp and "
                                         "the matrix power, a row each (the copy at --time, then ghosts at even t)");
-    r->add_option("--from", ra->from, "compare: the start rotation, \"x y z w\" or REPR:numbers (default identity)");
-    r->add_option("--to", ra->to, "compare: the end rotation (default euler-ZYX:150,0,0)");
-    r->add_option("--seq", ra->seq, "compare: the Euler sequence of euler-lerp (default XYZ)");
-    r->add_option("--preset", ra->preset, "compare: gimbal (near the XYZ lock, where Euler lerp detours); sets --from/--to/--seq");
-    r->add_flag("--radians", ra->radians, "compare: angles of --from/--to in radians (default degrees)");
+    add_compare_options(r, ra->compare);
     r->add_option("--ghosts", ra->ghosts, "compare: ghost copies at t = k/N (default 8; 0: none)");
     r->add_option("--animation", ra->animation, "FILE: animation index (default 0)");
     r->add_flag("--plain", ra->plain, "FILE: the bones only (no ground grid, no axis triads at the joints)");

@@ -29,7 +29,8 @@ namespace quatvk::tools {
 namespace {
 
 struct ViewArgs {
-    std::string file, from = "0 0 0 1", to = "euler-ZYX:150,0,0", seq = "XYZ", size = "960x540", screenshot;
+    std::string file, size = "960x540", screenshot;
+    CompareArgs compare;
     int animation = 0;
     long long frames = 0;  // 0: until closed
     bool radians = false;
@@ -37,10 +38,7 @@ struct ViewArgs {
     std::string preset;
 };
 
-int run_view(const ViewArgs& args) {
-    ViewArgs a = args;
-    if (!a.preset.empty() && !render::compare_preset(a.preset, a.from, a.to, a.seq))
-        throw UsageError("--preset: unknown preset '" + a.preset + "' (known: gimbal)");
+int run_view(const ViewArgs& a) {
     if (a.frames < 0) throw UsageError("--frames must be 0 or more");
     if (!a.screenshot.empty() && a.frames == 0) throw UsageError("--screenshot needs --frames N (the frame it saves)");
     const std::size_t x = a.size.find('x');
@@ -48,21 +46,10 @@ int run_view(const ViewArgs& args) {
     const std::vector<double> wh = parse_numbers({a.size.substr(0, x), a.size.substr(x + 1)});
     if (wh[0] < 1 || wh[1] < 1 || wh[0] > 16384 || wh[1] > 16384 || wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]))
         throw UsageError("--size '" + a.size + "': width and height are whole numbers from 1 to 16384");
-    const double unit = a.radians ? 1.0 : 3.14159265358979323846 / 180.0;
-    const Quat<double> q1 = parse_rotation_argument(a.from, unit, "--from"), q2 = parse_rotation_argument(a.to, unit, "--to");
-    EulerSequence seq;
-    try {
-        seq = EulerSequence::parse(a.seq);
-    } catch (const InvalidInput& e) {
-        throw UsageError(std::string("--seq: ") + e.what());
-    }
+    const CompareRotations rotations = resolve_compare(a.compare);
     std::optional<gltf::Asset> asset;
     if (!a.file.empty()) {
-        asset = gltf::load(a.file);
-        if (asset->clips.empty()) throw UsageError(a.file + ": the file has no animations");
-        if (a.animation < 0 || std::size_t(a.animation) >= asset->clips.size())
-            throw UsageError("--animation " + std::to_string(a.animation) + ": " + a.file + " has " +
-                             std::to_string(asset->clips.size()) + " animation(s)");
+        asset = load_animated_model(a.file, a.animation);
     }
 
     render::Window window{static_cast<std::uint32_t>(wh[0]), static_cast<std::uint32_t>(wh[1]), "quatvk view"};
@@ -74,11 +61,7 @@ int run_view(const ViewArgs& args) {
         set = {{asset->skeleton}, asset->clips};
         engine = std::make_unique<anim::AnimationEngine>(window.device());
         engine->upload(set);
-        for (std::size_t j = 0; j < asset->skeleton.joint_count(); ++j)
-            if (asset->skeleton.parents[j] >= 0) {
-                bone_ends.push_back(std::uint32_t(asset->skeleton.parents[j]));
-                bone_ends.push_back(std::uint32_t(j));
-            }
+        bone_ends = render::bone_ends(asset->skeleton);
     }
     std::uint32_t clip = std::uint32_t(a.animation);
     // Models seen a little from above and the side (the ground grid shows); the comparison head-on.
@@ -135,10 +118,10 @@ int run_view(const ViewArgs& args) {
         } else {
             const float u = float(std::fmod(std::fmod(t, 2 * duration) + 2 * duration, 2 * duration) / duration);
             const float tt = u <= 1 ? u : 2 - u;  // 0 → 1 → 0
-            scene = render::compare_scene(q1, q2, seq, tt, 8, aspect, mesh, solo, orbit);
+            scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, tt, 8, aspect, mesh, solo, orbit);
             char buf[160];
             std::snprintf(buf, sizeof buf, "compare (top to bottom: matrix-lerp, nlerp, slerp, euler-lerp %s, matrix-power), t = %.2f",
-                          seq.name().c_str(), double(tt));
+                          rotations.seq.name().c_str(), double(tt));
             what = buf;
         }
         if (a.exercise) {  // what a user does to a window, each on its own frame
@@ -179,11 +162,7 @@ void add_view_commands(CLI::App& app, Action& action) {
                                         "without a file the comparison scene (keys: space, arrows, 1-5, 0, R, +/-, Tab, Esc)");
     v->add_option("file", va->file, ".gltf or .glb file (none: the comparison scene)");
     v->add_option("--animation", va->animation, "animation index to start with (default 0; Tab: the next)");
-    v->add_option("--from", va->from, "compare: the start rotation, \"x y z w\" or REPR:numbers (default identity)");
-    v->add_option("--to", va->to, "compare: the end rotation (default euler-ZYX:150,0,0)");
-    v->add_option("--seq", va->seq, "compare: the Euler sequence of euler-lerp (default XYZ)");
-    v->add_option("--preset", va->preset, "compare: gimbal (near the XYZ lock, where Euler lerp detours); sets --from/--to/--seq");
-    v->add_flag("--radians", va->radians, "compare: angles of --from/--to in radians (default degrees)");
+    add_compare_options(v, va->compare);
     v->add_option("--size", va->size, "window size WxH (default 960x540)");
     v->add_option("--frames", va->frames, "draw N frames, then exit (0: until closed)");
     v->add_option("--screenshot", va->screenshot, "with --frames N: save frame N as PNG");

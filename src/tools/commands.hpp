@@ -45,6 +45,22 @@ void expect_count(const std::vector<double>& numbers, std::size_t expected, cons
 // convert's representations (quat, matrix, axis-angle, rotvec, euler-SEQ), angles × unit.
 // Throws UsageError naming `option` and the problem.
 Quat<double> parse_rotation_argument(const std::string& text, double unit, const std::string& option);
+// The comparison scene's rotations, as `render --scene compare` and `view` take them.
+struct CompareArgs {
+    std::string from = "0 0 0 1", to = "euler-ZYX:150,0,0", seq = "XYZ", preset;
+    bool radians = false;  // angles of from/to in radians (default degrees)
+};
+void add_compare_options(CLI::App* command, CompareArgs& args);
+struct CompareRotations {
+    Quat<double> q1, q2;
+    EulerSequence seq;
+};
+CompareRotations resolve_compare(const CompareArgs& args);  // UsageError naming the bad option
+}  // namespace quatvk::tools
+namespace quatvk::gltf { struct Asset; }
+namespace quatvk::tools {
+// A glTF file with at least one animation and animation index `animation` in range (UsageError).
+gltf::Asset load_animated_model(const std::string& file, int animation);
 // Shortest text that reads back as the same float (for round-tripping output).
 std::string format_float(double value);
 
