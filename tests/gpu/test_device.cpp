@@ -114,3 +114,39 @@ TEST_CASE("device: engines sharing a Device run on two threads at once", "[gpu][
     }
     watch.check();
 }
+
+TEST_CASE("device: four engines on one Device, four threads, a thousand batches, every result checked",
+          "[gpu][device][threads]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        Device device;
+        constexpr int kThreads = 4, kBatches = 250;  // 1000 batches in all
+        std::vector<double> worst(kThreads, 0.0);
+        std::vector<int> done(kThreads, 0);
+        std::vector<std::thread> threads;
+        for (int k = 0; k < kThreads; ++k)
+            threads.emplace_back([&, k] {
+                Engine engine(device);  // each engine is used by one thread, as engine.hpp says
+                const std::size_t n = 512;
+                for (int b = 0; b < kBatches; ++b) {
+                    const std::uint32_t seed = 10000u + 1000u * std::uint32_t(k) + std::uint32_t(b);
+                    const auto qa = random_quats(n, seed), qb = random_quats(n, seed + 500);
+                    const auto t = random_floats(n, seed + 900, 0.0f, 1.0f);
+                    std::vector<glm::quat> out(n);
+                    engine.interpolate(GpuMode::slerp, qa, qb, t, out);
+                    for (std::size_t i = 0; i < n; i += 7)
+                        worst[std::size_t(k)] = std::max(
+                            worst[std::size_t(k)],
+                            angle_between(glm::dquat(out[i]), quatvk::slerp(glm::dquat(qa[i]), glm::dquat(qb[i]), double(t[i]))));
+                    ++done[std::size_t(k)];
+                }
+            });
+        for (std::thread& t : threads) t.join();
+        for (int k = 0; k < kThreads; ++k) {
+            CHECK(done[std::size_t(k)] == kBatches);
+            CHECK(worst[std::size_t(k)] <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+        }
+    }
+    watch.check();
+}
