@@ -157,43 +157,34 @@ int main(int argc, char** argv) {
         engine_row(e, "engine slerp, chunk 2^" + std::to_string(__builtin_ctzll(chunk)),
                    [&] { e.interpolate(GpuMode::slerp, a, b, t, out); });
     }
-    {
-        // 64-bit vs 32-bit buffer accesses in the interpolate shader, interleaved (same load).
-        EngineOptions o;
-        o.int64_access = false;
-        Engine wide, narrow(o);
-        wide.interpolate(GpuMode::slerp, a, b, t, out);
-        narrow.interpolate(GpuMode::slerp, a, b, t, out);
-        std::vector<double> wc, wd, nc, nd;
+    // Two engines that differ in one option, called alternately on the same load (A, B, A, B...):
+    // a core's speed drifts within seconds, so only interleaved medians can be compared.
+    auto ab_rows = [&](const EngineOptions& opt_a, const std::string& name_a, const EngineOptions& opt_b,
+                       const std::string& name_b) {
+        Engine ea(opt_a), eb(opt_b);
+        ea.interpolate(GpuMode::slerp, a, b, t, out);  // warm-up both
+        eb.interpolate(GpuMode::slerp, a, b, t, out);
+        std::vector<double> ac, ad, bc, bd;
         for (int r = 0; r < runs; ++r) {
-            narrow.interpolate(GpuMode::slerp, a, b, t, out);
-            nc.push_back(narrow.last_timing().call_seconds);
-            nd.push_back(narrow.last_timing().dispatch_seconds);
-            wide.interpolate(GpuMode::slerp, a, b, t, out);
-            wc.push_back(wide.last_timing().call_seconds);
-            wd.push_back(wide.last_timing().dispatch_seconds);
+            ea.interpolate(GpuMode::slerp, a, b, t, out);
+            ac.push_back(ea.last_timing().call_seconds);
+            ad.push_back(ea.last_timing().dispatch_seconds);
+            eb.interpolate(GpuMode::slerp, a, b, t, out);
+            bc.push_back(eb.last_timing().call_seconds);
+            bd.push_back(eb.last_timing().dispatch_seconds);
         }
-        print({"A/B: engine slerp, 32-bit buffer accesses", median(nc), median(nd)});
-        print({"A/B: engine slerp, 64-bit buffer accesses", median(wc), median(wd)});
-    }
+        print({name_a, median(ac), median(ad)});
+        print({name_b, median(bc), median(bd)});
+    };
     {
-        // The invalid-input check (counted in the same dispatch) on and off, interleaved: its cost.
-        EngineOptions o;
-        o.check_inputs = false;
-        Engine checked, unchecked(o);
-        checked.interpolate(GpuMode::slerp, a, b, t, out);
-        unchecked.interpolate(GpuMode::slerp, a, b, t, out);
-        std::vector<double> cc, cd, uc, ud;
-        for (int r = 0; r < runs; ++r) {
-            unchecked.interpolate(GpuMode::slerp, a, b, t, out);
-            uc.push_back(unchecked.last_timing().call_seconds);
-            ud.push_back(unchecked.last_timing().dispatch_seconds);
-            checked.interpolate(GpuMode::slerp, a, b, t, out);
-            cc.push_back(checked.last_timing().call_seconds);
-            cd.push_back(checked.last_timing().dispatch_seconds);
-        }
-        print({"A/B: engine slerp, no input check", median(uc), median(ud)});
-        print({"A/B: engine slerp, input check (default)", median(cc), median(cd)});
+        EngineOptions narrow;  // 32-bit vs 64-bit buffer accesses in the interpolate shader
+        narrow.int64_access = false;
+        ab_rows(narrow, "A/B: engine slerp, 32-bit buffer accesses", EngineOptions{},
+                "A/B: engine slerp, 64-bit buffer accesses");
+        EngineOptions unchecked;  // the invalid-input check (counted in the same dispatch): its cost
+        unchecked.check_inputs = false;
+        ab_rows(unchecked, "A/B: engine slerp, no input check", EngineOptions{},
+                "A/B: engine slerp, input check (default)");
     }
     for (std::size_t sets : {1, 3}) {  // buffer sets in flight (default 2): copy/GPU overlap
         EngineOptions o;
