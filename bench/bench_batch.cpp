@@ -12,6 +12,7 @@
 #include <quatvk/engine.hpp>
 
 #include "gpu/compute.hpp"
+#include "tools/measure.hpp"
 
 #include <quatvk_bench_shaders.hpp>  // bench/shaders/*.comp
 
@@ -28,13 +29,9 @@
 #include <vector>
 
 using namespace quatvk;
+using quatvk::tools::median;
 
 namespace {
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0 : v[v.size() / 2];
-}
 
 double seconds(const std::function<void()>& fn) {
     auto t0 = std::chrono::steady_clock::now();

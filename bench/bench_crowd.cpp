@@ -8,6 +8,8 @@
 #include <quatvk/anim_jobs.hpp>
 #include <quatvk/generator.hpp>
 
+#include "tools/measure.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,24 +17,11 @@
 #include <string>
 #include <vector>
 
-#include <sys/resource.h>
-
 using namespace quatvk::anim;
+using quatvk::tools::cpu_seconds;
+using quatvk::tools::median;
 
 namespace {
-
-// CPU seconds of the whole process (every lavapipe thread): less sensitive to other processes on
-// a shared machine than the wall clock.
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
 
 struct Result {
     double call = 0, device = 0, cpu = 0, fastest = 0;

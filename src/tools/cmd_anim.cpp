@@ -2,6 +2,7 @@
 // generator of quatvk/generator.hpp) with the hierarchy pass on the GPU (or the CPU reference),
 // times whole calls, and with --verify compares the GPU poses with the CPU reference.
 #include "tools/commands.hpp"
+#include "tools/measure.hpp"
 
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/anim_jobs.hpp>
@@ -20,8 +21,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <sys/resource.h>
 
 namespace quatvk::tools {
 
@@ -76,19 +75,6 @@ Comparison compare(const PoseBatch& gpu, const PoseBatch& cpu) {
                 c.matrix = std::max(c.matrix, std::abs(double(gpu.model[j].rows[r][k]) - double(cpu.model[j].rows[r][k])));
     }
     return c;
-}
-
-// CPU seconds of the process, every thread (lavapipe's workers included): on a shared machine
-// this says what a call costs better than the wall clock, which includes waiting for a core.
-double cpu_seconds() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
 }
 
 // The blended path through the stages: per instance `blend` clips at its time with random
