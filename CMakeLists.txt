@@ -125,20 +125,38 @@ if(QUATVK_BUILD_TOOLS)
        ${PROJECT_SOURCE_DIR}/shaders/render/*.frag)
   quatvk_embed_shaders(quatvk_render_shaders SOURCES ${QUATVK_RENDER_SHADERS})
   quatvk_warnings(quatvk_render_shaders)
+  # The benchmark (src/bench, `quatvk bench`) is the tool's too, with shaders of its own
+  # (bench/shaders: a copy shader, the layout probes) kept out of the installed library. Its CPU
+  # peer is built with OpenMP and -fno-math-errno (GCC vectorizes nothing with sqrt's errno).
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  file(GLOB QUATVK_BENCH_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/shaders/*.comp)
+  quatvk_embed_shaders(quatvk_bench_shaders SOURCES ${QUATVK_BENCH_SHADERS})
+  quatvk_warnings(quatvk_bench_shaders)
+  file(GLOB QUATVK_BENCH_PART_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/bench/*.cpp)
+  add_library(quatvk_benchmark OBJECT ${QUATVK_BENCH_PART_SOURCES})
+  target_include_directories(quatvk_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
+  target_link_libraries(quatvk_benchmark PUBLIC quatvk::quatvk PRIVATE quatvk_bench_shaders OpenMP::OpenMP_CXX
+                        nlohmann_json::nlohmann_json)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/bench/cpu_peers.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+  quatvk_warnings(quatvk_benchmark)
+
   file(GLOB QUATVK_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp ${PROJECT_SOURCE_DIR}/src/render/*.cpp)
-  add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES})
+  add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES} $<TARGET_OBJECTS:quatvk_benchmark>)
   set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
   target_include_directories(quatvk_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${QUATVK_STB_INCLUDE})
-  target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk quatvk_render_shaders CLI11::CLI11 nlohmann_json::nlohmann_json
+  target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk quatvk_render_shaders quatvk_bench_shaders OpenMP::OpenMP_CXX
+                        CLI11::CLI11 nlohmann_json::nlohmann_json
                         ${QUATVK_STB_LIBRARY} glfw ${CMAKE_DL_LIBS})
   quatvk_warnings(quatvk_cli)
 endif()
 
 # --- Benchmarks (built, not run by ctest). Their own shaders stay out of the installed library.
 if(QUATVK_BUILD_BENCH)
-  file(GLOB QUATVK_BENCH_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/shaders/*.comp)
-  quatvk_embed_shaders(quatvk_bench_shaders SOURCES ${QUATVK_BENCH_SHADERS})
-  quatvk_warnings(quatvk_bench_shaders)
+  if(NOT TARGET quatvk_bench_shaders)  # made with the tool when it is built
+    file(GLOB QUATVK_BENCH_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/shaders/*.comp)
+    quatvk_embed_shaders(quatvk_bench_shaders SOURCES ${QUATVK_BENCH_SHADERS})
+    quatvk_warnings(quatvk_bench_shaders)
+  endif()
   file(GLOB QUATVK_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
   foreach(src ${QUATVK_BENCH_SOURCES})
     get_filename_component(name ${src} NAME_WE)

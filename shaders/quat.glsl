@@ -49,30 +49,7 @@ vec4 nlerp(vec4 a, vec4 b, float t) {
     return normalize((1.0 - t) * a + t * b);
 }
 
-// The slerp series, the project's only one (D. Eberly, "A Fast and Accurate Algorithm for
-// Computing SLERP", 2011; coefficients in shared.h, which src/anim/build.cpp uses too): the slerp
-// weights sin(sθ)/sin θ of both parameters in s, given xm1 = cos θ − 1, as
-// s · (1 + c_1·xm1·(1 + c_2·xm1·(1 + …))), c_i = U(i)·s² − V(i), cut after `terms` terms, the last
-// one scaled by `mu` (the paper's correction for the truncation; 1: none). Only multiplies and
-// adds. `terms` and `mu` must be constants: the loop unrolls and the unused terms fold away.
-vec2 slerp_series(vec2 s, float xm1, int terms, float mu) {
-    vec2 s2 = s * s;
-    vec2 acc = vec2(1.0);
-    [[unroll]] for (int i = QUATVK_SLERP_MAX_TERMS; i >= 1; --i) {
-        if (i > terms) continue;
-        float m = i == terms ? mu : 1.0;
-        acc = 1.0 + (m * QUATVK_SLERP_U(i) * s2 - m * QUATVK_SLERP_V(i)) * xm1 * acc;
-    }
-    return s * acc;
-}
-
-// The full-range weights: 8 terms, μ = 1.85298109240830 (the paper's value).
-vec2 slerp_weights(vec2 s, float xm1) { return slerp_series(s, xm1, 8, 1.85298109240830); }
-
-// The weights on the half-angle domain of slerp_unit_interval_scalar only (angle ≤ 45°,
-// xm1 ≥ cos 45° − 1): 6 terms, μ = 1.15, fitted on that domain (float64: 8.6e-9 worst weight
-// error, vs 1.4e-8 for slerp_weights' 8 terms there; outside it, use slerp_weights).
-vec2 slerp_weights_half(vec2 s, float xm1) { return slerp_series(s, xm1, 6, 1.15); }
+#include "slerp_kernel.h"  // slerp_series, slerp_weights, slerp_weights_half, slerp_unit_interval_scalar
 
 // Eberly's slerp of unit a, b with a·b ≥ 0: (weight(1−t)·a + weight(t)·b). Exact at t = 0 and 1,
 // 1.8e-5 rad worst over all angles (its series converges slowly as a·b → 0).
@@ -102,35 +79,6 @@ vec4 slerp_unit_interval(vec4 a, vec4 b, float t) {
     vec4 q = first_half ? h : b;
     float s = first_half ? 2.0 * t : 2.0 * t - 1.0;
     return normalize(slerp_polynomial(p, q, s));
-}
-
-// slerp_unit_interval_scalar: slerp_unit_interval with the normalization, the shortest path and
-// the half-angle midpoint h folded into two scalar coefficients of the raw inputs, so the only
-// vec4 work left is three dot products, one a·ca + b·cb and the final normalize (on lavapipe a
-// vec4 operation is four SIMD instructions, a scalar one is one). Any nonzero a, b; t in [0,1].
-// With â = a/|a|, b̂ = ±b/|b| (the shortest path), cos θ = |â·b̂| = d, and cos θ/2 = √((1+d)/2):
-// h = (â+b̂)/(2 cos θ/2), and slerp(â,h,2t) = w0·â + w1·h (t ≤ ½), slerp(h,b̂,2t−1) = w0·h + w1·b̂,
-// the weights being slerp_weights_half of the half angle. The same mathematics and accuracy as
-// slerp_unit_interval (3.1e-7 rad, tests/gpu); with slerp_weights_half, about 6 % faster dispatch on
-// lavapipe than slerp_unit_interval (same runs, N = 4e6).
-vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
-    float ra = inversesqrt(dot(a, a)), rb = inversesqrt(dot(b, b));
-    float ab = dot(a, b);
-    float d = abs(ab) * ra * rb;             // cos θ of the shortest pair
-    float x = min(0.5 + 0.5 * d, 1.0);       // cos² θ/2
-    float rc = inversesqrt(x);               // 1 / cos θ/2
-    float xm1 = x * rc - 1.0;                // cos θ/2 − 1
-    bool first_half = t <= 0.5;
-    float s = first_half ? 2.0 * t : 2.0 * t - 1.0;
-    vec2 w = slerp_weights_half(vec2(1.0 - s, s), xm1);
-    float w0 = w.x, w1 = w.y;
-    float hw = (first_half ? w1 : w0) * 0.5 * rc;  // h's weight, spread over â and b̂
-    float ca = (first_half ? w0 : 0.0) + hw;
-    float cb = (first_half ? 0.0 : w1) + hw;
-    vec4 r = (ca * ra) * a + (ab < 0.0 ? -cb * rb : cb * rb) * b;  // selects, no branch
-    // |r| is 1 within a few ULP here, so one Newton step of 1/|r| from 1 normalizes it as well as
-    // normalize() does, with only mul/add (no sqrt, no division): ≈5 % faster on lavapipe.
-    return r * (1.5 - 0.5 * dot(r, r));
 }
 
 // Shortest-path a and b, normalized (b → −b when a·b < 0): what slerp works on.

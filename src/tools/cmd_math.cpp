@@ -1,6 +1,7 @@
 // Math subcommands of the quatvk CLI: convert, check, interp, and the tour of the lecture notes.
 // All computation is in double on the CPU library; numbers are printed so they round-trip in float.
 #include "tools/commands.hpp"
+#include "tools/svg.hpp"
 
 #include <quatvk/rotation.hpp>
 
@@ -421,79 +422,22 @@ struct PlotArgs {
     bool degrees = false;
 };
 
-// One chart as an SVG file: a polyline per series over t in [0, 1], axes with ticks, a legend.
+// A curve of the plot command: y at t = i / steps; NaN where undefined (drawn as a gap).
 struct Series {
     std::string name, color;
-    bool dashed = false;    // drawn over another curve (lerp's angle is nlerp's)
-    std::vector<double> y;  // at t = i / steps; NaN where undefined (drawn as a gap)
+    bool dashed = false;  // drawn over another curve (lerp's angle is nlerp's)
+    std::vector<double> y;
 };
 
+// One chart over t in [0, 1] (tools/svg.hpp).
 std::string svg_chart(const std::string& title, const std::string& y_label, const std::vector<Series>& series) {
-    const double W = 720, H = 440, left = 70, right = 170, top = 40, bottom = 50;
-    double lo = 0, hi = 0;
-    for (const Series& s : series)
-        for (double y : s.y)
-            if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
-    if (hi - lo < 1e-12) hi = lo + 1;
-    const double pw = W - left - right, ph = H - top - bottom;
-    auto X = [&](double t) { return left + t * pw; };
-    auto Y = [&](double y) { return top + (hi - y) / (hi - lo) * ph; };
-    std::ostringstream o;
-    o.setf(std::ios::fixed);
-    o.precision(2);
-    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
-      << " " << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-    o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    o << "<text x=\"" << left << "\" y=\"24\" font-size=\"15\">" << title << "</text>\n";
-    o << "<g stroke=\"#888\" stroke-width=\"1\">\n";
-    o << "<line x1=\"" << X(0) << "\" y1=\"" << Y(lo) << "\" x2=\"" << X(1) << "\" y2=\"" << Y(lo) << "\"/>\n";
-    o << "<line x1=\"" << X(0) << "\" y1=\"" << Y(lo) << "\" x2=\"" << X(0) << "\" y2=\"" << Y(hi) << "\"/>\n</g>\n";
-    for (int k = 0; k <= 4; ++k) {
-        const double t = k / 4.0, y = lo + (hi - lo) * k / 4.0;
-        o << "<text x=\"" << X(t) << "\" y=\"" << Y(lo) + 18 << "\" text-anchor=\"middle\">" << t << "</text>\n";
-        o << "<text x=\"" << X(0) - 8 << "\" y=\"" << Y(y) + 4 << "\" text-anchor=\"end\">" << y << "</text>\n";
+    Chart chart{title, "t", y_label, false, false, {}, {}};
+    for (const Series& s : series) {
+        ChartSeries c{s.name, s.color, {}, s.y, s.dashed, false, {}};
+        for (std::size_t i = 0; i < s.y.size(); ++i) c.x.push_back(double(i) / double(s.y.size() - 1));
+        chart.series.push_back(std::move(c));
     }
-    o << "<text x=\"" << X(0.5) << "\" y=\"" << H - 10 << "\" text-anchor=\"middle\">t</text>\n";
-    o << "<text x=\"16\" y=\"" << top + ph / 2 << "\" transform=\"rotate(-90 16 " << top + ph / 2
-      << ")\" text-anchor=\"middle\">" << y_label << "</text>\n";
-    for (std::size_t k = 0; k < series.size(); ++k) {
-        const Series& s = series[k];
-        const std::size_t n = s.y.size();
-        // One polyline per unbroken run of defined values.
-        std::string points;
-        auto flush = [&] {
-            if (!points.empty())
-                o << "<polyline data-series=\"" << s.name << "\" fill=\"none\" stroke=\"" << s.color
-                  << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6 5\"" : "") << " points=\"" << points
-                  << "\"/>\n";
-            points.clear();
-        };
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!std::isfinite(s.y[i])) {
-                flush();
-                continue;
-            }
-            std::ostringstream pt;
-            pt.setf(std::ios::fixed);
-            pt.precision(2);
-            pt << X(double(i) / double(n - 1)) << "," << Y(s.y[i]) << " ";
-            points += pt.str();
-        }
-        flush();
-        const double ly = top + 16 + 20.0 * double(k);
-        o << "<line x1=\"" << W - right + 16 << "\" y1=\"" << ly - 4 << "\" x2=\"" << W - right + 40 << "\" y2=\"" << ly - 4
-          << "\" stroke=\"" << s.color << "\" stroke-width=\"3\"/>\n";
-        o << "<text x=\"" << W - right + 46 << "\" y=\"" << ly << "\">" << s.name << "</text>\n";
-    }
-    o << "</svg>\n";
-    return o.str();
-}
-
-void write_text_file(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream f(path, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    if (!f) throw UsageError("-o: cannot write " + path.string());
+    return tools::svg_chart(chart);
 }
 
 // The notes' lessons as charts: the angle travelled from the start against t for every mode

@@ -32,6 +32,7 @@ void add_anim_commands(CLI::App& app, Action& action);   // crowd
 void add_gltf_commands(CLI::App& app, Action& action);   // sample, info, build
 void add_render_commands(CLI::App& app, Action& action); // render
 void add_view_commands(CLI::App& app, Action& action);   // view
+void add_bench_commands(CLI::App& app, Action& action);  // bench
 
 // What `quatvk` with no arguments runs: the main job on its built-in default.
 int run_default_job();

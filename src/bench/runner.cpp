@@ -1,0 +1,112 @@
+#include "bench/bench.hpp"
+#include "bench/cases.hpp"
+
+#include <quatvk/device.hpp>
+#include <quatvk/version.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <string>
+
+namespace quatvk::bench {
+namespace {
+
+std::string cpu_model() {
+    std::ifstream f("/proc/cpuinfo");
+    for (std::string line; std::getline(f, line);)
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            return colon == std::string::npos ? line : line.substr(colon + 2);
+        }
+    return "unknown CPU";
+}
+
+// The fixed cost of one call: interpolate of one element, submit + wait, many times.
+void measure_submit(Engine& engine, const Options& options, Report& report) {
+    glm::quat a(1, 0, 0, 0), b = glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f)), out;
+    float t = 0.5f;
+    const int calls = options.quick ? 300 : 1000;
+    std::vector<double> call, dispatch;
+    for (int k = 0; k < calls + 10; ++k) {
+        engine.interpolate(GpuMode::slerp, {&a, 1}, {&b, 1}, {&t, 1}, {&out, 1});
+        if (k < 10) continue;
+        call.push_back(engine.last_timing().call_seconds);
+        dispatch.push_back(engine.last_timing().dispatch_seconds);
+    }
+    Result r;
+    r.family = "submit";
+    r.device = "gpu";
+    r.n = 1;
+    r.threads = 0;
+    r.call = stats(call);
+    r.dispatch = stats(dispatch);
+    r.bytes_per_item = 52;
+    r.note = "interpolate of one element: the fixed cost of a call";
+    report.results.push_back(r);
+}
+
+}  // namespace
+
+Report run(const Options& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Report report;
+    report.quick = options.quick;
+    report.machine.cpu = cpu_model();
+    report.machine.quatvk_version = version_string;
+    Device device;  // throws quatvk::Error naming what is missing (loader, driver, device)
+    report.machine.device = device.info().name;
+    report.machine.driver = device.info().driver;
+    Engine engine(device);
+    if (options.progress) options.progress("memory bandwidth");
+    measure_memory(report.machine, options.quick);
+    measure_submit(engine, options, report);
+    run_batch(engine, options, report);
+    run_crowd(device, options, report);
+    if (options.progress) options.progress("warm calls, cold starts");
+    check_warm_calls(engine, device, report);
+    measure_cold_start(report);
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return report;
+}
+
+std::vector<Target> targets(const Report& report) {
+    std::vector<Target> out;
+    // At N = 4e6 as the issue states them, else at the largest batch measured.
+    std::size_t n = 0;
+    for (const Result& r : report.results)
+        if (r.family == "interpolate/slerp" && n != 4000000 && (r.n == 4000000 || r.n > n)) n = r.n;
+    const Result* gpu = report.find("interpolate/slerp", "gpu", n);
+    const Result* zero = report.find("interpolate/slerp", "gpu zero-copy", n);
+    const Result* glm = report.find("interpolate/slerp", "cpu glm::slerp", n);
+    const Result* vec = report.find("interpolate/slerp", "cpu vectorized", n);
+    const Result* copy = report.find("interpolate/slerp", "gpu copy shader", n);
+    const std::string at = " (N = " + std::to_string(n) + ")";
+    if (gpu && glm) {
+        const double v = glm->call.median / gpu->call.median;
+        out.push_back({"slerp whole call / scalar glm::slerp, 1 thread" + at, v, ">= 10", v >= 10});
+    }
+    if (zero && glm) {
+        const double v = glm->call.median / zero->call.median;
+        out.push_back({"slerp zero-copy whole call / scalar glm::slerp" + at, v, ">= 10", v >= 10});
+    }
+    if (gpu && copy && gpu->dispatch.runs && copy->dispatch.runs) {
+        const double v = gpu->dispatch.median / copy->dispatch.median;
+        out.push_back({"slerp dispatch time / copy shader's" + at, v, "<= 1.5", v <= 1.5});
+    }
+    if (gpu && vec) {
+        const double v = vec->call.median / gpu->call.median;
+        out.push_back({"slerp whole call / vectorized CPU loop, all threads" + at, v, ">= 0.25 (aim)", v >= 0.25});
+    }
+    if (gpu && !std::isnan(gpu->error))
+        out.push_back({"slerp error against float64, rad" + at, gpu->error, "<= 5e-7", gpu->error <= 5e-7});
+    for (const Result& r : report.results)
+        if (r.family == "submit")
+            out.push_back({"fixed cost of one call (N = 1), s", r.call.median, "< 1e-4", r.call.median < 1e-4});
+    for (const WarmCallCheck& w : report.warm_calls)
+        out.push_back({"allocations per warm call, " + w.what, double(w.allocations_per_call), "0",
+                       w.allocations_per_call == 0});
+    return out;
+}
+
+}  // namespace quatvk::bench
