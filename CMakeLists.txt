@@ -127,15 +127,14 @@ if(QUATVK_BUILD_TOOLS)
   quatvk_warnings(quatvk_render_shaders)
   # The benchmark (src/bench, `quatvk bench`) is the tool's too, with shaders of its own
   # (bench/shaders: a copy shader, the layout probes) kept out of the installed library. Its CPU
-  # peer is built with OpenMP and -fno-math-errno (GCC vectorizes nothing with sqrt's errno).
-  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  # peer is built with -fno-math-errno (GCC vectorizes nothing with sqrt's errno).
   file(GLOB QUATVK_BENCH_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/shaders/*.comp)
   quatvk_embed_shaders(quatvk_bench_shaders SOURCES ${QUATVK_BENCH_SHADERS})
   quatvk_warnings(quatvk_bench_shaders)
   file(GLOB QUATVK_BENCH_PART_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/bench/*.cpp)
   add_library(quatvk_benchmark OBJECT ${QUATVK_BENCH_PART_SOURCES})
   target_include_directories(quatvk_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
-  target_link_libraries(quatvk_benchmark PUBLIC quatvk::quatvk PRIVATE quatvk_bench_shaders OpenMP::OpenMP_CXX
+  target_link_libraries(quatvk_benchmark PUBLIC quatvk::quatvk PRIVATE quatvk_bench_shaders Threads::Threads
                         nlohmann_json::nlohmann_json)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/bench/cpu_peers.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
   quatvk_warnings(quatvk_benchmark)
@@ -144,7 +143,7 @@ if(QUATVK_BUILD_TOOLS)
   add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES} $<TARGET_OBJECTS:quatvk_benchmark>)
   set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
   target_include_directories(quatvk_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${QUATVK_STB_INCLUDE})
-  target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk quatvk_render_shaders quatvk_bench_shaders OpenMP::OpenMP_CXX
+  target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk quatvk_render_shaders quatvk_bench_shaders Threads::Threads
                         CLI11::CLI11 nlohmann_json::nlohmann_json
                         ${QUATVK_STB_LIBRARY} glfw ${CMAKE_DL_LIBS})
   quatvk_warnings(quatvk_cli)

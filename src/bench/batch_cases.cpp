@@ -222,15 +222,14 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
             c.error = error_of(out_cpu);
             rows.push_back(std::move(c));
             if (mode == GpuMode::slerp) {
-                // The zero-copy path: the inputs are already in the engine's mapped buffers (put
-                // there untimed, then evicted from the caches as a producer's data would be).
+                // The zero-copy path: the inputs are already in the engine's mapped buffers, put
+                // there untimed just before, as a producer would (so at small N they may be in cache).
                 Engine::MappedInterpolate mapped = engine.map_interpolate(n);
                 Row z = gpu_row(make(family, "gpu zero-copy", 52, 0));
                 z.run = [&, n, mapped](std::size_t off) {
                     std::copy_n(in.a.begin() + std::ptrdiff_t(off), n, mapped.a.begin());
                     std::copy_n(in.b.begin() + std::ptrdiff_t(off), n, mapped.b.begin());
                     std::copy_n(in.t.begin() + std::ptrdiff_t(off), n, mapped.t.begin());
-                    if (n * 52 < (std::size_t(64) << 20)) evict_caches();
                     engine.interpolate_mapped(GpuMode::slerp);
                     std::copy_n(mapped.out.begin(), e, out_zc.begin());  // for the error, untimed
                     return engine.last_timing().dispatch_seconds;

@@ -73,7 +73,7 @@ struct Machine {
 // Checks of what a warm call does (the engine's claim: no pipeline, no allocation per call).
 struct WarmCallCheck {
     std::string what;
-    long long allocations_per_call = 0;  // operator new calls in the process per warm call
+    long long allocations = 0;  // operator new calls in the process over `calls` warm calls
     int calls = 0;
 };
 

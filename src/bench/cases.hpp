@@ -20,9 +20,6 @@ double time_seconds(Fn&& fn) {
 // Timed runs of a row at size n: more at small n so each row runs ≥ ~50 ms in all.
 int runs_for(std::size_t n, int base);
 
-// Reads a buffer larger than the last-level cache, so the next run starts cold.
-void evict_caches();
-
 void measure_memory(Machine& machine, bool quick);                      // machine.cpp
 void run_batch(Engine& engine, const Options& options, Report& report);  // batch_cases.cpp
 void run_crowd(const Device& device, const Options& options, Report& report);  // crowd_cases.cpp

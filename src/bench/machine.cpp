@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <numeric>
 #include <random>
 #include <string>
 #include <vector>
@@ -35,13 +34,6 @@ int runs_for(std::size_t n, int base) {
     return static_cast<int>(std::clamp<std::size_t>(want, std::size_t(base), 201));
 }
 
-void evict_caches() {
-    // 64 MiB: several times any last-level cache of the machines this runs on.
-    static std::vector<std::uint64_t> junk(std::size_t(8) << 20, 1);
-    static volatile std::uint64_t sink = 0;
-    sink = sink + std::accumulate(junk.begin(), junk.end(), std::uint64_t(0));
-}
-
 void measure_memory(Machine& machine, bool quick) {
     // A copy of 256 MiB (quick: 128 MiB): far beyond the caches. Bytes read + written counted,
     // as STREAM's copy does and as the cases' bytes per element are.
@@ -61,7 +53,7 @@ void measure_memory(Machine& machine, bool quick) {
 }
 
 void check_warm_calls(Engine& engine, const Device& device, Report& report) {
-    // The same call 100 times after warm-up; the process's operator new count over them. The
+    // The same call 100 times after warm-up; the process's operator new calls over all of them. The
     // Vulkan driver allocates with malloc, which this does not count: what is checked is quatvk.
     const std::size_t n = 1000;
     std::vector<glm::quat> a(n, glm::quat(1, 0, 0, 0)), b(n, glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f))), out(n);
@@ -71,7 +63,7 @@ void check_warm_calls(Engine& engine, const Device& device, Report& report) {
         const long long before = allocation_count();
         const int calls = 100;
         for (int i = 0; i < calls; ++i) call();
-        report.warm_calls.push_back({what, (allocation_count() - before) / calls, calls});
+        report.warm_calls.push_back({what, allocation_count() - before, calls});
     };
     count("Engine::interpolate, N = 1000", [&] { engine.interpolate(GpuMode::slerp, a, b, t, out); });
     count("Engine::compose, N = 1000", [&] { engine.compose(a, b, out); });

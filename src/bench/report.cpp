@@ -77,8 +77,8 @@ void print_table(const Report& report, std::FILE* out) {
         std::fprintf(out, "\n");
     }
     for (const WarmCallCheck& w : report.warm_calls)
-        std::fprintf(out, "warm call, %s: %lld allocations per call (operator new, over %d calls)\n", w.what.c_str(),
-                     w.allocations_per_call, w.calls);
+        std::fprintf(out, "warm calls, %s: %lld allocations (operator new) in %d calls\n", w.what.c_str(),
+                     w.allocations, w.calls);
     std::fprintf(out, "\ntargets (ratios of rows of this run):\n");
     for (const Target& t : targets(report))
         std::fprintf(out, "  %-72s %10.3g  goal %-14s %s\n", t.what.c_str(), t.value, t.goal.c_str(),
@@ -108,7 +108,7 @@ std::string to_json(const Report& report) {
     json cold = json::array(), warm = json::array();
     for (const ColdStart& c : report.cold_starts) cold.push_back({{"what", c.what}, {"seconds", c.seconds}});
     for (const WarmCallCheck& w : report.warm_calls)
-        warm.push_back({{"what", w.what}, {"allocations_per_call", w.allocations_per_call}, {"calls", w.calls}});
+        warm.push_back({{"what", w.what}, {"allocations", w.allocations}, {"calls", w.calls}});
     context["cold_start"] = cold;
     context["warm_calls"] = warm;
     json benchmarks = json::array();

@@ -104,8 +104,8 @@ std::vector<Target> targets(const Report& report) {
         if (r.family == "submit")
             out.push_back({"fixed cost of one call (N = 1), s", r.call.median, "< 1e-4", r.call.median < 1e-4});
     for (const WarmCallCheck& w : report.warm_calls)
-        out.push_back({"allocations per warm call, " + w.what, double(w.allocations_per_call), "0",
-                       w.allocations_per_call == 0});
+        out.push_back({"allocations in " + std::to_string(w.calls) + " warm calls, " + w.what, double(w.allocations),
+                       "0", w.allocations == 0});
     return out;
 }
 

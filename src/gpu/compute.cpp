@@ -463,13 +463,10 @@ void Commands::wait() {
     }
 }
 
-void for_each_dispatch(const Context& ctx, std::size_t n, std::uint32_t local_size,
-                       std::size_t max_per_dispatch,
-                       const std::function<void(std::size_t, std::size_t)>& fn) {
+std::size_t dispatch_limit(const Context& ctx, std::uint32_t local_size, std::size_t max_per_dispatch) {
     std::size_t limit = static_cast<std::size_t>(ctx.limits().maxComputeWorkGroupCount[0]) * local_size;
     if (max_per_dispatch) limit = std::min(limit, max_per_dispatch);
-    limit = std::max<std::size_t>(local_size, limit / local_size * local_size);
-    for (std::size_t first = 0; first < n; first += limit) fn(first, std::min(limit, n - first));
+    return std::max<std::size_t>(local_size, limit / local_size * local_size);
 }
 
 }  // namespace quatvk::gpu

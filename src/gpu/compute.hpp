@@ -191,10 +191,17 @@ private:
     double device_seconds_ = 0;
 };
 
-// Calls fn(first, count) for consecutive ranges covering [0, n), each at most `max_per_dispatch`
-// (a multiple of local_size, and ≤ the device's group limit × local_size when 0).
-void for_each_dispatch(const Context& ctx, std::size_t n, std::uint32_t local_size,
-                       std::size_t max_per_dispatch,
-                       const std::function<void(std::size_t first, std::size_t count)>& fn);
+// The most invocations one dispatch of `local_size` covers: max_per_dispatch (0: no own limit)
+// and the device's group limit × local_size, rounded down to a multiple of local_size.
+std::size_t dispatch_limit(const Context& ctx, std::uint32_t local_size, std::size_t max_per_dispatch);
+
+// Calls fn(first, count) for consecutive ranges covering [0, n), each at most dispatch_limit.
+// A template, not a std::function: a warm call of the engines allocates nothing.
+template <class Fn>
+void for_each_dispatch(const Context& ctx, std::size_t n, std::uint32_t local_size, std::size_t max_per_dispatch,
+                       Fn&& fn) {
+    const std::size_t limit = dispatch_limit(ctx, local_size, max_per_dispatch);
+    for (std::size_t first = 0; first < n; first += limit) fn(first, limit < n - first ? limit : n - first);
+}
 
 }  // namespace quatvk::gpu

@@ -15,7 +15,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -129,6 +128,25 @@ Stream output_status(std::span<NormalizeStatus> dst) {
 }
 Stream unused() { return Stream{}; }
 
+// A job's streams, at most four (interpolate: a, b, t, out), kept inline: building a job
+// allocates nothing (the std::functions' captures are one span, within their small buffer).
+class Streams {
+public:
+    Streams() = default;
+    Streams(std::initializer_list<Stream> list) {
+        if (list.size() > items_.size()) throw Error("GPU engine: a job with more than four streams");
+        for (const Stream& s : list) items_[count_++] = s;
+    }
+    std::size_t size() const { return count_; }
+    const Stream& operator[](std::size_t i) const { return items_[i]; }
+    const Stream* begin() const { return items_.data(); }
+    const Stream* end() const { return items_.data() + count_; }
+
+private:
+    std::array<Stream, 4> items_;
+    std::size_t count_ = 0;
+};
+
 std::span<const std::uint32_t> code(const std::uint32_t* w, std::size_t n) { return {w, n}; }
 
 // A constant operand is checked once on the host (per element it would mark every element).
@@ -237,7 +255,7 @@ struct Engine::Impl {
         // A faster pipeline for chunks where unit_interval(first, count) says every t is in [0,1].
         const gpu::ComputePipeline* pipeline_unit_t = nullptr;
         std::function<bool(std::size_t first, std::size_t count)> unit_interval;
-        std::vector<Stream> streams;
+        Streams streams;
         bool counted = true;  // the shader has the invalid-element counter (all but normalize)
         Push push{};
         std::size_t n = 0;
@@ -259,7 +277,10 @@ struct Engine::Impl {
     std::unique_ptr<gpu::ComputePipeline> compose, rotate, to_matrix, normalize;
     gpu::Buffer placeholder;  // bound where a shader has a binding it does not read
     std::vector<Slot> slots;
-    std::deque<std::size_t> in_flight;  // slot indices, oldest first
+    // Slot indices, oldest first; at most slots.size() (reserved): a vector, since a deque's
+    // push_back/pop_front cycle allocates a node every 64 calls.
+    std::vector<std::size_t> in_flight;
+    std::vector<gpu::Buffer::Range> ranges_scratch;  // launch()'s bindings, kept: no allocation per call
     std::size_t next_slot = 0;
     Job job;
     bool pending = false;
@@ -307,6 +328,7 @@ struct Engine::Impl {
             s.commands = std::make_unique<gpu::Commands>(ctx);
             slots.push_back(std::move(s));
         }
+        in_flight.reserve(count);
     }
 
     ~Impl() {
@@ -457,7 +479,8 @@ struct Engine::Impl {
         const gpu::ComputePipeline* pipeline = job.pipeline;
         if (job.pipeline_unit_t && job.unit_interval && job.unit_interval(first, count)) pipeline = job.pipeline_unit_t;
         cmd.begin();
-        std::vector<gpu::Buffer::Range> ranges;
+        std::vector<gpu::Buffer::Range>& ranges = ranges_scratch;
+        ranges.clear();
         for (std::size_t b = 0; b < job.streams.size(); ++b) {
             const Stream& s = job.streams[b];
             if (s.kind == Stream::Kind::unused) {
@@ -508,7 +531,7 @@ struct Engine::Impl {
         std::size_t index = in_flight.front();
         Slot& slot = slots[index];
         slot.commands->wait();
-        in_flight.pop_front();
+        in_flight.erase(in_flight.begin());
         timing.dispatch_seconds += slot.commands->device_seconds();
         for (std::size_t b = 0; b < job.streams.size(); ++b)
             if (job.streams[b].kind == Stream::Kind::output)
