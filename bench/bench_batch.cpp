@@ -174,6 +174,10 @@ int main(int argc, char** argv) {
         print({name_b, median(bc), median(bd)});
     };
     {
+        EngineOptions storage;  // inputs through storage buffers vs uniform texel buffers
+        storage.texel_reads = false;
+        ab_rows(storage, "A/B: engine slerp, storage-buffer reads", EngineOptions{},
+                "A/B: engine slerp, texel-buffer reads (default)");
         EngineOptions narrow;  // 32-bit vs 64-bit buffer accesses in the interpolate shader
         narrow.int64_access = false;
         ab_rows(narrow, "A/B: engine slerp, 32-bit buffer accesses", EngineOptions{},

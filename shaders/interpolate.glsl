@@ -25,27 +25,47 @@ const uint MODE_LERP = QUATVK_MODE_LERP, MODE_NLERP = QUATVK_MODE_NLERP, MODE_SL
            MODE_MATRIX_POWER = QUATVK_MODE_MATRIX_POWER;
 const uint FLAG_T_PER_ELEMENT = QUATVK_FLAG_T_PER_ELEMENT;
 
+// Writes: 64-bit words (QUATVK_INT64) or vec4.
 #ifdef QUATVK_INT64
 #define QUAT_WORDS u64vec2
 #include "words64.glsl"
-vec4 load_quat(u64vec2 v) { return vec4_from_words(v); }
 u64vec2 store_quat(vec4 q) { return words_from_vec4(q); }
 #else
 #define QUAT_WORDS vec4
-vec4 load_quat(vec4 v) { return v; }
 vec4 store_quat(vec4 q) { return q; }
 #endif
+layout(std430, binding = 3) writeonly buffer Out { QUAT_WORDS result[]; };
 
+// Reads: uniform texel buffers (QUATVK_TEXEL_READS: R32G32B32A32_UINT / R32_UINT views, the bits
+// unchanged) or storage buffers of the same words as the writes. On lavapipe texelFetch is
+// its texture path, which gathers the 8 lanes at once, where an SSBO read is a loop over them
+// (measured: dispatch ×1.5 for slerp, docs in README "Speed").
+#ifdef QUATVK_TEXEL_READS
+layout(binding = 0) uniform usamplerBuffer a_texels;
+layout(binding = 1) uniform usamplerBuffer b_texels;
+layout(binding = 2) uniform usamplerBuffer t_texels;
+vec4 load_a(uint i) { return uintBitsToFloat(texelFetch(a_texels, int(i))); }
+vec4 load_b(uint i) { return uintBitsToFloat(texelFetch(b_texels, int(i))); }
+float load_t(uint i) { return uintBitsToFloat(texelFetch(t_texels, int(i)).x); }
+#else
 layout(std430, binding = 0) readonly buffer A { QUAT_WORDS a[]; };
 layout(std430, binding = 1) readonly buffer B { QUAT_WORDS b[]; };
 layout(std430, binding = 2) readonly buffer T { float ts[]; };
-layout(std430, binding = 3) writeonly buffer Out { QUAT_WORDS result[]; };
+#ifdef QUATVK_INT64
+vec4 load_a(uint i) { return vec4_from_words(a[i]); }
+vec4 load_b(uint i) { return vec4_from_words(b[i]); }
+#else
+vec4 load_a(uint i) { return a[i]; }
+vec4 load_b(uint i) { return b[i]; }
+#endif
+float load_t(uint i) { return ts[i]; }
+#endif
 
 void main() {
     uint i = element_index();
     if (i == 0xFFFFFFFFu) return;
-    float t = (pc.flags & FLAG_T_PER_ELEMENT) != 0 ? ts[i] : pc.param.x;
-    vec4 qa = load_quat(a[i]), qb = load_quat(b[i]), r;
+    float t = (pc.flags & FLAG_T_PER_ELEMENT) != 0 ? load_t(i) : pc.param.x;
+    vec4 qa = load_a(i), qb = load_b(i), r;
     if (CHECK_INPUTS && !(usable_quat(qa) && usable_quat(qb) && finite4(vec4(t)))) {
         report_invalid(i);
         result[i] = store_quat(QUAT_IDENTITY);

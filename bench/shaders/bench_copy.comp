@@ -1,17 +1,18 @@
-// The ceiling of a batch shader (quatvk bench): moves the bytes interpolate moves — reads a[i],
-// b[i] (16 bytes each) and t[i] (4), writes out[i] (16) — with no arithmetic but an XOR, so
-// nothing but memory access is left. 32-bit accesses (any device); bench_copy64 is the 64-bit twin.
+// The ceiling of a batch shader (quatvk bench): moves the bytes interpolate moves, the way the
+// engine's default shader moves them — a[i], b[i] (16 bytes each) and t[i] (4) read through
+// uniform texel buffers, out[i] (16) written to a storage buffer — with no arithmetic but an
+// XOR. 32-bit writes (any device); bench_copy64 writes 64-bit words, as interpolate_texel64.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "batch.glsl"
 
-layout(std430, binding = 0) readonly buffer A { uvec4 a[]; };
-layout(std430, binding = 1) readonly buffer B { uvec4 b[]; };
-layout(std430, binding = 2) readonly buffer T { uint t[]; };
+layout(binding = 0) uniform usamplerBuffer a;
+layout(binding = 1) uniform usamplerBuffer b;
+layout(binding = 2) uniform usamplerBuffer t;
 layout(std430, binding = 3) writeonly buffer Out { uvec4 result[]; };
 
 void main() {
     uint i = element_index();
     if (i == 0xFFFFFFFFu) return;
-    result[i] = a[i] ^ b[i] ^ uvec4(t[i]);
+    result[i] = texelFetch(a, int(i)) ^ texelFetch(b, int(i)) ^ uvec4(texelFetch(t, int(i)).x);
 }

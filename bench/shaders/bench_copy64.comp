@@ -1,17 +1,18 @@
-// bench_copy with 64-bit accesses (devices with shaderInt64), as interpolate64 reads and writes:
-// the ceiling the engine's default path on such a device is measured against.
+// bench_copy with 64-bit result writes (devices with shaderInt64), as interpolate_texel64.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #include "batch.glsl"
+#include "words64.glsl"
 
-layout(std430, binding = 0) readonly buffer A { u64vec2 a[]; };
-layout(std430, binding = 1) readonly buffer B { u64vec2 b[]; };
-layout(std430, binding = 2) readonly buffer T { uint t[]; };
+layout(binding = 0) uniform usamplerBuffer a;
+layout(binding = 1) uniform usamplerBuffer b;
+layout(binding = 2) uniform usamplerBuffer t;
 layout(std430, binding = 3) writeonly buffer Out { u64vec2 result[]; };
 
 void main() {
     uint i = element_index();
     if (i == 0xFFFFFFFFu) return;
-    result[i] = a[i] ^ b[i] ^ u64vec2(uint64_t(t[i]));
+    uvec4 v = texelFetch(a, int(i)) ^ texelFetch(b, int(i)) ^ uvec4(texelFetch(t, int(i)).x);
+    result[i] = u64vec2(pack64(v.xy), pack64(v.zw));
 }

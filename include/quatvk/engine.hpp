@@ -105,6 +105,10 @@ struct EngineOptions {
     // interpolate: shaders with 64-bit buffer accesses where the device has shaderInt64 (same
     // results; faster on lavapipe, where each access costs per component). false: 32-bit ones.
     bool int64_access = true;
+    // interpolate: inputs read through uniform texel buffers where the device supports them
+    // (same bits, same results; on lavapipe a texel fetch gathers the lanes where a storage-buffer
+    // read loops over them). Chunks then stay within maxTexelBufferElements. false: storage buffers.
+    bool texel_reads = true;
     // interpolate, compose, rotate and to-matrix check every element's inputs in the same dispatch
     // and count the invalid ones (last_invalid()). Off only to measure what the check costs.
     bool check_inputs = true;

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <random>
 
 namespace quatvk::bench {
@@ -90,7 +91,7 @@ public:
           pipe_(ctx_,
                 ctx_.shader_int64() ? gpu::spirv(quatvk_spv_bench_copy64, quatvk_spv_bench_copy64_words)
                                     : gpu::spirv(quatvk_spv_bench_copy, quatvk_spv_bench_copy_words),
-                {4, 32, {}}),
+                {4, 32, {}, 0b111}),
           cmd_(ctx_) {
         for (int i = 0; i < 4; ++i) buf_.emplace_back(ctx_);
         const std::size_t sizes[4] = {16, 16, 4, 16};
@@ -99,7 +100,7 @@ public:
             std::memset(buf_[i].data(), 0x3c, kCapacity * sizes[i]);
         }
     }
-    // Device seconds of copying n elements, starting at element `offset` of its buffers (where
+    // Device seconds of copying n elements, from element `offset` of its buffers on (where
     // n exceeds the buffers, they are passed over again: the rate is the same, data is not reused
     // from a cache that small).
     double run(std::size_t n, std::size_t offset) {
@@ -107,16 +108,17 @@ public:
         std::size_t done = 0;
         while (done < n) {
             const std::size_t len = std::min(n - done, kCapacity);
-            // A multiple of 64 elements: binding offsets stay aligned (t: 4 bytes per element).
-            const std::size_t at = len < kCapacity ? offset % (kCapacity - len + 1) / 64 * 64 : 0;
+            const std::size_t at = len < kCapacity ? offset % (kCapacity - len + 1) : 0;
             gpu::for_each_dispatch(ctx_, len, QUATVK_BATCH_LOCAL_SIZE, 0, [&](std::size_t first, std::size_t count) {
+                // Whole buffers bound (one texel view each), the slice chosen by `base`.
                 struct {
                     std::uint32_t base, count, flags, unused;
                     float param[4];
-                } push{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(count), 0, 0, {0, 0, 0, 0}};
+                } push{static_cast<std::uint32_t>(at + first), static_cast<std::uint32_t>(count), 0, 0, {0, 0, 0, 0}};
                 cmd_.dispatch(pipe_,
-                              {buf_[0].range(at * 16, len * 16), buf_[1].range(at * 16, len * 16),
-                               buf_[2].range(at * 4, len * 4), buf_[3].range(at * 16, len * 16)},
+                              {buf_[0].texels(VK_FORMAT_R32G32B32A32_UINT, 0, kCapacity * 16),
+                               buf_[1].texels(VK_FORMAT_R32G32B32A32_UINT, 0, kCapacity * 16),
+                               buf_[2].texels(VK_FORMAT_R32_UINT, 0, kCapacity * 4), buf_[3].range(0, kCapacity * 16)},
                               &push, sizeof push, gpu::group_count(count, QUATVK_BATCH_LOCAL_SIZE));
             });
             done += len;
@@ -154,7 +156,9 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
     const Inputs in = make_inputs(m);
     const int base_runs = options.runs > 0 ? options.runs : options.quick ? 5 : 7;
     const int threads = cpu_threads();
-    CopyShader copy(engine.shared_device());
+    // The copy shader reads as the engine's default shader does: through texel buffers.
+    std::optional<CopyShader> copy;
+    if (engine.shared_device().context()->texel_reads()) copy.emplace(engine.shared_device());
 
     std::vector<glm::quat> out_gpu(max_n), out_cpu(max_n), out_glm(max_n), out_vec(max_n);
     std::vector<glm::quat> out_zc(std::min(max_n, kErrorElements));  // the zero-copy row's, for its error
@@ -252,10 +256,12 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
                 };
                 v.error = error_of(out_vec);
                 rows.push_back(std::move(v));
-                Row k = make(family, "gpu copy shader", 52, 0);
-                k.run = [&, n](std::size_t off) { return copy.run(n, off); };
-                k.result.note = "moves interpolate's bytes, no arithmetic: the device's ceiling";
-                rows.push_back(std::move(k));
+                if (copy) {
+                    Row k = make(family, "gpu copy shader", 52, 0);
+                    k.run = [&, n](std::size_t off) { return copy->run(n, off); };
+                    k.result.note = "moves interpolate's bytes, no arithmetic: the device's ceiling";
+                    rows.push_back(std::move(k));
+                }
             }
             measure(rows, n, m, runs, report);
         }

@@ -63,7 +63,8 @@ void check_warm_calls(Engine& engine, const Device& device, Report& report) {
         const long long before = allocation_count();
         const int calls = 100;
         for (int i = 0; i < calls; ++i) call();
-        report.warm_calls.push_back({what, allocation_count() - before, calls});
+        const long long allocations = allocation_count() - before;  // before copying `what` below
+        report.warm_calls.push_back({what, allocations, calls});
     };
     count("Engine::interpolate, N = 1000", [&] { engine.interpolate(GpuMode::slerp, a, b, t, out); });
     count("Engine::compose, N = 1000", [&] { engine.compose(a, b, out); });

@@ -57,7 +57,8 @@ Buffer::Buffer(Buffer&& o) noexcept
       memory_(std::exchange(o.memory_, VK_NULL_HANDLE)),
       staging_(std::exchange(o.staging_, VK_NULL_HANDLE)),
       staging_memory_(std::exchange(o.staging_memory_, VK_NULL_HANDLE)),
-      mapped_(std::exchange(o.mapped_, nullptr)), size_(std::exchange(o.size_, 0)) {}
+      mapped_(std::exchange(o.mapped_, nullptr)), size_(std::exchange(o.size_, 0)),
+      views_(std::exchange(o.views_, {})) {}
 
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
     if (this != &o) {
@@ -69,6 +70,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         staging_memory_ = std::exchange(o.staging_memory_, VK_NULL_HANDLE);
         mapped_ = std::exchange(o.mapped_, nullptr);
         size_ = std::exchange(o.size_, 0);
+        views_ = std::exchange(o.views_, {});
     }
     return *this;
 }
@@ -76,6 +78,8 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 void Buffer::release() noexcept {
     if (!ctx_) return;
     VkDevice d = ctx_->device();
+    for (const View& v : views_) ctx_->fn().vkDestroyBufferView(d, v.view, nullptr);
+    views_.clear();
     if (staging_) ctx_->fn().vkDestroyBuffer(d, staging_, nullptr);
     if (staging_memory_) ctx_->fn().vkFreeMemory(d, staging_memory_, nullptr);  // unmaps
     if (buffer_) ctx_->fn().vkDestroyBuffer(d, buffer_, nullptr);
@@ -91,6 +95,7 @@ void Buffer::resize(std::size_t bytes) {
     if (bytes <= size_) return;
     release();
     constexpr VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
                                          VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                                          VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     if (ctx_->unified_memory()) {
@@ -113,6 +118,21 @@ void Buffer::resize(std::size_t bytes) {
     }
 }
 
+VkBufferView Buffer::view(VkFormat format, std::size_t offset, std::size_t bytes) const {
+    for (const View& v : views_)
+        if (v.format == format && v.offset == offset && v.bytes == bytes) return v.view;
+    VkBufferViewCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+    ci.buffer = buffer_;
+    ci.format = format;
+    ci.offset = offset;
+    ci.range = bytes;
+    VkBufferView v = VK_NULL_HANDLE;
+    check(ctx_->fn().vkCreateBufferView(ctx_->device(), &ci, nullptr, &v), "vkCreateBufferView");
+    views_.push_back({format, offset, bytes, v});
+    return v;
+}
+
 // ---------------------------------------------------------------------------------------------
 // ComputePipeline
 // ---------------------------------------------------------------------------------------------
@@ -120,7 +140,8 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> co
                                  const PipelineDesc& desc)
     : ctx_(ctx), desc_(desc) {
     VkDevice d = ctx.device();
-    VkDescriptorSetLayout set_layout = ctx.storage_set_layout(desc.buffers);
+    set_layout_ = ctx.set_layout(desc.buffers, desc.texel_bindings);
+    VkDescriptorSetLayout set_layout = set_layout_;
     VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.push_constant_bytes};
     VkPipelineLayoutCreateInfo li{};
     li.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
@@ -215,7 +236,7 @@ Commands::~Commands() {
     VkDevice d = ctx_.device();
     {
         std::lock_guard lock(ctx_.descriptor_mutex());
-        for (auto& sets : sets_)
+        for (const auto& sets : sets_)
             if (!sets.empty())
                 fn.vkFreeDescriptorSets(d, ctx_.descriptor_pool(), static_cast<std::uint32_t>(sets.size()), sets.data());
     }
@@ -307,18 +328,22 @@ void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<B
         for (const auto& r : bindings) {
             const auto& b = bound_ranges_[k];
             same = same && r.buffer == b.buffer && r.offset == b.offset && r.bytes == b.bytes &&
-                   r.buffer && r.buffer->handle() == bound_handles_[k];
+                   r.texel_format == b.texel_format && r.buffer && r.buffer->handle() == bound_handles_[k];
             ++k;
         }
     }
     if (!same) {
-        if (sets_.size() <= n) {
-            sets_.resize(n + 1);
-            sets_used_.resize(n + 1, 0);
+        // The descriptor sets of this pipeline's layout (a layout per binding shape).
+        const VkDescriptorSetLayout layout = pipeline.set_layout();
+        std::size_t slot = 0;
+        while (slot < set_layouts_.size() && set_layouts_[slot] != layout) ++slot;
+        if (slot == set_layouts_.size()) {
+            set_layouts_.push_back(layout);
+            sets_.emplace_back();
+            sets_used_.push_back(0);
         }
-        auto& sets = sets_[n];
-        if (sets_used_[n] == sets.size()) {
-            VkDescriptorSetLayout layout = ctx_.storage_set_layout(n);
+        auto& sets = sets_[slot];
+        if (sets_used_[slot] == sets.size()) {
             VkDescriptorSetAllocateInfo ai{};
             ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
             ai.descriptorPool = ctx_.descriptor_pool();
@@ -331,34 +356,55 @@ void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<B
             }
             sets.push_back(set);
         }
-        VkDescriptorSet set = sets[sets_used_[n]++];
+        VkDescriptorSet set = sets[sets_used_[slot]++];
 
-        // reserve(n) before the loop: writes point into infos, which must not reallocate.
+        // reserve(n) before the loop: writes point into infos and views, which must not reallocate.
         std::vector<VkDescriptorBufferInfo>& infos = infos_;
+        std::vector<VkBufferView>& views = views_;
         std::vector<VkWriteDescriptorSet>& writes = writes_;
         infos.clear();
+        views.clear();
         writes.clear();
         infos.reserve(n);
+        views.reserve(n);
         writes.reserve(n);
         std::uint32_t i = 0;
         for (const auto& r : bindings) {
             if (!r.buffer || r.buffer->handle() == VK_NULL_HANDLE)
                 throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " has no buffer (resize it first)");
-            if (r.bytes > lim.maxStorageBufferRange)
-                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " covers " +
-                            std::to_string(r.bytes) + " bytes, over maxStorageBufferRange " +
-                            std::to_string(lim.maxStorageBufferRange) + " (split the work into chunks)");
-            if (r.offset + r.bytes > r.buffer->size() || r.offset % lim.minStorageBufferOffsetAlignment)
-                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is outside "
-                            "its buffer or misaligned");
-            infos.push_back({r.buffer->handle(), r.offset, r.bytes});
+            const bool texel = (pipeline.texel_bindings() >> i) & 1;
+            if (texel != (r.texel_format != VK_FORMAT_UNDEFINED))
+                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + (texel ? " is" : " is not") +
+                            " a texel buffer in the pipeline; bind it with Buffer::" + (texel ? "texels" : "range"));
+            if (r.offset + r.bytes > r.buffer->size())
+                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is outside its buffer");
             VkWriteDescriptorSet w{};
             w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
             w.dstSet = set;
             w.dstBinding = i;
             w.descriptorCount = 1;
-            w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            w.pBufferInfo = &infos.back();
+            if (texel) {
+                const std::size_t texel_bytes = r.texel_format == VK_FORMAT_R32_UINT ? 4 : 16;
+                if (r.bytes / texel_bytes > lim.maxTexelBufferElements || r.offset % lim.minTexelBufferOffsetAlignment ||
+                    r.bytes % texel_bytes)
+                    throw Error("gpu::Commands::dispatch: texel binding " + std::to_string(i) + " covers " +
+                                std::to_string(r.bytes / texel_bytes) + " texels at offset " + std::to_string(r.offset) +
+                                " (maxTexelBufferElements " + std::to_string(lim.maxTexelBufferElements) +
+                                ", alignment " + std::to_string(lim.minTexelBufferOffsetAlignment) + ")");
+                views.push_back(r.buffer->view(r.texel_format, r.offset, r.bytes));
+                w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+                w.pTexelBufferView = &views.back();
+            } else {
+                if (r.bytes > lim.maxStorageBufferRange)
+                    throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " covers " +
+                                std::to_string(r.bytes) + " bytes, over maxStorageBufferRange " +
+                                std::to_string(lim.maxStorageBufferRange) + " (split the work into chunks)");
+                if (r.offset % lim.minStorageBufferOffsetAlignment)
+                    throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is misaligned");
+                infos.push_back({r.buffer->handle(), r.offset, r.bytes});
+                w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                w.pBufferInfo = &infos.back();
+            }
             writes.push_back(w);
             ++i;
         }

@@ -84,17 +84,31 @@ public:
     bool staged() const { return staging_ != VK_NULL_HANDLE; }
     VkBuffer handle() const { return buffer_; }
 
+    // What a dispatch binds: bytes [offset, offset + bytes) of the buffer, as a storage buffer,
+    // or, with a texel format, as a uniform texel buffer (the pipeline says which, per binding).
     struct Range {
         const Buffer* buffer;
         std::size_t offset;
         std::size_t bytes;
+        VkFormat texel_format = VK_FORMAT_UNDEFINED;
     };
     Range range() const { return {this, 0, size_}; }
     Range range(std::size_t offset, std::size_t bytes) const { return {this, offset, bytes}; }
+    Range texels(VkFormat format, std::size_t offset, std::size_t bytes) const { return {this, offset, bytes, format}; }
+
+    // The buffer view of a texel range, made on first use and kept until the buffer is resized
+    // or destroyed (one per distinct range: bind whole buffers or fixed chunks, not ranges that
+    // change every call).
+    VkBufferView view(VkFormat format, std::size_t offset, std::size_t bytes) const;
 
 private:
     friend class Commands;
     void release() noexcept;
+    struct View {
+        VkFormat format;
+        std::size_t offset, bytes;
+        VkBufferView view;
+    };
     Context* ctx_;
     VkBuffer buffer_ = VK_NULL_HANDLE;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
@@ -102,6 +116,7 @@ private:
     VkDeviceMemory staging_memory_ = VK_NULL_HANDLE;
     void* mapped_ = nullptr;
     std::size_t size_ = 0;
+    mutable std::vector<View> views_;
 };
 
 struct PipelineDesc {
@@ -109,6 +124,9 @@ struct PipelineDesc {
     std::uint32_t push_constant_bytes = 0;  // one range from offset 0 (≤ 128: guaranteed)
     // Specialization constants: constant_id i = specialization[i] (32-bit each).
     std::vector<std::uint32_t> specialization = {};
+    // Bindings that are uniform texel buffers instead (bit i: binding i), bound with
+    // Buffer::texels(); see Context::texel_reads.
+    std::uint32_t texel_bindings = 0;
 };
 
 class ComputePipeline {
@@ -122,10 +140,13 @@ public:
     VkPipelineLayout layout() const { return layout_; }
     std::uint32_t buffers() const { return desc_.buffers; }
     std::uint32_t push_constant_bytes() const { return desc_.push_constant_bytes; }
+    std::uint32_t texel_bindings() const { return desc_.texel_bindings; }
+    VkDescriptorSetLayout set_layout() const { return set_layout_; }
 
 private:
     Context& ctx_;
     PipelineDesc desc_;
+    VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;  // the context's, shared
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
 };
@@ -174,8 +195,9 @@ private:
     bool external_ = false;
     VkFence fence_ = VK_NULL_HANDLE;
     VkQueryPool queries_ = VK_NULL_HANDLE;
-    // Descriptor sets kept between recordings: sets_[n] for pipelines with n bindings; the k-th
-    // dispatch with n bindings in a recording uses sets_[n][k].
+    // Descriptor sets kept between recordings, per set layout: the k-th dispatch with a layout
+    // in a recording uses sets_[that layout's index][k].
+    std::vector<VkDescriptorSetLayout> set_layouts_;
     std::vector<std::vector<VkDescriptorSet>> sets_;
     std::vector<std::size_t> sets_used_;
     // What the last dispatch bound: a dispatch with the same pipeline and buffer ranges (the
@@ -185,6 +207,7 @@ private:
     std::vector<VkBuffer> bound_handles_;
     // Scratch for descriptor writes, kept so a dispatch allocates nothing once warm.
     std::vector<VkDescriptorBufferInfo> infos_;
+    std::vector<VkBufferView> views_;
     std::vector<VkWriteDescriptorSet> writes_;
     bool recording_ = false;
     bool pending_ = false;

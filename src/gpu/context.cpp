@@ -401,14 +401,22 @@ bool Context::has_unified_memory(bool force_staging) {
 }
 
 void Context::create_shared_objects() {
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4096};
+    VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4096},
+                                     {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1024}};
     VkDescriptorPoolCreateInfo dpi{};
     dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
     dpi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
     dpi.maxSets = 1024;
-    dpi.poolSizeCount = 1;
-    dpi.pPoolSizes = &size;
+    dpi.poolSizeCount = 2;
+    dpi.pPoolSizes = sizes;
     check(fn_.vkCreateDescriptorPool(device_, &dpi, nullptr, &descriptor_pool_), "vkCreateDescriptorPool");
+
+    texel_reads_ = true;
+    for (VkFormat f : {VK_FORMAT_R32G32B32A32_UINT, VK_FORMAT_R32_UINT}) {
+        VkFormatProperties fp{};
+        fn_.vkGetPhysicalDeviceFormatProperties(physical_, f, &fp);
+        texel_reads_ = texel_reads_ && (fp.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT);
+    }
 
     VkPipelineCacheCreateInfo ci{};
     ci.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO;
@@ -485,32 +493,33 @@ std::uint32_t Context::memory_type(std::uint32_t type_bits, VkMemoryPropertyFlag
     throw Error("Vulkan device " + info_.name + " has no memory type with the properties a buffer needs");
 }
 
-VkDescriptorSetLayout Context::storage_set_layout(std::uint32_t n) {
+VkDescriptorSetLayout Context::set_layout(std::uint32_t n, std::uint32_t texel_mask) {
     std::lock_guard lock(layout_mutex_);
-    if (set_layouts_.size() <= n) set_layouts_.resize(n + 1, VK_NULL_HANDLE);
-    if (set_layouts_[n] == VK_NULL_HANDLE) {
-        std::vector<VkDescriptorSetLayoutBinding> b(n);
-        for (std::uint32_t i = 0; i < n; ++i) {
-            b[i] = {};
-            b[i].binding = i;
-            b[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            b[i].descriptorCount = 1;
-            b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
-        }
-        VkDescriptorSetLayoutCreateInfo ci{};
-        ci.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-        ci.bindingCount = n;
-        ci.pBindings = b.data();
-        check(fn_.vkCreateDescriptorSetLayout(device_, &ci, nullptr, &set_layouts_[n]),
-              "vkCreateDescriptorSetLayout");
+    const std::uint64_t key = std::uint64_t(n) << 32 | texel_mask;
+    for (const auto& [k, layout] : set_layouts_)
+        if (k == key) return layout;
+    std::vector<VkDescriptorSetLayoutBinding> b(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        b[i] = {};
+        b[i].binding = i;
+        b[i].descriptorType =
+            (texel_mask >> i) & 1 ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        b[i].descriptorCount = 1;
+        b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
     }
-    return set_layouts_[n];
+    VkDescriptorSetLayoutCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+    ci.bindingCount = n;
+    ci.pBindings = b.data();
+    VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+    check(fn_.vkCreateDescriptorSetLayout(device_, &ci, nullptr, &layout), "vkCreateDescriptorSetLayout");
+    set_layouts_.emplace_back(key, layout);
+    return layout;
 }
 
 void Context::destroy() noexcept {
     if (device_ && fn_.vkDestroyDevice) {
-        for (auto l : set_layouts_)
-            if (l) fn_.vkDestroyDescriptorSetLayout(device_, l, nullptr);
+        for (const auto& [key, layout] : set_layouts_) fn_.vkDestroyDescriptorSetLayout(device_, layout, nullptr);
         set_layouts_.clear();
         if (pipeline_cache_) fn_.vkDestroyPipelineCache(device_, pipeline_cache_, nullptr);
         if (descriptor_pool_) fn_.vkDestroyDescriptorPool(device_, descriptor_pool_, nullptr);

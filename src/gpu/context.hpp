@@ -51,9 +51,16 @@ public:
     std::uint32_t memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags required,
                               VkMemoryPropertyFlags preferred = 0) const;
 
-    // The descriptor set layout with `n` storage-buffer bindings 0..n-1 (compute stage), made once
-    // and shared by every pipeline with n buffers, so descriptor sets are interchangeable.
-    VkDescriptorSetLayout storage_set_layout(std::uint32_t n);
+    // The descriptor set layout with `n` bindings 0..n-1 (compute stage): storage buffers, except
+    // the bindings in `texel_mask` (bit i: binding i), which are uniform texel buffers. Made once
+    // per (n, mask) and shared by every pipeline with that shape, so descriptor sets are
+    // interchangeable between them.
+    VkDescriptorSetLayout set_layout(std::uint32_t n, std::uint32_t texel_mask = 0);
+
+    // Uniform texel buffers of R32G32B32A32_UINT and R32_UINT (what the texel-read shaders use)
+    // are supported: on lavapipe texelFetch goes through the texture path, which gathers the
+    // lanes, where an SSBO read is a loop over them (shaders/interpolate.glsl).
+    bool texel_reads() const { return texel_reads_; }
 
     // Serializes vkQueueSubmit (the queue is externally synchronized in Vulkan); for an adopted
     // device the host application's mutex when it gave one (AdoptInfo::queue_mutex).
@@ -91,7 +98,7 @@ private:
     std::uint32_t queue_family_ = 0;
     VkDescriptorPool descriptor_pool_ = VK_NULL_HANDLE;
     VkPipelineCache pipeline_cache_ = VK_NULL_HANDLE;
-    std::vector<VkDescriptorSetLayout> set_layouts_;  // index = number of bindings
+    std::vector<std::pair<std::uint64_t, VkDescriptorSetLayout>> set_layouts_;  // key: n << 32 | texel mask
     std::mutex layout_mutex_;
     std::mutex own_queue_mutex_;
     std::mutex* queue_mutex_ = &own_queue_mutex_;
@@ -99,6 +106,7 @@ private:
     bool unified_memory_ = false;
     bool validation_ = false;
     bool shader_int64_ = false;
+    bool texel_reads_ = false;
     double timestamp_period_s_ = 0;
     DeviceInfo info_;
 };

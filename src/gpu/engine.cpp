@@ -128,6 +128,9 @@ Stream output_status(std::span<NormalizeStatus> dst) {
 }
 Stream unused() { return Stream{}; }
 
+// The texel format of an input stream: a quaternion (16 bytes) or a float (4), read as raw bits.
+VkFormat texel_format(std::size_t stride) { return stride == 4 ? VK_FORMAT_R32_UINT : VK_FORMAT_R32G32B32A32_UINT; }
+
 // A job's streams, at most four (interpolate: a, b, t, out), kept inline: building a job
 // allocates nothing (the std::functions' captures are one span, within their small buffer).
 class Streams {
@@ -281,6 +284,7 @@ struct Engine::Impl {
     // push_back/pop_front cycle allocates a node every 64 calls.
     std::vector<std::size_t> in_flight;
     std::vector<gpu::Buffer::Range> ranges_scratch;  // launch()'s bindings, kept: no allocation per call
+    bool texels = false;  // interpolate reads a, b, t through texel buffers
     std::size_t next_slot = 0;
     Job job;
     bool pending = false;
@@ -298,16 +302,23 @@ struct Engine::Impl {
 
     Impl(const Device& device, const EngineOptions& o)
         : options(o), context(device.context()), ctx(*context), placeholder(ctx), mapped_counters(ctx) {
-        // 64-bit buffer accesses where the device allows them (same bits, fewer accesses).
-        const auto interp = o.int64_access && ctx.shader_int64()
-                                ? code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words)
-                                : code(quatvk_spv_interpolate, quatvk_spv_interpolate_words);
+        // 64-bit buffer accesses where the device allows them (same bits, fewer accesses), and
+        // texel-buffer reads where it has them (see EngineOptions::texel_reads).
+        const bool wide = o.int64_access && ctx.shader_int64();
+        texels = o.texel_reads && ctx.texel_reads();
+        const auto interp = texels ? (wide ? code(quatvk_spv_interpolate_texel64, quatvk_spv_interpolate_texel64_words)
+                                           : code(quatvk_spv_interpolate_texel, quatvk_spv_interpolate_texel_words))
+                            : wide ? code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words)
+                                   : code(quatvk_spv_interpolate, quatvk_spv_interpolate_words);
+        const std::uint32_t texel_mask = texels ? 0b111u : 0u;  // a, b, t
         for (GpuMode m : kModes)
             interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp, gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, true, o.check_inputs)}));
+                ctx, interp,
+                gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, true, o.check_inputs), texel_mask}));
         for (GpuMode m : kModes)
             interpolate_unit_t.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp, gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, false, o.check_inputs)}));
+                ctx, interp,
+                gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, false, o.check_inputs), texel_mask}));
         compose = std::make_unique<gpu::ComputePipeline>(
             ctx, code(quatvk_spv_compose, quatvk_spv_compose_words),
             gpu::PipelineDesc{4, sizeof(Push), check_specialization(o.check_inputs)});
@@ -397,6 +408,7 @@ struct Engine::Impl {
     void record_mapped(gpu::Commands& cmd, GpuMode mode) {
         const std::size_t n = mapped_n;
         std::size_t chunk = ctx.limits().maxStorageBufferRange / 16;
+        if (texels) chunk = std::min<std::size_t>(chunk, ctx.limits().maxTexelBufferElements);
         if (options.max_elements_per_chunk) chunk = std::min(chunk, options.max_elements_per_chunk);
         chunk = std::max<std::size_t>(1024, chunk / 1024 * 1024);
         const float* t = mapped[2].as<float>();
@@ -414,10 +426,18 @@ struct Engine::Impl {
             for (std::size_t i = first; i < first + count; ++i) inside &= (t[i] >= 0.0f) & (t[i] <= 1.0f);
             const gpu::ComputePipeline& pipeline =
                 *(inside ? interpolate_unit_t : interpolate).at(static_cast<std::size_t>(mode));
-            const std::vector<gpu::Buffer::Range> ranges = {
-                mapped[0].range(first * 16, count * 16), mapped[1].range(first * 16, count * 16),
-                mapped[2].range(first * 4, count * 4), mapped[3].range(first * 16, count * 16),
-                mapped_counters.range(first / chunk * kCounterBytes, 8)};
+            std::vector<gpu::Buffer::Range>& ranges = ranges_scratch;
+            ranges.clear();
+            for (int b = 0; b < 3; ++b) {
+                const std::size_t stride = b == 2 ? 4 : 16;
+                // Texel views from the chunk's start over a whole chunk (or to the buffer's end):
+                // the same few views for every call on these buffers.
+                ranges.push_back(texels ? mapped[b].texels(texel_format(stride), first * stride,
+                                                           std::min(chunk * stride, mapped[b].size() - first * stride))
+                                        : mapped[b].range(first * stride, count * stride));
+            }
+            ranges.push_back(mapped[3].range(first * 16, count * 16));
+            ranges.push_back(mapped_counters.range(first / chunk * kCounterBytes, 8));
             gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
                                    [&](std::size_t base, std::size_t m) {
                                        Push p{};
@@ -437,6 +457,8 @@ struct Engine::Impl {
             if (s.kind != Stream::Kind::unused) stride = std::max(stride, s.gpu_stride);
         std::size_t chunk = options.max_elements_per_chunk ? options.max_elements_per_chunk : kDefaultChunk;
         chunk = std::min<std::size_t>(chunk, ctx.limits().maxStorageBufferRange / stride);
+        if (j.pipeline && j.pipeline->texel_bindings())
+            chunk = std::min<std::size_t>(chunk, ctx.limits().maxTexelBufferElements);
         return std::max<std::size_t>(1, chunk);
     }
 
@@ -483,8 +505,9 @@ struct Engine::Impl {
         ranges.clear();
         for (std::size_t b = 0; b < job.streams.size(); ++b) {
             const Stream& s = job.streams[b];
+            const bool texel = (pipeline->texel_bindings() >> b) & 1;
             if (s.kind == Stream::Kind::unused) {
-                ranges.push_back(placeholder.range());
+                ranges.push_back(texel ? placeholder.texels(VK_FORMAT_R32_UINT, 0, placeholder.size()) : placeholder.range());
                 continue;
             }
             gpu::Buffer& buf = slot.buffers[b];
@@ -493,7 +516,11 @@ struct Engine::Impl {
                 s.pack(buf.data(), first, count);
                 cmd.upload(buf);
             }
-            ranges.push_back(buf.range(0, count * s.gpu_stride));
+            // A texel binding views the whole buffer: one view per buffer, whatever the count.
+            ranges.push_back(texel ? buf.texels(texel_format(s.gpu_stride), 0,
+                                                std::min(buf.size(), std::size_t(ctx.limits().maxTexelBufferElements) *
+                                                                         s.gpu_stride))
+                                   : buf.range(0, count * s.gpu_stride));
         }
         if (job.counted) {
             slot.counter.resize(kCounterBytes);

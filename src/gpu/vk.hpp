@@ -34,6 +34,7 @@ namespace quatvk::gpu {
     X(vkGetPhysicalDeviceProperties2)           \
     X(vkGetPhysicalDeviceFeatures)              \
     X(vkGetPhysicalDeviceMemoryProperties)      \
+    X(vkGetPhysicalDeviceFormatProperties)      \
     X(vkGetPhysicalDeviceQueueFamilyProperties) \
     X(vkCreateDevice)                           \
     X(vkGetDeviceProcAddr)
@@ -64,6 +65,8 @@ namespace quatvk::gpu {
     X(vkGetFenceStatus)                         \
     X(vkCreateBuffer)                           \
     X(vkDestroyBuffer)                          \
+    X(vkCreateBufferView)                       \
+    X(vkDestroyBufferView)                      \
     X(vkGetBufferMemoryRequirements)            \
     X(vkAllocateMemory)                         \
     X(vkFreeMemory)                             \

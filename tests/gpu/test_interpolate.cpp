@@ -233,32 +233,56 @@ TEST_CASE("interpolate: non-unit inputs", "[gpu][interpolate]") {
     watch.check();
 }
 
-TEST_CASE("interpolate: 64-bit and 32-bit buffer-access shaders agree bit for bit", "[gpu][interpolate]") {
+TEST_CASE("interpolate: every read path (texel or storage buffers, 64- or 32-bit accesses) agrees bit for bit",
+          "[gpu][interpolate]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
     {
-        auto wide = make_engine();
-        EngineOptions o;
-        o.int64_access = false;
-        auto narrow = make_engine(o);
+        // Variant 0 (32-bit storage-buffer reads and writes) is the plain shader; the others must
+        // give the very same bits, copying and zero-copy, across chunk boundaries (small chunks:
+        // several texel views per mapped buffer, at chunk offsets).
+        std::vector<std::unique_ptr<Engine>> engines;
+        for (int k = 0; k < 4; ++k) {
+            EngineOptions o;
+            o.texel_reads = k >= 2;
+            o.int64_access = k % 2 == 1;
+            o.max_elements_per_chunk = 8192;
+            engines.push_back(make_engine(o));
+        }
         const std::size_t n = 30001;
         auto a = random_quats(n, 91), b = random_quats(n, 92);
+        auto same_bits = [&](const std::vector<glm::quat>& x, const std::vector<glm::quat>& y) {
+            return std::memcmp(x.data(), y.data(), n * sizeof x[0]) == 0;
+        };
         for (auto range : {std::pair{0.0f, 1.0f}, std::pair{-1.0f, 2.0f}}) {
             auto t = random_floats(n, 93, range.first, range.second);
             for (GpuMode mode : gpu_modes()) {
                 std::vector<glm::quat> x(n), y(n);
-                wide->interpolate(mode, a, b, t, x);
-                narrow->interpolate(mode, a, b, t, y);
-                bool same = true;
-                for (std::size_t i = 0; i < n; ++i) same = same && std::memcmp(&x[i], &y[i], sizeof x[i]) == 0;
-                INFO(gpu_mode_name(mode) << ", t in [" << range.first << ", " << range.second << "]");
-                CHECK(same);
+                engines[0]->interpolate(mode, a, b, t, x);
+                for (int k = 1; k < 4; ++k) {
+                    engines[std::size_t(k)]->interpolate(mode, a, b, t, y);
+                    INFO(gpu_mode_name(mode) << ", t in [" << range.first << ", " << range.second << "], variant " << k);
+                    CHECK(same_bits(x, y));
+                }
+                for (int k = 0; k < 4; ++k) {
+                    Engine& e = *engines[std::size_t(k)];
+                    Engine::MappedInterpolate m = e.map_interpolate(n);
+                    std::copy(a.begin(), a.end(), m.a.begin());
+                    std::copy(b.begin(), b.end(), m.b.begin());
+                    std::copy(t.begin(), t.end(), m.t.begin());
+                    e.interpolate_mapped(mode);
+                    std::copy(m.out.begin(), m.out.end(), y.begin());
+                    INFO(gpu_mode_name(mode) << ", zero-copy, variant " << k);
+                    CHECK(same_bits(x, y));
+                }
             }
         }
         std::vector<glm::quat> x(n), y(n);
-        wide->interpolate(GpuMode::slerp, a, b, 0.3f, x);
-        narrow->interpolate(GpuMode::slerp, a, b, 0.3f, y);
-        CHECK(std::memcmp(x.data(), y.data(), n * sizeof x[0]) == 0);
+        engines[0]->interpolate(GpuMode::slerp, a, b, 0.3f, x);  // one t: texel engines bind a placeholder
+        for (int k = 1; k < 4; ++k) {
+            engines[std::size_t(k)]->interpolate(GpuMode::slerp, a, b, 0.3f, y);
+            CHECK(same_bits(x, y));
+        }
     }
     watch.check();
 }
