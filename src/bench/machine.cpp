@@ -52,9 +52,14 @@ void measure_memory(Machine& machine, bool quick) {
     machine.threads = threads;
 }
 
-void check_warm_calls(Engine& engine, const Device& device, Report& report) {
+void check_warm_calls(Report& report) {
     // The same call 100 times after warm-up; the process's operator new calls over all of them. The
     // Vulkan driver allocates with malloc, which this does not count: what is checked is quatvk.
+    // On a device of its own without the validation layer, which allocates with operator new.
+    ContextOptions no_validation;
+    no_validation.validation = false;
+    const Device device(no_validation);
+    Engine engine(device);
     const std::size_t n = 1000;
     std::vector<glm::quat> a(n, glm::quat(1, 0, 0, 0)), b(n, glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f))), out(n);
     std::vector<float> t(n, 0.25f);

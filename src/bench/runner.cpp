@@ -64,7 +64,7 @@ Report run(const Options& options) {
     run_batch(engine, options, report);
     run_crowd(device, options, report);
     if (options.progress) options.progress("warm calls, cold starts");
-    check_warm_calls(engine, device, report);
+    check_warm_calls(report);
     measure_cold_start(report);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;
