@@ -1,5 +1,8 @@
-// Batch slerp on the GPU engine (lavapipe here) against scalar glm::slerp on one thread, plus the
-// other modes, chunk sizes, buffer layouts and elements per invocation. Medians of several runs.
+// Developer A/B experiments on the batch engine's slerp (lavapipe here): engine options side by
+// side (texel or storage-buffer reads, 32/64-bit accesses, the input check), chunk sizes, buffer
+// sets in flight, buffer layouts and elements per invocation, each against scalar glm::slerp on
+// one thread. The numbers users read — every mode and operation, the CPU peers, the machine's
+// bandwidth, JSON and charts — come from `quatvk bench` (src/bench). Medians of several runs.
 //
 //   build/bench_batch [N=4000000] [runs=5]
 //
@@ -8,7 +11,6 @@
 // timestamps around the dispatches. Ratios are against scalar glm::slerp, one thread. "A/B" rows
 // alternate their two variants run by run, so both see the same machine load (machines here are
 // shared: compare rows of one run only, and note `uptime`).
-#include <quatvk/compare.hpp>
 #include <quatvk/engine.hpp>
 
 #include "gpu/compute.hpp"
@@ -86,14 +88,8 @@ int main(int argc, char** argv) {
     g_baseline_s = median(times);
     print_header();
     print({"scalar glm::slerp, 1 thread (baseline)", g_baseline_s, 0});
-    times.clear();
-    for (int r = 0; r < runs; ++r)
-        times.push_back(seconds([&] {
-            for (std::size_t i = 0; i < n; ++i) out[i] = quatvk::slerp(a[i], b[i], t[i]);
-        }));
-    print({"quatvk::slerp<float> (CPU reference), 1 thread", median(times), 0});
-
-    // --- GPU engine, every mode.
+    // The device's name; the rows per mode, the zero-copy path, the CPU peers and the accuracy
+    // are `quatvk bench`'s (src/bench), not repeated here.
     auto engine_row = [&](Engine& e, const std::string& name, const std::function<void()>& call) {
         call();  // warm-up: shader compile, buffer allocation and first touch
         std::vector<double> c, d;
@@ -104,47 +100,7 @@ int main(int argc, char** argv) {
         }
         print({name, median(c), median(d)});
     };
-    {
-        Engine e;
-        std::printf("device: %s\n", e.device().name.c_str());
-        for (GpuMode m : gpu_modes())
-            engine_row(e, "engine interpolate " + std::string(gpu_mode_name(m)),
-                       [&] { e.interpolate(m, a, b, t, out); });
-        engine_row(e, "engine interpolate slerp, one t", [&] { e.interpolate(GpuMode::slerp, a, b, 0.3f, out); });
-        {
-            // Copies vs zero-copy, interleaved so both see the same machine load. Zero-copy: the
-            // caller's a, b, t already live in the engine's mapped buffers (filled untimed, as the
-            // vectors of every other row are) and out is read there.
-            Engine::MappedInterpolate m = e.map_interpolate(n);
-            std::copy(a.begin(), a.end(), m.a.begin());
-            std::copy(b.begin(), b.end(), m.b.begin());
-            std::copy(t.begin(), t.end(), m.t.begin());
-            e.interpolate(GpuMode::slerp, a, b, t, out);
-            e.interpolate_mapped(GpuMode::slerp);  // warm-up: buffers touched, shaders compiled
-            std::vector<double> cc, cd, zc, zd;
-            for (int r = 0; r < runs; ++r) {
-                e.interpolate(GpuMode::slerp, a, b, t, out);
-                cc.push_back(e.last_timing().call_seconds);
-                cd.push_back(e.last_timing().dispatch_seconds);
-                e.interpolate_mapped(GpuMode::slerp);
-                zc.push_back(e.last_timing().call_seconds);
-                zd.push_back(e.last_timing().dispatch_seconds);
-            }
-            print({"A/B: engine slerp, copies in and out", median(cc), median(cd)});
-            print({"A/B: engine slerp, zero-copy (map_interpolate)", median(zc), median(zd)});
-            bool same = std::equal(out.begin(), out.end(), m.out.begin());
-            std::printf("zero-copy results equal the copying call's: %s\n", same ? "yes" : "NO");
-        }
-        engine_row(e, "engine compose a⊗b", [&] { e.compose(a, b, out); });
-
-        // Accuracy of the default slerp on this batch.
-        e.interpolate(GpuMode::slerp, a, b, t, out);
-        std::vector<glm::dquat> f64(n), alt(n);
-        reference_interpolate(GpuMode::slerp, a, b, t, f64, alt);
-        CompareReport rep = compare(out, f64, alt);
-        std::printf("engine slerp vs float64 on this batch: %s rad (tolerance %.1g)\n", rep.summary().c_str(),
-                    gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
-    }
+    std::printf("device: %s\n", Engine().device().name.c_str());
     // --- Chunk size (elements per buffer set), 2 in flight.
     for (std::size_t chunk : {std::size_t(1) << 16, std::size_t(1) << 18, std::size_t(1) << 20,
                               std::size_t(1) << 21, std::size_t(1) << 22}) {

@@ -1,6 +1,8 @@
 #include "bench/bench.hpp"
 #include "bench/cases.hpp"
 
+#include "gpu/compute.hpp"
+
 #include <quatvk/device.hpp>
 #include <quatvk/version.hpp>
 
@@ -22,17 +24,24 @@ std::string cpu_model() {
     return "unknown CPU";
 }
 
-// The fixed cost of one call: interpolate of one element, submit + wait, many times.
-void measure_submit(Engine& engine, const Options& options, Report& report) {
+// The fixed cost of one call: interpolate of one element, submit + wait, many times; beside it
+// (interleaved) the driver's own floor, an empty command buffer submitted and waited for.
+void measure_submit(Engine& engine, const Device& device, const Options& options, Report& report) {
     glm::quat a(1, 0, 0, 0), b = glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f)), out;
     float t = 0.5f;
     const int calls = options.quick ? 300 : 1000;
-    std::vector<double> call, dispatch;
+    gpu::Commands empty(*device.context());
+    std::vector<double> call, dispatch, floor;
     for (int k = 0; k < calls + 10; ++k) {
         engine.interpolate(GpuMode::slerp, {&a, 1}, {&b, 1}, {&t, 1}, {&out, 1});
+        const double f = time_seconds([&] {
+            empty.begin();
+            empty.run();
+        });
         if (k < 10) continue;
         call.push_back(engine.last_timing().call_seconds);
         dispatch.push_back(engine.last_timing().dispatch_seconds);
+        floor.push_back(f);
     }
     Result r;
     r.family = "submit";
@@ -43,6 +52,12 @@ void measure_submit(Engine& engine, const Options& options, Report& report) {
     r.dispatch = stats(dispatch);
     r.bytes_per_item = 52;
     r.note = "interpolate of one element: the fixed cost of a call";
+    report.results.push_back(r);
+    r.device = "gpu empty submit";
+    r.call = stats(floor);
+    r.dispatch = {};
+    r.bytes_per_item = 0;
+    r.note = "an empty command buffer submitted and waited for: the driver's floor";
     report.results.push_back(r);
 }
 
@@ -60,7 +75,7 @@ Report run(const Options& options) {
     Engine engine(device);
     if (options.progress) options.progress("memory bandwidth");
     measure_memory(report.machine, options.quick);
-    measure_submit(engine, options, report);
+    measure_submit(engine, device, options, report);
     run_batch(engine, options, report);
     run_crowd(device, options, report);
     if (options.progress) options.progress("warm calls, cold starts");
@@ -101,7 +116,7 @@ std::vector<Target> targets(const Report& report) {
     if (gpu && !std::isnan(gpu->error))
         out.push_back({"slerp error against float64, rad" + at, gpu->error, "<= 5e-7", gpu->error <= 5e-7});
     for (const Result& r : report.results)
-        if (r.family == "submit")
+        if (r.family == "submit" && r.device == "gpu")
             out.push_back({"fixed cost of one call (N = 1), s", r.call.median, "< 1e-4", r.call.median < 1e-4});
     for (const WarmCallCheck& w : report.warm_calls)
         out.push_back({"allocations in " + std::to_string(w.calls) + " warm calls, " + w.what, double(w.allocations),
