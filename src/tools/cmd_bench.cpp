@@ -123,14 +123,15 @@ std::vector<std::size_t> parse_sizes(const std::vector<std::string>& items) {
     return out;
 }
 
-// glTF files given directly, and the .gltf/.glb files of folders (sorted, not recursive).
+// glTF files given directly, and the .gltf/.glb files in folders and their subfolders (sorted;
+// sample-model collections keep one model per folder).
 std::vector<std::string> model_files(const std::vector<std::string>& paths) {
     std::vector<std::string> out;
     for (const std::string& p : paths) {
         std::error_code ec;
         if (std::filesystem::is_directory(p, ec)) {
             std::set<std::string> found;
-            for (const auto& entry : std::filesystem::directory_iterator(p, ec)) {
+            for (const auto& entry : std::filesystem::recursive_directory_iterator(p, ec)) {
                 const std::string ext = entry.path().extension().string();
                 if (entry.is_regular_file() && (ext == ".gltf" || ext == ".glb")) found.insert(entry.path().string());
             }
