@@ -19,6 +19,10 @@ layout(constant_id = QUATVK_GRID_SPEC_HAS_SCALE) const bool HAS_SCALE = true;  /
                                                                             // or a rest scale is not 1
 layout(constant_id = QUATVK_GRID_SPEC_SLERP_TERMS) const int SLERP_TERMS = 8;  // terms of the slerp series
 layout(constant_id = QUATVK_GRID_SPEC_HIERARCHY) const bool HIERARCHY = true;  // false: local only
+// Quantized keys (anim::BuildOptions, the same for every grid clip of a set): those paths' dense
+// blocks are in Packed instead of Values, 48 bits per key (anim_keys.glsl).
+layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS) const bool QUANTIZED_ROTATIONS = false;
+layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_VECTORS) const bool QUANTIZED_VECTORS = false;
 #define ANIM_HAS_BIND HAS_BIND
 #define ANIM_SLERP_TERMS SLERP_TERMS
 #include "anim_sample.glsl"
@@ -91,12 +95,24 @@ void main() {
     }
     uint k1 = min(k + 1u, count - 1u);
     uint table = c0.y;
-    uint present = c0.z;
+    // Float blocks in Values from c1.z; quantized blocks in Packed from word c0.w: first the
+    // ranges of the quantized translation and scale tracks (six words per joint and path), then
+    // the keys. Each array holds only its own blocks, path by path.
+    uint quantized = (QUANTIZED_ROTATIONS ? 1u : 0u) | (QUANTIZED_VECTORS ? 6u : 0u);
+    uint present = c0.z & ~quantized;
     uint blocks = bitCount(present);
     uint block_t = present & 1u;
     uint block_s = block_t + ((present >> 1) & 1u);
     uint row0 = c1.z + k * blocks * table;   // first value of key k
     uint row1 = c1.z + k1 * blocks * table;  // first value of key k1
+    uint qpresent = c0.z & quantized;
+    uint qblocks = bitCount(qpresent);
+    uint qblock_t = qpresent & 1u;
+    uint qblock_s = qblock_t + ((qpresent >> 1) & 1u);
+    uint range_s = c0.w + QUATVK_QUANT_RANGE_WORDS * ((qpresent >> 1) & 1u) * table;  // scale ranges
+    uint qkeys = 2u * (c0.w + QUATVK_QUANT_RANGE_WORDS * bitCount(qpresent & 6u) * table);  // first half
+    uint qrow0 = qkeys + 3u * k * qblocks * table;   // key k's first half
+    uint qrow1 = qkeys + 3u * k1 * qblocks * table;  // key k1's first half
     // The previous joint's model rows: in a depth-first skeleton most joints follow their parent
     // directly (a limb is a chain), and then the parent is not read back from memory.
     vec4 q0 = vec4(0.0), q1 = vec4(0.0), q2 = vec4(0.0);
@@ -109,13 +125,30 @@ void main() {
         vec3 rest_translation = uintBitsToFloat(rec.xyz);
         vec4 r, tr, sc;
         if ((g & 1u) != 0u) {
-            vec4 a = grid_value(row0 + j);
-            r = hold ? a : anim_normalize_or_identity(anim_slerp_shortest(a, grid_value(row1 + j), u));
+            vec4 a, b;
+            if (QUANTIZED_ROTATIONS) {
+                a = anim_decode_rotation48(anim_key48(qrow0 + 3u * j));
+                b = hold ? a : anim_decode_rotation48(anim_key48(qrow1 + 3u * j));
+            } else {
+                a = grid_value(row0 + j);
+                b = hold ? a : grid_value(row1 + j);
+            }
+            r = hold ? a : anim_normalize_or_identity(anim_slerp_shortest(a, b, u));
         } else {
             r = grid_rest_rotation(jj);
         }
         if ((g & 2u) != 0u) {
-            vec4 a = grid_value(row0 + block_t * table + j), b = grid_value(row1 + block_t * table + j);
+            vec4 a, b;
+            if (QUANTIZED_VECTORS) {
+                vec3 lo, extent;
+                anim_key_range(c0.w + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
+                uint h = 3u * (qblock_t * table + j);
+                a = vec4(anim_decode_vector48(anim_key48(qrow0 + h), lo, extent), 0.0);
+                b = vec4(anim_decode_vector48(anim_key48(qrow1 + h), lo, extent), 0.0);
+            } else {
+                a = grid_value(row0 + block_t * table + j);
+                b = grid_value(row1 + block_t * table + j);
+            }
             tr = vec4((a + (b - a) * u).xyz, 0.0);
         } else {
             tr = vec4(rest_translation, 0.0);
@@ -123,7 +156,17 @@ void main() {
         if (!HAS_SCALE) {
             sc = vec4(1.0, 1.0, 1.0, 0.0);
         } else if ((g & 4u) != 0u) {
-            vec4 a = grid_value(row0 + block_s * table + j), b = grid_value(row1 + block_s * table + j);
+            vec4 a, b;
+            if (QUANTIZED_VECTORS) {
+                vec3 lo, extent;
+                anim_key_range(range_s + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
+                uint h = 3u * (qblock_s * table + j);
+                a = vec4(anim_decode_vector48(anim_key48(qrow0 + h), lo, extent), 0.0);
+                b = vec4(anim_decode_vector48(anim_key48(qrow1 + h), lo, extent), 0.0);
+            } else {
+                a = grid_value(row0 + block_s * table + j);
+                b = grid_value(row1 + block_s * table + j);
+            }
             sc = vec4((a + (b - a) * u).xyz, 0.0);
         } else {
             sc = grid_rest_scale(jj);

@@ -31,6 +31,9 @@ layout(std430, binding = QUATVK_ANIM_BINDING_TRACKS) readonly buffer Tracks { uv
 layout(std430, binding = QUATVK_ANIM_BINDING_TIMES) readonly buffer Times { float times[]; };
 // One vec4 per key (x,y,z,w rotation or x,y,z,0), three per CUBICSPLINE key (in, value, out).
 layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values { vec4 values[]; };
+// QUANTIZED tracks keep their keys in Packed instead (anim_keys.glsl): 48 bits per key from word
+// first value (rotation) or, after the track's range (six words), from word first value + 6.
+#include "anim_keys.glsl"
 
 // --- Per call ------------------------------------------------------------------------------------
 // Per instance: (skeleton, clip, bits of the clip time — already clamped/wrapped on the host,
@@ -75,6 +78,10 @@ layout(push_constant) uniform Push { QUATVK_ANIM_PUSH_FIELDS } pc;
 #ifndef ANIM_HAS_SCALE
 #define ANIM_HAS_SCALE true
 #endif
+//   ANIM_HAS_QUANTIZED some track is QUANTIZED (else no decoding code)
+#ifndef ANIM_HAS_QUANTIZED
+#define ANIM_HAS_QUANTIZED true
+#endif
 //   ANIM_SLERP_TERMS terms of the slerp series (1–8; the engine computes how many the set's
 //                    LINEAR rotation keys need for a truncation error below 2e-9, see slerp_terms())
 #ifndef ANIM_SLERP_TERMS
@@ -89,6 +96,7 @@ const uint WRITE_LOCAL = QUATVK_ANIM_FLAG_WRITE_LOCAL;
 const uint INTERP_STEP = QUATVK_INTERPOLATION_STEP, INTERP_LINEAR = QUATVK_INTERPOLATION_LINEAR,
            INTERP_CUBIC = QUATVK_INTERPOLATION_CUBIC;
 const uint TRACK_UNIFORM = QUATVK_TRACK_UNIFORM;  // keys at a constant rate: guess the interval, then correct it
+const uint TRACK_QUANTIZED = QUATVK_TRACK_QUANTIZED;
 
 // sin(t·θ)/sin(θ) and sin((1−t)·θ)/sin(θ) for x = cos θ in [cos(π/4), 1]: quat.glsl's series
 // with ANIM_SLERP_TERMS terms (fewer where the keys are close enough for the same truncation
@@ -117,17 +125,37 @@ vec4 anim_normalize_or_identity(vec4 q) {
     return n2 > 1e-30 ? q * inversesqrt(n2) : vec4(0.0, 0.0, 0.0, 1.0);
 }
 
+// Keys k and k1 of a QUANTIZED (STEP or LINEAR) track, decoded; the range read once.
+void anim_quantized_keys(uvec4 tr, uint k, uint k1, bool rotation, out vec4 a, out vec4 b) {
+    if (rotation) {
+        a = anim_decode_rotation48(anim_key48(2u * tr.y + 3u * k));
+        b = anim_decode_rotation48(anim_key48(2u * tr.y + 3u * k1));
+        return;
+    }
+    vec3 lo, extent;
+    anim_key_range(tr.y, lo, extent);
+    uint h0 = 2u * (tr.y + QUATVK_QUANT_RANGE_WORDS);
+    a = vec4(anim_decode_vector48(anim_key48(h0 + 3u * k), lo, extent), 0.0);
+    b = vec4(anim_decode_vector48(anim_key48(h0 + 3u * k1), lo, extent), 0.0);
+}
+
 // Value of a track at clip time t (see sample_track() in src/anim/sample_cpu.cpp).
 vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     uint count = tr.z & QUATVK_TRACK_KEY_MASK;
     uint interp = (tr.z >> QUATVK_TRACK_FLAGS_SHIFT) & QUATVK_TRACK_INTERPOLATION_MASK;
-    bool cubic = ANIM_HAS_CUBIC && interp == INTERP_CUBIC;
+    bool quantized = ANIM_HAS_QUANTIZED && (tr.z & (TRACK_QUANTIZED << QUATVK_TRACK_FLAGS_SHIFT)) != 0u;
+    bool cubic = ANIM_HAS_CUBIC && interp == INTERP_CUBIC;  // never QUANTIZED (anim::build)
     uint stride = cubic ? 3u : 1u;
     uint at = cubic ? 1u : 0u;
     float first = times[tr.x];
     float last = times[tr.x + count - 1u];
-    if (count == 1u || t <= first) return values[tr.y + at];
-    if (t >= last) return values[tr.y + (count - 1u) * stride + at];
+    vec4 a, b;
+    if (count == 1u || t <= first || t >= last) {
+        uint held = (count == 1u || t <= first) ? 0u : count - 1u;
+        if (!quantized) return values[tr.y + held * stride + at];
+        anim_quantized_keys(tr, held, held, rotation, a, b);
+        return a;
+    }
     // k: the largest key with times[k] ≤ t, k ≤ count − 2 (first < t < last here).
     uint k;
     if (!ANIM_HAS_SEARCH || (tr.z & (TRACK_UNIFORM << QUATVK_TRACK_FLAGS_SHIFT)) != 0u) {
@@ -147,9 +175,16 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     float dt = t1 - t0;
     float u = (t - t0) / dt;
     uint v = tr.y + k * stride;
-    if (ANIM_HAS_STEP && interp == INTERP_STEP) return values[v];
+    if (quantized) {
+        bool step = ANIM_HAS_STEP && interp == INTERP_STEP;
+        anim_quantized_keys(tr, k, step ? k : k + 1u, rotation, a, b);
+        if (ANIM_HAS_STEP && interp == INTERP_STEP) return a;
+    } else {
+        if (ANIM_HAS_STEP && interp == INTERP_STEP) return values[v];
+        a = values[v];
+        b = values[v + 1u];
+    }
     if (!ANIM_HAS_CUBIC || interp == INTERP_LINEAR) {
-        vec4 a = values[v], b = values[v + 1u];
         if (rotation) return anim_normalize_or_identity(anim_slerp_shortest(a, b, u));
         return a + (b - a) * u;
     }

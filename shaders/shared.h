@@ -65,7 +65,8 @@
 #define QUATVK_ANIM_BINDING_MODEL 10
 #define QUATVK_ANIM_BINDING_SKIN 11
 #define QUATVK_ANIM_BINDING_GRID_JOINTS 12
-#define QUATVK_ANIM_BINDINGS 13u
+#define QUATVK_ANIM_BINDING_PACKED 13  // quantized keys (anim_keys.glsl), uint words
+#define QUATVK_ANIM_BINDINGS 14u
 // Push constants of the anim_pose_* shaders.
 #define QUATVK_ANIM_PUSH_FIELDS \
     uint instance_count;        \
@@ -79,6 +80,7 @@
 #define QUATVK_TRACK_KEY_MASK 0xffffffu
 #define QUATVK_TRACK_INTERPOLATION_MASK 3u
 #define QUATVK_TRACK_UNIFORM 4u
+#define QUATVK_TRACK_QUANTIZED 8u  // keys in Packed (48 bits each, anim_keys.glsl), not in Values
 #define QUATVK_INTERPOLATION_STEP 0u
 #define QUATVK_INTERPOLATION_LINEAR 1u
 #define QUATVK_INTERPOLATION_CUBIC 2u
@@ -92,14 +94,29 @@
 #define QUATVK_SERIAL_SPEC_HAS_SCALE 5
 #define QUATVK_SERIAL_SPEC_SLERP_TERMS 6
 #define QUATVK_SERIAL_SPEC_HIERARCHY 7  // false: local transforms only (the sample stage)
-#define QUATVK_SERIAL_SPECS 8
+#define QUATVK_SERIAL_SPEC_HAS_QUANTIZED 8  // some track has QUANTIZED keys
+#define QUATVK_SERIAL_SPECS 9
 // ... and of anim_pose_grid*.comp.
 #define QUATVK_GRID_SPEC_WRITE_LOCAL 0
 #define QUATVK_GRID_SPEC_HAS_BIND 1
 #define QUATVK_GRID_SPEC_HAS_SCALE 2
 #define QUATVK_GRID_SPEC_SLERP_TERMS 3
 #define QUATVK_GRID_SPEC_HIERARCHY 4
-#define QUATVK_GRID_SPECS 5
+#define QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS 5  // every grid clip's rotation keys are quantized
+#define QUATVK_GRID_SPEC_QUANTIZED_VECTORS 6    // every grid clip's translation and scale keys are
+#define QUATVK_GRID_SPECS 7
+
+// ---- Quantized keys (anim_keys.glsl decodes, src/anim/quantize.cpp encodes) ---------------------
+// Every quantized key is 48 bits: three 16-bit halves, key e of an array at halves 3e..3e+2 of
+// uint words (low half first). Rotations, "smallest three" (as ozz-animation and ACL): bits 0–1
+// the index of the largest-magnitude component (dropped, its sign made positive: q ≡ −q), then
+// the other three in index order, 15 bits each over [−1/√2, 1/√2]: c = code · STEP − 1/√2.
+// Translations and scales: 16 bits per component over the track's own range: c = min + code ·
+// extent / 65535 (min and extent: six floats per track, before its keys).
+#define QUATVK_QUANT_ROTATION_MAX 32767.0       // 2^15 − 1
+#define QUATVK_QUANT_ROTATION_RANGE 0.70710678118654752  // 1/√2
+#define QUATVK_QUANT_VECTOR_MAX 65535.0         // 2^16 − 1
+#define QUATVK_QUANT_RANGE_WORDS 6u             // min.xyz, extent.xyz as float bits
 
 // ---- Animation stages (anim_jobs.hpp; anim_blend.comp, anim_local_to_model.comp, anim_skin.comp) ---
 // Every pose buffer holds three vec4 per joint (a Transform, or Mat3x4 rows); its records are

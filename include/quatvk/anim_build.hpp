@@ -40,8 +40,35 @@ struct PipelineFeatures {
     bool has_scale = false;    // some track animates scale
     bool scale_used = false;   // some track animates scale, or some rest scale is not (1, 1, 1)
     std::uint32_t slerp_terms = 8;  // terms of the slerp series the LINEAR rotation keys need (1–8)
+    bool has_quantized = false;        // some track has quantized keys (BuildOptions)
+    bool quantized_rotations = false;  // grid clips' rotation keys are quantized (all or none)
+    bool quantized_vectors = false;    // grid clips' translation and scale keys are quantized
     auto operator<=>(const PipelineFeatures&) const = default;
 };
+
+// How build() stores key values: named formats, as ACL names its policies. Bytes per key in the
+// comments; the encoding is in shaders/shared.h ("Quantized keys"), decoded once per key on the GPU.
+enum class RotationFormat {
+    float32,            // x, y, z, w floats: 16 bytes per key
+    smallest_three_48,  // largest component dropped, three of 15 bits: 6 bytes per key, within
+                        // 1.5e-4 rad of the float key (derived in src/anim/quantize.hpp)
+};
+enum class VectorFormat {  // translations and scales
+    float32,   // x, y, z floats: 16 bytes per key (a vec4)
+    range_16,  // 16 bits per component over the track's own range: 6 bytes per key and 24 per
+               // track (its min and extent), within extent / 131070 per component
+};
+// Tracks that keep float keys whatever the format: CUBICSPLINE (tangents are neither unit
+// quaternions nor inside the keys' range), LINEAR rotations with adjacent keys within
+// kHalfTurnDot of 180° apart (quantization could flip the way round), translations and scales
+// whose range overflows a float. A grid clip with such a track in a quantized set is sampled by
+// the general path (PipelineFeatures::quantized_* hold for every grid clip).
+struct BuildOptions {
+    RotationFormat rotations = RotationFormat::float32;
+    VectorFormat translations_scales = VectorFormat::float32;
+    auto operator<=>(const BuildOptions&) const = default;
+};
+inline constexpr double kHalfTurnDot = 1e-3;  // |dot| of adjacent LINEAR rotation keys below which they stay float
 
 struct GpuAnimationSet {
     // Resident buffers, in binding order (shared.h QUATVK_ANIM_BINDING_*).
@@ -54,6 +81,7 @@ struct GpuAnimationSet {
     std::vector<float> times;             // key times
     std::vector<glm::vec4> values;        // key values (and dense grid blocks)
     std::vector<glm::uvec4> grid_joints;  // grid clips: one record per joint of every skeleton
+    std::vector<std::uint32_t> packed;    // quantized keys (48 bits each) and their tracks' ranges
 
     struct SkeletonSummary {
         std::uint32_t joints = 0;
@@ -75,15 +103,16 @@ struct GpuAnimationSet {
 };
 
 // Validates every skeleton (Skeleton::validate) and every clip (as Clip::build, against the
-// largest skeleton) and packs them. Throws InvalidInput naming the skeleton, clip, track or key.
-GpuAnimationSet build(const AnimationSet& set);
+// largest skeleton: rotation keys normalized, zero or non-finite keys refused) and packs them,
+// keys in the formats of `options`. Throws InvalidInput naming the skeleton, clip, track or key.
+GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options = {});
 
 // The built set as one binary file: a header (magic "QVKANIM", format version, payload size,
 // FNV-1a 64-bit checksum of the payload), then every array with its length. Written and read in
 // little-endian byte order. save throws Error when the file cannot be written; load throws
 // InvalidInput "<file>: …" for a missing file, another format or version, a truncated or corrupt
 // file, or arrays that do not fit together.
-inline constexpr std::uint32_t gpu_animation_format_version = 1;
+inline constexpr std::uint32_t gpu_animation_format_version = 2;  // 2: quantized keys
 void save(const GpuAnimationSet& set, const std::filesystem::path& file);
 GpuAnimationSet load(const std::filesystem::path& file);
 // True when the file starts with the magic of save() (how the CLI tells .qvk from glTF).

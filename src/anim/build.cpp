@@ -3,6 +3,9 @@
 // fly: level order, track descriptors, the grid layout, the slerp series length, pipeline features.
 #include <quatvk/anim_build.hpp>
 
+#include <glm/gtc/type_ptr.hpp>
+
+#include "anim/quantize.hpp"
 #include "shared.h"  // shaders/shared.h
 
 #include <algorithm>
@@ -57,8 +60,27 @@ std::uint32_t slerp_terms_for(double x_min) {
 
 namespace {
 
+// Whether a track's keys are quantized under `o` (see BuildOptions: the tracks that stay float).
+bool quantized_track(const Track& t, const BuildOptions& o) {
+    if (t.interpolation == Interpolation::cubic_spline) return false;
+    const std::size_t keys = t.times.size();
+    if (t.path == TrackPath::rotation) {
+        if (o.rotations == RotationFormat::float32) return false;
+        if (t.interpolation == Interpolation::linear)
+            for (std::size_t k = 0; k + 1 < keys; ++k) {
+                double d = 0;
+                for (std::size_t e = 0; e < 4; ++e) d += double(t.values[4 * k + e]) * double(t.values[4 * k + 4 + e]);
+                if (std::abs(d) < kHalfTurnDot) return false;
+            }
+        return true;
+    }
+    quantize::Range r;
+    return o.translations_scales != VectorFormat::float32 && quantize::range_of(t.values.data(), keys, r);
+}
+
 // The packing of one set, a step per part; `out` is written in place.
 struct Builder {
+    BuildOptions options;
     GpuAnimationSet out;
     std::vector<std::uint32_t> joint_local;  // per joint record: its index in its skeleton
     std::size_t max_joints = 0;
@@ -117,20 +139,57 @@ struct Builder {
 
     // One track: its keys and values, and the descriptor (first time, first value,
     // keys | flags << 24, 1 / key interval where the keys come at a constant rate).
+    // A quantized track's keys (and, for a translation or scale, first its range) from word
+    // packed.size(): rotation keys in smallest-three, vectors in 16 bits over the range.
+    std::uint32_t add_quantized_keys(const Track& t) {
+        const std::size_t keys = t.times.size();
+        const std::size_t w0 = out.packed.size();
+        std::size_t half = 2 * w0;
+        if (t.path == TrackPath::rotation) {
+            out.packed.resize(w0 + quantize::key_words(keys), 0u);
+            for (std::size_t k = 0; k < keys; ++k, half += 3) {
+                const float* p = t.values.data() + 4 * k;
+                quantize::put_key(out.packed, half, quantize::encode_rotation(glm::vec4(p[0], p[1], p[2], p[3])));
+            }
+        } else {
+            quantize::Range r;
+            quantize::range_of(t.values.data(), keys, r);
+            out.packed.resize(w0 + QUATVK_QUANT_RANGE_WORDS + quantize::key_words(keys), 0u);
+            for (int i = 0; i < 3; ++i) {
+                out.packed[w0 + static_cast<std::size_t>(i)] = std::bit_cast<std::uint32_t>(r.min[i]);
+                out.packed[w0 + 3 + static_cast<std::size_t>(i)] = std::bit_cast<std::uint32_t>(r.extent[i]);
+            }
+            half += 2 * QUATVK_QUANT_RANGE_WORDS;
+            for (std::size_t k = 0; k < keys; ++k, half += 3) {
+                const float* p = t.values.data() + 3 * k;
+                quantize::put_key(out.packed, half, quantize::encode_vector(glm::vec3(p[0], p[1], p[2]), r));
+            }
+        }
+        return static_cast<std::uint32_t>(w0);
+    }
+
     glm::uvec4 add_track(const std::string& clip, const Track& t) {
         const std::size_t keys = t.times.size();
         const bool cubic = t.interpolation == Interpolation::cubic_spline;
         const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
         if (keys >= (1u << 24)) throw InvalidInput("clip '" + clip + "': a track has over 2^24 keys");
-        std::uint32_t flags = static_cast<std::uint32_t>(t.interpolation);
+        const bool quantized = quantized_track(t, options);
+        std::uint32_t flags = static_cast<std::uint32_t>(t.interpolation) | (quantized ? QUATVK_TRACK_QUANTIZED : 0u);
         f.has_step = f.has_step || t.interpolation == Interpolation::step;
         f.has_cubic = f.has_cubic || cubic;
         f.has_scale = f.has_scale || t.path == TrackPath::scale;
         f.scale_used = f.scale_used || t.path == TrackPath::scale;
+        f.has_quantized = f.has_quantized || quantized;
+        // The series length for the keys the shader reads: the decoded ones where quantized.
         if (t.path == TrackPath::rotation && t.interpolation == Interpolation::linear)
             for (std::size_t k = 0; k + 1 < keys; ++k) {
+                glm::vec4 a = glm::make_vec4(t.values.data() + 4 * k), b = glm::make_vec4(t.values.data() + 4 * k + 4);
+                if (quantized) {
+                    a = quantize::decode_rotation(quantize::encode_rotation(a));
+                    b = quantize::decode_rotation(quantize::encode_rotation(b));
+                }
                 double d = 0;
-                for (std::size_t e = 0; e < 4; ++e) d += double(t.values[4 * k + e]) * double(t.values[4 * k + 4 + e]);
+                for (glm::length_t e = 0; e < 4; ++e) d += double(a[e]) * double(b[e]);
                 slerp_x_min = std::min(slerp_x_min, std::sqrt(0.5 + 0.5 * std::min(std::abs(d), 1.0)));
             }
         float inv_dt = 0;
@@ -147,10 +206,13 @@ struct Builder {
                 f.has_search = true;
             }
         }
-        const glm::uvec4 descriptor(static_cast<std::uint32_t>(out.times.size()), static_cast<std::uint32_t>(out.values.size()),
+        const std::uint32_t first_value =
+            quantized ? add_quantized_keys(t) : static_cast<std::uint32_t>(out.values.size());
+        const glm::uvec4 descriptor(static_cast<std::uint32_t>(out.times.size()), first_value,
                                     static_cast<std::uint32_t>(keys) | (flags << QUATVK_TRACK_FLAGS_SHIFT),
                                     std::bit_cast<std::uint32_t>(inv_dt));
         out.times.insert(out.times.end(), t.times.begin(), t.times.end());
+        if (quantized) return descriptor;
         for (std::size_t e = 0; e < keys * (cubic ? 3 : 1); ++e) {
             const float* p = t.values.data() + e * comps;
             out.values.emplace_back(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
@@ -161,22 +223,54 @@ struct Builder {
     // A grid clip's dense values (key by key, one block of `table` joints per animated path) and
     // its records, one per joint of every skeleton: rest translation bits and
     // (parent + 1) | animated paths << 24, so the grid shader reads one record per joint.
-    glm::uvec4 add_grid(const Clip& clip, std::uint32_t table, std::uint32_t present, std::uint32_t first_time) {
-        const std::uint32_t blocks = static_cast<std::uint32_t>(std::popcount(present));
+    // Float blocks go to values, quantized ones (the set's formats) to packed from word
+    // `packed0`: first six range words per joint of each quantized translation / scale block,
+    // then the 48-bit keys; each array holds only its own blocks, in path order.
+    glm::uvec4 add_grid(const Clip& clip, std::uint32_t table, std::uint32_t present, std::uint32_t first_time,
+                        std::uint32_t& packed0) {
+        const std::uint32_t qmask = (f.quantized_rotations ? 1u : 0u) | (f.quantized_vectors ? 6u : 0u);
+        const std::uint32_t fpresent = present & ~qmask, qpresent = present & qmask;
+        const std::uint32_t blocks = static_cast<std::uint32_t>(std::popcount(fpresent));
+        const std::uint32_t qblocks = static_cast<std::uint32_t>(std::popcount(qpresent));
+        const std::uint32_t ranges = static_cast<std::uint32_t>(std::popcount(qpresent & 6u));
         const std::size_t keys = clip.tracks.front().times.size();
         const std::uint32_t gj0 = static_cast<std::uint32_t>(out.grid_joints.size());
         std::vector<std::uint32_t> paths(table, 0);
         const std::size_t v0 = out.values.size();
         out.values.resize(v0 + keys * blocks * table, glm::vec4(0));
+        packed0 = static_cast<std::uint32_t>(out.packed.size());
+        const std::size_t range_words = std::size_t(QUATVK_QUANT_RANGE_WORDS) * ranges * table;
+        if (qblocks > 0) out.packed.resize(packed0 + range_words + quantize::key_words(keys * qblocks * table), 0u);
+        const std::size_t half0 = 2 * (packed0 + range_words);
         for (const Track& t : clip.tracks) {
             const std::uint32_t path = static_cast<std::uint32_t>(t.path);
-            const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(present & ((1u << path) - 1u)));
-            paths[static_cast<std::size_t>(t.joint)] |= 1u << path;
+            const std::size_t j = static_cast<std::size_t>(t.joint);
+            paths[j] |= 1u << path;
             const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3;
+            if ((qmask >> path) & 1u) {
+                const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(qpresent & ((1u << path) - 1u)));
+                quantize::Range r;
+                if (t.path != TrackPath::rotation) {
+                    quantize::range_of(t.values.data(), keys, r);
+                    const std::size_t w = packed0 + QUATVK_QUANT_RANGE_WORDS * ((block - (qpresent & 1u)) * table + j);
+                    for (int i = 0; i < 3; ++i) {
+                        out.packed[w + static_cast<std::size_t>(i)] = std::bit_cast<std::uint32_t>(r.min[i]);
+                        out.packed[w + 3 + static_cast<std::size_t>(i)] = std::bit_cast<std::uint32_t>(r.extent[i]);
+                    }
+                }
+                for (std::size_t k = 0; k < keys; ++k) {
+                    const float* p = t.values.data() + k * comps;
+                    const std::uint64_t bits = t.path == TrackPath::rotation
+                                                   ? quantize::encode_rotation(glm::make_vec4(p))
+                                                   : quantize::encode_vector(glm::make_vec3(p), r);
+                    quantize::put_key(out.packed, half0 + 3 * ((k * qblocks + block) * table + j), bits);
+                }
+                continue;
+            }
+            const std::uint32_t block = static_cast<std::uint32_t>(std::popcount(fpresent & ((1u << path) - 1u)));
             for (std::size_t k = 0; k < keys; ++k) {
                 const float* p = t.values.data() + k * comps;
-                out.values[v0 + (k * blocks + block) * table + static_cast<std::size_t>(t.joint)] =
-                    glm::vec4(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
+                out.values[v0 + (k * blocks + block) * table + j] = glm::vec4(p[0], p[1], p[2], comps == 4 ? p[3] : 0.0f);
             }
         }
         for (std::size_t J = 0; J < out.joints.size(); ++J) {
@@ -202,19 +296,24 @@ struct Builder {
         for (const Track& t : checked.tracks)
             out.tracks[first_track + 3u * static_cast<std::uint32_t>(t.joint) + static_cast<std::uint32_t>(t.path)] =
                 add_track(clip.name, t);
-        // The grid path while its joint records stay small (else the general path, same results).
-        const bool grid = is_grid_clip(checked) &&
-                          (out.grid_joints.size() + out.joints.size()) * sizeof(glm::uvec4) <= kGridRecordBytes;
+        // The grid path while its joint records stay small (else the general path, same results),
+        // and where every track has its path's format in this set (a track that stays float in a
+        // quantized set: the general path, which reads the format per track).
+        bool grid = is_grid_clip(checked) &&
+                    (out.grid_joints.size() + out.joints.size()) * sizeof(glm::uvec4) <= kGridRecordBytes;
+        for (const Track& t : checked.tracks)
+            grid = grid && quantized_track(t, options) == (t.path == TrackPath::rotation ? f.quantized_rotations
+                                                                                        : f.quantized_vectors);
         glm::uvec4 grid_record(0);
-        std::uint32_t present = 0;
+        std::uint32_t present = 0, packed0 = 0;
         if (grid) {
             for (const Track& t : checked.tracks) present |= 1u << static_cast<std::uint32_t>(t.path);
             const Track& first = checked.tracks.front();
             const std::uint32_t shared_times =  // the shared key times: the first track's copy
                 out.tracks[first_track + 3u * static_cast<std::uint32_t>(first.joint) + static_cast<std::uint32_t>(first.path)].x;
-            grid_record = add_grid(checked, table, present, shared_times);
+            grid_record = add_grid(checked, table, present, shared_times, packed0);
         }
-        out.clips.push_back({first_track, table, present, 0});
+        out.clips.push_back({first_track, table, present, packed0});
         out.clips.push_back(grid_record);
         out.clip_summaries.push_back({checked.start_time, checked.end_time, table, grid});
     }
@@ -222,8 +321,11 @@ struct Builder {
 
 }  // namespace
 
-GpuAnimationSet build(const AnimationSet& set) {
+GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options) {
     Builder b;
+    b.options = options;
+    b.f.quantized_rotations = options.rotations != RotationFormat::float32;
+    b.f.quantized_vectors = options.translations_scales != VectorFormat::float32;
     for (std::size_t s = 0; s < set.skeletons.size(); ++s) b.add_skeleton(s, set.skeletons[s]);
     for (const Clip& clip : set.clips) b.add_clip(clip);
     b.f.slerp_terms = slerp_terms_for(b.slerp_x_min);
@@ -236,7 +338,7 @@ bool GpuAnimationSet::operator==(const GpuAnimationSet& o) const {
     };
     return same(skeletons, o.skeletons) && same(joints, o.joints) && same(binds, o.binds) && same(levels, o.levels) &&
            same(clips, o.clips) && same(tracks, o.tracks) && same(times, o.times) && same(values, o.values) &&
-           same(grid_joints, o.grid_joints) && skeleton_summaries == o.skeleton_summaries &&
+           same(grid_joints, o.grid_joints) && same(packed, o.packed) && skeleton_summaries == o.skeleton_summaries &&
            clip_summaries == o.clip_summaries && level_width == o.level_width && features == o.features;
 }
 

@@ -9,7 +9,8 @@
 //          32  payload
 #include <quatvk/anim_build.hpp>
 
-#include "shared.h"  // shaders/shared.h: the track descriptor bits
+#include "anim/quantize.hpp"  // key_words
+#include "shared.h"           // shaders/shared.h: the track descriptor bits
 
 #include <bit>
 #include <cstring>
@@ -126,14 +127,28 @@ void check_indices(const GpuAnimationSet& set, const std::string& file) {
             const std::uint32_t keys = t.z & QUATVK_TRACK_KEY_MASK, flags = t.z >> QUATVK_TRACK_FLAGS_SHIFT;
             if (keys == 0) continue;
             const std::uint32_t interp = flags & QUATVK_TRACK_INTERPOLATION_MASK;
-            if (interp > QUATVK_INTERPOLATION_CUBIC || !within(t.x, keys, set.times.size()) ||
-                !within(t.y, std::uint64_t(keys) * (interp == QUATVK_INTERPOLATION_CUBIC ? 3 : 1), set.values.size()))
+            const bool quantized = (flags & QUATVK_TRACK_QUANTIZED) != 0;
+            // A quantized track: its keys (and a vector's range) in packed, and never CUBICSPLINE;
+            // a shader compiled without the decoder (features) would read it as float keys.
+            const std::uint64_t range = d % 3 == 0 ? 0 : QUATVK_QUANT_RANGE_WORDS;
+            const bool in_bounds =
+                quantized ? interp != QUATVK_INTERPOLATION_CUBIC && set.features.has_quantized &&
+                                within(t.y, range + quantize::key_words(keys), set.packed.size())
+                          : within(t.y, std::uint64_t(keys) * (interp == QUATVK_INTERPOLATION_CUBIC ? 3 : 1), set.values.size());
+            if (interp > QUATVK_INTERPOLATION_CUBIC || !within(t.x, keys, set.times.size()) || !in_bounds)
                 bad("clip " + std::to_string(c) + " track " + std::to_string(d) + " keys");
         }
         if (summary.grid) {
-            const std::uint64_t blocks = static_cast<std::uint64_t>(std::popcount(a.z));
+            // The blocks as the grid shader reads them for the set's formats (anim_grid.glsl).
+            const std::uint32_t qmask =
+                (set.features.quantized_rotations ? 1u : 0u) | (set.features.quantized_vectors ? 6u : 0u);
+            const std::uint64_t blocks = static_cast<std::uint64_t>(std::popcount(a.z & ~qmask));
+            const std::uint64_t qblocks = static_cast<std::uint64_t>(std::popcount(a.z & qmask));
+            const std::uint64_t ranges = static_cast<std::uint64_t>(std::popcount(a.z & qmask & 6u));
+            const std::uint64_t packed_words =
+                qblocks == 0 ? 0 : QUATVK_QUANT_RANGE_WORDS * ranges * a.y + quantize::key_words(g.y * qblocks * a.y);
             if (g.y == 0 || !within(g.x, g.y, set.times.size()) || !within(g.z, g.y * blocks * a.y, set.values.size()) ||
-                !within(g.w, set.joints.size(), set.grid_joints.size()))
+                !within(a.w, packed_words, set.packed.size()) || !within(g.w, set.joints.size(), set.grid_joints.size()))
                 bad("clip " + std::to_string(c) + " grid record");
             std::size_t k = 0;  // records follow the joints, skeleton after skeleton
             for (const auto& sk : set.skeleton_summaries)
@@ -157,6 +172,7 @@ void save(const GpuAnimationSet& set, const std::filesystem::path& file) {
     w.array(set.times);
     w.array(set.values);
     w.array(set.grid_joints);
+    w.array(set.packed);
     std::vector<SkeletonWords> sk;
     for (const auto& s : set.skeleton_summaries) sk.push_back({s.joints, s.has_bind ? 1u : 0u});
     w.array(sk);
@@ -166,7 +182,9 @@ void save(const GpuAnimationSet& set, const std::filesystem::path& file) {
     w.array(set.level_width);
     const PipelineFeatures& f = set.features;
     const std::uint32_t flags = (f.has_bind ? 1u : 0u) | (f.has_step ? 2u : 0u) | (f.has_cubic ? 4u : 0u) |
-                                (f.has_search ? 8u : 0u) | (f.has_scale ? 16u : 0u) | (f.scale_used ? 32u : 0u);
+                                (f.has_search ? 8u : 0u) | (f.has_scale ? 16u : 0u) | (f.scale_used ? 32u : 0u) |
+                                (f.has_quantized ? 64u : 0u) | (f.quantized_rotations ? 128u : 0u) |
+                                (f.quantized_vectors ? 256u : 0u);
     w.value(flags);
     w.value(f.slerp_terms);
 
@@ -225,14 +243,17 @@ GpuAnimationSet load(const std::filesystem::path& path) {
     set.times = r.array<float>("key times");
     set.values = r.array<glm::vec4>("key values");
     set.grid_joints = r.array<glm::uvec4>("grid records");
+    set.packed = r.array<std::uint32_t>("quantized keys");
     for (const SkeletonWords& s : r.array<SkeletonWords>("skeleton summaries"))
         set.skeleton_summaries.push_back({s.joints, s.has_bind != 0});
     for (const ClipWords& c : r.array<ClipWords>("clip summaries"))
         set.clip_summaries.push_back({c.start, c.end, c.min_joints, c.grid != 0});
     set.level_width = r.array<std::uint32_t>("level widths");
     const auto flags = r.value<std::uint32_t>("features");
+    if (flags >> 9) throw InvalidInput(file + ": corrupt: unknown feature bits");
     set.features = {(flags & 1u) != 0, (flags & 2u) != 0, (flags & 4u) != 0, (flags & 8u) != 0,
-                    (flags & 16u) != 0, (flags & 32u) != 0, r.value<std::uint32_t>("features")};
+                    (flags & 16u) != 0, (flags & 32u) != 0, r.value<std::uint32_t>("features"),
+                    (flags & 64u) != 0, (flags & 128u) != 0, (flags & 256u) != 0};
     if (!r.done()) throw InvalidInput(file + ": corrupt: bytes after the last array");
     // The arrays must fit together (a checksum guards against damage, not against a hostile file).
     if (set.skeletons.size() != 2 * set.skeleton_summaries.size() || set.clips.size() != 2 * set.clip_summaries.size())

@@ -39,6 +39,7 @@ struct SerialVariant {
     bool write_local = true, has_bind = true, has_step = true, has_cubic = true, has_search = true, has_scale = true;
     std::uint32_t slerp_terms = 8;
     bool hierarchy = true;  // false: local transforms only (SampleJob)
+    bool has_quantized = true;
     auto operator<=>(const SerialVariant&) const = default;
     std::vector<std::uint32_t> specialization() const {
         std::vector<std::uint32_t> spec(QUATVK_SERIAL_SPECS);
@@ -50,6 +51,7 @@ struct SerialVariant {
         spec[QUATVK_SERIAL_SPEC_HAS_SCALE] = has_scale;
         spec[QUATVK_SERIAL_SPEC_SLERP_TERMS] = slerp_terms;
         spec[QUATVK_SERIAL_SPEC_HIERARCHY] = hierarchy;
+        spec[QUATVK_SERIAL_SPEC_HAS_QUANTIZED] = has_quantized;
         return spec;
     }
 };
@@ -59,6 +61,7 @@ struct GridVariant {
     bool write_local = true, has_bind = true, has_scale = true, int64 = false;
     std::uint32_t slerp_terms = 8;
     bool hierarchy = true;  // false: local transforms only (SampleJob)
+    bool quantized_rotations = false, quantized_vectors = false;  // the set's grid key formats
     auto operator<=>(const GridVariant&) const = default;
     std::vector<std::uint32_t> specialization() const {
         std::vector<std::uint32_t> spec(QUATVK_GRID_SPECS);
@@ -67,6 +70,8 @@ struct GridVariant {
         spec[QUATVK_GRID_SPEC_HAS_SCALE] = has_scale;
         spec[QUATVK_GRID_SPEC_SLERP_TERMS] = slerp_terms;
         spec[QUATVK_GRID_SPEC_HIERARCHY] = hierarchy;
+        spec[QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS] = quantized_rotations;
+        spec[QUATVK_GRID_SPEC_QUANTIZED_VECTORS] = quantized_vectors;
         return spec;
     }
 };
@@ -92,7 +97,7 @@ struct AnimationEngine::Impl {
     // anim_pose_grid variants, made by upload() for the set it uploads, kept for later uploads.
     std::map<GridVariant, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
     gpu::ComputePipeline* grid = nullptr;
-    gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints;
+    gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints, packed;
     gpu::Buffer instances, local, model, skin;
     gpu::Commands cmd;
     std::unique_ptr<gpu::Commands> external_cmd;  // recording into the caller's command buffers
@@ -127,7 +132,7 @@ struct AnimationEngine::Impl {
           level(ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words),
                 {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
           skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clips(ctx), tracks(ctx), times(ctx),
-          values(ctx), grid_joints(ctx), instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o),
+          values(ctx), grid_joints(ctx), packed(ctx), instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o),
           placeholder(ctx) {
         for (gpu::Buffer* b : {&instances, &local, &model, &skin, &placeholder}) b->resize(256);
     }

@@ -44,7 +44,7 @@ void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     const std::size_t limit = ctx.limits().maxStorageBufferRange;
     if (set.times.size() > (1u << 31) || set.values.size() * sizeof(glm::vec4) > limit ||
         set.joints.size() * sizeof(GpuJoint) > limit || set.tracks.size() * sizeof(glm::uvec4) > limit ||
-        set.grid_joints.size() * sizeof(glm::uvec4) > limit)
+        set.grid_joints.size() * sizeof(glm::uvec4) > limit || set.packed.size() * sizeof(std::uint32_t) > limit)
         throw InvalidInput("animation set too large for one GPU buffer (maxStorageBufferRange " +
                            std::to_string(limit) + " bytes)");
     write(skeletons, set.skeletons);
@@ -56,13 +56,14 @@ void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     write(times, set.times);
     write(values, set.values);
     write(grid_joints, set.grid_joints);
+    write(packed, set.packed);
 
     features = set.features;
     ++generation;  // pose buffers made for the previous set are refused from now on
     grid = &grid_pipeline(true, options.write_local);
     serial = &serial_pipeline(true, options.write_local);
     cmd.begin();
-    for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints})
+    for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed})
         cmd.upload(*b);
     cmd.run();
     skeleton_info = set.skeleton_summaries;
@@ -76,7 +77,7 @@ gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool 
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
     const PipelineFeatures& f = features;
     const GridVariant gv{write_local, f.has_bind, f.scale_used, ctx.shader_int64() && options.int64_access,
-                         f.slerp_terms, hierarchy};
+                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors};
     auto& variant = grid_variants[gv];
     if (!variant)
         variant = std::make_unique<gpu::ComputePipeline>(
@@ -90,7 +91,7 @@ gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool 
 gpu::ComputePipeline& AnimationEngine::Impl::serial_pipeline(bool hierarchy, bool write_local) {
     const PipelineFeatures& f = features;
     const SerialVariant sv{write_local, f.has_bind, f.has_step, f.has_cubic, f.has_search, f.has_scale,
-                           f.slerp_terms, hierarchy};
+                           f.slerp_terms, hierarchy, f.has_quantized};
     auto& variant = serial_variants[sv];
     if (!variant)
         variant = std::make_unique<gpu::ComputePipeline>(
@@ -215,12 +216,13 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
                           QUATVK_ANIM_BINDING_TIMES == 6 && QUATVK_ANIM_BINDING_VALUES == 7 &&
                           QUATVK_ANIM_BINDING_INSTANCES == 8 && QUATVK_ANIM_BINDING_LOCAL == 9 &&
                           QUATVK_ANIM_BINDING_MODEL == 10 && QUATVK_ANIM_BINDING_SKIN == 11 &&
-                          QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDINGS == 13);
+                          QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDING_PACKED == 13 &&
+                          QUATVK_ANIM_BINDINGS == 14);
             cmd.dispatch(p,
                          {skeletons.range(), joints.range(), binds.range(), level_lists.range(), clips.range(),
                           tracks.range(), times.range(), values.range(), instances.range(first * 16, count * 16),
                           out_range(local, write_local), out_range(model, true), out_range(skin, any_bind),
-                          grid_joints.range()},
+                          grid_joints.range(), packed.range()},
                          &push, sizeof push, gx, gy, gz);
             ++dispatches;
         };

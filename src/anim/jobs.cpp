@@ -349,7 +349,7 @@ JobResult Frame::add(const SampleJob& job) {
                         {e.skeletons.range(), e.joints.range(), e.binds.range(), e.level_lists.range(), e.clips.range(),
                          e.tracks.range(), e.times.range(), e.values.range(),
                          records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), out.data.range(),
-                         e.placeholder.range(), e.placeholder.range(), e.grid_joints.range()},
+                         e.placeholder.range(), e.placeholder.range(), e.grid_joints.range(), e.packed.range()},
                         &push, sizeof push, gx, gy);
     };
     dispatch(e.grid_pipeline(false, true), 0, grid);
