@@ -1,6 +1,6 @@
 // Quantized keys (anim::BuildOptions): the decoders, written once for the general and the grid
 // sampler. The format is in shared.h ("Quantized keys"); the encoder and the CPU decoder the
-// tests use are src/anim/quantize.cpp, which must stay bit-compatible with this file.
+// tests use are src/anim/quantize.cpp (the same formulas, in float).
 #ifndef QUATVK_ANIM_KEYS_GLSL
 #define QUATVK_ANIM_KEYS_GLSL
 
@@ -20,9 +20,9 @@ uvec2 anim_key48(uint h) {
 // Smallest three: the three stored components, then the dropped one, sqrt(1 − the others'
 // squares) (≥ 1/2, so no cancellation), at its index. Unit to float rounding.
 vec4 anim_decode_rotation48(uvec2 k) {
-    const float step = float(2.0 * QUATVK_QUANT_ROTATION_RANGE / QUATVK_QUANT_ROTATION_MAX);
-    const float lo = float(QUATVK_QUANT_ROTATION_RANGE);
-    vec3 c = vec3(uvec3((k.x >> 2) & 0x7fffu, (k.x >> 17) & 0x7fffu, k.y & 0x7fffu)) * step - lo;
+    const float step = float(QUATVK_QUANT_ROTATION_RANGE / QUATVK_QUANT_ROTATION_ZERO);
+    vec3 code = vec3(uvec3((k.x >> 2) & 0x7fffu, (k.x >> 17) & 0x7fffu, k.y & 0x7fffu));
+    vec3 c = (code - QUATVK_QUANT_ROTATION_ZERO) * step;  // the subtraction exact: 0 stays 0
     float big = sqrt(max(0.0, 1.0 - dot(c, c)));
     uint largest = k.x & 3u;
     if (largest == 0u) return vec4(big, c);

@@ -110,10 +110,11 @@
 // Every quantized key is 48 bits: three 16-bit halves, key e of an array at halves 3e..3e+2 of
 // uint words (low half first). Rotations, "smallest three" (as ozz-animation and ACL): bits 0–1
 // the index of the largest-magnitude component (dropped, its sign made positive: q ≡ −q), then
-// the other three in index order, 15 bits each over [−1/√2, 1/√2]: c = code · STEP − 1/√2.
+// the other three in index order, 15 bits each over [−1/√2, 1/√2]: c = (code − 16383) · step,
+// step = (1/√2) / 16383 = 4.32e-5, codes 0–32766 (0 exact: identity and axis turns decode exactly).
 // Translations and scales: 16 bits per component over the track's own range: c = min + code ·
 // extent / 65535 (min and extent: six floats per track, before its keys).
-#define QUATVK_QUANT_ROTATION_MAX 32767.0       // 2^15 − 1
+#define QUATVK_QUANT_ROTATION_ZERO 16383.0      // the code of 0; 2·ZERO the code of 1/√2
 #define QUATVK_QUANT_ROTATION_RANGE 0.70710678118654752  // 1/√2
 #define QUATVK_QUANT_VECTOR_MAX 65535.0         // 2^16 − 1
 #define QUATVK_QUANT_RANGE_WORDS 6u             // min.xyz, extent.xyz as float bits

@@ -18,6 +18,12 @@ namespace quatvk::anim {
 //    depth about e·ln J, shallow, parents rarely adjacent).
 enum class TreeShape { limbs, random };
 
+// Which tracks generate_clip makes.
+enum class JointMotion {
+    rotations,  // every joint a rotation track, joint 0 a translation track too
+    full_trs,   // every joint rotation, translation and scale tracks (scales in [0.9, 1.1])
+};
+
 struct GeneratorOptions {
     std::size_t joints = 64;       // joints of the skeleton (≥ 1)
     float keys_per_second = 30;    // key rate of every track (uniform key times, > 0)
@@ -25,6 +31,7 @@ struct GeneratorOptions {
     std::uint32_t seed = 1;
     bool inverse_bind = false;     // add inverse bind matrices (inverse of the rest model pose)
     TreeShape shape = TreeShape::limbs;
+    JointMotion motion = JointMotion::rotations;
 };
 
 // A tree of options.joints joints rooted at joint 0 (options.shape), rest translations 0.05–0.3
@@ -33,7 +40,10 @@ Skeleton generate_skeleton(const GeneratorOptions& options);
 
 // A looping clip on `skeleton`: every joint gets a LINEAR rotation track (a smooth random motion,
 // sums of sines of up to 0.6 rad per axis around the rest rotation), joint 0 a LINEAR translation
-// track; scale keeps the rest value. clip_seed varies the motion.
+// track; scale keeps the rest value. With JointMotion::full_trs every joint also gets LINEAR
+// translation and scale tracks: the rest translation plus up to 10 % of the bone's length per
+// axis (joint 0: the root's motion above), scale 1 ± up to 0.1 per axis, sines of the clip's
+// period as the rotations (the rotation tracks are the same as without). clip_seed varies the motion.
 Clip generate_clip(const Skeleton& skeleton, const GeneratorOptions& options, std::uint32_t clip_seed);
 
 struct CrowdOptions {

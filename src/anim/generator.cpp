@@ -141,6 +141,38 @@ Clip generate_clip(const Skeleton& skeleton, const GeneratorOptions& o, std::uin
         }
         tracks.push_back(std::move(tr));
     }
+    if (o.motion == JointMotion::full_trs) {
+        // Its own generator, so that the rotation tracks above stay those of JointMotion::rotations.
+        Rng trs((static_cast<std::uint64_t>(o.seed) << 32) ^ clip_seed ^ 0x7A5Cu);
+        // One smooth looping offset per axis: amp · sin(harmonic · ω t + phase), ending where it starts.
+        auto vector_track = [&](int joint, TrackPath path, glm::dvec3 base, double amp_max) {
+            Track tr;
+            tr.joint = joint;
+            tr.path = path;
+            tr.interpolation = Interpolation::linear;
+            tr.times = times;
+            tr.values.resize(keys * 3);
+            double amp[3], harmonic[3], phase[3];
+            for (int a = 0; a < 3; ++a) {
+                amp[a] = trs.uniform(0.2, 1.0) * amp_max;
+                harmonic[a] = static_cast<double>(1 + trs.below(3));
+                phase[a] = trs.uniform(0, 2 * std::numbers::pi);
+            }
+            for (std::size_t k = 0; k < keys; ++k) {
+                const double t = k == keys - 1 ? 0.0 : static_cast<double>(k) * dt;
+                for (int a = 0; a < 3; ++a)
+                    tr.values[k * 3 + static_cast<std::size_t>(a)] =
+                        static_cast<float>(base[a] + amp[a] * std::sin(harmonic[a] * w * t + phase[a]));
+            }
+            return tr;
+        };
+        for (std::size_t j = 0; j < skeleton.joint_count(); ++j) {
+            const int jj = static_cast<int>(j);
+            const glm::dvec3 rest(skeleton.rest_pose[j].translation);
+            if (j > 0) tracks.push_back(vector_track(jj, TrackPath::translation, rest, 0.1 * glm::length(rest)));
+            tracks.push_back(vector_track(jj, TrackPath::scale, glm::dvec3(1.0), 0.1));
+        }
+    }
     return Clip::build("generated" + std::to_string(clip_seed), std::move(tracks), skeleton.joint_count());
 }
 

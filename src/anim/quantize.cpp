@@ -13,7 +13,7 @@ namespace quatvk::anim::quantize {
 
 namespace {
 
-constexpr double kRotMax = QUATVK_QUANT_ROTATION_MAX, kRotRange = QUATVK_QUANT_ROTATION_RANGE;
+constexpr double kRotZero = QUATVK_QUANT_ROTATION_ZERO, kRotRange = QUATVK_QUANT_ROTATION_RANGE;
 constexpr double kVecMax = QUATVK_QUANT_VECTOR_MAX;
 
 std::uint64_t code(double v, double lo, double step, double max) {
@@ -29,11 +29,11 @@ std::uint64_t encode_rotation(const glm::vec4& q) {
     for (int i = 1; i < 4; ++i)
         if (std::abs(q[i]) > std::abs(q[largest])) largest = i;
     const double sign = q[largest] < 0 ? -1.0 : 1.0;  // the dropped component made positive: q ≡ −q
-    const double step = 2 * kRotRange / kRotMax;
+    const double step = kRotRange / kRotZero;
     std::uint64_t bits = static_cast<std::uint64_t>(largest);
     for (int i = 0, slot = 0; i < 4; ++i) {
         if (i == largest) continue;
-        bits |= code(sign * q[i], -kRotRange, step, kRotMax) << (slot == 0 ? 2 : slot == 1 ? 17 : 32);
+        bits |= code(sign * q[i], -kRotRange, step, 2 * kRotZero) << (slot == 0 ? 2 : slot == 1 ? 17 : 32);
         ++slot;
     }
     return bits;
@@ -41,8 +41,9 @@ std::uint64_t encode_rotation(const glm::vec4& q) {
 
 glm::vec4 decode_rotation(std::uint64_t bits) {
     // As anim_decode_rotation48: float step and offset, then the dropped component.
-    const float step = static_cast<float>(2.0 * kRotRange / kRotMax), lo = static_cast<float>(kRotRange);
-    const glm::vec3 c = glm::vec3(glm::uvec3((bits >> 2) & 0x7fffu, (bits >> 17) & 0x7fffu, (bits >> 32) & 0x7fffu)) * step - lo;
+    const float step = static_cast<float>(kRotRange / kRotZero);
+    const glm::vec3 codes(glm::uvec3((bits >> 2) & 0x7fffu, (bits >> 17) & 0x7fffu, (bits >> 32) & 0x7fffu));
+    const glm::vec3 c = (codes - static_cast<float>(kRotZero)) * step;
     const float big = std::sqrt(std::max(0.0f, 1.0f - glm::dot(c, c)));
     switch (bits & 3u) {
         case 0: return {big, c.x, c.y, c.z};

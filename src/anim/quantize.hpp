@@ -2,8 +2,8 @@
 // tests use, bit-compatible with the shaders' decoder (shaders/anim_keys.glsl; the format is in
 // shaders/shared.h, "Quantized keys"). Internal header.
 //
-// Error, derived: a 15-bit component over [−1/√2, 1/√2] has step δ = √2/32767 = 4.32e-5 and is
-// rounded to within δ/2. The three stored components v = (a, b, c) move by at most ‖Δv‖ ≤ √3·δ/2;
+// Error, derived: a 15-bit component over [−1/√2, 1/√2] has step δ = (1/√2)/16383 = 4.32e-5
+// (√2/32766; 0 exact) and is rounded to within δ/2. The three stored components v = (a, b, c) move by at most ‖Δv‖ ≤ √3·δ/2;
 // the dropped one, w = √(1 − ‖v‖²) ≥ 1/2, by Δw ≈ −v·Δv/w, so ‖Δq‖² ≤ ‖Δv‖²(1 + ‖v‖²/w²) =
 // ‖Δv‖²/w² and ‖Δq‖ ≤ √3·δ (w ≥ 1/2). The rotation angle between unit q and q' is
 // 4·asin(‖Δq‖/2) ≈ 2‖Δq‖ ≤ 2√3·δ = 1.50e-4 rad per key (kRotationKeyErrorBound), reached only for
@@ -21,7 +21,7 @@ namespace quatvk::anim::quantize {
 
 // Bound of the rotation angle between a unit key and its decoded 48-bit key, in radians (above),
 // with a margin of 1e-6 for the float decoding.
-inline constexpr double kRotationKeyErrorBound = 2 * 1.7320508075688772 * (1.4142135623730951 / 32767) + 1e-6;
+inline constexpr double kRotationKeyErrorBound = 2 * 1.7320508075688772 * (0.70710678118654752 / 16383) + 1e-6;
 inline constexpr std::size_t kKeyBytes = 6;  // every quantized key, rotation or vector
 
 // The 48 bits of a unit quaternion (x, y, z, w) as "smallest three" (shared.h). Throws
