@@ -7,12 +7,17 @@
 // model/skinning matrix elements 1e-5 relative to the matrix's largest element (at least 1);
 // 2e-5 for the 60-level chain / 1200-joint batch.
 #include "anim/anim_test_util.hpp"
+#include "anim/quantize.hpp"
 #include "device_skip.hpp"
 
+#include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <glm/gtc/type_ptr.hpp>
+
+#include <bit>
 #include <cstdio>
 #include <cstdlib>
 
@@ -128,6 +133,191 @@ std::vector<Instance> times_over(std::uint32_t clips, float from, float to, std:
         in.push_back({0, static_cast<std::uint32_t>(i % clips), t, i % 3 == 0 ? WrapMode::loop : WrapMode::clamp});
     }
     return in;
+}
+
+// --- Quantized keys -------------------------------------------------------------------------------
+namespace qz = quatvk::anim::quantize;
+
+// What the quantization of one track may add, from the built set: the rotation angle (rad), the
+// translation distance, the scale's relative change (per component, over its smallest value).
+struct KeyError {
+    double angle = 0, translation = 0, scale = 0, scale_distance = 0;
+};
+
+// The descriptor of (clip, joint, path) in a built set, or null where the joint has no track.
+const glm::uvec4* descriptor(const GpuAnimationSet& b, std::size_t clip, int joint, TrackPath path) {
+    const glm::uvec4 c0 = b.clips[2 * clip];
+    if (static_cast<std::uint32_t>(joint) >= c0.y) return nullptr;
+    const glm::uvec4& d = b.tracks[c0.x + 3u * static_cast<std::uint32_t>(joint) + static_cast<std::uint32_t>(path)];
+    return (d.z & 0xffffffu) ? &d : nullptr;
+}
+bool quantized(const glm::uvec4& d) { return ((d.z >> 24) & 8u) != 0; }  // QUATVK_TRACK_QUANTIZED
+
+qz::Range range_at(const GpuAnimationSet& b, std::uint32_t w) {
+    qz::Range r;
+    for (int i = 0; i < 3; ++i) {
+        r.min[i] = std::bit_cast<float>(b.packed.at(w + std::size_t(i)));
+        r.extent[i] = std::bit_cast<float>(b.packed.at(w + 3 + std::size_t(i)));
+    }
+    return r;
+}
+
+// The set with every quantized track's keys replaced by their decoded values (the CPU decoder
+// on the built bytes): what the GPU samples, as float keys for sample_cpu.
+AnimationSet decoded_keys(const AnimationSet& set, const GpuAnimationSet& b) {
+    AnimationSet out = set;
+    for (std::size_t c = 0; c < out.clips.size(); ++c)
+        for (Track& t : out.clips[c].tracks) {
+            const glm::uvec4* d = descriptor(b, c, t.joint, t.path);
+            if (!d || !quantized(*d)) continue;
+            const std::size_t keys = t.times.size();
+            if (t.path == TrackPath::rotation) {
+                for (std::size_t k = 0; k < keys; ++k) {
+                    const glm::vec4 q = qz::decode_rotation(qz::get_key(b.packed, 2 * d->y + 3 * k));
+                    for (int e = 0; e < 4; ++e) t.values[4 * k + std::size_t(e)] = q[e];
+                }
+            } else {
+                const qz::Range r = range_at(b, d->y);
+                for (std::size_t k = 0; k < keys; ++k) {
+                    const glm::vec3 v = qz::decode_vector(qz::get_key(b.packed, 2 * (d->y + 6) + 3 * k), r);
+                    for (int e = 0; e < 3; ++e) t.values[3 * k + std::size_t(e)] = v[e];
+                }
+            }
+        }
+    return out;
+}
+
+// Per (clip, joint): the derived bounds of quantize.hpp (rotation 2√3·step per key, 1.5e-4 rad;
+// a 16-bit component within extent/131070, ×√3 for the distance; float decoding 2^-23 of the
+// values) for its quantized tracks, 0 for float ones. An interpolated value is within the larger
+// of its two keys' errors (to first order: slerp and lerp move by at most the ends' errors).
+std::vector<std::vector<KeyError>> key_errors(const AnimationSet& set, const GpuAnimationSet& b) {
+    std::vector<std::vector<KeyError>> out(set.clips.size());
+    for (std::size_t c = 0; c < set.clips.size(); ++c) {
+        out[c].resize(b.clips[2 * c].y);
+        for (const Track& t : set.clips[c].tracks) {
+            const glm::uvec4* d = descriptor(b, c, t.joint, t.path);
+            if (!d || !quantized(*d)) continue;
+            KeyError& e = out[c][static_cast<std::size_t>(t.joint)];
+            if (t.path == TrackPath::rotation) {
+                e.angle = qz::kRotationKeyErrorBound;
+                continue;
+            }
+            const qz::Range r = range_at(b, d->y);
+            const double extent = std::max({r.extent.x, r.extent.y, r.extent.z});
+            const double magnitude = glm::length(glm::abs(r.min) + r.extent);
+            const double distance = std::sqrt(3.0) * (extent / 131070 + magnitude * 0x1p-23);
+            if (t.path == TrackPath::translation) e.translation = distance;
+            else {
+                e.scale_distance = distance;
+                e.scale = distance / std::min({r.min.x, r.min.y, r.min.z});
+            }
+        }
+    }
+    return out;
+}
+
+// Largest singular value of a 3×3 matrix (power iteration on mᵀm: exact for rotations, converged
+// to 1e-12 for the generator's scaled frames).
+double spectral_norm(const glm::dmat3& m) {
+    glm::dvec3 v(0.6, 0.7, 0.4);
+    for (int i = 0; i < 100; ++i) v = glm::normalize(glm::transpose(m) * (m * v));
+    return glm::length(m * v);
+}
+
+glm::dmat3 linear_part(const Mat3x4& m) {
+    glm::dmat3 l;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) l[c][r] = m.rows[r][c];
+    return l;
+}
+glm::dvec3 apply(const Mat3x4& m, const glm::dvec3& p) {
+    glm::dvec3 out;
+    for (int r = 0; r < 3; ++r) out[r] = glm::dot(glm::dvec4(m.rows[r]), glm::dvec4(p, 1.0));
+    return out;
+}
+
+// ACL's error metric: the model-space distance, GPU against the float CPU reference, of points
+// 3 cm from each joint along its x, y and z axes; and per joint its first-order bound from the
+// key errors of the joint and its ancestors a (o_a its origin, L the model 3×3 of a's parent,
+// κ = ‖L‖·‖L⁻¹‖, 1 without scale): a rotation error θ_a turns the point about o_a, ≤ κ·θ_a·|P − o_a|;
+// a relative scale error σ_a stretches it, ≤ κ·σ_a·|P − o_a|; a translation error τ_a moves it
+// ≤ ‖L‖·τ_a. Plus the float tolerance of the matrices (kMatrixTol relative to their magnitude).
+struct PointError {
+    double worst = 0;           // m, the largest distance
+    double worst_bound = 0;     // m, the largest per-joint bound
+    double worst_fraction = 0;  // the largest distance / bound (≤ 1: within)
+};
+PointError point_error(const AnimationSet& set, const std::vector<Instance>& in, const PoseBatch& gpu,
+                       const PoseBatch& cpu, const std::vector<std::vector<KeyError>>& errors) {
+    PointError r;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        const Skeleton& sk = set.skeletons[in[i].skeleton];
+        const auto& ke = errors[in[i].clip];
+        const std::size_t base = cpu.first_joint[i];
+        for (std::size_t j = 0; j < sk.joint_count(); ++j) {
+            const Mat3x4& mc = cpu.model[base + j];
+            for (int axis = 0; axis < 3; ++axis) {
+                glm::dvec3 local(0.0);
+                local[axis] = 0.03;
+                const glm::dvec3 p = apply(mc, local);
+                const double d = glm::distance(apply(gpu.model[base + j], local), p);
+                double bound = kMatrixTol * magnitude(mc) * 1.1;
+                for (int a = static_cast<int>(j); a >= 0; a = sk.parents[static_cast<std::size_t>(a)]) {
+                    if (static_cast<std::size_t>(a) >= ke.size()) continue;
+                    const KeyError& e = ke[static_cast<std::size_t>(a)];
+                    const int parent = sk.parents[static_cast<std::size_t>(a)];
+                    const glm::dmat3 l = parent < 0 ? glm::dmat3(1.0) : linear_part(cpu.model[base + std::size_t(parent)]);
+                    const double norm = spectral_norm(l), kappa = norm * spectral_norm(glm::inverse(l));
+                    const Mat3x4& ma = cpu.model[base + static_cast<std::size_t>(a)];
+                    const double reach = glm::distance(p, glm::dvec3(ma.rows[0].w, ma.rows[1].w, ma.rows[2].w));
+                    bound += 1.01 * (kappa * (e.angle + e.scale) * reach + norm * e.translation);
+                }
+                r.worst = std::max(r.worst, d);
+                r.worst_bound = std::max(r.worst_bound, bound);
+                r.worst_fraction = std::max(r.worst_fraction, d / bound);
+            }
+        }
+    }
+    return r;
+}
+
+// The GPU sampling of `set` built with `options` against the float CPU reference (within the
+// bounds above) and against the CPU reference of the decoded keys (within the float tolerances:
+// the shader decodes as the CPU decoder does). Prints what it measured.
+Diff check_quantized(const char* what, const AnimationSet& set, const std::vector<Instance>& in,
+                     const BuildOptions& options, bool grid) {
+    const GpuAnimationSet built = build(set, options);
+    AnimationEngineOptions eo;
+    eo.grid_fast_path = grid;
+    AnimationEngine e(eo);
+    e.upload(built);
+    PoseBatch gpu;
+    e.sample(in, gpu);
+    const PoseBatch cpu = sample_cpu(set, in);
+    const auto errors = key_errors(set, built);
+    KeyError worst;
+    for (const auto& clip : errors)
+        for (const KeyError& k : clip) {
+            worst.angle = std::max(worst.angle, k.angle);
+            worst.translation = std::max(worst.translation, k.translation);
+            worst.scale_distance = std::max(worst.scale_distance, k.scale_distance);
+        }
+    const Diff d = compare(gpu, cpu);
+    const PointError pe = point_error(set, in, gpu, cpu, errors);
+    const Diff dd = compare(gpu, sample_cpu(decoded_keys(set, built), in));
+    std::printf("measured quantized GPU vs float CPU (%s, %s path): rotation %.3g rad (bound %.3g), translation "
+                "%.3g (bound %.3g), scale %.3g; points 3 cm from each joint %.3g m (largest per-joint bound %.3g m, "
+                "at most %.2f of its bound); vs decoded-key CPU: rotation %.3g rad, model %.3g\n",
+                what, grid ? "grid" : "general", d.angle, worst.angle + kAngleTol, d.translation,
+                worst.translation + kTranslationTol, d.scale, pe.worst, pe.worst_bound, pe.worst_fraction, dd.angle,
+                dd.model);
+    CHECK(d.angle <= worst.angle + kAngleTol);
+    CHECK(d.translation <= worst.translation + kTranslationTol);
+    CHECK(d.scale <= worst.scale_distance + kTranslationTol);
+    CHECK(pe.worst_fraction <= 1.0);
+    check_within(dd);
+    return d;
 }
 
 }  // namespace
@@ -471,5 +661,106 @@ TEST_CASE("GPU sampler splits a batch whose outputs exceed one binding into chun
             check_within(compare(b, cpu));
         }
     }
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU quantized keys: the default crowd (seed 7, 1000 × 64) within the derived bounds of the float CPU reference",
+          "[anim][gpu][quantize]") {
+    QUATVK_REQUIRE_DEVICE();
+    // Bounds (quantize.hpp, derived): a local rotation within 2√3·step + float = 1.51e-4 rad of
+    // the float key's slerp; a local translation within √3·extent/131070 of the track's; a point
+    // 3 cm from a joint within Σ over its ancestors of θ·(distance to the ancestor) (+ the
+    // translation term), computed per joint by point_error. Grid and general path alike, and
+    // against the decoded keys within the float tolerances of the other tests.
+    const Crowd crowd = generate_crowd(CrowdOptions{});
+    const BuildOptions rotations{RotationFormat::smallest_three_48, VectorFormat::float32};
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    for (const bool grid : {true, false}) {
+        const Diff r = check_quantized("default crowd, rotations quantized", crowd.set, crowd.instances, rotations, grid);
+        CHECK(r.angle >= 0.2 * qz::kRotationKeyErrorBound);  // the keys really are quantized
+        CHECK(r.translation == 0.0);                        // the root's translation stays float
+        const Diff v = check_quantized("default crowd, all quantized", crowd.set, crowd.instances, all, grid);
+        CHECK(v.translation > 0.0);
+    }
+    // The grid path really runs on quantized grid clips, and gives the general path's bits.
+    const GpuAnimationSet built = build(crowd.set, all);
+    CHECK(built.clip_summaries[0].grid);
+    AnimationEngineOptions general;
+    general.grid_fast_path = false;
+    AnimationEngine fast, slow(general);
+    fast.upload(built);
+    slow.upload(built);
+    PoseBatch a, b;
+    fast.sample(crowd.instances, a);
+    slow.sample(crowd.instances, b);
+    check_bitwise_equal(a, b);
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU quantized keys: STEP, CUBICSPLINE and a half turn stay exact where they must, all schemes",
+          "[anim][gpu][quantize]") {
+    QUATVK_REQUIRE_DEVICE();
+    // mixed_set: CUBICSPLINE tracks keep float keys (tangents), BoxAnimated's 180° turn (dot
+    // −4.5e-11 < kHalfTurnDot) keeps float keys so that it turns the same way; STEP, LINEAR with
+    // searched key times, single keys and scale tracks are quantized.
+    const AnimationSet set = mixed_set(64, 5);
+    const auto in = times_over(2, -1.0f, 3.5f, 181);
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const GpuAnimationSet built = build(set, all);
+    CHECK_FALSE(built.clip_summaries[1].grid);
+    for (const Track& t : set.clips[1].tracks) {
+        const glm::uvec4* d = descriptor(built, 1, t.joint, t.path);
+        REQUIRE(d);
+        const bool half_turn = t.joint % 5 == 4;
+        INFO("joint " << t.joint << " " << path_name(t.path));
+        CHECK(quantized(*d) == (t.interpolation != Interpolation::cubic_spline && !half_turn));
+    }
+    for (HierarchyScheme scheme : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
+        AnimationEngine e;
+        e.set_scheme(scheme);
+        e.upload(built);
+        PoseBatch gpu;
+        e.sample(in, gpu);
+        const Diff d = compare(gpu, sample_cpu(decoded_keys(set, built), in));
+        std::printf("measured quantized GPU vs decoded-key CPU (%s, mixed set): rotation %.3g rad, translation %.3g, "
+                    "scale %.3g, model %.3g\n", std::string(hierarchy_scheme_name(scheme)).c_str(), d.angle,
+                    d.translation, d.scale, d.model);
+        check_within(d);
+    }
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU full-TRS crowd matches the CPU reference (seed 7, 300 × 64), float keys and quantized",
+          "[anim][gpu][generator]") {
+    QUATVK_REQUIRE_DEVICE();
+    CrowdOptions co;
+    co.instances = 300;
+    co.character.motion = JointMotion::full_trs;
+    co.character.inverse_bind = true;
+    const Crowd crowd = generate_crowd(co);
+    REQUIRE(build(crowd.set).clip_summaries[0].grid);
+    for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
+        const Diff d = gpu_vs_cpu(crowd.set, crowd.instances, s);
+        std::printf("measured GPU vs CPU (%s, full-TRS crowd seed 7, 300 x 64): rotation %.3g rad, translation %.3g, "
+                    "scale %.3g, model %.3g, skinning %.3g\n", std::string(hierarchy_scheme_name(s)).c_str(), d.angle,
+                    d.translation, d.scale, d.model, d.skinning);
+        check_within(d);
+        CHECK(d.scale >= 0.0);
+    }
+    // The tracks are really sampled: local translations and scales differ from the rest pose.
+    AnimationEngine e;
+    e.upload(crowd.set);
+    PoseBatch p;
+    e.sample(crowd.instances, p);
+    double scale_moved = 0, translation_moved = 0;
+    for (std::size_t j = 0; j < 64; ++j) {
+        scale_moved = std::max(scale_moved, double(glm::distance(p.local[j].scale, glm::vec3(1.0f))));
+        translation_moved = std::max(translation_moved, double(glm::distance(
+            p.local[j].translation, crowd.set.skeletons[0].rest_pose[j].translation)));
+    }
+    CHECK(scale_moved > 0.01);
+    CHECK(translation_moved > 0.001);
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    for (const bool grid : {true, false}) check_quantized("full-TRS crowd, all quantized", crowd.set, crowd.instances, all, grid);
     check_no_validation_messages();
 }

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <glm/gtc/type_ptr.hpp>
+
 using namespace anim_test;
 using Catch::Matchers::Contains;
 
@@ -150,4 +152,44 @@ TEST_CASE("the generator is deterministic and valid", "[anim][generator]") {
     const Crowd crowd = generate_crowd(co);
     CHECK(crowd.instances.size() == 10);
     CHECK(crowd.set.clips.size() == 4);
+}
+
+TEST_CASE("generator: full TRS gives every joint LINEAR rotation, translation and scale tracks", "[anim][generator]") {
+    GeneratorOptions o;
+    o.seed = 3;
+    const Skeleton sk = generate_skeleton(o);
+    const Clip rotations = generate_clip(sk, o, 1);
+    o.motion = JointMotion::full_trs;
+    const Clip trs = generate_clip(sk, o, 1);
+    CHECK(rotations.tracks.size() == 65);
+    REQUIRE(trs.tracks.size() == 3 * 64);
+    std::vector<int> seen(3 * 64, 0);
+    for (const Track& t : trs.tracks) {
+        ++seen[std::size_t(t.joint) * 3 + std::size_t(t.path)];
+        CHECK(t.interpolation == Interpolation::linear);
+        CHECK(t.times == rotations.tracks[0].times);  // one grid clip
+        const std::size_t comps = t.path == TrackPath::rotation ? 4 : 3, keys = t.times.size();
+        // Loops: the last key is the first.
+        for (std::size_t e = 0; e < comps; ++e) CHECK(t.values[(keys - 1) * comps + e] == Approx(t.values[e]).margin(1e-6));
+        if (t.path == TrackPath::scale) {
+            float lo = 2, hi = 0;
+            for (float v : t.values) lo = std::min(lo, v), hi = std::max(hi, v);
+            CHECK(lo >= 0.9f);
+            CHECK(hi <= 1.1f);
+            CHECK(hi - lo > 0.02f);  // it moves
+        }
+        if (t.path == TrackPath::translation && t.joint > 0) {
+            const glm::vec3 rest = sk.rest_pose[std::size_t(t.joint)].translation;
+            double moved = 0;
+            for (std::size_t k = 0; k < keys; ++k)
+                moved = std::max(moved, double(glm::distance(glm::make_vec3(&t.values[3 * k]), rest)));
+            CHECK(moved > 0.0);
+            CHECK(moved <= 0.1 * std::sqrt(3.0) * glm::length(rest) + 1e-6);
+        }
+    }
+    for (int n : seen) CHECK(n == 1);
+    // The rotation tracks are those of JointMotion::rotations; the same options, the same clip.
+    for (std::size_t j = 0; j < 64; ++j) CHECK(trs.tracks[j].values == rotations.tracks[j].values);
+    const Clip again = generate_clip(sk, o, 1);
+    for (std::size_t t = 0; t < trs.tracks.size(); ++t) CHECK(again.tracks[t].values == trs.tracks[t].values);
 }
