@@ -260,3 +260,130 @@ TEST_CASE("build file: a loaded set samples the same bits on the GPU as the set 
     check_bitwise_equal(a, b);
     std::filesystem::remove(file);
 }
+
+TEST_CASE("build: quantized keys refuse bad keys as the float path does, naming clip, track and key",
+          "[anim][build][quantize]") {
+    // build() re-checks every clip as Clip::build does before it encodes: a NaN key and a zero
+    // rotation are refused with the same message as for float keys; a rotation off unit length
+    // is normalized first (files in the wild store 2e-4 off), so it gives the unit key's bytes.
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    AnimationSet set;
+    set.skeletons.push_back(small_tree());
+    const float h = std::sqrt(0.5f);
+    Clip c = Clip::build("walk", {make_track(0, TrackPath::rotation, Interpolation::linear, {0, 1, 2},
+                                             {0, 0, 0, 1, 0, 0, h, h, 0, 0, 1, 0}),
+                                  make_track(1, TrackPath::translation, Interpolation::linear, {0, 1},
+                                             {0, 0, 0, 1, 2, 3})},
+                         4);
+    set.clips.push_back(c);
+    const GpuAnimationSet unit = build(set, all);
+    for (const BuildOptions& o : {BuildOptions{}, all}) {
+        set.clips[0] = c;
+        set.clips[0].tracks[0].values[5] = NAN;  // edited after Clip::build
+        CHECK_THROWS_WITH(build(set, o), Contains("clip 'walk': track 0 (joint 0 rotation): key 1: value is not finite"));
+        set.clips[0] = c;
+        set.clips[0].tracks[1].values[4] = INFINITY;
+        CHECK_THROWS_WITH(build(set, o), Contains("clip 'walk': track 1 (joint 1 translation): key 1: value is not finite"));
+        set.clips[0] = c;
+        for (int e = 0; e < 4; ++e) set.clips[0].tracks[0].values[8 + e] = 0;
+        CHECK_THROWS_WITH(build(set, o), Contains("clip 'walk': track 0 (joint 0 rotation): key 2: rotation is zero"));
+    }
+    set.clips[0] = c;
+    for (int e = 0; e < 4; ++e) set.clips[0].tracks[0].values[4 + e] *= 3.0f;  // |q| = 3
+    CHECK(build(set, all) == unit);
+    // A translation whose range overflows a float keeps float keys (and the clip the general path).
+    set.clips[0] = c;
+    set.clips[0].tracks[1].values = {-3e38f, 0, 0, 3e38f, 0, 0};
+    const GpuAnimationSet huge = build(set, all);
+    CHECK_FALSE(quantized(*descriptor(huge, 0, 1, TrackPath::translation)));
+    CHECK(quantized(*descriptor(huge, 0, 0, TrackPath::rotation)));
+}
+
+TEST_CASE("build: a grid clip with a track that stays float in a quantized set takes the general path",
+          "[anim][build][quantize]") {
+    // The grid shader reads every grid clip's rotations in the set's one format; a half turn
+    // between adjacent keys (|dot| < kHalfTurnDot) keeps its float keys, so its clip is sampled by
+    // the general path, which reads the format per track.
+    const BuildOptions rotations{RotationFormat::smallest_three_48, VectorFormat::float32};
+    AnimationSet set;
+    set.skeletons.push_back(small_tree());
+    const float h = std::sqrt(0.5f);
+    const std::vector<float> times = {0, 1};
+    set.clips.push_back(Clip::build("quarter", {make_track(0, TrackPath::rotation, Interpolation::linear, times,
+                                                           {0, 0, 0, 1, 0, 0, h, h})}, 4));
+    set.clips.push_back(Clip::build("half", {make_track(0, TrackPath::rotation, Interpolation::linear, times,
+                                                        {0, 0, 0, 1, 1, 0, 0, 4.49e-11f})}, 4));
+    const GpuAnimationSet b = build(set, rotations);
+    CHECK(b.clip_summaries[0].grid);
+    CHECK_FALSE(b.clip_summaries[1].grid);
+    CHECK(quantized(*descriptor(b, 0, 0, TrackPath::rotation)));
+    CHECK_FALSE(quantized(*descriptor(b, 1, 0, TrackPath::rotation)));
+    CHECK(build(set).clip_summaries[1].grid);  // with float keys it is a grid clip
+}
+
+TEST_CASE("build file: quantized sets round trip; hostile quantized contents are refused", "[anim][build][quantize]") {
+    CrowdOptions co;
+    co.instances = 3;
+    co.character.motion = JointMotion::full_trs;
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const GpuAnimationSet b = build(generate_crowd(co).set, all);
+    REQUIRE_FALSE(b.packed.empty());
+    const auto file = temp_file("quantized.qvk");
+    save(b, file);
+    const GpuAnimationSet loaded = load(file);
+    CHECK(loaded == b);
+    CHECK(loaded.features.quantized_rotations);
+    CHECK(loaded.features.quantized_vectors);
+    // operator== sees the packed keys and the formats.
+    GpuAnimationSet other = b;
+    other.packed[7] ^= 1u;
+    CHECK_FALSE(other == b);
+    other = b;
+    other.features.quantized_vectors = false;
+    CHECK_FALSE(other == b);
+    CHECK_FALSE(build(generate_crowd(co).set) == b);
+
+    auto tampered = [&](auto&& edit) {
+        GpuAnimationSet t = b;
+        edit(t);
+        save(t, file);
+        return file;
+    };
+    // A quantized track's keys past the end of the packed array.
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].y = static_cast<std::uint32_t>(t.packed.size()) - 10; })),
+                      Contains("track 0 keys"));
+    // Quantized CUBICSPLINE (never built: the shader would read it as neither).
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].z = (t.tracks[0].z & ~(3u << 24)) | (2u << 24); })),
+                      Contains("track 0 keys"));
+    // Quantized tracks in a set whose features say none (the shader would read them as floats).
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.features.has_quantized = false; })), Contains("keys"));
+    // The grid clip's packed region past the end, and read in another format than built.
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.clips[0].w = static_cast<std::uint32_t>(t.packed.size()); })),
+                      Contains("grid record"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.packed.resize(t.packed.size() - 1); })),
+                      Contains("grid record"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.features.quantized_rotations = false; })),
+                      Contains("grid record"));
+    std::filesystem::remove(file);
+}
+
+TEST_CASE("build file: a loaded quantized set samples the same bits on the GPU as the set it was built from",
+          "[anim][build][gpu][quantize]") {
+    QUATVK_REQUIRE_DEVICE();
+    CrowdOptions co;
+    co.instances = 50;
+    co.seed = 32;
+    co.character.motion = JointMotion::full_trs;
+    const Crowd crowd = generate_crowd(co);
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const auto file = temp_file("gpu_quantized.qvk");
+    save(build(crowd.set, all), file);
+    AnimationEngine direct, loaded;
+    direct.upload(build(crowd.set, all));
+    loaded.upload(load(file));
+    PoseBatch a, b;
+    direct.sample(crowd.instances, a);
+    loaded.sample(crowd.instances, b);
+    check_bitwise_equal(a, b);
+    std::filesystem::remove(file);
+}

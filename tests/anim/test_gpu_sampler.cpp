@@ -144,15 +144,6 @@ struct KeyError {
     double angle = 0, translation = 0, scale = 0, scale_distance = 0;
 };
 
-// The descriptor of (clip, joint, path) in a built set, or null where the joint has no track.
-const glm::uvec4* descriptor(const GpuAnimationSet& b, std::size_t clip, int joint, TrackPath path) {
-    const glm::uvec4 c0 = b.clips[2 * clip];
-    if (static_cast<std::uint32_t>(joint) >= c0.y) return nullptr;
-    const glm::uvec4& d = b.tracks[c0.x + 3u * static_cast<std::uint32_t>(joint) + static_cast<std::uint32_t>(path)];
-    return (d.z & 0xffffffu) ? &d : nullptr;
-}
-bool quantized(const glm::uvec4& d) { return ((d.z >> 24) & 8u) != 0; }  // QUATVK_TRACK_QUANTIZED
-
 qz::Range range_at(const GpuAnimationSet& b, std::uint32_t w) {
     qz::Range r;
     for (int i = 0; i < 3; ++i) {
