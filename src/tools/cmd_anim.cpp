@@ -4,6 +4,7 @@
 #include "tools/commands.hpp"
 #include "tools/measure.hpp"
 
+#include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/anim_jobs.hpp>
 #include <quatvk/generator.hpp>
@@ -42,6 +43,8 @@ struct CrowdArgs {
     bool json = false;
     long long blend = 0;    // clips blended per instance through the stages (0: the plain path only)
     bool additive = false;  // an additive layer on top
+    std::string keys = "float";  // float, quantized-rotations, quantized (anim::BuildOptions)
+    bool trs = false;            // JointMotion::full_trs: translation and scale tracks on every joint
 };
 
 // Tolerances of --verify (README): angle between local rotations; distance between joint
@@ -53,13 +56,34 @@ constexpr double kMatrixTolerance = 1e-5;       // × extent
 
 constexpr long long kMaxJointsPerCall = 1ll << 24;
 
+// --keys: the key formats of the built set.
+BuildOptions key_formats(const std::string& keys) {
+    if (keys == "float") return {};
+    if (keys == "quantized-rotations") return {RotationFormat::smallest_three_48, VectorFormat::float32};
+    if (keys == "quantized") return {RotationFormat::smallest_three_48, VectorFormat::range_16};
+    throw UsageError("--keys must be float, quantized-rotations or quantized, got '" + keys + "'");
+}
+
+// With quantized keys --verify measures the error they add to the float reference, within the
+// bounds derived in src/anim/quantize.hpp: a local rotation 2√3·step = 1.5e-4 rad per key (the
+// interpolated ones within the larger of their keys'); a joint position moves by at most that
+// angle times its distance to each of its ≤ depth ancestors (≤ 2·extent), plus √3/131070 of each
+// ancestor's translation range (≤ 2·extent): (2·1.5e-4 + 2.7e-5)·depth·extent. Matrix elements:
+// the same bound (the rotation parts' elements move by ≤ depth·1.5e-4, and extent ≥ 1).
+constexpr double kQuantizedAngleTolerance = 1.51e-4;  // rad, + kAngleTolerance
+double quantized_position_tolerance(int depth) { return (2 * 1.51e-4 + 2.7e-5) * depth; }  // × extent
+
 glm::dvec3 position(const Mat3x4& m) { return {m.rows[0].w, m.rows[1].w, m.rows[2].w}; }
 
 struct Comparison {
     double angle = 0, translation = 0, matrix = 0, extent = 1;
+    // Tolerances: the float path's, plus what quantized keys may add (0 for float keys).
+    double added_angle = 0, added_position = 0;  // rad; × extent
+    double angle_tolerance() const { return kAngleTolerance + added_angle; }
+    double translation_tolerance() const { return (kTranslationTolerance + added_position) * extent; }
+    double matrix_tolerance() const { return (kMatrixTolerance + added_position) * extent; }
     bool within() const {
-        return angle <= kAngleTolerance && translation <= kTranslationTolerance * extent &&
-               matrix <= kMatrixTolerance * extent;
+        return angle <= angle_tolerance() && translation <= translation_tolerance() && matrix <= matrix_tolerance();
     }
 };
 
@@ -179,6 +203,8 @@ int run_crowd(const CrowdArgs& a) {
     if ((a.blend || a.additive) && a.device != "gpu") throw UsageError("--blend runs on the GPU stages: --device gpu");
     if (a.blend && a.instances * (a.blend + (a.additive ? 1 : 0)) > kMaxJointsPerCall / a.joints)
         throw UsageError("--instances × --joints × layers must be at most " + std::to_string(kMaxJointsPerCall));
+    const BuildOptions formats = key_formats(a.keys);
+    if (a.keys != "float" && a.device != "gpu") throw UsageError("--keys " + a.keys + " is a GPU key format: --device gpu");
     HierarchyScheme scheme;
     try {
         scheme = parse_hierarchy_scheme(a.scheme);
@@ -191,8 +217,16 @@ int run_crowd(const CrowdArgs& a) {
     co.character.joints = static_cast<std::size_t>(a.joints);
     co.character.keys_per_second = static_cast<float>(a.keys_per_second);
     co.character.shape = a.shape == "random" ? TreeShape::random : TreeShape::limbs;
+    co.character.motion = a.trs ? JointMotion::full_trs : JointMotion::rotations;
     co.seed = a.seed;
     Crowd crowd = generate_crowd(co);
+    // The set as the engine reads it, and the bytes of its keys (float and packed arrays).
+    const GpuAnimationSet built = build(crowd.set, formats);
+    auto key_bytes = [](const GpuAnimationSet& b) { return b.values.size() * 16 + b.packed.size() * 4; };
+    const std::size_t bytes = key_bytes(built), float_bytes = a.keys == "float" ? bytes : key_bytes(build(crowd.set));
+    std::size_t keys = 0;
+    for (const Clip& clip : crowd.set.clips)
+        for (const Track& t : clip.tracks) keys += t.times.size();
     const double total_joints = static_cast<double>(a.instances) * static_cast<double>(a.joints);
 
     // Timed calls: each with new random times (outside the timing), after warm-up calls (the
@@ -207,7 +241,7 @@ int run_crowd(const CrowdArgs& a) {
         eo.scheme = scheme;
         eo.write_local = a.local;
         engine = std::make_unique<AnimationEngine>(eo);
-        engine->upload(crowd.set);
+        engine->upload(built);
         device_name = engine->device().name;
         effective = engine->effective_scheme();
     }
@@ -253,13 +287,17 @@ int run_crowd(const CrowdArgs& a) {
         eo.scheme = scheme;
         eo.write_local = true;
         AnimationEngine verifier(eo);
-        verifier.upload(crowd.set);
+        verifier.upload(built);
         PoseBatch gpu;
         verifier.sample(crowd.instances, gpu);
         cmp = compare(gpu, sample_cpu(crowd.set, crowd.instances));
     }
 
     const int depth = crowd.set.skeletons[0].depth();
+    if (a.keys != "float") {
+        cmp.added_angle = kQuantizedAngleTolerance;
+        cmp.added_position = quantized_position_tolerance(depth);
+    }
     if (a.json) {
         nlohmann::json j = {{"instances", a.instances},
                             {"joints", a.joints},
@@ -271,7 +309,12 @@ int run_crowd(const CrowdArgs& a) {
                             {"call_seconds_median", call},
                             {"call_seconds_fastest", fastest},
                             {"cpu_seconds_per_call", cpu_time},
-                            {"joints_per_second", jps}};
+                            {"joints_per_second", jps},
+                            {"keys", a.keys},
+                            {"trs", a.trs},
+                            {"key_count", keys},
+                            {"key_bytes", bytes},
+                            {"key_bytes_float", float_bytes}};
         if (engine) {
             j["scheme"] = std::string(hierarchy_scheme_name(effective));
             j["local_output"] = a.local;
@@ -287,15 +330,20 @@ int run_crowd(const CrowdArgs& a) {
             j["max_translation_vs_cpu"] = cmp.translation;
             j["max_matrix_vs_cpu"] = cmp.matrix;
             j["extent"] = cmp.extent;
-            j["tolerance"] = {{"angle", kAngleTolerance},
-                              {"translation", kTranslationTolerance * cmp.extent},
-                              {"matrix", kMatrixTolerance * cmp.extent}};
+            j["tolerance"] = {{"angle", cmp.angle_tolerance()},
+                              {"translation", cmp.translation_tolerance()},
+                              {"matrix", cmp.matrix_tolerance()}};
             j["within_tolerance"] = cmp.within();
         }
         std::cout << j.dump() << "\n";
     } else {
-        std::printf("crowd: %lld instances x %lld joints (%s skeleton, depth %d), %g keys/s, %zu clips, random times\n",
-                    a.instances, a.joints, a.shape.c_str(), depth, a.keys_per_second, crowd.set.clips.size());
+        std::printf("crowd: %lld instances x %lld joints (%s skeleton, depth %d), %g keys/s, %zu clips, %s, random times\n",
+                    a.instances, a.joints, a.shape.c_str(), depth, a.keys_per_second, crowd.set.clips.size(),
+                    a.trs ? "rotation, translation and scale tracks on every joint" : "rotation tracks (+ root translation)");
+        std::printf("keys: %s (a rotation key %d bytes, a translation or scale key %d), %zu keys: %zu bytes as built "
+                    "(tracks and grid blocks; float keys: %zu bytes)\n",
+                    a.keys.c_str(), formats.rotations == RotationFormat::float32 ? 16 : 6,
+                    formats.translations_scales == VectorFormat::float32 ? 16 : 6, keys, bytes, float_bytes);
         if (engine)
             std::printf("device: gpu, %s; hierarchy scheme %s; outputs: model matrices%s\n", device_name.c_str(),
                         std::string(hierarchy_scheme_name(effective)).c_str(), a.local ? " + local transforms" : "");
@@ -319,8 +367,8 @@ int run_crowd(const CrowdArgs& a) {
         if (a.verify)
             std::printf("%sGPU vs CPU reference: max rotation angle %.3g rad (tolerance %.3g), max translation %.3g "
                         "(tolerance %.3g), max matrix element %.3g (tolerance %.3g): %s\n",
-                        blended ? "blended: " : "", cmp.angle, kAngleTolerance, cmp.translation, kTranslationTolerance * cmp.extent, cmp.matrix,
-                        kMatrixTolerance * cmp.extent, cmp.within() ? "within tolerance" : "OVER TOLERANCE");
+                        blended ? "blended: " : "", cmp.angle, cmp.angle_tolerance(), cmp.translation, cmp.translation_tolerance(),
+                        cmp.matrix, cmp.matrix_tolerance(), cmp.within() ? "within tolerance" : "OVER TOLERANCE");
     }
     return a.verify && !cmp.within() ? 1 : 0;
 }
@@ -353,6 +401,10 @@ void add_anim_commands(CLI::App& app, Action& action) {
                   "also time the stages blending K clips per instance (random weights; 1-8) in the same run; "
                   "--verify then checks the blended poses");
     c->add_flag("--additive", args->additive, "with --blend: one more clip as an additive layer");
+    c->add_option("--keys", args->keys,
+                  "key formats: float (default), quantized-rotations (48-bit smallest three), quantized (and "
+                  "16-bit translations and scales); --verify then checks the error they add to the float reference");
+    c->add_flag("--trs", args->trs, "rotation, translation and scale tracks on every joint (default: rotations)");
     c->callback([&action, args] { action = [args] { return run_crowd(*args); }; });
 }
 

@@ -68,6 +68,36 @@ TEST_CASE("cli crowd --blend K --additive: the stages beside the plain path, ver
     CHECK_THAT(text.out, Contains("blended (stages: sample 2 clip(s) per instance") && Contains("blended: GPU vs CPU"));
 }
 
+TEST_CASE("cli crowd --keys quantized --trs: key bytes and the error quantized keys add, within their bound",
+          "[cli][anim][quantize]") {
+    QUATVK_REQUIRE_DEVICE();
+    const auto f = run_cli({"crowd", "--instances", "40", "--joints", "16", "--calls", "2", "--trs", "--verify", "--json"});
+    REQUIRE(f.exit_code == 0);
+    const auto fj = nlohmann::json::parse(f.out);
+    CHECK(fj["keys"] == "float");
+    CHECK(fj["trs"] == true);
+    CHECK(fj["key_count"] == 4 * 16 * 3 * 61);  // 4 clips, 16 joints × 3 tracks, 61 keys
+    CHECK(fj["max_angle_vs_cpu"].get<double>() <= 1e-6);
+    const auto r = run_cli({"crowd", "--instances", "40", "--joints", "16", "--calls", "2", "--trs", "--keys", "quantized",
+                            "--verify", "--json"}, {"QUATVK_VALIDATION=1"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["keys"] == "quantized");
+    CHECK(j["within_tolerance"] == true);
+    // The angle the 48-bit keys add (src/anim/quantize.hpp: ≤ 1.5e-4 rad), and fewer key bytes.
+    CHECK(j["max_angle_vs_cpu"].get<double>() > 1e-6);
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1.51e-4 + 1e-6);
+    CHECK(j["key_bytes"].get<double>() < 0.45 * j["key_bytes_float"].get<double>());
+    CHECK(j["key_bytes_float"] == fj["key_bytes"]);
+    const auto text = run_cli({"crowd", "--instances", "10", "--joints", "5", "--calls", "2", "--keys", "quantized-rotations",
+                               "--verify"});
+    REQUIRE(text.exit_code == 0);
+    CHECK_THAT(text.out, Contains("keys: quantized-rotations (a rotation key 6 bytes, a translation or scale key 16)") &&
+                             Contains("within tolerance"));
+}
+
 TEST_CASE("cli crowd rejects bad input with exit 2 and one line", "[cli][anim]") {
     const std::vector<std::vector<std::string>> bad = {
         {"crowd", "--instances", "0"},
@@ -85,6 +115,8 @@ TEST_CASE("cli crowd rejects bad input with exit 2 and one line", "[cli][anim]")
         {"crowd", "--blend", "-1"},
         {"crowd", "--additive", "--calls", "2"},
         {"crowd", "--blend", "2", "--device", "cpu"},
+        {"crowd", "--keys", "half"},
+        {"crowd", "--keys", "quantized", "--device", "cpu"},
     };
     for (const auto& args : bad) {
         const auto r = run_cli(args);
