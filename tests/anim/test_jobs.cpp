@@ -87,11 +87,14 @@ TEST_CASE("jobs: sample → local-to-model → skin in one frame reproduces samp
     co.character.inverse_bind = true;
     co.seed = 41;  // fixed seed: clips, times, wrap modes
     Crowd crowd = generate_crowd(co);
-    for (const bool grid : {true, false}) {
+    // Float and quantized keys (the sample stage runs the sampling shaders of sample()).
+    const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    for (const bool grid : {true, false})
+    for (const BuildOptions& keys : {BuildOptions{}, quantized}) {
         AnimationEngineOptions o;
         o.grid_fast_path = grid;
         AnimationEngine e(o);
-        e.upload(crowd.set);
+        e.upload(build(crowd.set, keys));
         PoseBatch fused;
         e.sample(crowd.instances, fused);
         LocalPoses local = e.make_local_poses(crowd.instances);
@@ -103,7 +106,7 @@ TEST_CASE("jobs: sample → local-to-model → skin in one frame reproduces samp
             REQUIRE(frame.add(LocalToModelJob{&local, {}, &model}));
             REQUIRE(frame.add(SkinJob{&model, &skin}));
             frame.run();
-            INFO((grid ? "grid" : "general") << " path, round " << round);
+            INFO((grid ? "grid" : "general") << " path, round " << round << (keys == quantized ? ", quantized keys" : ""));
             PoseBatch staged;
             staged.first_joint.assign(local.first_joint().begin(), local.first_joint().end());
             staged.local.assign(local.transforms().begin(), local.transforms().end());
