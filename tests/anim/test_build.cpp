@@ -189,7 +189,7 @@ TEST_CASE("build: invalid skeletons and clips are refused, naming them", "[anim]
     CHECK_THROWS_WITH(build(set), Contains("far"));
 }
 
-TEST_CASE("build file: save and load give back the same set; damaged files are refused, naming the problem",
+TEST_CASE("build file: save and load give back the same set, damaged files are refused, naming the problem",
           "[anim][build]") {
     CrowdOptions co;
     co.instances = 3;
@@ -321,7 +321,7 @@ TEST_CASE("build: a grid clip with a track that stays float in a quantized set t
     CHECK(build(set).clip_summaries[1].grid);  // with float keys it is a grid clip
 }
 
-TEST_CASE("build file: quantized sets round trip; hostile quantized contents are refused", "[anim][build][quantize]") {
+TEST_CASE("build file: quantized sets round trip, hostile quantized contents are refused", "[anim][build][quantize]") {
     CrowdOptions co;
     co.instances = 3;
     co.character.motion = JointMotion::full_trs;

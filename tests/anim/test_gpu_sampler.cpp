@@ -313,7 +313,7 @@ Diff check_quantized(const char* what, const AnimationSet& set, const std::vecto
 
 }  // namespace
 
-TEST_CASE("GPU crowd matches the CPU reference (seed 7, 300 × 64 joints); measured", "[anim][gpu]") {
+TEST_CASE("GPU crowd matches the CPU reference (seed 7, 300 × 64 joints), measured", "[anim][gpu]") {
     QUATVK_REQUIRE_DEVICE();
     CrowdOptions co;
     co.instances = 300;
@@ -456,7 +456,7 @@ TEST_CASE("GPU sampler rejects bad input and keeps working", "[anim][gpu][valida
     check_no_validation_messages();
 }
 
-TEST_CASE("GPU sampler: sampling before upload is an error; the validation layer stays silent after destruction",
+TEST_CASE("GPU sampler: sampling before upload is an error, the validation layer stays silent after destruction",
           "[anim][gpu][validation]") {
     QUATVK_REQUIRE_DEVICE();
     {

@@ -83,7 +83,7 @@ TEST_CASE("hierarchy with several roots matches float64", "[anim][hierarchy]") {
     CHECK(p.model[5].rows[0][3] == 5.0f);  // a root without tracks: its rest transform
 }
 
-TEST_CASE("skinning is model · inverse bind; identity at the rest pose", "[anim][hierarchy]") {
+TEST_CASE("skinning is model · inverse bind, identity at the rest pose", "[anim][hierarchy]") {
     GeneratorOptions o;
     o.joints = 30;
     o.inverse_bind = true;

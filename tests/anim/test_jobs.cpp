@@ -159,7 +159,7 @@ TEST_CASE("jobs: blending two layers 0.5/0.5, a mask, the rest-pose fallback, ad
     watch.check();
 }
 
-TEST_CASE("jobs: a blended crowd on the GPU matches blend_cpu (3 layers, masks, additive; seed 77)",
+TEST_CASE("jobs: a blended crowd on the GPU matches blend_cpu (3 layers, masks, additive, seed 77)",
           "[anim][gpu][jobs][blend]") {
     QUATVK_REQUIRE_DEVICE();
     quatvk::test::ValidationWatch watch;

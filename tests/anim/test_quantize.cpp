@@ -93,7 +93,7 @@ TEST_CASE("quantize: random unit quaternions round trip within the derived bound
     CHECK(worst >= 0.3 * q::kRotationKeyErrorBound);  // the bound is of the right order, not loose
 }
 
-TEST_CASE("quantize: 16-bit vectors over the track's range; 48-bit keys in words", "[anim][quantize]") {
+TEST_CASE("quantize: 16-bit vectors over the track's range, 48-bit keys in words", "[anim][quantize]") {
     const std::vector<float> values = {-1, 0, 2, 3, 0, 2.5f, 1, 0, 2};
     q::Range r;
     REQUIRE(q::range_of(values.data(), 3, r));

@@ -78,7 +78,7 @@ TEST_CASE("CUBICSPLINE rotations are normalized after the Hermite", "[anim][samp
     CHECK(angle_between(q, quat_xyzw(0, 0, std::sin(3.14159265f / 8), std::cos(3.14159265f / 8))) < 1e-6);
 }
 
-TEST_CASE("a track with one key is constant; a joint without a track keeps its rest value", "[anim][sampling]") {
+TEST_CASE("a track with one key is constant, a joint without a track keeps its rest value", "[anim][sampling]") {
     Skeleton s = chain_skeleton(2);
     s.rest_pose[1].translation = {0, 2, 0};
     s.rest_pose[1].scale = {3, 3, 3};
