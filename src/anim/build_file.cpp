@@ -152,9 +152,15 @@ void check_indices(const GpuAnimationSet& set, const std::string& file) {
                 bad("clip " + std::to_string(c) + " grid record");
             std::size_t k = 0;  // records follow the joints, skeleton after skeleton
             for (const auto& sk : set.skeleton_summaries)
-                for (std::uint32_t local = 0; local < sk.joints; ++local, ++k)
-                    if ((set.grid_joints[g.w + k].w & QUATVK_TRACK_KEY_MASK) > local)  // parent + 1 ≤ local
+                for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
+                    const std::uint32_t w = set.grid_joints[g.w + k].w;
+                    if ((w & QUATVK_TRACK_KEY_MASK) > local)  // parent + 1 ≤ local
                         bad("clip " + std::to_string(c) + " grid joint " + std::to_string(k) + " parent");
+                    // The paths it reads: the clip's, and none past the table (block indices stay inside).
+                    const std::uint32_t paths = w >> QUATVK_TRACK_FLAGS_SHIFT;
+                    if ((paths & ~a.z) || (local >= a.y && paths))
+                        bad("clip " + std::to_string(c) + " grid joint " + std::to_string(k) + " paths");
+                }
         }
     }
 }

@@ -364,6 +364,12 @@ TEST_CASE("build file: quantized sets round trip, hostile quantized contents are
                       Contains("grid record"));
     CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.features.quantized_rotations = false; })),
                       Contains("grid record"));
+    // A grid joint record claiming a path the clip does not animate (its block would not exist).
+    GpuAnimationSet rot_only = build(generate_crowd(CrowdOptions{}).set, all);  // rotation + root translation
+    REQUIRE(rot_only.clips[0].z == 0b011u);
+    rot_only.grid_joints[rot_only.clips[1].w + 5].w |= 4u << 24;
+    save(rot_only, file);
+    CHECK_THROWS_WITH(load(file), Contains("grid joint 5 paths"));
     std::filesystem::remove(file);
 }
 
