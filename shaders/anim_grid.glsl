@@ -39,7 +39,16 @@ layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values64 { 
 layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_PACKED) readonly buffer Packed64 { uint64_t packed64[]; };
 #include "words64.glsl"
+// A quantized translation / scale range (six words from w, w even: anim::build aligns them) in
+// three 64-bit loads instead of six.
+void grid_key_range(uint w, out vec3 lo, out vec3 extent) {
+    uint i = w >> 1;
+    uvec2 a = unpack32(packed64[i]), b = unpack32(packed64[i + 1u]), c = unpack32(packed64[i + 2u]);
+    lo = uintBitsToFloat(uvec3(a, b.x));
+    extent = uintBitsToFloat(uvec3(b.y, c));
+}
 vec4 grid_unpack(u64vec2 v) { return vec4_from_words(v); }
 u64vec2 grid_pack(vec4 v) { return words_from_vec4(v); }
 vec4 grid_value(uint i) { return grid_unpack(values64[i]); }
@@ -61,6 +70,7 @@ void grid_store_model(uint i, vec4 v) { model_out[i] = v; }
 void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
 void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
 vec4 grid_bind(uint i) { return binds[i]; }
+void grid_key_range(uint w, out vec3 lo, out vec3 extent) { anim_key_range(w, lo, extent); }
 #endif
 layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
@@ -141,7 +151,7 @@ void main() {
             vec4 a, b;
             if (QUANTIZED_VECTORS) {
                 vec3 lo, extent;
-                anim_key_range(c0.w + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
+                grid_key_range(c0.w + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
                 uint h = 3u * (qblock_t * table + j);
                 a = vec4(anim_decode_vector48(anim_key48(qrow0 + h), lo, extent), 0.0);
                 b = vec4(anim_decode_vector48(anim_key48(qrow1 + h), lo, extent), 0.0);
@@ -159,7 +169,7 @@ void main() {
             vec4 a, b;
             if (QUANTIZED_VECTORS) {
                 vec3 lo, extent;
-                anim_key_range(range_s + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
+                grid_key_range(range_s + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
                 uint h = 3u * (qblock_s * table + j);
                 a = vec4(anim_decode_vector48(anim_key48(qrow0 + h), lo, extent), 0.0);
                 b = vec4(anim_decode_vector48(anim_key48(qrow1 + h), lo, extent), 0.0);

@@ -238,6 +238,7 @@ struct Builder {
         std::vector<std::uint32_t> paths(table, 0);
         const std::size_t v0 = out.values.size();
         out.values.resize(v0 + keys * blocks * table, glm::vec4(0));
+        if (out.packed.size() % 2) out.packed.push_back(0u);  // ranges 8-byte aligned: 64-bit loads (anim_grid.glsl)
         packed0 = static_cast<std::uint32_t>(out.packed.size());
         const std::size_t range_words = std::size_t(QUATVK_QUANT_RANGE_WORDS) * ranges * table;
         if (qblocks > 0) out.packed.resize(packed0 + range_words + quantize::key_words(keys * qblocks * table), 0u);

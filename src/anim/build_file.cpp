@@ -148,7 +148,8 @@ void check_indices(const GpuAnimationSet& set, const std::string& file) {
             const std::uint64_t packed_words =
                 qblocks == 0 ? 0 : QUATVK_QUANT_RANGE_WORDS * ranges * a.y + quantize::key_words(g.y * qblocks * a.y);
             if (g.y == 0 || !within(g.x, g.y, set.times.size()) || !within(g.z, g.y * blocks * a.y, set.values.size()) ||
-                !within(a.w, packed_words, set.packed.size()) || !within(g.w, set.joints.size(), set.grid_joints.size()))
+                !within(a.w, packed_words, set.packed.size()) || (ranges && (a.w % 2)) ||
+                !within(g.w, set.joints.size(), set.grid_joints.size()))
                 bad("clip " + std::to_string(c) + " grid record");
             std::size_t k = 0;  // records follow the joints, skeleton after skeleton
             for (const auto& sk : set.skeleton_summaries)

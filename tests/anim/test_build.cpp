@@ -360,6 +360,8 @@ TEST_CASE("build file: quantized sets round trip, hostile quantized contents are
     // The grid clip's packed region past the end, and read in another format than built.
     CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.clips[0].w = static_cast<std::uint32_t>(t.packed.size()); })),
                       Contains("grid record"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.clips[0].w += 1; })),  // ranges not 8-byte aligned
+                      Contains("grid record"));
     CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.packed.resize(t.packed.size() - 1); })),
                       Contains("grid record"));
     CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.features.quantized_rotations = false; })),

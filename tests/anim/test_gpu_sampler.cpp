@@ -533,6 +533,17 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     narrow.sample(crowd.instances, b);
     check_bitwise_equal(a, b);
     check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
+    // Quantized keys, full TRS (the 64-bit shader reads the translation and scale ranges in
+    // 64-bit words): the same bits.
+    co.character.motion = JointMotion::full_trs;
+    const Crowd trs = generate_crowd(co);
+    const GpuAnimationSet q = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
+    REQUIRE(q.clip_summaries[0].grid);
+    wide.upload(q);
+    narrow.upload(q);
+    wide.sample(trs.instances, a);
+    narrow.sample(trs.instances, b);
+    check_bitwise_equal(a, b);
     check_no_validation_messages();
 }
 
