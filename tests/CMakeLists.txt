@@ -14,6 +14,16 @@ quatvk_warnings(quatvk_test_shaders)
 
 # One test program per part; tests mirror src/: tests/math ↔ src/math, tests/gpu ↔ src/gpu, ...
 # The tests are white-box: src/'s internal headers are on their include path (not the library's).
+# catch_discover_tests splits test names at ';' (a CMake list): such a case is registered under a
+# piece of its name, runs as "No test cases matched" and passes without running. Refused here.
+file(GLOB_RECURSE quatvk_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${quatvk_test_sources})
+  file(STRINGS ${source} semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(semicolon_names)
+    message(FATAL_ERROR "${source}: a TEST_CASE name with ';' (ctest would not run it): use ',' instead")
+  endif()
+endforeach()
+
 function(quatvk_test_part name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT srcs)

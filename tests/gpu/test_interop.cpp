@@ -391,7 +391,7 @@ constexpr double kMatrixTolerance = 1e-5;  // README: model/skinning elements, r
 
 }  // namespace
 
-TEST_CASE("interop: an adopted device samples a crowd; the host's own shader reads the skinning matrices",
+TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader reads the skinning matrices",
           "[gpu][interop]") {
     QUATVK_REQUIRE_DEVICE();
     const anim::Crowd crowd = small_crowd();

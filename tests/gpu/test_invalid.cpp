@@ -87,7 +87,7 @@ TEST_CASE("invalid inputs: the zero-copy path counts them too, chunk by chunk", 
     watch.check();
 }
 
-TEST_CASE("invalid inputs: compose, rotate and to-matrix count them; constant operands are refused up front",
+TEST_CASE("invalid inputs: compose, rotate and to-matrix count them, and constant operands are refused up front",
           "[gpu][invalid]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;

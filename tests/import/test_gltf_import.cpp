@@ -155,7 +155,7 @@ TEST_CASE("normalized integer rotation outputs are dequantized as the spec says"
     }
 }
 
-TEST_CASE("nodes are reordered parent-before-child; several roots") {
+TEST_CASE("nodes are reordered parent-before-child, and several roots") {
     GltfWriter w;
     w.add_node({{"name", "leaf"}});                     // 0, child of 2
     w.add_node({{"name", "other root"}});               // 1
@@ -203,7 +203,7 @@ TEST_CASE("a node matrix is decomposed into translation, rotation and scale") {
     require_error(zero, "zero_matrix.gltf", "zero-length column 0");
 }
 
-TEST_CASE("skins give inverse bind matrices per joint; conflicting skins keep the first and say so") {
+TEST_CASE("skins give inverse bind matrices per joint, and conflicting skins keep the first and say so") {
     GltfWriter w;
     w.add_node({{"children", {1}}});
     w.add_node();
@@ -238,7 +238,7 @@ TEST_CASE("skins give inverse bind matrices per joint; conflicting skins keep th
     require_error(ref, "skin_ref.gltf", "node 2 refers to skin 5");
 }
 
-TEST_CASE("weights channels are ignored with a note; CUBICSPLINE and STEP tracks import") {
+TEST_CASE("weights channels are ignored with a note, and CUBICSPLINE and STEP tracks import") {
     GltfWriter w = simple_file();
     int t = w.add_floats({0, 1}, "SCALAR");
     int weights = w.add_floats({0, 1, 1, 0}, "SCALAR");

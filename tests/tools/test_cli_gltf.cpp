@@ -225,7 +225,7 @@ TEST_CASE("quatvk sample --device gpu agrees with --device cpu (rotations and mo
     }
 }
 
-TEST_CASE("quatvk build writes a .qvk that info and sample read; sample gives the glTF file's results") {
+TEST_CASE("quatvk build writes a .qvk that info and sample read, and sample gives the glTF file's results") {
     const std::string file = test_file();
     const std::string qvk = (temp_dir() / "cli.qvk").string();
     CliResult b = run_quatvk({"build", file, "-o", qvk});
