@@ -26,6 +26,18 @@ option(QUATVK_INSTALL "Install the library, its headers, CMake package and quatv
 
 include(GNUInstallDirs)
 
+# Sanitizers for every target of this build (CI's second stage: address,undefined), top level
+# only: a parent project chooses its own. Recovery off, so a report fails the test.
+set(QUATVK_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined (top-level builds only)")
+if(QUATVK_SANITIZE)
+  if(NOT PROJECT_IS_TOP_LEVEL)
+    message(WARNING "quatvk: QUATVK_SANITIZE is ignored in a sub-project build")
+  else()
+    add_compile_options(-fsanitize=${QUATVK_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=${QUATVK_SANITIZE})
+  endif()
+endif()
+
 # Everything from Debian's packages, nothing vendored or downloaded.
 find_package(glm REQUIRED)
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)

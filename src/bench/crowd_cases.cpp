@@ -3,6 +3,7 @@
 // the command line, beside the CPU reference (GLM, one thread) in the same run.
 #include "bench/cases.hpp"
 
+#include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/anim_jobs.hpp>
 #include <quatvk/compare.hpp>
@@ -11,6 +12,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <random>
 
 namespace quatvk::bench {
@@ -56,35 +58,47 @@ Result crowd_result(const std::string& family, const std::string& device, std::s
     r.device = device;
     r.n = joints;
     r.unit = "joints";
-    r.threads = device == "gpu" ? 0 : 1;
+    r.threads = device.rfind("gpu", 0) == 0 ? 0 : 1;
     r.bytes_per_item = bytes;
     r.error_unit = "component";
     return r;
 }
 
-// sample + hierarchy on the GPU and the CPU reference for `set` and `instances` (times renewed by
-// `retime`), as rows of `family`.
+// sample + hierarchy on the GPU (float keys, and, with `quantized`, the keys quantized when the
+// set is built) and the CPU reference for `set` and `instances` (times renewed by `retime`), as
+// rows of `family`. Bytes per joint: the two keys read of every animated path of a joint (16 bytes
+// a float key, 6 a quantized one) and one model matrix written (48).
 void sample_rows(const Device& device, const std::string& family, const AnimationSet& set,
                  std::vector<Instance>& instances, const std::function<void(int)>& retime, int runs,
-                 Report& report) {
+                 bool quantized, int paths, Report& report) {
     std::size_t joints = 0;
     for (const Instance& i : instances) joints += set.skeletons[i.skeleton].joint_count();
     AnimationEngineOptions eo;
     eo.write_local = false;  // model matrices only: what a renderer reads
-    AnimationEngine engine(device, eo);
-    engine.upload(set);
-    const PoseView* view = nullptr;
-    std::vector<CrowdRow> rows(2);
-    // Bytes per joint: two rotation keys read (32) and one model matrix written (48); the
-    // translation and scale keys of the joints that have them are not counted.
-    rows[0].result = crowd_result(family, "gpu", joints, 80);
-    rows[0].run = [&] {
-        view = &engine.sample(instances);
-        return engine.last_timing().device_seconds;
+    struct Variant {
+        std::string device;
+        BuildOptions build;
+        double bytes;
     };
-    rows[0].error = [&] { return model_error(view->model, sample_cpu(set, instances)); };
-    rows[1].result = crowd_result(family, "cpu reference", joints, 80);
-    rows[1].run = [&] {
+    std::vector<Variant> variants = {{"gpu", {}, 2.0 * 16 * paths + 48}};
+    if (quantized)
+        variants.push_back({"gpu quantized keys", {RotationFormat::smallest_three_48, VectorFormat::range_16},
+                            2.0 * 6 * paths + 48});
+    std::vector<std::unique_ptr<AnimationEngine>> engines;
+    std::vector<const PoseView*> views(variants.size(), nullptr);
+    std::vector<CrowdRow> rows(variants.size() + 1);
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+        engines.push_back(std::make_unique<AnimationEngine>(device, eo));
+        engines[v]->upload(build(set, variants[v].build));
+        rows[v].result = crowd_result(family, variants[v].device, joints, variants[v].bytes);
+        rows[v].run = [&, v] {
+            views[v] = &engines[v]->sample(instances);
+            return engines[v]->last_timing().device_seconds;
+        };
+        rows[v].error = [&, v] { return model_error(views[v]->model, sample_cpu(set, instances)); };
+    }
+    rows.back().result = crowd_result(family, "cpu reference", joints, variants[0].bytes);
+    rows.back().run = [&] {
         const PoseBatch p = sample_cpu(set, instances);
         return 0.0;
     };
@@ -103,8 +117,19 @@ void run_crowd(const Device& device, const Options& options, Report& report) {
     const std::string size = std::to_string(n) + " x " + std::to_string(co.character.joints);
     auto retime = [&](int r) { randomize_times(crowd, static_cast<std::uint32_t>(r)); };
 
-    if (options.progress) options.progress("crowd " + size + ": sample + hierarchy");
-    sample_rows(device, "crowd/sample+hierarchy", crowd.set, crowd.instances, retime, runs, report);
+    if (options.progress) options.progress("crowd " + size + ": sample + hierarchy, float and quantized keys");
+    sample_rows(device, "crowd/sample+hierarchy", crowd.set, crowd.instances, retime, runs, true, 1, report);
+    {
+        // Translation and scale tracks on every joint too (the default crowd animates rotations
+        // and the root's translation only).
+        CrowdOptions trs = co;
+        trs.character.motion = JointMotion::full_trs;
+        Crowd full = generate_crowd(trs);
+        auto retime_full = [&](int r) { randomize_times(full, static_cast<std::uint32_t>(r)); };
+        if (options.progress) options.progress("crowd " + size + ": full TRS on every joint");
+        sample_rows(device, "crowd/full TRS sample+hierarchy", full.set, full.instances, retime_full, runs, true, 3,
+                    report);
+    }
 
     // The stages (anim_jobs.hpp): sampling alone (local transforms out), and two clips per
     // instance blended 50/50 then the hierarchy — crowd --blend 2.
@@ -179,7 +204,7 @@ void run_crowd(const Device& device, const Options& options, Report& report) {
         retime_model(0);
         const std::string name = std::filesystem::path(file).filename().string();
         if (options.progress) options.progress("model " + name);
-        sample_rows(device, "model/" + name, set, instances, retime_model, runs, report);
+        sample_rows(device, "model/" + name, set, instances, retime_model, runs, false, 1, report);
     }
 }
 

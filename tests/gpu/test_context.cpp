@@ -6,7 +6,10 @@
 
 #include <quatvk_shaders.hpp>
 
+#include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <map>
 
 using namespace quatvk;
 using namespace quatvk::test;
@@ -84,6 +87,35 @@ TEST_CASE("context: the validation counter sees a leak reported at device destru
     co.validation = true;
     bool layer = false;
     ValidationCounts before = validation_counts();
+    // The buffer's host memory comes from these callbacks, so the test frees it once the device
+    // is gone: the Vulkan object leaks on purpose, the process's memory does not (LeakSanitizer
+    // in CI's sanitizer stage sees nothing).
+    struct Pool {
+        std::map<void*, std::size_t> blocks;
+        static void* alloc(void* user, std::size_t size, std::size_t align, VkSystemAllocationScope) {
+            void* p = std::aligned_alloc(align, (size + align - 1) / align * align);
+            if (p) static_cast<Pool*>(user)->blocks[p] = size;
+            return p;
+        }
+        static void* realloc(void* user, void* old, std::size_t size, std::size_t align, VkSystemAllocationScope s) {
+            if (!old) return alloc(user, size, align, s);
+            auto& blocks = static_cast<Pool*>(user)->blocks;
+            void* p = size ? alloc(user, size, align, s) : nullptr;
+            if (p) std::memcpy(p, old, std::min(size, blocks[old]));
+            blocks.erase(old);
+            std::free(old);
+            return p;
+        }
+        static void release(void* user, void* p) {
+            if (!p) return;
+            static_cast<Pool*>(user)->blocks.erase(p);
+            std::free(p);
+        }
+        ~Pool() {
+            for (auto& [p, size] : blocks) std::free(p);
+        }
+    } pool;
+    const VkAllocationCallbacks callbacks{&pool, &Pool::alloc, &Pool::realloc, &Pool::release, nullptr, nullptr};
     {
         gpu::Context ctx(co);
         layer = ctx.validation_enabled();
@@ -92,7 +124,7 @@ TEST_CASE("context: the validation counter sees a leak reported at device destru
         bi.size = 256;
         bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
         VkBuffer leaked = VK_NULL_HANDLE;
-        REQUIRE(ctx.fn().vkCreateBuffer(ctx.device(), &bi, nullptr, &leaked) == VK_SUCCESS);
+        REQUIRE(ctx.fn().vkCreateBuffer(ctx.device(), &bi, &callbacks, &leaked) == VK_SUCCESS);
         WARN("an intentional leak follows: the validation layer should report one VkBuffer at vkDestroyDevice");
     }
     if (!layer) {
