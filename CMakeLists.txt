@@ -37,6 +37,15 @@ if(QUATVK_SANITIZE)
     add_link_options(-fsanitize=${QUATVK_SANITIZE})
   endif()
 endif()
+# libFuzzer harnesses (tests/fuzz): a clang build in which every target is instrumented.
+option(QUATVK_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; instruments every target)" OFF)
+if(QUATVK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "QUATVK_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Everything from Debian's packages, nothing vendored or downloaded.
 find_package(glm REQUIRED)
@@ -182,6 +191,10 @@ endif()
 if(QUATVK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(QUATVK_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(QUATVK_INSTALL)

@@ -10,6 +10,9 @@
 //
 // The arrays are the bytes the shaders read (layouts: shaders/anim_sample.glsl, shaders/shared.h);
 // the per-skeleton and per-clip summaries are what sample() checks instances against.
+// Threading: build, save and load are pure functions of their arguments (no shared state): any
+// thread may call them at the same time; a GpuAnimationSet is a value.
+
 #pragma once
 
 #include <quatvk/animation.hpp>

@@ -26,6 +26,9 @@
 //
 // AnimationEngine::sample() stays the one-call convenience: the fused sampler, whose results the
 // stages reproduce bit for bit (tests/anim/test_jobs.cpp).
+// Threading: a Frame and the pose buffers it records into belong to their AnimationEngine and are
+// used by the thread that uses the engine (one at a time); jobs are plain structs.
+
 #pragma once
 
 #include <quatvk/anim_engine.hpp>

@@ -11,6 +11,8 @@
 //    normalized after.
 // Clips are validated and flattened once (Clip::build); sampling never re-checks them.
 // Procedural skeletons and clips: quatvk/generator.hpp. The GPU sampler: quatvk/anim_engine.hpp.
+// Threading: sample_cpu, clip_time and Clip::build are pure: any thread, at the same time.
+
 #pragma once
 
 #include <quatvk/rotation.hpp>

@@ -6,6 +6,8 @@
 //
 // and float64 twins of every engine operation on the same float inputs (reference_*), computed
 // with the CPU library in double precision.
+// Threading: pure functions; call them from any number of threads.
+
 #pragma once
 
 #include <quatvk/engine.hpp>

@@ -1,6 +1,8 @@
 // Procedural skeletons, clips and crowds: what the default `quatvk crowd`, the benchmark and the
 // tests use instead of files. Deterministic: the same options give the same data on every machine
 // (own integer generator, no std::*_distribution).
+// Threading: pure functions of their options; any thread, at the same time.
+
 #pragma once
 
 #include <quatvk/animation.hpp>

@@ -1,4 +1,6 @@
 // glTF 2.0 import (through tinygltf): the node hierarchy as a Skeleton, animations as Clips.
+// Threading: load() keeps no state between calls: files may be loaded on several threads at once.
+
 #pragma once
 
 #include <quatvk/animation.hpp>

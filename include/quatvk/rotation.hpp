@@ -9,6 +9,8 @@
 //    Rot(x,a)·Rot(y,b)·Rot(z,c)), lowercase = extrinsic (about the fixed axes, "xyz" = first x by a,
 //    then y by b, then z by c, i.e. Rot(z,c)·Rot(y,b)·Rot(x,a)).
 // Every function is available for float and double (explicit instantiations in src/math/).
+// Threading: every function is pure (no global state): call them from any number of threads.
+
 #pragma once
 
 #include <glm/glm.hpp>

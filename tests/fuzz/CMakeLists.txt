@@ -1,0 +1,18 @@
+# libFuzzer harnesses (clang only; configure with -DQUATVK_FUZZ=ON, CXX=clang++): every quatvk
+# target of such a build is instrumented for coverage, ASan and UBSan (top-level CMakeLists.txt);
+# the harnesses link libFuzzer's main. Run them with tests/fuzz/run.sh BUILD RUNS.
+find_package(CLI11 REQUIRED)
+
+function(quatvk_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE quatvk::quatvk)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+quatvk_fuzzer(fuzz_gltf fuzz_gltf.cpp)
+quatvk_fuzzer(fuzz_qvk fuzz_qvk.cpp)
+# The CLI's parsing: the tool's text and math sources, without its main.
+quatvk_fuzzer(fuzz_numbers fuzz_numbers.cpp ${PROJECT_SOURCE_DIR}/src/tools/text.cpp
+              ${PROJECT_SOURCE_DIR}/src/tools/cmd_math.cpp ${PROJECT_SOURCE_DIR}/src/tools/svg.cpp)
+target_link_libraries(fuzz_numbers PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)

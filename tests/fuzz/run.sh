@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Runs each libFuzzer harness of a fuzz build (-DQUATVK_FUZZ=ON, clang) for RUNS executions on a
+# copy of its seed corpus (tests/fuzz/corpus/<harness>), after replaying the minimized inputs of
+# crashes found before (tests/fuzz/regressions/<harness>, each a fixed bug). Prints one line per
+# harness with the executions run; exits non-zero on the first crash, leak, sanitizer report or
+# timeout (libFuzzer writes the input as crash-*/leak-*/timeout-* in the current folder).
+#
+#   tests/fuzz/run.sh BUILD [RUNS]     CI: RUNS = 20000; long runs: 1000000 (bench/fuzz-long)
+set -euo pipefail
+build=${1:?usage: tests/fuzz/run.sh BUILD [RUNS]}
+runs=${2:-20000}
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+declare -A max_len=([gltf]=65536 [qvk]=65536 [numbers]=256)
+for h in gltf qvk numbers; do
+  exe="$build/tests/fuzz/fuzz_$h"
+  mkdir -p "$work/$h"
+  cp "$here/corpus/$h"/* "$work/$h/"
+  if compgen -G "$here/regressions/$h/*" > /dev/null; then
+    "$exe" -runs=1 "$here/regressions/$h"/* > "$work/$h.regressions.log" 2>&1 ||
+      { cat "$work/$h.regressions.log"; echo "fuzz_$h: a regression input fails again" >&2; exit 1; }
+  fi
+  start=$(date +%s)
+  if ! "$exe" -runs="$runs" -max_len="${max_len[$h]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+       "$work/$h" > "$work/$h.log" 2>&1; then
+    tail -n 60 "$work/$h.log"
+    echo "fuzz_$h: FAILED (input saved in the current folder)" >&2
+    exit 1
+  fi
+  executed=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$work/$h.log" | grep -o '[0-9]*$' || echo "?")
+  echo "fuzz_$h: $executed executions, no crash ($(( $(date +%s) - start )) s; corpus $(ls "$work/$h" | wc -l) inputs)"
+done
