@@ -5,7 +5,7 @@
 # harness with the executions run; exits non-zero on the first crash, leak, sanitizer report or
 # timeout (libFuzzer writes the input as crash-*/leak-*/timeout-* in the current folder).
 #
-#   tests/fuzz/run.sh BUILD [RUNS]     CI: RUNS = 20000; long runs: 1000000 (bench/fuzz-long)
+#   tests/fuzz/run.sh BUILD [RUNS]     CI (.ci/hardening): RUNS = 20000; long runs: 1000000
 set -euo pipefail
 build=${1:?usage: tests/fuzz/run.sh BUILD [RUNS]}
 runs=${2:-20000}
