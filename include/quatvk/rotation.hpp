@@ -29,10 +29,17 @@ template <class T> using Vec3 = glm::vec<3, T, glm::defaultp>;
 template <class T> using Mat3 = glm::mat<3, 3, T, glm::defaultp>;
 template <class T> using Mat4 = glm::mat<4, 4, T, glm::defaultp>;
 
-// Base of every error quatvk throws; what() is one line that names the problem.
+// `text` as one printable line: bytes that are not printable UTF-8 (control characters, stray
+// or overlong bytes, e.g. from a hostile file quoted in a message) become \xNN, line breaks
+// spaces, and text longer than 400 characters is cut at a character boundary with "...".
+std::string printable_line(std::string_view text);
+
+// Base of every error quatvk throws; what() is one line that names the problem, made printable
+// by the constructor (printable_line), whatever bytes of a file the message quotes.
 class Error : public std::runtime_error {
 public:
-    using std::runtime_error::runtime_error;
+    explicit Error(const std::string& what) : std::runtime_error(printable_line(what)) {}
+    explicit Error(const char* what) : Error(std::string(what)) {}
 };
 // The caller passed something that is not a valid input (zero quaternion, NaN, bad sequence, ...).
 class InvalidInput : public Error {

@@ -64,8 +64,6 @@ namespace quatvk::tools {
 gltf::Asset load_animated_model(const std::string& file, int animation);
 // Shortest text that reads back as the same float (for round-tripping output).
 std::string format_float(double value);
-// A message as one printable line: bytes that are not printable UTF-8 become \xNN, line breaks
-// spaces, and a message longer than 400 characters is cut with "...".
-std::string printable(const std::string& text);
+
 
 }  // namespace quatvk::tools

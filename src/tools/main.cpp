@@ -54,20 +54,20 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "quatvk: %s (see quatvk --help)\n", printable(e.what()).c_str());
+        std::fprintf(stderr, "quatvk: %s (see quatvk --help)\n", quatvk::printable_line(e.what()).c_str());
         return 2;
     }
     try {
         if (!action) return run_default_job();
         return action();
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "quatvk: %s\n", printable(e.what()).c_str());
+        std::fprintf(stderr, "quatvk: %s\n", quatvk::printable_line(e.what()).c_str());
         return 2;
     } catch (const quatvk::Error& e) {
-        std::fprintf(stderr, "quatvk: %s\n", printable(e.what()).c_str());
+        std::fprintf(stderr, "quatvk: %s\n", quatvk::printable_line(e.what()).c_str());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "quatvk: internal error: %s\n", printable(e.what()).c_str());
+        std::fprintf(stderr, "quatvk: internal error: %s\n", quatvk::printable_line(e.what()).c_str());
         return 3;
     }
 }

@@ -1,6 +1,6 @@
 // libFuzzer harness: the CLI's number and rotation parsing (src/tools/text.cpp, cmd_math.cpp) on
 // arbitrary text, as typed after `quatvk convert --` or given to --from / --to, and the message
-// policy: a refusal is a UsageError (or quatvk::Error) whose printable() text is one line of
+// policy: a refusal is a UsageError (or quatvk::Error) whose printable_line() text is one line of
 // printable UTF-8 of at most ~400 characters.
 #include "tools/commands.hpp"
 
@@ -10,7 +10,7 @@
 namespace {
 
 void check_message(const std::string& what) {
-    const std::string line = quatvk::tools::printable(what);
+    const std::string line = quatvk::printable_line(what);
     if (line.find('\n') != std::string::npos || line.size() > 420) __builtin_trap();
     for (unsigned char c : line)
         if (c < 0x20 || c == 0x7f) __builtin_trap();

@@ -632,3 +632,15 @@ TEST_CASE("one-key tracks (constant) load for every interpolation") {
         CHECK(std::abs(pose.local[1].rotation.z) == Approx(1).margin(1e-6));
     }
 }
+
+TEST_CASE("a message quoting the file's own text is one printable line (fuzz finding)", "[import][errors]") {
+    // tests/fuzz found a target path with a line break echoed raw into the error message; every
+    // quatvk::Error is now made one printable line (printable_line) when it is constructed.
+    GltfWriter w = simple_file();
+    w.j["animations"][0]["channels"][1]["target"]["path"] = "tr\nans\x01lation";
+    const std::string msg = load_error(w.write_gltf("control_bytes.gltf"));
+    INFO(msg);
+    CHECK(msg.find('\n') == std::string::npos);
+    CHECK(msg.find("unknown target path 'tr ans\\x01lation'") != std::string::npos);
+    for (unsigned char c : msg) CHECK(c >= 0x20);
+}
