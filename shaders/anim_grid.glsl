@@ -31,16 +31,60 @@ layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_VECTORS) const bool QUANTIZED_VE
 // shaderInt64), as two 64-bit words per vec4 through aliases of the same bindings: on lavapipe
 // each buffer access is a loop over the lanes per component, so half the components is cheaper
 // (measured: -12 % CPU time per call on the default crowd). Same bits either way.
+//
+// ANIM_GRID_TEXEL (anim_pose_grid_texel*.comp, AnimationEngineOptions::texel_reads): the resident
+// read-only buffers (key values, grid joint records, rest joints, inverse binds, quantized keys)
+// through uniform texel buffers instead (R32G32B32A32_UINT views, Packed R32_UINT; raw bits), as
+// interpolate.glsl does; the writes and the parent re-reads (of the model output) stay storage
+// buffers. Expected (before measuring): lavapipe gathers a texelFetch's lanes at once where an
+// SSBO load loops over them; the key loads and the joint record are ~25-30 % of the call here
+// (header), so if a fetch costs half an SSBO vec4 load, ~10-15 % less call time, +10-20 % joints/s.
 #ifdef ANIM_GRID_INT64
+layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
+#include "words64.glsl"
+vec4 grid_unpack(u64vec2 v) { return vec4_from_words(v); }
+u64vec2 grid_pack(vec4 v) { return words_from_vec4(v); }
+vec4 grid_model(uint i) { return grid_unpack(model_out64[i]); }
+void grid_store_model(uint i, vec4 v) { model_out64[i] = grid_pack(v); }
+void grid_store_local(uint i, vec4 v) { local_out64[i] = grid_pack(v); }
+void grid_store_skin(uint i, vec4 v) { skin_out64[i] = grid_pack(v); }
+#else
+vec4 grid_model(uint i) { return model_out[i]; }
+void grid_store_model(uint i, vec4 v) { model_out[i] = v; }
+void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
+void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
+#endif
+#if defined(ANIM_GRID_TEXEL)
+layout(binding = QUATVK_ANIM_BINDING_JOINTS) uniform usamplerBuffer joints_texels;  // four per Joint
+layout(binding = QUATVK_ANIM_BINDING_BINDS) uniform usamplerBuffer binds_texels;
+layout(binding = QUATVK_ANIM_BINDING_GRID_JOINTS) uniform usamplerBuffer grid_joints_texels;
+layout(binding = QUATVK_ANIM_BINDING_VALUES) uniform usamplerBuffer values_texels;
+layout(binding = QUATVK_ANIM_BINDING_PACKED) uniform usamplerBuffer packed_texels;  // R32_UINT: one word each
+vec4 grid_fetch(usamplerBuffer b, uint i) { return uintBitsToFloat(texelFetch(b, int(i))); }
+vec4 grid_value(uint i) { return grid_fetch(values_texels, i); }
+uvec4 grid_joint(uint i) { return texelFetch(grid_joints_texels, int(i)); }
+vec4 grid_rest_rotation(uint jj) { return grid_fetch(joints_texels, 4u * jj); }
+vec4 grid_rest_scale(uint jj) { return grid_fetch(joints_texels, 4u * jj + 2u); }
+vec4 grid_bind(uint i) { return grid_fetch(binds_texels, i); }
+uint grid_word(uint w) { return texelFetch(packed_texels, int(w)).x; }
+// anim_key48 and anim_key_range (anim_keys.glsl), the words fetched instead of loaded.
+uvec2 grid_key48(uint h) {
+    uint w0 = grid_word(h >> 1), w1 = grid_word((h >> 1) + 1u);
+    bool odd = (h & 1u) != 0u;
+    return odd ? uvec2((w0 >> 16) | (w1 << 16), w1 >> 16) : uvec2(w0, w1 & 0xffffu);
+}
+void grid_key_range(uint w, out vec3 lo, out vec3 extent) {
+    lo = uintBitsToFloat(uvec3(grid_word(w), grid_word(w + 1u), grid_word(w + 2u)));
+    extent = uintBitsToFloat(uvec3(grid_word(w + 3u), grid_word(w + 4u), grid_word(w + 5u)));
+}
+#elif defined(ANIM_GRID_INT64)
 layout(std430, binding = QUATVK_ANIM_BINDING_JOINTS) readonly buffer Joints64 { u64vec2 joints64[]; };  // four per Joint
 layout(std430, binding = QUATVK_ANIM_BINDING_BINDS) readonly buffer Binds64 { u64vec2 binds64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_GRID_JOINTS) readonly buffer GridJoints64 { u64vec2 grid_joints64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values64 { u64vec2 values64[]; };
-layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
-layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
-layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_PACKED) readonly buffer Packed64 { uint64_t packed64[]; };
-#include "words64.glsl"
 // A quantized translation / scale range (six words from w, w even: anim::build aligns them) in
 // three 64-bit loads instead of six.
 void grid_key_range(uint w, out vec3 lo, out vec3 extent) {
@@ -49,28 +93,20 @@ void grid_key_range(uint w, out vec3 lo, out vec3 extent) {
     lo = uintBitsToFloat(uvec3(a, b.x));
     extent = uintBitsToFloat(uvec3(b.y, c));
 }
-vec4 grid_unpack(u64vec2 v) { return vec4_from_words(v); }
-u64vec2 grid_pack(vec4 v) { return words_from_vec4(v); }
 vec4 grid_value(uint i) { return grid_unpack(values64[i]); }
 uvec4 grid_joint(uint i) { return uvec4_from_words(grid_joints64[i]); }
 vec4 grid_rest_rotation(uint jj) { return grid_unpack(joints64[4u * jj]); }
 vec4 grid_rest_scale(uint jj) { return grid_unpack(joints64[4u * jj + 2u]); }
-vec4 grid_model(uint i) { return grid_unpack(model_out64[i]); }
-void grid_store_model(uint i, vec4 v) { model_out64[i] = grid_pack(v); }
-void grid_store_local(uint i, vec4 v) { local_out64[i] = grid_pack(v); }
-void grid_store_skin(uint i, vec4 v) { skin_out64[i] = grid_pack(v); }
 vec4 grid_bind(uint i) { return grid_unpack(binds64[i]); }
+uvec2 grid_key48(uint h) { return anim_key48(h); }
 #else
 vec4 grid_value(uint i) { return values[i]; }
 uvec4 grid_joint(uint i) { return grid_joints[i]; }
 vec4 grid_rest_rotation(uint jj) { return joints[jj].rotation; }
 vec4 grid_rest_scale(uint jj) { return joints[jj].scale; }
-vec4 grid_model(uint i) { return model_out[i]; }
-void grid_store_model(uint i, vec4 v) { model_out[i] = v; }
-void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
-void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
 vec4 grid_bind(uint i) { return binds[i]; }
 void grid_key_range(uint w, out vec3 lo, out vec3 extent) { anim_key_range(w, lo, extent); }
+uvec2 grid_key48(uint h) { return anim_key48(h); }
 #endif
 layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
@@ -137,8 +173,8 @@ void main() {
         if ((g & 1u) != 0u) {
             vec4 a, b;
             if (QUANTIZED_ROTATIONS) {
-                a = anim_decode_rotation48(anim_key48(qrow0 + 3u * j));
-                b = hold ? a : anim_decode_rotation48(anim_key48(qrow1 + 3u * j));
+                a = anim_decode_rotation48(grid_key48(qrow0 + 3u * j));
+                b = hold ? a : anim_decode_rotation48(grid_key48(qrow1 + 3u * j));
             } else {
                 a = grid_value(row0 + j);
                 b = hold ? a : grid_value(row1 + j);
@@ -153,8 +189,8 @@ void main() {
                 vec3 lo, extent;
                 grid_key_range(c0.w + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
                 uint h = 3u * (qblock_t * table + j);
-                a = vec4(anim_decode_vector48(anim_key48(qrow0 + h), lo, extent), 0.0);
-                b = vec4(anim_decode_vector48(anim_key48(qrow1 + h), lo, extent), 0.0);
+                a = vec4(anim_decode_vector48(grid_key48(qrow0 + h), lo, extent), 0.0);
+                b = vec4(anim_decode_vector48(grid_key48(qrow1 + h), lo, extent), 0.0);
             } else {
                 a = grid_value(row0 + block_t * table + j);
                 b = grid_value(row1 + block_t * table + j);
@@ -171,8 +207,8 @@ void main() {
                 vec3 lo, extent;
                 grid_key_range(range_s + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
                 uint h = 3u * (qblock_s * table + j);
-                a = vec4(anim_decode_vector48(anim_key48(qrow0 + h), lo, extent), 0.0);
-                b = vec4(anim_decode_vector48(anim_key48(qrow1 + h), lo, extent), 0.0);
+                a = vec4(anim_decode_vector48(grid_key48(qrow0 + h), lo, extent), 0.0);
+                b = vec4(anim_decode_vector48(grid_key48(qrow1 + h), lo, extent), 0.0);
             } else {
                 a = grid_value(row0 + block_s * table + j);
                 b = grid_value(row1 + block_s * table + j);

@@ -62,6 +62,7 @@ struct GridVariant {
     std::uint32_t slerp_terms = 8;
     bool hierarchy = true;  // false: local transforms only (SampleJob)
     bool quantized_rotations = false, quantized_vectors = false;  // the set's grid key formats
+    bool texel = false;  // anim_pose_grid_texel*: resident reads through texel buffers (kGridTexelBindings)
     auto operator<=>(const GridVariant&) const = default;
     std::vector<std::uint32_t> specialization() const {
         std::vector<std::uint32_t> spec(QUATVK_GRID_SPECS);
@@ -81,6 +82,20 @@ struct GridVariant {
 struct Chunk {
     std::size_t first = 0, count = 0, joint0 = 0, joints = 0, grid = 0;
 };
+
+// The bindings anim_pose_grid_texel*.comp reads as uniform texel buffers: the resident,
+// read-only buffers of the grid path (Packed as R32_UINT words, the others R32G32B32A32_UINT).
+constexpr std::uint32_t kGridTexelBindings = 1u << QUATVK_ANIM_BINDING_JOINTS | 1u << QUATVK_ANIM_BINDING_BINDS |
+                                             1u << QUATVK_ANIM_BINDING_VALUES | 1u << QUATVK_ANIM_BINDING_GRID_JOINTS |
+                                             1u << QUATVK_ANIM_BINDING_PACKED;
+inline VkFormat anim_texel_format(std::uint32_t binding) {
+    return binding == QUATVK_ANIM_BINDING_PACKED ? VK_FORMAT_R32_UINT : VK_FORMAT_R32G32B32A32_UINT;
+}
+// What a dispatch of pipeline p binds for resident buffer b at `binding`: the whole buffer, as a
+// storage buffer or, where p reads that binding as texels, as one texel view (cached per buffer).
+inline gpu::Buffer::Range resident_range(const gpu::ComputePipeline& p, std::uint32_t binding, const gpu::Buffer& b) {
+    return (p.texel_bindings() >> binding) & 1u ? b.texels(anim_texel_format(binding), 0, b.size()) : b.range();
+}
 
 template <class T> inline void write(gpu::Buffer& b, const std::vector<T>& v) {
     b.resize(std::max<std::size_t>(v.size() * sizeof(T), 16));
@@ -119,6 +134,16 @@ struct AnimationEngine::Impl {
     std::uint64_t generation = 0;  // counts uploads
     std::unique_ptr<gpu::ComputePipeline> blend, local_to_model, skin_stage;
     gpu::Buffer placeholder;  // bound where a stage has a binding it does not read
+    // The uploaded set's grid reads go through texel buffers (options.texel_reads, the device
+    // supports them, every resident buffer within maxTexelBufferElements).
+    bool grid_texel = false;
+    // The resident bindings 0..7, 12 and 13 of a dispatch of p (the instance and output bindings
+    // are the caller's), in binding order.
+    gpu::Buffer::Range resident(const gpu::ComputePipeline& p, std::uint32_t binding) const {
+        const gpu::Buffer* b[] = {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values,
+                                  nullptr,    nullptr, nullptr, nullptr,     &grid_joints, &packed};
+        return resident_range(p, binding, *b[binding]);
+    }
 
     // The sampling pipelines of the uploaded set, with or without the hierarchy.
     gpu::ComputePipeline& serial_pipeline(bool hierarchy, bool write_local);

@@ -59,6 +59,10 @@ void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     write(packed, set.packed);
 
     features = set.features;
+    // Texel reads where the device has them and every view stays within maxTexelBufferElements.
+    const std::size_t max_texels = ctx.limits().maxTexelBufferElements;
+    grid_texel = options.texel_reads && ctx.texel_reads() && packed.size() / 4 <= max_texels &&
+                 std::max({joints.size(), binds.size(), values.size(), grid_joints.size()}) / 16 <= max_texels;
     ++generation;  // pose buffers made for the previous set are refused from now on
     grid = &grid_pipeline(true, options.write_local);
     serial = &serial_pipeline(true, options.write_local);
@@ -77,14 +81,18 @@ gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool 
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
     const PipelineFeatures& f = features;
     const GridVariant gv{write_local, f.has_bind, f.scale_used, ctx.shader_int64() && options.int64_access,
-                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors};
+                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, grid_texel};
     auto& variant = grid_variants[gv];
-    if (!variant)
+    if (!variant) {
+        const auto code = gv.texel ? (gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid_texel64, quatvk_spv_anim_pose_grid_texel64_words)
+                                               : gpu::spirv(quatvk_spv_anim_pose_grid_texel, quatvk_spv_anim_pose_grid_texel_words))
+                                   : (gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
+                                               : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words));
         variant = std::make_unique<gpu::ComputePipeline>(
-            ctx,
-            gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
-                     : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization()});
+            ctx, code,
+            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization(),
+                              .texel_bindings = gv.texel ? kGridTexelBindings : 0u});
+    }
     return *variant;
 }
 
@@ -219,10 +227,10 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
                           QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDING_PACKED == 13 &&
                           QUATVK_ANIM_BINDINGS == 14);
             cmd.dispatch(p,
-                         {skeletons.range(), joints.range(), binds.range(), level_lists.range(), clips.range(),
-                          tracks.range(), times.range(), values.range(), instances.range(first * 16, count * 16),
+                         {resident(p, 0), resident(p, 1), resident(p, 2), resident(p, 3), resident(p, 4),
+                          resident(p, 5), resident(p, 6), resident(p, 7), instances.range(first * 16, count * 16),
                           out_range(local, write_local), out_range(model, true), out_range(skin, any_bind),
-                          grid_joints.range(), packed.range()},
+                          resident(p, 12), resident(p, 13)},
                          &push, sizeof push, gx, gy, gz);
             ++dispatches;
         };

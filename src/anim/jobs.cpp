@@ -346,10 +346,10 @@ JobResult Frame::add(const SampleJob& job) {
         per_instance_groups(count, gx, gy);
         const Push push{static_cast<std::uint32_t>(count), gx, 0, kWriteLocal};
         f.cmd->dispatch(p,
-                        {e.skeletons.range(), e.joints.range(), e.binds.range(), e.level_lists.range(), e.clips.range(),
-                         e.tracks.range(), e.times.range(), e.values.range(),
+                        {e.resident(p, 0), e.resident(p, 1), e.resident(p, 2), e.resident(p, 3), e.resident(p, 4),
+                         e.resident(p, 5), e.resident(p, 6), e.resident(p, 7),
                          records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), out.data.range(),
-                         e.placeholder.range(), e.placeholder.range(), e.grid_joints.range(), e.packed.range()},
+                         e.placeholder.range(), e.placeholder.range(), e.resident(p, 12), e.resident(p, 13)},
                         &push, sizeof push, gx, gy);
     };
     dispatch(e.grid_pipeline(false, true), 0, grid);
