@@ -25,6 +25,9 @@ layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS) const bool QUANTIZED_
 layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_VECTORS) const bool QUANTIZED_VECTORS = false;
 #define ANIM_HAS_BIND HAS_BIND
 #define ANIM_SLERP_TERMS SLERP_TERMS
+#ifdef ANIM_GRID_TEXEL
+#define ANIM_TEXEL_READS 1
+#endif
 #include "anim_sample.glsl"
 
 // Buffer access: as vec4 (32-bit components), or, in anim_pose_grid64.comp (devices with
@@ -33,8 +36,9 @@ layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_VECTORS) const bool QUANTIZED_VE
 // (measured: -12 % CPU time per call on the default crowd). Same bits either way.
 //
 // ANIM_GRID_TEXEL (anim_pose_grid_texel*.comp, AnimationEngineOptions::texel_reads): the resident
-// read-only buffers (key values, grid joint records, rest joints, inverse binds, quantized keys)
-// through uniform texel buffers instead (R32G32B32A32_UINT views, Packed R32_UINT; raw bits), as
+// read-only buffers (key values and times, grid joint records, rest joints, inverse binds,
+// quantized keys) through uniform texel buffers instead (R32G32B32A32_UINT views, Times and
+// Packed R32_UINT; raw bits; anim_sample.glsl's ANIM_TEXEL_READS), as
 // interpolate.glsl does; the writes and the parent re-reads (of the model output) stay storage
 // buffers. Expected (before measuring): lavapipe gathers a texelFetch's lanes at once where an
 // SSBO load loops over them; the key loads and the joint record are ~25-30 % of the call here
@@ -57,28 +61,15 @@ void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
 void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
 #endif
 #if defined(ANIM_GRID_TEXEL)
-layout(binding = QUATVK_ANIM_BINDING_JOINTS) uniform usamplerBuffer joints_texels;  // four per Joint
-layout(binding = QUATVK_ANIM_BINDING_BINDS) uniform usamplerBuffer binds_texels;
+// anim_sample.glsl's texel reads (ANIM_TEXEL_READS), and the grid joint records.
 layout(binding = QUATVK_ANIM_BINDING_GRID_JOINTS) uniform usamplerBuffer grid_joints_texels;
-layout(binding = QUATVK_ANIM_BINDING_VALUES) uniform usamplerBuffer values_texels;
-layout(binding = QUATVK_ANIM_BINDING_PACKED) uniform usamplerBuffer packed_texels;  // R32_UINT: one word each
-vec4 grid_fetch(usamplerBuffer b, uint i) { return uintBitsToFloat(texelFetch(b, int(i))); }
-vec4 grid_value(uint i) { return grid_fetch(values_texels, i); }
+vec4 grid_value(uint i) { return anim_value(i); }
 uvec4 grid_joint(uint i) { return texelFetch(grid_joints_texels, int(i)); }
-vec4 grid_rest_rotation(uint jj) { return grid_fetch(joints_texels, 4u * jj); }
-vec4 grid_rest_scale(uint jj) { return grid_fetch(joints_texels, 4u * jj + 2u); }
-vec4 grid_bind(uint i) { return grid_fetch(binds_texels, i); }
-uint grid_word(uint w) { return texelFetch(packed_texels, int(w)).x; }
-// anim_key48 and anim_key_range (anim_keys.glsl), the words fetched instead of loaded.
-uvec2 grid_key48(uint h) {
-    uint w0 = grid_word(h >> 1), w1 = grid_word((h >> 1) + 1u);
-    bool odd = (h & 1u) != 0u;
-    return odd ? uvec2((w0 >> 16) | (w1 << 16), w1 >> 16) : uvec2(w0, w1 & 0xffffu);
-}
-void grid_key_range(uint w, out vec3 lo, out vec3 extent) {
-    lo = uintBitsToFloat(uvec3(grid_word(w), grid_word(w + 1u), grid_word(w + 2u)));
-    extent = uintBitsToFloat(uvec3(grid_word(w + 3u), grid_word(w + 4u), grid_word(w + 5u)));
-}
+vec4 grid_rest_rotation(uint jj) { return anim_rest_rotation(jj); }
+vec4 grid_rest_scale(uint jj) { return anim_rest_scale(jj); }
+vec4 grid_bind(uint i) { return anim_bind_row(i); }
+uvec2 grid_key48(uint h) { return anim_key48(h); }
+void grid_key_range(uint w, out vec3 lo, out vec3 extent) { anim_key_range(w, lo, extent); }
 #elif defined(ANIM_GRID_INT64)
 layout(std430, binding = QUATVK_ANIM_BINDING_JOINTS) readonly buffer Joints64 { u64vec2 joints64[]; };  // four per Joint
 layout(std430, binding = QUATVK_ANIM_BINDING_BINDS) readonly buffer Binds64 { u64vec2 binds64[]; };
@@ -123,18 +114,18 @@ void main() {
     uint k = 0u;
     float u = 0.0;
     // Held at the first / last key: the stored key itself, as anim_sample_track returns it.
-    bool hold = count == 1u || t <= times[c1.x];
+    bool hold = count == 1u || t <= anim_time(c1.x);
     if (!hold) {
         uint lo = 0u, hi = count - 1u;
-        if (t >= times[c1.x + hi]) {
+        if (t >= anim_time(c1.x + hi)) {
             lo = hi;
             hold = true;
         } else {
             while (hi - lo > 1u) {  // times[lo] ≤ t < times[hi]
                 uint mid = (lo + hi) >> 1;
-                if (times[c1.x + mid] <= t) lo = mid; else hi = mid;
+                if (anim_time(c1.x + mid) <= t) lo = mid; else hi = mid;
             }
-            float t0 = times[c1.x + lo], t1 = times[c1.x + lo + 1u];
+            float t0 = anim_time(c1.x + lo), t1 = anim_time(c1.x + lo + 1u);
             u = (t - t0) / (t1 - t0);
         }
         k = lo;

@@ -6,13 +6,13 @@
 
 #include "shared.h"
 
-// 48-bit keys, three 16-bit halves each, and per translation/scale track its range (six floats).
-layout(std430, binding = QUATVK_ANIM_BINDING_PACKED) readonly buffer Packed { uint packed_words[]; };
+// 48-bit keys, three 16-bit halves each, and per translation/scale track its range (six floats),
+// in Packed: read word by word with anim_word() (anim_sample.glsl: a storage or texel buffer).
 
 // The 48 bits of the key at half h (h = 3·key + 2·first word): (bits 0–31, bits 32–47). Two
 // 32-bit loads, the words that hold it: an odd h starts in the upper half of its first word.
 uvec2 anim_key48(uint h) {
-    uint w0 = packed_words[h >> 1], w1 = packed_words[(h >> 1) + 1u];
+    uint w0 = anim_word(h >> 1), w1 = anim_word((h >> 1) + 1u);
     bool odd = (h & 1u) != 0u;
     return odd ? uvec2((w0 >> 16) | (w1 << 16), w1 >> 16) : uvec2(w0, w1 & 0xffffu);
 }
@@ -39,8 +39,8 @@ vec3 anim_decode_vector48(uvec2 k, vec3 lo, vec3 extent) {
 
 // The range of the translation/scale track whose words start at w: (min, extent).
 void anim_key_range(uint w, out vec3 lo, out vec3 extent) {
-    lo = uintBitsToFloat(uvec3(packed_words[w], packed_words[w + 1u], packed_words[w + 2u]));
-    extent = uintBitsToFloat(uvec3(packed_words[w + 3u], packed_words[w + 4u], packed_words[w + 5u]));
+    lo = uintBitsToFloat(uvec3(anim_word(w), anim_word(w + 1u), anim_word(w + 2u)));
+    extent = uintBitsToFloat(uvec3(anim_word(w + 3u), anim_word(w + 4u), anim_word(w + 5u)));
 }
 
 #endif

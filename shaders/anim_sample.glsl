@@ -33,6 +33,37 @@ layout(std430, binding = QUATVK_ANIM_BINDING_TIMES) readonly buffer Times { floa
 layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values { vec4 values[]; };
 // QUANTIZED tracks keep their keys in Packed instead (anim_keys.glsl): 48 bits per key from word
 // first value (rotation) or, after the track's range (six words), from word first value + 6.
+layout(std430, binding = QUATVK_ANIM_BINDING_PACKED) readonly buffer Packed { uint packed_words[]; };
+
+// Reads of the resident buffers: from the storage buffers above or, with ANIM_TEXEL_READS
+// (anim_pose_serial_texel.comp, AnimationEngineOptions::texel_reads), through uniform texel
+// buffers of the same bindings (R32G32B32A32_UINT views; Times and Packed R32_UINT; raw bits):
+// on lavapipe a texelFetch gathers the lanes at once where an SSBO load loops over them.
+#ifdef ANIM_TEXEL_READS
+layout(binding = QUATVK_ANIM_BINDING_JOINTS) uniform usamplerBuffer anim_joints_texels;  // four per Joint
+layout(binding = QUATVK_ANIM_BINDING_BINDS) uniform usamplerBuffer anim_binds_texels;
+layout(binding = QUATVK_ANIM_BINDING_TRACKS) uniform usamplerBuffer anim_tracks_texels;
+layout(binding = QUATVK_ANIM_BINDING_TIMES) uniform usamplerBuffer anim_times_texels;  // R32_UINT
+layout(binding = QUATVK_ANIM_BINDING_VALUES) uniform usamplerBuffer anim_values_texels;
+layout(binding = QUATVK_ANIM_BINDING_PACKED) uniform usamplerBuffer anim_packed_texels;  // R32_UINT
+float anim_time(uint i) { return uintBitsToFloat(texelFetch(anim_times_texels, int(i)).x); }
+vec4 anim_value(uint i) { return uintBitsToFloat(texelFetch(anim_values_texels, int(i))); }
+uvec4 anim_track(uint i) { return texelFetch(anim_tracks_texels, int(i)); }
+vec4 anim_bind_row(uint i) { return uintBitsToFloat(texelFetch(anim_binds_texels, int(i))); }
+vec4 anim_rest_rotation(uint jj) { return uintBitsToFloat(texelFetch(anim_joints_texels, int(4u * jj))); }
+vec4 anim_rest_translation(uint jj) { return uintBitsToFloat(texelFetch(anim_joints_texels, int(4u * jj + 1u))); }
+vec4 anim_rest_scale(uint jj) { return uintBitsToFloat(texelFetch(anim_joints_texels, int(4u * jj + 2u))); }
+uint anim_word(uint w) { return texelFetch(anim_packed_texels, int(w)).x; }
+#else
+float anim_time(uint i) { return times[i]; }
+vec4 anim_value(uint i) { return values[i]; }
+uvec4 anim_track(uint i) { return tracks[i]; }
+vec4 anim_bind_row(uint i) { return binds[i]; }
+vec4 anim_rest_rotation(uint jj) { return joints[jj].rotation; }
+vec4 anim_rest_translation(uint jj) { return joints[jj].translation; }
+vec4 anim_rest_scale(uint jj) { return joints[jj].scale; }
+uint anim_word(uint w) { return packed_words[w]; }
+#endif
 #include "anim_keys.glsl"
 
 // --- Per call ------------------------------------------------------------------------------------
@@ -147,12 +178,12 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     bool cubic = ANIM_HAS_CUBIC && interp == INTERP_CUBIC;  // never QUANTIZED (anim::build)
     uint stride = cubic ? 3u : 1u;
     uint at = cubic ? 1u : 0u;
-    float first = times[tr.x];
-    float last = times[tr.x + count - 1u];
+    float first = anim_time(tr.x);
+    float last = anim_time(tr.x + count - 1u);
     vec4 a, b;
     if (count == 1u || t <= first || t >= last) {
         uint held = (count == 1u || t <= first) ? 0u : count - 1u;
-        if (!quantized) return values[tr.y + held * stride + at];
+        if (!quantized) return anim_value(tr.y + held * stride + at);
         anim_quantized_keys(tr, held, held, rotation, a, b);
         return a;
     }
@@ -161,17 +192,17 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     if (!ANIM_HAS_SEARCH || (tr.z & (TRACK_UNIFORM << QUATVK_TRACK_FLAGS_SHIFT)) != 0u) {
         float guess = clamp(floor((t - first) * uintBitsToFloat(tr.w)), 0.0, float(count - 2u));
         k = uint(guess);
-        while (k > 0u && times[tr.x + k] > t) --k;
-        while (k + 2u < count && times[tr.x + k + 1u] <= t) ++k;
+        while (k > 0u && anim_time(tr.x + k) > t) --k;
+        while (k + 2u < count && anim_time(tr.x + k + 1u) <= t) ++k;
     } else {
         uint lo = 0u, hi = count - 1u;  // times[lo] ≤ t < times[hi]
         while (hi - lo > 1u) {
             uint mid = (lo + hi) >> 1;
-            if (times[tr.x + mid] <= t) lo = mid; else hi = mid;
+            if (anim_time(tr.x + mid) <= t) lo = mid; else hi = mid;
         }
         k = lo;
     }
-    float t0 = times[tr.x + k], t1 = times[tr.x + k + 1u];
+    float t0 = anim_time(tr.x + k), t1 = anim_time(tr.x + k + 1u);
     float dt = t1 - t0;
     float u = (t - t0) / dt;
     uint v = tr.y + k * stride;
@@ -180,9 +211,9 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
         anim_quantized_keys(tr, k, step ? k : k + 1u, rotation, a, b);
         if (ANIM_HAS_STEP && interp == INTERP_STEP) return a;
     } else {
-        if (ANIM_HAS_STEP && interp == INTERP_STEP) return values[v];
-        a = values[v];
-        b = values[v + 1u];
+        if (ANIM_HAS_STEP && interp == INTERP_STEP) return anim_value(v);
+        a = anim_value(v);
+        b = anim_value(v + 1u);
     }
     if (!ANIM_HAS_CUBIC || interp == INTERP_LINEAR) {
         if (rotation) return anim_normalize_or_identity(anim_slerp_shortest(a, b, u));
@@ -191,7 +222,7 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
     float u2 = u * u, u3 = u2 * u;
     float h00 = 2.0 * u3 - 3.0 * u2 + 1.0, h10 = u3 - 2.0 * u2 + u;
     float h01 = -2.0 * u3 + 3.0 * u2, h11 = u3 - u2;
-    vec4 v0 = values[v + 1u], b0 = values[v + 2u], a1 = values[v + 3u], v1 = values[v + 4u];
+    vec4 v0 = anim_value(v + 1u), b0 = anim_value(v + 2u), a1 = anim_value(v + 3u), v1 = anim_value(v + 4u);
     vec4 p = h00 * v0 + (h10 * dt) * b0 + h01 * v1 + (h11 * dt) * a1;
     return rotation ? anim_normalize_or_identity(p) : p;
 }
@@ -206,7 +237,7 @@ void compose_store_rows(uint o, bool has_parent, vec4 p0, vec4 p1, vec4 p2, uint
     model_out[3u * o + 2u] = m2;
     if (ANIM_HAS_BIND && bind != NO_BIND) {
         uint b = 3u * (bind + j);
-        vec4 b0 = binds[b], b1 = binds[b + 1u], b2 = binds[b + 2u];
+        vec4 b0 = anim_bind_row(b), b1 = anim_bind_row(b + 1u), b2 = anim_bind_row(b + 2u);
         skin_out[3u * o] = skin_row(m0, b0, b1, b2);
         skin_out[3u * o + 1u] = skin_row(m1, b0, b1, b2);
         skin_out[3u * o + 2u] = skin_row(m2, b0, b1, b2);
@@ -229,20 +260,20 @@ void compose_and_store(uint out0, uint o, int parent, uint bind, uint j, vec4 r,
 // s0 = skeletons[2·skeleton], bind = skeletons[2·skeleton + 1].x, c = clips[2·clip], t = clip time.
 void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     uint jj = s0.x + j;
-    vec4 jt = joints[jj].translation;  // rest translation, parent in .w
+    vec4 jt = anim_rest_translation(jj);  // rest translation, parent in .w
     int parent = int(jt.w);
     uvec4 rt = uvec4(0u), tt = uvec4(0u), st = uvec4(0u);
     if (j < c.y) {
         uint d = c.x + 3u * j;
-        rt = tracks[d];
-        tt = tracks[d + 1u];
-        if (ANIM_HAS_SCALE) st = tracks[d + 2u];
+        rt = anim_track(d);
+        tt = anim_track(d + 1u);
+        if (ANIM_HAS_SCALE) st = anim_track(d + 2u);
     }
     // Rest values are read only where a path has no track.
     vec4 r, tr, sc;
-    if ((rt.z & QUATVK_TRACK_KEY_MASK) != 0u) r = anim_sample_track(rt, t, true); else r = joints[jj].rotation;
+    if ((rt.z & QUATVK_TRACK_KEY_MASK) != 0u) r = anim_sample_track(rt, t, true); else r = anim_rest_rotation(jj);
     if ((tt.z & QUATVK_TRACK_KEY_MASK) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0); else tr = vec4(jt.xyz, 0.0);
-    if ((st.z & QUATVK_TRACK_KEY_MASK) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0); else sc = joints[jj].scale;
+    if ((st.z & QUATVK_TRACK_KEY_MASK) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0); else sc = anim_rest_scale(jj);
     uint o = inst.w + j;
     if (ANIM_WRITE_LOCAL) {
         local_out[3u * o] = r;

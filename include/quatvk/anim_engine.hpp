@@ -80,10 +80,11 @@ struct AnimationEngineOptions {
     // Grid path: the shader with 64-bit buffer accesses where the device has shaderInt64 (same
     // results, fewer accesses on lavapipe). false: the 32-bit one (for A/B and tests).
     bool int64_access = true;
-    // Grid path: the resident read-only buffers (key values, joint records, rest joints, inverse
-    // binds, quantized keys) read through uniform texel buffers where the device supports them
-    // and the set fits maxTexelBufferElements (same bits, same results; on lavapipe a texel fetch
-    // gathers the lanes where a storage-buffer read loops over them). false: storage buffers.
+    // Grid and serial paths: the resident read-only buffers (key values and times, track and joint
+    // records, rest joints, inverse binds, quantized keys) read through uniform texel buffers
+    // where the device supports them and the set fits maxTexelBufferElements (same bits, same
+    // results; on lavapipe a texel fetch gathers the lanes where a storage-buffer read loops over
+    // them). false: storage buffers.
     bool texel_reads = true;
 };
 

@@ -40,6 +40,7 @@ struct SerialVariant {
     std::uint32_t slerp_terms = 8;
     bool hierarchy = true;  // false: local transforms only (SampleJob)
     bool has_quantized = true;
+    bool texel = false;  // anim_pose_serial_texel: resident reads through texel buffers (kAnimTexelBindings)
     auto operator<=>(const SerialVariant&) const = default;
     std::vector<std::uint32_t> specialization() const {
         std::vector<std::uint32_t> spec(QUATVK_SERIAL_SPECS);
@@ -62,7 +63,7 @@ struct GridVariant {
     std::uint32_t slerp_terms = 8;
     bool hierarchy = true;  // false: local transforms only (SampleJob)
     bool quantized_rotations = false, quantized_vectors = false;  // the set's grid key formats
-    bool texel = false;  // anim_pose_grid_texel*: resident reads through texel buffers (kGridTexelBindings)
+    bool texel = false;  // anim_pose_grid_texel*: resident reads through texel buffers (kAnimTexelBindings)
     auto operator<=>(const GridVariant&) const = default;
     std::vector<std::uint32_t> specialization() const {
         std::vector<std::uint32_t> spec(QUATVK_GRID_SPECS);
@@ -83,13 +84,16 @@ struct Chunk {
     std::size_t first = 0, count = 0, joint0 = 0, joints = 0, grid = 0;
 };
 
-// The bindings anim_pose_grid_texel*.comp reads as uniform texel buffers: the resident,
-// read-only buffers of the grid path (Packed as R32_UINT words, the others R32G32B32A32_UINT).
-constexpr std::uint32_t kGridTexelBindings = 1u << QUATVK_ANIM_BINDING_JOINTS | 1u << QUATVK_ANIM_BINDING_BINDS |
+// The bindings the texel-read shaders (anim_pose_grid_texel*.comp, anim_pose_serial_texel.comp)
+// read as uniform texel buffers: the resident, read-only buffers (Times and Packed as R32_UINT
+// words, the others R32G32B32A32_UINT).
+constexpr std::uint32_t kAnimTexelBindings = 1u << QUATVK_ANIM_BINDING_JOINTS | 1u << QUATVK_ANIM_BINDING_BINDS |
+                                             1u << QUATVK_ANIM_BINDING_TRACKS | 1u << QUATVK_ANIM_BINDING_TIMES |
                                              1u << QUATVK_ANIM_BINDING_VALUES | 1u << QUATVK_ANIM_BINDING_GRID_JOINTS |
                                              1u << QUATVK_ANIM_BINDING_PACKED;
 inline VkFormat anim_texel_format(std::uint32_t binding) {
-    return binding == QUATVK_ANIM_BINDING_PACKED ? VK_FORMAT_R32_UINT : VK_FORMAT_R32G32B32A32_UINT;
+    return binding == QUATVK_ANIM_BINDING_PACKED || binding == QUATVK_ANIM_BINDING_TIMES ? VK_FORMAT_R32_UINT
+                                                                                         : VK_FORMAT_R32G32B32A32_UINT;
 }
 // What a dispatch of pipeline p binds for resident buffer b at `binding`: the whole buffer, as a
 // storage buffer or, where p reads that binding as texels, as one texel view (cached per buffer).
@@ -134,9 +138,9 @@ struct AnimationEngine::Impl {
     std::uint64_t generation = 0;  // counts uploads
     std::unique_ptr<gpu::ComputePipeline> blend, local_to_model, skin_stage;
     gpu::Buffer placeholder;  // bound where a stage has a binding it does not read
-    // The uploaded set's grid reads go through texel buffers (options.texel_reads, the device
-    // supports them, every resident buffer within maxTexelBufferElements).
-    bool grid_texel = false;
+    // The uploaded set's grid and serial reads go through texel buffers (options.texel_reads, the
+    // device supports them, every resident buffer within maxTexelBufferElements).
+    bool texel_reads = false;
     // The resident bindings 0..7, 12 and 13 of a dispatch of p (the instance and output bindings
     // are the caller's), in binding order.
     gpu::Buffer::Range resident(const gpu::ComputePipeline& p, std::uint32_t binding) const {

@@ -61,8 +61,8 @@ void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     features = set.features;
     // Texel reads where the device has them and every view stays within maxTexelBufferElements.
     const std::size_t max_texels = ctx.limits().maxTexelBufferElements;
-    grid_texel = options.texel_reads && ctx.texel_reads() && packed.size() / 4 <= max_texels &&
-                 std::max({joints.size(), binds.size(), values.size(), grid_joints.size()}) / 16 <= max_texels;
+    texel_reads = options.texel_reads && ctx.texel_reads() && std::max(packed.size(), times.size()) / 4 <= max_texels &&
+                  std::max({joints.size(), binds.size(), tracks.size(), values.size(), grid_joints.size()}) / 16 <= max_texels;
     ++generation;  // pose buffers made for the previous set are refused from now on
     grid = &grid_pipeline(true, options.write_local);
     serial = &serial_pipeline(true, options.write_local);
@@ -81,7 +81,7 @@ gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool 
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
     const PipelineFeatures& f = features;
     const GridVariant gv{write_local, f.has_bind, f.scale_used, ctx.shader_int64() && options.int64_access,
-                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, grid_texel};
+                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, texel_reads};
     auto& variant = grid_variants[gv];
     if (!variant) {
         const auto code = gv.texel ? (gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid_texel64, quatvk_spv_anim_pose_grid_texel64_words)
@@ -91,7 +91,7 @@ gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool 
         variant = std::make_unique<gpu::ComputePipeline>(
             ctx, code,
             gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization(),
-                              .texel_bindings = gv.texel ? kGridTexelBindings : 0u});
+                              .texel_bindings = gv.texel ? kAnimTexelBindings : 0u});
     }
     return *variant;
 }
@@ -99,12 +99,15 @@ gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool 
 gpu::ComputePipeline& AnimationEngine::Impl::serial_pipeline(bool hierarchy, bool write_local) {
     const PipelineFeatures& f = features;
     const SerialVariant sv{write_local, f.has_bind, f.has_step, f.has_cubic, f.has_search, f.has_scale,
-                           f.slerp_terms, hierarchy, f.has_quantized};
+                           f.slerp_terms, hierarchy, f.has_quantized, texel_reads};
     auto& variant = serial_variants[sv];
     if (!variant)
         variant = std::make_unique<gpu::ComputePipeline>(
-            ctx, gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization()});
+            ctx,
+            sv.texel ? gpu::spirv(quatvk_spv_anim_pose_serial_texel, quatvk_spv_anim_pose_serial_texel_words)
+                     : gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
+            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization(),
+                              .texel_bindings = sv.texel ? kAnimTexelBindings : 0u});
     return *variant;
 }
 
