@@ -12,6 +12,7 @@
 
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -20,6 +21,7 @@
 #include <bit>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 using namespace anim_test;
 using Catch::Matchers::Contains;
@@ -544,6 +546,78 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     wide.sample(trs.instances, a);
     narrow.sample(trs.instances, b);
     check_bitwise_equal(a, b);
+    check_no_validation_messages();
+}
+
+TEST_CASE("GPU sampling: texel-buffer and storage-buffer reads agree bitwise (grid and general paths)", "[anim][gpu]") {
+    QUATVK_REQUIRE_DEVICE();
+    // The default crowd, then with inverse binds (and a rest scale other than 1, a joint without a
+    // rotation track: the scale, rest and skinning reads), then with quantized keys (full TRS:
+    // the key words and the ranges): texel reads give the same bits as storage-buffer reads, with
+    // 64- and 32-bit accesses, with and without the local output, fused and as a SampleJob, and
+    // on the general path (grid_fast_path off: anim_pose_serial). (Where the device has no texel
+    // reads both engines take the storage-buffer path.)
+    const Crowd plain = generate_crowd(CrowdOptions{});
+    CrowdOptions co;
+    co.instances = 200;
+    co.seed = 5;
+    co.character.inverse_bind = true;
+    Crowd bound = generate_crowd(co);
+    bound.instances[0].time = 0.0f;
+    bound.instances[1].time = -1.0f;
+    bound.set.skeletons[0].rest_pose[5].scale = glm::vec3(1.5f, 0.5f, 2.0f);
+    for (Clip& c : bound.set.clips) {
+        std::vector<Track> tracks;
+        for (const Track& t : c.tracks)
+            if (!(t.joint == 7 && t.path == TrackPath::rotation)) tracks.push_back(t);
+        c = Clip::build(c.name, std::move(tracks), 64);
+    }
+    co.character.motion = JointMotion::full_trs;
+    const Crowd trs = generate_crowd(co);
+    const GpuAnimationSet quantized = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
+    REQUIRE(quantized.clip_summaries[0].grid);
+    const GpuAnimationSet sets[] = {build(plain.set), build(bound.set), quantized};
+    const std::vector<Instance>* instances[] = {&plain.instances, &bound.instances, &trs.instances};
+    struct Path {
+        bool grid, int64, write_local;
+    };
+    for (const Path path : {Path{true, true, true}, Path{true, true, false}, Path{true, false, true},
+                            Path{true, false, false}, Path{false, true, true}, Path{false, true, false}}) {
+        const bool write_local = path.write_local;
+        CAPTURE(path.grid, path.int64, write_local);
+        AnimationEngineOptions o;
+        o.grid_fast_path = path.grid;  // false: the general path (anim_pose_serial)
+        o.int64_access = path.int64;
+        o.write_local = write_local;
+        AnimationEngine texel(o);
+        o.texel_reads = false;
+        AnimationEngine ssbo(texel.shared_device(), o);
+        for (int k = 0; k < 3; ++k) {
+            CAPTURE(k);
+            texel.upload(sets[k]);
+            ssbo.upload(sets[k]);
+            PoseBatch a, b;
+            texel.sample(*instances[k], a);
+            ssbo.sample(*instances[k], b);
+            check_bitwise_equal(a, b);
+            REQUIRE(std::memcmp(a.model.data(), b.model.data(), a.model.size() * sizeof(Mat3x4)) == 0);
+            REQUIRE(std::memcmp(a.skinning.data(), b.skinning.data(), a.skinning.size() * sizeof(Mat3x4)) == 0);
+            if (write_local) continue;
+            // The sample stage alone (SampleJob: the sampling shader without the hierarchy).
+            std::vector<std::vector<Transform>> local(2);
+            for (int e = 0; e < 2; ++e) {
+                AnimationEngine& engine = e == 0 ? texel : ssbo;
+                LocalPoses pose = engine.make_local_poses(*instances[k]);
+                Frame frame(engine);
+                frame.begin();
+                REQUIRE(frame.add(SampleJob{*instances[k], &pose}));
+                frame.run();
+                local[e].assign(pose.transforms().begin(), pose.transforms().end());
+            }
+            REQUIRE(local[0].size() == local[1].size());
+            REQUIRE(std::memcmp(local[0].data(), local[1].data(), local[0].size() * sizeof(Transform)) == 0);
+        }
+    }
     check_no_validation_messages();
 }
 
