@@ -43,6 +43,11 @@ layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_VECTORS) const bool QUANTIZED_VE
 // buffers. Expected (before measuring): lavapipe gathers a texelFetch's lanes at once where an
 // SSBO load loops over them; the key loads and the joint record are ~25-30 % of the call here
 // (header), so if a fetch costs half an SSBO vec4 load, ~10-15 % less call time, +10-20 % joints/s.
+// Measured (lavapipe, shared 2-core machine, December 2026; two engines on one device, the
+// default crowd, model matrices only, random times each round, A and B interleaved, 400–1500
+// calls each, medians, texel/SSBO): 64-bit shader call time 0.86–0.92 (device 0.85–0.91) in most
+// runs, one of twelve 1.02 (device 0.96); with write_local 0.92–0.97; quantized keys 0.92–0.98;
+// the 32-bit shader 0.79–0.83. The general path (anim_pose_serial_texel): 0.75–0.85.
 #ifdef ANIM_GRID_INT64
 layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
