@@ -5,6 +5,8 @@
 #include "import/gltf_writer.hpp"
 #include "tools/run_cli.hpp"
 
+#include <quatvk/anim_build.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -235,7 +237,8 @@ TEST_CASE("quatvk build writes a .qvk that info and sample read, and sample give
 
     CliResult i = run_quatvk({"info", qvk});
     REQUIRE(i.exit_code == 0);
-    CHECK(i.out.find("built animation set (format 1)") != std::string::npos);
+    CHECK(i.out.find("built animation set (format " + std::to_string(quatvk::anim::gpu_animation_format_version) + ")") !=
+          std::string::npos);
     CHECK(i.out.find("0: 2 joints, depth 2") != std::string::npos);
     CHECK(i.out.find("0: tracks (rotation 1, translation 1, scale 0), grid (one key-time array); 0.5-1.5 s") !=
           std::string::npos);
