@@ -162,6 +162,10 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
 
     std::vector<glm::quat> out_gpu(max_n), out_cpu(max_n), out_glm(max_n), out_vec(max_n);
     std::vector<glm::quat> out_zc(std::min(max_n, kErrorElements));  // the zero-copy row's, for its error
+    std::vector<glm::quat> out_sb(max_n);
+    EngineOptions storage_options;
+    storage_options.texel_reads = false;
+    Engine storage_engine(engine.shared_device(), storage_options);
     std::vector<glm::vec3> vout_gpu(max_n), vout_cpu(max_n);
     std::vector<Mat3x4> mout_gpu(max_n), mout_cpu(max_n);
     std::vector<NormalizeStatus> st_gpu(max_n), st_cpu(max_n);
@@ -241,6 +245,17 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
                 z.error = error_of(out_zc);
                 z.result.tolerance = gpu_tolerance(GpuOp::interpolate, mode);
                 rows.push_back(std::move(z));
+                // The shader before texel reads, on an engine of its own (EngineOptions::texel_reads).
+                Row sb = gpu_row(make(family, "gpu storage-buffer reads", 52, 0));
+                sb.engine = &storage_engine;
+                sb.run = [&, n](std::size_t off) {
+                    storage_engine.interpolate(GpuMode::slerp, slice(in.a, off, n), slice(in.b, off, n),
+                                               slice(in.t, off, n), std::span(out_sb).first(n));
+                    return storage_engine.last_timing().dispatch_seconds;
+                };
+                sb.error = error_of(out_sb);
+                sb.result.tolerance = gpu_tolerance(GpuOp::interpolate, mode);
+                rows.push_back(std::move(sb));
                 Row s = make(family, "cpu glm::slerp", 52, 1);
                 s.run = [&, n](std::size_t off) {
                     for (std::size_t i = 0; i < n; ++i) out_glm[i] = glm::slerp(in.a[off + i], in.b[off + i], in.t[off + i]);

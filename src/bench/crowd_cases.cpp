@@ -79,8 +79,11 @@ void sample_rows(const Device& device, const std::string& family, const Animatio
         std::string device;
         BuildOptions build;
         double bytes;
+        bool texel_reads = true;
     };
-    std::vector<Variant> variants = {{"gpu", {}, 2.0 * 16 * paths + 48}};
+    // The storage-buffer row is the shader before texel reads (AnimationEngineOptions::texel_reads).
+    std::vector<Variant> variants = {{"gpu", {}, 2.0 * 16 * paths + 48},
+                                     {"gpu storage-buffer reads", {}, 2.0 * 16 * paths + 48, false}};
     if (quantized)
         variants.push_back({"gpu quantized keys", {RotationFormat::smallest_three_48, VectorFormat::range_16},
                             2.0 * 6 * paths + 48});
@@ -88,7 +91,9 @@ void sample_rows(const Device& device, const std::string& family, const Animatio
     std::vector<const PoseView*> views(variants.size(), nullptr);
     std::vector<CrowdRow> rows(variants.size() + 1);
     for (std::size_t v = 0; v < variants.size(); ++v) {
-        engines.push_back(std::make_unique<AnimationEngine>(device, eo));
+        AnimationEngineOptions o = eo;
+        o.texel_reads = variants[v].texel_reads;
+        engines.push_back(std::make_unique<AnimationEngine>(device, o));
         engines[v]->upload(build(set, variants[v].build));
         rows[v].result = crowd_result(family, variants[v].device, joints, variants[v].bytes);
         rows[v].run = [&, v] {

@@ -55,7 +55,7 @@ void print_table(const Report& report, std::FILE* out) {
         const std::string block = r.family + " N=" + std::to_string(r.n);
         if (block != last) {
             std::fprintf(out, "\n%s, %zu %s\n", r.family.c_str(), r.n, r.unit.c_str());
-            std::fprintf(out, "  %-18s %3s %10s %10s %9s %7s %6s %10s %7s %10s %9s\n", "device", "thr", "call ms",
+            std::fprintf(out, "  %-24s %3s %10s %10s %9s %7s %6s %10s %7s %10s %9s\n", "device", "thr", "call ms",
                          "fastest", "M/s", "GB/s", "bw", "disp. M/s", "x base", "error", "tolerance");
             last = block;
         }
@@ -63,7 +63,7 @@ void print_table(const Report& report, std::FILE* out) {
         const double gbs = rate * r.bytes_per_item / 1e9;
         const Result* base = baseline_of(report, r);
         const std::string thr = r.threads ? std::to_string(r.threads) : "-";
-        std::fprintf(out, "  %-18s %3s %10.3f %10.3f %9.1f %7.2f %5.0f%% %10s %7s %10s %9s\n", r.device.c_str(),
+        std::fprintf(out, "  %-24s %3s %10.3f %10.3f %9.1f %7.2f %5.0f%% %10s %7s %10s %9s\n", r.device.c_str(),
                      thr.c_str(), r.call.median * 1e3, r.call.min * 1e3, rate / 1e6, gbs,
                      m.bandwidth() > 0 ? 100 * gbs * 1e9 / m.bandwidth() : 0.0,
                      r.dispatch.runs ? fmt("%.1f", r.dispatch_items_per_second() / 1e6).c_str() : "-",

@@ -30,7 +30,8 @@ struct BenchArgs {
 const char* color_of(const std::string& device) {
     static const std::map<std::string, const char*> colors = {
         {"gpu", "#1f77b4"},          {"gpu zero-copy", "#17becf"},  {"gpu copy shader", "#7f7f7f"},
-        {"cpu glm::slerp", "#d62728"}, {"cpu reference", "#ff7f0e"}, {"cpu vectorized", "#2ca02c"}};
+        {"cpu glm::slerp", "#d62728"}, {"cpu reference", "#ff7f0e"}, {"cpu vectorized", "#2ca02c"},
+        {"gpu storage-buffer reads", "#9467bd"}, {"gpu quantized keys", "#8c564b"}};
     const auto it = colors.find(device);
     return it == colors.end() ? "#9467bd" : it->second;
 }
@@ -64,8 +65,8 @@ std::vector<std::string> write_plots(const bench::Report& report, const std::fil
             if (!whole.count(r.device)) {
                 order.push_back(r.device);
                 whole[r.device] = {r.device + (r.threads > 1 ? " (" + std::to_string(r.threads) + " threads)" : ""),
-                                   color_of(r.device), {}, {}, false, true, {}};
-                dispatch[r.device] = {r.device + ", dispatch only", color_of(r.device), {}, {}, true, false, {}};
+                                   color_of(r.device), {}, {}, false, true, {}, false};
+                dispatch[r.device] = {r.device + ", dispatch only", color_of(r.device), {}, {}, true, false, {}, false};
             }
             if (r.device != "gpu copy shader") {  // the copy shader has no whole call
                 whole[r.device].x.push_back(double(r.n));
@@ -77,7 +78,7 @@ std::vector<std::string> write_plots(const bench::Report& report, const std::fil
             }
             if (r.n == largest && !std::isnan(r.error) && r.error > 0) {
                 ChartSeries& a = accuracy_by_device[r.device];
-                if (a.name.empty()) a = {r.device, color_of(r.device), {}, {}, false, true, {}};
+                if (a.name.empty()) a = {r.device, color_of(r.device), {}, {}, false, true, {}, true};
                 a.x.push_back(r.items_per_second() / 1e6);
                 a.y.push_back(r.error);
                 a.labels.push_back(family);
@@ -97,7 +98,7 @@ std::vector<std::string> write_plots(const bench::Report& report, const std::fil
     }
     for (auto& [device, series] : accuracy_by_device) {
         (void)device;
-        series.dashed = true;  // points, not a curve: the line only links the modes of one device
+        series.points_only = true;  // a scatter: one point per family
         accuracy.series.push_back(series);
     }
     write_text_file(dir / "accuracy.svg", svg_chart(accuracy));

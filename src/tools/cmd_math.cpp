@@ -433,7 +433,7 @@ struct Series {
 std::string svg_chart(const std::string& title, const std::string& y_label, const std::vector<Series>& series) {
     Chart chart{title, "t", y_label, false, false, {}, {}};
     for (const Series& s : series) {
-        ChartSeries c{s.name, s.color, {}, s.y, s.dashed, false, {}};
+        ChartSeries c{s.name, s.color, {}, s.y, s.dashed, false, {}, false};
         for (std::size_t i = 0; i < s.y.size(); ++i) c.x.push_back(double(i) / double(s.y.size() - 1));
         chart.series.push_back(std::move(c));
     }

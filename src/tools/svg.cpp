@@ -34,7 +34,7 @@ std::string escaped(const std::string& text) {
 }  // namespace
 
 std::string svg_chart(const Chart& chart) {
-    const double W = 760, H = 460, left = 76, right = 230, top = 40, bottom = 52;
+    const double W = 820, H = 460, left = 76, right = 290, top = 40, bottom = 52;
     auto fx = [&](double x) { return chart.log_x ? std::log10(x) : x; };
     auto fy = [&](double y) { return chart.log_y ? std::log10(y) : y; };
     auto usable = [&](double x, double y) {
@@ -106,7 +106,7 @@ std::string svg_chart(const Chart& chart) {
     for (const ChartSeries& s : chart.series) {
         std::string points;
         auto flush = [&] {
-            if (!points.empty())
+            if (!points.empty() && !s.points_only)
                 o << "<polyline data-series=\"" << escaped(s.name) << "\" fill=\"none\" stroke=\"" << s.color
                   << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6 5\"" : "") << " points=\"" << points
                   << "\"/>\n";
@@ -122,7 +122,7 @@ std::string svg_chart(const Chart& chart) {
             pt.precision(2);
             pt << X(s.x[i]) << "," << Y(s.y[i]) << " ";
             points += pt.str();
-            if (s.markers)
+            if (s.markers || s.points_only)
                 o << "<circle cx=\"" << X(s.x[i]) << "\" cy=\"" << Y(s.y[i]) << "\" r=\"3\" fill=\"" << s.color << "\"/>\n";
             if (i < s.labels.size())
                 o << "<text x=\"" << X(s.x[i]) + 5 << "\" y=\"" << Y(s.y[i]) - 5 << "\" font-size=\"10\" fill=\"" << s.color
@@ -130,6 +130,8 @@ std::string svg_chart(const Chart& chart) {
         }
         flush();
         legend_entry(s.name, s.color, s.dashed);
+        if (s.points_only)  // the legend's line stands for the markers' colour
+            o << "<!-- " << escaped(s.name) << ": points only -->\n";
     }
     o << "</svg>\n";
     return o.str();

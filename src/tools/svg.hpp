@@ -14,6 +14,7 @@ struct ChartSeries {
     bool dashed = false;       // drawn over another curve
     bool markers = false;      // a dot at every point (for series of few points)
     std::vector<std::string> labels;  // empty, or a text beside each point's marker
+    bool points_only = false;         // markers without a line (a scatter: the order means nothing)
 };
 struct ChartLine {  // a horizontal line across the plot at y, e.g. a bandwidth ceiling
     std::string name, color;
