@@ -123,15 +123,14 @@ std::string svg_chart(const Chart& chart) {
             pt << X(s.x[i]) << "," << Y(s.y[i]) << " ";
             points += pt.str();
             if (s.markers || s.points_only)
-                o << "<circle cx=\"" << X(s.x[i]) << "\" cy=\"" << Y(s.y[i]) << "\" r=\"3\" fill=\"" << s.color << "\"/>\n";
+                o << "<circle data-series=\"" << escaped(s.name) << "\" cx=\"" << X(s.x[i]) << "\" cy=\"" << Y(s.y[i])
+                  << "\" r=\"3\" fill=\"" << s.color << "\"/>\n";
             if (i < s.labels.size())
                 o << "<text x=\"" << X(s.x[i]) + 5 << "\" y=\"" << Y(s.y[i]) - 5 << "\" font-size=\"10\" fill=\"" << s.color
                   << "\">" << escaped(s.labels[i]) << "</text>\n";
         }
         flush();
         legend_entry(s.name, s.color, s.dashed);
-        if (s.points_only)  // the legend's line stands for the markers' colour
-            o << "<!-- " << escaped(s.name) << ": points only -->\n";
     }
     o << "</svg>\n";
     return o.str();
