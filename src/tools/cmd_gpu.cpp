@@ -9,11 +9,16 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cfloat>
+#include <charconv>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <random>
@@ -35,6 +40,8 @@ struct BatchArgs {
     std::string device = "gpu";
     bool verify = false;
     bool json = false;
+    std::string input, output;  // --input / --output files (CSV or .f32)
+    bool seed_given = false;
 };
 
 struct Inputs {
@@ -93,6 +100,191 @@ void allocate(GpuOp op, std::size_t n, Outputs& o) {
             break;
         default: o.q.resize(n); break;
     }
+}
+
+// ----- --input / --output: the user's own data ----------------------------------------------
+// Columns of one element, in file order (CSV header and .f32 layout alike).
+std::vector<std::string> input_columns(GpuOp op) {
+    switch (op) {
+        case GpuOp::interpolate: return {"ax", "ay", "az", "aw", "bx", "by", "bz", "bw", "t"};
+        case GpuOp::compose: return {"ax", "ay", "az", "aw", "bx", "by", "bz", "bw"};
+        case GpuOp::rotate: return {"qx", "qy", "qz", "qw", "px", "py", "pz"};
+        default: return {"qx", "qy", "qz", "qw"};  // to-matrix, normalize
+    }
+}
+std::vector<std::string> output_columns(GpuOp op) {
+    switch (op) {
+        case GpuOp::rotate: return {"x", "y", "z"};
+        case GpuOp::to_matrix: return {"m00", "m01", "m02", "m03", "m10", "m11", "m12", "m13", "m20", "m21", "m22", "m23"};
+        default: return {"x", "y", "z", "w"};
+    }
+}
+std::string joined(const std::vector<std::string>& v) {
+    std::string out;
+    for (const std::string& c : v) out += (out.empty() ? "" : ",") + c;
+    return out;
+}
+enum class FileFormat { csv, f32 };
+FileFormat format_of(const std::string& path, const char* option) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    if (ext == ".csv") return FileFormat::csv;
+    if (ext == ".f32") return FileFormat::f32;
+    throw UsageError(std::string(option) + " " + path + ": the file must end in .csv or .f32");
+}
+std::string trimmed(std::string s) {
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.pop_back();
+    std::size_t i = 0;
+    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
+    return s.substr(i);
+}
+std::vector<std::string> split_commas(const std::string& line) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t comma = line.find(',', start);
+        out.push_back(trimmed(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+        if (comma == std::string::npos) return out;
+        start = comma + 1;
+    }
+}
+
+// The values of one element, in input_columns order, into `in` at element i.
+void store_element(GpuOp op, const float* v, std::size_t i, Inputs& in) {
+    in.a[i] = glm::quat(v[3], v[0], v[1], v[2]);  // glm::quat(w, x, y, z)
+    if (op == GpuOp::interpolate || op == GpuOp::compose) in.b[i] = glm::quat(v[7], v[4], v[5], v[6]);
+    if (op == GpuOp::interpolate) in.t[i] = v[8];
+    if (op == GpuOp::rotate) in.p[i] = glm::vec3(v[4], v[5], v[6]);
+}
+void size_inputs(GpuOp op, std::size_t n, Inputs& in) {
+    in.a.resize(n);
+    if (op == GpuOp::interpolate || op == GpuOp::compose) in.b.resize(n);
+    if (op == GpuOp::interpolate) in.t.resize(n);
+    if (op == GpuOp::rotate) in.p.resize(n);
+}
+
+// Reads the batch from a CSV file (a header naming input_columns, then one row per element) or
+// a .f32 file (raw little-endian floats, the same columns). Every refusal names the file and
+// the row (1-based, after the header), column or size. Blank lines are skipped.
+Inputs read_inputs(const std::string& path, GpuOp op) {
+    const std::vector<std::string> columns = input_columns(op);
+    const std::size_t k = columns.size();
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw UsageError("--input " + path + ": cannot open the file");
+    Inputs in;
+    if (format_of(path, "--input") == FileFormat::f32) {
+        std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        if (bytes.size() % (4 * k))
+            throw UsageError("--input " + path + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of " +
+                             std::to_string(k) + "-float elements (" + joined(columns) + ", " + std::to_string(4 * k) +
+                             " bytes each)");
+        const std::size_t n = bytes.size() / (4 * k);
+        size_inputs(op, n, in);
+        std::vector<float> v(k);
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t c = 0; c < k; ++c) {
+                std::uint32_t w = 0;
+                for (int b = 3; b >= 0; --b) w = (w << 8) | static_cast<unsigned char>(bytes[4 * (i * k + c) + std::size_t(b)]);
+                std::memcpy(&v[c], &w, 4);  // little-endian on any host
+            }
+            store_element(op, v.data(), i, in);
+        }
+        return in;
+    }
+    std::string line;
+    if (!std::getline(f, line)) throw UsageError("--input " + path + ": empty file (a CSV needs the header " + joined(columns) + ")");
+    if (split_commas(trimmed(line)) != columns)
+        throw UsageError("--input " + path + ": line 1 must be the header '" + joined(columns) + "' for --op " +
+                         std::string(gpu_op_name(op)) + ", got '" + trimmed(line).substr(0, 80) + "'");
+    std::vector<std::vector<float>> rows;
+    std::size_t line_no = 1;
+    while (std::getline(f, line)) {
+        ++line_no;
+        line = trimmed(line);
+        if (line.empty()) continue;
+        const std::vector<std::string> cells = split_commas(line);
+        const std::string where = "--input " + path + ": row " + std::to_string(rows.size() + 1) + " (line " +
+                                  std::to_string(line_no) + ")";
+        if (cells.size() != k)
+            throw UsageError(where + " has " + std::to_string(cells.size()) + " values, --op " +
+                             std::string(gpu_op_name(op)) + " needs " + std::to_string(k) + " (" + joined(columns) + ")");
+        std::vector<float> v(k);
+        for (std::size_t c = 0; c < k; ++c) {
+            const std::string& cell = cells[c];
+            const char* first = cell.data() + (!cell.empty() && cell[0] == '+' ? 1 : 0);
+            double d = 0;
+            auto [ptr, ec] = std::from_chars(first, cell.data() + cell.size(), d);
+            if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size())
+                throw UsageError(where + ", column " + columns[c] + ": '" + cell.substr(0, 40) + "' is not a number");
+            v[c] = static_cast<float>(d);
+        }
+        rows.push_back(std::move(v));
+    }
+    size_inputs(op, rows.size(), in);
+    for (std::size_t i = 0; i < rows.size(); ++i) store_element(op, rows[i].data(), i, in);
+    return in;
+}
+
+// An element the engine would not compute: a quaternion that is zero (every component below
+// FLT_MIN) or not finite, or a t, point that is not finite.
+bool usable_element(GpuOp op, const Inputs& in, std::size_t i) {
+    auto finite = [](const auto& v) {
+        for (int c = 0; c < v.length(); ++c)
+            if (!std::isfinite(v[c])) return false;
+        return true;
+    };
+    auto usable = [&](const glm::quat& q) {
+        if (!finite(glm::vec4(q.x, q.y, q.z, q.w))) return false;
+        return std::fabs(q.x) >= FLT_MIN || std::fabs(q.y) >= FLT_MIN || std::fabs(q.z) >= FLT_MIN ||
+               std::fabs(q.w) >= FLT_MIN;
+    };
+    if (!usable(in.a[i])) return false;
+    if ((op == GpuOp::interpolate || op == GpuOp::compose) && !usable(in.b[i])) return false;
+    if (op == GpuOp::interpolate && !std::isfinite(in.t[i])) return false;
+    if (op == GpuOp::rotate && !finite(in.p[i])) return false;
+    return true;
+}
+void refuse_invalid(const std::string& path, GpuOp op, const Inputs& in) {
+    std::size_t count = 0, first = 0;
+    for (std::size_t i = 0; i < in.a.size(); ++i)
+        if (!usable_element(op, in, i)) first = count++ == 0 ? i : first;
+    if (count == 0) return;
+    const bool csv = format_of(path, "--input") == FileFormat::csv;
+    throw UsageError("--input " + path + ": " + std::to_string(count) + " invalid element" + (count > 1 ? "s" : "") +
+                     " (a zero, NaN or infinite quaternion, t or point), the first at " +
+                     (csv ? "row " + std::to_string(first + 1) : "element " + std::to_string(first) + " (0-based)"));
+}
+
+// Writes the results as CSV (header output_columns, shortest round-trip floats) or .f32.
+void write_outputs(const std::string& path, GpuOp op, const Outputs& o, std::size_t n) {
+    const FileFormat format = format_of(path, "--output");
+    std::vector<float> v;
+    v.reserve(n * output_columns(op).size());
+    for (std::size_t i = 0; i < n; ++i) {
+        if (op == GpuOp::rotate) {
+            v.insert(v.end(), {o.p[i].x, o.p[i].y, o.p[i].z});
+        } else if (op == GpuOp::to_matrix) {
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 4; ++c) v.push_back(o.m[i].rows[r][c]);
+        } else {
+            v.insert(v.end(), {o.q[i].x, o.q[i].y, o.q[i].z, o.q[i].w});
+        }
+    }
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    if (format == FileFormat::f32) {
+        for (float x : v) {
+            std::uint32_t w = 0;
+            std::memcpy(&w, &x, 4);
+            const char b[4] = {char(w & 0xff), char((w >> 8) & 0xff), char((w >> 16) & 0xff), char(w >> 24)};
+            f.write(b, 4);
+        }
+    } else {
+        const std::size_t k = output_columns(op).size();
+        f << joined(output_columns(op)) << "\n";
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t c = 0; c < k; ++c) f << format_float(v[i * k + c]) << (c + 1 < k ? "," : "\n");
+    }
+    f.close();
+    if (!f) throw UsageError("--output " + path + ": cannot write the file");
 }
 
 void run_gpu(Engine& gpu, GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
@@ -260,7 +452,17 @@ int run_batch(const BatchArgs& args) {
     }
     if (args.mode && op != GpuOp::interpolate)
         throw UsageError("--mode applies to --op interpolate only");
-    const std::size_t n = parse_count(args.n);
+    if (args.input.empty() == args.n.empty())
+        throw UsageError(args.input.empty() ? "batch needs --n N (random input) or --input FILE"
+                                            : "--n and --input exclude each other (the file gives the count)");
+    if (!args.input.empty() && args.seed_given) throw UsageError("--random-seed applies to random input, not --input");
+    if (!args.output.empty()) format_of(args.output, "--output");  // refused before any work
+    std::optional<Inputs> file_input;
+    if (!args.input.empty()) {
+        file_input = read_inputs(args.input, op);
+        refuse_invalid(args.input, op, *file_input);
+    }
+    const std::size_t n = file_input ? file_input->a.size() : parse_count(args.n);
     if (args.device != "gpu" && args.device != "cpu")
         throw UsageError("--device must be gpu or cpu, got '" + args.device + "'");
     const bool on_gpu = args.device == "gpu";
@@ -270,7 +472,7 @@ int run_batch(const BatchArgs& args) {
     if (available > 0 && needed > 0.8 * available)
         throw UsageError("--n " + args.n + ": the batch needs about " + gib(needed) + " of host memory for its inputs and " +
                          "outputs, and this machine has " + gib(available) + " available");
-    Inputs in = random_inputs(op, n, args.seed);
+    Inputs in = file_input ? std::move(*file_input) : random_inputs(op, n, args.seed);
     Outputs out;
     allocate(op, n, out);
     std::string device_name = "CPU library, one thread";
@@ -302,6 +504,7 @@ int run_batch(const BatchArgs& args) {
 
     std::optional<Verification> v;
     if (args.verify) v = verify(op, mode, in, out);
+    if (!args.output.empty()) write_outputs(args.output, op, out, n);
     const std::string mode_text = op == GpuOp::interpolate ? std::string(gpu_mode_name(mode)) : "";
 
     if (args.json) {
@@ -310,7 +513,8 @@ int run_batch(const BatchArgs& args) {
                             {"n", n},
                             {"device", args.device},
                             {"device_name", device_name},
-                            {"seed", args.seed},
+                            {"seed", args.input.empty() ? nlohmann::json(args.seed) : nlohmann::json(nullptr)},
+                            {"input", args.input.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.input)},
                             {"seconds", call_s},
                             {"dispatch_seconds", dispatch_s},
                             {"elements_per_second", rate(n, call_s)},
@@ -329,8 +533,9 @@ int run_batch(const BatchArgs& args) {
         }
         std::cout << j.dump() << "\n";
     } else {
-        std::printf("batch %s%s%s, n = %zu, seed %u, on %s (%s)\n", std::string(gpu_op_name(op)).c_str(),
-                    mode_text.empty() ? "" : " ", mode_text.c_str(), n, args.seed, args.device.c_str(),
+        const std::string source = args.input.empty() ? "seed " + std::to_string(args.seed) : "from " + args.input;
+        std::printf("batch %s%s%s, n = %zu, %s, on %s (%s)\n", std::string(gpu_op_name(op)).c_str(),
+                    mode_text.empty() ? "" : " ", mode_text.c_str(), n, source.c_str(), args.device.c_str(),
                     device_name.c_str());
         std::printf("  whole call:     %10.2f M elements/s  (%.3f ms%s)\n", rate(n, call_s) / 1e6, call_s * 1e3,
                     on_gpu ? ", copies in and out included" : "");
@@ -403,13 +608,22 @@ void add_gpu_commands(CLI::App& app, Action& action) {
     b->add_option("--op", args->op, "interpolate, compose, rotate, to-matrix, normalize")->required();
     b->add_option("--mode", args->mode,
                   "interpolation mode: lerp, nlerp, slerp (default), slerp-fast, slerp-trig, matrix-power");
-    b->add_option("--n", args->n, "number of elements: 4000000, 4e6 or 2^26")->required();
-    b->add_option("--random-seed", args->seed, "seed of the random input (default 1)");
+    b->add_option("--n", args->n, "number of random elements: 4000000, 4e6 or 2^26 (or --input)");
+    auto* seed = b->add_option("--random-seed", args->seed, "seed of the random input (default 1)");
+    b->add_option("--input", args->input,
+                  "the batch from a file instead: .csv (header, then per row interpolate ax,ay,az,aw,bx,by,bz,bw,t; "
+                  "compose ax..aw,bx..bw; rotate qx,qy,qz,qw,px,py,pz; to-matrix and normalize qx,qy,qz,qw) or .f32 "
+                  "(raw little-endian floats in the same order)");
+    b->add_option("--output", args->output,
+                  "write the results: .csv (columns x,y,z,w; rotate x,y,z; to-matrix m00..m23) or .f32");
     b->add_option("--device", args->device, "gpu (default) or cpu (the CPU library, one thread)");
     b->add_flag("--verify", args->verify,
                 "compare with the CPU library (float) and float64; exit 1 when over the tolerance");
     b->add_flag("--json", args->json, "print one JSON object");
-    b->callback([&action, args] { action = [args] { return run_batch(*args); }; });
+    b->callback([&action, args, seed] {
+        args->seed_given = seed->count() > 0;
+        action = [args] { return run_batch(*args); };
+    });
 }
 
 }  // namespace quatvk::tools

@@ -8,6 +8,14 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 using quatvk::clitest::run_cli;
 
 
@@ -148,4 +156,125 @@ TEST_CASE("cli --version: the library version, the Vulkan loader and the driver 
     CHECK(no_loader.exit_code == 0);
     CHECK(no_loader.out.rfind(want, 0) == 0);
     CHECK(no_loader.out.find("Vulkan not available: Vulkan loader") != std::string::npos);
+}
+
+namespace {
+
+// A file of this test process's own (removed by the caller).
+std::filesystem::path batch_file(const std::string& name, const std::string& text) {
+    const std::filesystem::path p = std::filesystem::temp_directory_path() / ("quatvk_batch_" + std::to_string(::getpid()) + "_" + name);
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+}
+
+std::vector<std::vector<double>> csv_rows(const std::string& text) {
+    std::vector<std::vector<double>> rows;
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+        for (char& c : line) c = c == ',' ? ' ' : c;
+        rows.push_back(quatvk::clitest::numbers_of(line));
+    }
+    return rows;
+}
+
+}  // namespace
+
+TEST_CASE("cli batch --input/--output: the user's own CSV and .f32 data, hand-checked results", "[cli][gpu][files]") {
+    QUATVK_REQUIRE_DEVICE();
+    const double s = std::sqrt(0.5), s8 = std::sin(M_PI / 8), c8 = std::cos(M_PI / 8);
+    struct Case {
+        const char* op;
+        std::string csv;
+        std::string header;
+        std::vector<std::vector<double>> want;  // worked out by hand
+    } cases[] = {
+        // identity → 90° about z at t = ½: 45° about z; t = 1 to the half turn about z: itself.
+        {"interpolate", "ax,ay,az,aw,bx,by,bz,bw,t\n0,0,0,1,0,0,0.70710678,0.70710678,0.5\n0,0,0,1,0,0,1,0,1\n",
+         "x,y,z,w", {{0, 0, s8, c8}, {0, 0, 1, 0}}},
+        // 90° about z twice: the half turn; identity ⊗ 90° about x: 90° about x.
+        {"compose", "ax,ay,az,aw,bx,by,bz,bw\n0,0,0.70710678,0.70710678,0,0,0.70710678,0.70710678\n0,0,0,1,0.70710678,0,0,0.70710678\n",
+         "x,y,z,w", {{0, 0, 1, 0}, {s, 0, 0, s}}},
+        // 90° about z takes x to y; the half turn about x takes (1,2,3) to (1,−2,−3).
+        {"rotate", "qx,qy,qz,qw,px,py,pz\n0,0,0.70710678,0.70710678,1,0,0\n1,0,0,0,1,2,3\n", "x,y,z",
+         {{0, 1, 0}, {1, -2, -3}}},
+        // 90° about z: rows [0 −1 0 | 0], [1 0 0 | 0], [0 0 1 | 0].
+        {"to-matrix", "qx,qy,qz,qw\n0,0,0.70710678,0.70710678\n", "m00,m01,m02,m03,m10,m11,m12,m13,m20,m21,m22,m23",
+         {{0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0}}},
+        {"normalize", "qx,qy,qz,qw\n0,0,0,2\n3,0,4,0\n", "x,y,z,w", {{0, 0, 0, 1}, {0.6, 0, 0.8, 0}}},
+    };
+    for (const Case& c : cases) {
+        INFO(c.op);
+        const auto in = batch_file(std::string(c.op) + "_in.csv", c.csv);
+        const auto out = batch_file(std::string(c.op) + "_out.csv", "");
+        const auto r = run_cli({"batch", "--op", c.op, "--input", in.string(), "--output", out.string(), "--verify"},
+                               {"QUATVK_VALIDATION=1"});
+        INFO(r.out << r.err);
+        REQUIRE(r.exit_code == 0);
+        const std::string text = quatvk::clitest::read_file(out);
+        CHECK(text.rfind(c.header + "\n", 0) == 0);
+        const auto rows = csv_rows(text);
+        REQUIRE(rows.size() == c.want.size());
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            REQUIRE(rows[i].size() == c.want[i].size());
+            for (std::size_t k = 0; k < rows[i].size(); ++k) CHECK(rows[i][k] == Approx(c.want[i][k]).margin(1e-6));
+        }
+        // The same batch as raw little-endian floats gives the same bits.
+        std::vector<float> floats;
+        for (const auto& row : csv_rows(c.csv))
+            for (double v : row) floats.push_back(float(v));
+        std::string raw(floats.size() * 4, '\0');
+        std::memcpy(raw.data(), floats.data(), raw.size());  // this test runs on little-endian hosts
+        const auto fin = batch_file(std::string(c.op) + "_in.f32", raw), fout = batch_file(std::string(c.op) + "_out.f32", "");
+        const auto rf = run_cli({"batch", "--op", c.op, "--input", fin.string(), "--output", fout.string()});
+        REQUIRE(rf.exit_code == 0);
+        const std::string bytes = quatvk::clitest::read_file(fout);
+        REQUIRE(bytes.size() == 4 * c.want.size() * c.want[0].size());
+        for (std::size_t i = 0; i < bytes.size() / 4; ++i) {
+            float v;
+            std::memcpy(&v, bytes.data() + 4 * i, 4);
+            CHECK(double(v) == Approx(c.want[i / c.want[0].size()][i % c.want[0].size()]).margin(1e-6));
+        }
+        for (const auto& p : {in, out, fin, fout}) std::filesystem::remove(p);
+    }
+}
+
+TEST_CASE("cli batch --input: bad files are one line on stderr naming the row or size, exit 2", "[cli][files][errors]") {
+    struct Case {
+        const char* op;
+        const char* name;
+        std::string text;
+        const char* says;
+    } cases[] = {
+        {"interpolate", "short.csv", "ax,ay,az,aw,bx,by,bz,bw,t\n0,0,0,1,0,0,0,1,0.5\n0,0,0,1,0,0,0,1\n",
+         "row 2 (line 3) has 8 values, --op interpolate needs 9"},
+        {"compose", "word.csv", "ax,ay,az,aw,bx,by,bz,bw\n0,0,0,1,0,0,zero,1\n", "row 1 (line 2), column bz: 'zero' is not a number"},
+        {"rotate", "header.csv", "x,y,z\n", "line 1 must be the header 'qx,qy,qz,qw,px,py,pz' for --op rotate"},
+        // Rows 2 (zero quaternion) and 4 (NaN t) are invalid: counted, the first named.
+        {"interpolate", "invalid.csv",
+         "ax,ay,az,aw,bx,by,bz,bw,t\n0,0,0,1,0,0,0,1,0.5\n0,0,0,0,0,0,0,1,0.5\n0,0,0,1,0,0,0,1,1\n0,0,0,1,0,0,0,1,nan\n",
+         "2 invalid elements (a zero, NaN or infinite quaternion, t or point), the first at row 2"},
+        {"normalize", "odd.f32", std::string(20, '\0'), "20 bytes is not a whole number of 4-float elements"},
+        {"to-matrix", "empty.csv", "", "empty file"},
+        {"compose", "name.txt", "ax\n", "the file must end in .csv or .f32"},
+    };
+    for (const Case& c : cases) {
+        const auto p = batch_file(c.name, c.text);
+        const auto r = run_cli({"batch", "--op", c.op, "--input", p.string()});
+        INFO(c.name << ": " << r.err);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err_lines() == 1);
+        CHECK(r.err.find(c.says) != std::string::npos);
+        std::filesystem::remove(p);
+    }
+    const auto r = run_cli({"batch", "--op", "compose", "--input", "/nonexistent/in.csv"});
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("cannot open the file") != std::string::npos);
+    const auto both = run_cli({"batch", "--op", "compose", "--n", "10", "--input", "x.csv"});
+    CHECK(both.exit_code == 2);
+    CHECK(both.err.find("--n and --input exclude each other") != std::string::npos);
+    const auto neither = run_cli({"batch", "--op", "compose"});
+    CHECK(neither.exit_code == 2);
+    CHECK(neither.err.find("batch needs --n N (random input) or --input FILE") != std::string::npos);
 }
