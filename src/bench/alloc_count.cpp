@@ -4,6 +4,20 @@
 #include <cstdlib>
 #include <new>
 
+// Sanitizer runtimes replace operator new themselves (ASan pairs it with its own delete, and the
+// libraries loaded later bind to theirs): no counting in such a build.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define QUATVK_COUNT_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define QUATVK_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef QUATVK_COUNT_ALLOCATIONS
+#define QUATVK_COUNT_ALLOCATIONS 1
+#endif
+
+#if QUATVK_COUNT_ALLOCATIONS
 namespace {
 std::atomic<long long> g_allocations{0};
 
@@ -21,6 +35,7 @@ void* counted_aligned_allocation(std::size_t bytes, std::align_val_t align) {
 }  // namespace
 
 long long quatvk::bench::allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
+bool quatvk::bench::allocations_counted() { return true; }
 
 // The replaceable global allocation functions ([new.delete]); the nothrow and array forms of the
 // standard library call these.
@@ -36,3 +51,7 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#else
+long long quatvk::bench::allocation_count() { return 0; }
+bool quatvk::bench::allocations_counted() { return false; }
+#endif

@@ -6,5 +6,6 @@
 namespace quatvk::bench {
 
 long long allocation_count();  // operator new calls so far, every thread
+bool allocations_counted();    // false in a sanitizer build (its runtime owns operator new)
 
 }  // namespace quatvk::bench

@@ -53,6 +53,7 @@ void measure_memory(Machine& machine, bool quick) {
 }
 
 void check_warm_calls(Report& report) {
+    if (!allocations_counted()) return;  // a sanitizer build: the runtime owns operator new
     // The same call 100 times after warm-up; the process's operator new calls over all of them. The
     // Vulkan driver allocates with malloc, which this does not count: what is checked is quatvk.
     // On a device of its own without the validation layer, which allocates with operator new.

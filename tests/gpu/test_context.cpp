@@ -12,6 +12,15 @@
 #include <map>
 
 using namespace quatvk;
+
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+static void lsan_disable() { __lsan_disable(); }
+static void lsan_enable() { __lsan_enable(); }
+#else
+static void lsan_disable() {}
+static void lsan_enable() {}
+#endif
 using namespace quatvk::test;
 
 TEST_CASE("devices: the loader lists at least one device with the limits we rely on", "[gpu][context]") {
@@ -124,7 +133,12 @@ TEST_CASE("context: the validation counter sees a leak reported at device destru
         bi.size = 256;
         bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
         VkBuffer leaked = VK_NULL_HANDLE;
-        REQUIRE(ctx.fn().vkCreateBuffer(ctx.device(), &bi, &callbacks, &leaked) == VK_SUCCESS);
+        // What the driver and the layer allocate for the leaked buffer outside the callbacks is
+        // leaked with it: LeakSanitizer is told to ignore this one call's allocations.
+        lsan_disable();
+        const VkResult created = ctx.fn().vkCreateBuffer(ctx.device(), &bi, &callbacks, &leaked);
+        lsan_enable();
+        REQUIRE(created == VK_SUCCESS);
         WARN("an intentional leak follows: the validation layer should report one VkBuffer at vkDestroyDevice");
     }
     if (!layer) {
