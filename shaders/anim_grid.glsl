@@ -104,6 +104,22 @@ vec4 grid_bind(uint i) { return binds[i]; }
 void grid_key_range(uint w, out vec3 lo, out vec3 extent) { anim_key_range(w, lo, extent); }
 uvec2 grid_key48(uint h) { return anim_key48(h); }
 #endif
+// A translation or scale key pair lerped at u, xyz with w = 0: quantized (the track's range at
+// `range_word`, 48-bit keys at qrow0 + h and qrow1 + h) or float (values at v0 and v1).
+vec4 grid_lerp_vector(uint range_word, uint qrow0, uint qrow1, uint h, uint v0, uint v1, float u) {
+    vec4 a, b;
+    if (QUANTIZED_VECTORS) {
+        vec3 lo, extent;
+        grid_key_range(range_word, lo, extent);
+        a = vec4(anim_decode_vector48(grid_key48(qrow0 + h), lo, extent), 0.0);
+        b = vec4(anim_decode_vector48(grid_key48(qrow1 + h), lo, extent), 0.0);
+    } else {
+        a = grid_value(v0);
+        b = grid_value(v1);
+    }
+    return vec4((a + (b - a) * u).xyz, 0.0);
+}
+
 layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
     uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * QUATVK_ANIM_LOCAL_SIZE;
@@ -180,36 +196,16 @@ void main() {
             r = grid_rest_rotation(jj);
         }
         if ((g & 2u) != 0u) {
-            vec4 a, b;
-            if (QUANTIZED_VECTORS) {
-                vec3 lo, extent;
-                grid_key_range(c0.w + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
-                uint h = 3u * (qblock_t * table + j);
-                a = vec4(anim_decode_vector48(grid_key48(qrow0 + h), lo, extent), 0.0);
-                b = vec4(anim_decode_vector48(grid_key48(qrow1 + h), lo, extent), 0.0);
-            } else {
-                a = grid_value(row0 + block_t * table + j);
-                b = grid_value(row1 + block_t * table + j);
-            }
-            tr = vec4((a + (b - a) * u).xyz, 0.0);
+            tr = grid_lerp_vector(c0.w + QUATVK_QUANT_RANGE_WORDS * j, qrow0, qrow1, 3u * (qblock_t * table + j),
+                                  row0 + block_t * table + j, row1 + block_t * table + j, u);
         } else {
             tr = vec4(rest_translation, 0.0);
         }
         if (!HAS_SCALE) {
             sc = vec4(1.0, 1.0, 1.0, 0.0);
         } else if ((g & 4u) != 0u) {
-            vec4 a, b;
-            if (QUANTIZED_VECTORS) {
-                vec3 lo, extent;
-                grid_key_range(range_s + QUATVK_QUANT_RANGE_WORDS * j, lo, extent);
-                uint h = 3u * (qblock_s * table + j);
-                a = vec4(anim_decode_vector48(grid_key48(qrow0 + h), lo, extent), 0.0);
-                b = vec4(anim_decode_vector48(grid_key48(qrow1 + h), lo, extent), 0.0);
-            } else {
-                a = grid_value(row0 + block_s * table + j);
-                b = grid_value(row1 + block_s * table + j);
-            }
-            sc = vec4((a + (b - a) * u).xyz, 0.0);
+            sc = grid_lerp_vector(range_s + QUATVK_QUANT_RANGE_WORDS * j, qrow0, qrow1, 3u * (qblock_s * table + j),
+                                  row0 + block_s * table + j, row1 + block_s * table + j, u);
         } else {
             sc = grid_rest_scale(jj);
         }

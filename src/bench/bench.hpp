@@ -86,6 +86,7 @@ struct Report {
     Machine machine;
     std::vector<Result> results;
     std::vector<WarmCallCheck> warm_calls;
+    bool allocations_counted = false;  // false in a sanitizer build (no counting operator new)
     std::vector<ColdStart> cold_starts;
     bool quick = false;
     double seconds = 0;  // the whole run

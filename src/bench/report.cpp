@@ -111,6 +111,7 @@ std::string to_json(const Report& report) {
         warm.push_back({{"what", w.what}, {"allocations", w.allocations}, {"calls", w.calls}});
     context["cold_start"] = cold;
     context["warm_calls"] = warm;
+    context["allocations_counted"] = report.allocations_counted;
     json benchmarks = json::array();
     std::map<std::string, int> family_index;
     for (const Result& r : report.results) {

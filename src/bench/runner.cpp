@@ -1,3 +1,4 @@
+#include "bench/alloc_count.hpp"
 #include "bench/bench.hpp"
 #include "bench/cases.hpp"
 
@@ -80,6 +81,7 @@ Report run(const Options& options) {
     run_crowd(device, options, report);
     if (options.progress) options.progress("warm calls, cold starts");
     check_warm_calls(report);
+    report.allocations_counted = allocations_counted();
     measure_cold_start(report);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;

@@ -65,8 +65,11 @@ TEST_CASE("cli bench: a small run writes the table, Google Benchmark JSON and SV
     // measured on the GPU; 5e-7 is the slerp bound of README "Tolerances").
     for (const auto& b : j["benchmarks"])
         if (b["name"] == "interpolate/slerp/cpu vectorized/N:1000") CHECK(b["error"].get<double>() <= 5e-7);
-    // Not counted in a sanitizer build (its runtime owns operator new): then the list is empty.
-    CHECK((j["context"]["warm_calls"].size() == 3 || j["context"]["warm_calls"].empty()));
+    // Counted except in a sanitizer build (its runtime owns operator new), which says so.
+    if (j["context"]["allocations_counted"].get<bool>())
+        CHECK(j["context"]["warm_calls"].size() == 3);
+    else
+        CHECK(j["context"]["warm_calls"].empty());
     for (const auto& w : j["context"]["warm_calls"]) CHECK(w["allocations"] == 0);
 
     // Charts: throughput per family with the bandwidth ceiling, and accuracy against speed.
