@@ -77,6 +77,11 @@ struct AnimationEngineOptions {
     // on lavapipe). Larger batches are split into chunks, one set of bindings each; a small value
     // lets tests exercise that split without gigabytes.
     std::size_t max_joints_per_binding = 0;
+    // Most bytes one of the uploaded set's buffers may have (key values, times, tracks, joints,
+    // quantized keys: each is one binding); 0: maxStorageBufferRange (128 MiB on lavapipe). A set
+    // over it is refused by upload() with quatvk::InvalidInput naming the buffer, and the set
+    // uploaded before stays in use. A small value lets tests exercise that without 128 MiB.
+    std::size_t max_set_buffer_bytes = 0;
     // Grid path: the shader with 64-bit buffer accesses where the device has shaderInt64 (same
     // results, fewer accesses on lavapipe). false: the 32-bit one (for A/B and tests).
     bool int64_access = true;
@@ -132,6 +137,9 @@ public:
     SampleTiming last_timing() const;
     const DeviceInfo& device() const;
     Device shared_device() const;  // the device it runs on (a handle: shares ownership)
+    // Vulkan reported the device lost (Device::lost()): every call now throws; make a new Device.
+    // A call that merely timed out (ContextOptions::wait_timeout_seconds) leaves this false.
+    bool device_lost() const;
     bool validation_enabled() const;
 
     struct Impl;

@@ -59,6 +59,11 @@ struct ContextOptions {
     // Device-local buffers with staging copies even where memory is host-visible, so the path a
     // discrete GPU takes can be tested on lavapipe.
     bool force_staging = false;
+    // How long a call waits for the device to finish a submission before it throws quatvk::Error
+    // (a hung device, or work of the host's ahead of quatvk's on a shared queue). The call's
+    // engine stays usable: its next call waits for that work again (Device::lost() says whether
+    // the driver gave the device up instead). Positive and finite (else InvalidInput).
+    double wait_timeout_seconds = 120.0;
 };
 
 // Every device the Vulkan loader reports. Throws quatvk::Error when the loader or a driver is
@@ -93,6 +98,9 @@ public:
     bool shader_int64() const;        // 64-bit integer shaders enabled (faster paths on lavapipe)
     bool adopted() const;             // built on the caller's VkDevice
     long use_count() const;           // handles and engines sharing this device
+    // The driver reported VK_ERROR_DEVICE_LOST (a GPU reset, a removed device). Every later call of
+    // every engine on it throws quatvk::Error at once; make a new Device (and engines) to go on.
+    bool lost() const;
 
     // The GPU layer behind the handle (quatvk's engines use it; opaque to everyone else).
     const std::shared_ptr<gpu::Context>& context() const { return context_; }

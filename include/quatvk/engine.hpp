@@ -133,6 +133,9 @@ public:
 
     const DeviceInfo& device() const;
     Device shared_device() const;  // the device it runs on (a handle: shares ownership)
+    // Vulkan reported the device lost (Device::lost()): every call now throws; make a new Device.
+    // A call that merely timed out (ContextOptions::wait_timeout_seconds) leaves this false.
+    bool device_lost() const;
     bool validation_enabled() const;
     bool unified_memory() const;  // buffers written in place (no staging)
 

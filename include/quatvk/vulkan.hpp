@@ -69,6 +69,8 @@ struct AdoptInfo {
     std::mutex* queue_mutex = nullptr;
     // Device-local buffers with staging even where memory is host-visible (tests the discrete path).
     bool force_staging = false;
+    // As ContextOptions::wait_timeout_seconds: how long quatvk waits for its own submissions.
+    double wait_timeout_seconds = 120.0;
 };
 
 namespace vulkan {

@@ -41,12 +41,25 @@ HierarchyScheme parse_hierarchy_scheme(std::string_view name) {
 
 void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
     if (cmd.pending()) cmd.wait();
-    const std::size_t limit = ctx.limits().maxStorageBufferRange;
-    if (set.times.size() > (1u << 31) || set.values.size() * sizeof(glm::vec4) > limit ||
-        set.joints.size() * sizeof(GpuJoint) > limit || set.tracks.size() * sizeof(glm::uvec4) > limit ||
-        set.grid_joints.size() * sizeof(glm::uvec4) > limit || set.packed.size() * sizeof(std::uint32_t) > limit)
-        throw InvalidInput("animation set too large for one GPU buffer (maxStorageBufferRange " +
-                           std::to_string(limit) + " bytes)");
+    // Refused before anything is written, so the set uploaded before stays whole and in use.
+    const std::size_t device_limit = ctx.limits().maxStorageBufferRange;
+    const std::size_t limit = options.max_set_buffer_bytes ? std::min(options.max_set_buffer_bytes, device_limit) : device_limit;
+    auto fits = [&](const char* what, std::size_t bytes) {
+        if (bytes > limit)
+            throw InvalidInput("animation set too large for the GPU: its " + std::string(what) + " need " +
+                               std::to_string(bytes) + " bytes in one buffer, over the " + std::to_string(limit) +
+                               " bytes one binding may cover (" +
+                               (limit < device_limit ? std::string("AnimationEngineOptions::max_set_buffer_bytes")
+                                                     : "maxStorageBufferRange of " + ctx.info().name) +
+                               "): split its clips into several sets");
+    };
+    fits("key values", set.values.size() * sizeof(glm::vec4));
+    fits("key times", set.times.size() * sizeof(float));
+    fits("joint records", set.joints.size() * sizeof(GpuJoint));
+    fits("track records", set.tracks.size() * sizeof(glm::uvec4));
+    fits("grid joint records", set.grid_joints.size() * sizeof(glm::uvec4));
+    fits("quantized keys", set.packed.size() * sizeof(std::uint32_t));
+    uploaded = false;  // until the whole set is on the device (a write may run out of memory)
     write(skeletons, set.skeletons);
     write(joints, set.joints);
     write(binds, set.binds);
@@ -312,6 +325,7 @@ HierarchyScheme AnimationEngine::effective_scheme() const { return impl_->effect
 SampleTiming AnimationEngine::last_timing() const { return impl_->timing; }
 const DeviceInfo& AnimationEngine::device() const { return impl_->ctx.info(); }
 Device AnimationEngine::shared_device() const { return Device(impl_->context); }
+bool AnimationEngine::device_lost() const { return impl_->context->lost(); }
 bool AnimationEngine::validation_enabled() const { return impl_->ctx.validation_enabled(); }
 
 }  // namespace quatvk::anim

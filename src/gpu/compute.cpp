@@ -2,6 +2,7 @@
 #include "gpu/compute.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -20,6 +21,14 @@ struct Allocation {
 
 Allocation allocate(Context& ctx, std::size_t bytes, VkBufferUsageFlags usage,
                     VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred) {
+    // Refused before Vulkan sees it: a driver may try (and fail slowly, or overcommit) where the
+    // size is over what one allocation may have.
+    auto refuse = [&](std::uint64_t most) {
+        throw Error("GPU buffer of " + std::to_string(bytes) + " bytes (" + std::to_string(bytes >> 20) +
+                    " MiB) is larger than one allocation on " + ctx.info().name + " may be (" +
+                    std::to_string(most >> 20) + " MiB: maxMemoryAllocationSize and the heap): use smaller batches");
+    };
+    if (bytes > ctx.max_allocation_bytes()) refuse(ctx.max_allocation_bytes());
     Allocation a;
     VkBufferCreateInfo bi{};
     bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
@@ -34,6 +43,7 @@ Allocation allocate(Context& ctx, std::size_t bytes, VkBufferUsageFlags usage,
     ai.allocationSize = req.size;
     try {
         ai.memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, required, preferred);
+        if (req.size > ctx.max_allocation_bytes(ai.memoryTypeIndex)) refuse(ctx.max_allocation_bytes(ai.memoryTypeIndex));
         check(ctx.fn().vkAllocateMemory(ctx.device(), &ai, nullptr, &a.memory),
               ("vkAllocateMemory of " + std::to_string(bytes) + " bytes").c_str());
         check(ctx.fn().vkBindBufferMemory(ctx.device(), a.buffer, a.memory, 0), "vkBindBufferMemory");
@@ -231,7 +241,7 @@ Commands::~Commands() {
     const Functions& fn = ctx_.fn();
     if (pending_) {
         // Never leave the destructor with work in flight on objects about to be destroyed.
-        fn.vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, static_cast<std::uint64_t>(wait_timeout_seconds * 1e9));
+        fn.vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, ctx_.wait_timeout_ns());
     }
     VkDevice d = ctx_.device();
     {
@@ -254,6 +264,7 @@ void Commands::start_recording() {
 }
 
 void Commands::begin() {
+    ctx_.check_not_lost("GPU call");
     if (pending_) wait();
     const Functions& fn = ctx_.fn();
     check(fn.vkResetCommandBuffer(cmd_, 0), "vkResetCommandBuffer");
@@ -484,22 +495,36 @@ void Commands::submit(const Semaphores& sync) {
     }
     if ((sync.wait && sync.wait_value) || (sync.signal && sync.signal_value)) si.pNext = &ti;
     std::lock_guard lock(ctx_.queue_mutex());
-    check(ctx_.fn().vkQueueSubmit(ctx_.queue(), 1, &si, fence_), "vkQueueSubmit");
+    ctx_.check_device(ctx_.fn().vkQueueSubmit(ctx_.queue(), 1, &si, fence_), "vkQueueSubmit");
     pending_ = true;
 }
 
 void Commands::wait() {
     if (!pending_) return;
-    VkResult r = ctx_.fn().vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE,
-                                 static_cast<std::uint64_t>(wait_timeout_seconds * 1e9));
+    VkResult r = ctx_.fn().vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, ctx_.wait_timeout_ns());
     if (r == VK_TIMEOUT) {
-        // The work may still be running and using its buffers: keep pending_ so the destructor
-        // waits again rather than freeing memory under it.
-        throw Error("Vulkan device did not finish a submission within " +
-                    std::to_string(static_cast<int>(wait_timeout_seconds)) + " s (hung or lost device)");
+        // The work may still be running and using its buffers: keep pending_, so the next begin()
+        // and the destructor wait for it again rather than reuse or free memory under it.
+        char seconds[32];
+        std::snprintf(seconds, sizeof seconds, "%g", ctx_.wait_timeout_seconds());
+        throw Error(std::string("Vulkan device ") + ctx_.info().name + " did not finish a submission within " + seconds +
+                    " s (wait_timeout_seconds): a hung device, or other work ahead of quatvk's on its queue; "
+                    "the next call waits for it again");
     }
     pending_ = false;
-    check(r, "vkWaitForFences");
+    ctx_.check_device(r, "vkWaitForFences");
+    read_timestamps();
+}
+
+bool Commands::poll() noexcept {
+    if (!pending_) return true;
+    if (ctx_.fn().vkGetFenceStatus(ctx_.device(), fence_) != VK_SUCCESS) return false;
+    pending_ = false;
+    read_timestamps();
+    return true;
+}
+
+void Commands::read_timestamps() {
     device_seconds_ = 0;
     if (queries_) {
         std::uint64_t ts[2] = {0, 0};

@@ -175,7 +175,12 @@ public:
     using Semaphores = vulkan::SubmitSync;
     void submit(const Semaphores& sync);  // ends recording and submits (with the fence)
     void submit();
-    void wait();                          // waits for the fence; throws on device loss/timeout
+    // Waits for the fence: throws on device loss (the context is then lost()) and on timeout
+    // (Context::wait_timeout_seconds; the submission stays pending, so begin() and the destructor
+    // wait for it again).
+    void wait();
+    // Whether the last submission has finished (then as wait()), without waiting; never throws.
+    bool poll() noexcept;
     void run() { submit(); wait(); }
     bool pending() const { return pending_; }
 
@@ -183,11 +188,9 @@ public:
     // completed submission (timestamp queries), 0 when the queue has no timestamps.
     double device_seconds() const { return device_seconds_; }
 
-    // Seconds wait() gives the device before it reports a hang.
-    static constexpr double wait_timeout_seconds = 120.0;
-
 private:
     void start_recording();
+    void read_timestamps();
     Context& ctx_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
     VkCommandBuffer cmd_ = VK_NULL_HANDLE;  // our own

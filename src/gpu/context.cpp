@@ -4,6 +4,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -278,7 +279,15 @@ std::vector<DeviceInfo> enumerate_devices() {
     return out;
 }
 
-Context::Context(const ContextOptions& options) {
+namespace {
+double checked_timeout(double seconds) {
+    if (!(seconds > 0) || !std::isfinite(seconds))
+        throw InvalidInput("wait_timeout_seconds must be positive and finite, not " + std::to_string(seconds));
+    return seconds;
+}
+}  // namespace
+
+Context::Context(const ContextOptions& options) : wait_timeout_s_(checked_timeout(options.wait_timeout_seconds)) {
     load_vulkan();
     bool validation = options.validation.value_or(env_flag("QUATVK_VALIDATION"));
     if (validation && !has_layer("VK_LAYER_KHRONOS_validation")) {
@@ -339,7 +348,7 @@ Context::Context(const ContextOptions& options) {
     }
 }
 
-Context::Context(const AdoptInfo& a) : adopted_(true) {
+Context::Context(const AdoptInfo& a) : adopted_(true), wait_timeout_s_(checked_timeout(a.wait_timeout_seconds)) {
     if (!a.instance || !a.physical_device || !a.device || !a.queue)
         throw InvalidInput("Device::adopt: instance, physical_device, device and queue must all be given");
     PFN_vkGetInstanceProcAddr gipa = a.get_instance_proc_addr;
@@ -475,12 +484,44 @@ void Context::pick_device(const std::string& request) {
 
 void Context::describe_device() {
     fn_.vkGetPhysicalDeviceProperties(physical_, &properties_);
+    fn_.vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
+    if (properties_.apiVersion >= VK_API_VERSION_1_1) {
+        VkPhysicalDeviceMaintenance3Properties m3{};
+        m3.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES;
+        VkPhysicalDeviceProperties2 p2{};
+        p2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
+        p2.pNext = &m3;
+        fn_.vkGetPhysicalDeviceProperties2(physical_, &p2);
+        max_memory_allocation_size_ = m3.maxMemoryAllocationSize;
+    }
     std::uint32_t n = 0;
     fn_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, nullptr);
     std::vector<VkQueueFamilyProperties> fams(n);
     fn_.vkGetPhysicalDeviceQueueFamilyProperties(physical_, &n, fams.data());
     if (fams[queue_family_].timestampValidBits > 0)
         timestamp_period_s_ = static_cast<double>(properties_.limits.timestampPeriod) * 1e-9;
+}
+
+std::uint64_t Context::max_allocation_bytes(std::uint32_t type) const {
+    std::uint64_t heap = memory_.memoryHeaps[memory_.memoryTypes[type].heapIndex].size;
+    return max_memory_allocation_size_ ? std::min(heap, max_memory_allocation_size_) : heap;
+}
+
+std::uint64_t Context::max_allocation_bytes() const {
+    std::uint64_t most = 0;
+    for (std::uint32_t i = 0; i < memory_.memoryTypeCount; ++i) most = std::max(most, max_allocation_bytes(i));
+    return most;
+}
+
+void Context::check_not_lost(const char* what) const {
+    if (lost())
+        throw Error(std::string(what) + ": the Vulkan device " + info_.name +
+                    " was lost (VK_ERROR_DEVICE_LOST: a GPU reset or a removed device); make a new quatvk::Device");
+}
+
+void Context::check_device(VkResult r, const char* what) {
+    if (r == VK_ERROR_DEVICE_LOST) mark_lost();
+    check(r, what);
 }
 
 std::uint32_t Context::memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags required,
@@ -568,5 +609,6 @@ bool Device::unified_memory() const { return context_->unified_memory(); }
 bool Device::shader_int64() const { return context_->shader_int64(); }
 bool Device::adopted() const { return context_->adopted(); }
 long Device::use_count() const { return context_.use_count(); }
+bool Device::lost() const { return context_->lost(); }
 
 }  // namespace quatvk

@@ -9,6 +9,7 @@
 #include <quatvk/device.hpp>
 #include <quatvk/vulkan.hpp>  // AdoptInfo
 
+#include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -74,6 +75,24 @@ public:
 
     bool validation_enabled() const { return validation_; }
 
+    // How long a fence wait may take before the call throws (ContextOptions / AdoptInfo).
+    double wait_timeout_seconds() const { return wait_timeout_s_; }
+    std::uint64_t wait_timeout_ns() const { return static_cast<std::uint64_t>(wait_timeout_s_ * 1e9); }
+    // Set once Vulkan reports VK_ERROR_DEVICE_LOST (by any engine on this context): from then on
+    // every begin() throws at once instead of touching the device again.
+    bool lost() const { return lost_.load(std::memory_order_relaxed); }
+    void mark_lost() { lost_.store(true, std::memory_order_relaxed); }
+    // Throws quatvk::Error when lost() (names the device); `what` is the operation refused.
+    void check_not_lost(const char* what) const;
+    // check(r, what), marking the context lost first when r is VK_ERROR_DEVICE_LOST.
+    void check_device(VkResult r, const char* what);
+
+    // The most bytes one allocation of memory type `type` may have: the smaller of
+    // maxMemoryAllocationSize (Vulkan 1.1; unknown before) and the size of the type's heap.
+    std::uint64_t max_allocation_bytes(std::uint32_t type) const;
+    // The largest such size over every memory type (a quick refusal before creating a buffer).
+    std::uint64_t max_allocation_bytes() const;
+
     // Optional device features enabled at creation where the device supports them.
     bool shader_int64() const { return shader_int64_; }  // 64-bit integers in shaders
 
@@ -108,6 +127,9 @@ private:
     bool shader_int64_ = false;
     bool texel_reads_ = false;
     double timestamp_period_s_ = 0;
+    double wait_timeout_s_ = 120.0;
+    std::atomic<bool> lost_{false};
+    std::uint64_t max_memory_allocation_size_ = 0;  // 0: unknown (Vulkan 1.0)
     DeviceInfo info_;
 };
 

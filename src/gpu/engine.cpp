@@ -358,6 +358,8 @@ struct Engine::Impl {
 
     Engine::MappedInterpolate map_interpolate(std::size_t n) {
         finish();
+        mapped_commands->wait();  // after a timed-out batch: its work may still use the buffers
+        mapped_n = 0;             // a resize that throws leaves nothing mapped
         const std::size_t strides[4] = {16, 16, 4, 16};
         for (int b = 0; b < 4; ++b) mapped[b].resize(std::max<std::size_t>(1, n) * strides[b]);
         mapped_n = n;
@@ -588,21 +590,14 @@ struct Engine::Impl {
         job = Job{};
     }
 
-    // After an error: wait for whatever is still running (ignoring further errors) and forget
-    // the batch, so the engine stays usable (or destructible) afterwards.
+    // After an error: forget the batch, so the engine stays usable (or destructible) afterwards.
+    // Nothing waits here: a submission that has not finished (a timeout) stays pending in its
+    // Commands, whose begin() and destructor wait for it before its buffers are touched again.
     void abandon() noexcept {
-        for (std::size_t index : in_flight) {
-            try {
-                slots[index].commands->wait();
-            } catch (...) {
-            }
-        }
+        for (std::size_t index : in_flight) slots[index].commands->poll();
         in_flight.clear();
         if (mapped_in_flight) {
-            try {
-                mapped_commands->wait();
-            } catch (...) {
-            }
+            mapped_commands->poll();
             mapped_in_flight = false;
         }
         pending = false;
@@ -618,6 +613,7 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 
 const DeviceInfo& Engine::device() const { return impl_->ctx.info(); }
 Device Engine::shared_device() const { return Device(impl_->context); }
+bool Engine::device_lost() const { return impl_->context->lost(); }
 bool Engine::validation_enabled() const { return impl_->ctx.validation_enabled(); }
 bool Engine::unified_memory() const { return impl_->ctx.unified_memory(); }
 bool Engine::pending() const { return impl_->pending; }

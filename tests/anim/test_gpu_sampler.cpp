@@ -840,3 +840,42 @@ TEST_CASE("GPU full-TRS crowd matches the CPU reference (seed 7, 300 × 64), flo
     for (const bool grid : {true, false}) check_quantized("full-TRS crowd, all quantized", crowd.set, crowd.instances, all, grid);
     check_no_validation_messages();
 }
+
+TEST_CASE("GPU sampler: a set over one binding is refused at upload, naming the buffer, and the set before stays in use",
+          "[anim][gpu][validation][faults]") {
+    QUATVK_REQUIRE_DEVICE();
+    {
+        // Two clips against eight: the bigger set's key values need four times the bytes. The
+        // limit (AnimationEngineOptions::max_set_buffer_bytes, as maxStorageBufferRange would
+        // be with a 128 MiB set) admits the small set's largest buffer and not the big one's.
+        CrowdOptions co;
+        co.instances = 12;
+        co.clips = 2;
+        const Crowd small = generate_crowd(co);
+        co.clips = 8;
+        const Crowd big = generate_crowd(co);
+        const GpuAnimationSet small_built = build(small.set), big_built = build(big.set);
+        const std::size_t small_values = small_built.values.size() * sizeof(glm::vec4);
+        const std::size_t big_values = big_built.values.size() * sizeof(glm::vec4);
+        REQUIRE(big_values > 2 * small_values);
+        AnimationEngineOptions o;
+        o.max_set_buffer_bytes = small_values;
+        AnimationEngine e(o);
+        e.upload(small_built);
+        PoseBatch before;
+        e.sample(small.instances, before);
+        CHECK_THROWS_WITH(e.upload(big_built), Contains("key values need " + std::to_string(big_values) + " bytes") &&
+                                                   Contains("max_set_buffer_bytes"));
+        // Still the small set, whole: the same poses, within tolerance of the CPU reference.
+        PoseBatch after;
+        e.sample(small.instances, after);
+        REQUIRE(after.model.size() == before.model.size());
+        CHECK(std::memcmp(after.model.data(), before.model.data(), after.model.size() * sizeof(Mat3x4)) == 0);
+        check_within(compare(after, sample_cpu(small.set, small.instances)));
+        // And the device's own limit is what an engine without the option refuses at.
+        AnimationEngine plain;
+        CHECK(plain.device().max_storage_buffer_range > big_values);
+        CHECK_NOTHROW(plain.upload(big_built));
+    }
+    check_no_validation_messages();
+}

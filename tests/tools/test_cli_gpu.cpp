@@ -138,6 +138,33 @@ TEST_CASE("cli batch: a missing device is exit 2 with the reason", "[cli][gpu]")
     CHECK(no_loader.err.find("libvulkan1") != std::string::npos);
 }
 
+TEST_CASE("cli batch: an unwritable shader-cache folder still works (Mesa only loses its disk cache)", "[cli][gpu][faults]") {
+    QUATVK_REQUIRE_DEVICE();
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("quatvk_cache_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    // A regular file where the cache folder would go: no one can create a folder inside it, root
+    // included. And a folder without write permission (unwritable for anyone but root).
+    const fs::path file = dir / "not-a-folder";
+    std::ofstream(file) << "x";
+    const fs::path read_only = dir / "read-only";
+    fs::create_directories(read_only);
+    fs::permissions(read_only, fs::perms::owner_read | fs::perms::owner_exec);
+    for (const std::string& cache : {file.string(), (file / "sub").string(), read_only.string()}) {
+        auto r = run_cli({"batch", "--op", "interpolate", "--n", "5000", "--random-seed", "3", "--verify", "--json"},
+                         {"XDG_CACHE_HOME=" + cache, "MESA_SHADER_CACHE_DIR=" + cache + "/mesa", "QUATVK_VALIDATION=1"});
+        INFO("cache " << cache << ": " << r.out << r.err);
+        REQUIRE(r.exit_code == 0);
+        // Mesa may say that it disables its cache ("Failed to create … for shader cache …
+        // ---disabling."); nothing else may be on stderr (no validation message, no error).
+        std::istringstream lines(r.err);
+        for (std::string line; std::getline(lines, line);) CHECK(line.find("shader cache") != std::string::npos);
+        CHECK(nlohmann::json::parse(r.out)["within_tolerance"] == true);
+    }
+    fs::permissions(read_only, fs::perms::owner_all);
+    fs::remove_all(dir);
+}
+
 TEST_CASE("cli --version: the library version, the Vulkan loader and the driver in use", "[cli][gpu]") {
     const std::string want = std::string("quatvk ") + quatvk::version_string + "\n";
     auto r = run_cli({"--version"});
