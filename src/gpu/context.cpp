@@ -560,6 +560,10 @@ VkDescriptorSetLayout Context::set_layout(std::uint32_t n, std::uint32_t texel_m
 
 void Context::destroy() noexcept {
     if (device_ && fn_.vkDestroyDevice) {
+        // Every quatvk submission was waited for by its Commands; this also lets the driver's
+        // own queue thread finish with them before their objects go (lavapipe's thread touches a
+        // fence's lock after signalling it: tests/sanitizers/tsan.supp).
+        if (!adopted_ && !lost() && fn_.vkDeviceWaitIdle) fn_.vkDeviceWaitIdle(device_);
         for (const auto& [key, layout] : set_layouts_) fn_.vkDestroyDescriptorSetLayout(device_, layout, nullptr);
         set_layouts_.clear();
         if (pipeline_cache_) fn_.vkDestroyPipelineCache(device_, pipeline_cache_, nullptr);
