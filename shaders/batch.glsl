@@ -13,14 +13,12 @@ layout(local_size_x = QUATVK_BATCH_LOCAL_SIZE) in;
 layout(push_constant) uniform Push { QUATVK_BATCH_PUSH_FIELDS } pc;
 
 // Input checks, where the shader defines QUATVK_INVALID_BINDING: an element whose inputs are
-// zero (a quaternion with every component below FLT_MIN in magnitude), NaN or infinite (tested on
-// the exponent bits: a driver may fold isnan away) gets the documented output (identity,
-// or zeros) and is counted, with the smallest such index of the chunk.
+// invalid (input_check.h: zero, NaN or infinite) gets the documented output (identity, or zeros)
+// and is counted, with the smallest such index of the chunk.
 #ifdef QUATVK_INVALID_BINDING
+#include "input_check.h"
 layout(constant_id = QUATVK_SPEC_CHECK_INPUTS) const bool CHECK_INPUTS = true;
 layout(std430, binding = QUATVK_INVALID_BINDING) buffer Invalid { uint count; uint first; } invalid;
-bool finite4(vec4 v) { return all(notEqual(floatBitsToUint(v) & 0x7F800000u, uvec4(0x7F800000u))); }
-bool usable_quat(vec4 q) { return finite4(q) && any(greaterThanEqual(abs(q), vec4(1.17549435e-38))); }
 void report_invalid(uint i) {
     atomicAdd(invalid.count, 1u);
     atomicMin(invalid.first, i);

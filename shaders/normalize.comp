@@ -3,6 +3,7 @@
 #extension GL_GOOGLE_include_directive : require
 #include "quat.glsl"
 #include "batch.glsl"
+#include "input_check.h"
 
 layout(std430, binding = 0) readonly buffer Q { vec4 q[]; };
 layout(std430, binding = 1) writeonly buffer Out { vec4 result[]; };
@@ -17,11 +18,9 @@ void main() {
     // Scale by the largest magnitude first so tiny and huge (finite) inputs normalize too.
     float m = max(max(abs(v.x), abs(v.y)), max(abs(v.z), abs(v.w)));
     uint s = STATUS_OK;
-    // Exponent bits all ones = Inf or NaN: a bit test, because a driver need not keep NaN/Inf
-    // semantics in float arithmetic (isnan may be folded away without shaderSignedZeroInfNanPreserve).
-    uvec4 e = floatBitsToUint(v) & 0x7F800000u;
-    if (any(equal(e, uvec4(0x7F800000u)))) s = STATUS_NOT_FINITE;
-    else if (m < 1.17549435e-38) s = STATUS_ZERO;  // every component below FLT_MIN (CPU: |q| < FLT_MIN)
+    // The batch engine's one input test (input_check.h; CPU: |q| < FLT_MIN is zero).
+    if (!finite4(v)) s = STATUS_NOT_FINITE;
+    else if (!nonzero4(v)) s = STATUS_ZERO;
     vec4 r = QUAT_IDENTITY;
     if (s == STATUS_OK) {
         vec4 u = v / m;

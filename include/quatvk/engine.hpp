@@ -84,12 +84,14 @@ double gpu_tolerance(GpuOp op, GpuMode mode = GpuMode::slerp);
 // ---------------------------------------------------------------------------------------------
 // to_matrix writes the rigid transform [R | T] as a Mat3x4 (rotation.hpp): row r = (R row r, T[r]).
 
-// Per-element result of normalize.
-enum class NormalizeStatus : std::uint8_t {
+// Per-element state of a batch's inputs: normalize's status, and what interpolate, compose,
+// rotate and to_matrix report where asked (their optional `status` span).
+enum class InputStatus : std::uint8_t {
     ok = 0,
-    zero = 1,        // every component below FLT_MIN (1.2e-38) in magnitude: output is the identity
-    not_finite = 2   // a component is NaN or infinite: output is the identity
+    zero = 1,        // a quaternion input has every component below FLT_MIN (1.2e-38) in magnitude
+    not_finite = 2   // an input (quaternion, t, point or translation) has a NaN or infinite component
 };
+using NormalizeStatus = InputStatus;
 
 // ---------------------------------------------------------------------------------------------
 // The engine
@@ -140,6 +142,11 @@ public:
     bool unified_memory() const;  // buffers written in place (no staging)
 
     // All operations take equal-length spans (else InvalidInput) and write out[i] for every i.
+    // Invalid inputs (zero or non-finite quaternions, non-finite t, points or translations) give
+    // each operation's documented output and are counted in the same dispatch (last_invalid());
+    // where a `status` span (n elements) is given, status[i] says which elements they were
+    // (not_finite wins over zero): all ok when the dispatch counted none, else set on the host
+    // from the inputs with the shaders' own test (shaders/input_check.h), once the batch is done.
     // Blocking versions:
 
     // out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take
@@ -149,21 +156,25 @@ public:
     // counted in last_invalid() (where the CPU library throws). A constant t that is not finite
     // throws InvalidInput.
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                     std::span<const float> t, std::span<glm::quat> out);
+                     std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status = {});
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                     float t, std::span<glm::quat> out);
+                     float t, std::span<glm::quat> out, std::span<InputStatus> status = {});
     // out[i] = a[i] ⊗ b[i] (Hamilton product, as quatvk::hamilton); no normalization. Zero or
     // non-finite operands: the identity, counted (a constant one throws InvalidInput).
-    void compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out);
-    void compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out);
-    void compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out);
+    void compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
+                 std::span<InputStatus> status = {});
+    void compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
+                 std::span<InputStatus> status = {});
+    void compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
+                 std::span<InputStatus> status = {});
     // out[i] = rotate(q[i], p[i]) for unit q (as quatvk::rotate: p + 2w(v×p) + 2v×(v×p)). A zero
     // or non-finite q, or a non-finite p: (0, 0, 0), counted.
-    void rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
+    void rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
+                std::span<InputStatus> status = {});
     // out[i] = [R(q[i]) | T[i]] with q normalized first (as quatvk::matrix_from_quat); an empty
     // translation span means T = 0. A zero or non-finite q or translation: [I | 0], counted.
     void to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                   std::span<Mat3x4> out);
+                   std::span<Mat3x4> out, std::span<InputStatus> status = {});
     // out[i] = q[i]/|q[i]| and status[i] = ok, or identity and zero/not_finite.
     void normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
                    std::span<NormalizeStatus> status);
@@ -173,15 +184,19 @@ public:
     // spans must stay valid and untouched until wait(), which finishes the batch (outputs written).
     // A new submit_* first waits for the batch before it.
     void submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                            std::span<const float> t, std::span<glm::quat> out);
+                            std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status = {});
     void submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                            float t, std::span<glm::quat> out);
-    void submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out);
-    void submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out);
-    void submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out);
-    void submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out);
+                            float t, std::span<glm::quat> out, std::span<InputStatus> status = {});
+    void submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
+                        std::span<InputStatus> status = {});
+    void submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
+                        std::span<InputStatus> status = {});
+    void submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
+                        std::span<InputStatus> status = {});
+    void submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
+                       std::span<InputStatus> status = {});
     void submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                          std::span<Mat3x4> out);
+                          std::span<Mat3x4> out, std::span<InputStatus> status = {});
     void submit_normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
                           std::span<NormalizeStatus> status);
     // Zero-copy interpolation: the engine's own buffers for n pairs, mapped, which the caller

@@ -153,11 +153,34 @@ private:
 std::span<const std::uint32_t> code(const std::uint32_t* w, std::size_t n) { return {w, n}; }
 
 // A constant operand is checked once on the host (per element it would mark every element).
+// The shaders' input test (shaders/input_check.h), compiled here with GLM's vector functions.
+namespace input_check {
+using glm::abs, glm::all, glm::any, glm::floatBitsToUint, glm::greaterThanEqual, glm::notEqual, glm::uvec4, glm::vec4;
+#include "input_check.h"
+}  // namespace input_check
+
+InputStatus quat_status(const glm::quat& q) {
+    const glm::vec4 v(q.x, q.y, q.z, q.w);
+    if (!input_check::finite4(v)) return InputStatus::not_finite;
+    return input_check::nonzero4(v) ? InputStatus::ok : InputStatus::zero;
+}
+InputStatus finite_status(const glm::vec4& v) {
+    return input_check::finite4(v) ? InputStatus::ok : InputStatus::not_finite;
+}
+// An element's status from its inputs': not_finite over zero over ok.
+InputStatus worst(InputStatus a, InputStatus b) { return std::max(a, b); }
+
 void check_constant(const glm::quat& q, const char* side) {
-    const bool finite = std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
-    const float m = std::max({std::abs(q.x), std::abs(q.y), std::abs(q.z), std::abs(q.w)});
-    if (!finite || m < 1.17549435e-38f)
-        throw InvalidInput(std::string("GPU batch: the constant ") + side + " quaternion is " + (finite ? "zero" : "not finite"));
+    const InputStatus s = quat_status(q);
+    if (s != InputStatus::ok)
+        throw InvalidInput(std::string("GPU batch: the constant ") + side + " quaternion is " +
+                           (s == InputStatus::zero ? "zero" : "not finite"));
+}
+
+void expect_status(std::span<InputStatus> status, std::size_t n) {
+    if (!status.empty() && status.size() != n)
+        throw InvalidInput("GPU batch: status has " + std::to_string(status.size()) + " elements, expected " +
+                           std::to_string(n) + " (or none)");
 }
 
 void expect_size(std::size_t got, std::size_t n, const char* what) {
@@ -260,6 +283,10 @@ struct Engine::Impl {
         std::function<bool(std::size_t first, std::size_t count)> unit_interval;
         Streams streams;
         bool counted = true;  // the shader has the invalid-element counter (all but normalize)
+        // Where the caller asked for per-element status: the span, and the test of element i's
+        // inputs (run on the host from the first invalid element on, only when some were counted).
+        std::span<InputStatus> status;
+        std::function<InputStatus(std::size_t)> classify;
         Push push{};
         std::size_t n = 0;
     };
@@ -584,6 +611,11 @@ struct Engine::Impl {
             throw;
         }
         pending = false;
+        if (!job.status.empty()) {
+            std::fill(job.status.begin(), job.status.end(), InputStatus::ok);
+            if (invalid.count)
+                for (std::size_t i = invalid.first; i < job.n; ++i) job.status[i] = job.classify(i);
+        }
         timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         last = timing;
         last_invalid = invalid;
@@ -622,11 +654,12 @@ Engine::InvalidElements Engine::last_invalid() const { return impl_->last_invali
 void Engine::wait() { impl_->finish(); }
 
 void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                                std::span<const float> t, std::span<glm::quat> out) {
+                                std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status) {
     const std::size_t n = a.size();
     expect_size(b.size(), n, "b");
     expect_size(t.size(), n, "t");
     expect_size(out.size(), n, "out");
+    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     j.streams = {input_copy(a), input_copy(b), input_copy(t), output_copy(out)};
@@ -638,14 +671,19 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
         return inside;
     };
     j.n = n;
+    if (!status.empty()) {
+        j.status = status;
+        j.classify = [a, b, t](std::size_t i) { return worst(worst(quat_status(a[i]), quat_status(b[i])), finite_status(glm::vec4(t[i]))); };
+    }
     impl_->start(std::move(j));
 }
 
 void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                                float t, std::span<glm::quat> out) {
+                                float t, std::span<glm::quat> out, std::span<InputStatus> status) {
     const std::size_t n = a.size();
     expect_size(b.size(), n, "b");
     expect_size(out.size(), n, "out");
+    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     if (!std::isfinite(t)) throw InvalidInput("GPU batch: interpolation parameter t is not finite");
@@ -654,6 +692,10 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
     j.unit_interval = [t](std::size_t, std::size_t) { return t >= 0.0f && t <= 1.0f; };
     j.n = n;
+    if (!status.empty()) {
+        j.status = status;
+        j.classify = [a, b](std::size_t i) { return worst(quat_status(a[i]), quat_status(b[i])); };
+    }
     impl_->start(std::move(j));
 }
 
@@ -664,20 +706,26 @@ void Engine::interpolate_mapped(GpuMode mode) {
     wait();
 }
 
-void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out) {
+void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
     const std::size_t n = a.size();
     expect_size(b.size(), n, "b");
     expect_size(out.size(), n, "out");
+    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     j.streams = {input_copy(a), input_copy(b), output_copy(out)};
     j.n = n;
+    if (!status.empty()) {
+        j.status = status;
+        j.classify = [a, b](std::size_t i) { return worst(quat_status(a[i]), quat_status(b[i])); };
+    }
     impl_->start(std::move(j));
 }
 
-void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out) {
+void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
     const std::size_t n = b.size();
     expect_size(out.size(), n, "out");
+    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     check_constant(left, "left");
@@ -685,12 +733,17 @@ void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b,
     j.push.flags = QUATVK_FLAG_CONSTANT_LEFT;
     j.push.param = glm::vec4(left.x, left.y, left.z, left.w);
     j.n = n;
+    if (!status.empty()) {
+        j.status = status;
+        j.classify = [b](std::size_t i) { return quat_status(b[i]); };
+    }
     impl_->start(std::move(j));
 }
 
-void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out) {
+void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out, std::span<InputStatus> status) {
     const std::size_t n = a.size();
     expect_size(out.size(), n, "out");
+    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     check_constant(right, "right");
@@ -698,30 +751,47 @@ void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right
     j.push.flags = QUATVK_FLAG_CONSTANT_RIGHT;
     j.push.param = glm::vec4(right.x, right.y, right.z, right.w);
     j.n = n;
+    if (!status.empty()) {
+        j.status = status;
+        j.classify = [a](std::size_t i) { return quat_status(a[i]); };
+    }
     impl_->start(std::move(j));
 }
 
-void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out) {
+void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out, std::span<InputStatus> status) {
     const std::size_t n = q.size();
     expect_size(p.size(), n, "p");
     expect_size(out.size(), n, "out");
+    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->rotate.get();
     j.streams = {input_copy(q), input_vec3(p), output_vec3(out)};
     j.n = n;
+    if (!status.empty()) {
+        j.status = status;
+        j.classify = [q, p](std::size_t i) { return worst(quat_status(q[i]), finite_status(glm::vec4(p[i], 0.0f))); };
+    }
     impl_->start(std::move(j));
 }
 
 void Engine::submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                              std::span<Mat3x4> out) {
+                              std::span<Mat3x4> out, std::span<InputStatus> status) {
     const std::size_t n = q.size();
     if (!translation.empty()) expect_size(translation.size(), n, "translation");
     expect_size(out.size(), n, "out");
+    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->to_matrix.get();
     j.streams = {input_copy(q), translation.empty() ? unused() : input_vec3(translation), output_copy(out)};
     j.push.flags = translation.empty() ? 0u : QUATVK_FLAG_TRANSLATION;
     j.n = n;
+    if (!status.empty()) {
+        j.status = status;
+        j.classify = [q, translation](std::size_t i) {
+            const InputStatus s = quat_status(q[i]);
+            return translation.empty() ? s : worst(s, finite_status(glm::vec4(translation[i], 0.0f)));
+        };
+    }
     impl_->start(std::move(j));
 }
 
@@ -739,34 +809,34 @@ void Engine::submit_normalize(std::span<const glm::quat> q, std::span<glm::quat>
 }
 
 void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                         std::span<const float> t, std::span<glm::quat> out) {
-    submit_interpolate(mode, a, b, t, out);
+                         std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status) {
+    submit_interpolate(mode, a, b, t, out, status);
     wait();
 }
 void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b, float t,
-                         std::span<glm::quat> out) {
-    submit_interpolate(mode, a, b, t, out);
+                         std::span<glm::quat> out, std::span<InputStatus> status) {
+    submit_interpolate(mode, a, b, t, out, status);
     wait();
 }
-void Engine::compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out) {
-    submit_compose(a, b, out);
+void Engine::compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
+    submit_compose(a, b, out, status);
     wait();
 }
-void Engine::compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out) {
-    submit_compose(left, b, out);
+void Engine::compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
+    submit_compose(left, b, out, status);
     wait();
 }
-void Engine::compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out) {
-    submit_compose(a, right, out);
+void Engine::compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out, std::span<InputStatus> status) {
+    submit_compose(a, right, out, status);
     wait();
 }
-void Engine::rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out) {
-    submit_rotate(q, p, out);
+void Engine::rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out, std::span<InputStatus> status) {
+    submit_rotate(q, p, out, status);
     wait();
 }
 void Engine::to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                       std::span<Mat3x4> out) {
-    submit_to_matrix(q, translation, out);
+                       std::span<Mat3x4> out, std::span<InputStatus> status) {
+    submit_to_matrix(q, translation, out, status);
     wait();
 }
 void Engine::normalize(std::span<const glm::quat> q, std::span<glm::quat> out, std::span<NormalizeStatus> status) {

@@ -3,8 +3,10 @@
 // same dispatch; valid elements are unchanged, bit for bit, against an engine without the check.
 #include "gpu/gpu_test_support.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
+#include <map>
 
 using namespace quatvk;
 using namespace quatvk::test;
@@ -124,6 +126,77 @@ TEST_CASE("invalid inputs: compose, rotate and to-matrix count them, and constan
         std::vector<glm::quat> good = random_quats(n, 100), out(n);
         e.interpolate(GpuMode::slerp, good, good, 0.5f, out);  // the engine still works
         CHECK(e.last_invalid().count == 0);
+    }
+    watch.check();
+}
+
+TEST_CASE("invalid inputs: the status span flags each invalid element, not_finite over zero, for every op",
+          "[gpu][invalid]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        using S = InputStatus;
+        const std::size_t n = 700;
+        EngineOptions o;
+        o.max_elements_per_chunk = 256;  // three chunks: the flags of later chunks at their own index
+        Engine e(o);
+        auto a = random_quats(n, 91), b = random_quats(n, 92);
+        auto t = random_floats(n, 93, 0.0f, 1.0f);
+        auto p = random_points(n, 94);
+        // By hand: which element is what, and what each op must say of it.
+        a[3] = glm::quat(0, 0, 0, 0);          // zero a
+        b[3].z = kNaN;                         // and a NaN b: not_finite wins
+        b[300] = glm::quat(0, 1e-39f, 0, 0);   // zero b (every component below FLT_MIN)
+        t[450] = -kInf;                        // infinite t: interpolate only
+        p[600].y = kNaN;                       // NaN point: rotate (and to-matrix's translation)
+        a[699].w = kInf;                       // infinite a
+        std::map<std::size_t, S> want_interp{{3, S::not_finite}, {300, S::zero}, {450, S::not_finite}, {699, S::not_finite}};
+        std::map<std::size_t, S> want_compose{{3, S::not_finite}, {300, S::zero}, {699, S::not_finite}};
+        std::map<std::size_t, S> want_a_only{{3, S::zero}, {699, S::not_finite}};
+        std::map<std::size_t, S> want_rotate{{3, S::zero}, {600, S::not_finite}, {699, S::not_finite}};
+        auto check_status = [&](const char* what, const std::vector<S>& got, const std::map<std::size_t, S>& want) {
+            INFO(what);
+            CHECK(e.last_invalid().count == want.size());
+            CHECK(e.last_invalid().first == want.begin()->first);
+            std::size_t wrong = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const auto it = want.find(i);
+                wrong += got[i] != (it == want.end() ? S::ok : it->second);
+            }
+            CHECK(wrong == 0);
+        };
+        std::vector<S> status(n, S(7));
+        std::vector<glm::quat> out(n);
+        std::vector<glm::vec3> out3(n);
+        std::vector<Mat3x4> outm(n);
+        e.interpolate(GpuMode::slerp, a, b, t, out, status);
+        check_status("interpolate", status, want_interp);
+        e.interpolate(GpuMode::nlerp, a, b, 0.5f, out, status);
+        check_status("interpolate, constant t", status, want_compose);
+        e.compose(a, b, out, status);
+        check_status("compose", status, want_compose);
+        e.compose(a, glm::quat(1, 0, 0, 0), out, status);
+        check_status("compose, constant right", status, want_a_only);
+        e.rotate(a, p, out3, status);
+        check_status("rotate", status, want_rotate);
+        e.to_matrix(a, p, outm, status);
+        check_status("to-matrix with translations", status, want_rotate);
+        e.to_matrix(a, {}, outm, status);
+        check_status("to-matrix", status, want_a_only);
+        // Asynchronous: the span is written by wait().
+        std::vector<S> later(n, S(7));
+        e.submit_compose(glm::quat(1, 0, 0, 0), b, out, later);
+        e.wait();
+        check_status("submit_compose, constant left", later, {{3, S::not_finite}, {300, S::zero}});
+        // All valid: every element ok.
+        auto good = random_quats(n, 95);
+        e.compose(good, good, out, status);
+        CHECK(e.last_invalid().count == 0);
+        CHECK(std::count(status.begin(), status.end(), S::ok) == static_cast<long>(n));
+        // A status span of the wrong length is refused before anything runs.
+        std::vector<S> short_status(n - 1);
+        CHECK_THROWS_WITH(e.compose(good, good, out, short_status),
+                          Catch::Matchers::Contains("status has 699 elements, expected 700"));
     }
     watch.check();
 }
