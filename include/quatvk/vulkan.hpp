@@ -116,6 +116,9 @@ PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
 // when the pose is written — a timeline semaphore to `signal_value` when that is non-zero, else a
 // binary one; `wait` (if not null) is waited on at `wait_stage` before the frame starts (value
 // `wait_value` for a timeline semaphore). The next call on the engine waits for the frame first.
+// The semaphores must outlive quatvk's submission, not just the signal: destroy them only after
+// the engine's next call (or its destruction) has waited for the frame — seeing the signal on
+// the host's side is not enough (lavapipe may still be signalling when the waiter wakes).
 struct SubmitSync {
     VkSemaphore wait = VK_NULL_HANDLE;
     std::uint64_t wait_value = 0;

@@ -435,9 +435,10 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
             INFO("model matrices after submit_sample + semaphore vs sample_cpu: " << err2);
             CHECK(err2 <= kMatrixTolerance);
             // 3. The same with a timeline semaphore and a value, where the device has them.
+            VkSemaphore tl = VK_NULL_HANDLE;
             if (host.timeline) {
                 std::memset(host.dst_mapped, 0xff, host.dst_bytes);
-                VkSemaphore tl = host.make_semaphore(true);
+                tl = host.make_semaphore(true);
                 const vulkan::PoseBuffers pose3 =
                     vulkan::submit_sample(engine, crowd.instances, {.signal = tl, .signal_value = 5});
                 host.begin();
@@ -446,13 +447,17 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
                 const double err3 = max_relative_matrix_error({got, joints}, want.skinning);
                 INFO("skinning matrices after submit_sample + timeline semaphore (value 5): " << err3);
                 CHECK(err3 <= kMatrixTolerance);
-                host.destroy_semaphore(tl);
             } else {
                 WARN("SKIPPED timeline part: the device has no timeline semaphores");
             }
             // The engine's next call waits for its own frame; the host view is whole again.
             const anim::PoseView& view = engine.sample(crowd.instances);
             CHECK(max_relative_matrix_error(view.model, want.model) <= kMatrixTolerance);
+            // Only now has quatvk's submission that signals them completed (its fence, waited by
+            // that call): a semaphore may be destroyed only after every batch using it. Before,
+            // lavapipe's queue thread could still be signalling the timeline semaphore when it
+            // went (a SEGV in its pthread_mutex_lock, seen once under ASan).
+            if (tl) host.destroy_semaphore(tl);
             host.destroy_semaphore(done);
         }  // quatvk gone: engine, then the last Device handle. The host's device lives on.
         CHECK(host.device != VK_NULL_HANDLE);
