@@ -4,7 +4,7 @@
 // one thread. The numbers users read — every mode and operation, the CPU peers, the machine's
 // bandwidth, JSON and charts — come from `quatvk bench` (src/bench). Medians of several runs.
 //
-//   build/bench_batch [N=4000000] [runs=5]
+//   build/bench_batch [N=4000000] [runs=5] [checks]   (checks: only the input check's A/Bs)
 //
 // Every GPU figure is a steady-state call (buffers allocated and shaders compiled by a warm-up).
 // "call" = the whole blocking Engine call, copies in and out included; "dispatch" = device
@@ -66,6 +66,8 @@ void print(const Row& r) {
 int main(int argc, char** argv) {
     const std::size_t n = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 4000000;
     const int runs = argc > 2 ? std::atoi(argv[2]) : 5;
+    // "checks": only the input check's A/Bs, for every operation that has it.
+    const bool only_checks = argc > 3 && std::strcmp(argv[3], "checks") == 0;
     g_n = n;
     std::mt19937 rng(1);
     std::normal_distribution<float> g;
@@ -112,36 +114,54 @@ int main(int argc, char** argv) {
     }
     // Two engines that differ in one option, called alternately on the same load (A, B, A, B...):
     // a core's speed drifts within seconds, so only interleaved medians can be compared.
+    // `op` runs one batch on the engine it is given (default: slerp of a, b, t).
+    std::vector<glm::vec3> p3(n), out3(n);
+    for (std::size_t i = 0; i < n; ++i) p3[i] = glm::vec3(t[i], 1.0f - t[i], 0.5f);
+    std::vector<Mat3x4> outm(n);
+    using Op = std::function<void(Engine&)>;
+    const Op slerp_op = [&](Engine& e) { e.interpolate(GpuMode::slerp, a, b, t, out); };
     auto ab_rows = [&](const EngineOptions& opt_a, const std::string& name_a, const EngineOptions& opt_b,
-                       const std::string& name_b) {
+                       const std::string& name_b, const Op& op) {
         Engine ea(opt_a), eb(opt_b);
-        ea.interpolate(GpuMode::slerp, a, b, t, out);  // warm-up both
-        eb.interpolate(GpuMode::slerp, a, b, t, out);
+        op(ea);  // warm-up both
+        op(eb);
         std::vector<double> ac, ad, bc, bd;
         for (int r = 0; r < runs; ++r) {
-            ea.interpolate(GpuMode::slerp, a, b, t, out);
+            op(ea);
             ac.push_back(ea.last_timing().call_seconds);
             ad.push_back(ea.last_timing().dispatch_seconds);
-            eb.interpolate(GpuMode::slerp, a, b, t, out);
+            op(eb);
             bc.push_back(eb.last_timing().call_seconds);
             bd.push_back(eb.last_timing().dispatch_seconds);
         }
         print({name_a, median(ac), median(ad)});
         print({name_b, median(bc), median(bd)});
+        std::printf("%-44s %10.3f %10s %8s %12.3f\n", "  ratio B/A", median(bc) / median(ac), "", "",
+                    median(bd) / median(ad));
     };
+    EngineOptions unchecked;  // the invalid-input check (counted in the same dispatch): its cost
+    unchecked.check_inputs = false;
+    if (only_checks) {
+        ab_rows(unchecked, "A/B: slerp, no input check", EngineOptions{}, "A/B: slerp, input check (default)", slerp_op);
+        ab_rows(unchecked, "A/B: compose, no input check", EngineOptions{}, "A/B: compose, input check (default)",
+                [&](Engine& e) { e.compose(a, b, out); });
+        ab_rows(unchecked, "A/B: rotate, no input check", EngineOptions{}, "A/B: rotate, input check (default)",
+                [&](Engine& e) { e.rotate(a, p3, out3); });
+        ab_rows(unchecked, "A/B: to-matrix, no input check", EngineOptions{}, "A/B: to-matrix, input check (default)",
+                [&](Engine& e) { e.to_matrix(a, p3, outm); });
+        return 0;
+    }
     {
         EngineOptions storage;  // inputs through storage buffers vs uniform texel buffers
         storage.texel_reads = false;
         ab_rows(storage, "A/B: engine slerp, storage-buffer reads", EngineOptions{},
-                "A/B: engine slerp, texel-buffer reads (default)");
+                "A/B: engine slerp, texel-buffer reads (default)", slerp_op);
         EngineOptions narrow;  // 32-bit vs 64-bit buffer accesses in the interpolate shader
         narrow.int64_access = false;
         ab_rows(narrow, "A/B: engine slerp, 32-bit buffer accesses", EngineOptions{},
-                "A/B: engine slerp, 64-bit buffer accesses");
-        EngineOptions unchecked;  // the invalid-input check (counted in the same dispatch): its cost
-        unchecked.check_inputs = false;
+                "A/B: engine slerp, 64-bit buffer accesses", slerp_op);
         ab_rows(unchecked, "A/B: engine slerp, no input check", EngineOptions{},
-                "A/B: engine slerp, input check (default)");
+                "A/B: engine slerp, input check (default)", slerp_op);
     }
     for (std::size_t sets : {1, 3}) {  // buffer sets in flight (default 2): copy/GPU overlap
         EngineOptions o;

@@ -414,7 +414,9 @@ void Core::destroy() noexcept {
     }
     if (instance) fn.vkDestroyInstance(instance, nullptr);
     instance = VK_NULL_HANDLE;
-    if (lib) dlclose(lib);
+    // The loader stays loaded for the rest of the process, as the compute layer's does: unloading
+    // it strands the blocks its globals still point to (LeakSanitizer reported 2 × 56 bytes from
+    // an unloaded module in every render), and a later Core would only load it again.
     lib = nullptr;
 }
 
