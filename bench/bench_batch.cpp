@@ -139,15 +139,15 @@ int main(int argc, char** argv) {
         std::printf("%-44s %10.3f %10s %8s %12.3f\n", "  ratio B/A", median(bc) / median(ac), "", "",
                     median(bd) / median(ad));
     };
-    EngineOptions unchecked;  // the invalid-input check (counted in the same dispatch): its cost
-    unchecked.check_inputs = false;
+    EngineOptions unchecked, checked;  // the invalid-input check (counted in the same dispatch): its cost
+    checked.check_inputs = true;
     if (only_checks) {
-        ab_rows(unchecked, "A/B: slerp, no input check", EngineOptions{}, "A/B: slerp, input check (default)", slerp_op);
-        ab_rows(unchecked, "A/B: compose, no input check", EngineOptions{}, "A/B: compose, input check (default)",
+        ab_rows(unchecked, "A/B: slerp, no input check (default)", checked, "A/B: slerp, input check", slerp_op);
+        ab_rows(unchecked, "A/B: compose, no input check (default)", checked, "A/B: compose, input check",
                 [&](Engine& e) { e.compose(a, b, out); });
-        ab_rows(unchecked, "A/B: rotate, no input check", EngineOptions{}, "A/B: rotate, input check (default)",
+        ab_rows(unchecked, "A/B: rotate, no input check (default)", checked, "A/B: rotate, input check",
                 [&](Engine& e) { e.rotate(a, p3, out3); });
-        ab_rows(unchecked, "A/B: to-matrix, no input check", EngineOptions{}, "A/B: to-matrix, input check (default)",
+        ab_rows(unchecked, "A/B: to-matrix, no input check (default)", checked, "A/B: to-matrix, input check",
                 [&](Engine& e) { e.to_matrix(a, p3, outm); });
         return 0;
     }
@@ -160,8 +160,8 @@ int main(int argc, char** argv) {
         narrow.int64_access = false;
         ab_rows(narrow, "A/B: engine slerp, 32-bit buffer accesses", EngineOptions{},
                 "A/B: engine slerp, 64-bit buffer accesses", slerp_op);
-        ab_rows(unchecked, "A/B: engine slerp, no input check", EngineOptions{},
-                "A/B: engine slerp, input check (default)", slerp_op);
+        ab_rows(unchecked, "A/B: engine slerp, no input check (default)", checked, "A/B: engine slerp, input check",
+                slerp_op);
     }
     for (std::size_t sets : {1, 3}) {  // buffer sets in flight (default 2): copy/GPU overlap
         EngineOptions o;

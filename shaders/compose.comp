@@ -17,10 +17,8 @@ void main() {
     if (i == 0xFFFFFFFFu) return;
     vec4 l = (pc.flags & FLAG_CONSTANT_LEFT) != 0 ? pc.param : a[i];
     vec4 r = (pc.flags & FLAG_CONSTANT_RIGHT) != 0 ? pc.param : b[i];
-    if (CHECK_INPUTS && !(usable_quat(l) && usable_quat(r))) {
-        report_invalid(i);
-        result[i] = QUAT_IDENTITY;
-        return;
-    }
-    result[i] = hamilton(l, r);
+    // One store, the invalid case selected (see interpolate.glsl).
+    const bool valid = !CHECK_INPUTS || (usable_quat(l) && usable_quat(r));
+    result[i] = valid ? hamilton(l, r) : QUAT_IDENTITY;
+    if (!valid) report_invalid(i);
 }

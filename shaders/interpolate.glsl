@@ -66,11 +66,10 @@ void main() {
     if (i == 0xFFFFFFFFu) return;
     float t = (pc.flags & FLAG_T_PER_ELEMENT) != 0 ? load_t(i) : pc.param.x;
     vec4 qa = load_a(i), qb = load_b(i), r;
-    if (CHECK_INPUTS && !(usable_quat(qa) && usable_quat(qb) && finite4(vec4(t)))) {
-        report_invalid(i);
-        result[i] = store_quat(QUAT_IDENTITY);
-        return;
-    }
+    // One store for valid and invalid elements alike (a select, not a second store in a branch:
+    // on lavapipe each store instruction is a loop over the lanes, and the check cost 12 % of the
+    // slerp dispatch written with its own store and return).
+    const bool valid = !CHECK_INPUTS || (usable_quat(qa) && usable_quat(qb) && finite4(vec4(t)));
     if (MODE == MODE_LERP) r = lerp(qa, qb, t);
     else if (MODE == MODE_NLERP) r = nlerp(qa, qb, t);
     else if (MODE == MODE_SLERP_FAST) r = slerp_fast(qa, qb, t);
@@ -78,7 +77,8 @@ void main() {
     else if (EXTRAPOLATE == 0) r = slerp_no_extrapolation(qa, qb, t);  // slerp, matrix-power
     else if (MODE == MODE_MATRIX_POWER) r = matrix_power(qa, qb, t);
     else r = slerp(qa, qb, t);
-    result[i] = store_quat(r);
+    result[i] = store_quat(valid ? r : QUAT_IDENTITY);
+    if (!valid) report_invalid(i);
 }
 
 #endif

@@ -14,10 +14,8 @@ void main() {
     uint i = element_index();
     if (i == 0xFFFFFFFFu) return;
     vec4 qi = q[i], pi = vec4(p[i].xyz, 0.0);
-    if (CHECK_INPUTS && !(usable_quat(qi) && finite4(pi))) {
-        report_invalid(i);
-        result[i] = vec4(0.0);
-        return;
-    }
-    result[i] = vec4(rotate(qi, pi.xyz), 0.0);
+    // One store, the invalid case selected (see interpolate.glsl).
+    const bool valid = !CHECK_INPUTS || (usable_quat(qi) && finite4(pi));
+    result[i] = valid ? vec4(rotate(qi, pi.xyz), 0.0) : vec4(0.0);
+    if (!valid) report_invalid(i);
 }

@@ -93,6 +93,13 @@ enum class InputStatus : std::uint8_t {
 };
 using NormalizeStatus = InputStatus;
 
+// The batch engine's test of one input, the shaders' own (shaders/input_check.h): a quaternion
+// is zero when every component is below FLT_MIN in magnitude, not_finite when one is NaN or
+// infinite; a vector (t, a point or a translation; pad unused components with 0) is ok or
+// not_finite.
+InputStatus input_status(const glm::quat& q);
+InputStatus input_status(const glm::vec4& v);
+
 // ---------------------------------------------------------------------------------------------
 // The engine
 // ---------------------------------------------------------------------------------------------
@@ -112,8 +119,12 @@ struct EngineOptions {
     // read loops over them). Chunks then stay within maxTexelBufferElements. false: storage buffers.
     bool texel_reads = true;
     // interpolate, compose, rotate and to-matrix check every element's inputs in the same dispatch
-    // and count the invalid ones (last_invalid()). Off only to measure what the check costs.
-    bool check_inputs = true;
+    // and count the invalid ones (last_invalid()). Off by default: on lavapipe the count's atomics
+    // cost 5-9 % of a slerp call (+4-14 % of the dispatch; README "Hardening"), over the 5 % a
+    // default may cost. The quatvk CLI always turns it on. Off, an invalid element's output is
+    // still the documented one (identity, (0,0,0), [I | 0]) but nothing counts it, unless the
+    // call is given a status span (then the host tests every element).
+    bool check_inputs = false;
 };
 
 // Time of the last completed batch.
@@ -143,10 +154,12 @@ public:
 
     // All operations take equal-length spans (else InvalidInput) and write out[i] for every i.
     // Invalid inputs (zero or non-finite quaternions, non-finite t, points or translations) give
-    // each operation's documented output and are counted in the same dispatch (last_invalid());
-    // where a `status` span (n elements) is given, status[i] says which elements they were
-    // (not_finite wins over zero): all ok when the dispatch counted none, else set on the host
-    // from the inputs with the shaders' own test (shaders/input_check.h), once the batch is done.
+    // each operation's documented output; with EngineOptions::check_inputs they are counted in the
+    // same dispatch (last_invalid()). Where a `status` span (n elements) is given, status[i] says
+    // which elements they were (not_finite wins over zero), and last_invalid() counts them: with
+    // the check, all ok when the dispatch counted none, else set on the host from the first
+    // invalid index on; without it, set on the host for every element. The host uses the shaders'
+    // own test (input_status below), once the batch is done.
     // Blocking versions:
 
     // out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take

@@ -152,26 +152,18 @@ private:
 
 std::span<const std::uint32_t> code(const std::uint32_t* w, std::size_t n) { return {w, n}; }
 
-// A constant operand is checked once on the host (per element it would mark every element).
 // The shaders' input test (shaders/input_check.h), compiled here with GLM's vector functions.
 namespace input_check {
 using glm::abs, glm::all, glm::any, glm::floatBitsToUint, glm::greaterThanEqual, glm::notEqual, glm::uvec4, glm::vec4;
 #include "input_check.h"
 }  // namespace input_check
 
-InputStatus quat_status(const glm::quat& q) {
-    const glm::vec4 v(q.x, q.y, q.z, q.w);
-    if (!input_check::finite4(v)) return InputStatus::not_finite;
-    return input_check::nonzero4(v) ? InputStatus::ok : InputStatus::zero;
-}
-InputStatus finite_status(const glm::vec4& v) {
-    return input_check::finite4(v) ? InputStatus::ok : InputStatus::not_finite;
-}
 // An element's status from its inputs': not_finite over zero over ok.
 InputStatus worst(InputStatus a, InputStatus b) { return std::max(a, b); }
 
+// A constant operand is checked once on the host (per element it would mark every element).
 void check_constant(const glm::quat& q, const char* side) {
-    const InputStatus s = quat_status(q);
+    const InputStatus s = input_status(q);
     if (s != InputStatus::ok)
         throw InvalidInput(std::string("GPU batch: the constant ") + side + " quaternion is " +
                            (s == InputStatus::zero ? "zero" : "not finite"));
@@ -613,8 +605,15 @@ struct Engine::Impl {
         pending = false;
         if (!job.status.empty()) {
             std::fill(job.status.begin(), job.status.end(), InputStatus::ok);
-            if (invalid.count)
+            if (!options.check_inputs) {  // nothing counted on the device: the host tests them all
+                invalid = {};
+                for (std::size_t i = 0; i < job.n; ++i) {
+                    job.status[i] = job.classify(i);
+                    if (job.status[i] != InputStatus::ok && invalid.count++ == 0) invalid.first = i;
+                }
+            } else if (invalid.count) {
                 for (std::size_t i = invalid.first; i < job.n; ++i) job.status[i] = job.classify(i);
+            }
         }
         timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         last = timing;
@@ -636,6 +635,15 @@ struct Engine::Impl {
         job = Job{};
     }
 };
+
+InputStatus input_status(const glm::quat& q) {
+    const glm::vec4 v(q.x, q.y, q.z, q.w);
+    if (!input_check::finite4(v)) return InputStatus::not_finite;
+    return input_check::nonzero4(v) ? InputStatus::ok : InputStatus::zero;
+}
+InputStatus input_status(const glm::vec4& v) {
+    return input_check::finite4(v) ? InputStatus::ok : InputStatus::not_finite;
+}
 
 Engine::Engine(const EngineOptions& options) : Engine(Device(options.context), options) {}
 Engine::Engine(const Device& device, const EngineOptions& options) : impl_(std::make_unique<Impl>(device, options)) {}
@@ -673,7 +681,7 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     j.n = n;
     if (!status.empty()) {
         j.status = status;
-        j.classify = [a, b, t](std::size_t i) { return worst(worst(quat_status(a[i]), quat_status(b[i])), finite_status(glm::vec4(t[i]))); };
+        j.classify = [a, b, t](std::size_t i) { return worst(worst(input_status(a[i]), input_status(b[i])), input_status(glm::vec4(t[i]))); };
     }
     impl_->start(std::move(j));
 }
@@ -694,7 +702,7 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     j.n = n;
     if (!status.empty()) {
         j.status = status;
-        j.classify = [a, b](std::size_t i) { return worst(quat_status(a[i]), quat_status(b[i])); };
+        j.classify = [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); };
     }
     impl_->start(std::move(j));
 }
@@ -717,7 +725,7 @@ void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::q
     j.n = n;
     if (!status.empty()) {
         j.status = status;
-        j.classify = [a, b](std::size_t i) { return worst(quat_status(a[i]), quat_status(b[i])); };
+        j.classify = [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); };
     }
     impl_->start(std::move(j));
 }
@@ -735,7 +743,7 @@ void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b,
     j.n = n;
     if (!status.empty()) {
         j.status = status;
-        j.classify = [b](std::size_t i) { return quat_status(b[i]); };
+        j.classify = [b](std::size_t i) { return input_status(b[i]); };
     }
     impl_->start(std::move(j));
 }
@@ -753,7 +761,7 @@ void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right
     j.n = n;
     if (!status.empty()) {
         j.status = status;
-        j.classify = [a](std::size_t i) { return quat_status(a[i]); };
+        j.classify = [a](std::size_t i) { return input_status(a[i]); };
     }
     impl_->start(std::move(j));
 }
@@ -769,7 +777,7 @@ void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::ve
     j.n = n;
     if (!status.empty()) {
         j.status = status;
-        j.classify = [q, p](std::size_t i) { return worst(quat_status(q[i]), finite_status(glm::vec4(p[i], 0.0f))); };
+        j.classify = [q, p](std::size_t i) { return worst(input_status(q[i]), input_status(glm::vec4(p[i], 0.0f))); };
     }
     impl_->start(std::move(j));
 }
@@ -788,8 +796,8 @@ void Engine::submit_to_matrix(std::span<const glm::quat> q, std::span<const glm:
     if (!status.empty()) {
         j.status = status;
         j.classify = [q, translation](std::size_t i) {
-            const InputStatus s = quat_status(q[i]);
-            return translation.empty() ? s : worst(s, finite_status(glm::vec4(translation[i], 0.0f)));
+            const InputStatus s = input_status(q[i]);
+            return translation.empty() ? s : worst(s, input_status(glm::vec4(translation[i], 0.0f)));
         };
     }
     impl_->start(std::move(j));

@@ -224,24 +224,14 @@ Inputs read_inputs(const std::string& path, GpuOp op) {
     return in;
 }
 
-// An element the engine would not compute: a quaternion that is zero (every component below
-// FLT_MIN) or not finite, or a t, point that is not finite.
+// An element the engine would not compute (the engine's own test, quatvk::input_status): a
+// quaternion that is zero or not finite, or a t, point or translation that is not finite.
 bool usable_element(GpuOp op, const Inputs& in, std::size_t i) {
-    auto finite = [](const auto& v) {
-        for (int c = 0; c < v.length(); ++c)
-            if (!std::isfinite(v[c])) return false;
-        return true;
-    };
-    auto usable = [&](const glm::quat& q) {
-        if (!finite(glm::vec4(q.x, q.y, q.z, q.w))) return false;
-        return std::fabs(q.x) >= FLT_MIN || std::fabs(q.y) >= FLT_MIN || std::fabs(q.z) >= FLT_MIN ||
-               std::fabs(q.w) >= FLT_MIN;
-    };
-    if (!usable(in.a[i])) return false;
-    if ((op == GpuOp::interpolate || op == GpuOp::compose) && !usable(in.b[i])) return false;
-    if (op == GpuOp::interpolate && !std::isfinite(in.t[i])) return false;
-    if (op == GpuOp::rotate && !finite(in.p[i])) return false;
-    return true;
+    const bool two_quats = op == GpuOp::interpolate || op == GpuOp::compose;
+    const bool vector = (op == GpuOp::rotate || op == GpuOp::to_matrix) && i < in.p.size();  // to-matrix: maybe none
+    return input_status(in.a[i]) == InputStatus::ok && (!two_quats || input_status(in.b[i]) == InputStatus::ok) &&
+           (op != GpuOp::interpolate || input_status(glm::vec4(in.t[i])) == InputStatus::ok) &&
+           (!vector || input_status(glm::vec4(in.p[i], 0.0f)) == InputStatus::ok);
 }
 void refuse_invalid(const std::string& path, GpuOp op, const Inputs& in) {
     std::size_t count = 0, first = 0;
@@ -250,7 +240,7 @@ void refuse_invalid(const std::string& path, GpuOp op, const Inputs& in) {
     if (count == 0) return;
     const bool csv = format_of(path, "--input") == FileFormat::csv;
     throw UsageError("--input " + path + ": " + std::to_string(count) + " invalid element" + (count > 1 ? "s" : "") +
-                     " (a zero, NaN or infinite quaternion, t or point), the first at " +
+                     " (a zero, NaN or infinite quaternion, t, point or translation), the first at " +
                      (csv ? "row " + std::to_string(first + 1) : "element " + std::to_string(first) + " (0-based)"));
 }
 
@@ -478,7 +468,9 @@ int run_batch(const BatchArgs& args) {
     std::string device_name = "CPU library, one thread";
     double call_s = 0, dispatch_s = 0;
     if (on_gpu) {
-        Engine gpu;  // throws quatvk::Error naming what is missing: main prints it, exit 2
+        EngineOptions options;
+        options.check_inputs = true;  // the CLI always counts invalid elements (EngineOptions)
+        Engine gpu(options);          // throws quatvk::Error naming what is missing: main prints it, exit 2
         device_name = gpu.device().name;
         // One untimed warm-up: the driver compiles the shader at first use, and the engine's
         // buffers (2 chunks of 2^19 elements by default) are allocated and first touched, which

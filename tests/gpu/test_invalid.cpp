@@ -36,6 +36,7 @@ TEST_CASE("invalid inputs: interpolate counts them, gives the identity, and leav
         const std::vector<std::size_t> bad = {5, 17, 600, 700, 999};
         for (const std::size_t chunk : {std::size_t(0), std::size_t(256)}) {  // one chunk, and four
             EngineOptions checked, unchecked;
+            checked.check_inputs = true;
             checked.max_elements_per_chunk = unchecked.max_elements_per_chunk = chunk;
             unchecked.check_inputs = false;
             Engine e(checked), plain(unchecked);
@@ -69,6 +70,7 @@ TEST_CASE("invalid inputs: the zero-copy path counts them too, chunk by chunk", 
     ValidationWatch watch;
     {
         EngineOptions o;
+        o.check_inputs = true;
         o.max_elements_per_chunk = 2048;  // several chunks in one submission
         Engine e(o);
         const std::size_t n = 10000;
@@ -94,7 +96,9 @@ TEST_CASE("invalid inputs: compose, rotate and to-matrix count them, and constan
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
     {
-        Engine e;
+        EngineOptions o;
+        o.check_inputs = true;
+        Engine e(o);
         const std::size_t n = 300;
         auto a = random_quats(n, 95), b = random_quats(n, 96);
         auto p = random_points(n, 97);
@@ -137,7 +141,12 @@ TEST_CASE("invalid inputs: the status span flags each invalid element, not_finit
     {
         using S = InputStatus;
         const std::size_t n = 700;
+        // Both ways the status is made: from the device's count (check_inputs, the host tests from
+        // the first invalid index on) and without it (the host tests every element).
+        const bool check = GENERATE(true, false);
+        INFO("check_inputs " << check);
         EngineOptions o;
+        o.check_inputs = check;
         o.max_elements_per_chunk = 256;  // three chunks: the flags of later chunks at their own index
         Engine e(o);
         auto a = random_quats(n, 91), b = random_quats(n, 92);

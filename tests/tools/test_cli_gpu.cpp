@@ -281,7 +281,7 @@ TEST_CASE("cli batch --input: bad files are one line on stderr naming the row or
         // Rows 2 (zero quaternion) and 4 (NaN t) are invalid: counted, the first named.
         {"interpolate", "invalid.csv",
          "ax,ay,az,aw,bx,by,bz,bw,t\n0,0,0,1,0,0,0,1,0.5\n0,0,0,0,0,0,0,1,0.5\n0,0,0,1,0,0,0,1,1\n0,0,0,1,0,0,0,1,nan\n",
-         "2 invalid elements (a zero, NaN or infinite quaternion, t or point), the first at row 2"},
+         "2 invalid elements (a zero, NaN or infinite quaternion, t, point or translation), the first at row 2"},
         {"normalize", "odd.f32", std::string(20, '\0'), "20 bytes is not a whole number of 4-float elements"},
         {"to-matrix", "empty.csv", "", "empty file"},
         {"compose", "name.txt", "ax\n", "the file must end in .csv or .f32"},
