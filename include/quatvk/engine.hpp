@@ -165,15 +165,15 @@ public:
     // out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take
     // the shortest path (b → −b when a·b < 0). Any t works; outside [0,1] they extrapolate.
     // b = −a is the same rotation: the result is a. An element whose a or b is zero (every
-    // component below FLT_MIN) or non-finite, or whose t is not finite, gets the identity and is
-    // counted in last_invalid() (where the CPU library throws). A constant t that is not finite
-    // throws InvalidInput.
+    // component below FLT_MIN) or non-finite, or whose t is not finite, gets the identity (and is
+    // counted, see above; the CPU library throws). A constant t that is not finite throws
+    // InvalidInput.
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
                      std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status = {});
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
                      float t, std::span<glm::quat> out, std::span<InputStatus> status = {});
     // out[i] = a[i] ⊗ b[i] (Hamilton product, as quatvk::hamilton); no normalization. Zero or
-    // non-finite operands: the identity, counted (a constant one throws InvalidInput).
+    // non-finite operands: the identity, counted as above (a constant one throws InvalidInput).
     void compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
                  std::span<InputStatus> status = {});
     void compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
@@ -181,11 +181,11 @@ public:
     void compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
                  std::span<InputStatus> status = {});
     // out[i] = rotate(q[i], p[i]) for unit q (as quatvk::rotate: p + 2w(v×p) + 2v×(v×p)). A zero
-    // or non-finite q, or a non-finite p: (0, 0, 0), counted.
+    // or non-finite q, or a non-finite p: (0, 0, 0), counted as above.
     void rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
                 std::span<InputStatus> status = {});
     // out[i] = [R(q[i]) | T[i]] with q normalized first (as quatvk::matrix_from_quat); an empty
-    // translation span means T = 0. A zero or non-finite q or translation: [I | 0], counted.
+    // translation span means T = 0. A zero or non-finite q or translation: [I | 0], counted as above.
     void to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
                    std::span<Mat3x4> out, std::span<InputStatus> status = {});
     // out[i] = q[i]/|q[i]| and status[i] = ok, or identity and zero/not_finite.
