@@ -122,11 +122,9 @@ vec4 grid_lerp_vector(uint range_word, uint qrow0, uint qrow1, uint h, uint v0, 
 
 layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
-    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * QUATVK_ANIM_LOCAL_SIZE;
-    if (i >= pc.instance_count) return;
-    uvec4 inst = instances[i];
-    uvec4 s0 = skeletons[2u * inst.x];
-    uint bind = skeletons[2u * inst.x + 1u].x;
+    uvec4 inst, s0;
+    uint bind;
+    if (!load_instance(inst, s0, bind)) return;
     uvec4 c0 = clips[2u * inst.y];
     uvec4 c1 = clips[2u * inst.y + 1u];
     float t = uintBitsToFloat(inst.z);

@@ -283,6 +283,17 @@ void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     if (ANIM_HIERARCHY) compose_and_store(inst.w, o, parent, bind, j, r, tr, sc);
 }
 
+// The instance of this invocation (one per instance: anim_pose_serial, anim_pose_grid), with its
+// skeleton's record and inverse-bind offset; false past the batch's end.
+bool load_instance(out uvec4 inst, out uvec4 skeleton, out uint bind) {
+    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * QUATVK_ANIM_LOCAL_SIZE;
+    if (i >= pc.instance_count) return false;
+    inst = instances[i];
+    skeleton = skeletons[2u * inst.x];
+    bind = skeletons[2u * inst.x + 1u].x;
+    return true;
+}
+
 void pose_joint(uvec4 inst, uint j) {
     pose_joint_of(inst, skeletons[2u * inst.x], skeletons[2u * inst.x + 1u].x, clips[2u * inst.y],
                   uintBitsToFloat(inst.z), j);

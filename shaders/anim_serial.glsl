@@ -22,12 +22,10 @@ layout(constant_id = QUATVK_SERIAL_SPEC_HAS_QUANTIZED) const bool HAS_QUANTIZED 
 #include "anim_sample.glsl"
 layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {
-    uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * QUATVK_ANIM_LOCAL_SIZE;
-    if (i >= pc.instance_count) return;
-    uvec4 inst = instances[i];
     // What does not change from joint to joint, loaded once.
-    uvec4 s0 = skeletons[2u * inst.x];
-    uint bind = skeletons[2u * inst.x + 1u].x;
+    uvec4 inst, s0;
+    uint bind;
+    if (!load_instance(inst, s0, bind)) return;
     uvec4 c = clips[2u * inst.y];
     float t = uintBitsToFloat(inst.z);
     for (uint j = 0u; j < s0.y; ++j) pose_joint_of(inst, s0, bind, c, t, j);

@@ -169,11 +169,6 @@ void check_constant(const glm::quat& q, const char* side) {
                            (s == InputStatus::zero ? "zero" : "not finite"));
 }
 
-void expect_status(std::span<InputStatus> status, std::size_t n) {
-    if (!status.empty() && status.size() != n)
-        throw InvalidInput("GPU batch: status has " + std::to_string(status.size()) + " elements, expected " +
-                           std::to_string(n) + " (or none)");
-}
 
 void expect_size(std::size_t got, std::size_t n, const char* what) {
     if (got != n)
@@ -624,6 +619,19 @@ struct Engine::Impl {
     // After an error: forget the batch, so the engine stays usable (or destructible) afterwards.
     // Nothing waits here: a submission that has not finished (a timeout) stays pending in its
     // Commands, whose begin() and destructor wait for it before its buffers are touched again.
+    // Where the caller gave a status span (none: nothing to do): its length checked against the
+    // job's, and the test of element i's inputs that finish() runs (a template: no std::function
+    // is made, and nothing allocated, for a call without a status span).
+    template <class Classify>
+    static void want_status(Job& j, std::span<InputStatus> status, Classify classify) {
+        if (status.empty()) return;
+        if (status.size() != j.n)
+            throw InvalidInput("GPU batch: status has " + std::to_string(status.size()) + " elements, expected " +
+                               std::to_string(j.n) + " (or none)");
+        j.status = status;
+        j.classify = std::move(classify);
+    }
+
     void abandon() noexcept {
         for (std::size_t index : in_flight) slots[index].commands->poll();
         in_flight.clear();
@@ -667,7 +675,6 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     expect_size(b.size(), n, "b");
     expect_size(t.size(), n, "t");
     expect_size(out.size(), n, "out");
-    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     j.streams = {input_copy(a), input_copy(b), input_copy(t), output_copy(out)};
@@ -679,10 +686,9 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
         return inside;
     };
     j.n = n;
-    if (!status.empty()) {
-        j.status = status;
-        j.classify = [a, b, t](std::size_t i) { return worst(worst(input_status(a[i]), input_status(b[i])), input_status(glm::vec4(t[i]))); };
-    }
+    Impl::want_status(j, status, [a, b, t](std::size_t i) {
+        return worst(worst(input_status(a[i]), input_status(b[i])), input_status(glm::vec4(t[i])));
+    });
     impl_->start(std::move(j));
 }
 
@@ -691,7 +697,6 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     const std::size_t n = a.size();
     expect_size(b.size(), n, "b");
     expect_size(out.size(), n, "out");
-    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
     if (!std::isfinite(t)) throw InvalidInput("GPU batch: interpolation parameter t is not finite");
@@ -700,10 +705,7 @@ void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std:
     j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
     j.unit_interval = [t](std::size_t, std::size_t) { return t >= 0.0f && t <= 1.0f; };
     j.n = n;
-    if (!status.empty()) {
-        j.status = status;
-        j.classify = [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); };
-    }
+    Impl::want_status(j, status, [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); });
     impl_->start(std::move(j));
 }
 
@@ -714,26 +716,23 @@ void Engine::interpolate_mapped(GpuMode mode) {
     wait();
 }
 
-void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
+void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
+                            std::span<InputStatus> status) {
     const std::size_t n = a.size();
     expect_size(b.size(), n, "b");
     expect_size(out.size(), n, "out");
-    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     j.streams = {input_copy(a), input_copy(b), output_copy(out)};
     j.n = n;
-    if (!status.empty()) {
-        j.status = status;
-        j.classify = [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); };
-    }
+    Impl::want_status(j, status, [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); });
     impl_->start(std::move(j));
 }
 
-void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
+void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
+                            std::span<InputStatus> status) {
     const std::size_t n = b.size();
     expect_size(out.size(), n, "out");
-    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     check_constant(left, "left");
@@ -741,17 +740,14 @@ void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b,
     j.push.flags = QUATVK_FLAG_CONSTANT_LEFT;
     j.push.param = glm::vec4(left.x, left.y, left.z, left.w);
     j.n = n;
-    if (!status.empty()) {
-        j.status = status;
-        j.classify = [b](std::size_t i) { return input_status(b[i]); };
-    }
+    Impl::want_status(j, status, [b](std::size_t i) { return input_status(b[i]); });
     impl_->start(std::move(j));
 }
 
-void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out, std::span<InputStatus> status) {
+void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
+                            std::span<InputStatus> status) {
     const std::size_t n = a.size();
     expect_size(out.size(), n, "out");
-    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->compose.get();
     check_constant(right, "right");
@@ -759,26 +755,22 @@ void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right
     j.push.flags = QUATVK_FLAG_CONSTANT_RIGHT;
     j.push.param = glm::vec4(right.x, right.y, right.z, right.w);
     j.n = n;
-    if (!status.empty()) {
-        j.status = status;
-        j.classify = [a](std::size_t i) { return input_status(a[i]); };
-    }
+    Impl::want_status(j, status, [a](std::size_t i) { return input_status(a[i]); });
     impl_->start(std::move(j));
 }
 
-void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out, std::span<InputStatus> status) {
+void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
+                           std::span<InputStatus> status) {
     const std::size_t n = q.size();
     expect_size(p.size(), n, "p");
     expect_size(out.size(), n, "out");
-    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->rotate.get();
     j.streams = {input_copy(q), input_vec3(p), output_vec3(out)};
     j.n = n;
-    if (!status.empty()) {
-        j.status = status;
-        j.classify = [q, p](std::size_t i) { return worst(input_status(q[i]), input_status(glm::vec4(p[i], 0.0f))); };
-    }
+    Impl::want_status(j, status, [q, p](std::size_t i) {
+        return worst(input_status(q[i]), input_status(glm::vec4(p[i], 0.0f)));
+    });
     impl_->start(std::move(j));
 }
 
@@ -787,19 +779,15 @@ void Engine::submit_to_matrix(std::span<const glm::quat> q, std::span<const glm:
     const std::size_t n = q.size();
     if (!translation.empty()) expect_size(translation.size(), n, "translation");
     expect_size(out.size(), n, "out");
-    expect_status(status, n);
     Impl::Job j;
     j.pipeline = impl_->to_matrix.get();
     j.streams = {input_copy(q), translation.empty() ? unused() : input_vec3(translation), output_copy(out)};
     j.push.flags = translation.empty() ? 0u : QUATVK_FLAG_TRANSLATION;
     j.n = n;
-    if (!status.empty()) {
-        j.status = status;
-        j.classify = [q, translation](std::size_t i) {
+    Impl::want_status(j, status, [q, translation](std::size_t i) {
             const InputStatus s = input_status(q[i]);
             return translation.empty() ? s : worst(s, input_status(glm::vec4(translation[i], 0.0f)));
-        };
-    }
+        });
     impl_->start(std::move(j));
 }
 
@@ -826,19 +814,23 @@ void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<c
     submit_interpolate(mode, a, b, t, out, status);
     wait();
 }
-void Engine::compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
+void Engine::compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
+                     std::span<InputStatus> status) {
     submit_compose(a, b, out, status);
     wait();
 }
-void Engine::compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out, std::span<InputStatus> status) {
+void Engine::compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
+                     std::span<InputStatus> status) {
     submit_compose(left, b, out, status);
     wait();
 }
-void Engine::compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out, std::span<InputStatus> status) {
+void Engine::compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
+                     std::span<InputStatus> status) {
     submit_compose(a, right, out, status);
     wait();
 }
-void Engine::rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out, std::span<InputStatus> status) {
+void Engine::rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
+                    std::span<InputStatus> status) {
     submit_rotate(q, p, out, status);
     wait();
 }

@@ -313,6 +313,28 @@ Diff check_quantized(const char* what, const AnimationSet& set, const std::vecto
     return d;
 }
 
+
+// A crowd with inverse binds that reaches the less common read paths: instances at the clip's
+// start, past its end and before it (times 0, 2, −1), a rest scale other than 1 (joint 5) and a
+// joint without a rotation track (joint 7: its rest rotation is read).
+Crowd edge_case_crowd(std::size_t instances, std::uint32_t seed) {
+    CrowdOptions co;
+    co.instances = instances;
+    co.seed = seed;
+    co.character.inverse_bind = true;
+    Crowd crowd = generate_crowd(co);
+    crowd.instances[0].time = 0.0f;
+    crowd.instances[1].time = 2.0f;
+    crowd.instances[2].time = -1.0f;
+    crowd.set.skeletons[0].rest_pose[5].scale = glm::vec3(1.5f, 0.5f, 2.0f);
+    for (Clip& c : crowd.set.clips) {
+        std::vector<Track> tracks;
+        for (const Track& t : c.tracks)
+            if (!(t.joint == 7 && t.path == TrackPath::rotation)) tracks.push_back(t);
+        c = Clip::build(c.name, std::move(tracks), 64);
+    }
+    return crowd;
+}
 }  // namespace
 
 TEST_CASE("GPU crowd matches the CPU reference (seed 7, 300 × 64 joints), measured", "[anim][gpu]") {
@@ -508,22 +530,7 @@ TEST_CASE("GPU grid-clip fast path gives the same results as the general path", 
 
 TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shaders agree bitwise", "[anim][gpu]") {
     QUATVK_REQUIRE_DEVICE();
-    CrowdOptions co;
-    co.instances = 100;
-    co.seed = 12;
-    co.character.inverse_bind = true;
-    Crowd crowd = generate_crowd(co);
-    crowd.instances[0].time = 0.0f;
-    crowd.instances[1].time = 2.0f;
-    crowd.instances[2].time = -1.0f;
-    // A rest scale other than 1 and a joint without a rotation track: the scale and rest paths.
-    crowd.set.skeletons[0].rest_pose[5].scale = glm::vec3(1.5f, 0.5f, 2.0f);
-    for (Clip& c : crowd.set.clips) {
-        std::vector<Track> tracks;
-        for (const Track& t : c.tracks)
-            if (!(t.joint == 7 && t.path == TrackPath::rotation)) tracks.push_back(t);
-        c = Clip::build(c.name, std::move(tracks), 64);
-    }
+    const Crowd crowd = edge_case_crowd(100, 12);
     AnimationEngineOptions o;  // write_local on
     AnimationEngine wide(o);
     o.int64_access = false;
@@ -537,6 +544,10 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     check_within(compare(a, sample_cpu(crowd.set, crowd.instances)));
     // Quantized keys, full TRS (the 64-bit shader reads the translation and scale ranges in
     // 64-bit words): the same bits.
+    CrowdOptions co;
+    co.instances = 100;
+    co.seed = 12;
+    co.character.inverse_bind = true;
     co.character.motion = JointMotion::full_trs;
     const Crowd trs = generate_crowd(co);
     const GpuAnimationSet q = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
@@ -558,20 +569,11 @@ TEST_CASE("GPU sampling: texel-buffer and storage-buffer reads agree bitwise (gr
     // on the general path (grid_fast_path off: anim_pose_serial). (Where the device has no texel
     // reads both engines take the storage-buffer path.)
     const Crowd plain = generate_crowd(CrowdOptions{});
+    const Crowd bound = edge_case_crowd(200, 5);
     CrowdOptions co;
     co.instances = 200;
     co.seed = 5;
     co.character.inverse_bind = true;
-    Crowd bound = generate_crowd(co);
-    bound.instances[0].time = 0.0f;
-    bound.instances[1].time = -1.0f;
-    bound.set.skeletons[0].rest_pose[5].scale = glm::vec3(1.5f, 0.5f, 2.0f);
-    for (Clip& c : bound.set.clips) {
-        std::vector<Track> tracks;
-        for (const Track& t : c.tracks)
-            if (!(t.joint == 7 && t.path == TrackPath::rotation)) tracks.push_back(t);
-        c = Clip::build(c.name, std::move(tracks), 64);
-    }
     co.character.motion = JointMotion::full_trs;
     const Crowd trs = generate_crowd(co);
     const GpuAnimationSet quantized = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});

@@ -40,9 +40,7 @@ public:
     }
     ~Spinner() {
         release();
-        const auto t0 = std::chrono::steady_clock::now();
-        while (!cmd_.poll() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        drain();
     }
     void release() { static_cast<volatile std::uint32_t*>(flag_.data())[0] = 1; }
     // Invocations that saw the release (after release() and finish()).
@@ -50,13 +48,16 @@ public:
     // Waits for the rest of the dispatch to drain after release() (longer than the engines'
     // short timeout, which this context's wait() also uses).
     void finish() {
-        const auto t0 = std::chrono::steady_clock::now();
-        while (!cmd_.poll() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        drain();
         REQUIRE_FALSE(cmd_.pending());
     }
 
 private:
+    void drain() {
+        const auto t0 = std::chrono::steady_clock::now();
+        while (!cmd_.poll() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     gpu::ComputePipeline pipeline_;
     gpu::Buffer flag_;
     gpu::Commands cmd_;
