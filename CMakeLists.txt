@@ -57,6 +57,7 @@ endif()
 find_package(glm REQUIRED)
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression decoding (libmeshoptimizer-dev)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_program(SPIRV_VAL spirv-val REQUIRED)
@@ -123,7 +124,7 @@ target_link_libraries(quatvk_anim PUBLIC quatvk_math PRIVATE quatvk_gpu quatvk_s
 quatvk_part(quatvk_import import)
 target_link_libraries(quatvk_import
   PUBLIC quatvk_anim quatvk_math
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+  PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
 
 # The library: every part's object files and the embedded SPIR-V in one libquatvk.a, so an
 # installed quatvk needs no shader files and no other quatvk library. The object libraries are
@@ -138,7 +139,7 @@ quatvk_public_usage(quatvk)
 # libraries appear in the export as $<LINK_ONLY:...> (quatvkConfig.cmake finds them).
 target_link_libraries(quatvk
   PUBLIC Vulkan::Headers
-  PRIVATE TinyGLTF::TinyGLTF Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer Threads::Threads ${CMAKE_DL_LIBS})
 add_library(quatvk::quatvk ALIAS quatvk)
 
 # --- The command-line tool (built as build/quatvk).

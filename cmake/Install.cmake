@@ -48,7 +48,7 @@ endif()
 quatvk_pc_path(QUATVK_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
 quatvk_pc_path(QUATVK_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
 # libquatvk.a is static: what it links goes in Libs and Requires, not in the .private fields.
-set(QUATVK_PC_LIBS "")
+set(QUATVK_PC_LIBS " -lmeshoptimizer")
 foreach(lib ${CMAKE_DL_LIBS})
   string(APPEND QUATVK_PC_LIBS " -l${lib}")
 endforeach()

@@ -7,6 +7,7 @@
 
 #include <glm/glm.hpp>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,18 @@ struct AnimationSummary {
     int step_channels = 0, linear_channels = 0, cubic_spline_channels = 0;
     std::size_t min_keys = 0, max_keys = 0;
     float start_time = 0, end_time = 0;
+};
+
+// How the file stores what was read, so that a user can see why a number looks as it does.
+struct EncodingSummary {
+    std::vector<std::string> extensions_used, extensions_required;
+    // Quantized accessors read, e.g. "POSITION UNSIGNED_SHORT" or "rotation output normalized
+    // SHORT" → how many. FLOAT and index data (JOINTS, vertex indices) are not counted.
+    std::map<std::string, std::size_t> quantized;
+    std::size_t sparse_accessors = 0;  // sparse accessors read
+    // EXT_meshopt_compression bufferViews by mode and filter ("ATTRIBUTES", "ATTRIBUTES
+    // QUATERNION", "TRIANGLES") → how many; all were decoded.
+    std::map<std::string, std::size_t> meshopt_views;
 };
 
 struct Asset {
@@ -37,12 +50,17 @@ struct Asset {
     // not kept (a note says so).
     struct SkinnedMesh {
         std::string name;
+        // As stored (dequantized by normalization only): a quantized file's positions are integers
+        // that its inverse bind matrices scale back, as the spec has them do.
         std::vector<glm::vec3> positions, normals;  // normals: from the file, else per face
+        std::vector<glm::vec4> tangents;            // TANGENT, where the file has it (w: handedness)
+        std::vector<glm::vec2> texcoords;           // TEXCOORD_0, where the file has it
         std::vector<glm::uvec4> joints;
         std::vector<glm::vec4> weights;
         std::vector<std::uint32_t> indices;  // three per triangle
     };
     std::vector<SkinnedMesh> meshes;
+    EncodingSummary encodings;
     std::vector<std::string> notes;  // what was ignored, e.g. weights channels
 };
 
@@ -61,7 +79,11 @@ struct Asset {
 //    channel's index in the file); weights channels and channels without a target node are
 //    ignored with a note; rotation outputs may be FLOAT or normalized BYTE/UNSIGNED_BYTE/SHORT/
 //    UNSIGNED_SHORT; key times FLOAT; sparse accessors and strided bufferViews are read.
-// Images are never decoded. Files requiring EXT_meshopt_compression are refused.
+//  - meshes: every attribute encoding of glTF 2.0 and KHR_mesh_quantization (quantized and
+//    normalized integers, sparse); EXT_meshopt_compression bufferViews are decoded with
+//    libmeshoptimizer (filters included); the fallback buffer is never read.
+// Images are never decoded. A required extension other than KHR_mesh_quantization,
+// EXT_meshopt_compression and those of textures and materials is refused, named.
 Asset load(const std::string& path);
 
 }  // namespace quatvk::gltf

@@ -27,11 +27,15 @@ std::size_t component_size(int type) {
     }
 }
 
-std::string join_types(std::initializer_list<int> types) {
+std::string encoding_name(Encoding e) {
+    return (e.normalized ? "normalized " : "") + component_type_name(e.component_type);
+}
+
+std::string join_encodings(const std::vector<Encoding>& encodings) {
     std::string out;
-    for (int t : types) {
-        if (!out.empty()) out += ", ";
-        out += component_type_name(t);
+    for (std::size_t i = 0; i < encodings.size(); ++i) {
+        if (i) out += i + 1 == encodings.size() ? " or " : ", ";
+        out += encoding_name(encodings[i]);
     }
     return out;
 }
@@ -47,7 +51,8 @@ const char* type_for_components(int n) {
     }
 }
 
-float read_component(const unsigned char* p, int type) {
+// The normalized reading of an integer component (the spec's formulas), or a float as stored.
+float read_normalized(const unsigned char* p, int type) {
     switch (type) {
         case component_float: {
             float f;
@@ -73,9 +78,16 @@ float read_component(const unsigned char* p, int type) {
     }
 }
 
-std::uint32_t read_index(const unsigned char* p, int type) {
+// An integer component as its value (not normalized).
+std::int64_t read_integer(const unsigned char* p, int type) {
     switch (type) {
+        case component_byte: return static_cast<std::int8_t>(*p);
         case component_unsigned_byte: return *p;
+        case component_short: {
+            std::int16_t v;
+            std::memcpy(&v, p, 2);
+            return v;
+        }
         case component_unsigned_short: {
             std::uint16_t v;
             std::memcpy(&v, p, 2);
@@ -109,6 +121,10 @@ Span locate(const Document& doc, int view_index, std::size_t offset, std::size_t
         fail(path, where + ": " + vname + " refers to buffer " + std::to_string(view.buffer) +
                        ", which does not exist (the file has " + std::to_string(doc.buffers.size()) + ")");
     const auto& buffer = doc.buffers[std::size_t(view.buffer)];
+    if (buffer.empty() && std::size_t(view.buffer) < doc.fallback_byte_length.size() &&
+        doc.fallback_byte_length[std::size_t(view.buffer)] != 0)
+        fail(path, where + ": " + vname + " lies in buffer " + std::to_string(view.buffer) +
+                       ", an EXT_meshopt_compression fallback that holds no data (only compressed bufferViews may use it)");
     if (view.byte_length > buffer.size() || view.byte_offset > buffer.size() - view.byte_length)
         fail(path, where + ": " + vname + " (byteOffset " + std::to_string(view.byte_offset) + ", byteLength " +
                        std::to_string(view.byte_length) + ") runs past the end of buffer " +
@@ -152,33 +168,78 @@ std::size_t accessor_count(const Document& doc, int index, const std::string& wh
     return doc.accessors[std::size_t(index)].count;
 }
 
-std::vector<float> read_accessor(const Document& doc, int index, const AccessorRequest& req,
-                                 const std::string& what) {
+const SemanticRule& rule(Semantic semantic) {
+    constexpr int f = component_float, b = component_byte, ub = component_unsigned_byte, sh = component_short,
+                  us = component_unsigned_short, ui = component_unsigned_int;
+    // glTF 2.0 §3.7.2.1 (attributes), §3.7.2.2 (morph targets), §3.11 (animation samplers),
+    // §3.8 (skins); KHR_mesh_quantization's table widens the mesh attributes and deltas.
+    static const std::vector<Encoding> any_int = {{f, false}, {b, false}, {b, true},  {ub, false}, {ub, true},
+                                                  {sh, false}, {sh, true}, {us, false}, {us, true}};
+    static const std::vector<Encoding> unit_vector = {{f, false}, {b, true}, {sh, true}};
+    static const std::vector<Encoding> signed_delta = {{f, false}, {b, false}, {b, true}, {sh, false}, {sh, true}};
+    static const std::vector<Encoding> float_only = {{f, false}};
+    static const std::vector<Encoding> normalized_any = {{f, false}, {b, true}, {ub, true}, {sh, true}, {us, true}};
+    static const SemanticRule rules[] = {
+        {"POSITION", 3, false, any_int},
+        {"NORMAL", 3, false, unit_vector},
+        {"TANGENT", 4, false, unit_vector},
+        {"TEXCOORD", 2, false, any_int},
+        {"JOINTS", 4, true, {{ub, false}, {us, false}}},
+        {"WEIGHTS", 4, false, {{f, false}, {ub, true}, {us, true}}},
+        {"indices", 1, true, {{ub, false}, {us, false}, {ui, false}}},
+        {"morph POSITION", 3, false, signed_delta},
+        {"morph NORMAL", 3, false, unit_vector},
+        {"morph TANGENT", 3, false, unit_vector},
+        {"morph TEXCOORD", 2, false,
+         {{f, false}, {b, false}, {b, true}, {ub, true}, {sh, false}, {sh, true}, {us, true}}},
+        {"key times", 1, false, float_only},
+        {"translation output", 3, false, float_only},
+        {"rotation output", 4, false, normalized_any},
+        {"scale output", 3, false, float_only},
+        {"weights output", 1, false, normalized_any},
+        {"inverse bind matrices", 16, false, float_only},
+    };
+    return rules[static_cast<int>(semantic)];
+}
+
+std::vector<float> read_accessor(const Document& doc, int index, Semantic semantic, const std::string& what,
+                                 EncodingTally* tally) {
     const std::string& path = doc.path;
     accessor_count(doc, index, what);
     const Accessor& a = doc.accessors[std::size_t(index)];
     const std::string where = what + " accessor " + std::to_string(index);
+    const SemanticRule& r = rule(semantic);
 
-    if (a.components != req.components)
-        fail(path, where + " has type " + a.type_name + ", expected " + type_for_components(req.components));
-    if (std::find(req.component_types.begin(), req.component_types.end(), a.component_type) ==
-        req.component_types.end())
-        fail(path, where + " has componentType " + component_type_name(a.component_type) + ", expected " +
-                       join_types(req.component_types));
-    if (req.integers && a.normalized)
-        fail(path, where + " is marked normalized, but holds indices (integers)");
-    if (!req.integers && a.component_type != component_float && !a.normalized)
-        fail(path, where + " has componentType " + component_type_name(a.component_type) +
-                       " but is not marked normalized");
-    // Integers as their values (exact in a float below 2^24), else the normalized reading.
+    if (a.components != r.components)
+        fail(path, where + " has type " + a.type_name + ", expected " + type_for_components(r.components));
+    const Encoding enc{a.component_type, a.normalized && a.component_type != component_float};
+    auto allowed = [&](Encoding e) {
+        return std::any_of(r.encodings.begin(), r.encodings.end(), [&](Encoding x) {
+            return x.component_type == e.component_type && x.normalized == e.normalized;
+        });
+    };
+    if (!allowed(enc)) {
+        const bool type_known = allowed({enc.component_type, !enc.normalized});
+        if (type_known && r.integers)
+            fail(path, where + " is marked normalized, but holds indices (integers)");
+        if (type_known)
+            fail(path, where + " has componentType " + component_type_name(a.component_type) +
+                           " but is not marked normalized (" + r.name + " allows " + join_encodings(r.encodings) + ")");
+        fail(path, where + " has componentType " + encoding_name(enc) + ", expected " + join_encodings(r.encodings));
+    }
+    if (tally && !r.integers && enc.component_type != component_float)
+        ++tally->quantized[std::string(r.name) + " " + encoding_name(enc)];
+    if (tally && a.sparse.present) ++tally->sparse;
     auto component = [&](const unsigned char* p) {
-        return req.integers ? static_cast<float>(read_index(p, a.component_type)) : read_component(p, a.component_type);
+        return enc.normalized || enc.component_type == component_float
+                   ? read_normalized(p, enc.component_type)
+                   : static_cast<float>(read_integer(p, enc.component_type));
     };
     if (a.count == 0) fail(path, where + " has count 0");
 
     const std::size_t csize = component_size(a.component_type);
-    const std::size_t elem_size = csize * std::size_t(req.components);
-    const std::size_t ncomp = std::size_t(req.components);
+    const std::size_t elem_size = csize * std::size_t(r.components);
+    const std::size_t ncomp = std::size_t(r.components);
 
     std::vector<float> out;
     if (a.buffer_view < 0) {
@@ -212,7 +273,7 @@ std::vector<float> read_accessor(const Document& doc, int index, const AccessorR
         Span vs = locate(doc, sp.values_view, sp.values_offset, sp.count, elem_size, false, swhere + " values");
         std::uint64_t previous = 0;
         for (std::size_t k = 0; k < sp.count; ++k) {
-            std::uint32_t idx = read_index(is.data + k * is.stride, it);
+            const auto idx = std::uint32_t(read_integer(is.data + k * is.stride, it));
             if (idx >= a.count)
                 fail(path, swhere + " index " + std::to_string(idx) + " (entry " + std::to_string(k) +
                                ") is out of range (count " + std::to_string(a.count) + ")");

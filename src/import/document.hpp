@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include <utility>
 
 namespace quatvk::gltf::detail {
 
@@ -23,11 +24,27 @@ enum ComponentType : int {
     component_float = 5126,
 };
 
+// EXT_meshopt_compression on a bufferView: where the compressed stream lies and how it decodes
+// into the view's own (buffer, byte_offset, byte_length), which point into the fallback buffer.
+struct MeshoptView {
+    int buffer = -1;  // −2: present but not an index
+    std::size_t byte_offset = 0;
+    std::size_t byte_length = 0;
+    std::size_t byte_stride = 0;
+    std::size_t count = 0;
+    std::string mode;    // ATTRIBUTES, TRIANGLES or INDICES (anything else is refused)
+    std::string filter;  // NONE (when absent), OCTAHEDRAL, QUATERNION or EXPONENTIAL
+    bool valid_numbers = true;  // false: a number field was missing, negative or not an integer
+};
+
 struct BufferView {
     int buffer = -1;
     std::size_t byte_offset = 0;
     std::size_t byte_length = 0;
     std::size_t byte_stride = 0;  // 0: tightly packed
+    bool compressed = false;      // carries EXT_meshopt_compression (meshopt below); after decoding,
+                                  // buffer and byte_offset point at the decoded bytes
+    MeshoptView meshopt;
 };
 
 struct SparseAccessor {
@@ -65,7 +82,9 @@ struct Node {
 struct Primitive {
     int mode = 4;  // 4 TRIANGLES
     int indices = -1;
-    int position = -1, normal = -1, joints = -1, weights = -1;  // accessors of the _0 attributes
+    // Accessors of the attributes the importer reads (−1: absent).
+    int position = -1, normal = -1, tangent = -1, texcoord = -1, joints = -1, weights = -1;
+    std::vector<std::pair<std::string, int>> attributes;  // every attribute, for the encoding summary
 };
 struct Mesh {
     std::string name;
@@ -99,13 +118,17 @@ struct Animation {
 struct Document {
     std::string path;  // as given to load(), the prefix of every error message
     std::vector<std::vector<unsigned char>> buffers;
+    // Per buffer: its declared byteLength if it is an EXT_meshopt_compression fallback
+    // ("fallback": true), else 0. A fallback without a uri holds no data (buffers[i] is empty):
+    // only compressed views may point into it, and they are decoded into buffers of their own.
+    std::vector<std::size_t> fallback_byte_length;
     std::vector<BufferView> buffer_views;
     std::vector<Accessor> accessors;
     std::vector<Node> nodes;
     std::vector<Skin> skins;
     std::vector<Mesh> meshes;
     std::vector<Animation> animations;
-    std::vector<std::string> extensions_required;
+    std::vector<std::string> extensions_used, extensions_required;
 };
 
 // Reads a .gltf (JSON, external or data-URI buffers) or .glb file through tinygltf; the format is
@@ -113,6 +136,12 @@ struct Document {
 // "<path>: ..." when the file cannot be read or parsed (missing, truncated, not glTF, a buffer
 // that is missing or shorter than its byteLength).
 Document read_document(const std::string& path);
+
+// Decodes every EXT_meshopt_compression bufferView with libmeshoptimizer (meshopt.cpp): each
+// becomes an uncompressed view over a buffer of its own, so that the accessor reader needs no
+// special case. Refuses, naming the bufferView, a stream that does not decode, a mode, filter or
+// stride the extension does not allow, and ranges outside their buffers.
+void decode_compressed_views(Document& doc);
 
 // Throws quatvk::InvalidInput("<path>: <what>").
 [[noreturn]] void fail(const std::string& path, const std::string& what);

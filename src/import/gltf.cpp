@@ -167,7 +167,7 @@ void build_hierarchy(const Document& doc, Asset& asset) {
     }
 }
 
-void read_skins(const Document& doc, Asset& asset) {
+void read_skins(const Document& doc, Asset& asset, EncodingTally& tally) {
     const std::size_t n = doc.nodes.size();
     for (std::size_t i = 0; i < n; ++i) {
         int s = doc.nodes[i].skin;
@@ -191,7 +191,8 @@ void read_skins(const Document& doc, Asset& asset) {
                 fail(doc.path, who + " inverseBindMatrices accessor " + std::to_string(skin.inverse_bind_matrices) +
                                    " has count " + std::to_string(count) + ", expected one per joint (" +
                                    std::to_string(skin.joints.size()) + ")");
-            m = read_accessor(doc, skin.inverse_bind_matrices, {16, {component_float}}, who + " inverseBindMatrices");
+            m = read_accessor(doc, skin.inverse_bind_matrices, Semantic::inverse_bind_matrices, who + " inverseBindMatrices",
+                              &tally);
             for (std::size_t k = 0; k < m.size(); ++k)
                 if (!std::isfinite(m[k]))
                     fail(doc.path, who + " inverse bind matrix " + std::to_string(k / 16) + " is not finite");
@@ -236,7 +237,7 @@ anim::Interpolation parse_interpolation(const Document& doc, const std::string& 
     fail(doc.path, who + ": unknown interpolation '" + s + "' (expected LINEAR, STEP or CUBICSPLINE)");
 }
 
-void read_animation(const Document& doc, std::size_t a, Asset& asset) {
+void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTally& tally) {
     const Animation& anim_in = doc.animations[a];
     const std::string aname = "animation " + std::to_string(a);
     AnimationSummary sum;
@@ -305,7 +306,7 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset) {
         t.path = path;
         t.interpolation = interp;
         t.source_channel = int(ci);
-        t.times = read_accessor(doc, smp.input, {1, {component_float}}, swho + " input");
+        t.times = read_accessor(doc, smp.input, Semantic::key_times, swho + " input", &tally);
         for (std::size_t k = 0; k < t.times.size(); ++k) {
             if (!std::isfinite(t.times[k]))
                 fail(doc.path, swho + ": key time " + std::to_string(k) + " is not finite (NaN or infinite)");
@@ -314,14 +315,10 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset) {
                                    float_text(t.times[k]) + " s after key " + std::to_string(k - 1) + " at " +
                                    float_text(t.times[k - 1]) + " s)");
         }
-        if (path == anim::TrackPath::rotation)
-            t.values = read_accessor(doc, smp.output,
-                                     {4,
-                                      {component_float, component_byte, component_unsigned_byte, component_short,
-                                       component_unsigned_short}},
-                                     swho + " output");
-        else
-            t.values = read_accessor(doc, smp.output, {3, {component_float}}, swho + " output");
+        const Semantic output = path == anim::TrackPath::rotation      ? Semantic::rotation_output
+                                : path == anim::TrackPath::translation ? Semantic::translation_output
+                                                                       : Semantic::scale_output;
+        t.values = read_accessor(doc, smp.output, output, swho + " output", &tally);
         const std::size_t per_key = interp == anim::Interpolation::cubic_spline ? 3 : 1;
         for (std::size_t e = 0; e < t.values.size() / std::size_t(comps); ++e) {
             const float* v = &t.values[e * std::size_t(comps)];
@@ -375,7 +372,7 @@ namespace detail {
 
 // Skinned triangle primitives: every attribute bounds-checked (accessor.cpp), joint indices
 // mapped through the node's skin to our joints, vertex indices checked against the vertices.
-void read_meshes(const Document& doc, Asset& asset) {
+void read_meshes(const Document& doc, Asset& asset, EncodingTally& tally) {
     std::size_t unskinned = 0, other_modes = 0;
     for (std::size_t n = 0; n < doc.nodes.size(); ++n) {
         const Node& node = doc.nodes[n];
@@ -397,7 +394,7 @@ void read_meshes(const Document& doc, Asset& asset) {
             const Skin& skin = doc.skins[std::size_t(node.skin)];
             Asset::SkinnedMesh out;
             out.name = mesh.name;
-            const std::vector<float> pos = read_accessor(doc, prim.position, {3, {component_float}}, who + " POSITION");
+            const std::vector<float> pos = read_accessor(doc, prim.position, Semantic::position, who + " POSITION", &tally);
             const std::size_t count = pos.size() / 3;
             if (count >= (std::size_t(1) << 24)) fail(doc.path, who + " has over 2^24 vertices");
             auto same_count = [&](int accessor, const char* what) {
@@ -406,24 +403,30 @@ void read_meshes(const Document& doc, Asset& asset) {
             };
             same_count(prim.joints, "JOINTS_0");
             same_count(prim.weights, "WEIGHTS_0");
-            const std::vector<float> jt =
-                read_accessor(doc, prim.joints, {4, {component_unsigned_byte, component_unsigned_short}, true}, who + " JOINTS_0");
-            const std::vector<float> wt = read_accessor(
-                doc, prim.weights, {4, {component_float, component_unsigned_byte, component_unsigned_short}}, who + " WEIGHTS_0");
-            std::vector<float> nrm;
+            const std::vector<float> jt = read_accessor(doc, prim.joints, Semantic::joints, who + " JOINTS_0", &tally);
+            const std::vector<float> wt = read_accessor(doc, prim.weights, Semantic::weights, who + " WEIGHTS_0", &tally);
+            std::vector<float> nrm, tan, uv;
             if (prim.normal >= 0) {
                 same_count(prim.normal, "NORMAL");
-                nrm = read_accessor(doc, prim.normal, {3, {component_float}}, who + " NORMAL");
+                nrm = read_accessor(doc, prim.normal, Semantic::normal, who + " NORMAL", &tally);
+            }
+            if (prim.tangent >= 0) {
+                same_count(prim.tangent, "TANGENT");
+                tan = read_accessor(doc, prim.tangent, Semantic::tangent, who + " TANGENT", &tally);
+            }
+            if (prim.texcoord >= 0) {
+                same_count(prim.texcoord, "TEXCOORD_0");
+                uv = read_accessor(doc, prim.texcoord, Semantic::texcoord, who + " TEXCOORD_0", &tally);
             }
             std::vector<float> idx;
             if (prim.indices >= 0)
-                idx = read_accessor(doc, prim.indices,
-                                    {1, {component_unsigned_byte, component_unsigned_short, component_unsigned_int}, true},
-                                    who + " indices");
+                idx = read_accessor(doc, prim.indices, Semantic::indices, who + " indices", &tally);
             else
                 for (std::size_t i = 0; i < count; ++i) idx.push_back(float(i));
             if (idx.size() % 3) fail(doc.path, who + " indices: " + std::to_string(idx.size()) + " is not a whole number of triangles");
             for (std::size_t i = 0; i < count; ++i) {
+                if (!std::isfinite(pos[3 * i] + pos[3 * i + 1] + pos[3 * i + 2]))
+                    fail(doc.path, who + " POSITION of vertex " + std::to_string(i) + " is not finite");
                 out.positions.emplace_back(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
                 glm::uvec4 j;
                 for (int k = 0; k < 4; ++k) {
@@ -439,6 +442,8 @@ void read_meshes(const Document& doc, Asset& asset) {
                     fail(doc.path, who + " WEIGHTS_0 of vertex " + std::to_string(i) + " is not finite");
                 out.weights.push_back(w);
                 if (!nrm.empty()) out.normals.emplace_back(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
+                if (!tan.empty()) out.tangents.emplace_back(tan[4 * i], tan[4 * i + 1], tan[4 * i + 2], tan[4 * i + 3]);
+                if (!uv.empty()) out.texcoords.emplace_back(uv[2 * i], uv[2 * i + 1]);
             }
             for (float f : idx) {
                 if (f >= float(count)) fail(doc.path, who + " index " + std::to_string(std::size_t(f)) + " is out of range (" +
@@ -463,24 +468,73 @@ void read_meshes(const Document& doc, Asset& asset) {
 
 }  // namespace detail
 
+namespace detail {
+namespace {
+
+// Required extensions: the spec lets a loader read a file only if it supports every one. These
+// two change how the data quatvk reads is stored, and are read; the others here concern only
+// textures and materials, which quatvk never reads, so supporting them is leaving them alone.
+bool supported_required(const std::string& e) {
+    static const char* read[] = {"KHR_mesh_quantization", "EXT_meshopt_compression"};
+    static const char* not_read[] = {"KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp",
+                                     "EXT_texture_avif", "KHR_materials_"};
+    for (const char* r : read)
+        if (e == r) return true;
+    for (const char* n : not_read)
+        if (e.rfind(n, 0) == 0) return true;
+    return false;
+}
+
+// Used (not required) extensions that change the meaning of something quatvk reads: a note each.
+void note_used_extensions(const Document& doc, Asset& asset) {
+    bool texcoords = false;
+    for (const auto& m : asset.meshes) texcoords |= !m.texcoords.empty();
+    for (const std::string& e : doc.extensions_used) {
+        if (e == "KHR_texture_transform" && texcoords)
+            asset.notes.push_back("KHR_texture_transform: texture coordinates are as stored; the materials' transforms "
+                                  "(gltfpack's dequantization of them among others) are not applied");
+        else if (e == "EXT_mesh_gpu_instancing")
+            asset.notes.push_back("EXT_mesh_gpu_instancing: a mesh's instances are not imported, only its node");
+        else if (e == "KHR_draco_mesh_compression")
+            asset.notes.push_back("KHR_draco_mesh_compression: primitives are read from their uncompressed accessors");
+    }
+}
+
+EncodingSummary summarize(const Document& doc, const EncodingTally& tally) {
+    EncodingSummary out;
+    out.extensions_used = doc.extensions_used;
+    out.extensions_required = doc.extensions_required;
+    out.quantized = tally.quantized;
+    out.sparse_accessors = tally.sparse;
+    for (const BufferView& v : doc.buffer_views)
+        if (v.compressed)
+            ++out.meshopt_views[v.meshopt.mode + (v.meshopt.filter == "NONE" ? "" : " " + v.meshopt.filter)];
+    return out;
+}
+
+}  // namespace
+}  // namespace detail
+
 Asset load(const std::string& path) {
     detail::Document doc = detail::read_document(path);
     Asset asset;
     asset.path = path;
-    // Extensions that change how buffer data is stored cannot be read correctly by ignoring them.
-    // Every other required extension concerns meshes, materials, textures or lights: not read here.
     for (const std::string& e : doc.extensions_required)
-        if (e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
-            detail::fail(path, "requires extension " + e + " (compressed buffer views), which is not supported");
+        if (!detail::supported_required(e))
+            detail::fail(path, "requires extension " + e + ", which quatvk does not support");
+    detail::decode_compressed_views(doc);
+    detail::EncodingTally tally;
     detail::build_hierarchy(doc, asset);
-    detail::read_skins(doc, asset);
+    detail::read_skins(doc, asset, tally);
     try {
         asset.skeleton.validate();
     } catch (const Error& e) {
         detail::fail(path, e.what());
     }
-    for (std::size_t a = 0; a < doc.animations.size(); ++a) detail::read_animation(doc, a, asset);
-    detail::read_meshes(doc, asset);
+    for (std::size_t a = 0; a < doc.animations.size(); ++a) detail::read_animation(doc, a, asset, tally);
+    detail::read_meshes(doc, asset, tally);
+    detail::note_used_extensions(doc, asset);
+    asset.encodings = detail::summarize(doc, tally);
     return asset;
 }
 

@@ -172,9 +172,7 @@ int json_index(const nlohmann::json& obj, const char* key) {
 // tinygltf drops an animation channel it cannot parse (e.g. a target without "node", as
 // KHR_animation_pointer writes), which would renumber the channels after it. Channels are
 // therefore taken from the JSON itself, in file order.
-void channels_from_json(const unsigned char* json, std::size_t size, Document& doc) {
-    nlohmann::json j = nlohmann::json::parse(json, json + size, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) return;
+void channels_from_json(const nlohmann::json& j, Document& doc) {
     auto anims = j.find("animations");
     if (anims == j.end() || !anims->is_array()) return;
     for (std::size_t a = 0; a < anims->size() && a < doc.animations.size(); ++a) {
@@ -199,6 +197,94 @@ void channels_from_json(const unsigned char* json, std::size_t size, Document& d
     }
 }
 
+const nlohmann::json* meshopt_extension(const nlohmann::json& obj) {
+    if (!obj.is_object()) return nullptr;
+    auto ext = obj.find("extensions");
+    if (ext == obj.end() || !ext->is_object()) return nullptr;
+    auto m = ext->find("EXT_meshopt_compression");
+    return m != ext->end() && m->is_object() ? &*m : nullptr;
+}
+
+// A non-negative integer field; false when present but not one.
+bool json_unsigned(const nlohmann::json& obj, const char* key, std::size_t& out, bool required) {
+    auto it = obj.find(key);
+    if (it == obj.end()) return !required;
+    if (it->is_number_unsigned()) {
+        out = it->get<std::uint64_t>();
+        return true;
+    }
+    if (it->is_number_integer()) {
+        auto v = it->get<std::int64_t>();
+        if (v < 0) return false;
+        out = std::size_t(v);
+        return true;
+    }
+    return false;
+}
+
+// The EXT_meshopt_compression objects of the bufferViews, as written.
+void meshopt_from_json(const nlohmann::json& j, Document& doc) {
+    auto views = j.find("bufferViews");
+    if (views == j.end() || !views->is_array()) return;
+    for (std::size_t v = 0; v < views->size() && v < doc.buffer_views.size(); ++v) {
+        const nlohmann::json* m = meshopt_extension((*views)[v]);
+        if (!m) continue;
+        BufferView& view = doc.buffer_views[v];
+        view.compressed = true;
+        MeshoptView& out = view.meshopt;
+        out.buffer = json_index(*m, "buffer");
+        out.valid_numbers = json_unsigned(*m, "byteOffset", out.byte_offset, false) &&
+                            json_unsigned(*m, "byteLength", out.byte_length, true) &&
+                            json_unsigned(*m, "byteStride", out.byte_stride, true) &&
+                            json_unsigned(*m, "count", out.count, true);
+        auto text = [&](const char* key, const char* fallback) {
+            auto it = m->find(key);
+            if (it == m->end()) return std::string(fallback);
+            return it->is_string() ? it->get<std::string>() : std::string("(not a string)");
+        };
+        out.mode = text("mode", "(missing)");
+        out.filter = text("filter", "NONE");
+    }
+}
+
+// Indices of the buffers that are EXT_meshopt_compression fallbacks without a uri: tinygltf 2.7
+// would give each of them a copy of the GLB's BIN chunk (or refuse the file when the chunk is
+// shorter), so they are replaced by a 4-byte data URI before tinygltf reads the JSON, and emptied.
+std::vector<std::size_t> uriless_fallbacks(const nlohmann::json& j, Document& doc) {
+    std::vector<std::size_t> out;
+    auto buffers = j.find("buffers");
+    if (buffers == j.end() || !buffers->is_array()) return out;
+    doc.fallback_byte_length.assign(buffers->size(), 0);
+    for (std::size_t b = 0; b < buffers->size(); ++b) {
+        const nlohmann::json* m = meshopt_extension((*buffers)[b]);
+        if (!m) continue;
+        auto f = m->find("fallback");
+        if (f == m->end() || !f->is_boolean() || !f->get<bool>()) continue;
+        std::size_t length = 0;
+        if (!json_unsigned((*buffers)[b], "byteLength", length, true) || length == 0) continue;  // tinygltf refuses it
+        doc.fallback_byte_length[b] = length;
+        if (!(*buffers)[b].contains("uri")) out.push_back(b);
+    }
+    return out;
+}
+
+std::vector<unsigned char> glb_with_json(const std::vector<unsigned char>& glb, std::uint32_t length,
+                                         std::uint32_t json_length, std::string json) {
+    while (json.size() % 4) json += ' ';
+    std::vector<unsigned char> out(glb.begin(), glb.begin() + 12);
+    auto u32 = [&](std::uint32_t v) {
+        for (int i = 0; i < 4; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+    };
+    u32(std::uint32_t(json.size()));
+    u32(0x4E4F534A);  // "JSON"
+    out.insert(out.end(), json.begin(), json.end());
+    const std::size_t rest = 20 + std::size_t(json_length);  // the chunks after JSON, unchanged
+    out.insert(out.end(), glb.begin() + std::ptrdiff_t(rest), glb.begin() + std::ptrdiff_t(length));
+    const auto total = std::uint32_t(out.size());
+    for (int i = 0; i < 4; ++i) out[8 + std::size_t(i)] = static_cast<unsigned char>(total >> (8 * i));
+    return out;
+}
+
 std::size_t to_offset(int v) { return v < 0 ? std::numeric_limits<std::size_t>::max() : std::size_t(v); }
 
 }  // namespace
@@ -221,35 +307,51 @@ Document read_document(const std::string& path) {
     bool ok = false;
     const bool binary = bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' &&
                         bytes[3] == 'F';
-    const unsigned char* json = bytes.data();
-    std::size_t json_size = bytes.size();
+    const unsigned char* json_text = bytes.data();
+    std::size_t json_length = bytes.size();
+    std::uint32_t glb_length = 0;
     if (binary) {
         // Check the GLB header here, for messages that say what is wrong.
         if (bytes.size() < 20)
             fail(path, "truncated GLB file: " + std::to_string(bytes.size()) +
                            " bytes, the header alone is 20");
         std::uint32_t version = read_u32(&bytes[4]);
-        std::uint32_t length = read_u32(&bytes[8]);
-        std::uint32_t json_length = read_u32(&bytes[12]);
+        glb_length = read_u32(&bytes[8]);
+        json_length = read_u32(&bytes[12]);
         if (version != 2) fail(path, "GLB version " + std::to_string(version) + " is not supported (only 2)");
-        if (length > bytes.size())
-            fail(path, "truncated GLB file: the header says " + std::to_string(length) +
+        if (glb_length > bytes.size())
+            fail(path, "truncated GLB file: the header says " + std::to_string(glb_length) +
                            " bytes, the file has " + std::to_string(bytes.size()));
-        if (20ull + json_length > length)
+        if (20ull + json_length > glb_length)
             fail(path, "truncated GLB file: the JSON chunk (" + std::to_string(json_length) +
-                           " bytes) does not fit in the file's " + std::to_string(length) + " bytes");
-        if (json_depth(&bytes[20], json_length) > max_json_depth)
-            fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
-        json = &bytes[20];
-        json_size = json_length;
-        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                         static_cast<unsigned int>(length), ctx.base_dir);
-    } else {
-        if (json_depth(bytes.data(), bytes.size()) > max_json_depth)
-            fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
+                           " bytes) does not fit in the file's " + std::to_string(glb_length) + " bytes");
+        json_text = &bytes[20];
+    }
+    if (json_depth(json_text, json_length) > max_json_depth)
+        fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
+    // Our own parse, for what tinygltf 2.7 loses or gets wrong (channels, meshopt fields, fallback
+    // buffers). A parse error is left to tinygltf, whose message says where.
+    nlohmann::json j = nlohmann::json::parse(json_text, json_text + json_length, nullptr, false);
+    if (!j.is_object()) j = nlohmann::json::object();
+
+    Document doc;
+    const std::vector<std::size_t> blanked = uriless_fallbacks(j, doc);
+    if (!blanked.empty()) {
+        for (std::size_t b : blanked)
+            j["buffers"][b] = {{"byteLength", 4}, {"uri", "data:application/octet-stream;base64,AAAAAA=="}};
+        std::string patched = j.dump();
+        if (binary) {
+            bytes = glb_with_json(bytes, glb_length, std::uint32_t(json_length), std::move(patched));
+            glb_length = std::uint32_t(bytes.size());
+        } else {
+            bytes.assign(patched.begin(), patched.end());
+        }
+    }
+    if (binary)
+        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), glb_length, ctx.base_dir);
+    else
         ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                         static_cast<unsigned int>(bytes.size()), ctx.base_dir);
-    }
     if (!ok) {
         std::string what = one_line(err);
         if (what.empty()) what = "tinygltf could not load it";
@@ -258,13 +360,15 @@ Document read_document(const std::string& path) {
         fail(path, std::string(binary ? "not a valid GLB file: " : "not a valid glTF file: ") + what);
     }
 
-    Document doc;
     doc.path = path;
+    doc.extensions_used = model.extensionsUsed;
     doc.extensions_required = model.extensionsRequired;
     doc.buffers.reserve(model.buffers.size());
     for (auto& b : model.buffers) doc.buffers.push_back(std::move(b.data));
+    for (std::size_t b : blanked) doc.buffers[b].clear();
+    doc.fallback_byte_length.resize(doc.buffers.size(), 0);
     for (const auto& v : model.bufferViews)
-        doc.buffer_views.push_back({v.buffer, v.byteOffset, v.byteLength, v.byteStride});
+        doc.buffer_views.push_back({v.buffer, v.byteOffset, v.byteLength, v.byteStride, false, {}});
     for (const auto& a : model.accessors) {
         Accessor out;
         out.buffer_view = a.bufferView;
@@ -306,8 +410,17 @@ Document read_document(const std::string& path) {
                 auto it = p.attributes.find(name);
                 return it == p.attributes.end() ? -1 : it->second;
             };
-            out.primitives.push_back({p.mode < 0 ? 4 : p.mode, p.indices, attribute("POSITION"), attribute("NORMAL"),
-                                      attribute("JOINTS_0"), attribute("WEIGHTS_0")});
+            Primitive prim;
+            prim.mode = p.mode < 0 ? 4 : p.mode;
+            prim.indices = p.indices;
+            prim.position = attribute("POSITION");
+            prim.normal = attribute("NORMAL");
+            prim.tangent = attribute("TANGENT");
+            prim.texcoord = attribute("TEXCOORD_0");
+            prim.joints = attribute("JOINTS_0");
+            prim.weights = attribute("WEIGHTS_0");
+            prim.attributes.assign(p.attributes.begin(), p.attributes.end());
+            out.primitives.push_back(std::move(prim));
         }
         doc.meshes.push_back(std::move(out));
     }
@@ -320,7 +433,8 @@ Document read_document(const std::string& path) {
         for (auto& s : a.samplers) out.samplers.push_back({s.input, s.output, std::move(s.interpolation)});
         doc.animations.push_back(std::move(out));
     }
-    if (!doc.animations.empty()) channels_from_json(json, json_size, doc);
+    if (!doc.animations.empty()) channels_from_json(j, doc);
+    meshopt_from_json(j, doc);
     return doc;
 }
 

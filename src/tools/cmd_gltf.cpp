@@ -12,6 +12,7 @@
 #include <quatvk/gltf.hpp>
 
 #include <algorithm>
+#include <map>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -252,6 +253,21 @@ int run_info(const std::string& file) {
         out << "; " << format_float(s.start_time) << "-" << format_float(s.end_time) << " s (duration "
             << format_float(s.end_time - s.start_time) << " s)\n";
     }
+    // How the numbers are stored: a quantized or compressed file reads differently from a float one.
+    const gltf::EncodingSummary& enc = asset.encodings;
+    auto join = [](const std::vector<std::string>& v) {
+        std::string t;
+        for (const auto& e : v) t += (t.empty() ? "" : ", ") + e;
+        return t.empty() ? std::string("none") : t;
+    };
+    auto counts = [](const std::map<std::string, std::size_t>& m) {
+        std::string t;
+        for (const auto& [k, n] : m) t += (t.empty() ? "" : ", ") + k + " (" + std::to_string(n) + ")";
+        return t.empty() ? std::string("none") : t;
+    };
+    out << "extensions: required " << join(enc.extensions_required) << "; used " << join(enc.extensions_used) << "\n";
+    out << "encodings: quantized " << counts(enc.quantized) << "; sparse accessors " << enc.sparse_accessors
+        << "; meshopt-compressed bufferViews " << counts(enc.meshopt_views) << "\n";
     for (const std::string& n : asset.notes) out << "note: " << n << "\n";
     std::cout << out.str() << std::flush;
     return 0;
