@@ -54,11 +54,23 @@ if(TARGET test_gpu)
   target_include_directories(test_gpu PRIVATE $<TARGET_PROPERTY:quatvk_shaders,INTERFACE_INCLUDE_DIRECTORIES>)
 endif()
 quatvk_test_part(test_anim anim quatvk::quatvk quatvk_test_shaders)
-quatvk_test_part(test_import import quatvk::quatvk quatvk_test_shaders nlohmann_json::nlohmann_json)
+# The tests make pipeline files from the shared models with gltfpack (Debian's gltfpack) at test
+# time, and encode small meshopt streams of their own with libmeshoptimizer's encoders.
+find_program(QUATVK_GLTFPACK gltfpack)
+if(NOT QUATVK_GLTFPACK)
+  set(QUATVK_GLTFPACK "")
+  message(STATUS "quatvk: gltfpack not found: the tests on gltfpack's files will report themselves skipped")
+endif()
+quatvk_test_part(test_import import quatvk::quatvk quatvk_test_shaders nlohmann_json::nlohmann_json
+  meshoptimizer::meshoptimizer)
+if(TARGET test_import)
+  target_compile_definitions(test_import PRIVATE QUATVK_GLTFPACK="${QUATVK_GLTFPACK}")
+endif()
 if(TARGET quatvk_cli)
   quatvk_test_part(test_tools tools quatvk::quatvk quatvk_test_shaders nlohmann_json::nlohmann_json)
   if(TARGET test_tools)
-    target_compile_definitions(test_tools PRIVATE QUATVK_CLI_PATH="$<TARGET_FILE:quatvk_cli>")
+    target_compile_definitions(test_tools PRIVATE QUATVK_CLI_PATH="$<TARGET_FILE:quatvk_cli>"
+      QUATVK_GLTFPACK="${QUATVK_GLTFPACK}")
     add_dependencies(test_tools quatvk_cli)
     # stb_image reads back the PNG files `quatvk render` writes.
     target_include_directories(test_tools PRIVATE ${QUATVK_STB_INCLUDE})

@@ -344,10 +344,14 @@ TEST_CASE("malformed files: file level") {
     auto nb = (temp_dir() / "no_buffers.gltf").string();
     write_text(nb, no_buffers.j.dump());
     require_error(nb, "buffer 0, which does not exist");
-    GltfWriter meshopt = w;
-    meshopt.j["extensionsUsed"] = {"EXT_meshopt_compression"};
-    meshopt.j["extensionsRequired"] = {"EXT_meshopt_compression"};
-    require_error(meshopt, "meshopt.gltf", "requires extension EXT_meshopt_compression");
+    // A required extension quatvk does not read is refused by name; one about materials only is not.
+    for (const char* e : {"EXT_quatvk_unknown", "KHR_draco_mesh_compression", "KHR_meshopt_compression"}) {
+        GltfWriter required = w;
+        required.j["extensionsUsed"] = {e};
+        required.j["extensionsRequired"] = {e};
+        require_error(required, std::string(e) + ".gltf",
+                      "requires extension " + std::string(e) + ", which quatvk does not support");
+    }
     GltfWriter other = w;
     other.j["extensionsUsed"] = {"KHR_materials_unlit"};
     other.j["extensionsRequired"] = {"KHR_materials_unlit"};
