@@ -69,6 +69,7 @@ struct GltfWriter {
     nlohmann::json j = {{"asset", {{"version", "2.0"}}}};
     std::vector<unsigned char> bin;
     long long buffer_byte_length = -1;  // ≥ 0: written as the buffer's byteLength instead of the true size
+    nlohmann::json extra_buffers = nlohmann::json::array();  // buffers 1, 2, … as given (e.g. meshopt fallbacks)
 
     GltfWriter() {
         j["nodes"] = nlohmann::json::array();
@@ -102,7 +103,7 @@ struct GltfWriter {
     }
     template <class T>
     int add_ints(const std::vector<T>& v, int component_type, const std::string& type, bool normalized = true) {
-        std::size_t n = type == "SCALAR" ? 1 : type == "VEC3" ? 3 : 4;
+        std::size_t n = type == "SCALAR" ? 1 : type == "VEC2" ? 2 : type == "VEC3" ? 3 : 4;
         int view = add_view(v.data(), v.size() * sizeof(T));
         return add_accessor(view, component_type, v.size() / n, type, normalized);
     }
@@ -138,6 +139,7 @@ struct GltfWriter {
         nlohmann::json out = j;
         buffer["byteLength"] = buffer_byte_length >= 0 ? std::size_t(buffer_byte_length) : padded_bin().size();
         out["buffers"] = nlohmann::json::array({buffer});
+        for (const auto& b : extra_buffers) out["buffers"].push_back(b);
         return out;
     }
     std::string gltf_text_data_uri() const {
