@@ -3,6 +3,7 @@
 // the shared sample models add an end-to-end check against reference_rotations.csv when present.
 #include "device_skip.hpp"
 #include "import/gltf_writer.hpp"
+#include "import/gltfpack_files.hpp"
 #include "tools/run_cli.hpp"
 
 #include <quatvk/anim_build.hpp>
@@ -310,4 +311,45 @@ TEST_CASE("error messages are printable: bytes from a file escaped, long message
     REQUIRE(lines(l.err).size() == 1);
     CHECK(lines(l.err)[0].size() <= 420);
     CHECK(lines(l.err)[0].find("...") != std::string::npos);
+}
+
+TEST_CASE("quatvk info, sample and build on gltfpack's files: encodings shown, -c samples row for row as the uncompressed file") {
+    const std::string plain = quatvk::test::gltfpack_file("CesiumMan", "default");
+    const std::string compressed = quatvk::test::gltfpack_file("CesiumMan", "c");
+    const std::string filtered = quatvk::test::gltfpack_file("CesiumMan", "cc");
+    if (plain.empty() || compressed.empty() || filtered.empty()) return;
+    {
+        const CliResult r = run_quatvk({"info", filtered});
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.out.find("extensions: required KHR_mesh_quantization, EXT_meshopt_compression;") != std::string::npos);
+        CHECK(r.out.find("POSITION UNSIGNED_SHORT (1)") != std::string::npos);
+        CHECK(r.out.find("rotation output normalized SHORT (19)") != std::string::npos);
+        CHECK(r.out.find("ATTRIBUTES QUATERNION (1)") != std::string::npos);
+        CHECK(r.out.find("skinned meshes: 1 (3273 vertices, 4672 triangles)") != std::string::npos);
+    }
+    const std::string times = "0,0.1,0.37,0.5,1.0,1.733,2.0";
+    for (const char* device : {"cpu", "gpu"}) {
+        if (std::string(device) == "gpu" && !!quatvk::test::no_vulkan_device()) continue;
+        for (const char* space : {"", "--model-space"}) {
+            INFO(device << " " << space);
+            std::vector<std::string> out;
+            for (const std::string& file : {plain, compressed}) {
+                std::vector<std::string> args = {"sample", file, "--times", times, "--device", device, "--csv", "-"};
+                if (*space) args.push_back(space);
+                const CliResult r = run_quatvk(args);
+                INFO(r.err);
+                REQUIRE(r.exit_code == 0);
+                out.push_back(r.out);
+            }
+            CHECK(lines(out[0]).size() > 100);
+            CHECK(out[0] == out[1]);  // bit for bit: the shortest text of each float is the same
+        }
+    }
+    // It builds into a .qvk set as any file does.
+    const auto qvk = temp_dir() / "cesium_cc.qvk";
+    const CliResult b = run_quatvk({"build", filtered, "-o", qvk.string()});
+    INFO(b.err);
+    CHECK(b.exit_code == 0);
+    CHECK(b.out.find("1 skeleton, 23 joints, 1 clip(s)") != std::string::npos);
 }

@@ -3,6 +3,7 @@
 // reference's joint positions project — and its bad input (exit 2, one line).
 #include "device_skip.hpp"
 #include "import/gltf_writer.hpp"
+#include "import/gltfpack_files.hpp"
 #include "tools/run_cli.hpp"
 
 #include <catch2/catch.hpp>
@@ -293,4 +294,59 @@ TEST_CASE("cli render: CesiumMan's skinned mesh, posed by the GPU sampler's skin
     long changed = 0;
     for (std::size_t i = 0; i < skin[0].size(); ++i) changed += skin[0][i] != skin[1][i];
     CHECK(changed > 500);  // it walks: the silhouette moves between the two times
+}
+
+TEST_CASE("cli render: gltfpack's quantized, meshopt-compressed CesiumMan renders as the float file does", "[cli][render][mesh]") {
+    QUATVK_REQUIRE_DEVICE();
+    const std::string original = quatvk::test::shared_model("CesiumMan");
+    const std::string packed = quatvk::test::gltfpack_file("CesiumMan", "cc");
+    if (original.empty() || packed.empty()) return;
+    std::vector<std::vector<bool>> masks;
+    for (const std::string& file : {original, packed}) {
+        const auto png = temp_dir() / (std::filesystem::path(file).stem().string() + ".png");
+        const auto r = run_cli({"render", file, "--time", "0.3", "--size", "200x250", "--plain", "-o", png.string()},
+                               {"QUATVK_VALIDATION=1"});
+        INFO(file << ": " << r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.err.empty());
+        const Picture p = load_png(png);
+        std::vector<bool> mask(std::size_t(p.width * p.height));
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x) {
+                const unsigned char* c = &p.rgba[4 * (std::size_t(y) * 200 + std::size_t(x))];
+                mask[std::size_t(y * p.width + x)] = p.drawn(x, y) && c[0] > c[1] + 4 && c[1] > c[2] + 4;
+            }
+        masks.push_back(mask);
+    }
+    // gltfpack adds the mesh's node as a root of its own, which the picture frames with the rest:
+    // the figure may sit elsewhere in the frame. Aligned by their boxes' corners, the silhouettes
+    // differ only along their edges.
+    auto corner = [](const std::vector<bool>& m) {
+        int x0 = 200, y0 = 250;
+        for (int y = 0; y < 250; ++y)
+            for (int x = 0; x < 200; ++x)
+                if (m[std::size_t(y * 200 + x)]) x0 = std::min(x0, x), y0 = std::min(y0, y);
+        return std::pair{x0, y0};
+    };
+    const auto [ax, ay] = corner(masks[0]);
+    const auto [bx, by] = corner(masks[1]);
+    long pixels = 0, differ = 0;
+    for (int y = 0; y < 250; ++y)
+        for (int x = 0; x < 200; ++x) {
+            const bool a = masks[0][std::size_t(y * 200 + x)];
+            const int xb = x - ax + bx, yb = y - ay + by;
+            const bool b = xb >= 0 && xb < 200 && yb >= 0 && yb < 250 && masks[1][std::size_t(yb * 200 + xb)];
+            pixels += a;
+            differ += a != b;
+        }
+    long edge = 0;  // pixels of the float file's silhouette with a 4-neighbour outside it
+    for (int y = 1; y + 1 < 250; ++y)
+        for (int x = 1; x + 1 < 200; ++x) {
+            const auto at = [&](int u, int v) { return bool(masks[0][std::size_t(v * 200 + u)]); };
+            edge += at(x, y) && !(at(x - 1, y) && at(x + 1, y) && at(x, y - 1) && at(x, y + 1));
+        }
+    INFO("mesh pixels " << pixels << ", edge " << edge << ", differing " << differ << " after moving by " << bx - ax
+                        << ", " << by - ay);
+    CHECK(pixels > 4000);
+    CHECK(differ <= edge);
 }
