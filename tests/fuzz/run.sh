@@ -5,6 +5,9 @@
 # harness with the executions run; exits non-zero on the first crash, leak, sanitizer report or
 # timeout (libFuzzer writes the input as crash-*/leak-*/timeout-* in the current folder).
 #
+# The glTF seeds include a skinned bar of our own (skinned_float.gltf) and what gltfpack 0.18 makes
+# of it: `gltfpack -i skinned_float.gltf -o skinned_quantized.glb` and `… -cc` (meshopt + filters).
+#
 #   tests/fuzz/run.sh BUILD [RUNS]     CI (.ci/hardening): RUNS = 20000; long runs: 1000000
 set -euo pipefail
 build=${1:?usage: tests/fuzz/run.sh BUILD [RUNS]}

@@ -9,7 +9,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 
 using quatvk::test::GltfWriter;
 namespace gltf = quatvk::gltf;
@@ -105,5 +108,62 @@ TEST_CASE("a GLB cut at every length, and with every header byte changed, is rej
             load_or_invalid(path, loaded, rejected);
         }
     }
+    CHECK(rejected > 0);
+}
+
+namespace {
+
+// A .glb split into its JSON and BIN chunk, and put back together (GltfWriter writes the BIN).
+GltfWriter read_glb(const std::filesystem::path& path) {
+    std::ifstream f(path, std::ios::binary);
+    const std::vector<unsigned char> b((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    REQUIRE(b.size() > 28);
+    auto u32 = [&](std::size_t at) {
+        return std::uint32_t(b[at]) | std::uint32_t(b[at + 1]) << 8 | std::uint32_t(b[at + 2]) << 16 | std::uint32_t(b[at + 3]) << 24;
+    };
+    const std::uint32_t json_length = u32(12);
+    GltfWriter w;
+    w.j = nlohmann::json::parse(b.begin() + 20, b.begin() + 20 + json_length);
+    const std::size_t bin_at = 20 + json_length;
+    const std::uint32_t bin_length = u32(bin_at);
+    w.bin.assign(b.begin() + std::ptrdiff_t(bin_at + 8), b.begin() + std::ptrdiff_t(bin_at + 8 + bin_length));
+    w.extra_buffers = nlohmann::json::array();
+    for (std::size_t i = 1; i < w.j["buffers"].size(); ++i) w.extra_buffers.push_back(w.j["buffers"][i]);
+    w.j.erase("buffers");
+    return w;
+}
+
+}  // namespace
+
+TEST_CASE("gltfpack's meshopt-compressed file (the fuzz seed) with every number and every stream byte changed: loads or is rejected cleanly",
+          "[import][meshopt]") {
+    const auto seed = std::filesystem::path(QUATVK_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf" / "skinned_meshopt_filters.glb";
+    const GltfWriter base = read_glb(seed);
+    const gltf::Asset a = gltf::load(base.write_glb("meshopt_base.glb"));
+    REQUIRE(a.meshes.size() == 1);
+    REQUIRE(a.encodings.meshopt_views.size() == 5);
+    const std::vector<nlohmann::json> awkward = {-1, 0, 1, 3, 255, 65536, 2147483647, 4294967297LL, 1e300, 0.5};
+    std::size_t leaves = 0, loaded = 0, rejected = 0;
+    {
+        nlohmann::json copy = base.j;
+        for_each_number(copy, [&](nlohmann::json&) { ++leaves; });
+    }
+    for (std::size_t leaf = 0; leaf < leaves; ++leaf)
+        for (const auto& value : awkward) {
+            GltfWriter w = base;
+            std::size_t k = 0;
+            for_each_number(w.j, [&](nlohmann::json& v) {
+                if (k++ == leaf) v = value;
+            });
+            INFO("number " << leaf << " set to " << value.dump());
+            load_or_invalid(w.write_glb("meshopt_mutation.glb"), loaded, rejected);
+        }
+    for (std::size_t i = 0; i < base.bin.size(); ++i) {
+        GltfWriter w = base;
+        w.bin[i] ^= 0x5a;
+        INFO("BIN byte " << i);
+        load_or_invalid(w.write_glb("meshopt_byte.glb"), loaded, rejected);
+    }
+    CHECK(loaded > 0);
     CHECK(rejected > 0);
 }

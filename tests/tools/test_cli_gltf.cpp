@@ -124,13 +124,15 @@ TEST_CASE("quatvk info: animations, channels, interpolation, keys, joints, depth
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     auto l = lines(r.out);
-    REQUIRE(l.size() == 5);
+    REQUIRE(l.size() == 7);
     CHECK(l[1] == "joints: 2 (all nodes), roots 1, depth 2, skins 0");
     CHECK(l[2] == "animations: 2");
     CHECK(l[3] ==
           "  0 'turn': 2 channels (rotation 1, translation 1, scale 0); LINEAR 2; keys 2; 0.5-1.5 s (duration 1 s)");
     CHECK(l[4] ==
           "  1 'step': 1 channels (rotation 1, translation 0, scale 0); STEP 1; keys 2; 0.5-1.5 s (duration 1 s)");
+    CHECK(l[5] == "extensions: required none; used none");
+    CHECK(l[6] == "encodings: quantized none; sparse accessors 0; meshopt-compressed bufferViews none");
 }
 
 TEST_CASE("quatvk sample and info: bad input exits 2 with one line on stderr") {
