@@ -23,6 +23,7 @@
 #pragma once
 
 #include <quatvk/anim_build.hpp>
+#include <quatvk/anim_resident.hpp>
 #include <quatvk/animation.hpp>
 #include <quatvk/device.hpp>
 
@@ -77,19 +78,18 @@ struct AnimationEngineOptions {
     // on lavapipe). Larger batches are split into chunks, one set of bindings each; a small value
     // lets tests exercise that split without gigabytes.
     std::size_t max_joints_per_binding = 0;
-    // Most bytes one of the uploaded set's buffers may have (key values, times, tracks, joints,
-    // quantized keys: each is one binding); 0: maxStorageBufferRange (128 MiB on lavapipe). A set
-    // over it is refused by upload() with quatvk::InvalidInput naming the buffer, and the set
-    // uploaded before stays in use. A small value lets tests exercise that without 128 MiB.
+    // upload()'s ResidentSetOptions (anim_resident.hpp; ignored by use()). Most bytes one of the
+    // uploaded set's buffers may have; 0: maxStorageBufferRange (128 MiB on lavapipe). A set over
+    // it is refused by upload() with quatvk::InvalidInput naming the buffer, and the set uploaded
+    // before stays in use.
     std::size_t max_set_buffer_bytes = 0;
     // Grid path: the shader with 64-bit buffer accesses where the device has shaderInt64 (same
     // results, fewer accesses on lavapipe). false: the 32-bit one (for A/B and tests).
     bool int64_access = true;
-    // Grid and serial paths: the resident read-only buffers (key values and times, track and joint
-    // records, rest joints, inverse binds, quantized keys) read through uniform texel buffers
-    // where the device supports them and the set fits maxTexelBufferElements (same bits, same
-    // results; on lavapipe a texel fetch gathers the lanes where a storage-buffer read loops over
-    // them). false: storage buffers.
+    // upload()'s ResidentSetOptions::texel_reads (ignored by use(): the set decides): grid and
+    // serial paths read the resident buffers through uniform texel buffers where the device
+    // supports them (same bits; on lavapipe a texel fetch gathers the lanes where a
+    // storage-buffer read loops over them). false: storage buffers.
     bool texel_reads = true;
 };
 
@@ -104,6 +104,9 @@ class AnimationEngine {
 public:
     explicit AnimationEngine(const AnimationEngineOptions& options = {});  // on a device of its own
     explicit AnimationEngine(const Device& device, const AnimationEngineOptions& options = {});
+    // Samples a set uploaded once (anim_resident.hpp) on its device: N frames in flight are N
+    // engines over one ResidentSet, each holding only its instances and outputs.
+    explicit AnimationEngine(const ResidentSet& set, const AnimationEngineOptions& options = {});
     ~AnimationEngine();
     AnimationEngine(const AnimationEngine&) = delete;
     AnimationEngine& operator=(const AnimationEngine&) = delete;
@@ -112,9 +115,16 @@ public:
     // skeleton) and uploads everything sampling reads; replaces what was uploaded before. Throws
     // InvalidInput naming the skeleton/clip.
     void upload(const AnimationSet& set);  // = upload(build(set))
-    // Copies a built set (anim_build.hpp: built once, or loaded from a .qvk file) as it is.
-    // Throws InvalidInput when an array is larger than one binding of this device may cover.
+    // Copies a built set (anim_build.hpp: built once, or loaded from a .qvk file) as it is, into
+    // a ResidentSet of this engine's own (options max_set_buffer_bytes and texel_reads). Throws
+    // InvalidInput when an array is larger than one binding of this device may cover.
     void upload(const GpuAnimationSet& set);
+    // Samples `set` from now on, shared with whoever else holds it (no copy, no upload). Throws
+    // InvalidInput when it lives on another Device. Waits for this engine's work in flight.
+    void use(const ResidentSet& set);
+    // The set sampled: the last upload()'s or use()'s (shared ownership). Throws InvalidInput
+    // before either.
+    ResidentSet resident_set() const;
 
     // Samples every instance; an empty batch gives an empty pose. Throws InvalidInput for a
     // skeleton or clip index out of range, a NaN time (infinite with loop), a clip that animates

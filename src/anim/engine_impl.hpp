@@ -1,10 +1,12 @@
 // AnimationEngine's internals, shared by the fused sampler (gpu_sampler.cpp) and the stage jobs
-// (jobs.cpp): the resident buffers of the uploaded set, the pipelines and their variants.
+// (jobs.cpp), and ResidentSet's (resident.cpp): the set's buffers and the pipelines and their
+// variants, which engines share; each engine's instances, outputs and commands.
 // Internal header.
 #pragma once
 
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_resident.hpp>
 
 #include "gpu/compute.hpp"
 
@@ -17,6 +19,8 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <span>
 #include <vector>
 
 namespace quatvk::anim {
@@ -106,41 +110,32 @@ template <class T> inline void write(gpu::Buffer& b, const std::vector<T>& v) {
     if (!v.empty()) std::memcpy(b.data(), v.data(), v.size() * sizeof(T));
 }
 
-struct AnimationEngine::Impl {
-    std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
+// A built set on one device (quatvk/anim_resident.hpp): its buffers, what sampling needs to know
+// of it, and the pipelines made for it, shared by every engine sampling it. The buffers and
+// records are written once, by the constructor; only the pipeline caches change later, under
+// `pipelines_mutex` (engines on several threads).
+struct ResidentSet::Impl {
+    std::shared_ptr<gpu::Context> context;
     gpu::Context& ctx;
-    gpu::ComputePipeline levels, level;
-    // anim_pose_serial variants, made by upload() for the set it uploads, kept for later uploads.
-    std::map<SerialVariant, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
-    gpu::ComputePipeline* serial = nullptr;
-    // anim_pose_grid variants, made by upload() for the set it uploads, kept for later uploads.
-    std::map<GridVariant, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
-    gpu::ComputePipeline* grid = nullptr;
     gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints, packed;
-    gpu::Buffer instances, local, model, skin;
-    gpu::Commands cmd;
-    std::unique_ptr<gpu::Commands> external_cmd;  // recording into the caller's command buffers
-    AnimationEngineOptions options;
     std::vector<SkeletonInfo> skeleton_info;
     std::vector<ClipInfo> clip_info;
     std::vector<std::uint32_t> level_width;  // per depth level: widest over the skeletons
-    bool uploaded = false;
     bool any_bind = false;
-    std::vector<std::uint32_t> first_joint;
-    std::vector<float> clip_times;  // per instance, after clamping / wrapping
-    std::vector<Chunk> chunks;
-    PoseView view;
-    SampleTiming timing;
-    std::size_t batch_joints = 0;  // output joints of the last prepared batch
-    // The stages (jobs.cpp): pipelines made on first use, the set's features for the sample
-    // stage's variants, and the upload a pose buffer was made for.
     PipelineFeatures features;
-    std::uint64_t generation = 0;  // counts uploads
-    std::unique_ptr<gpu::ComputePipeline> blend, local_to_model, skin_stage;
-    gpu::Buffer placeholder;  // bound where a stage has a binding it does not read
-    // The uploaded set's grid and serial reads go through texel buffers (options.texel_reads, the
-    // device supports them, every resident buffer within maxTexelBufferElements).
+    // The grid and serial reads go through texel buffers (ResidentSetOptions::texel_reads, the
+    // device supports them, every buffer within maxTexelBufferElements); their views are made by
+    // the constructor, so that dispatches on several threads only look them up.
     bool texel_reads = false;
+    std::uint64_t id = 0;  // unique per set: pose buffers remember the set they were laid out for
+
+    std::mutex pipelines_mutex;
+    std::map<SerialVariant, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
+    std::map<GridVariant, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
+    std::unique_ptr<gpu::ComputePipeline> levels, level, blend, local_to_model, skin_stage;
+
+    Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options);
+
     // The resident bindings 0..7, 12 and 13 of a dispatch of p (the instance and output bindings
     // are the caller's), in binding order.
     gpu::Buffer::Range resident(const gpu::ComputePipeline& p, std::uint32_t binding) const {
@@ -148,21 +143,39 @@ struct AnimationEngine::Impl {
                                   nullptr,    nullptr, nullptr, nullptr,     &grid_joints, &packed};
         return resident_range(p, binding, *b[binding]);
     }
+    std::size_t device_bytes() const;
 
-    // The sampling pipelines of the uploaded set, with or without the hierarchy.
+    // The sampling pipelines of this set, with or without the hierarchy (made on first use).
     gpu::ComputePipeline& serial_pipeline(bool hierarchy, bool write_local);
-    gpu::ComputePipeline& grid_pipeline(bool hierarchy, bool write_local);
+    gpu::ComputePipeline& grid_pipeline(bool hierarchy, bool write_local, bool int64_access);
+    // One of the set's other pipelines, made from `code` and `desc` on first use.
+    gpu::ComputePipeline& pipeline(std::unique_ptr<gpu::ComputePipeline>& slot, std::span<const std::uint32_t> code,
+                                   const gpu::PipelineDesc& desc);
+};
+
+struct AnimationEngine::Impl {
+    std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
+    gpu::Context& ctx;
+    // The set sampled (null until upload() or use()), and its pipelines for this engine's options.
+    std::shared_ptr<ResidentSet::Impl> set;
+    gpu::ComputePipeline* serial = nullptr;
+    gpu::ComputePipeline* grid = nullptr;
+    gpu::Buffer instances, local, model, skin;
+    gpu::Commands cmd;
+    std::unique_ptr<gpu::Commands> external_cmd;  // recording into the caller's command buffers
+    AnimationEngineOptions options;
+    std::vector<std::uint32_t> first_joint;
+    std::vector<float> clip_times;  // per instance, after clamping / wrapping
+    std::vector<Chunk> chunks;
+    PoseView view;
+    SampleTiming timing;
+    std::size_t batch_joints = 0;  // output joints of the last prepared batch
+    gpu::Buffer placeholder;  // bound where a stage has a binding it does not read
 
     Impl(const Device& device, const AnimationEngineOptions& o)
         : context(device.context()),
           ctx(*context),
-          levels(ctx, gpu::spirv(quatvk_spv_anim_pose_levels, quatvk_spv_anim_pose_levels_words),
-                 {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
-          level(ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words),
-                {.buffers = kBuffers, .push_constant_bytes = sizeof(Push)}),
-          skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clips(ctx), tracks(ctx), times(ctx),
-          values(ctx), grid_joints(ctx), packed(ctx), instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o),
-          placeholder(ctx) {
+          instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o), placeholder(ctx) {
         for (gpu::Buffer* b : {&instances, &local, &model, &skin, &placeholder}) b->resize(256);
     }
 
@@ -170,7 +183,8 @@ struct AnimationEngine::Impl {
         return options.scheme == HierarchyScheme::automatic ? HierarchyScheme::serial : options.scheme;
     }
 
-    void upload(const GpuAnimationSet& set);
+    // Samples `resident` from now on (its device must be this engine's).
+    void use(std::shared_ptr<ResidentSet::Impl> resident);
     void sample(std::span<const Instance> in);
     // The parts of a frame: prepare() validates and writes the instances and sizes the outputs
     // (false for an empty batch), record() records the instance upload and every dispatch.

@@ -39,89 +39,14 @@ HierarchyScheme parse_hierarchy_scheme(std::string_view name) {
                        "' (known: auto, serial, levels, dispatch-per-level)");
 }
 
-void AnimationEngine::Impl::upload(const GpuAnimationSet& set) {
-    if (cmd.pending()) cmd.wait();
-    // Refused before anything is written, so the set uploaded before stays whole and in use.
-    const std::size_t device_limit = ctx.limits().maxStorageBufferRange;
-    const std::size_t limit = options.max_set_buffer_bytes ? std::min(options.max_set_buffer_bytes, device_limit) : device_limit;
-    auto fits = [&](const char* what, std::size_t bytes) {
-        if (bytes > limit)
-            throw InvalidInput("animation set too large for the GPU: its " + std::string(what) + " need " +
-                               std::to_string(bytes) + " bytes in one buffer, over the " + std::to_string(limit) +
-                               " bytes one binding may cover (" +
-                               (limit < device_limit ? std::string("AnimationEngineOptions::max_set_buffer_bytes")
-                                                     : "maxStorageBufferRange of " + ctx.info().name) +
-                               "): split its clips into several sets");
-    };
-    fits("key values", set.values.size() * sizeof(glm::vec4));
-    fits("key times", set.times.size() * sizeof(float));
-    fits("joint records", set.joints.size() * sizeof(GpuJoint));
-    fits("track records", set.tracks.size() * sizeof(glm::uvec4));
-    fits("grid joint records", set.grid_joints.size() * sizeof(glm::uvec4));
-    fits("quantized keys", set.packed.size() * sizeof(std::uint32_t));
-    uploaded = false;  // until the whole set is on the device (a write may run out of memory)
-    write(skeletons, set.skeletons);
-    write(joints, set.joints);
-    write(binds, set.binds);
-    write(level_lists, set.levels);
-    write(clips, set.clips);
-    write(tracks, set.tracks);
-    write(times, set.times);
-    write(values, set.values);
-    write(grid_joints, set.grid_joints);
-    write(packed, set.packed);
-
-    features = set.features;
-    // Texel reads where the device has them and every view stays within maxTexelBufferElements.
-    const std::size_t max_texels = ctx.limits().maxTexelBufferElements;
-    texel_reads = options.texel_reads && ctx.texel_reads() && std::max(packed.size(), times.size()) / 4 <= max_texels &&
-                  std::max({joints.size(), binds.size(), tracks.size(), values.size(), grid_joints.size()}) / 16 <= max_texels;
-    ++generation;  // pose buffers made for the previous set are refused from now on
-    grid = &grid_pipeline(true, options.write_local);
-    serial = &serial_pipeline(true, options.write_local);
-    cmd.begin();
-    for (gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed})
-        cmd.upload(*b);
-    cmd.run();
-    skeleton_info = set.skeleton_summaries;
-    clip_info = set.clip_summaries;
-    level_width = set.level_width;
-    any_bind = set.features.has_bind;
-    uploaded = true;
-}
-
-gpu::ComputePipeline& AnimationEngine::Impl::grid_pipeline(bool hierarchy, bool write_local) {
-    // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
-    const PipelineFeatures& f = features;
-    const GridVariant gv{write_local, f.has_bind, f.scale_used, ctx.shader_int64() && options.int64_access,
-                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, texel_reads};
-    auto& variant = grid_variants[gv];
-    if (!variant) {
-        const auto code = gv.texel ? (gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid_texel64, quatvk_spv_anim_pose_grid_texel64_words)
-                                               : gpu::spirv(quatvk_spv_anim_pose_grid_texel, quatvk_spv_anim_pose_grid_texel_words))
-                                   : (gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
-                                               : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words));
-        variant = std::make_unique<gpu::ComputePipeline>(
-            ctx, code,
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization(),
-                              .texel_bindings = gv.texel ? kAnimTexelBindings : 0u});
-    }
-    return *variant;
-}
-
-gpu::ComputePipeline& AnimationEngine::Impl::serial_pipeline(bool hierarchy, bool write_local) {
-    const PipelineFeatures& f = features;
-    const SerialVariant sv{write_local, f.has_bind, f.has_step, f.has_cubic, f.has_search, f.has_scale,
-                           f.slerp_terms, hierarchy, f.has_quantized, texel_reads};
-    auto& variant = serial_variants[sv];
-    if (!variant)
-        variant = std::make_unique<gpu::ComputePipeline>(
-            ctx,
-            sv.texel ? gpu::spirv(quatvk_spv_anim_pose_serial_texel, quatvk_spv_anim_pose_serial_texel_words)
-                     : gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization(),
-                              .texel_bindings = sv.texel ? kAnimTexelBindings : 0u});
-    return *variant;
+void AnimationEngine::Impl::use(std::shared_ptr<ResidentSet::Impl> resident) {
+    if (resident->context != context)
+        throw InvalidInput("AnimationEngine: the resident set was uploaded to another Device (" +
+                           resident->ctx.info().name + ") than the engine's");
+    wait_pending();  // the work in flight reads the set used before
+    grid = &resident->grid_pipeline(true, options.write_local, options.int64_access);
+    serial = &resident->serial_pipeline(true, options.write_local);
+    set = std::move(resident);
 }
 
 void AnimationEngine::Impl::sample(std::span<const Instance> in) {
@@ -143,7 +68,7 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     view.local = options.write_local ? std::span<const Transform>(local.as<Transform>(), total)
                                      : std::span<const Transform>();
     view.model = {model.as<Mat3x4>(), total};
-    view.skinning = any_bind ? std::span<const Mat3x4>(skin.as<Mat3x4>(), total) : view.model;
+    view.skinning = set->any_bind ? std::span<const Mat3x4>(skin.as<Mat3x4>(), total) : view.model;
     timing.instances = n;
     timing.joints = total;
     timing.device_seconds = cmd.device_seconds();
@@ -153,11 +78,11 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
 void AnimationEngine::Impl::record_downloads(gpu::Commands& c) {
     if (options.write_local) c.download(local);
     c.download(model);
-    if (any_bind) c.download(skin);
+    if (set->any_bind) c.download(skin);
 }
 
 bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
-    if (!uploaded) throw InvalidInput("nothing uploaded: call AnimationEngine::upload first");
+    if (!set) throw InvalidInput("nothing uploaded: call AnimationEngine::upload or use first");
     batch_joints = 0;
     if (in.empty()) return false;
     const std::size_t n = in.size();
@@ -178,9 +103,9 @@ bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
     std::size_t total = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const Instance& x = in[i];
-        detail::check_instance_indices(i, x, skeleton_info.size(), clip_info.size());
-        const SkeletonInfo& s = skeleton_info[x.skeleton];
-        const ClipInfo& c = clip_info[x.clip];
+        detail::check_instance_indices(i, x, set->skeleton_info.size(), set->clip_info.size());
+        const SkeletonInfo& s = set->skeleton_info[x.skeleton];
+        const ClipInfo& c = set->clip_info[x.clip];
         detail::check_instance_joints(i, x, c.min_joints, s.joints);
         const float t = detail::instance_time(i, x, c.start, c.end);
         if (chunk.joints + s.joints > max_joints_per_chunk || chunk.count == max_instances_per_chunk) {
@@ -205,7 +130,7 @@ bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
             const Instance& x = in[i];
             std::uint32_t bits;
             std::memcpy(&bits, &clip_times[i], 4);
-            const bool is_grid = use_grid && clip_info[x.clip].grid;
+            const bool is_grid = use_grid && set->clip_info[x.clip].grid;
             dst[is_grid ? g++ : o++] =
                 glm::uvec4(x.skeleton, x.clip, bits, first_joint[i] - static_cast<std::uint32_t>(ch.joint0));
         }
@@ -213,7 +138,7 @@ bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
 
     if (model.size() < total * kJointBytes) model.resize(total * kJointBytes);
     if (options.write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);
-    if (any_bind && skin.size() < total * kJointBytes) skin.resize(total * kJointBytes);
+    if (set->any_bind && skin.size() < total * kJointBytes) skin.resize(total * kJointBytes);
     batch_joints = total;
     return true;
 }
@@ -243,10 +168,10 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
                           QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDING_PACKED == 13 &&
                           QUATVK_ANIM_BINDINGS == 14);
             cmd.dispatch(p,
-                         {resident(p, 0), resident(p, 1), resident(p, 2), resident(p, 3), resident(p, 4),
-                          resident(p, 5), resident(p, 6), resident(p, 7), instances.range(first * 16, count * 16),
-                          out_range(local, write_local), out_range(model, true), out_range(skin, any_bind),
-                          resident(p, 12), resident(p, 13)},
+                         {set->resident(p, 0), set->resident(p, 1), set->resident(p, 2), set->resident(p, 3), set->resident(p, 4),
+                          set->resident(p, 5), set->resident(p, 6), set->resident(p, 7), instances.range(first * 16, count * 16),
+                          out_range(local, write_local), out_range(model, true), out_range(skin, set->any_bind),
+                          set->resident(p, 12), set->resident(p, 13)},
                          &push, sizeof push, gx, gy, gz);
             ++dispatches;
         };
@@ -265,13 +190,13 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
         } else if (scheme == HierarchyScheme::levels) {
             const std::uint32_t gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
             const std::uint32_t gy = static_cast<std::uint32_t>((general_count + gx - 1) / gx);
-            dispatch(levels, general, general_count, 0, gx, gy, 1, gx);
+            dispatch(*set->levels, general, general_count, 0, gx, gy, 1, gx);
         } else {
             const std::uint32_t gy = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
             const std::uint32_t gz = static_cast<std::uint32_t>((general_count + gy - 1) / gy);
-            for (std::uint32_t d = 0; d < level_width.size(); ++d) {
+            for (std::uint32_t d = 0; d < set->level_width.size(); ++d) {
                 if (d > 0) cmd.barrier();
-                dispatch(level, general, general_count, d, (level_width[d] + kLocalSize - 1) / kLocalSize, gy, gz, 0);
+                dispatch(*set->level, general, general_count, d, (set->level_width[d] + kLocalSize - 1) / kLocalSize, gy, gz, 0);
             }
         }
     }
@@ -284,8 +209,22 @@ AnimationEngine::AnimationEngine(const Device& device, const AnimationEngineOpti
     : impl_(std::make_unique<Impl>(device, options)) {}
 AnimationEngine::~AnimationEngine() = default;
 
-void AnimationEngine::upload(const AnimationSet& set) { impl_->upload(build(set)); }
-void AnimationEngine::upload(const GpuAnimationSet& set) { impl_->upload(set); }
+AnimationEngine::AnimationEngine(const ResidentSet& set, const AnimationEngineOptions& options)
+    : AnimationEngine(set.device(), options) {
+    use(set);
+}
+
+void AnimationEngine::upload(const AnimationSet& set) { upload(build(set)); }
+void AnimationEngine::upload(const GpuAnimationSet& set) {
+    // A set of the engine's own; the one used before stays in use when this one is refused.
+    impl_->use(std::make_shared<ResidentSet::Impl>(
+        Device(impl_->context), set, ResidentSetOptions{impl_->options.max_set_buffer_bytes, impl_->options.texel_reads}));
+}
+void AnimationEngine::use(const ResidentSet& set) { impl_->use(set.impl_); }
+ResidentSet AnimationEngine::resident_set() const {
+    if (!impl_->set) throw InvalidInput("nothing uploaded: call AnimationEngine::upload or use first");
+    return ResidentSet(impl_->set);
+}
 
 const PoseView& AnimationEngine::sample(std::span<const Instance> instances) {
     impl_->sample(instances);
@@ -300,7 +239,7 @@ void AnimationEngine::sample(std::span<const Instance> instances, PoseBatch& out
     out.local.assign(impl_->view.local.begin(), impl_->view.local.end());
     out.skinning = out.model;
     for (std::size_t i = 0; i < instances.size(); ++i) {
-        const SkeletonInfo& s = impl_->skeleton_info[instances[i].skeleton];
+        const SkeletonInfo& s = impl_->set->skeleton_info[instances[i].skeleton];
         if (!s.has_bind) continue;
         std::copy_n(impl_->view.skinning.begin() + out.first_joint[i], s.joints, out.skinning.begin() + out.first_joint[i]);
     }
@@ -340,7 +279,7 @@ PoseBuffers pose_buffers(const anim::AnimationEngine& engine) {
     out.first_joint = {impl.first_joint.data(), impl.timing.instances};
     if (impl.options.write_local) out.local = {impl.local.handle(), 0, bytes};
     out.model = {impl.model.handle(), 0, bytes};
-    out.skinning = impl.any_bind ? BufferRange{impl.skin.handle(), 0, bytes} : out.model;
+    out.skinning = impl.set->any_bind ? BufferRange{impl.skin.handle(), 0, bytes} : out.model;
     return out;
 }
 

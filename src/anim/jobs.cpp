@@ -20,11 +20,11 @@ namespace detail {
 // (records: skeleton, 0, 0, first joint — the layout the stage shaders read).
 struct PoseBuffer {
     AnimationEngine::Impl* engine = nullptr;
-    std::uint64_t generation = 0;  // the engine's upload it was made for
+    std::uint64_t set_id = 0;  // the resident set it was laid out for
     gpu::Buffer data, records;
     std::vector<std::uint32_t> first_joint, skeletons;
     std::size_t joints = 0;
-    PoseBuffer(AnimationEngine::Impl& e) : engine(&e), generation(e.generation), data(e.ctx), records(e.ctx) {}
+    PoseBuffer(AnimationEngine::Impl& e) : engine(&e), set_id(e.set->id), data(e.ctx), records(e.ctx) {}
 };
 
 }  // namespace detail
@@ -36,17 +36,17 @@ using detail::PoseBuffer;
 JobResult fail(const std::string& job, const std::string& why) { return JobResult::failure(job + ": " + why); }
 
 std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout) {
-    if (!e.uploaded) throw InvalidInput("pose buffers: nothing uploaded: call AnimationEngine::upload first");
+    if (!e.set) throw InvalidInput("pose buffers: nothing uploaded: call AnimationEngine::upload or use first");
     auto b = std::make_unique<PoseBuffer>(e);
     b->first_joint.reserve(layout.size());
     for (std::size_t i = 0; i < layout.size(); ++i) {
-        if (layout[i].skeleton >= e.skeleton_info.size())
+        if (layout[i].skeleton >= e.set->skeleton_info.size())
             throw InvalidInput("pose buffers: instance " + std::to_string(i) + ": skeleton " +
                                std::to_string(layout[i].skeleton) + " out of range (" +
-                               std::to_string(e.skeleton_info.size()) + " skeletons)");
+                               std::to_string(e.set->skeleton_info.size()) + " skeletons)");
         b->first_joint.push_back(static_cast<std::uint32_t>(b->joints));
         b->skeletons.push_back(layout[i].skeleton);
-        b->joints += e.skeleton_info[layout[i].skeleton].joints;
+        b->joints += e.set->skeleton_info[layout[i].skeleton].joints;
     }
     const std::size_t bytes = b->joints * kJointBytes;
     if (bytes > e.ctx.limits().maxStorageBufferRange || b->joints >= (std::size_t(1) << 31))
@@ -70,8 +70,8 @@ std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<cons
 // Common checks of a pose argument.
 JobResult check_pose(const std::string& job, const char* what, const PoseBuffer* p) {
     if (!p) return fail(job, std::string(what) + " is missing (null, or a pose buffer made by default)");
-    if (p->generation != p->engine->generation)
-        return fail(job, std::string(what) + " was made before the engine's last upload(): make it again");
+    if (p->set_id != p->engine->set->id)
+        return fail(job, std::string(what) + " was made before the engine's last upload() or use(): make it again");
     return {};
 }
 
@@ -186,9 +186,9 @@ JobResult SampleJob::validate() const {
             if (x.skeleton != out->skeletons[i])
                 return fail(job, "instance " + std::to_string(i) + " has skeleton " + std::to_string(x.skeleton) +
                                      ", the output's layout has " + std::to_string(out->skeletons[i]));
-            anim::detail::check_instance_indices(i, x, e.skeleton_info.size(), e.clip_info.size());
-            anim::detail::check_instance_joints(i, x, e.clip_info[x.clip].min_joints, e.skeleton_info[x.skeleton].joints);
-            anim::detail::instance_time(i, x, e.clip_info[x.clip].start, e.clip_info[x.clip].end);
+            anim::detail::check_instance_indices(i, x, e.set->skeleton_info.size(), e.set->clip_info.size());
+            anim::detail::check_instance_joints(i, x, e.set->clip_info[x.clip].min_joints, e.set->skeleton_info[x.skeleton].joints);
+            anim::detail::instance_time(i, x, e.set->clip_info[x.clip].start, e.set->clip_info[x.clip].end);
         }
     } catch (const InvalidInput& err) {
         return fail(job, err.what());
@@ -331,12 +331,12 @@ JobResult Frame::add(const SampleJob& job) {
     gpu::Buffer& records = f.next_scratch(std::max<std::size_t>(1, n) * sizeof(glm::uvec4));
     auto* dst = records.as<glm::uvec4>();
     std::size_t grid = 0;
-    for (const Instance& x : job.instances) grid += e.options.grid_fast_path && e.clip_info[x.clip].grid;
+    for (const Instance& x : job.instances) grid += e.options.grid_fast_path && e.set->clip_info[x.clip].grid;
     std::size_t g = 0, o = grid;
     for (std::size_t i = 0; i < n; ++i) {
         const Instance& x = job.instances[i];
-        const float t = anim::detail::instance_time(i, x, e.clip_info[x.clip].start, e.clip_info[x.clip].end);
-        const bool is_grid = e.options.grid_fast_path && e.clip_info[x.clip].grid;
+        const float t = anim::detail::instance_time(i, x, e.set->clip_info[x.clip].start, e.set->clip_info[x.clip].end);
+        const bool is_grid = e.options.grid_fast_path && e.set->clip_info[x.clip].grid;
         dst[is_grid ? g++ : o++] = glm::uvec4(x.skeleton, x.clip, std::bit_cast<std::uint32_t>(t), out.first_joint[i]);
     }
     f.upload_scratch(records);
@@ -346,14 +346,14 @@ JobResult Frame::add(const SampleJob& job) {
         per_instance_groups(count, gx, gy);
         const Push push{static_cast<std::uint32_t>(count), gx, 0, kWriteLocal};
         f.cmd->dispatch(p,
-                        {e.resident(p, 0), e.resident(p, 1), e.resident(p, 2), e.resident(p, 3), e.resident(p, 4),
-                         e.resident(p, 5), e.resident(p, 6), e.resident(p, 7),
+                        {e.set->resident(p, 0), e.set->resident(p, 1), e.set->resident(p, 2), e.set->resident(p, 3), e.set->resident(p, 4),
+                         e.set->resident(p, 5), e.set->resident(p, 6), e.set->resident(p, 7),
                          records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), out.data.range(),
-                         e.placeholder.range(), e.placeholder.range(), e.resident(p, 12), e.resident(p, 13)},
+                         e.placeholder.range(), e.placeholder.range(), e.set->resident(p, 12), e.set->resident(p, 13)},
                         &push, sizeof push, gx, gy);
     };
-    dispatch(e.grid_pipeline(false, true), 0, grid);
-    dispatch(e.serial_pipeline(false, true), grid, n - grid);
+    dispatch(e.set->grid_pipeline(false, true, e.options.int64_access), 0, grid);
+    dispatch(e.set->serial_pipeline(false, true), grid, n - grid);
     f.wrote(&out);
     return {};
 }
@@ -391,10 +391,9 @@ JobResult Frame::add(const BlendJob& job) {
     for (std::size_t a = 0; a < job.additive.size(); ++a) push.additive_first[a] = static_cast<std::uint32_t>(job.additive[a].first_instance);
     f.upload_scratch(weights);
     if (masks) f.upload_scratch(mask);
-    if (!e.blend)
-        e.blend = std::make_unique<gpu::ComputePipeline>(
-            e.ctx, gpu::spirv(quatvk_spv_anim_blend, quatvk_spv_anim_blend_words),
-            gpu::PipelineDesc{.buffers = QUATVK_BLEND_BINDINGS, .push_constant_bytes = sizeof(shader::BlendPush)});
+    gpu::ComputePipeline& blend =
+        e.set->pipeline(e.set->blend, gpu::spirv(quatvk_spv_anim_blend, quatvk_spv_anim_blend_words),
+                        gpu::PipelineDesc{.buffers = QUATVK_BLEND_BINDINGS, .push_constant_bytes = sizeof(shader::BlendPush)});
     per_instance_groups(n, push.groups_x, push.unused);
     const std::uint32_t gy = push.unused;
     push.unused = 0;
@@ -409,8 +408,8 @@ JobResult Frame::add(const BlendJob& job) {
                   QUATVK_BLEND_BINDING_LAYER_RECORDS == 4 && QUATVK_BLEND_BINDING_LAYERS == 5 &&
                   QUATVK_BLEND_BINDING_ADDITIVE_RECORDS == 6 && QUATVK_BLEND_BINDING_ADDITIVE == 7 &&
                   QUATVK_BLEND_BINDING_WEIGHTS == 8 && QUATVK_BLEND_BINDING_MASKS == 9 && QUATVK_BLEND_BINDINGS == 10);
-    f.cmd->dispatch(*e.blend,
-                    {e.skeletons.range(), e.joints.range(), out.records.range(), out.data.range(),
+    f.cmd->dispatch(blend,
+                    {e.set->skeletons.range(), e.set->joints.range(), out.records.range(), out.data.range(),
                      layers.records.range(), layers.data.range(),
                      additive ? additive->records.range() : e.placeholder.range(),
                      additive ? additive->data.range() : e.placeholder.range(), weights.range(), mask.range()},
@@ -436,18 +435,15 @@ void record_hierarchy_stage(Frame::Impl& f, gpu::ComputePipeline& pipeline, cons
                   QUATVK_HIERARCHY_BINDING_IN == 4 && QUATVK_HIERARCHY_BINDING_ROOTS == 5 &&
                   QUATVK_HIERARCHY_BINDING_OUT == 6 && QUATVK_HIERARCHY_BINDINGS == 7);
     f.cmd->dispatch(pipeline,
-                    {e.skeletons.range(), e.joints.range(), e.binds.range(), out.records.range(), in.data.range(),
+                    {e.set->skeletons.range(), e.set->joints.range(), e.set->binds.range(), out.records.range(), in.data.range(),
                      roots ? roots->range() : e.placeholder.range(), out.data.range()},
                     &push, sizeof push, push.groups_x, gy);
 }
 
 gpu::ComputePipeline& hierarchy_pipeline(AnimationEngine::Impl& e, std::unique_ptr<gpu::ComputePipeline>& slot,
                                          std::span<const std::uint32_t> code) {
-    if (!slot)
-        slot = std::make_unique<gpu::ComputePipeline>(
-            e.ctx, code,
-            gpu::PipelineDesc{.buffers = QUATVK_HIERARCHY_BINDINGS, .push_constant_bytes = sizeof(shader::HierarchyPush)});
-    return *slot;
+    return e.set->pipeline(
+        slot, code, gpu::PipelineDesc{.buffers = QUATVK_HIERARCHY_BINDINGS, .push_constant_bytes = sizeof(shader::HierarchyPush)});
 }
 
 }  // namespace
@@ -466,7 +462,7 @@ JobResult Frame::add(const LocalToModelJob& job) {
         std::memcpy(roots->data(), job.roots.data(), job.roots.size() * sizeof(Mat3x4));
         f.upload_scratch(*roots);
     }
-    record_hierarchy_stage(f, hierarchy_pipeline(e, e.local_to_model, gpu::spirv(quatvk_spv_anim_local_to_model,
+    record_hierarchy_stage(f, hierarchy_pipeline(e, e.set->local_to_model, gpu::spirv(quatvk_spv_anim_local_to_model,
                                                                                    quatvk_spv_anim_local_to_model_words)),
                            in, out, roots);
     f.wrote(&out);
@@ -481,7 +477,7 @@ JobResult Frame::add(const SkinJob& job) {
     PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
     if (&e != out.engine) return JobResult::failure("SkinJob: the output belongs to another engine");
     f.before_job({&in});
-    record_hierarchy_stage(f, hierarchy_pipeline(e, e.skin_stage, gpu::spirv(quatvk_spv_anim_skin, quatvk_spv_anim_skin_words)),
+    record_hierarchy_stage(f, hierarchy_pipeline(e, e.set->skin_stage, gpu::spirv(quatvk_spv_anim_skin, quatvk_spv_anim_skin_words)),
                            in, out, nullptr);
     f.wrote(&out);
     return {};

@@ -149,6 +149,7 @@ VkBufferView Buffer::view(VkFormat format, std::size_t offset, std::size_t bytes
 ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> code,
                                  const PipelineDesc& desc)
     : ctx_(ctx), desc_(desc) {
+    ctx.count_pipeline();
     VkDevice d = ctx.device();
     set_layout_ = ctx.set_layout(desc.buffers, desc.texel_bindings);
     VkDescriptorSetLayout set_layout = set_layout_;

@@ -62,6 +62,10 @@ public:
     // are supported: on lavapipe texelFetch goes through the texture path, which gathers the
     // lanes, where an SSBO read is a loop over them (shaders/interpolate.glsl).
     bool texel_reads() const { return texel_reads_; }
+    // Compute pipelines created on this device so far (ComputePipeline counts itself): what shows
+    // that an engine added over a resident set creates none.
+    std::size_t pipelines_made() const { return pipelines_made_; }
+    void count_pipeline() { ++pipelines_made_; }
 
     // Serializes vkQueueSubmit (the queue is externally synchronized in Vulkan); for an adopted
     // device the host application's mutex when it gave one (AdoptInfo::queue_mutex).
@@ -129,6 +133,7 @@ private:
     double timestamp_period_s_ = 0;
     double wait_timeout_s_ = 120.0;
     std::atomic<bool> lost_{false};
+    std::atomic<std::size_t> pipelines_made_{0};
     std::uint64_t max_memory_allocation_size_ = 0;  // 0: unknown (Vulkan 1.0)
     DeviceInfo info_;
 };

@@ -69,7 +69,7 @@ TEST_CASE("device: one Device serves an Engine and an AnimationEngine at once", 
 
         // Shared ownership: dropping the Device object while engines live destroys nothing.
         device.reset();
-        CHECK(batch.shared_device().use_count() == 3);  // both engines + the temporary handle
+        CHECK(batch.shared_device().use_count() == 4);  // both engines, the uploaded ResidentSet, the temporary handle
         CHECK(max_abs_matrix_diff(crowd_engine.sample(crowd.instances).model, want.model) <= kMatrixTolerance);
         CHECK(slerp_error(batch, 300) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
     }  // the last engine takes the device with it: leaks would be reported now
@@ -147,6 +147,35 @@ TEST_CASE("device: four engines on one Device, four threads, a thousand batches,
             CHECK(done[std::size_t(k)] == kBatches);
             CHECK(worst[std::size_t(k)] <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
         }
+    }
+    watch.check();
+}
+
+TEST_CASE("device: three engines over one ResidentSet sample it on three threads at once, every result checked",
+          "[gpu][device][threads]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    anim::CrowdOptions co;
+    co.instances = 60;
+    co.character.joints = 16;
+    co.seed = 17;
+    const anim::Crowd crowd = anim::generate_crowd(co);
+    const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
+    {
+        Device device;
+        const anim::ResidentSet set(device, crowd.set);  // uploaded once, its pipelines shared
+        constexpr int kThreads = 3, kFrames = 15;
+        std::vector<double> worst(kThreads, 0.0);
+        std::vector<std::thread> threads;
+        for (int k = 0; k < kThreads; ++k)
+            threads.emplace_back([&, k] {
+                anim::AnimationEngine frame_slot(set);  // each engine is one thread's, the set everyone's
+                for (int f = 0; f < kFrames; ++f)
+                    worst[std::size_t(k)] = std::max(worst[std::size_t(k)],
+                                                     max_abs_matrix_diff(frame_slot.sample(crowd.instances).model, want.model));
+            });
+        for (std::thread& t : threads) t.join();
+        for (int k = 0; k < kThreads; ++k) CHECK(worst[std::size_t(k)] <= 3e-5);
     }
     watch.check();
 }

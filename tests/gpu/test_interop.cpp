@@ -95,16 +95,24 @@ struct HostRenderer {
         app.pApplicationName = "quatvk interop test";
         app.apiVersion = VK_API_VERSION_1_2;
         const char* layer = "VK_LAYER_KHRONOS_validation";
-        const char* ext = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+        const char* exts[] = {VK_EXT_DEBUG_UTILS_EXTENSION_NAME, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME};
+        // Synchronization validation on: quatvk's recorded work and the host's, across frames
+        // in flight, must show no hazard.
+        const VkValidationFeatureEnableEXT sync = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+        VkValidationFeaturesEXT features{};
+        features.sType = VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT;
+        features.enabledValidationFeatureCount = 1;
+        features.pEnabledValidationFeatures = &sync;
+        features.pNext = &mi;
         VkInstanceCreateInfo ci{};
         ci.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
         ci.pApplicationInfo = &app;
         if (validation) {
             ci.enabledLayerCount = 1;
             ci.ppEnabledLayerNames = &layer;
-            ci.enabledExtensionCount = 1;
-            ci.ppEnabledExtensionNames = &ext;
-            ci.pNext = &mi;
+            ci.enabledExtensionCount = 2;
+            ci.ppEnabledExtensionNames = exts;
+            ci.pNext = &features;
         }
         REQUIRE(create_instance(&ci, nullptr, &instance) == VK_SUCCESS);
         if (validation)
@@ -213,10 +221,10 @@ struct HostRenderer {
         cpi.layout = layout;
         REQUIRE(HOST_DEVICE_FN(vkCreateComputePipelines)(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &copy) == VK_SUCCESS);
         HOST_DEVICE_FN(vkDestroyShaderModule)(device, module, nullptr);
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2};
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (1 + kMaxSlots)};
         VkDescriptorPoolCreateInfo dpi{};
         dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-        dpi.maxSets = 1;
+        dpi.maxSets = 1 + kMaxSlots;
         dpi.poolSizeCount = 1;
         dpi.pPoolSizes = &size;
         REQUIRE(HOST_DEVICE_FN(vkCreateDescriptorPool)(device, &dpi, nullptr, &dpool) == VK_SUCCESS);
@@ -273,7 +281,9 @@ struct HostRenderer {
     }
 
     // Our own pass: copy `range` of a quatvk buffer into dst, then make it host-readable.
-    void record_copy(const vulkan::BufferRange& src) {
+    void record_copy(const vulkan::BufferRange& src) { record_copy(cmd, set, dst, dst_bytes, src); }
+    void record_copy(VkCommandBuffer into, VkDescriptorSet set, VkBuffer dst, VkDeviceSize dst_bytes,
+                     const vulkan::BufferRange& src) {
         REQUIRE(src.buffer != VK_NULL_HANDLE);
         REQUIRE(src.range <= dst_bytes);
         VkDescriptorBufferInfo infos[2] = {{src.buffer, src.offset, src.range}, {dst, 0, src.range}};
@@ -287,16 +297,16 @@ struct HostRenderer {
             w[i].pBufferInfo = &infos[i];
         }
         HOST_DEVICE_FN(vkUpdateDescriptorSets)(device, 2, w, 0, nullptr);
-        HOST_DEVICE_FN(vkCmdBindPipeline)(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, copy);
-        HOST_DEVICE_FN(vkCmdBindDescriptorSets)(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+        HOST_DEVICE_FN(vkCmdBindPipeline)(into, VK_PIPELINE_BIND_POINT_COMPUTE, copy);
+        HOST_DEVICE_FN(vkCmdBindDescriptorSets)(into, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
         const std::uint32_t words = static_cast<std::uint32_t>(src.range / 4);
-        HOST_DEVICE_FN(vkCmdPushConstants)(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &words);
-        HOST_DEVICE_FN(vkCmdDispatch)(cmd, (words + 63) / 64, 1, 1);
+        HOST_DEVICE_FN(vkCmdPushConstants)(into, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &words);
+        HOST_DEVICE_FN(vkCmdDispatch)(into, (words + 63) / 64, 1, 1);
         VkMemoryBarrier mb{};
         mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
         mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
         mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-        HOST_DEVICE_FN(vkCmdPipelineBarrier)(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+        HOST_DEVICE_FN(vkCmdPipelineBarrier)(into, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
                                              &mb, 0, nullptr, 0, nullptr);
     }
 
@@ -324,6 +334,80 @@ struct HostRenderer {
         REQUIRE(HOST_DEVICE_FN(vkWaitForFences)(device, 1, &fence, VK_TRUE, 60'000'000'000ull) == VK_SUCCESS);
     }
 
+    // A frame slot of the host's own: a command buffer, a fence, a descriptor set of the copy
+    // pipeline and a host-visible destination, as a renderer keeps per frame in flight.
+    static constexpr std::uint32_t kMaxSlots = 3;
+    struct Slot {
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        VkFence fence = VK_NULL_HANDLE;
+        VkDescriptorSet set = VK_NULL_HANDLE;
+        VkBuffer dst = VK_NULL_HANDLE;
+        VkDeviceMemory memory = VK_NULL_HANDLE;
+        void* mapped = nullptr;
+        VkDeviceSize bytes = 0;
+    };
+    std::vector<Slot> slots;
+    Slot& add_slot(VkDeviceSize bytes) {
+        REQUIRE(slots.size() < kMaxSlots);
+        Slot s;
+        VkCommandBufferAllocateInfo ai{};
+        ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+        ai.commandPool = pool;
+        ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+        ai.commandBufferCount = 1;
+        REQUIRE(HOST_DEVICE_FN(vkAllocateCommandBuffers)(device, &ai, &s.cmd) == VK_SUCCESS);
+        VkFenceCreateInfo fi{};
+        fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+        REQUIRE(HOST_DEVICE_FN(vkCreateFence)(device, &fi, nullptr, &s.fence) == VK_SUCCESS);
+        VkDescriptorSetAllocateInfo dai{};
+        dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+        dai.descriptorPool = dpool;
+        dai.descriptorSetCount = 1;
+        dai.pSetLayouts = &set_layout;
+        REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &s.set) == VK_SUCCESS);
+        s.bytes = bytes;
+        VkBufferCreateInfo bi{};
+        bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+        bi.size = bytes;
+        bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        REQUIRE(HOST_DEVICE_FN(vkCreateBuffer)(device, &bi, nullptr, &s.dst) == VK_SUCCESS);
+        VkMemoryRequirements req{};
+        HOST_DEVICE_FN(vkGetBufferMemoryRequirements)(device, s.dst, &req);
+        VkPhysicalDeviceMemoryProperties mem{};
+        instance_fn<PFN_vkGetPhysicalDeviceMemoryProperties>("vkGetPhysicalDeviceMemoryProperties")(physical, &mem);
+        const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        VkMemoryAllocateInfo mai{};
+        mai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+        mai.allocationSize = req.size;
+        mai.memoryTypeIndex = ~0u;
+        for (std::uint32_t i = 0; i < mem.memoryTypeCount && mai.memoryTypeIndex == ~0u; ++i)
+            if ((req.memoryTypeBits & (1u << i)) && (mem.memoryTypes[i].propertyFlags & want) == want) mai.memoryTypeIndex = i;
+        REQUIRE(mai.memoryTypeIndex != ~0u);
+        REQUIRE(HOST_DEVICE_FN(vkAllocateMemory)(device, &mai, nullptr, &s.memory) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkBindBufferMemory)(device, s.dst, s.memory, 0) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkMapMemory)(device, s.memory, 0, VK_WHOLE_SIZE, 0, &s.mapped) == VK_SUCCESS);
+        std::memset(s.mapped, 0xff, bytes);
+        slots.push_back(s);
+        return slots.back();
+    }
+    void begin(const Slot& s) {
+        VkCommandBufferBeginInfo bi{};
+        bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+        bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+        REQUIRE(HOST_DEVICE_FN(vkBeginCommandBuffer)(s.cmd, &bi) == VK_SUCCESS);
+    }
+    void submit(const Slot& s) {  // no wait: frames go back to back
+        REQUIRE(HOST_DEVICE_FN(vkEndCommandBuffer)(s.cmd) == VK_SUCCESS);
+        VkSubmitInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+        si.commandBufferCount = 1;
+        si.pCommandBuffers = &s.cmd;
+        REQUIRE(HOST_DEVICE_FN(vkQueueSubmit)(queue, 1, &si, s.fence) == VK_SUCCESS);
+    }
+    void wait(const Slot& s) {
+        REQUIRE(HOST_DEVICE_FN(vkWaitForFences)(device, 1, &s.fence, VK_TRUE, 60'000'000'000ull) == VK_SUCCESS);
+    }
+
     VkSemaphore make_semaphore(bool timeline_type = false) {
         VkSemaphoreTypeCreateInfo ti{};
         ti.sType = VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO;
@@ -340,6 +424,11 @@ struct HostRenderer {
     ~HostRenderer() {
         if (device) {
             HOST_DEVICE_FN(vkDeviceWaitIdle)(device);
+            for (const Slot& sl : slots) {
+                HOST_DEVICE_FN(vkDestroyBuffer)(device, sl.dst, nullptr);
+                HOST_DEVICE_FN(vkFreeMemory)(device, sl.memory, nullptr);
+                HOST_DEVICE_FN(vkDestroyFence)(device, sl.fence, nullptr);
+            }
             HOST_DEVICE_FN(vkDestroyBuffer)(device, dst, nullptr);
             HOST_DEVICE_FN(vkFreeMemory)(device, dst_memory, nullptr);
             HOST_DEVICE_FN(vkDestroyDescriptorPool)(device, dpool, nullptr);
@@ -463,6 +552,50 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
         CHECK(host.device != VK_NULL_HANDLE);
     }  // the host destroys its device and instance
     INFO("validation messages to the host renderer's messenger (stderr has them)");
+    CHECK(g_messages.load() == 0);
+}
+
+TEST_CASE("interop: three frames in flight over one resident set, recorded into the host's command buffers, submitted back to back",
+          "[gpu][interop][resident]") {
+    QUATVK_REQUIRE_DEVICE();
+    anim::Crowd crowd = small_crowd();
+    g_messages = 0;
+    {
+        std::vector<std::vector<anim::Instance>> frames;
+        std::vector<anim::PoseBatch> want;
+        for (std::uint32_t k = 0; k < 3; ++k) {  // each frame its own instances and count
+            anim::randomize_times(crowd, 700 + k);
+            frames.push_back(crowd.instances);
+            frames.back().resize(crowd.instances.size() - 5 * k);
+            want.push_back(anim::sample_cpu(crowd.set, frames.back()));
+        }
+        const std::size_t bytes = want[0].skinning.size() * sizeof(anim::Mat3x4);
+        HostRenderer host(bytes);
+        {
+            Device device = Device::adopt(host.adopt_info());
+            const anim::ResidentSet set(device, crowd.set);  // uploaded once
+            anim::AnimationEngine slot0(set), slot1(set), slot2(set);
+            anim::AnimationEngine* engines[] = {&slot0, &slot1, &slot2};
+            for (std::size_t k = 0; k < 3; ++k) host.add_slot(bytes);
+            for (std::size_t k = 0; k < 3; ++k) {
+                const HostRenderer::Slot& s = host.slots[k];
+                host.begin(s);
+                const vulkan::PoseBuffers pose = vulkan::record_sample(*engines[k], s.cmd, frames[k]);
+                REQUIRE(pose.skinning.range == want[k].skinning.size() * sizeof(anim::Mat3x4));
+                vulkan::barrier_before_read(device, s.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                host.record_copy(s.cmd, s.set, s.dst, s.bytes, pose.skinning);
+                host.submit(s);  // no host wait between the frames
+            }
+            for (std::size_t k = 0; k < 3; ++k) {
+                host.wait(host.slots[k]);
+                const auto* got = static_cast<const anim::Mat3x4*>(host.slots[k].mapped);
+                const double err = max_relative_matrix_error({got, want[k].skinning.size()}, want[k].skinning);
+                INFO("frame " << k << ": skinning matrices read by the host's shader vs sample_cpu: " << err);
+                CHECK(err <= kMatrixTolerance);
+            }
+        }
+    }
+    INFO("validation messages (synchronization validation on) to the host renderer's messenger (stderr has them)");
     CHECK(g_messages.load() == 0);
 }
 

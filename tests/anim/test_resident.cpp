@@ -1,0 +1,164 @@
+// ResidentSet (quatvk/anim_resident.hpp): a set uploaded once, sampled by several engines (frame
+// slots) at the same time — each engine's results as sample_cpu's and bit for bit as an engine
+// with its own upload, the set's bytes counted once, no pipeline made for an engine added, and
+// the misuses refused.
+#include "anim/anim_test_util.hpp"
+#include "device_skip.hpp"
+#include "gpu/gpu_test_support.hpp"  // ValidationWatch
+
+#include "gpu/context.hpp"
+
+#include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
+#include <quatvk/anim_resident.hpp>
+#include <quatvk/generator.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+
+using namespace anim_test;
+using quatvk::Device;
+using quatvk::test::ValidationWatch;
+namespace gpu = quatvk::gpu;
+using Catch::Matchers::Contains;
+
+namespace {
+
+Crowd small_crowd(std::uint32_t seed) {
+    CrowdOptions co;
+    co.instances = 120;
+    co.character.joints = 24;
+    co.clips = 3;
+    co.seed = seed;
+    return generate_crowd(co);
+}
+
+// Largest matrix difference relative to the matrix's largest element (at least 1), as the
+// tolerance of anim_engine.hpp is stated.
+double matrix_error(std::span<const Mat3x4> got, const std::vector<Mat3x4>& want) {
+    REQUIRE(got.size() == want.size());
+    double worst = 0;
+    for (std::size_t j = 0; j < got.size(); ++j) {
+        double scale = 1;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) scale = std::max(scale, std::abs(double(want[j].rows[r][c])));
+        worst = std::max(worst, max_abs_diff(got[j], want[j]) / scale);
+    }
+    return worst;
+}
+
+// gpu::Buffer allocates whole multiples of 256 bytes, at least 256.
+std::size_t padded(std::size_t bytes) { return std::max<std::size_t>(256, (bytes + 255) / 256 * 256); }
+
+}  // namespace
+
+TEST_CASE("resident set: three engines over one set uploaded once sample their own instances at the same time",
+          "[anim][gpu][resident]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        Crowd crowd = small_crowd(31);
+        const GpuAnimationSet built = build(crowd.set);
+        Device device;
+        gpu::Context& ctx = *device.context();
+        const std::size_t before = ctx.pipelines_made();
+        const ResidentSet set(device, built);
+        const std::size_t with_set = ctx.pipelines_made();
+        // The set's bytes: each of its arrays once, in 256-byte allocation units.
+        const std::size_t payload = padded(built.skeletons.size() * sizeof(glm::uvec4)) +
+                                    padded(built.joints.size() * sizeof(GpuJoint)) + padded(built.binds.size() * sizeof(Mat3x4)) +
+                                    padded(built.levels.size() * 4) + padded(built.clips.size() * sizeof(glm::uvec4)) +
+                                    padded(built.tracks.size() * sizeof(glm::uvec4)) + padded(built.times.size() * 4) +
+                                    padded(built.values.size() * sizeof(glm::vec4)) +
+                                    padded(built.grid_joints.size() * sizeof(glm::uvec4)) + padded(built.packed.size() * 4);
+        CHECK(set.device_bytes() == payload);
+        CHECK(set.skeleton_count() == 1);
+        CHECK(set.clip_count() == 3);
+        CHECK(with_set > before);  // its pipelines (the hierarchy schemes)
+
+        AnimationEngine first(set);
+        const std::size_t one_engine = ctx.pipelines_made();
+        AnimationEngine second(set), third(set);
+        CHECK(ctx.pipelines_made() == one_engine);  // an engine added creates no pipeline
+        CHECK(first.resident_set().device_bytes() == set.device_bytes());
+
+        // Each frame its own instances (other times), all three results alive at once.
+        std::vector<std::vector<Instance>> frames;
+        AnimationEngine* engines[] = {&first, &second, &third};
+        std::vector<const PoseView*> views;
+        for (std::uint32_t k = 0; k < 3; ++k) {
+            randomize_times(crowd, 100 + k);
+            frames.push_back(crowd.instances);
+            frames.back().resize(crowd.instances.size() - 10 * k);  // and another count
+            views.push_back(&engines[k]->sample(frames.back()));
+        }
+        // An engine with its set of its own gives the same bits.
+        AnimationEngine own(device);
+        own.upload(built);
+        for (std::size_t k = 0; k < 3; ++k) {
+            INFO("frame " << k);
+            const PoseBatch want = sample_cpu(crowd.set, frames[k]);
+            CHECK(matrix_error(views[k]->model, want.model) <= 1e-5);
+            CHECK(matrix_error(views[k]->skinning, want.skinning) <= 1e-5);
+            const std::vector<Mat3x4> kept(views[k]->model.begin(), views[k]->model.end());
+            const PoseView& mine = own.sample(frames[k]);
+            REQUIRE(mine.model.size() == kept.size());
+            CHECK(std::memcmp(mine.model.data(), kept.data(), kept.size() * sizeof(Mat3x4)) == 0);
+        }
+        // The stages over the shared set too: a SampleJob's local poses as the fused sampler's.
+        LocalPoses locals = second.make_local_poses(frames[1]);
+        Frame frame(second);
+        frame.begin();
+        const JobResult r = frame.add(SampleJob{frames[1], &locals});
+        REQUIRE(r.ok);
+        frame.run();
+        const PoseBatch want = sample_cpu(crowd.set, frames[1]);
+        double worst = 0;
+        for (std::size_t j = 0; j < want.local.size(); ++j)
+            worst = std::max(worst, angle_between(locals.transforms()[j].rotation, want.local[j].rotation));
+        CHECK(worst <= 1e-6);
+    }
+    watch.check();
+}
+
+TEST_CASE("resident set: shared ownership, use() between sets, and what is refused", "[anim][gpu][resident][errors]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        const Crowd a = small_crowd(41), b = small_crowd(42);
+        Device device;
+        AnimationEngine engine(device);
+        CHECK_THROWS_WITH(engine.resident_set(), Contains("nothing uploaded"));
+        std::vector<Instance> in(a.instances.begin(), a.instances.begin() + 20);
+        {
+            const ResidentSet set(device, a.set);
+            engine.use(set);
+        }  // the engine keeps the set alive
+        const PoseBatch want_a = sample_cpu(a.set, in);
+        CHECK(matrix_error(engine.sample(in).model, want_a.model) <= 1e-5);
+
+        // Pose buffers are laid out for the set in use: after use() of another, refused.
+        LocalPoses locals = engine.make_local_poses(in);
+        const ResidentSet other(device, b.set);
+        engine.use(other);
+        Frame frame(engine);
+        frame.begin();
+        const JobResult r = frame.add(SampleJob{in, &locals});
+        CHECK_FALSE(r.ok);
+        CHECK_THAT(r.message, Contains("was made before the engine's last upload() or use()"));
+        const PoseBatch want_b = sample_cpu(b.set, in);
+        CHECK(matrix_error(engine.sample(in).model, want_b.model) <= 1e-5);
+
+        // A set of another Device is refused, and the set in use stays.
+        Device second_device;
+        const ResidentSet elsewhere(second_device, a.set);
+        CHECK_THROWS_WITH(engine.use(elsewhere), Contains("the resident set was uploaded to another Device"));
+        CHECK(matrix_error(engine.sample(in).model, want_b.model) <= 1e-5);
+
+        // A set over the buffer limit is refused naming the buffer.
+        CHECK_THROWS_WITH(ResidentSet(device, a.set, ResidentSetOptions{.max_set_buffer_bytes = 64}),
+                          Contains("animation set too large for the GPU") && Contains("max_set_buffer_bytes"));
+    }
+    watch.check();
+}
