@@ -19,6 +19,7 @@
 // This header needs GLM only as much as the rest of quatvk: no Vulkan types.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -97,7 +98,10 @@ public:
     bool unified_memory() const;      // buffers written in place by the host (no staging)
     bool shader_int64() const;        // 64-bit integer shaders enabled (faster paths on lavapipe)
     bool adopted() const;             // built on the caller's VkDevice
-    long use_count() const;           // handles and engines sharing this device
+    long use_count() const;           // handles, engines and resident sets sharing this device
+    // Bytes of quatvk's buffers on this device now (every engine's and resident set's; staging
+    // copies on a discrete GPU not counted): what N frames in flight cost, measured.
+    std::size_t buffer_bytes() const;
     // The driver reported VK_ERROR_DEVICE_LOST (a GPU reset, a removed device). Every later call of
     // every engine on it throws quatvk::Error at once; make a new Device (and engines) to go on.
     bool lost() const;

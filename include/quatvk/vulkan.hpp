@@ -34,7 +34,8 @@
 // Either way the engine's buffers are single-buffered: the work of one frame must have completed
 // (the frame's fence) before the same engine records, submits or samples again, and the instance
 // records are written by the host during record_sample(). A renderer with several frames in
-// flight uses one AnimationEngine per frame slot.
+// flight uses one AnimationEngine per frame slot, all over one anim::ResidentSet (the set
+// uploaded once, its pipelines shared; quatvk/anim_resident.hpp).
 #pragma once
 
 #include <quatvk/anim_engine.hpp>

@@ -82,8 +82,18 @@ struct ColdStart {
     double seconds = 0;
 };
 
+// N frames in flight over one resident set (anim_resident.hpp): quatvk's device buffers
+// (Device::buffer_bytes) with the set alone, then with 1 and 3 engines that each sampled the
+// crowd, and the pipelines the 2nd and 3rd engine made.
+struct FramesInFlight {
+    std::size_t instances = 0, clips = 0, set_bytes = 0, one_frame_bytes = 0, three_frame_bytes = 0;
+    std::size_t pipelines_added = 0;  // by engines 2 and 3
+    double ratio() const { return one_frame_bytes ? double(three_frame_bytes) / double(one_frame_bytes) : 0; }
+};
+
 struct Report {
     Machine machine;
+    FramesInFlight frames_in_flight;
     std::vector<Result> results;
     std::vector<WarmCallCheck> warm_calls;
     bool allocations_counted = false;  // false in a sanitizer build (no counting operator new)

@@ -25,5 +25,6 @@ void run_batch(Engine& engine, const Options& options, Report& report);  // batc
 void run_crowd(const Device& device, const Options& options, Report& report);  // crowd_cases.cpp
 void check_warm_calls(Report& report);                                   // machine.cpp
 void measure_cold_start(Report& report);                                 // machine.cpp
+void measure_frames_in_flight(const Device& device, bool quick, FramesInFlight& out);  // machine.cpp
 
 }  // namespace quatvk::bench

@@ -3,8 +3,10 @@
 #include "bench/alloc_count.hpp"
 #include "bench/cases.hpp"
 #include "bench/cpu_peers.hpp"
+#include "gpu/context.hpp"
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_resident.hpp>
 #include <quatvk/generator.hpp>
 
 #include <algorithm>
@@ -110,6 +112,33 @@ void measure_cold_start(Report& report) {
     if (saved_dir) setenv("MESA_SHADER_CACHE_DIR", keep_dir.c_str(), 1);
     else unsetenv("MESA_SHADER_CACHE_DIR");
     if (saved_disable) setenv("MESA_SHADER_CACHE_DISABLE", keep_disable.c_str(), 1);
+}
+
+void measure_frames_in_flight(const Device& device, bool quick, FramesInFlight& out) {
+    // The workload of issue 17: 1000 instances of 64 joints over 60 clips of 10 s at 30 keys/s
+    // (a 57.9 MiB set); --quick: 6 clips.
+    anim::CrowdOptions co;
+    co.instances = 1000;
+    co.character.joints = 64;
+    co.character.duration = 10.0f;
+    co.clips = quick ? 6 : 60;
+    const anim::Crowd crowd = anim::generate_crowd(co);
+    out.instances = co.instances;
+    out.clips = co.clips;
+    anim::AnimationEngineOptions eo;
+    eo.write_local = false;  // model (and skinning) matrices: what a renderer reads
+    const std::size_t before = device.buffer_bytes();
+    const anim::ResidentSet set(device, crowd.set);
+    out.set_bytes = device.buffer_bytes() - before;
+    anim::AnimationEngine first(set, eo);
+    first.sample(crowd.instances);
+    out.one_frame_bytes = device.buffer_bytes() - before;
+    const std::size_t pipelines = device.context()->pipelines_made();
+    anim::AnimationEngine second(set, eo), third(set, eo);
+    second.sample(crowd.instances);
+    third.sample(crowd.instances);
+    out.three_frame_bytes = device.buffer_bytes() - before;
+    out.pipelines_added = device.context()->pipelines_made() - pipelines;
 }
 
 }  // namespace quatvk::bench

@@ -79,6 +79,12 @@ void print_table(const Report& report, std::FILE* out) {
     for (const WarmCallCheck& w : report.warm_calls)
         std::fprintf(out, "warm calls, %s: %lld allocations (operator new) in %d calls\n", w.what.c_str(),
                      w.allocations, w.calls);
+    if (const FramesInFlight& f = report.frames_in_flight; f.one_frame_bytes)
+        std::fprintf(out,
+                     "frames in flight (%zu instances, %zu clips, one resident set of %.1f MiB): 1 frame %.1f MiB, "
+                     "3 frames %.1f MiB (%.2fx), %zu pipelines made by frames 2 and 3\n",
+                     f.instances, f.clips, double(f.set_bytes) / 1048576.0, double(f.one_frame_bytes) / 1048576.0,
+                     double(f.three_frame_bytes) / 1048576.0, f.ratio(), f.pipelines_added);
     std::fprintf(out, "\ntargets (ratios of rows of this run):\n");
     for (const Target& t : targets(report))
         std::fprintf(out, "  %-72s %10.3g  goal %-14s %s\n", t.what.c_str(), t.value, t.goal.c_str(),
@@ -111,6 +117,10 @@ std::string to_json(const Report& report) {
         warm.push_back({{"what", w.what}, {"allocations", w.allocations}, {"calls", w.calls}});
     context["cold_start"] = cold;
     context["warm_calls"] = warm;
+    const FramesInFlight& f = report.frames_in_flight;
+    context["frames_in_flight"] = {{"instances", f.instances},          {"clips", f.clips},
+                                   {"set_bytes", f.set_bytes},          {"one_frame_bytes", f.one_frame_bytes},
+                                   {"three_frame_bytes", f.three_frame_bytes}, {"pipelines_added", f.pipelines_added}};
     context["allocations_counted"] = report.allocations_counted;
     json benchmarks = json::array();
     std::map<std::string, int> family_index;

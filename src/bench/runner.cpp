@@ -79,6 +79,8 @@ Report run(const Options& options) {
     measure_submit(engine, device, options, report);
     run_batch(engine, options, report);
     run_crowd(device, options, report);
+    if (options.progress) options.progress("frames in flight");
+    measure_frames_in_flight(device, options.quick, report.frames_in_flight);
     if (options.progress) options.progress("warm calls, cold starts");
     check_warm_calls(report);
     report.allocations_counted = allocations_counted();
@@ -123,6 +125,13 @@ std::vector<Target> targets(const Report& report) {
     for (const WarmCallCheck& w : report.warm_calls)
         out.push_back({"allocations in " + std::to_string(w.calls) + " warm calls, " + w.what, double(w.allocations),
                        "0", w.allocations == 0});
+    const FramesInFlight& f = report.frames_in_flight;
+    if (f.one_frame_bytes && f.clips == 60) {  // issue 17's workload (not --quick's 6 clips)
+        out.push_back({"device bytes of 3 frames in flight / 1 frame, one resident set of 60 clips", f.ratio(), "<= 1.3",
+                       f.ratio() <= 1.3});
+    }
+    if (f.one_frame_bytes)
+        out.push_back({"pipelines made by the 2nd and 3rd frame", double(f.pipelines_added), "0", f.pipelines_added == 0});
     return out;
 }
 

@@ -93,7 +93,10 @@ void Buffer::release() noexcept {
     if (staging_) ctx_->fn().vkDestroyBuffer(d, staging_, nullptr);
     if (staging_memory_) ctx_->fn().vkFreeMemory(d, staging_memory_, nullptr);  // unmaps
     if (buffer_) ctx_->fn().vkDestroyBuffer(d, buffer_, nullptr);
-    if (memory_) ctx_->fn().vkFreeMemory(d, memory_, nullptr);
+    if (memory_) {
+        ctx_->fn().vkFreeMemory(d, memory_, nullptr);
+        ctx_->count_buffer_bytes(-std::ptrdiff_t(size_));
+    }
     staging_ = buffer_ = VK_NULL_HANDLE;
     staging_memory_ = memory_ = VK_NULL_HANDLE;
     mapped_ = nullptr;
@@ -113,12 +116,14 @@ void Buffer::resize(std::size_t bytes) {
         buffer_ = a.buffer;
         memory_ = a.memory;
         size_ = bytes;
+        ctx_->count_buffer_bytes(std::ptrdiff_t(bytes));
         check(ctx_->fn().vkMapMemory(ctx_->device(), memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "vkMapMemory");
     } else {
         Allocation a = allocate(*ctx_, bytes, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0);
         buffer_ = a.buffer;
         memory_ = a.memory;
         size_ = bytes;
+        ctx_->count_buffer_bytes(std::ptrdiff_t(bytes));
         Allocation s = allocate(*ctx_, bytes,
                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                                 kHostMemory, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);

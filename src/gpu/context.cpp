@@ -613,6 +613,7 @@ bool Device::unified_memory() const { return context_->unified_memory(); }
 bool Device::shader_int64() const { return context_->shader_int64(); }
 bool Device::adopted() const { return context_->adopted(); }
 long Device::use_count() const { return context_.use_count(); }
+std::size_t Device::buffer_bytes() const { return context_->buffer_bytes(); }
 bool Device::lost() const { return context_->lost(); }
 
 }  // namespace quatvk

@@ -10,6 +10,7 @@
 #include <quatvk/vulkan.hpp>  // AdoptInfo
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <mutex>
 #include <string>
@@ -66,6 +67,9 @@ public:
     // that an engine added over a resident set creates none.
     std::size_t pipelines_made() const { return pipelines_made_; }
     void count_pipeline() { ++pipelines_made_; }
+    // Bytes of the device buffers gpu::Buffer holds on this device now (Device::buffer_bytes).
+    std::size_t buffer_bytes() const { return buffer_bytes_; }
+    void count_buffer_bytes(std::ptrdiff_t delta) { buffer_bytes_ += std::size_t(delta); }
 
     // Serializes vkQueueSubmit (the queue is externally synchronized in Vulkan); for an adopted
     // device the host application's mutex when it gave one (AdoptInfo::queue_mutex).
@@ -134,6 +138,7 @@ private:
     double wait_timeout_s_ = 120.0;
     std::atomic<bool> lost_{false};
     std::atomic<std::size_t> pipelines_made_{0};
+    std::atomic<std::size_t> buffer_bytes_{0};
     std::uint64_t max_memory_allocation_size_ = 0;  // 0: unknown (Vulkan 1.0)
     DeviceInfo info_;
 };
