@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace quatvk::render {
@@ -121,6 +122,35 @@ struct Core {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     Allocation vertices, instances, ends, readback;
+    // Frames in flight: what a frame's commands use while the frame before may still be drawn —
+    // its command buffer, fence, descriptor sets and the buffers the host writes each frame. The
+    // members above (cmd, fence, the three sets, vertices, instances, ends) are the current
+    // slot's; use_slot() puts them back and takes another slot's.
+    static constexpr std::size_t kSlots = Window::frame_slots;
+    struct Slot {
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        VkFence fence = VK_NULL_HANDLE;
+        VkDescriptorSet mesh_set = VK_NULL_HANDLE, bones_set = VK_NULL_HANDLE, skinned_set = VK_NULL_HANDLE;
+        Allocation vertices, instances, ends;
+    };
+    std::vector<Slot> slots;  // kSlots, slots[current] is stale while it is current
+    std::size_t current = 0;
+    void use_slot(std::size_t k) {
+        auto swap_state = [this](Slot& s) {
+            std::swap(cmd, s.cmd);
+            std::swap(fence, s.fence);
+            std::swap(mesh_set, s.mesh_set);
+            std::swap(bones_set, s.bones_set);
+            std::swap(skinned_set, s.skinned_set);
+            std::swap(vertices, s.vertices);
+            std::swap(instances, s.instances);
+            std::swap(ends, s.ends);
+        };
+        if (k == current) return;
+        swap_state(slots[current]);  // the current state back into its slot
+        swap_state(slots[k]);        // and slot k's out
+        current = k;
+    }
     enum class Input { none, mesh, skinned };
     std::unique_ptr<Device> quatvk;  // adopted; destroyed before the device
 

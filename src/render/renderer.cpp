@@ -146,10 +146,16 @@ void Core::create_device(bool present, const std::function<bool(VkPhysicalDevice
     ca.commandPool = command_pool;
     ca.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ca.commandBufferCount = 1;
-    ok(fn.vkAllocateCommandBuffers(dev, &ca, &cmd), "vkAllocateCommandBuffers");
     auto fi = info<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
     fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;  // the first frame waits for nothing
-    ok(fn.vkCreateFence(dev, &fi, nullptr, &fence), "vkCreateFence");
+    slots.resize(kSlots);
+    for (Slot& s : slots) {
+        ok(fn.vkAllocateCommandBuffers(dev, &ca, &s.cmd), "vkAllocateCommandBuffers");
+        ok(fn.vkCreateFence(dev, &fi, nullptr, &s.fence), "vkCreateFence");
+    }
+    current = 0;  // slot 0's handles become the members; slots[0] is stale while it is current
+    std::swap(cmd, slots[0].cmd);
+    std::swap(fence, slots[0].fence);
 }
 
 void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
@@ -219,9 +225,9 @@ void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
     skinned_pipeline =
         pipeline(skinned_pipeline_layout, skinned_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, Input::skinned, true);
     for (VkShaderModule m : {mesh_vert, bones_vert, flat, skinned_vert}) fn.vkDestroyShaderModule(dev, m, nullptr);
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4};
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * kSlots};
     auto dp = info<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
-    dp.maxSets = 3;
+    dp.maxSets = 3 * kSlots;
     dp.poolSizeCount = 1;
     dp.pPoolSizes = &size;
     ok(fn.vkCreateDescriptorPool(dev, &dp, nullptr, &pool), "vkCreateDescriptorPool");
@@ -230,11 +236,15 @@ void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
     da.descriptorPool = pool;
     da.descriptorSetCount = 3;
     da.pSetLayouts = set_layouts;
-    VkDescriptorSet sets[3];
-    ok(fn.vkAllocateDescriptorSets(dev, &da, sets), "vkAllocateDescriptorSets");
-    mesh_set = sets[0];
-    bones_set = sets[1];
-    skinned_set = sets[2];
+    for (std::size_t k = 0; k < kSlots; ++k) {  // each frame slot its own sets
+        use_slot(k);
+        VkDescriptorSet sets[3];
+        ok(fn.vkAllocateDescriptorSets(dev, &da, sets), "vkAllocateDescriptorSets");
+        mesh_set = sets[0];
+        bones_set = sets[1];
+        skinned_set = sets[2];
+    }
+    use_slot(0);
 }
 
 // Records the frame into `cmd` (begun): quatvk samples into its buffers, the barrier the
@@ -394,6 +404,11 @@ void Core::destroy() noexcept {
         quatvk.reset();  // quatvk's objects first: the device is ours
         for (Allocation* a : {&vertices, &instances, &ends, &readback, &skinned_vertices, &skinned_indices}) release(*a);
         if (fence) fn.vkDestroyFence(dev, fence, nullptr);
+        for (std::size_t k = 0; k < slots.size(); ++k) {  // the other slots (slots[current] is stale)
+            if (k == current) continue;
+            for (Allocation* a : {&slots[k].vertices, &slots[k].instances, &slots[k].ends}) release(*a);
+            if (slots[k].fence) fn.vkDestroyFence(dev, slots[k].fence, nullptr);
+        }
         if (command_pool) fn.vkDestroyCommandPool(dev, command_pool, nullptr);
         if (pool) fn.vkDestroyDescriptorPool(dev, pool, nullptr);
         for (VkPipeline p : {mesh_pipeline, bones_pipeline, skinned_pipeline})

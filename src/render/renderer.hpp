@@ -111,7 +111,11 @@ public:
     void restore();
     glm::uvec2 size() const;                 // drawable size in pixels (0 when minimized)
     // Draws one frame and presents it; with `keep` the frame is also read back (screenshot).
+    // Two frames in flight: draw() waits only for the frame two before, so a scene's engine must
+    // be the one of frame_slot() (each slot's engine is reused once its frame has completed).
     void draw(const Scene& scene, Image* keep = nullptr);
+    std::size_t frame_slot() const;          // the slot (0 or 1) of the next draw()
+    static constexpr std::size_t frame_slots = 2;
     std::uint64_t validation_messages() const;
 
     struct Impl;

@@ -25,7 +25,8 @@ struct Window::Impl {
     VkImage depth = VK_NULL_HANDLE;
     VkDeviceMemory depth_memory = VK_NULL_HANDLE;
     VkImageView depth_view = VK_NULL_HANDLE;
-    VkSemaphore acquired = VK_NULL_HANDLE;
+    VkSemaphore acquired[Core::kSlots] = {};  // per frame slot: the next frame may acquire while the last waits
+    std::uint64_t frames = 0;                  // frames submitted; frame k uses slot k % kSlots
     std::vector<VkSemaphore> rendered;  // one per swapchain image: present may still wait on the last one
     WindowInput input;
     bool stale = false;  // the swapchain no longer matches the window
@@ -125,7 +126,8 @@ struct Window::Impl {
         destroy_swapchain();
         if (c.dev) {
             if (swapchain) c.fn.vkDestroySwapchainKHR(c.dev, swapchain, nullptr);
-            if (acquired) c.fn.vkDestroySemaphore(c.dev, acquired, nullptr);
+            for (VkSemaphore a : acquired)
+                if (a) c.fn.vkDestroySemaphore(c.dev, a, nullptr);
         }
         if (surface && c.instance) c.fn.vkDestroySurfaceKHR(c.instance, surface, nullptr);
         c.destroy();
@@ -169,7 +171,7 @@ Window::Window(std::uint32_t width, std::uint32_t height, const std::string& tit
         r.bgra = r.format == VK_FORMAT_B8G8R8A8_UNORM || r.format == VK_FORMAT_B8G8R8A8_SRGB;
         c.create_pipelines(r.format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
         auto si = info<VkSemaphoreCreateInfo>(VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO);
-        ok(c.fn.vkCreateSemaphore(c.dev, &si, nullptr, &r.acquired), "vkCreateSemaphore");
+        for (VkSemaphore& a : r.acquired) ok(c.fn.vkCreateSemaphore(c.dev, &si, nullptr, &a), "vkCreateSemaphore");
         r.create_swapchain();
         glfwSetWindowUserPointer(r.window, &r);
         glfwSetKeyCallback(r.window, [](GLFWwindow* w, int key, int, int action, int) {
@@ -213,6 +215,7 @@ void Window::restore() {
 }
 glm::uvec2 Window::size() const { return {impl_->extent.width, impl_->extent.height}; }
 std::uint64_t Window::validation_messages() const { return g_messages.load(); }
+std::size_t Window::frame_slot() const { return std::size_t(impl_->frames % Core::kSlots); }
 
 WindowInput Window::poll() {
     glfwPollEvents();
@@ -226,9 +229,13 @@ void Window::draw(const Scene& scene, Image* keep) {
     Core& c = r.core;
     if (r.stale || r.extent.width == 0) r.create_swapchain();
     if (r.extent.width == 0) return;  // minimized: nothing to draw into
+    // Two frames in flight: this one waits only for the frame that last used its slot.
+    const std::size_t slot = std::size_t(r.frames % Core::kSlots);
+    c.use_slot(slot);
     ok(c.fn.vkWaitForFences(c.dev, 1, &c.fence, VK_TRUE, 60'000'000'000ull), "vkWaitForFences");
     std::uint32_t index = 0;
-    VkResult got = c.fn.vkAcquireNextImageKHR(c.dev, r.swapchain, 60'000'000'000ull, r.acquired, VK_NULL_HANDLE, &index);
+    VkResult got =
+        c.fn.vkAcquireNextImageKHR(c.dev, r.swapchain, 60'000'000'000ull, r.acquired[slot], VK_NULL_HANDLE, &index);
     if (got == VK_ERROR_OUT_OF_DATE_KHR) {
         r.stale = true;
         return;
@@ -260,7 +267,7 @@ void Window::draw(const Scene& scene, Image* keep) {
     const VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
     auto si = info<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
     si.waitSemaphoreCount = 1;
-    si.pWaitSemaphores = &r.acquired;
+    si.pWaitSemaphores = &r.acquired[slot];
     si.pWaitDstStageMask = &wait_stage;
     si.commandBufferCount = 1;
     si.pCommandBuffers = &c.cmd;
@@ -268,6 +275,7 @@ void Window::draw(const Scene& scene, Image* keep) {
     si.pSignalSemaphores = &r.rendered[index];
     ok(c.fn.vkResetFences(c.dev, 1, &c.fence), "vkResetFences");
     ok(c.fn.vkQueueSubmit(c.queue, 1, &si, c.fence), "vkQueueSubmit");
+    ++r.frames;
     auto pi = info<VkPresentInfoKHR>(VK_STRUCTURE_TYPE_PRESENT_INFO_KHR);
     pi.waitSemaphoreCount = 1;
     pi.pWaitSemaphores = &r.rendered[index];

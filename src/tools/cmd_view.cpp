@@ -55,12 +55,14 @@ int run_view(const ViewArgs& a) {
     render::Window window{static_cast<std::uint32_t>(wh[0]), static_cast<std::uint32_t>(wh[1]), "quatvk view"};
     const render::Mesh mesh = render::letter_f();
     anim::AnimationSet set;
-    std::unique_ptr<anim::AnimationEngine> engine;
+    // Two frames in flight over one resident set: the set uploaded once, an engine per frame slot.
+    std::vector<std::unique_ptr<anim::AnimationEngine>> engines;
     std::vector<std::uint32_t> bone_ends;
     if (asset) {
         set = {{asset->skeleton}, asset->clips};
-        engine = std::make_unique<anim::AnimationEngine>(window.device());
-        engine->upload(set);
+        const anim::ResidentSet resident(window.device(), set);
+        for (std::size_t k = 0; k < render::Window::frame_slots; ++k)
+            engines.push_back(std::make_unique<anim::AnimationEngine>(resident));
         bone_ends = render::bone_ends(asset->skeleton);
     }
     std::uint32_t clip = std::uint32_t(a.animation);
@@ -108,7 +110,7 @@ int run_view(const ViewArgs& a) {
             const std::vector<glm::vec3> points = render::framing_points(cpu, asset->meshes);
             scene.view_projection = render::frame_points(points, aspect, orbit);
             render::add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
-            scene.engine = engine.get();
+            scene.engine = engines[window.frame_slot()].get();
             scene.animated = instances;
             scene.skinned = asset->meshes;
             scene.bone_ends = bone_ends;
