@@ -237,13 +237,18 @@ struct HostRenderer {
 
         // Our own destination buffer, host-visible so the test can check it.
         dst_bytes = output_bytes;
+        make_host_buffer(dst_bytes, dst, dst_memory, dst_mapped);
+    }
+
+    // A host-visible, coherent storage buffer, filled with 0xff (NaN everywhere until written).
+    void make_host_buffer(VkDeviceSize bytes, VkBuffer& buffer, VkDeviceMemory& memory, void*& mapped) {
         VkBufferCreateInfo bi{};
         bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-        bi.size = dst_bytes;
+        bi.size = bytes;
         bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-        REQUIRE(HOST_DEVICE_FN(vkCreateBuffer)(device, &bi, nullptr, &dst) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkCreateBuffer)(device, &bi, nullptr, &buffer) == VK_SUCCESS);
         VkMemoryRequirements req{};
-        HOST_DEVICE_FN(vkGetBufferMemoryRequirements)(device, dst, &req);
+        HOST_DEVICE_FN(vkGetBufferMemoryRequirements)(device, buffer, &req);
         VkPhysicalDeviceMemoryProperties mem{};
         instance_fn<PFN_vkGetPhysicalDeviceMemoryProperties>("vkGetPhysicalDeviceMemoryProperties")(physical, &mem);
         const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
@@ -254,10 +259,10 @@ struct HostRenderer {
         for (std::uint32_t i = 0; i < mem.memoryTypeCount && mai.memoryTypeIndex == ~0u; ++i)
             if ((req.memoryTypeBits & (1u << i)) && (mem.memoryTypes[i].propertyFlags & want) == want) mai.memoryTypeIndex = i;
         REQUIRE(mai.memoryTypeIndex != ~0u);
-        REQUIRE(HOST_DEVICE_FN(vkAllocateMemory)(device, &mai, nullptr, &dst_memory) == VK_SUCCESS);
-        REQUIRE(HOST_DEVICE_FN(vkBindBufferMemory)(device, dst, dst_memory, 0) == VK_SUCCESS);
-        REQUIRE(HOST_DEVICE_FN(vkMapMemory)(device, dst_memory, 0, VK_WHOLE_SIZE, 0, &dst_mapped) == VK_SUCCESS);
-        std::memset(dst_mapped, 0xff, dst_bytes);  // NaN everywhere until the copy writes it
+        REQUIRE(HOST_DEVICE_FN(vkAllocateMemory)(device, &mai, nullptr, &memory) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkBindBufferMemory)(device, buffer, memory, 0) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkMapMemory)(device, memory, 0, VK_WHOLE_SIZE, 0, &mapped) == VK_SUCCESS);
+        std::memset(mapped, 0xff, bytes);
     }
 
     AdoptInfo adopt_info() const {
@@ -272,12 +277,13 @@ struct HostRenderer {
         return a;
     }
 
-    void begin() {
-        REQUIRE(HOST_DEVICE_FN(vkResetCommandBuffer)(cmd, 0) == VK_SUCCESS);
+    void begin() { begin(cmd); }
+    void begin(VkCommandBuffer c) {
+        REQUIRE(HOST_DEVICE_FN(vkResetCommandBuffer)(c, 0) == VK_SUCCESS);
         VkCommandBufferBeginInfo bi{};
         bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
         bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        REQUIRE(HOST_DEVICE_FN(vkBeginCommandBuffer)(cmd, &bi) == VK_SUCCESS);
+        REQUIRE(HOST_DEVICE_FN(vkBeginCommandBuffer)(c, &bi) == VK_SUCCESS);
     }
 
     // Our own pass: copy `range` of a quatvk buffer into dst, then make it host-readable.
@@ -366,35 +372,9 @@ struct HostRenderer {
         dai.pSetLayouts = &set_layout;
         REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &s.set) == VK_SUCCESS);
         s.bytes = bytes;
-        VkBufferCreateInfo bi{};
-        bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-        bi.size = bytes;
-        bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-        REQUIRE(HOST_DEVICE_FN(vkCreateBuffer)(device, &bi, nullptr, &s.dst) == VK_SUCCESS);
-        VkMemoryRequirements req{};
-        HOST_DEVICE_FN(vkGetBufferMemoryRequirements)(device, s.dst, &req);
-        VkPhysicalDeviceMemoryProperties mem{};
-        instance_fn<PFN_vkGetPhysicalDeviceMemoryProperties>("vkGetPhysicalDeviceMemoryProperties")(physical, &mem);
-        const VkMemoryPropertyFlags want = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-        VkMemoryAllocateInfo mai{};
-        mai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-        mai.allocationSize = req.size;
-        mai.memoryTypeIndex = ~0u;
-        for (std::uint32_t i = 0; i < mem.memoryTypeCount && mai.memoryTypeIndex == ~0u; ++i)
-            if ((req.memoryTypeBits & (1u << i)) && (mem.memoryTypes[i].propertyFlags & want) == want) mai.memoryTypeIndex = i;
-        REQUIRE(mai.memoryTypeIndex != ~0u);
-        REQUIRE(HOST_DEVICE_FN(vkAllocateMemory)(device, &mai, nullptr, &s.memory) == VK_SUCCESS);
-        REQUIRE(HOST_DEVICE_FN(vkBindBufferMemory)(device, s.dst, s.memory, 0) == VK_SUCCESS);
-        REQUIRE(HOST_DEVICE_FN(vkMapMemory)(device, s.memory, 0, VK_WHOLE_SIZE, 0, &s.mapped) == VK_SUCCESS);
-        std::memset(s.mapped, 0xff, bytes);
+        make_host_buffer(bytes, s.dst, s.memory, s.mapped);
         slots.push_back(s);
         return slots.back();
-    }
-    void begin(const Slot& s) {
-        VkCommandBufferBeginInfo bi{};
-        bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-        bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        REQUIRE(HOST_DEVICE_FN(vkBeginCommandBuffer)(s.cmd, &bi) == VK_SUCCESS);
     }
     void submit(const Slot& s) {  // no wait: frames go back to back
         REQUIRE(HOST_DEVICE_FN(vkEndCommandBuffer)(s.cmd) == VK_SUCCESS);
@@ -579,7 +559,7 @@ TEST_CASE("interop: three frames in flight over one resident set, recorded into 
             for (std::size_t k = 0; k < 3; ++k) host.add_slot(bytes);
             for (std::size_t k = 0; k < 3; ++k) {
                 const HostRenderer::Slot& s = host.slots[k];
-                host.begin(s);
+                host.begin(s.cmd);
                 const vulkan::PoseBuffers pose = vulkan::record_sample(*engines[k], s.cmd, frames[k]);
                 REQUIRE(pose.skinning.range == want[k].skinning.size() * sizeof(anim::Mat3x4));
                 vulkan::barrier_before_read(device, s.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);

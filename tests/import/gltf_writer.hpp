@@ -2,6 +2,8 @@
 // .gltf with a base64 data URI, .gltf with an external .bin, or .glb.
 #pragma once
 
+#include <quatvk/gltf.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -13,6 +15,16 @@
 #include <vector>
 
 namespace quatvk::test {
+
+// The message of the quatvk::InvalidInput that gltf::load(path) throws, or "(loaded without error)".
+inline std::string load_error(const std::string& path) {
+    try {
+        gltf::load(path);
+    } catch (const InvalidInput& e) {
+        return e.what();
+    }
+    return "(loaded without error)";
+}
 
 inline std::string base64(const std::vector<unsigned char>& in) {
     static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -23,6 +23,7 @@ namespace gltf = quatvk::gltf;
 namespace detail = quatvk::gltf::detail;
 using quatvk::InvalidInput;
 using quatvk::test::GltfWriter;
+using quatvk::test::load_error;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -48,14 +49,6 @@ gltf::Asset load_triangle(const GltfWriter& w, const std::string& name) {
     return gltf::load(w.write_glb(name));
 }
 
-std::string load_error(const std::string& path) {
-    try {
-        gltf::load(path);
-    } catch (const InvalidInput& e) {
-        return e.what();
-    }
-    return "(loaded without error)";
-}
 
 template <class T>
 std::vector<unsigned char> bytes_of(const std::vector<T>& v) {

@@ -12,6 +12,7 @@
 
 using quatvk::InvalidInput;
 using quatvk::test::GltfWriter;
+using quatvk::test::load_error;
 namespace gltf = quatvk::gltf;
 namespace anim = quatvk::anim;
 
@@ -31,14 +32,6 @@ GltfWriter simple_file() {
     return w;
 }
 
-std::string load_error(const std::string& path) {
-    try {
-        gltf::load(path);
-    } catch (const InvalidInput& e) {
-        return e.what();
-    }
-    return "(loaded without error)";
-}
 
 // The message must start with the file's path, name the problem, and be one line.
 void require_error(const std::string& path, const std::string& problem) {

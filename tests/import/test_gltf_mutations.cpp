@@ -48,6 +48,30 @@ void for_each_number(nlohmann::json& j, const std::function<void(nlohmann::json&
     }
 }
 
+void load_or_invalid(const std::string& path, std::size_t& loaded, std::size_t& rejected);
+
+// Every JSON number of `base` replaced, one at a time, by each of `awkward`; each file loads or is
+// rejected cleanly. Returns how many numbers the file has.
+std::size_t mutate_every_number(const GltfWriter& base, const std::vector<nlohmann::json>& awkward, const std::string& name,
+                                std::size_t& loaded, std::size_t& rejected) {
+    std::size_t leaves = 0;
+    {
+        nlohmann::json copy = base.j;
+        for_each_number(copy, [&](nlohmann::json&) { ++leaves; });
+    }
+    for (std::size_t leaf = 0; leaf < leaves; ++leaf)
+        for (const auto& value : awkward) {
+            GltfWriter w = base;
+            std::size_t k = 0;
+            for_each_number(w.j, [&](nlohmann::json& v) {
+                if (k++ == leaf) v = value;
+            });
+            INFO("number " << leaf << " set to " << value.dump());
+            load_or_invalid(w.write_glb(name), loaded, rejected);
+        }
+    return leaves;
+}
+
 void load_or_invalid(const std::string& path, std::size_t& loaded, std::size_t& rejected) {
     try {
         gltf::Asset a = gltf::load(path);
@@ -68,24 +92,8 @@ TEST_CASE("every number of a valid file replaced by awkward values: loads or is 
     REQUIRE_NOTHROW(gltf::load(base.write_glb("mutation_base.glb")));
     const std::vector<nlohmann::json> awkward = {-1, 0, 1, 3, 255, 65536, 2147483647, 2147483648LL, 4294967297LL,
                                                  -2147483648LL, 9223372036854775807LL, 1e300, -0.5, 0.5};
-    std::size_t leaves = 0;
-    {
-        nlohmann::json copy = base.j;
-        for_each_number(copy, [&](nlohmann::json&) { ++leaves; });
-    }
-    REQUIRE(leaves > 50);
     std::size_t loaded = 0, rejected = 0;
-    for (std::size_t leaf = 0; leaf < leaves; ++leaf) {
-        for (const auto& value : awkward) {
-            GltfWriter w = base;
-            std::size_t k = 0;
-            for_each_number(w.j, [&](nlohmann::json& v) {
-                if (k++ == leaf) v = value;
-            });
-            INFO("number " << leaf << " set to " << value.dump());
-            load_or_invalid(w.write_glb("mutation.glb"), loaded, rejected);
-        }
-    }
+    CHECK(mutate_every_number(base, awkward, "mutation.glb", loaded, rejected) > 50);
     CHECK(loaded > 0);
     CHECK(rejected > 0);
 }
@@ -143,21 +151,8 @@ TEST_CASE("gltfpack's meshopt-compressed file (the fuzz seed) with every number 
     REQUIRE(a.meshes.size() == 1);
     REQUIRE(a.encodings.meshopt_views.size() == 5);
     const std::vector<nlohmann::json> awkward = {-1, 0, 1, 3, 255, 65536, 2147483647, 4294967297LL, 1e300, 0.5};
-    std::size_t leaves = 0, loaded = 0, rejected = 0;
-    {
-        nlohmann::json copy = base.j;
-        for_each_number(copy, [&](nlohmann::json&) { ++leaves; });
-    }
-    for (std::size_t leaf = 0; leaf < leaves; ++leaf)
-        for (const auto& value : awkward) {
-            GltfWriter w = base;
-            std::size_t k = 0;
-            for_each_number(w.j, [&](nlohmann::json& v) {
-                if (k++ == leaf) v = value;
-            });
-            INFO("number " << leaf << " set to " << value.dump());
-            load_or_invalid(w.write_glb("meshopt_mutation.glb"), loaded, rejected);
-        }
+    std::size_t loaded = 0, rejected = 0;
+    CHECK(mutate_every_number(base, awkward, "meshopt_mutation.glb", loaded, rejected) > 50);
     for (std::size_t i = 0; i < base.bin.size(); ++i) {
         GltfWriter w = base;
         w.bin[i] ^= 0x5a;
