@@ -283,10 +283,72 @@ void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     if (ANIM_HIERARCHY) compose_and_store(inst.w, o, parent, bind, j, r, tr, sc);
 }
 
+// --- GPU-driven input (QUATVK_ANIM_FLAG_GPU_INPUT; anim_pose_serial only) -----------------------
+// The caller's instance count, written on the GPU, and the clips' ranges for clamping/wrapping.
+layout(std430, binding = QUATVK_ANIM_BINDING_COUNT) readonly buffer Count { uint gpu_instance_count[]; };
+layout(std430, binding = QUATVK_ANIM_BINDING_CLIP_RANGES) readonly buffer ClipRanges { vec4 clip_ranges[]; };
+
+// clip_time() of src/anim/animation.cpp: clamp, or loop into [start, end]; false for a NaN time,
+// an infinite one with loop, or an unknown wrap mode.
+bool gpu_clip_time(float start, float end, float time, uint wrap, out float t) {
+    t = start;
+    if (isnan(time) || wrap > 1u) return false;
+    if (wrap == 1u) {
+        if (isinf(time)) return false;
+        float duration = end - start;
+        if (!(duration > 0.0)) return true;
+        float r = mod(time - start, duration);  // ≥ 0, as fmod made non-negative
+        t = min(start + r, end);
+        return true;
+    }
+    t = clamp(time, start, end);
+    return true;
+}
+
+// A GPU-driven record the host could not check: its whole output slot is identity transforms
+// (a defined result, never stale or garbage data).
+void write_identity_slot(uint first, uint joints) {
+    for (uint j = 0u; j < joints; ++j) {
+        uint o = first + j;
+        if (ANIM_WRITE_LOCAL) {
+            local_out[3u * o] = vec4(0.0, 0.0, 0.0, 1.0);
+            local_out[3u * o + 1u] = vec4(0.0);
+            local_out[3u * o + 2u] = vec4(1.0, 1.0, 1.0, 0.0);
+        }
+        for (uint r = 0u; r < 3u; ++r) {
+            vec4 row = vec4(r == 0u ? 1.0 : 0.0, r == 1u ? 1.0 : 0.0, r == 2u ? 1.0 : 0.0, 0.0);
+            model_out[3u * o + r] = row;
+            if (ANIM_HAS_BIND) skin_out[3u * o + r] = row;
+        }
+    }
+}
+
 // The instance of this invocation (one per instance: anim_pose_serial, anim_pose_grid), with its
-// skeleton's record and inverse-bind offset; false past the batch's end.
+// skeleton's record and inverse-bind offset; false past the batch's end. With GPU_INPUT the
+// record is the caller's anim::Instance, checked and clamped/wrapped here as the host does
+// (instance_check.hpp) — an invalid one gets identity transforms.
 bool load_instance(out uvec4 inst, out uvec4 skeleton, out uint bind) {
     uint i = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * pc.groups_x * QUATVK_ANIM_LOCAL_SIZE;
+    if ((pc.flags & QUATVK_ANIM_FLAG_GPU_INPUT) != 0u) {
+        if (i >= min(gpu_instance_count[0], pc.instance_count)) return false;
+        uvec4 raw = instances[i];
+        uint first = i * pc.stride;
+        bool ok = raw.x < pc.skeleton_count && raw.y < pc.clip_count;
+        float t = 0.0;
+        if (ok) {
+            skeleton = skeletons[2u * raw.x];
+            vec4 range = clip_ranges[raw.y];
+            ok = skeleton.y <= pc.stride && floatBitsToUint(range.z) <= skeleton.y &&
+                 gpu_clip_time(range.x, range.y, uintBitsToFloat(raw.z), raw.w, t);
+        }
+        if (!ok) {
+            write_identity_slot(first, pc.stride);
+            return false;
+        }
+        inst = uvec4(raw.x, raw.y, floatBitsToUint(t), first);
+        bind = skeletons[2u * inst.x + 1u].x;
+        return true;
+    }
     if (i >= pc.instance_count) return false;
     inst = instances[i];
     skeleton = skeletons[2u * inst.x];

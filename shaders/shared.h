@@ -66,14 +66,26 @@
 #define QUATVK_ANIM_BINDING_SKIN 11
 #define QUATVK_ANIM_BINDING_GRID_JOINTS 12
 #define QUATVK_ANIM_BINDING_PACKED 13  // quantized keys (anim_keys.glsl), uint words
-#define QUATVK_ANIM_BINDINGS 14u
-// Push constants of the anim_pose_* shaders.
+#define QUATVK_ANIM_BINDING_COUNT 14        // GPU-driven input: the caller's instance count (one uint)
+#define QUATVK_ANIM_BINDING_CLIP_RANGES 15  // per clip: (start, end, bits of the joints it animates, 0)
+#define QUATVK_ANIM_BINDINGS 16u
+// Push constants of the anim_pose_* shaders. instance_count: the batch, or with GPU_INPUT the
+// capacity (the count itself is read from binding COUNT); the three last fields are GPU_INPUT's:
+// the set's skeleton and clip counts, and the output joints of one instance (instance i's first
+// output joint is i · stride).
 #define QUATVK_ANIM_PUSH_FIELDS \
     uint instance_count;        \
     uint groups_x;              \
     uint level;                 \
-    uint flags;
+    uint flags;                 \
+    uint skeleton_count;        \
+    uint clip_count;            \
+    uint stride;                \
+    uint reserved;
 #define QUATVK_ANIM_FLAG_WRITE_LOCAL 1u
+// The instance records are the caller's anim::Instance (skeleton, clip, time as float bits,
+// wrap: 0 clamp, 1 loop), validated, clamped/wrapped on the GPU (anim_sample.glsl).
+#define QUATVK_ANIM_FLAG_GPU_INPUT 2u
 // Track descriptors: key count | flags << 24; flags = interpolation (0 step, 1 linear, 2 cubic,
 // the order of anim::Interpolation) | uniform key times.
 #define QUATVK_TRACK_FLAGS_SHIFT 24u
@@ -179,7 +191,7 @@ static_assert(sizeof(BatchPush) == 32 && offsetof(BatchPush, flags) == 8 && offs
 struct AnimPush {
     QUATVK_ANIM_PUSH_FIELDS
 };
-static_assert(sizeof(AnimPush) == 16 && offsetof(AnimPush, flags) == 12);
+static_assert(sizeof(AnimPush) == 32 && offsetof(AnimPush, flags) == 12 && offsetof(AnimPush, stride) == 24);
 struct BlendPush {
     QUATVK_BLEND_PUSH_FIELDS
 };

@@ -113,6 +113,28 @@ PoseBuffers pose_buffers(const anim::AnimationEngine& engine);
 PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
                           std::span<const anim::Instance> instances);
 
+// GPU-driven input: a renderer that culls and picks its instances on the GPU hands quatvk its
+// list and count as they lie in its own buffers; quatvk never reads them on the host.
+//  - `instances`: capacity records, each an anim::Instance as laid out in C++ (skeleton, clip:
+//    uint32; time: float; wrap: uint32, 0 clamp, 1 loop — 16 bytes).
+//  - `count`: one uint32, the number of records this frame (records past min(count, capacity) are
+//    not read, their output slots not written).
+//  - Output: instance i's joints start at first_joint[i] = i · the set's largest skeleton's joint
+//    count (the ranges cover capacity such slots). A record the host would refuse (skeleton or
+//    clip out of range, NaN time, infinite time with loop, an unknown wrap, a clip animating
+//    joints its skeleton lacks) gets identity transforms in its slot.
+//  - Times are clamped/wrapped on the GPU as clip_time() does (loop: within float rounding of it).
+//  - Every instance takes the general (serial) path, whatever its clip.
+// Records, into `cmd`, a memory barrier from the caller's compute-shader and transfer writes
+// recorded before it, then the frame. Throws InvalidInput for a capacity over one output binding,
+// ranges too short or misaligned, a null buffer, or before upload/use.
+struct GpuInstances {
+    BufferRange instances;     // capacity × 16 bytes (storage buffer usage)
+    BufferRange count;         // at least 4 bytes (storage buffer usage)
+    std::size_t capacity = 0;  // 0: nothing is recorded
+};
+PoseBuffers record_sample_indirect(anim::AnimationEngine& engine, VkCommandBuffer cmd, const GpuInstances& input);
+
 // quatvk submits the frame itself and returns without waiting: `signal` (if not null) is signalled
 // when the pose is written — a timeline semaphore to `signal_value` when that is non-zero, else a
 // binary one; `wait` (if not null) is waited on at `wait_stage` before the frame starts (value

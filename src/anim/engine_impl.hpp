@@ -118,6 +118,8 @@ struct ResidentSet::Impl {
     std::shared_ptr<gpu::Context> context;
     gpu::Context& ctx;
     gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints, packed;
+    gpu::Buffer clip_ranges;  // per clip (start, end, bits of min_joints, 0): GPU-driven input's checks
+    std::size_t max_joints = 0;  // of the largest skeleton: a GPU-driven instance's output slot
     std::vector<SkeletonInfo> skeleton_info;
     std::vector<ClipInfo> clip_info;
     std::vector<std::uint32_t> level_width;  // per depth level: widest over the skeletons
@@ -136,12 +138,16 @@ struct ResidentSet::Impl {
 
     Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options);
 
-    // The resident bindings 0..7, 12 and 13 of a dispatch of p (the instance and output bindings
-    // are the caller's), in binding order.
+    // The resident bindings 0..7, 12, 13 and 15 of a dispatch of p (the instance, output and
+    // count bindings are the caller's), in binding order.
     gpu::Buffer::Range resident(const gpu::ComputePipeline& p, std::uint32_t binding) const {
-        const gpu::Buffer* b[] = {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values,
-                                  nullptr,    nullptr, nullptr, nullptr,     &grid_joints, &packed};
-        return resident_range(p, binding, *b[binding]);
+        return resident_range(p, binding, *resident_buffer(binding));
+    }
+    const gpu::Buffer* resident_buffer(std::uint32_t binding) const {
+        const gpu::Buffer* b[QUATVK_ANIM_BINDINGS] = {&skeletons, &joints,      &binds,  &level_lists, &clips,  &tracks,
+                                                      &times,     &values,      nullptr, nullptr,      nullptr, nullptr,
+                                                      &grid_joints, &packed,    nullptr, &clip_ranges};
+        return b[binding];
     }
     std::size_t device_bytes() const;
 
@@ -175,7 +181,8 @@ struct AnimationEngine::Impl {
     Impl(const Device& device, const AnimationEngineOptions& o)
         : context(device.context()),
           ctx(*context),
-          instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o), placeholder(ctx) {
+          instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o), placeholder(ctx),
+          borrowed_instances(ctx), borrowed_count(ctx) {
         for (gpu::Buffer* b : {&instances, &local, &model, &skin, &placeholder}) b->resize(256);
     }
 
@@ -185,6 +192,20 @@ struct AnimationEngine::Impl {
 
     // Samples `resident` from now on (its device must be this engine's).
     void use(std::shared_ptr<ResidentSet::Impl> resident);
+    // GPU-driven input (vulkan.hpp record_sample_indirect): the caller's instance records and
+    // count, bound where the host's records and a placeholder would be.
+    struct GpuInput {
+        VkBuffer instances = VK_NULL_HANDLE;
+        std::size_t instances_offset = 0, instances_bytes = 0;
+        VkBuffer count = VK_NULL_HANDLE;
+        std::size_t count_offset = 0, count_bytes = 0;
+        std::size_t capacity = 0;
+    };
+    gpu::Buffer borrowed_instances, borrowed_count;
+    // Validates `in` and sizes the outputs for capacity × the largest skeleton (false: capacity 0),
+    // then record_gpu_input records the barrier after the caller's writes and the dispatch.
+    bool prepare_gpu_input(const GpuInput& in);
+    void record_gpu_input(gpu::Commands& c, const GpuInput& in);
     void sample(std::span<const Instance> in);
     // The parts of a frame: prepare() validates and writes the instances and sizes the outputs
     // (false for an empty batch), record() records the instance upload and every dispatch.

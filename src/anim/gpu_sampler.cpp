@@ -8,6 +8,7 @@
 #include "gpu/impl_access.hpp"
 
 #include <cstddef>
+#include <string>
 #include <cstdint>
 
 #include <algorithm>
@@ -157,7 +158,7 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
         // Instances [first, first + count) of the instance buffer, through pipeline p.
         auto dispatch = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count, std::uint32_t level_,
                             std::uint32_t gx, std::uint32_t gy, std::uint32_t gz, std::uint32_t groups_x) {
-            const Push push{static_cast<std::uint32_t>(count), groups_x, level_, flags};
+            const Push push{static_cast<std::uint32_t>(count), groups_x, level_, flags, 0, 0, 0, 0};
             // Bindings in the order of shared.h's QUATVK_ANIM_BINDING_* numbers.
             static_assert(QUATVK_ANIM_BINDING_SKELETONS == 0 && QUATVK_ANIM_BINDING_JOINTS == 1 &&
                           QUATVK_ANIM_BINDING_BINDS == 2 && QUATVK_ANIM_BINDING_LEVELS == 3 &&
@@ -166,12 +167,13 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
                           QUATVK_ANIM_BINDING_INSTANCES == 8 && QUATVK_ANIM_BINDING_LOCAL == 9 &&
                           QUATVK_ANIM_BINDING_MODEL == 10 && QUATVK_ANIM_BINDING_SKIN == 11 &&
                           QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDING_PACKED == 13 &&
-                          QUATVK_ANIM_BINDINGS == 14);
+                          QUATVK_ANIM_BINDING_COUNT == 14 && QUATVK_ANIM_BINDING_CLIP_RANGES == 15 &&
+                          QUATVK_ANIM_BINDINGS == 16);
             cmd.dispatch(p,
                          {set->resident(p, 0), set->resident(p, 1), set->resident(p, 2), set->resident(p, 3), set->resident(p, 4),
                           set->resident(p, 5), set->resident(p, 6), set->resident(p, 7), instances.range(first * 16, count * 16),
                           out_range(local, write_local), out_range(model, true), out_range(skin, set->any_bind),
-                          set->resident(p, 12), set->resident(p, 13)},
+                          set->resident(p, 12), set->resident(p, 13), placeholder.range(), set->resident(p, 15)},
                          &push, sizeof push, gx, gy, gz);
             ++dispatches;
         };
@@ -201,6 +203,73 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
         }
     }
     timing.dispatches = dispatches;
+}
+
+bool AnimationEngine::Impl::prepare_gpu_input(const GpuInput& in) {
+    static_assert(sizeof(Instance) == 16 && offsetof(Instance, clip) == 4 && offsetof(Instance, time) == 8 &&
+                      offsetof(Instance, wrap) == 12 && static_cast<int>(WrapMode::clamp) == 0 &&
+                      static_cast<int>(WrapMode::loop) == 1,
+                  "GPU-driven instance records are anim::Instance as laid out in C++ (vulkan.hpp)");
+    if (!set) throw InvalidInput("record_sample_indirect: nothing uploaded: call AnimationEngine::upload or use first");
+    batch_joints = 0;
+    if (in.capacity == 0) return false;
+    const auto& lim = ctx.limits();
+    const std::string who = "record_sample_indirect: ";
+    if (in.instances == VK_NULL_HANDLE || in.count == VK_NULL_HANDLE)
+        throw InvalidInput(who + "the instance or count buffer is VK_NULL_HANDLE");
+    if (in.instances_bytes / 16 < in.capacity)
+        throw InvalidInput(who + "the instance range has " + std::to_string(in.instances_bytes) + " bytes, less than " +
+                           std::to_string(in.capacity) + " records of 16 bytes (the capacity)");
+    if (in.count_bytes < 4) throw InvalidInput(who + "the count range has fewer than 4 bytes");
+    if (in.instances_offset % lim.minStorageBufferOffsetAlignment || in.count_offset % lim.minStorageBufferOffsetAlignment)
+        throw InvalidInput(who + "a range's offset is not a multiple of minStorageBufferOffsetAlignment (" +
+                           std::to_string(lim.minStorageBufferOffsetAlignment) + ")");
+    const std::size_t stride = set->max_joints;
+    const std::size_t max_instances = std::size_t(QUATVK_MAX_GROUPS) * kLocalSize * QUATVK_MAX_GROUPS;
+    if (in.capacity > max_instances || stride == 0 || in.capacity > lim.maxStorageBufferRange / kJointBytes / stride ||
+        in.capacity * 16 > lim.maxStorageBufferRange)
+        throw InvalidInput(who + "capacity " + std::to_string(in.capacity) + " × " + std::to_string(stride) +
+                           " joints is more than one output binding of this device covers (" +
+                           std::to_string(lim.maxStorageBufferRange) + " bytes): split the list");
+    const std::size_t total = in.capacity * stride;
+    if (first_joint.size() < in.capacity) first_joint.resize(in.capacity);
+    for (std::size_t i = 0; i < in.capacity; ++i) first_joint[i] = static_cast<std::uint32_t>(i * stride);
+    if (model.size() < total * kJointBytes) model.resize(total * kJointBytes);
+    if (options.write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);
+    if (set->any_bind && skin.size() < total * kJointBytes) skin.resize(total * kJointBytes);
+    borrowed_instances = gpu::Buffer::borrow(ctx, in.instances, in.instances_offset + in.capacity * 16);
+    borrowed_count = gpu::Buffer::borrow(ctx, in.count, in.count_offset + 4);
+    batch_joints = total;
+    return true;
+}
+
+void AnimationEngine::Impl::record_gpu_input(gpu::Commands& c, const GpuInput& in) {
+    const std::size_t stride = set->max_joints, total = batch_joints;
+    c.barrier_after_caller_writes();
+    const std::uint32_t flags = QUATVK_ANIM_FLAG_GPU_INPUT | (options.write_local ? kWriteLocal : 0u);
+    const std::size_t groups = (in.capacity + kLocalSize - 1) / kLocalSize;
+    const auto gx = static_cast<std::uint32_t>(std::min<std::size_t>(groups, QUATVK_MAX_GROUPS));
+    const auto gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
+    Push push{};
+    push.instance_count = static_cast<std::uint32_t>(in.capacity);
+    push.groups_x = gx;
+    push.flags = flags;
+    push.skeleton_count = static_cast<std::uint32_t>(set->skeleton_info.size());
+    push.clip_count = static_cast<std::uint32_t>(set->clip_info.size());
+    push.stride = static_cast<std::uint32_t>(stride);
+    const gpu::ComputePipeline& p = *serial;  // the general path: any clip, checks on the GPU
+    const std::size_t bytes = total * kJointBytes;
+    auto out = [&](const gpu::Buffer& b, bool used) {
+        return used ? b.range(0, bytes) : b.range(0, std::min<std::size_t>(b.size(), 256));
+    };
+    c.dispatch(p,
+               {set->resident(p, 0), set->resident(p, 1), set->resident(p, 2), set->resident(p, 3), set->resident(p, 4),
+                set->resident(p, 5), set->resident(p, 6), set->resident(p, 7),
+                borrowed_instances.range(in.instances_offset, in.capacity * 16), out(local, options.write_local),
+                out(model, true), out(skin, set->any_bind), set->resident(p, 12), set->resident(p, 13),
+                borrowed_count.range(in.count_offset, 4), set->resident(p, 15)},
+               &push, sizeof push, gx, gy);
+    timing.dispatches = 1;
 }
 
 AnimationEngine::AnimationEngine(const AnimationEngineOptions& options)
@@ -300,6 +369,29 @@ PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
     }
     impl.external_cmd->end_external();
     impl.timing.instances = instances.size();
+    impl.timing.joints = impl.batch_joints;
+    return pose_buffers(engine);
+}
+
+PoseBuffers record_sample_indirect(anim::AnimationEngine& engine, VkCommandBuffer cmd, const GpuInstances& input) {
+    anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
+    impl.wait_pending();
+    impl.view = anim::PoseView{};
+    impl.timing = anim::SampleTiming{};
+    const anim::AnimationEngine::Impl::GpuInput in{input.instances.buffer, input.instances.offset, input.instances.range,
+                                                   input.count.buffer,     input.count.offset,     input.count.range,
+                                                   input.capacity};
+    if (!impl.prepare_gpu_input(in)) return {};
+    if (!impl.external_cmd) impl.external_cmd = std::make_unique<gpu::Commands>(impl.ctx);
+    impl.external_cmd->begin_external(cmd);
+    try {
+        impl.record_gpu_input(*impl.external_cmd, in);
+    } catch (...) {
+        impl.external_cmd->end_external();
+        throw;
+    }
+    impl.external_cmd->end_external();
+    impl.timing.instances = input.capacity;
     impl.timing.joints = impl.batch_joints;
     return pose_buffers(engine);
 }

@@ -344,12 +344,13 @@ JobResult Frame::add(const SampleJob& job) {
         if (count == 0) return;
         std::uint32_t gx = 0, gy = 0;
         per_instance_groups(count, gx, gy);
-        const Push push{static_cast<std::uint32_t>(count), gx, 0, kWriteLocal};
+        const Push push{static_cast<std::uint32_t>(count), gx, 0, kWriteLocal, 0, 0, 0, 0};
         f.cmd->dispatch(p,
                         {e.set->resident(p, 0), e.set->resident(p, 1), e.set->resident(p, 2), e.set->resident(p, 3), e.set->resident(p, 4),
                          e.set->resident(p, 5), e.set->resident(p, 6), e.set->resident(p, 7),
                          records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), out.data.range(),
-                         e.placeholder.range(), e.placeholder.range(), e.set->resident(p, 12), e.set->resident(p, 13)},
+                         e.placeholder.range(), e.placeholder.range(), e.set->resident(p, 12), e.set->resident(p, 13),
+                         e.placeholder.range(), e.set->resident(p, 15)},
                         &push, sizeof push, gx, gy);
     };
     dispatch(e.set->grid_pipeline(false, true, e.options.int64_access), 0, grid);

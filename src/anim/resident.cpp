@@ -5,6 +5,7 @@
 #include "anim/engine_impl.hpp"
 
 #include <atomic>
+#include <bit>
 
 namespace quatvk::anim {
 
@@ -16,7 +17,7 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     : context(device.context()),
       ctx(*context),
       skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clips(ctx), tracks(ctx), times(ctx), values(ctx),
-      grid_joints(ctx), packed(ctx), id(next_set_id++) {
+      grid_joints(ctx), packed(ctx), clip_ranges(ctx), id(next_set_id++) {
     // Refused before anything is allocated.
     const std::size_t device_limit = ctx.limits().maxStorageBufferRange;
     const std::size_t limit =
@@ -51,16 +52,21 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     clip_info = set.clip_summaries;
     level_width = set.level_width;
     any_bind = set.features.has_bind;
+    std::vector<glm::vec4> ranges;
+    for (const ClipInfo& c : clip_info)
+        ranges.emplace_back(c.start, c.end, std::bit_cast<float>(static_cast<std::uint32_t>(c.min_joints)), 0.0f);
+    write(clip_ranges, ranges);
+    for (const SkeletonInfo& sk : skeleton_info) max_joints = std::max<std::size_t>(max_joints, sk.joints);
     // Texel reads where the device has them and every view stays within maxTexelBufferElements.
     const std::size_t max_texels = ctx.limits().maxTexelBufferElements;
     texel_reads = options.texel_reads && ctx.texel_reads() && std::max(packed.size(), times.size()) / 4 <= max_texels &&
                   std::max({joints.size(), binds.size(), tracks.size(), values.size(), grid_joints.size()}) / 16 <= max_texels;
     if (texel_reads) {  // made now, so that dispatches on several threads only look them up
-        const gpu::Buffer* b[] = {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values,
-                                  nullptr,    nullptr, nullptr, nullptr,     &grid_joints, &packed};
         for (std::uint32_t binding = 0; binding < QUATVK_ANIM_BINDINGS; ++binding)
-            if (b[binding] && (kAnimTexelBindings >> binding & 1u))
-                b[binding]->view(anim_texel_format(binding), 0, b[binding]->size());
+            if (kAnimTexelBindings >> binding & 1u) {
+                const gpu::Buffer& b = *resident_buffer(binding);
+                b.view(anim_texel_format(binding), 0, b.size());
+            }
     }
     const gpu::PipelineDesc hierarchy_desc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push)};
     levels = std::make_unique<gpu::ComputePipeline>(
@@ -69,14 +75,16 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
         ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words), hierarchy_desc);
     gpu::Commands cmd(ctx);
     cmd.begin();
-    for (gpu::Buffer* buffer : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed})
+    for (gpu::Buffer* buffer :
+         {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed, &clip_ranges})
         cmd.upload(*buffer);
     cmd.run();
 }
 
 std::size_t ResidentSet::Impl::device_bytes() const {
     std::size_t bytes = 0;
-    for (const gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed})
+    for (const gpu::Buffer* b :
+         {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed, &clip_ranges})
         bytes += b->size();
     return bytes;
 }

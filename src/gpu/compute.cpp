@@ -68,7 +68,7 @@ Buffer::Buffer(Buffer&& o) noexcept
       staging_(std::exchange(o.staging_, VK_NULL_HANDLE)),
       staging_memory_(std::exchange(o.staging_memory_, VK_NULL_HANDLE)),
       mapped_(std::exchange(o.mapped_, nullptr)), size_(std::exchange(o.size_, 0)),
-      views_(std::exchange(o.views_, {})) {}
+      borrowed_(std::exchange(o.borrowed_, false)), views_(std::exchange(o.views_, {})) {}
 
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
     if (this != &o) {
@@ -80,6 +80,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         staging_memory_ = std::exchange(o.staging_memory_, VK_NULL_HANDLE);
         mapped_ = std::exchange(o.mapped_, nullptr);
         size_ = std::exchange(o.size_, 0);
+        borrowed_ = std::exchange(o.borrowed_, false);
         views_ = std::exchange(o.views_, {});
     }
     return *this;
@@ -90,6 +91,12 @@ void Buffer::release() noexcept {
     VkDevice d = ctx_->device();
     for (const View& v : views_) ctx_->fn().vkDestroyBufferView(d, v.view, nullptr);
     views_.clear();
+    if (borrowed_) {  // the caller's: forgotten, never destroyed
+        buffer_ = VK_NULL_HANDLE;
+        size_ = 0;
+        borrowed_ = false;
+        return;
+    }
     if (staging_) ctx_->fn().vkDestroyBuffer(d, staging_, nullptr);
     if (staging_memory_) ctx_->fn().vkFreeMemory(d, staging_memory_, nullptr);  // unmaps
     if (buffer_) ctx_->fn().vkDestroyBuffer(d, buffer_, nullptr);
@@ -104,6 +111,7 @@ void Buffer::release() noexcept {
 }
 
 void Buffer::resize(std::size_t bytes) {
+    if (borrowed_) throw Error("gpu::Buffer::resize on a borrowed buffer (the caller's)");
     bytes = std::max<std::size_t>(256, (bytes + 255) & ~std::size_t(255));
     if (bytes <= size_) return;
     release();
@@ -446,6 +454,15 @@ void Commands::barrier() {
     mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
     ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
                          0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+void Commands::barrier_after_caller_writes() {
+    VkMemoryBarrier mb{};
+    mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+    ctx_.fn().vkCmdPipelineBarrier(rec_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
 void Commands::download(const Buffer& b) {

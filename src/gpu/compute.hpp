@@ -67,6 +67,15 @@ inline std::uint32_t group_count(std::size_t n, std::uint32_t local_size) {
 class Buffer {
 public:
     explicit Buffer(Context& ctx) : ctx_(&ctx) {}
+    // A Buffer over the caller's VkBuffer of at least `size` bytes, bound like quatvk's own but
+    // never destroyed, resized or mapped here (vulkan.hpp's GPU-driven input).
+    static Buffer borrow(Context& ctx, VkBuffer buffer, std::size_t size) {
+        Buffer b(ctx);
+        b.buffer_ = buffer;
+        b.size_ = size;
+        b.borrowed_ = true;
+        return b;
+    }
     ~Buffer();
     Buffer(Buffer&& other) noexcept;
     Buffer& operator=(Buffer&& other) noexcept;
@@ -116,6 +125,7 @@ private:
     VkDeviceMemory staging_memory_ = VK_NULL_HANDLE;
     void* mapped_ = nullptr;
     std::size_t size_ = 0;
+    bool borrowed_ = false;  // the caller's VkBuffer (borrow): release() only forgets it
     mutable std::vector<View> views_;
 };
 
@@ -169,6 +179,9 @@ public:
                   const void* push, std::size_t push_bytes, std::uint32_t groups_x,
                   std::uint32_t groups_y = 1, std::uint32_t groups_z = 1);
     void barrier();                       // compute writes → later compute reads/writes
+    // The caller's compute-shader and transfer writes recorded before → compute reads (inputs a
+    // renderer wrote on the GPU, vulkan.hpp's GPU-driven input).
+    void barrier_after_caller_writes();
     void download(const Buffer& buffer);  // compute writes → host reads (+ copy when staged)
     // Semaphores of the caller's frame for submit(): wait before, signal after (timeline
     // semaphores where a value is non-zero, binary ones otherwise): quatvk/vulkan.hpp's.

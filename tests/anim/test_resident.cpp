@@ -71,7 +71,8 @@ TEST_CASE("resident set: three engines over one set uploaded once sample their o
                                     padded(built.levels.size() * 4) + padded(built.clips.size() * sizeof(glm::uvec4)) +
                                     padded(built.tracks.size() * sizeof(glm::uvec4)) + padded(built.times.size() * 4) +
                                     padded(built.values.size() * sizeof(glm::vec4)) +
-                                    padded(built.grid_joints.size() * sizeof(glm::uvec4)) + padded(built.packed.size() * 4);
+                                    padded(built.grid_joints.size() * sizeof(glm::uvec4)) + padded(built.packed.size() * 4) +
+                                    padded(built.clip_summaries.size() * sizeof(glm::vec4));  // clip ranges (GPU-driven input)
         CHECK(set.device_bytes() == payload);
         CHECK(set.skeleton_count() == 1);
         CHECK(set.clip_count() == 3);

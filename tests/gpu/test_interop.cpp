@@ -221,10 +221,10 @@ struct HostRenderer {
         cpi.layout = layout;
         REQUIRE(HOST_DEVICE_FN(vkCreateComputePipelines)(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &copy) == VK_SUCCESS);
         HOST_DEVICE_FN(vkDestroyShaderModule)(device, module, nullptr);
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (1 + kMaxSlots)};
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (2 + kMaxSlots)};
         VkDescriptorPoolCreateInfo dpi{};
         dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-        dpi.maxSets = 1 + kMaxSlots;
+        dpi.maxSets = 2 + kMaxSlots;  // the copy's, one per slot, one for the instance-list pass
         dpi.poolSizeCount = 1;
         dpi.pPoolSizes = &size;
         REQUIRE(HOST_DEVICE_FN(vkCreateDescriptorPool)(device, &dpi, nullptr, &dpool) == VK_SUCCESS);
@@ -388,6 +388,52 @@ struct HostRenderer {
         REQUIRE(HOST_DEVICE_FN(vkWaitForFences)(device, 1, &s.fence, VK_TRUE, 60'000'000'000ull) == VK_SUCCESS);
     }
 
+    // The host's own pass writing a GPU-driven instance list (test_instance_list.comp) into `list`
+    // and `count`, recorded into `into`; the pipeline and its set are made on first use.
+    VkPipeline list_pipeline = VK_NULL_HANDLE;
+    VkDescriptorSet list_set = VK_NULL_HANDLE;
+    void record_instance_list(VkCommandBuffer into, VkBuffer list, VkBuffer count, std::uint32_t frame) {
+        if (!list_pipeline) {
+            VkShaderModuleCreateInfo smi{};
+            smi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+            smi.codeSize = quatvk_spv_test_instance_list_words * 4;
+            smi.pCode = quatvk_spv_test_instance_list;
+            VkShaderModule module = VK_NULL_HANDLE;
+            REQUIRE(HOST_DEVICE_FN(vkCreateShaderModule)(device, &smi, nullptr, &module) == VK_SUCCESS);
+            VkComputePipelineCreateInfo cpi{};
+            cpi.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+            cpi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+            cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+            cpi.stage.module = module;
+            cpi.stage.pName = "main";
+            cpi.layout = layout;
+            REQUIRE(HOST_DEVICE_FN(vkCreateComputePipelines)(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &list_pipeline) ==
+                    VK_SUCCESS);
+            HOST_DEVICE_FN(vkDestroyShaderModule)(device, module, nullptr);
+            VkDescriptorSetAllocateInfo dai{};
+            dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+            dai.descriptorPool = dpool;
+            dai.descriptorSetCount = 1;
+            dai.pSetLayouts = &set_layout;
+            REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &list_set) == VK_SUCCESS);
+            VkDescriptorBufferInfo infos[2] = {{list, 0, VK_WHOLE_SIZE}, {count, 0, VK_WHOLE_SIZE}};
+            VkWriteDescriptorSet w[2]{};
+            for (int i = 0; i < 2; ++i) {
+                w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+                w[i].dstSet = list_set;
+                w[i].dstBinding = static_cast<std::uint32_t>(i);
+                w[i].descriptorCount = 1;
+                w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                w[i].pBufferInfo = &infos[i];
+            }
+            HOST_DEVICE_FN(vkUpdateDescriptorSets)(device, 2, w, 0, nullptr);
+        }
+        HOST_DEVICE_FN(vkCmdBindPipeline)(into, VK_PIPELINE_BIND_POINT_COMPUTE, list_pipeline);
+        HOST_DEVICE_FN(vkCmdBindDescriptorSets)(into, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &list_set, 0, nullptr);
+        HOST_DEVICE_FN(vkCmdPushConstants)(into, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &frame);
+        HOST_DEVICE_FN(vkCmdDispatch)(into, 1, 1, 1);
+    }
+
     VkSemaphore make_semaphore(bool timeline_type = false) {
         VkSemaphoreTypeCreateInfo ti{};
         ti.sType = VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO;
@@ -400,6 +446,11 @@ struct HostRenderer {
         return s;
     }
     void destroy_semaphore(VkSemaphore s) { HOST_DEVICE_FN(vkDestroySemaphore)(device, s, nullptr); }
+    void destroy_buffer(VkBuffer b, VkDeviceMemory m) {
+        HOST_DEVICE_FN(vkDeviceWaitIdle)(device);
+        HOST_DEVICE_FN(vkDestroyBuffer)(device, b, nullptr);
+        HOST_DEVICE_FN(vkFreeMemory)(device, m, nullptr);
+    }
 
     ~HostRenderer() {
         if (device) {
@@ -413,6 +464,7 @@ struct HostRenderer {
             HOST_DEVICE_FN(vkFreeMemory)(device, dst_memory, nullptr);
             HOST_DEVICE_FN(vkDestroyDescriptorPool)(device, dpool, nullptr);
             HOST_DEVICE_FN(vkDestroyPipeline)(device, copy, nullptr);
+            if (list_pipeline) HOST_DEVICE_FN(vkDestroyPipeline)(device, list_pipeline, nullptr);
             HOST_DEVICE_FN(vkDestroyPipelineLayout)(device, layout, nullptr);
             HOST_DEVICE_FN(vkDestroyDescriptorSetLayout)(device, set_layout, nullptr);
             HOST_DEVICE_FN(vkDestroyFence)(device, fence, nullptr);
@@ -573,6 +625,102 @@ TEST_CASE("interop: three frames in flight over one resident set, recorded into 
                 INFO("frame " << k << ": skinning matrices read by the host's shader vs sample_cpu: " << err);
                 CHECK(err <= kMatrixTolerance);
             }
+        }
+    }
+    INFO("validation messages (synchronization validation on) to the host renderer's messenger (stderr has them)");
+    CHECK(g_messages.load() == 0);
+}
+
+TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance list and count, quatvk reads them there",
+          "[gpu][interop][indirect]") {
+    QUATVK_REQUIRE_DEVICE();
+    const anim::Crowd crowd = small_crowd();  // one skeleton of 24 joints, 3 clips
+    constexpr std::size_t kCapacity = 20;     // as test_instance_list.comp
+    const std::size_t stride = crowd.set.skeletons[0].joint_count();
+    g_messages = 0;
+    {
+        HostRenderer host(kCapacity * stride * sizeof(anim::Mat3x4));
+        {
+            Device device = Device::adopt(host.adopt_info());
+            const anim::ResidentSet set(device, crowd.set);
+            anim::AnimationEngine engine(set);
+            VkBuffer list = VK_NULL_HANDLE, count = VK_NULL_HANDLE;
+            VkDeviceMemory list_memory = VK_NULL_HANDLE, count_memory = VK_NULL_HANDLE;
+            void* list_mapped = nullptr;
+            void* count_mapped = nullptr;
+            host.make_host_buffer(kCapacity * 16, list, list_memory, list_mapped);
+            host.make_host_buffer(4, count, count_memory, count_mapped);
+            std::vector<anim::Mat3x4> previous;
+            for (std::uint32_t frame = 0; frame < 3; ++frame) {
+                INFO("frame " << frame);
+                std::memset(host.dst_mapped, 0xff, host.dst_bytes);
+                host.begin();
+                host.record_instance_list(host.cmd, list, count, frame);  // the renderer's culling pass
+                const vulkan::PoseBuffers pose = vulkan::record_sample_indirect(
+                    engine, host.cmd, {.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity});
+                REQUIRE(pose.first_joint.size() == kCapacity);
+                CHECK(pose.first_joint[5] == 5 * stride);
+                REQUIRE(pose.model.range == kCapacity * stride * sizeof(anim::Mat3x4));
+                vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                host.record_copy(pose.model);
+                host.submit_and_wait();
+                // The same records on the host (test_instance_list.comp's formula), for the reference.
+                const std::size_t n = kCapacity - 3 * frame;
+                std::vector<anim::Instance> valid;
+                std::vector<std::size_t> slot;
+                for (std::uint32_t i = 0; i < n; ++i) {
+                    if (i == 3 && frame % 2 == 1) continue;  // clip 7: out of range
+                    valid.push_back({0, (i + frame) % 3, float(i) * 0.25f + float(frame) * 0.5f - 0.75f,
+                                     i % 2 ? anim::WrapMode::loop : anim::WrapMode::clamp});
+                    slot.push_back(i);
+                }
+                const anim::PoseBatch want = anim::sample_cpu(crowd.set, valid);
+                const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
+                double worst = 0;
+                for (std::size_t k = 0; k < valid.size(); ++k)
+                    worst = std::max(worst, max_relative_matrix_error({got + slot[k] * stride, stride},
+                                                                      {want.model.data() + want.first_joint[k], stride}));
+                INFO("model matrices of the GPU-driven list vs sample_cpu of the same records: " << worst);
+                CHECK(worst <= kMatrixTolerance);
+                if (frame % 2 == 1) {  // the invalid record: identity transforms in its slot
+                    const anim::Mat3x4 identity{};
+                    const std::vector<anim::Mat3x4> ids(stride, identity);
+                    CHECK(max_relative_matrix_error({got + 3 * stride, stride}, ids) == 0);
+                }
+                // Past the count: not written (what the frame before left there).
+                if (frame > 0)
+                    CHECK(std::memcmp(got + n * stride, previous.data() + n * stride,
+                                      (kCapacity - n) * stride * sizeof(anim::Mat3x4)) == 0);
+                previous.assign(got, got + kCapacity * stride);
+            }
+            // What cannot be read is refused, naming it, before anything is recorded.
+            using Catch::Matchers::Contains;
+            anim::AnimationEngine empty(device);
+            const vulkan::GpuInstances ok{.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity};
+            CHECK_THROWS_WITH(vulkan::record_sample_indirect(empty, host.cmd, ok), Contains("nothing uploaded"));
+            vulkan::GpuInstances bad = ok;
+            bad.count.buffer = VK_NULL_HANDLE;
+            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad), Contains("is VK_NULL_HANDLE"));
+            bad = ok;
+            bad.instances.range = 16 * kCapacity - 1;
+            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad),
+                              Contains("less than 20 records of 16 bytes"));
+            bad = ok;
+            bad.count.range = 2;
+            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad), Contains("fewer than 4 bytes"));
+            bad = ok;
+            bad.count.offset = 1;
+            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad), Contains("minStorageBufferOffsetAlignment"));
+            bad = ok;
+            bad.capacity = std::size_t(1) << 40;
+            bad.instances.range = VkDeviceSize(1) << 44;
+            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad),
+                              Contains("more than one output binding of this device covers"));
+            bad = ok;
+            bad.capacity = 0;
+            CHECK(vulkan::record_sample_indirect(engine, host.cmd, bad).model.buffer == VK_NULL_HANDLE);
+            host.destroy_buffer(list, list_memory);
+            host.destroy_buffer(count, count_memory);
         }
     }
     INFO("validation messages (synchronization validation on) to the host renderer's messenger (stderr has them)");
