@@ -34,7 +34,7 @@ class Context;
 namespace detail {
 struct ImplAccess;  // lets quatvk's own code reach an engine's pimpl (src/gpu/impl_access.hpp)
 }
-struct AdoptInfo;  // quatvk/vulkan.hpp
+struct AdoptInfo;  // quatvk/vulkan_device.hpp (included by quatvk/vulkan.hpp)
 
 struct DeviceInfo {
     std::uint32_t index = 0;        // position in the loader's list (what QUATVK_DEVICE=<n> picks)

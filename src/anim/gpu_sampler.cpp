@@ -2,6 +2,7 @@
 // Buffer layouts are documented in shaders/anim_sample.glsl.
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/vulkan.hpp>  // the animation part of the embedding interface, implemented here
 
 #include "anim/engine_impl.hpp"
 #include "anim/instance_check.hpp"

@@ -7,7 +7,8 @@
 #include "gpu/vk.hpp"
 
 #include <quatvk/device.hpp>
-#include <quatvk/vulkan.hpp>  // AdoptInfo
+#include <quatvk/rotation.hpp>  // quatvk::Error
+#include <quatvk/vulkan_device.hpp>  // AdoptInfo, vulkan::SubmitSync
 
 #include <atomic>
 #include <cstddef>

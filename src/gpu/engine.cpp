@@ -2,6 +2,7 @@
 // engine is; each batch is cut into chunks that stream round-robin through `chunks_in_flight`
 // sets of reused buffers, and each chunk into dispatches of at most 65535 workgroups.
 #include <quatvk/engine.hpp>
+#include <quatvk/vulkan.hpp>  // the batch part of the embedding interface, implemented here
 
 #include "gpu/compute.hpp"
 #include "gpu/impl_access.hpp"
