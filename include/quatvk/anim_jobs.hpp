@@ -176,8 +176,15 @@ public:
     JobResult add(const BlendJob& job);
     JobResult add(const LocalToModelJob& job);
     JobResult add(const SkinJob& job);
-    void run();  // submits and waits; every output's host view is then current
-    double device_seconds() const;  // of the last run (timestamps; 0 where the queue has none)
+    // Three ways to finish a frame (Kompute's eval / evalAsync + evalAwait / record):
+    void run();     // submits and waits; every output's host view is then current
+    void submit();  // submits and returns at once (with semaphores: vulkan::submit_frame)
+    void wait();    // after submit(): waits for it; the host views are then current
+    bool ready();   // after submit(): whether it has finished (then as wait()), without waiting
+    // or vulkan::begin_frame / end_frame: recorded into the caller's command buffer.
+    // Frames in flight are several Frames (each with its own pose buffers) over one engine or
+    // resident set; begin() of a frame still in flight waits for it first.
+    double device_seconds() const;  // of the last run or wait (timestamps; 0 where the queue has none)
 
     struct Impl;
 

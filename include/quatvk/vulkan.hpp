@@ -113,6 +113,9 @@ struct GpuInstances {
 };
 PoseBuffers record_sample_indirect(anim::AnimationEngine& engine, VkCommandBuffer cmd, const GpuInstances& input);
 
+// quatvk submits the frame itself and returns without waiting, with `sync`'s semaphores
+// (SubmitSync, quatvk/vulkan_device.hpp: what they are and how long they must live). The next
+// call on the engine waits for the frame first.
 PoseBuffers submit_sample(anim::AnimationEngine& engine, std::span<const anim::Instance> instances,
                           const SubmitSync& sync);
 
@@ -125,6 +128,9 @@ BufferRange buffer(const anim::ModelPoses& poses);
 // outputs stay on the GPU; the host views are not updated).
 void begin_frame(anim::Frame& frame, VkCommandBuffer cmd);
 void end_frame(anim::Frame& frame);
+// Frame::submit with semaphores: the frame begun by Frame::begin is submitted by quatvk, waiting
+// on / signalling `sync`'s semaphores; Frame::wait() or ready() then as after Frame::submit().
+void submit_frame(anim::Frame& frame, const SubmitSync& sync);
 
 // ---- Batch engine: the buffers of map_interpolate(n) -----------------------------------------
 struct InterpolateBuffers {

@@ -299,6 +299,13 @@ struct Frame::Impl {
         if (std::find(outputs.begin(), outputs.end(), p) == outputs.end()) outputs.push_back(p);
         ++jobs;
     }
+    // Ends the frame begun by begin(): its outputs' host copies, then the submission.
+    void submit(const gpu::Commands::Semaphores& sync) {
+        if (!recording || cmd != &own) throw InvalidInput("anim::Frame: submit or run without begin()");
+        for (const PoseBuffer* p : outputs) own.download(p->data);
+        recording = false;
+        own.submit(sync);
+    }
     void start(gpu::Commands& c) {
         if (engine.cmd.pending()) engine.cmd.wait();  // sample()/submit_sample() share the engine's buffers
         cmd = &c;
@@ -485,17 +492,32 @@ JobResult Frame::add(const SkinJob& job) {
 }
 
 void Frame::run() {
+    submit();
+    wait();
+}
+
+void Frame::submit() { impl_->submit({}); }
+
+void Frame::wait() {
     Impl& f = *impl_;
-    if (!f.recording || f.cmd != &f.own) throw InvalidInput("anim::Frame::run without begin()");
-    for (const PoseBuffer* p : f.outputs) f.own.download(p->data);
-    f.recording = false;
-    f.own.run();
+    if (!f.own.pending()) return;  // nothing in flight (or already waited for)
+    f.own.wait();
     f.device_seconds = f.own.device_seconds();
+}
+
+bool Frame::ready() {
+    Impl& f = *impl_;
+    if (!f.own.pending()) return true;
+    if (!f.own.poll()) return false;
+    f.device_seconds = f.own.device_seconds();
+    return true;
 }
 
 }  // namespace quatvk::anim
 
 namespace quatvk::vulkan {
+
+void submit_frame(anim::Frame& frame, const SubmitSync& sync) { ::quatvk::detail::ImplAccess::of(frame).submit(sync); }
 
 void begin_frame(anim::Frame& frame, VkCommandBuffer cmd) {
     anim::Frame::Impl& f = ::quatvk::detail::ImplAccess::of(frame);

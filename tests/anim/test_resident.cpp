@@ -163,3 +163,49 @@ TEST_CASE("resident set: shared ownership, use() between sets, and what is refus
     }
     watch.check();
 }
+
+TEST_CASE("frames in flight on the host: three Frames over one set, submitted back to back, then waited and checked",
+          "[anim][gpu][resident][frame]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        Crowd crowd = small_crowd(51);
+        Device device;
+        const ResidentSet set(device, crowd.set);
+        AnimationEngine engine(set);
+        std::vector<std::vector<Instance>> instances;
+        std::vector<LocalPoses> local;
+        std::vector<ModelPoses> model;
+        std::vector<std::unique_ptr<Frame>> frames;
+        for (std::uint32_t k = 0; k < 3; ++k) {
+            randomize_times(crowd, 300 + k);
+            instances.push_back(crowd.instances);
+        }
+        for (std::uint32_t k = 0; k < 3; ++k) {  // each frame its own pose buffers
+            local.push_back(engine.make_local_poses(instances[k]));
+            model.push_back(engine.make_model_poses(instances[k]));
+            frames.push_back(std::make_unique<Frame>(engine));
+        }
+        for (std::uint32_t k = 0; k < 3; ++k) {
+            Frame& f = *frames[k];
+            f.begin();
+            REQUIRE(f.add(SampleJob{instances[k], &local[k]}));
+            REQUIRE(f.add(LocalToModelJob{&local[k], {}, &model[k]}));
+            f.submit();  // no wait between the frames
+        }
+        for (std::uint32_t k = 0; k < 3; ++k) {
+            INFO("frame " << k);
+            frames[k]->wait();
+            CHECK(frames[k]->ready());
+            const PoseBatch want = sample_cpu(crowd.set, instances[k]);
+            const auto got = model[k].matrices();
+            CHECK(matrix_error({got.data(), got.size()}, want.model) <= 1e-5);
+        }
+        // run() is submit() + wait(); a frame not submitted is ready, and wait() returns at once.
+        Frame idle(engine);
+        CHECK(idle.ready());
+        idle.wait();
+        CHECK_THROWS_WITH(idle.submit(), Contains("submit or run without begin()"));
+    }
+    watch.check();
+}
