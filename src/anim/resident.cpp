@@ -97,10 +97,12 @@ gpu::ComputePipeline& ResidentSet::Impl::grid_pipeline(bool hierarchy, bool writ
     std::lock_guard lock(pipelines_mutex);
     auto& variant = grid_variants[gv];
     if (!variant) {
-        const auto code = gv.texel ? (gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid_texel64, quatvk_spv_anim_pose_grid_texel64_words)
-                                               : gpu::spirv(quatvk_spv_anim_pose_grid_texel, quatvk_spv_anim_pose_grid_texel_words))
-                                   : (gv.int64 ? gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words)
-                                               : gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words));
+        static const gpu::ShaderBuilds builds{
+            gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
+            gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words),
+            gpu::spirv(quatvk_spv_anim_pose_grid_texel, quatvk_spv_anim_pose_grid_texel_words),
+            gpu::spirv(quatvk_spv_anim_pose_grid_texel64, quatvk_spv_anim_pose_grid_texel64_words)};
+        const auto code = builds.pick(gv.texel, gv.int64);
         variant = std::make_unique<gpu::ComputePipeline>(
             ctx, code,
             gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization(),
@@ -118,8 +120,9 @@ gpu::ComputePipeline& ResidentSet::Impl::serial_pipeline(bool hierarchy, bool wr
     if (!variant)
         variant = std::make_unique<gpu::ComputePipeline>(
             ctx,
-            sv.texel ? gpu::spirv(quatvk_spv_anim_pose_serial_texel, quatvk_spv_anim_pose_serial_texel_words)
-                     : gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words),
+            gpu::ShaderBuilds{gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words), {},
+                              gpu::spirv(quatvk_spv_anim_pose_serial_texel, quatvk_spv_anim_pose_serial_texel_words), {}}
+                .pick(sv.texel, false),
             gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization(),
                               .texel_bindings = sv.texel ? kAnimTexelBindings : 0u});
     return *variant;

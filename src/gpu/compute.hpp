@@ -59,6 +59,18 @@ namespace quatvk::gpu {
 inline std::span<const std::uint32_t> spirv(const std::uint32_t* words, std::size_t count) {
     return {words, count};
 }
+// Shader variants, the one way: what changes a shader's declarations (texel-buffer reads, 64-bit
+// accesses) is a wrapper .comp per build, picked here by this table; everything else a set or
+// option decides is a specialization constant (PipelineDesc::specialization).
+struct ShaderBuilds {
+    std::span<const std::uint32_t> plain, wide, texel, texel_wide;  // wide: 64-bit buffer accesses
+    std::span<const std::uint32_t> pick(bool texel_reads, bool wide_access) const {
+        const std::span<const std::uint32_t> table[2][2] = {{plain, wide}, {texel, texel_wide}};
+        const std::span<const std::uint32_t> code = table[texel_reads][wide_access];
+        return code.empty() ? (texel_reads ? texel : plain) : code;  // no 64-bit build: the 32-bit one
+    }
+};
+
 // Workgroups needed for n invocations of `local_size` each.
 inline std::uint32_t group_count(std::size_t n, std::uint32_t local_size) {
     return static_cast<std::uint32_t>((n + local_size - 1) / local_size);

@@ -321,10 +321,11 @@ struct Engine::Impl {
         // texel-buffer reads where it has them (see EngineOptions::texel_reads).
         const bool wide = o.int64_access && ctx.shader_int64();
         texels = o.texel_reads && ctx.texel_reads();
-        const auto interp = texels ? (wide ? code(quatvk_spv_interpolate_texel64, quatvk_spv_interpolate_texel64_words)
-                                           : code(quatvk_spv_interpolate_texel, quatvk_spv_interpolate_texel_words))
-                            : wide ? code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words)
-                                   : code(quatvk_spv_interpolate, quatvk_spv_interpolate_words);
+        const gpu::ShaderBuilds builds{code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
+                                       code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words),
+                                       code(quatvk_spv_interpolate_texel, quatvk_spv_interpolate_texel_words),
+                                       code(quatvk_spv_interpolate_texel64, quatvk_spv_interpolate_texel64_words)};
+        const auto interp = builds.pick(texels, wide);
         const std::uint32_t texel_mask = texels ? 0b111u : 0u;  // a, b, t
         for (GpuMode m : kModes)
             interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
