@@ -94,7 +94,9 @@ void decode_compressed_views(Document& doc) {
             fail(path, who + ": " + std::to_string(size) + " decoded bytes from a " + std::to_string(m.byte_length) +
                            "-byte stream is more than any meshopt codec expands");
 
-        std::vector<unsigned char> out(view.byte_length, 0);
+        // Only what the stream decodes to is allocated (a hostile byteLength costs nothing); the
+        // view then ends there, so an accessor past count × byteStride is refused as out of range.
+        std::vector<unsigned char> out(size, 0);
         const unsigned char* in = source.data() + m.byte_offset;
         int rc = 0;
         const char* decoder = "";
@@ -116,6 +118,7 @@ void decode_compressed_views(Document& doc) {
         if (m.filter == "EXPONENTIAL") meshopt_decodeFilterExp(out.data(), m.count, m.byte_stride);
 
         doc.buffers.push_back(std::move(out));
+        view.byte_length = size;
         view.buffer = int(doc.buffers.size() - 1);
         view.byte_offset = 0;  // an ordinary view over its decoded bytes now (compressed stays true, for info)
     }

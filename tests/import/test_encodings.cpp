@@ -360,6 +360,15 @@ TEST_CASE("EXT_meshopt_compression: a corrupt, truncated or misdeclared stream i
         require_error(w, "past_end.glb", "the compressed stream (byteOffset 0, byteLength 100000) runs past the end of buffer 0");
     }
     {
+        GltfWriter w = f.w;  // a hostile byteLength of the view and of its fallback: nothing allocated for it
+        w.extra_buffers[0]["byteLength"] = 1LL << 40;
+        w.j["bufferViews"][std::size_t(f.position_view)]["byteLength"] = 1LL << 39;
+        const gltf::Asset a = gltf::load(w.write_glb("huge_view.glb"));  // decodes: 24 bytes
+        CHECK(a.meshes[0].positions[2] == glm::vec3(65535, 7, 8));
+        w.j["accessors"][0]["count"] = 4;  // one element past what the stream decodes to
+        require_error(w, "past_decoded.glb", "do not fit in " + pv);
+    }
+    {
         GltfWriter w = f.w;  // an uncompressed view inside the data-less fallback
         w.j["bufferViews"][std::size_t(f.index_view)].erase("extensions");
         require_error(w, "in_fallback.glb", "an EXT_meshopt_compression fallback that holds no data");
