@@ -34,6 +34,23 @@ VKAPI_ATTR VkBool32 VKAPI_CALL count_message(VkDebugUtilsMessageSeverityFlagBits
     return VK_FALSE;
 }
 
+// Synchronization validation on the host's instance, except under AddressSanitizer: Debian 12's
+// Khronos layer (1.3.239) leaks its synchronization-validation state at device destruction
+// (LeakSanitizer: about 20 KiB from libVkLayer_khronos_validation.so for any device, even one
+// that runs nothing of quatvk's; seen with VK_LAYER_ENABLES on a plain test too). The main suite
+// keeps it on; the ASan stage checks quatvk's memory, the main suite its synchronization.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSyncValidation = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSyncValidation = false;
+#else
+constexpr bool kSyncValidation = true;
+#endif
+#else
+constexpr bool kSyncValidation = true;
+#endif
+
 // The host application: its own loader, instance, device, queue, pools and a copy pipeline.
 struct HostRenderer {
     void* lib = nullptr;
@@ -110,9 +127,9 @@ struct HostRenderer {
         if (validation) {
             ci.enabledLayerCount = 1;
             ci.ppEnabledLayerNames = &layer;
-            ci.enabledExtensionCount = 2;
+            ci.enabledExtensionCount = kSyncValidation ? 2 : 1;
             ci.ppEnabledExtensionNames = exts;
-            ci.pNext = &features;
+            ci.pNext = kSyncValidation ? static_cast<const void*>(&features) : static_cast<const void*>(&mi);
         }
         REQUIRE(create_instance(&ci, nullptr, &instance) == VK_SUCCESS);
         if (validation)
