@@ -106,6 +106,18 @@ struct SampleJob {
     JobResult validate() const;
 };
 
+// pose: the fused path of AnimationEngine::sample() as a job — sampling, the hierarchy and
+// skinning in one dispatch per instance, the same bits — into `model` (model matrices) and, where
+// given, `skinning` (model · inverse bind, written for instances whose skeleton has inverse bind
+// matrices; the others' are left as they were). instances[i].skeleton must be the layout's
+// skeleton i; skinning has model's layout.
+struct PoseJob {
+    std::span<const Instance> instances;
+    ModelPoses* model = nullptr;
+    ModelPoses* skinning = nullptr;
+    JobResult validate() const;
+};
+
 // One layer of a blend: instances [first_instance, first_instance + N) of `pose` (N = the
 // output's instances, same skeletons), a weight per output instance, and optionally a weight per
 // output joint (a mask: 0 leaves the joint to the other layers), both ≥ 0 and finite.
@@ -173,6 +185,7 @@ public:
 
     void begin();
     JobResult add(const SampleJob& job);
+    JobResult add(const PoseJob& job);
     JobResult add(const BlendJob& job);
     JobResult add(const LocalToModelJob& job);
     JobResult add(const SkinJob& job);

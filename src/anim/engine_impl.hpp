@@ -152,8 +152,10 @@ struct ResidentSet::Impl {
     std::size_t device_bytes() const;
 
     // The sampling pipelines of this set, with or without the hierarchy (made on first use).
-    gpu::ComputePipeline& serial_pipeline(bool hierarchy, bool write_local);
-    gpu::ComputePipeline& grid_pipeline(bool hierarchy, bool write_local, bool int64_access);
+    // write_skin false: no skinning output even where skeletons have inverse binds (a PoseJob
+    // without a skinning buffer).
+    gpu::ComputePipeline& serial_pipeline(bool hierarchy, bool write_local, bool write_skin = true);
+    gpu::ComputePipeline& grid_pipeline(bool hierarchy, bool write_local, bool int64_access, bool write_skin = true);
     // One of the set's other pipelines, made from `code` and `desc` on first use.
     gpu::ComputePipeline& pipeline(std::unique_ptr<gpu::ComputePipeline>& slot, std::span<const std::uint32_t> code,
                                    const gpu::PipelineDesc& desc);

@@ -172,20 +172,18 @@ ModelPoses AnimationEngine::make_model_poses(std::span<const Instance> layout) {
 // ---------------------------------------------------------------------------------------------
 // Validation
 // ---------------------------------------------------------------------------------------------
-JobResult SampleJob::validate() const {
-    const std::string job = "SampleJob";
-    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
-    if (JobResult r = check_pose(job, "output", out); !r) return r;
-    if (instances.size() != out->skeletons.size())
+// The instances of a sample or pose job against the output's layout, checked as sample() checks them.
+JobResult check_instances(const std::string& job, std::span<const Instance> instances, const PoseBuffer& out) {
+    if (instances.size() != out.skeletons.size())
         return fail(job, std::to_string(instances.size()) + " instances for an output of " +
-                             std::to_string(out->skeletons.size()));
-    const AnimationEngine::Impl& e = *out->engine;
+                             std::to_string(out.skeletons.size()));
+    const AnimationEngine::Impl& e = *out.engine;
     try {
         for (std::size_t i = 0; i < instances.size(); ++i) {
             const Instance& x = instances[i];
-            if (x.skeleton != out->skeletons[i])
+            if (x.skeleton != out.skeletons[i])
                 return fail(job, "instance " + std::to_string(i) + " has skeleton " + std::to_string(x.skeleton) +
-                                     ", the output's layout has " + std::to_string(out->skeletons[i]));
+                                     ", the output's layout has " + std::to_string(out.skeletons[i]));
             anim::detail::check_instance_indices(i, x, e.set->skeleton_info.size(), e.set->clip_info.size());
             anim::detail::check_instance_joints(i, x, e.set->clip_info[x.clip].min_joints, e.set->skeleton_info[x.skeleton].joints);
             anim::detail::instance_time(i, x, e.set->clip_info[x.clip].start, e.set->clip_info[x.clip].end);
@@ -194,6 +192,26 @@ JobResult SampleJob::validate() const {
         return fail(job, err.what());
     }
     return {};
+}
+
+JobResult SampleJob::validate() const {
+    const std::string job = "SampleJob";
+    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    if (JobResult r = check_pose(job, "output", out); !r) return r;
+    return check_instances(job, instances, *out);
+}
+
+JobResult PoseJob::validate() const {
+    const std::string job = "PoseJob";
+    const PoseBuffer* out = model ? ::quatvk::detail::ImplAccess::pose(*model) : nullptr;
+    if (JobResult r = check_pose(job, "model", out); !r) return r;
+    if (skinning) {
+        const PoseBuffer* s = ::quatvk::detail::ImplAccess::pose(*skinning);
+        if (JobResult r = check_pose(job, "skinning", s); !r) return r;
+        if (s == out) return fail(job, "model and skinning are the same buffer");
+        if (s->skeletons != out->skeletons) return fail(job, "model and skinning have different layouts (skeletons per instance)");
+    }
+    return check_instances(job, instances, *out);
 }
 
 JobResult BlendJob::validate() const {
@@ -326,43 +344,70 @@ void Frame::begin() {
     impl_->start(impl_->own);
 }
 
-JobResult Frame::add(const SampleJob& job) {
-    if (JobResult r = job.validate(); !r) return r;
-    Impl& f = *impl_;
+namespace {
+
+// The instance records of a sample or pose job (grid-clip instances first, for the grid shader;
+// each instance's first output joint from `layout`), then one dispatch of each path over them:
+// local transforms only, or with `hierarchy` the fused pose (model, and skinning where `skin`).
+void record_sampling(Frame::Impl& f, std::span<const Instance> instances, const PoseBuffer& layout, bool hierarchy,
+                     const PoseBuffer* local, const PoseBuffer* model, const PoseBuffer* skin) {
     AnimationEngine::Impl& e = f.engine;
-    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
-    if (&e != out.engine) return JobResult::failure("SampleJob: the output belongs to another engine");
-    const std::size_t n = job.instances.size();
-    f.before_job({});
-    // Instance records: grid-clip instances first (the grid shader), then the others.
+    const std::size_t n = instances.size();
     gpu::Buffer& records = f.next_scratch(std::max<std::size_t>(1, n) * sizeof(glm::uvec4));
     auto* dst = records.as<glm::uvec4>();
     std::size_t grid = 0;
-    for (const Instance& x : job.instances) grid += e.options.grid_fast_path && e.set->clip_info[x.clip].grid;
+    for (const Instance& x : instances) grid += e.options.grid_fast_path && e.set->clip_info[x.clip].grid;
     std::size_t g = 0, o = grid;
     for (std::size_t i = 0; i < n; ++i) {
-        const Instance& x = job.instances[i];
+        const Instance& x = instances[i];
         const float t = anim::detail::instance_time(i, x, e.set->clip_info[x.clip].start, e.set->clip_info[x.clip].end);
         const bool is_grid = e.options.grid_fast_path && e.set->clip_info[x.clip].grid;
-        dst[is_grid ? g++ : o++] = glm::uvec4(x.skeleton, x.clip, std::bit_cast<std::uint32_t>(t), out.first_joint[i]);
+        dst[is_grid ? g++ : o++] = glm::uvec4(x.skeleton, x.clip, std::bit_cast<std::uint32_t>(t), layout.first_joint[i]);
     }
     f.upload_scratch(records);
+    auto range = [&](const PoseBuffer* p) { return p ? p->data.range() : e.placeholder.range(); };
+    const std::uint32_t flags = local ? kWriteLocal : 0u;
     auto dispatch = [&](gpu::ComputePipeline& p, std::size_t first, std::size_t count) {
         if (count == 0) return;
         std::uint32_t gx = 0, gy = 0;
         per_instance_groups(count, gx, gy);
-        const Push push{static_cast<std::uint32_t>(count), gx, 0, kWriteLocal, 0, 0, 0, 0};
+        const Push push{static_cast<std::uint32_t>(count), gx, 0, flags, 0, 0, 0, 0};
         f.cmd->dispatch(p,
-                        {e.set->resident(p, 0), e.set->resident(p, 1), e.set->resident(p, 2), e.set->resident(p, 3), e.set->resident(p, 4),
-                         e.set->resident(p, 5), e.set->resident(p, 6), e.set->resident(p, 7),
-                         records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), out.data.range(),
-                         e.placeholder.range(), e.placeholder.range(), e.set->resident(p, 12), e.set->resident(p, 13),
-                         e.placeholder.range(), e.set->resident(p, 15)},
+                        {e.set->resident(p, 0), e.set->resident(p, 1), e.set->resident(p, 2), e.set->resident(p, 3),
+                         e.set->resident(p, 4), e.set->resident(p, 5), e.set->resident(p, 6), e.set->resident(p, 7),
+                         records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), range(local), range(model),
+                         range(skin), e.set->resident(p, 12), e.set->resident(p, 13), e.placeholder.range(),
+                         e.set->resident(p, 15)},
                         &push, sizeof push, gx, gy);
     };
-    dispatch(e.set->grid_pipeline(false, true, e.options.int64_access), 0, grid);
-    dispatch(e.set->serial_pipeline(false, true), grid, n - grid);
+    dispatch(e.set->grid_pipeline(hierarchy, local != nullptr, e.options.int64_access, skin != nullptr), 0, grid);
+    dispatch(e.set->serial_pipeline(hierarchy, local != nullptr, skin != nullptr), grid, n - grid);
+}
+
+}  // namespace
+
+JobResult Frame::add(const SampleJob& job) {
+    if (JobResult r = job.validate(); !r) return r;
+    Impl& f = *impl_;
+    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    if (&f.engine != out.engine) return JobResult::failure("SampleJob: the output belongs to another engine");
+    f.before_job({});
+    record_sampling(f, job.instances, out, false, &out, nullptr, nullptr);
     f.wrote(&out);
+    return {};
+}
+
+JobResult Frame::add(const PoseJob& job) {
+    if (JobResult r = job.validate(); !r) return r;
+    Impl& f = *impl_;
+    PoseBuffer& model = *::quatvk::detail::ImplAccess::pose(*job.model);
+    PoseBuffer* skin = job.skinning ? ::quatvk::detail::ImplAccess::pose(*job.skinning) : nullptr;
+    if (&f.engine != model.engine || (skin && &f.engine != skin->engine))
+        return JobResult::failure("PoseJob: an output belongs to another engine");
+    f.before_job({});
+    record_sampling(f, job.instances, model, true, nullptr, &model, skin);
+    f.wrote(&model);
+    if (skin) f.wrote(skin);
     return {};
 }
 

@@ -89,10 +89,11 @@ std::size_t ResidentSet::Impl::device_bytes() const {
     return bytes;
 }
 
-gpu::ComputePipeline& ResidentSet::Impl::grid_pipeline(bool hierarchy, bool write_local, bool int64_access) {
+gpu::ComputePipeline& ResidentSet::Impl::grid_pipeline(bool hierarchy, bool write_local, bool int64_access,
+                                                       bool write_skin) {
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
     const PipelineFeatures& f = features;
-    const GridVariant gv{write_local, f.has_bind, f.scale_used, ctx.shader_int64() && int64_access,
+    const GridVariant gv{write_local, f.has_bind && write_skin, f.scale_used, ctx.shader_int64() && int64_access,
                          f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, texel_reads};
     std::lock_guard lock(pipelines_mutex);
     auto& variant = grid_variants[gv];
@@ -111,9 +112,9 @@ gpu::ComputePipeline& ResidentSet::Impl::grid_pipeline(bool hierarchy, bool writ
     return *variant;
 }
 
-gpu::ComputePipeline& ResidentSet::Impl::serial_pipeline(bool hierarchy, bool write_local) {
+gpu::ComputePipeline& ResidentSet::Impl::serial_pipeline(bool hierarchy, bool write_local, bool write_skin) {
     const PipelineFeatures& f = features;
-    const SerialVariant sv{write_local, f.has_bind, f.has_step, f.has_cubic, f.has_search, f.has_scale,
+    const SerialVariant sv{write_local, f.has_bind && write_skin, f.has_step, f.has_cubic, f.has_search, f.has_scale,
                            f.slerp_terms, hierarchy, f.has_quantized, texel_reads};
     std::lock_guard lock(pipelines_mutex);
     auto& variant = serial_variants[sv];

@@ -209,3 +209,48 @@ TEST_CASE("frames in flight on the host: three Frames over one set, submitted ba
     }
     watch.check();
 }
+
+TEST_CASE("PoseJob: the fused sample as a job gives sample()'s bits, with and without skinning", "[anim][gpu][jobs]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        CrowdOptions co;
+        co.instances = 90;
+        co.character.joints = 24;
+        co.character.inverse_bind = true;  // skinning differs from model
+        co.clips = 3;
+        co.seed = 61;
+        const Crowd crowd = generate_crowd(co);
+        Device device;
+        const ResidentSet set(device, crowd.set);
+        AnimationEngineOptions eo;
+        eo.write_local = false;
+        AnimationEngine engine(set, eo);
+        const PoseView& fused = engine.sample(crowd.instances);
+        const std::vector<Mat3x4> want_model(fused.model.begin(), fused.model.end());
+        const std::vector<Mat3x4> want_skin(fused.skinning.begin(), fused.skinning.end());
+        ModelPoses model = engine.make_model_poses(crowd.instances), skin = engine.make_model_poses(crowd.instances);
+        Frame frame(engine);
+        frame.begin();
+        REQUIRE(frame.add(PoseJob{crowd.instances, &model, &skin}));
+        frame.run();
+        CHECK(std::memcmp(model.matrices().data(), want_model.data(), want_model.size() * sizeof(Mat3x4)) == 0);
+        CHECK(std::memcmp(skin.matrices().data(), want_skin.data(), want_skin.size() * sizeof(Mat3x4)) == 0);
+        // Model matrices only (no skinning buffer: the variant without skinning code).
+        ModelPoses model_only = engine.make_model_poses(crowd.instances);
+        frame.begin();
+        REQUIRE(frame.add(PoseJob{crowd.instances, &model_only, nullptr}));
+        frame.run();
+        CHECK(std::memcmp(model_only.matrices().data(), want_model.data(), want_model.size() * sizeof(Mat3x4)) == 0);
+        // What it refuses, naming it.
+        frame.begin();
+        CHECK_THAT(frame.add(PoseJob{crowd.instances, nullptr, nullptr}).message, Contains("PoseJob: model is missing"));
+        CHECK_THAT(frame.add(PoseJob{crowd.instances, &model, &model}).message, Contains("the same buffer"));
+        std::vector<Instance> fewer(crowd.instances.begin(), crowd.instances.begin() + 10);
+        ModelPoses small = engine.make_model_poses(fewer);
+        CHECK_THAT(frame.add(PoseJob{crowd.instances, &model, &small}).message, Contains("different layouts"));
+        CHECK_THAT(frame.add(PoseJob{fewer, &model, nullptr}).message, Contains("10 instances for an output of 90"));
+        frame.run();
+    }
+    watch.check();
+}
