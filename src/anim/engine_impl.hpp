@@ -15,6 +15,7 @@
 #include "shared.h"  // shaders/shared.h: bindings, push layout, flags, specialization ids
 
 #include <algorithm>
+#include <bit>
 #include <compare>
 #include <cstring>
 #include <map>
@@ -150,6 +151,23 @@ struct ResidentSet::Impl {
         return b[binding];
     }
     std::size_t device_bytes() const;
+
+    // Instance records in the order the sampling dispatches take them: grid-clip instances first
+    // (the grid shader's, where `grid_path`), then the rest. Record: (skeleton, clip, bits of
+    // times[i], first_joint[i] − joint_base). Returns how many are grid-clip records.
+    std::size_t write_instance_records(glm::uvec4* dst, std::span<const Instance> in, const float* times,
+                                       const std::uint32_t* first_joint, std::uint32_t joint_base, bool grid_path) const {
+        std::size_t grid = 0;
+        if (grid_path)
+            for (const Instance& x : in) grid += clip_info[x.clip].grid;
+        std::size_t g = 0, o = grid;
+        for (std::size_t i = 0; i < in.size(); ++i) {
+            const Instance& x = in[i];
+            dst[grid_path && clip_info[x.clip].grid ? g++ : o++] =
+                glm::uvec4(x.skeleton, x.clip, std::bit_cast<std::uint32_t>(times[i]), first_joint[i] - joint_base);
+        }
+        return grid;
+    }
 
     // The sampling pipelines of this set, with or without the hierarchy (made on first use).
     // write_skin false: no skinning output even where skeletons have inverse binds (a PoseJob

@@ -126,17 +126,9 @@ bool AnimationEngine::Impl::prepare(std::span<const Instance> in) {
     // Pass 2: the instance records, grid-clip instances first in each chunk.
     if (instances.size() < n * 16) instances.resize(n * 16);
     auto* dst = instances.as<glm::uvec4>();
-    for (const Chunk& ch : chunks) {
-        std::size_t g = ch.first, o = ch.first + ch.grid;
-        for (std::size_t i = ch.first; i < ch.first + ch.count; ++i) {
-            const Instance& x = in[i];
-            std::uint32_t bits;
-            std::memcpy(&bits, &clip_times[i], 4);
-            const bool is_grid = use_grid && set->clip_info[x.clip].grid;
-            dst[is_grid ? g++ : o++] =
-                glm::uvec4(x.skeleton, x.clip, bits, first_joint[i] - static_cast<std::uint32_t>(ch.joint0));
-        }
-    }
+    for (const Chunk& ch : chunks)
+        set->write_instance_records(dst + ch.first, in.subspan(ch.first, ch.count), clip_times.data() + ch.first,
+                                    first_joint.data() + ch.first, static_cast<std::uint32_t>(ch.joint0), use_grid);
 
     if (model.size() < total * kJointBytes) model.resize(total * kJointBytes);
     if (options.write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);

@@ -283,6 +283,7 @@ struct Frame::Impl {
     std::size_t scratch_used = 0;
     std::vector<const PoseBuffer*> touched;  // inputs uploaded or outputs written this frame
     std::vector<const PoseBuffer*> outputs;
+    std::vector<float> times;  // a sample or pose job's clip times, clamped/wrapped (reused)
     bool recording = false;
     std::size_t jobs = 0;
     double device_seconds = 0;
@@ -354,16 +355,13 @@ void record_sampling(Frame::Impl& f, std::span<const Instance> instances, const 
     AnimationEngine::Impl& e = f.engine;
     const std::size_t n = instances.size();
     gpu::Buffer& records = f.next_scratch(std::max<std::size_t>(1, n) * sizeof(glm::uvec4));
-    auto* dst = records.as<glm::uvec4>();
-    std::size_t grid = 0;
-    for (const Instance& x : instances) grid += e.options.grid_fast_path && e.set->clip_info[x.clip].grid;
-    std::size_t g = 0, o = grid;
+    f.times.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         const Instance& x = instances[i];
-        const float t = anim::detail::instance_time(i, x, e.set->clip_info[x.clip].start, e.set->clip_info[x.clip].end);
-        const bool is_grid = e.options.grid_fast_path && e.set->clip_info[x.clip].grid;
-        dst[is_grid ? g++ : o++] = glm::uvec4(x.skeleton, x.clip, std::bit_cast<std::uint32_t>(t), layout.first_joint[i]);
+        f.times[i] = anim::detail::instance_time(i, x, e.set->clip_info[x.clip].start, e.set->clip_info[x.clip].end);
     }
+    const std::size_t grid = e.set->write_instance_records(records.as<glm::uvec4>(), instances, f.times.data(),
+                                                           layout.first_joint.data(), 0, e.options.grid_fast_path);
     f.upload_scratch(records);
     auto range = [&](const PoseBuffer* p) { return p ? p->data.range() : e.placeholder.range(); };
     const std::uint32_t flags = local ? kWriteLocal : 0u;
