@@ -223,21 +223,7 @@ struct HostRenderer {
         pli.pushConstantRangeCount = 1;
         pli.pPushConstantRanges = &push;
         REQUIRE(HOST_DEVICE_FN(vkCreatePipelineLayout)(device, &pli, nullptr, &layout) == VK_SUCCESS);
-        VkShaderModuleCreateInfo smi{};
-        smi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-        smi.codeSize = quatvk_spv_test_copy_words_words * 4;
-        smi.pCode = quatvk_spv_test_copy_words;
-        VkShaderModule module = VK_NULL_HANDLE;
-        REQUIRE(HOST_DEVICE_FN(vkCreateShaderModule)(device, &smi, nullptr, &module) == VK_SUCCESS);
-        VkComputePipelineCreateInfo cpi{};
-        cpi.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-        cpi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-        cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-        cpi.stage.module = module;
-        cpi.stage.pName = "main";
-        cpi.layout = layout;
-        REQUIRE(HOST_DEVICE_FN(vkCreateComputePipelines)(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &copy) == VK_SUCCESS);
-        HOST_DEVICE_FN(vkDestroyShaderModule)(device, module, nullptr);
+        copy = make_pipeline(quatvk_spv_test_copy_words, quatvk_spv_test_copy_words_words);
         VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * (2 + kMaxSlots)};
         VkDescriptorPoolCreateInfo dpi{};
         dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
@@ -255,6 +241,27 @@ struct HostRenderer {
         // Our own destination buffer, host-visible so the test can check it.
         dst_bytes = output_bytes;
         make_host_buffer(dst_bytes, dst, dst_memory, dst_mapped);
+    }
+
+    // A compute pipeline of the host's own, on its two-buffer, 4-byte-push layout.
+    VkPipeline make_pipeline(const std::uint32_t* code, std::size_t words) {
+        VkShaderModuleCreateInfo smi{};
+        smi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+        smi.codeSize = words * 4;
+        smi.pCode = code;
+        VkShaderModule module = VK_NULL_HANDLE;
+        REQUIRE(HOST_DEVICE_FN(vkCreateShaderModule)(device, &smi, nullptr, &module) == VK_SUCCESS);
+        VkComputePipelineCreateInfo cpi{};
+        cpi.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+        cpi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+        cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        cpi.stage.module = module;
+        cpi.stage.pName = "main";
+        cpi.layout = layout;
+        VkPipeline p = VK_NULL_HANDLE;
+        REQUIRE(HOST_DEVICE_FN(vkCreateComputePipelines)(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &p) == VK_SUCCESS);
+        HOST_DEVICE_FN(vkDestroyShaderModule)(device, module, nullptr);
+        return p;
     }
 
     // A host-visible, coherent storage buffer, filled with 0xff (NaN everywhere until written).
@@ -411,22 +418,7 @@ struct HostRenderer {
     VkDescriptorSet list_set = VK_NULL_HANDLE;
     void record_instance_list(VkCommandBuffer into, VkBuffer list, VkBuffer count, std::uint32_t frame) {
         if (!list_pipeline) {
-            VkShaderModuleCreateInfo smi{};
-            smi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
-            smi.codeSize = quatvk_spv_test_instance_list_words * 4;
-            smi.pCode = quatvk_spv_test_instance_list;
-            VkShaderModule module = VK_NULL_HANDLE;
-            REQUIRE(HOST_DEVICE_FN(vkCreateShaderModule)(device, &smi, nullptr, &module) == VK_SUCCESS);
-            VkComputePipelineCreateInfo cpi{};
-            cpi.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-            cpi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-            cpi.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-            cpi.stage.module = module;
-            cpi.stage.pName = "main";
-            cpi.layout = layout;
-            REQUIRE(HOST_DEVICE_FN(vkCreateComputePipelines)(device, VK_NULL_HANDLE, 1, &cpi, nullptr, &list_pipeline) ==
-                    VK_SUCCESS);
-            HOST_DEVICE_FN(vkDestroyShaderModule)(device, module, nullptr);
+            list_pipeline = make_pipeline(quatvk_spv_test_instance_list, quatvk_spv_test_instance_list_words);
             VkDescriptorSetAllocateInfo dai{};
             dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
             dai.descriptorPool = dpool;
