@@ -736,6 +736,42 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
     CHECK(g_messages.load() == 0);
 }
 
+TEST_CASE("interop: a frame submitted by quatvk signals the host's semaphore (vulkan::submit_frame)", "[gpu][interop][frame]") {
+    QUATVK_REQUIRE_DEVICE();
+    const anim::Crowd crowd = small_crowd();
+    const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
+    g_messages = 0;
+    {
+        HostRenderer host(want.model.size() * sizeof(anim::Mat3x4));
+        {
+            Device device = Device::adopt(host.adopt_info());
+            const anim::ResidentSet set(device, crowd.set);
+            anim::AnimationEngine engine(set);
+            anim::LocalPoses local = engine.make_local_poses(crowd.instances);
+            anim::ModelPoses model = engine.make_model_poses(crowd.instances);
+            anim::Frame frame(engine);
+            VkSemaphore done = host.make_semaphore();
+            frame.begin();
+            REQUIRE(frame.add(anim::SampleJob{crowd.instances, &local}));
+            REQUIRE(frame.add(anim::LocalToModelJob{&local, {}, &model}));
+            vulkan::submit_frame(frame, {.signal = done});  // returns at once
+            host.begin();
+            host.record_copy(vulkan::buffer(model));
+            host.submit_and_wait(done);  // the host's submission waits on quatvk's
+            const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
+            const double err = max_relative_matrix_error({got, want.model.size()}, want.model);
+            INFO("model matrices after submit_frame + semaphore vs sample_cpu: " << err);
+            CHECK(err <= kMatrixTolerance);
+            frame.wait();  // quatvk's submission complete: the semaphore may go now
+            CHECK(frame.ready());
+            CHECK(max_relative_matrix_error(model.matrices(), want.model) <= kMatrixTolerance);  // host view current
+            host.destroy_semaphore(done);
+        }
+    }
+    INFO("validation messages to the host renderer's messenger (stderr has them)");
+    CHECK(g_messages.load() == 0);
+}
+
 TEST_CASE("interop: the animation stages recorded into the host's command buffer (begin_frame / end_frame)",
           "[gpu][interop]") {
     QUATVK_REQUIRE_DEVICE();

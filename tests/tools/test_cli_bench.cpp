@@ -36,6 +36,16 @@ TEST_CASE("cli bench: a small run writes the table, Google Benchmark JSON and SV
                             "memory_bandwidth_bytes_per_second"})
         CHECK(j["context"].contains(key));
     CHECK(j["context"]["memory_bandwidth_bytes_per_second"].get<double>() > 0);
+    // Frames in flight over one resident set (--quick: 6 clips): the set counted once, three
+    // frames more than one but less than three sets, no pipeline made by frames 2 and 3.
+    CHECK(r.out.find("frames in flight (1000 instances, 6 clips") != std::string::npos);
+    const auto& fif = j["context"]["frames_in_flight"];
+    const double set = fif["set_bytes"], one = fif["one_frame_bytes"], three = fif["three_frame_bytes"];
+    CHECK(set > 0);
+    CHECK(one > set);
+    CHECK(three > one);
+    CHECK(three < 3 * set);
+    CHECK(fif["pipelines_added"].get<int>() == 0);
     std::set<std::string> names;
     for (const auto& b : j["benchmarks"]) {
         const std::string name = b["name"];
