@@ -6,6 +6,7 @@
 #include "gpu/context.hpp"
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
 #include <quatvk/anim_resident.hpp>
 #include <quatvk/generator.hpp>
 
@@ -82,6 +83,18 @@ void check_warm_calls(Report& report) {
     anim::AnimationEngine anim_engine(device);
     anim_engine.upload(crowd.set);
     count("AnimationEngine::sample, 100 × 64 joints", [&] { anim_engine.sample(crowd.instances); });
+    // A reused frame over a resident set: its pose buffers made once, the jobs recorded again.
+    const anim::ResidentSet set(device, crowd.set);
+    anim::AnimationEngine slot(set);
+    anim::LocalPoses local = slot.make_local_poses(crowd.instances);
+    anim::ModelPoses model = slot.make_model_poses(crowd.instances);
+    anim::Frame frame(slot);
+    count("Frame (SampleJob + LocalToModelJob) reused, 100 × 64 joints", [&] {
+        frame.begin();
+        frame.add(anim::SampleJob{crowd.instances, &local});
+        frame.add(anim::LocalToModelJob{&local, {}, &model});
+        frame.run();
+    });
 }
 
 void measure_cold_start(Report& report) {

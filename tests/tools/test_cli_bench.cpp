@@ -77,7 +77,7 @@ TEST_CASE("cli bench: a small run writes the table, Google Benchmark JSON and SV
         if (b["name"] == "interpolate/slerp/cpu vectorized/N:1000") CHECK(b["error"].get<double>() <= 5e-7);
     // Counted except in a sanitizer build (its runtime owns operator new), which says so.
     if (j["context"]["allocations_counted"].get<bool>())
-        CHECK(j["context"]["warm_calls"].size() == 3);
+        CHECK(j["context"]["warm_calls"].size() == 4);  // interpolate, compose, sample, a reused Frame
     else
         CHECK(j["context"]["warm_calls"].empty());
     for (const auto& w : j["context"]["warm_calls"]) CHECK(w["allocations"] == 0);
