@@ -5,6 +5,7 @@
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/generator.hpp>
 
+#include <limits>
 #include <optional>
 #include <thread>
 
@@ -13,8 +14,10 @@ using namespace quatvk::test;
 
 namespace {
 
+// No Catch2 macro inside: worker threads call it (Catch2's assertions are not thread-safe);
+// a size mismatch is infinitely wrong.
 double max_abs_matrix_diff(std::span<const anim::Mat3x4> got, std::span<const anim::Mat3x4> want) {
-    REQUIRE(got.size() == want.size());
+    if (got.size() != want.size()) return std::numeric_limits<double>::infinity();
     double worst = 0;
     for (std::size_t i = 0; i < got.size(); ++i)
         for (int r = 0; r < 3; ++r)
