@@ -345,48 +345,49 @@ PoseBuffers pose_buffers(const anim::AnimationEngine& engine) {
     return out;
 }
 
-PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
-                          std::span<const anim::Instance> instances) {
-    anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
-    impl.wait_pending();
-    impl.view = anim::PoseView{};  // the host view is not written by recorded work
-    impl.timing = anim::SampleTiming{};
-    if (!impl.prepare(instances)) return {};
-    if (!impl.external_cmd) impl.external_cmd = std::make_unique<gpu::Commands>(impl.ctx);
-    impl.external_cmd->begin_external(cmd);
-    try {
-        impl.record(*impl.external_cmd);
-    } catch (...) {
-        impl.external_cmd->end_external();
-        throw;
-    }
-    impl.external_cmd->end_external();
-    impl.timing.instances = instances.size();
-    impl.timing.joints = impl.batch_joints;
-    return pose_buffers(engine);
-}
+namespace {
 
-PoseBuffers record_sample_indirect(anim::AnimationEngine& engine, VkCommandBuffer cmd, const GpuInstances& input) {
+// The frame of a record_* call: the engine's work in flight waited for, the host view cleared
+// (recorded work does not write it), `prepare` (false: nothing to record), then `record` into the
+// caller's command buffer between begin_external/end_external, and the pose's ranges.
+template <class Prepare, class Record>
+PoseBuffers record_into(anim::AnimationEngine& engine, VkCommandBuffer cmd, std::size_t instances, Prepare prepare,
+                        Record record) {
     anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
     impl.wait_pending();
     impl.view = anim::PoseView{};
     impl.timing = anim::SampleTiming{};
-    const anim::AnimationEngine::Impl::GpuInput in{input.instances.buffer, input.instances.offset, input.instances.range,
-                                                   input.count.buffer,     input.count.offset,     input.count.range,
-                                                   input.capacity};
-    if (!impl.prepare_gpu_input(in)) return {};
+    if (!prepare(impl)) return {};
     if (!impl.external_cmd) impl.external_cmd = std::make_unique<gpu::Commands>(impl.ctx);
     impl.external_cmd->begin_external(cmd);
     try {
-        impl.record_gpu_input(*impl.external_cmd, in);
+        record(impl, *impl.external_cmd);
     } catch (...) {
         impl.external_cmd->end_external();
         throw;
     }
     impl.external_cmd->end_external();
-    impl.timing.instances = input.capacity;
+    impl.timing.instances = instances;
     impl.timing.joints = impl.batch_joints;
     return pose_buffers(engine);
+}
+
+}  // namespace
+
+PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
+                          std::span<const anim::Instance> instances) {
+    return record_into(
+        engine, cmd, instances.size(), [&](anim::AnimationEngine::Impl& impl) { return impl.prepare(instances); },
+        [](anim::AnimationEngine::Impl& impl, gpu::Commands& c) { impl.record(c); });
+}
+
+PoseBuffers record_sample_indirect(anim::AnimationEngine& engine, VkCommandBuffer cmd, const GpuInstances& input) {
+    const anim::AnimationEngine::Impl::GpuInput in{input.instances.buffer, input.instances.offset, input.instances.range,
+                                                   input.count.buffer,     input.count.offset,     input.count.range,
+                                                   input.capacity};
+    return record_into(
+        engine, cmd, input.capacity, [&](anim::AnimationEngine::Impl& impl) { return impl.prepare_gpu_input(in); },
+        [&](anim::AnimationEngine::Impl& impl, gpu::Commands& c) { impl.record_gpu_input(c, in); });
 }
 
 PoseBuffers submit_sample(anim::AnimationEngine& engine, std::span<const anim::Instance> instances,

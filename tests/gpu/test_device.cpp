@@ -14,6 +14,15 @@ using namespace quatvk::test;
 
 namespace {
 
+// A generated crowd: one skeleton of `joints`, fixed seed (instances, clips, times).
+anim::Crowd small_crowd(std::size_t instances, std::size_t joints, std::uint32_t seed) {
+    anim::CrowdOptions co;
+    co.instances = instances;
+    co.character.joints = joints;
+    co.seed = seed;
+    return anim::generate_crowd(co);
+}
+
 // No Catch2 macro inside: worker threads call it (Catch2's assertions are not thread-safe);
 // a size mismatch is infinitely wrong.
 double max_abs_matrix_diff(std::span<const anim::Mat3x4> got, std::span<const anim::Mat3x4> want) {
@@ -45,11 +54,7 @@ double slerp_error(Engine& engine, std::uint32_t seed) {
 TEST_CASE("device: one Device serves an Engine and an AnimationEngine at once", "[gpu][device]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
-    anim::CrowdOptions co;
-    co.instances = 30;
-    co.character.joints = 20;
-    co.seed = 11;  // fixed seed: instances, clips, times
-    const anim::Crowd crowd = anim::generate_crowd(co);
+    const anim::Crowd crowd = small_crowd(30, 20, 11);
     const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
     // Matrix elements here are ≤ ~3 in size: the README's 1e-5 relative bound, as absolute.
     constexpr double kMatrixTolerance = 3e-5;
@@ -94,11 +99,7 @@ TEST_CASE("device: engines made without a Device still make their own", "[gpu][d
 TEST_CASE("device: engines sharing a Device run on two threads at once", "[gpu][device][threads]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;  // the layer's thread checks report concurrent use of a command pool or queue
-    anim::CrowdOptions co;
-    co.instances = 40;
-    co.character.joints = 16;
-    co.seed = 13;
-    const anim::Crowd crowd = anim::generate_crowd(co);
+    const anim::Crowd crowd = small_crowd(40, 16, 13);
     const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
     {
         Device device;
@@ -158,11 +159,7 @@ TEST_CASE("device: three engines over one ResidentSet sample it on three threads
           "[gpu][device][threads]") {
     QUATVK_REQUIRE_DEVICE();
     ValidationWatch watch;
-    anim::CrowdOptions co;
-    co.instances = 60;
-    co.character.joints = 16;
-    co.seed = 17;
-    const anim::Crowd crowd = anim::generate_crowd(co);
+    const anim::Crowd crowd = small_crowd(60, 16, 17);
     const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
     {
         Device device;

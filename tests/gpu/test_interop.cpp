@@ -231,16 +231,35 @@ struct HostRenderer {
         dpi.poolSizeCount = 1;
         dpi.pPoolSizes = &size;
         REQUIRE(HOST_DEVICE_FN(vkCreateDescriptorPool)(device, &dpi, nullptr, &dpool) == VK_SUCCESS);
+        set = allocate_set();
+
+        // Our own destination buffer, host-visible so the test can check it.
+        dst_bytes = output_bytes;
+        make_host_buffer(dst_bytes, dst, dst_memory, dst_mapped);
+    }
+
+    // A descriptor set of the host's two-buffer layout, and its two storage-buffer bindings.
+    VkDescriptorSet allocate_set() {
         VkDescriptorSetAllocateInfo dai{};
         dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
         dai.descriptorPool = dpool;
         dai.descriptorSetCount = 1;
         dai.pSetLayouts = &set_layout;
-        REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &set) == VK_SUCCESS);
-
-        // Our own destination buffer, host-visible so the test can check it.
-        dst_bytes = output_bytes;
-        make_host_buffer(dst_bytes, dst, dst_memory, dst_mapped);
+        VkDescriptorSet out = VK_NULL_HANDLE;
+        REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &out) == VK_SUCCESS);
+        return out;
+    }
+    void write_set(VkDescriptorSet target, const VkDescriptorBufferInfo (&infos)[2]) {
+        VkWriteDescriptorSet w[2]{};
+        for (int i = 0; i < 2; ++i) {
+            w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            w[i].dstSet = target;
+            w[i].dstBinding = static_cast<std::uint32_t>(i);
+            w[i].descriptorCount = 1;
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w[i].pBufferInfo = &infos[i];
+        }
+        HOST_DEVICE_FN(vkUpdateDescriptorSets)(device, 2, w, 0, nullptr);
     }
 
     // A compute pipeline of the host's own, on its two-buffer, 4-byte-push layout.
@@ -317,16 +336,7 @@ struct HostRenderer {
         REQUIRE(src.buffer != VK_NULL_HANDLE);
         REQUIRE(src.range <= dst_bytes);
         VkDescriptorBufferInfo infos[2] = {{src.buffer, src.offset, src.range}, {dst, 0, src.range}};
-        VkWriteDescriptorSet w[2]{};
-        for (int i = 0; i < 2; ++i) {
-            w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-            w[i].dstSet = set;
-            w[i].dstBinding = static_cast<std::uint32_t>(i);
-            w[i].descriptorCount = 1;
-            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            w[i].pBufferInfo = &infos[i];
-        }
-        HOST_DEVICE_FN(vkUpdateDescriptorSets)(device, 2, w, 0, nullptr);
+        write_set(set, infos);
         HOST_DEVICE_FN(vkCmdBindPipeline)(into, VK_PIPELINE_BIND_POINT_COMPUTE, copy);
         HOST_DEVICE_FN(vkCmdBindDescriptorSets)(into, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
         const std::uint32_t words = static_cast<std::uint32_t>(src.range / 4);
@@ -389,12 +399,7 @@ struct HostRenderer {
         VkFenceCreateInfo fi{};
         fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
         REQUIRE(HOST_DEVICE_FN(vkCreateFence)(device, &fi, nullptr, &s.fence) == VK_SUCCESS);
-        VkDescriptorSetAllocateInfo dai{};
-        dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-        dai.descriptorPool = dpool;
-        dai.descriptorSetCount = 1;
-        dai.pSetLayouts = &set_layout;
-        REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &s.set) == VK_SUCCESS);
+        s.set = allocate_set();
         s.bytes = bytes;
         make_host_buffer(bytes, s.dst, s.memory, s.mapped);
         slots.push_back(s);
@@ -419,23 +424,9 @@ struct HostRenderer {
     void record_instance_list(VkCommandBuffer into, VkBuffer list, VkBuffer count, std::uint32_t frame) {
         if (!list_pipeline) {
             list_pipeline = make_pipeline(quatvk_spv_test_instance_list, quatvk_spv_test_instance_list_words);
-            VkDescriptorSetAllocateInfo dai{};
-            dai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-            dai.descriptorPool = dpool;
-            dai.descriptorSetCount = 1;
-            dai.pSetLayouts = &set_layout;
-            REQUIRE(HOST_DEVICE_FN(vkAllocateDescriptorSets)(device, &dai, &list_set) == VK_SUCCESS);
+            list_set = allocate_set();
             VkDescriptorBufferInfo infos[2] = {{list, 0, VK_WHOLE_SIZE}, {count, 0, VK_WHOLE_SIZE}};
-            VkWriteDescriptorSet w[2]{};
-            for (int i = 0; i < 2; ++i) {
-                w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-                w[i].dstSet = list_set;
-                w[i].dstBinding = static_cast<std::uint32_t>(i);
-                w[i].descriptorCount = 1;
-                w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-                w[i].pBufferInfo = &infos[i];
-            }
-            HOST_DEVICE_FN(vkUpdateDescriptorSets)(device, 2, w, 0, nullptr);
+            write_set(list_set, infos);
         }
         HOST_DEVICE_FN(vkCmdBindPipeline)(into, VK_PIPELINE_BIND_POINT_COMPUTE, list_pipeline);
         HOST_DEVICE_FN(vkCmdBindDescriptorSets)(into, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &list_set, 0, nullptr);
