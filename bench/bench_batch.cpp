@@ -144,11 +144,11 @@ int main(int argc, char** argv) {
     if (only_checks) {
         ab_rows(unchecked, "A/B: slerp, no input check (default)", checked, "A/B: slerp, input check", slerp_op);
         ab_rows(unchecked, "A/B: compose, no input check (default)", checked, "A/B: compose, input check",
-                [&](Engine& e) { e.compose(a, b, out); });
+                [&](Engine& e) { e.run(quatvk::ComposeJob{a, b, out}); });
         ab_rows(unchecked, "A/B: rotate, no input check (default)", checked, "A/B: rotate, input check",
-                [&](Engine& e) { e.rotate(a, p3, out3); });
+                [&](Engine& e) { e.run(quatvk::RotateJob{a, p3, out3}); });
         ab_rows(unchecked, "A/B: to-matrix, no input check (default)", checked, "A/B: to-matrix, input check",
-                [&](Engine& e) { e.to_matrix(a, p3, outm); });
+                [&](Engine& e) { e.run(quatvk::ToMatrixJob{a, p3, outm}); });
         return 0;
     }
     {

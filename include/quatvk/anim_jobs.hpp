@@ -32,6 +32,7 @@
 #pragma once
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/job.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -41,12 +42,7 @@
 
 namespace quatvk::anim {
 
-struct JobResult {
-    bool ok = true;
-    std::string message;  // what is wrong, naming the job and the argument
-    explicit operator bool() const { return ok; }
-    static JobResult failure(std::string why) { return {false, std::move(why)}; }
-};
+using quatvk::JobResult;  // quatvk/job.hpp
 
 namespace detail {
 struct PoseBuffer;  // src/anim/jobs.cpp

@@ -7,9 +7,10 @@
 // shader per operation, and copies the results back.
 //
 //   quatvk::Engine gpu;                                  // picks a device, builds all pipelines
-//   gpu.interpolate(quatvk::GpuMode::slerp, a, b, t, out);   // blocking
-//   gpu.submit_compose(a, b, out); ...other work...; gpu.wait();   // or asynchronous
-//   auto m = gpu.map_interpolate(n); /* fill m.a, m.b, m.t */ gpu.interpolate_mapped(mode);
+//   gpu.interpolate(quatvk::GpuMode::slerp, a, b, t, out);   // the one-call convenience
+//   gpu.run(quatvk::ComposeJob{a, b, out});              // any job, blocking
+//   gpu.submit(quatvk::RotateJob{q, p, out}); ...other work...; gpu.wait();   // or asynchronous
+//   auto m = gpu.map_interpolate(n); /* fill m.a, m.b, m.t */ gpu.run(quatvk::MappedInterpolateJob{mode});
 //                                                        // zero-copy: read m.out in place
 //
 // Speed on lavapipe (2 cores, N = 4e6, bench_batch): a whole slerp call is bounded by the CPU
@@ -26,6 +27,7 @@
 #pragma once
 
 #include <quatvk/device.hpp>
+#include <quatvk/job.hpp>
 #include <quatvk/rotation.hpp>
 
 #include <glm/glm.hpp>
@@ -38,6 +40,9 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace quatvk {
@@ -101,6 +106,92 @@ InputStatus input_status(const glm::quat& q);
 InputStatus input_status(const glm::vec4& v);
 
 // ---------------------------------------------------------------------------------------------
+// Batch jobs: plain structs, checked by validate() and run by an Engine (run, or submit + wait)
+// ---------------------------------------------------------------------------------------------
+// Every job takes equal-length spans and writes out[i] for every i. Invalid inputs (zero or
+// non-finite quaternions, non-finite t, points or translations) give each job's documented output;
+// with EngineOptions::check_inputs they are counted in the same dispatch (last_invalid()). Where a
+// `status` span (n elements) is given, status[i] says which elements they were (not_finite wins
+// over zero), and last_invalid() counts them: with the check, all ok when the dispatch counted
+// none, else set on the host from the first invalid index on; without it, set on the host for
+// every element. The host uses the shaders' own test (input_status above), once the batch is done.
+
+// An operand: one value per element (a span, or anything a span is made from), or one value for
+// every element (a constant, passed to the shader instead of streamed).
+template <class T> class Operand {
+public:
+    Operand() = default;
+    Operand(const T& constant) : constant_(constant), is_constant_(true) {}
+    template <class Range>
+        requires std::is_convertible_v<Range&&, std::span<const T>>
+    Operand(Range&& values) : values_(std::forward<Range>(values)) {}
+
+    bool is_constant() const { return is_constant_; }
+    const T& constant() const { return constant_; }        // when is_constant()
+    std::span<const T> values() const { return values_; }  // when not
+
+private:
+    std::span<const T> values_;
+    T constant_{};
+    bool is_constant_ = false;
+};
+
+// out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take the
+// shortest path (b → −b when a·b < 0). Any t works; outside [0,1] they extrapolate. b = −a is the
+// same rotation: the result is a. An element whose a or b is zero (every component below
+// FLT_MIN) or non-finite, or whose t is not finite, gets the identity (counted, see above; the
+// CPU library throws). A constant t that is not finite is refused.
+struct InterpolateJob {
+    GpuMode mode = GpuMode::slerp;
+    std::span<const glm::quat> a, b;
+    Operand<float> t;
+    std::span<glm::quat> out;
+    std::span<InputStatus> status = {};
+    JobResult validate() const;
+};
+// out[i] = left[i] ⊗ right[i] (Hamilton product, as quatvk::hamilton); no normalization. Either
+// operand (not both) may be a constant. Zero or non-finite operands: the identity, counted as
+// above (a constant one is refused).
+struct ComposeJob {
+    Operand<glm::quat> left, right;
+    std::span<glm::quat> out;
+    std::span<InputStatus> status = {};
+    JobResult validate() const;
+};
+// out[i] = rotate(q[i], p[i]) for unit q (as quatvk::rotate: p + 2w(v×p) + 2v×(v×p)). A zero or
+// non-finite q, or a non-finite p: (0, 0, 0), counted as above.
+struct RotateJob {
+    std::span<const glm::quat> q;
+    std::span<const glm::vec3> p;
+    std::span<glm::vec3> out;
+    std::span<InputStatus> status = {};
+    JobResult validate() const;
+};
+// out[i] = [R(q[i]) | T[i]] with q normalized first (as quatvk::matrix_from_quat); an empty
+// translation span means T = 0. A zero or non-finite q or translation: [I | 0], counted as above.
+struct ToMatrixJob {
+    std::span<const glm::quat> q;
+    std::span<const glm::vec3> translation;
+    std::span<Mat3x4> out;
+    std::span<InputStatus> status = {};
+    JobResult validate() const;
+};
+// out[i] = q[i]/|q[i]| and status[i] = ok, or identity and zero/not_finite (status required).
+struct NormalizeJob {
+    std::span<const glm::quat> q;
+    std::span<glm::quat> out;
+    std::span<NormalizeStatus> status;
+    JobResult validate() const;
+};
+// interpolate over the engine's own mapped buffers (Engine::map_interpolate): no copy in or out
+// where memory is unified. Same shaders and results as InterpolateJob.
+struct MappedInterpolateJob {
+    GpuMode mode = GpuMode::slerp;
+    JobResult validate() const { return {}; }
+};
+using BatchJob = std::variant<InterpolateJob, ComposeJob, RotateJob, ToMatrixJob, NormalizeJob, MappedInterpolateJob>;
+
+// ---------------------------------------------------------------------------------------------
 // The engine
 // ---------------------------------------------------------------------------------------------
 struct EngineOptions {
@@ -130,7 +221,7 @@ struct EngineOptions {
 // Time of the last completed batch.
 struct BatchTiming {
     std::size_t elements = 0;
-    double call_seconds = 0;      // submit_* start to wait() end, host clock: copies included
+    double call_seconds = 0;      // run/submit start to the end of wait(), host clock: copies included
     double dispatch_seconds = 0;  // sum of device timestamps around the dispatches
     std::size_t chunks = 0;
     std::size_t dispatches = 0;
@@ -152,85 +243,38 @@ public:
     bool validation_enabled() const;
     bool unified_memory() const;  // buffers written in place (no staging)
 
-    // All operations take equal-length spans (else InvalidInput) and write out[i] for every i.
-    // Invalid inputs (zero or non-finite quaternions, non-finite t, points or translations) give
-    // each operation's documented output; with EngineOptions::check_inputs they are counted in the
-    // same dispatch (last_invalid()). Where a `status` span (n elements) is given, status[i] says
-    // which elements they were (not_finite wins over zero), and last_invalid() counts them: with
-    // the check, all ok when the dispatch counted none, else set on the host from the first
-    // invalid index on; without it, set on the host for every element. The host uses the shaders'
-    // own test (input_status below), once the batch is done.
-    // Blocking versions:
+    // Runs a batch job (below) to the end: validate(), then the inputs streamed through the
+    // engine's chunk buffers (chunks_in_flight sets in flight), the outputs written. Throws
+    // InvalidInput with validate()'s message. A job started by submit() is finished first.
+    void run(const BatchJob& job);
+    // Starts it and returns once all of it is submitted (a batch of more than chunks_in_flight
+    // chunks waits for the first chunks to free their buffers); the spans must stay valid and
+    // untouched until wait(), which finishes it (outputs and status written). A new submit or
+    // run first finishes the job before it.
+    void submit(const BatchJob& job);
+    void wait();   // no-op when nothing is pending; rethrows a device error of the batch
+    bool ready();  // after submit(): whether it has finished (then as wait()), without waiting
+    bool pending() const;
 
-    // out[i] = mode(a[i], b[i], t[i]); slerp/nlerp/matrix_power normalize a and b first and take
-    // the shortest path (b → −b when a·b < 0). Any t works; outside [0,1] they extrapolate.
-    // b = −a is the same rotation: the result is a. An element whose a or b is zero (every
-    // component below FLT_MIN) or non-finite, or whose t is not finite, gets the identity (and is
-    // counted, see above; the CPU library throws). A constant t that is not finite throws
-    // InvalidInput.
+    // The one-call convenience kept for the command line, the README and tests:
+    // run(InterpolateJob{mode, a, b, t, out, status}).
     void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                     std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status = {});
-    void interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                     float t, std::span<glm::quat> out, std::span<InputStatus> status = {});
-    // out[i] = a[i] ⊗ b[i] (Hamilton product, as quatvk::hamilton); no normalization. Zero or
-    // non-finite operands: the identity, counted as above (a constant one throws InvalidInput).
-    void compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
-                 std::span<InputStatus> status = {});
-    void compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
-                 std::span<InputStatus> status = {});
-    void compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
-                 std::span<InputStatus> status = {});
-    // out[i] = rotate(q[i], p[i]) for unit q (as quatvk::rotate: p + 2w(v×p) + 2v×(v×p)). A zero
-    // or non-finite q, or a non-finite p: (0, 0, 0), counted as above.
-    void rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
-                std::span<InputStatus> status = {});
-    // out[i] = [R(q[i]) | T[i]] with q normalized first (as quatvk::matrix_from_quat); an empty
-    // translation span means T = 0. A zero or non-finite q or translation: [I | 0], counted as above.
-    void to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                   std::span<Mat3x4> out, std::span<InputStatus> status = {});
-    // out[i] = q[i]/|q[i]| and status[i] = ok, or identity and zero/not_finite.
-    void normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
-                   std::span<NormalizeStatus> status);
+                     Operand<float> t, std::span<glm::quat> out, std::span<InputStatus> status = {});
 
-    // Asynchronous versions: start the batch and return once all of it is submitted (a batch of
-    // more than chunks_in_flight chunks waits for the first chunks to free their buffers); the
-    // spans must stay valid and untouched until wait(), which finishes the batch (outputs written).
-    // A new submit_* first waits for the batch before it.
-    void submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                            std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status = {});
-    void submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                            float t, std::span<glm::quat> out, std::span<InputStatus> status = {});
-    void submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
-                        std::span<InputStatus> status = {});
-    void submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
-                        std::span<InputStatus> status = {});
-    void submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
-                        std::span<InputStatus> status = {});
-    void submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
-                       std::span<InputStatus> status = {});
-    void submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                          std::span<Mat3x4> out, std::span<InputStatus> status = {});
-    void submit_normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
-                          std::span<NormalizeStatus> status);
     // Zero-copy interpolation: the engine's own buffers for n pairs, mapped, which the caller
     // fills in place (a, b, t) and reads in place (out) — no copy in or out where memory is
     // unified (lavapipe, integrated GPUs); on a discrete GPU the spans are staging memory and the
-    // engine copies on the device. Same shaders and results as interpolate(). map_interpolate
-    // first finishes any pending batch; the spans stay valid until the next map_interpolate()
-    // or the engine's end (contents are kept while n does not grow), and must not be touched
-    // between submit_interpolate_mapped() and wait(). The buffers are one allocation each (
+    // engine copies on the device. map_interpolate first finishes any pending batch; the spans
+    // stay valid until the next map_interpolate() or the engine's end (contents are kept while n
+    // does not grow), and must not be touched between submit(MappedInterpolateJob) and wait(). The buffers are one allocation each (
     // 16·n bytes for a, b, out): n is bounded by device memory (quatvk::Error when it does not fit).
     struct MappedInterpolate {
         std::span<glm::quat> a, b;
         std::span<float> t;
         std::span<glm::quat> out;
     };
+    // run(MappedInterpolateJob{mode}) or submit(...) then interpolates them in place.
     MappedInterpolate map_interpolate(std::size_t n);
-    void interpolate_mapped(GpuMode mode);         // out[i] = mode(a[i], b[i], t[i]), blocking
-    void submit_interpolate_mapped(GpuMode mode);  // the same, finished by wait()
-
-    void wait();       // no-op when nothing is pending; rethrows a device error of the batch
-    bool pending() const;
 
     BatchTiming last_timing() const;
 

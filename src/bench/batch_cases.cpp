@@ -238,7 +238,7 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
                     std::copy_n(in.a.begin() + std::ptrdiff_t(off), n, mapped.a.begin());
                     std::copy_n(in.b.begin() + std::ptrdiff_t(off), n, mapped.b.begin());
                     std::copy_n(in.t.begin() + std::ptrdiff_t(off), n, mapped.t.begin());
-                    engine.interpolate_mapped(GpuMode::slerp);
+                    engine.run(quatvk::MappedInterpolateJob{GpuMode::slerp});
                     std::copy_n(mapped.out.begin(), e, out_zc.begin());  // for the error, untimed
                     return engine.last_timing().dispatch_seconds;
                 };
@@ -293,7 +293,7 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
             };
             Row g = gpu_row(make("compose", "gpu", 48, 0));
             g.run = [&, n](std::size_t off) {
-                engine.compose(slice(in.a, off, n), slice(in.b, off, n), std::span(out_gpu).first(n));
+                engine.run(quatvk::ComposeJob{slice(in.a, off, n), slice(in.b, off, n), std::span(out_gpu).first(n)});
                 return engine.last_timing().dispatch_seconds;
             };
             g.error = err(out_gpu);
@@ -320,7 +320,7 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
             };
             Row g = gpu_row(make("rotate", "gpu", 40, 0));
             g.run = [&, n](std::size_t off) {
-                engine.rotate(slice(in.a, off, n), slice(in.p, off, n), std::span(vout_gpu).first(n));
+                engine.run(quatvk::RotateJob{slice(in.a, off, n), slice(in.p, off, n), std::span(vout_gpu).first(n)});
                 return engine.last_timing().dispatch_seconds;
             };
             g.error = err(vout_gpu);
@@ -347,7 +347,7 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
             };
             Row g = gpu_row(make("to-matrix", "gpu", 64, 0));
             g.run = [&, n](std::size_t off) {
-                engine.to_matrix(slice(in.a, off, n), {}, std::span(mout_gpu).first(n));
+                engine.run(quatvk::ToMatrixJob{slice(in.a, off, n), {}, std::span(mout_gpu).first(n)});
                 return engine.last_timing().dispatch_seconds;
             };
             g.error = err(mout_gpu);
@@ -375,7 +375,7 @@ void run_batch(Engine& engine, const Options& options, Report& report) {
             };
             Row g = gpu_row(make("normalize", "gpu", 33, 0));
             g.run = [&, n](std::size_t off) {
-                engine.normalize(slice(in.raw, off, n), std::span(out_gpu).first(n), std::span(st_gpu).first(n));
+                engine.run(quatvk::NormalizeJob{slice(in.raw, off, n), std::span(out_gpu).first(n), std::span(st_gpu).first(n)});
                 return engine.last_timing().dispatch_seconds;
             };
             g.error = err(out_gpu);

@@ -76,7 +76,7 @@ void check_warm_calls(Report& report) {
         report.warm_calls.push_back({what, allocations, calls});
     };
     count("Engine::interpolate, N = 1000", [&] { engine.interpolate(GpuMode::slerp, a, b, t, out); });
-    count("Engine::compose, N = 1000", [&] { engine.compose(a, b, out); });
+    count("Engine::compose, N = 1000", [&] { engine.run(quatvk::ComposeJob{a, b, out}); });
     anim::CrowdOptions co;
     co.instances = 100;
     anim::Crowd crowd = anim::generate_crowd(co);

@@ -34,7 +34,7 @@ void measure_submit(Engine& engine, const Device& device, const Options& options
     gpu::Commands empty(*device.context());
     std::vector<double> call, dispatch, floor;
     for (int k = 0; k < calls + 10; ++k) {
-        engine.interpolate(GpuMode::slerp, {&a, 1}, {&b, 1}, {&t, 1}, {&out, 1});
+        engine.interpolate(GpuMode::slerp, {&a, 1}, {&b, 1}, std::span<const float>(&t, 1), {&out, 1});
         const double f = time_seconds([&] {
             empty.begin();
             empty.run();

@@ -163,20 +163,6 @@ using glm::abs, glm::all, glm::any, glm::floatBitsToUint, glm::greaterThanEqual,
 InputStatus worst(InputStatus a, InputStatus b) { return std::max(a, b); }
 
 // A constant operand is checked once on the host (per element it would mark every element).
-void check_constant(const glm::quat& q, const char* side) {
-    const InputStatus s = input_status(q);
-    if (s != InputStatus::ok)
-        throw InvalidInput(std::string("GPU batch: the constant ") + side + " quaternion is " +
-                           (s == InputStatus::zero ? "zero" : "not finite"));
-}
-
-
-void expect_size(std::size_t got, std::size_t n, const char* what) {
-    if (got != n)
-        throw InvalidInput(std::string("GPU batch: ") + what + " has " + std::to_string(got) +
-                           " elements, expected " + std::to_string(n));
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -634,6 +620,19 @@ struct Engine::Impl {
         j.classify = std::move(classify);
     }
 
+    // Whether every submission of the pending batch has finished (none waited for).
+    bool all_done() noexcept {
+        for (std::size_t index : in_flight)
+            if (!slots[index].commands->poll()) return false;
+        return !mapped_in_flight || mapped_commands->poll();
+    }
+
+    Job make(const InterpolateJob& job);
+    Job make(const ComposeJob& job);
+    Job make(const RotateJob& job);
+    Job make(const ToMatrixJob& job);
+    Job make(const NormalizeJob& job);
+
     void abandon() noexcept {
         for (std::size_t index : in_flight) slots[index].commands->poll();
         in_flight.clear();
@@ -670,180 +669,201 @@ bool Engine::pending() const { return impl_->pending; }
 BatchTiming Engine::last_timing() const { return impl_->last; }
 Engine::InvalidElements Engine::last_invalid() const { return impl_->last_invalid; }
 void Engine::wait() { impl_->finish(); }
+Engine::MappedInterpolate Engine::map_interpolate(std::size_t n) { return impl_->map_interpolate(n); }
 
-void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                                std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status) {
+// ---- Batch jobs: validate() and the engine's Job of each ------------------------------------
+namespace {
+
+JobResult refuse(const char* job, const std::string& why) { return JobResult::failure(std::string(job) + ": " + why); }
+
+// "" when `got` is n, else what is wrong with argument `what`.
+std::string size_problem(std::size_t got, std::size_t n, const char* what) {
+    if (got == n) return {};
+    return std::string(what) + " has " + std::to_string(got) + " elements, expected " + std::to_string(n);
+}
+
+template <class... Sizes> JobResult check_sizes(const char* job, std::size_t n, Sizes... named) {
+    std::string why;
+    ((why.empty() ? void(why = size_problem(named.first, n, named.second)) : void()), ...);
+    return why.empty() ? JobResult{} : refuse(job, why);
+}
+std::pair<std::size_t, const char*> arg(std::size_t size, const char* what) { return {size, what}; }
+
+JobResult check_status(const char* job, std::span<const InputStatus> status, std::size_t n) {
+    if (status.empty() || status.size() == n) return {};
+    return refuse(job, "status has " + std::to_string(status.size()) + " elements, expected " + std::to_string(n) +
+                           " (or none)");
+}
+
+JobResult check_constant(const char* job, const glm::quat& q, const char* side) {
+    if (input_status(q) == InputStatus::ok) return {};
+    return refuse(job, std::string("the constant ") + side + " operand is " +
+                           (input_status(q) == InputStatus::zero ? "zero" : "not finite"));
+}
+
+}  // namespace
+
+JobResult InterpolateJob::validate() const {
     const std::size_t n = a.size();
-    expect_size(b.size(), n, "b");
-    expect_size(t.size(), n, "t");
-    expect_size(out.size(), n, "out");
-    Impl::Job j;
-    j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
-    j.streams = {input_copy(a), input_copy(b), input_copy(t), output_copy(out)};
+    if (t.is_constant() && !std::isfinite(t.constant())) return refuse("InterpolateJob", "the constant t is not finite");
+    if (JobResult r = check_sizes("InterpolateJob", n, arg(b.size(), "b"),
+                                  arg(t.is_constant() ? n : t.values().size(), "t"), arg(out.size(), "out"));
+        !r)
+        return r;
+    return check_status("InterpolateJob", status, n);
+}
+
+JobResult ComposeJob::validate() const {
+    if (left.is_constant() && right.is_constant())
+        return refuse("ComposeJob", "both operands are constants (one quaternion: use quatvk::hamilton)");
+    if (left.is_constant())
+        if (JobResult r = check_constant("ComposeJob", left.constant(), "left"); !r) return r;
+    if (right.is_constant())
+        if (JobResult r = check_constant("ComposeJob", right.constant(), "right"); !r) return r;
+    const std::size_t n = left.is_constant() ? right.values().size() : left.values().size();
+    if (JobResult r = check_sizes("ComposeJob", n, arg(right.is_constant() ? n : right.values().size(), "right"),
+                                  arg(out.size(), "out"));
+        !r)
+        return r;
+    return check_status("ComposeJob", status, n);
+}
+
+JobResult RotateJob::validate() const {
+    if (JobResult r = check_sizes("RotateJob", q.size(), arg(p.size(), "p"), arg(out.size(), "out")); !r) return r;
+    return check_status("RotateJob", status, q.size());
+}
+
+JobResult ToMatrixJob::validate() const {
+    const std::size_t n = q.size();
+    if (JobResult r = check_sizes("ToMatrixJob", n, arg(translation.empty() ? n : translation.size(), "translation"),
+                                  arg(out.size(), "out"));
+        !r)
+        return r;
+    return check_status("ToMatrixJob", status, n);
+}
+
+JobResult NormalizeJob::validate() const {
+    return check_sizes("NormalizeJob", q.size(), arg(out.size(), "out"), arg(status.size(), "status"));
+}
+
+// The engine's Job (pipelines, streams, push constants, the host's per-element test) of each.
+Engine::Impl::Job Engine::Impl::make(const InterpolateJob& in) {
+    Job j;
+    const auto mode = static_cast<std::size_t>(in.mode);
+    j.pipeline = interpolate.at(mode).get();
+    j.pipeline_unit_t = interpolate_unit_t.at(mode).get();
+    j.n = in.a.size();
+    const auto a = in.a, b = in.b;
+    if (in.t.is_constant()) {
+        const float t = in.t.constant();
+        j.streams = {input_copy(a), input_copy(b), unused(), output_copy(in.out)};
+        j.push.param.x = t;
+        j.unit_interval = [t](std::size_t, std::size_t) { return t >= 0.0f && t <= 1.0f; };
+        want_status(j, in.status, [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); });
+        return j;
+    }
+    const auto t = in.t.values();
+    j.streams = {input_copy(a), input_copy(b), input_copy(t), output_copy(in.out)};
     j.push.flags = QUATVK_FLAG_T_PER_ELEMENT;
-    j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
     j.unit_interval = [t](std::size_t first, std::size_t count) {
         bool inside = true;  // NaN is not inside
         for (std::size_t i = first; i < first + count; ++i) inside &= (t[i] >= 0.0f) & (t[i] <= 1.0f);
         return inside;
     };
-    j.n = n;
-    Impl::want_status(j, status, [a, b, t](std::size_t i) {
+    want_status(j, in.status, [a, b, t](std::size_t i) {
         return worst(worst(input_status(a[i]), input_status(b[i])), input_status(glm::vec4(t[i])));
     });
-    impl_->start(std::move(j));
+    return j;
 }
 
-void Engine::submit_interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                                float t, std::span<glm::quat> out, std::span<InputStatus> status) {
-    const std::size_t n = a.size();
-    expect_size(b.size(), n, "b");
-    expect_size(out.size(), n, "out");
-    Impl::Job j;
-    j.pipeline = impl_->interpolate.at(static_cast<std::size_t>(mode)).get();
-    if (!std::isfinite(t)) throw InvalidInput("GPU batch: interpolation parameter t is not finite");
-    j.streams = {input_copy(a), input_copy(b), unused(), output_copy(out)};
-    j.push.param.x = t;
-    j.pipeline_unit_t = impl_->interpolate_unit_t.at(static_cast<std::size_t>(mode)).get();
-    j.unit_interval = [t](std::size_t, std::size_t) { return t >= 0.0f && t <= 1.0f; };
-    j.n = n;
-    Impl::want_status(j, status, [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); });
-    impl_->start(std::move(j));
+Engine::Impl::Job Engine::Impl::make(const ComposeJob& in) {
+    Job j;
+    j.pipeline = compose.get();
+    const auto quat_param = [](const glm::quat& q) { return glm::vec4(q.x, q.y, q.z, q.w); };
+    const auto a = in.left.values(), b = in.right.values();
+    if (in.left.is_constant()) {
+        j.streams = {unused(), input_copy(b), output_copy(in.out)};
+        j.push.flags = QUATVK_FLAG_CONSTANT_LEFT;
+        j.push.param = quat_param(in.left.constant());
+        j.n = b.size();
+        want_status(j, in.status, [b](std::size_t i) { return input_status(b[i]); });
+    } else if (in.right.is_constant()) {
+        j.streams = {input_copy(a), unused(), output_copy(in.out)};
+        j.push.flags = QUATVK_FLAG_CONSTANT_RIGHT;
+        j.push.param = quat_param(in.right.constant());
+        j.n = a.size();
+        want_status(j, in.status, [a](std::size_t i) { return input_status(a[i]); });
+    } else {
+        j.streams = {input_copy(a), input_copy(b), output_copy(in.out)};
+        j.n = a.size();
+        want_status(j, in.status, [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); });
+    }
+    return j;
 }
 
-Engine::MappedInterpolate Engine::map_interpolate(std::size_t n) { return impl_->map_interpolate(n); }
-void Engine::submit_interpolate_mapped(GpuMode mode) { impl_->submit_mapped(mode); }
-void Engine::interpolate_mapped(GpuMode mode) {
-    submit_interpolate_mapped(mode);
-    wait();
-}
-
-void Engine::submit_compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
-                            std::span<InputStatus> status) {
-    const std::size_t n = a.size();
-    expect_size(b.size(), n, "b");
-    expect_size(out.size(), n, "out");
-    Impl::Job j;
-    j.pipeline = impl_->compose.get();
-    j.streams = {input_copy(a), input_copy(b), output_copy(out)};
-    j.n = n;
-    Impl::want_status(j, status, [a, b](std::size_t i) { return worst(input_status(a[i]), input_status(b[i])); });
-    impl_->start(std::move(j));
-}
-
-void Engine::submit_compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
-                            std::span<InputStatus> status) {
-    const std::size_t n = b.size();
-    expect_size(out.size(), n, "out");
-    Impl::Job j;
-    j.pipeline = impl_->compose.get();
-    check_constant(left, "left");
-    j.streams = {unused(), input_copy(b), output_copy(out)};
-    j.push.flags = QUATVK_FLAG_CONSTANT_LEFT;
-    j.push.param = glm::vec4(left.x, left.y, left.z, left.w);
-    j.n = n;
-    Impl::want_status(j, status, [b](std::size_t i) { return input_status(b[i]); });
-    impl_->start(std::move(j));
-}
-
-void Engine::submit_compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
-                            std::span<InputStatus> status) {
-    const std::size_t n = a.size();
-    expect_size(out.size(), n, "out");
-    Impl::Job j;
-    j.pipeline = impl_->compose.get();
-    check_constant(right, "right");
-    j.streams = {input_copy(a), unused(), output_copy(out)};
-    j.push.flags = QUATVK_FLAG_CONSTANT_RIGHT;
-    j.push.param = glm::vec4(right.x, right.y, right.z, right.w);
-    j.n = n;
-    Impl::want_status(j, status, [a](std::size_t i) { return input_status(a[i]); });
-    impl_->start(std::move(j));
-}
-
-void Engine::submit_rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
-                           std::span<InputStatus> status) {
-    const std::size_t n = q.size();
-    expect_size(p.size(), n, "p");
-    expect_size(out.size(), n, "out");
-    Impl::Job j;
-    j.pipeline = impl_->rotate.get();
-    j.streams = {input_copy(q), input_vec3(p), output_vec3(out)};
-    j.n = n;
-    Impl::want_status(j, status, [q, p](std::size_t i) {
+Engine::Impl::Job Engine::Impl::make(const RotateJob& in) {
+    Job j;
+    j.pipeline = rotate.get();
+    j.streams = {input_copy(in.q), input_vec3(in.p), output_vec3(in.out)};
+    j.n = in.q.size();
+    const auto q = in.q;
+    const auto p = in.p;
+    want_status(j, in.status, [q, p](std::size_t i) {
         return worst(input_status(q[i]), input_status(glm::vec4(p[i], 0.0f)));
     });
-    impl_->start(std::move(j));
+    return j;
 }
 
-void Engine::submit_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                              std::span<Mat3x4> out, std::span<InputStatus> status) {
-    const std::size_t n = q.size();
-    if (!translation.empty()) expect_size(translation.size(), n, "translation");
-    expect_size(out.size(), n, "out");
-    Impl::Job j;
-    j.pipeline = impl_->to_matrix.get();
-    j.streams = {input_copy(q), translation.empty() ? unused() : input_vec3(translation), output_copy(out)};
+Engine::Impl::Job Engine::Impl::make(const ToMatrixJob& in) {
+    Job j;
+    j.pipeline = to_matrix.get();
+    const auto q = in.q;
+    const auto translation = in.translation;
+    j.streams = {input_copy(q), translation.empty() ? unused() : input_vec3(translation), output_copy(in.out)};
     j.push.flags = translation.empty() ? 0u : QUATVK_FLAG_TRANSLATION;
-    j.n = n;
-    Impl::want_status(j, status, [q, translation](std::size_t i) {
-            const InputStatus s = input_status(q[i]);
-            return translation.empty() ? s : worst(s, input_status(glm::vec4(translation[i], 0.0f)));
-        });
-    impl_->start(std::move(j));
+    j.n = q.size();
+    want_status(j, in.status, [q, translation](std::size_t i) {
+        const InputStatus s = input_status(q[i]);
+        return translation.empty() ? s : worst(s, input_status(glm::vec4(translation[i], 0.0f)));
+    });
+    return j;
 }
 
-void Engine::submit_normalize(std::span<const glm::quat> q, std::span<glm::quat> out,
-                              std::span<NormalizeStatus> status) {
-    const std::size_t n = q.size();
-    expect_size(out.size(), n, "out");
-    expect_size(status.size(), n, "status");
-    Impl::Job j;
-    j.pipeline = impl_->normalize.get();
-    j.streams = {input_copy(q), output_copy(out), output_status(status)};
+Engine::Impl::Job Engine::Impl::make(const NormalizeJob& in) {
+    Job j;
+    j.pipeline = normalize.get();
+    j.streams = {input_copy(in.q), output_copy(in.out), output_status(in.status)};
     j.counted = false;  // normalize reports per element (status) instead
-    j.n = n;
-    impl_->start(std::move(j));
+    j.n = in.q.size();
+    return j;
 }
 
-void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b,
-                         std::span<const float> t, std::span<glm::quat> out, std::span<InputStatus> status) {
-    submit_interpolate(mode, a, b, t, out, status);
+void Engine::submit(const BatchJob& job) {
+    std::visit(
+        [this](const auto& j) {
+            if (JobResult r = j.validate(); !r) throw InvalidInput("GPU batch: " + r.message);
+            if constexpr (std::is_same_v<std::decay_t<decltype(j)>, MappedInterpolateJob>)
+                impl_->submit_mapped(j.mode);
+            else
+                impl_->start(impl_->make(j));
+        },
+        job);
+}
+
+void Engine::run(const BatchJob& job) {
+    submit(job);
     wait();
 }
-void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b, float t,
+
+bool Engine::ready() {
+    if (impl_->pending && !impl_->all_done()) return false;
+    wait();
+    return true;
+}
+
+void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<const glm::quat> b, Operand<float> t,
                          std::span<glm::quat> out, std::span<InputStatus> status) {
-    submit_interpolate(mode, a, b, t, out, status);
-    wait();
-}
-void Engine::compose(std::span<const glm::quat> a, std::span<const glm::quat> b, std::span<glm::quat> out,
-                     std::span<InputStatus> status) {
-    submit_compose(a, b, out, status);
-    wait();
-}
-void Engine::compose(const glm::quat& left, std::span<const glm::quat> b, std::span<glm::quat> out,
-                     std::span<InputStatus> status) {
-    submit_compose(left, b, out, status);
-    wait();
-}
-void Engine::compose(std::span<const glm::quat> a, const glm::quat& right, std::span<glm::quat> out,
-                     std::span<InputStatus> status) {
-    submit_compose(a, right, out, status);
-    wait();
-}
-void Engine::rotate(std::span<const glm::quat> q, std::span<const glm::vec3> p, std::span<glm::vec3> out,
-                    std::span<InputStatus> status) {
-    submit_rotate(q, p, out, status);
-    wait();
-}
-void Engine::to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3> translation,
-                       std::span<Mat3x4> out, std::span<InputStatus> status) {
-    submit_to_matrix(q, translation, out, status);
-    wait();
-}
-void Engine::normalize(std::span<const glm::quat> q, std::span<glm::quat> out, std::span<NormalizeStatus> status) {
-    submit_normalize(q, out, status);
-    wait();
+    run(InterpolateJob{mode, a, b, t, out, status});
 }
 
 namespace vulkan {

@@ -280,10 +280,10 @@ void write_outputs(const std::string& path, GpuOp op, const Outputs& o, std::siz
 void run_gpu(Engine& gpu, GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
     switch (op) {
         case GpuOp::interpolate: gpu.interpolate(mode, in.a, in.b, in.t, o.q); break;
-        case GpuOp::compose: gpu.compose(in.a, in.b, o.q); break;
-        case GpuOp::rotate: gpu.rotate(in.a, in.p, o.p); break;
-        case GpuOp::to_matrix: gpu.to_matrix(in.a, in.p, o.m); break;
-        case GpuOp::normalize: gpu.normalize(in.a, o.q, o.status); break;
+        case GpuOp::compose: gpu.run(quatvk::ComposeJob{in.a, in.b, o.q}); break;
+        case GpuOp::rotate: gpu.run(quatvk::RotateJob{in.a, in.p, o.p}); break;
+        case GpuOp::to_matrix: gpu.run(quatvk::ToMatrixJob{in.a, in.p, o.m}); break;
+        case GpuOp::normalize: gpu.run(quatvk::NormalizeJob{in.a, o.q, o.status}); break;
     }
 }
 

@@ -2,7 +2,9 @@
 // the staging path of discrete GPUs (forced on lavapipe).
 #include "gpu/gpu_test_support.hpp"
 
+#include <cmath>
 #include <algorithm>
+#include <thread>
 
 using namespace quatvk;
 using namespace quatvk::test;
@@ -39,7 +41,7 @@ TEST_CASE("batching: N = 0, 1, 63, 64, 65, 127, 129", "[gpu][batching]") {
         }
         // Mismatched lengths are refused.
         std::vector<glm::quat> a(3), b(4), out(3);
-        CHECK_THROWS_AS(gpu->compose(a, b, out), InvalidInput);
+        CHECK_THROWS_AS(gpu->run(quatvk::ComposeJob{a, b, out}), InvalidInput);
     }
     watch.check();
 }
@@ -59,7 +61,7 @@ TEST_CASE("batching: one chunk larger than one dispatch with default dispatch li
         EngineOptions o;
         o.max_elements_per_chunk = n;
         auto gpu = make_engine(o);
-        gpu->compose(a, b, out);
+        gpu->run(quatvk::ComposeJob{a, b, out});
         CHECK(gpu->last_timing().chunks == 1);
         CHECK(gpu->last_timing().dispatches == 2);
         std::vector<glm::quat> ta(a.end() - 200, a.end()), tb(b.end() - 200, b.end()), to(out.end() - 200, out.end());
@@ -83,7 +85,7 @@ TEST_CASE("batching: forced small dispatches and chunks give the same results", 
         {
             auto gpu = make_engine();
             gpu->interpolate(GpuMode::slerp, a, b, t, whole);
-            gpu->rotate(a, p, pw);
+            gpu->run(quatvk::RotateJob{a, p, pw});
             CHECK(gpu->last_timing().chunks == 1);
             CHECK(gpu->last_timing().dispatches == 1);
         }
@@ -98,7 +100,7 @@ TEST_CASE("batching: forced small dispatches and chunks give the same results", 
             // A full chunk of 7777 = 8·960 + 97 takes 9 dispatches; the last, 6676 = 6·960 + 916, 7.
             CHECK(gpu->last_timing().dispatches == 12 * 9 + 7);
             CHECK(same(whole, split));
-            gpu->rotate(a, p, ps);
+            gpu->run(quatvk::RotateJob{a, p, ps});
             bool points_same = true;
             for (std::size_t i = 0; i < n; ++i) points_same = points_same && pw[i] == ps[i];
             CHECK(points_same);
@@ -138,13 +140,13 @@ TEST_CASE("batching: thousands of dispatches in one chunk reuse one descriptor s
         std::vector<glm::quat> whole(n), split(n);
         {
             auto gpu = make_engine();
-            gpu->compose(a, b, whole);
+            gpu->run(quatvk::ComposeJob{a, b, whole});
         }
         EngineOptions o;
         o.max_elements_per_dispatch = 64;  // one workgroup per dispatch
         o.max_elements_per_chunk = 100000;
         auto gpu = make_engine(o);
-        gpu->compose(a, b, split);
+        gpu->run(quatvk::ComposeJob{a, b, split});
         CHECK(gpu->last_timing().dispatches == 2 * 1563);  // more than the pool's 1024 sets
         CHECK(same(whole, split));
     }
@@ -196,25 +198,69 @@ TEST_CASE("batching: submit, other work, wait", "[gpu][batching]") {
         const std::size_t n = 300000;
         auto a = random_quats(n, 701), b = random_quats(n, 702);
         std::vector<glm::quat> async_out(n), blocking(n), second(n);
-        gpu->submit_compose(a, b, async_out);
+        gpu->submit(quatvk::ComposeJob{a, b, async_out});
         CHECK(gpu->pending());
         std::vector<glm::quat> cpu(n);
         cpu_compose(a, b, cpu);  // the caller's own work while the GPU runs
         gpu->wait();
         CHECK_FALSE(gpu->pending());
-        gpu->compose(a, b, blocking);
+        gpu->run(quatvk::ComposeJob{a, b, blocking});
         CHECK(same(async_out, blocking));
         // A second submit finishes the first one first.
-        gpu->submit_compose(b, a, async_out);
-        gpu->submit_compose(a, b, second);
+        gpu->submit(quatvk::ComposeJob{b, a, async_out});
+        gpu->submit(quatvk::ComposeJob{a, b, second});
         gpu->wait();
         std::vector<glm::quat> ba(n);
-        gpu->compose(b, a, ba);
+        gpu->run(quatvk::ComposeJob{b, a, ba});
         CHECK(same(async_out, ba));
         CHECK(same(second, blocking));
         gpu->wait();  // nothing pending: no-op
+        // ready() polls: false while chunks run, true once finished (outputs then written).
+        std::fill(second.begin(), second.end(), glm::quat(7, 7, 7, 7));
+        gpu->submit(quatvk::RotateJob{});  // an empty job finishes at once
+        CHECK(gpu->ready());
+        gpu->submit(quatvk::ComposeJob{a, b, second});
+        while (!gpu->ready()) std::this_thread::yield();
+        CHECK_FALSE(gpu->pending());
+        CHECK(same(second, blocking));
     }
     watch.check();
+}
+
+TEST_CASE("batching: a job's validate() names the job and the argument; run refuses it before any work",
+          "[gpu][batching]") {
+    const std::vector<glm::quat> q(4), q3(3);
+    std::vector<glm::quat> out(4);
+    std::vector<glm::vec3> p(4), p3(3);
+    std::vector<quatvk::InputStatus> status(2);
+    using Catch::Matchers::Contains;
+    // No device needed: validate() is the host's check.
+    CHECK((quatvk::InterpolateJob{quatvk::GpuMode::slerp, q, q, 0.5f, out}.validate()));
+    CHECK_THAT((quatvk::InterpolateJob{quatvk::GpuMode::slerp, q, q3, 0.5f, out}.validate().message),
+               Contains("InterpolateJob: b has 3 elements, expected 4"));
+    CHECK_THAT((quatvk::InterpolateJob{quatvk::GpuMode::slerp, q, q, std::nanf(""), out}.validate().message),
+               Contains("InterpolateJob: the constant t is not finite"));
+    const std::vector<float> t3(3);
+    CHECK_THAT((quatvk::InterpolateJob{quatvk::GpuMode::lerp, q, q, t3, out}.validate().message),
+               Contains("t has 3 elements, expected 4"));
+    CHECK_THAT((quatvk::ComposeJob{glm::quat(1, 0, 0, 0), glm::quat(1, 0, 0, 0), out}.validate().message),
+               Contains("ComposeJob: both operands are constants"));
+    CHECK_THAT((quatvk::ComposeJob{glm::quat(0, 0, 0, 0), q, out}.validate().message),
+               Contains("the constant left operand is zero"));
+    CHECK((quatvk::ComposeJob{q, glm::quat(1, 0, 0, 0), out}.validate()));
+    CHECK_THAT((quatvk::ComposeJob{q, q, out, status}.validate().message),
+               Contains("ComposeJob: status has 2 elements, expected 4 (or none)"));
+    std::vector<glm::vec3> vout(4);
+    CHECK_THAT((quatvk::RotateJob{q, p3, vout}.validate().message), Contains("RotateJob: p has 3 elements"));
+    std::vector<quatvk::Mat3x4> m(4);
+    CHECK((quatvk::ToMatrixJob{q, {}, m}.validate()));
+    CHECK_THAT((quatvk::ToMatrixJob{q, p3, m}.validate().message), Contains("translation has 3 elements"));
+    std::vector<quatvk::NormalizeStatus> ns(3);
+    CHECK_THAT((quatvk::NormalizeJob{q, out, ns}.validate().message), Contains("NormalizeJob: status has 3"));
+    QUATVK_REQUIRE_DEVICE();
+    auto gpu = make_engine();
+    CHECK_THROWS_WITH((gpu->run(quatvk::RotateJob{q, p3, vout})), Contains("GPU batch: RotateJob: p has 3 elements"));
+    CHECK_FALSE(gpu->pending());
 }
 
 TEST_CASE("batching: staging path (device-local buffers + copies) as on a discrete GPU", "[gpu][batching]") {
@@ -231,7 +277,7 @@ TEST_CASE("batching: staging path (device-local buffers + copies) as on a discre
             auto gpu = make_engine();
             CHECK(gpu->unified_memory());  // lavapipe: mapped in place
             gpu->interpolate(GpuMode::slerp, a, b, t, direct);
-            gpu->normalize(a, nd, sd);
+            gpu->run(quatvk::NormalizeJob{a, nd, sd});
         }
         EngineOptions o;
         o.context.force_staging = true;
@@ -239,7 +285,7 @@ TEST_CASE("batching: staging path (device-local buffers + copies) as on a discre
         auto gpu = make_engine(o);
         CHECK_FALSE(gpu->unified_memory());
         gpu->interpolate(GpuMode::slerp, a, b, t, staged);
-        gpu->normalize(a, ns, ss);
+        gpu->run(quatvk::NormalizeJob{a, ns, ss});
         CHECK(same(direct, staged));
         CHECK(same(nd, ns));
         CHECK(sd == ss);
@@ -269,7 +315,7 @@ TEST_CASE("batching: zero-copy map_interpolate gives the results of interpolate,
                 std::copy(a.begin(), a.end(), m.a.begin());
                 std::copy(b.begin(), b.end(), m.b.begin());
                 std::copy(t.begin(), t.end(), m.t.begin());
-                gpu->submit_interpolate_mapped(mode);
+                gpu->submit(quatvk::MappedInterpolateJob{mode});
                 CHECK(gpu->pending());
                 gpu->wait();
                 CHECK(gpu->last_timing().elements == n);
@@ -277,7 +323,7 @@ TEST_CASE("batching: zero-copy map_interpolate gives the results of interpolate,
                 CHECK(same(std::vector<glm::quat>(m.out.begin(), m.out.end()), expect));
                 // Inputs stay in place: a second call over the same spans gives the same out.
                 std::fill(m.out.begin(), m.out.end(), glm::quat(7, 7, 7, 7));
-                gpu->interpolate_mapped(mode);
+                gpu->run(quatvk::MappedInterpolateJob{mode});
                 CHECK(same(std::vector<glm::quat>(m.out.begin(), m.out.end()), expect));
             }
         }
@@ -291,7 +337,7 @@ TEST_CASE("batching: zero-copy map_interpolate gives the results of interpolate,
         std::copy(a.begin(), a.end(), m.a.begin());
         std::copy(b.begin(), b.end(), m.b.begin());
         std::copy(t.begin(), t.end(), m.t.begin());
-        gpu->submit_interpolate_mapped(GpuMode::slerp);
+        gpu->submit(quatvk::MappedInterpolateJob{GpuMode::slerp});
         gpu->interpolate(GpuMode::slerp, a, b, t, got);  // waits for the mapped batch first
         CHECK(same(got, expect));
         CHECK(same(std::vector<glm::quat>(m.out.begin(), m.out.end()), expect));

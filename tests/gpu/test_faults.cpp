@@ -126,7 +126,7 @@ TEST_CASE("faults: a batch behind work that outlasts the wait timeout throws, an
         std::copy(a.begin(), a.end(), m.a.begin());
         std::copy(b.begin(), b.end(), m.b.begin());
         std::copy(t.begin(), t.end(), m.t.begin());
-        engine->interpolate_mapped(GpuMode::slerp);
+        engine->run(quatvk::MappedInterpolateJob{GpuMode::slerp});
         engine->interpolate(GpuMode::slerp, a, b, t, out);
         CHECK(std::memcmp(m.out.data(), out.data(), n * sizeof(glm::quat)) == 0);
     }
@@ -190,7 +190,7 @@ TEST_CASE("faults: a lost device makes every later call of every engine on it th
         CHECK(crowd_engine.device_lost());
         std::vector<glm::quat> a(8, glm::quat(1, 0, 0, 0)), out(8);
         const auto t0 = std::chrono::steady_clock::now();
-        CHECK_THROWS_WITH(batch.compose(a, a, out), Contains("was lost") && Contains("make a new quatvk::Device"));
+        CHECK_THROWS_WITH(batch.run(quatvk::ComposeJob{a, a, out}), Contains("was lost") && Contains("make a new quatvk::Device"));
         CHECK_THROWS_WITH(crowd_engine.sample(crowd.instances), Contains("was lost"));
         CHECK(seconds_since(t0) < 10.0);  // at once: no wait on the device
         // A new Device works.
@@ -220,7 +220,7 @@ TEST_CASE("faults: a zero-copy map larger than one allocation may be is refused 
         std::fill(m.a.begin(), m.a.end(), glm::quat(1, 0, 0, 0));
         std::fill(m.b.begin(), m.b.end(), glm::quat(0, 0, 0, 1));
         std::fill(m.t.begin(), m.t.end(), 0.5f);
-        engine->interpolate_mapped(GpuMode::slerp);
+        engine->run(quatvk::MappedInterpolateJob{GpuMode::slerp});
         // Halfway from the identity to a half turn about z: a quarter turn about z.
         const double h = std::sqrt(0.5);
         for (const glm::quat& q : m.out)

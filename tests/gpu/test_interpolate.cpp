@@ -270,7 +270,7 @@ TEST_CASE("interpolate: every read path (texel or storage buffers, 64- or 32-bit
                     std::copy(a.begin(), a.end(), m.a.begin());
                     std::copy(b.begin(), b.end(), m.b.begin());
                     std::copy(t.begin(), t.end(), m.t.begin());
-                    e.interpolate_mapped(mode);
+                    e.run(quatvk::MappedInterpolateJob{mode});
                     std::copy(m.out.begin(), m.out.end(), y.begin());
                     INFO(gpu_mode_name(mode) << ", zero-copy, variant " << k);
                     CHECK(same_bits(x, y));

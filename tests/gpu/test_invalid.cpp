@@ -81,7 +81,7 @@ TEST_CASE("invalid inputs: the zero-copy path counts them too, chunk by chunk", 
         for (std::size_t i = 0; i < n; ++i) m.t[i] = 0.5f;
         m.b[4100] = glm::quat(0, 0, 0, 0);
         m.t[7000] = kNaN;
-        e.interpolate_mapped(GpuMode::slerp);
+        e.run(quatvk::MappedInterpolateJob{GpuMode::slerp});
         CHECK(e.last_invalid().count == 2);
         CHECK(e.last_invalid().first == 4100);
         CHECK(is_identity(m.out[4100]));
@@ -106,26 +106,26 @@ TEST_CASE("invalid inputs: compose, rotate and to-matrix count them, and constan
         b[20] = glm::quat(0, 0, 0, 0);
         p[30].y = kNaN;
         std::vector<glm::quat> q(n);
-        e.compose(a, b, q);
+        e.run(quatvk::ComposeJob{a, b, q});
         CHECK(e.last_invalid().count == 2);
         CHECK(e.last_invalid().first == 10);
         CHECK(is_identity(q[10]));
         CHECK(is_identity(q[20]));
         std::vector<glm::vec3> r(n);
-        e.rotate(a, p, r);
+        e.run(quatvk::RotateJob{a, p, r});
         CHECK(e.last_invalid().count == 2);  // a[10], p[30]
         CHECK(e.last_invalid().first == 10);
         CHECK(r[30] == glm::vec3(0.0f));
         std::vector<Mat3x4> m(n);
-        e.to_matrix(b, p, m);
+        e.run(quatvk::ToMatrixJob{b, p, m});
         CHECK(e.last_invalid().count == 2);  // b[20], p[30] as a translation
         CHECK(e.last_invalid().first == 20);
         CHECK(m[20].rows[0] == glm::vec4(1, 0, 0, 0));
         CHECK(m[20].rows[1] == glm::vec4(0, 1, 0, 0));
-        e.compose(random_quats(n, 98), random_quats(n, 99), q);
+        e.run(quatvk::ComposeJob{random_quats(n, 98), random_quats(n, 99), q});
         CHECK(e.last_invalid().count == 0);  // reset per batch
-        CHECK_THROWS_AS(e.compose(glm::quat(0, 0, 0, 0), b, q), InvalidInput);
-        CHECK_THROWS_AS(e.compose(a, glm::quat(kNaN, 0, 0, 0), q), InvalidInput);
+        CHECK_THROWS_AS(e.run(quatvk::ComposeJob{glm::quat(0, 0, 0, 0), b, q}), InvalidInput);
+        CHECK_THROWS_AS(e.run(quatvk::ComposeJob{a, glm::quat(kNaN, 0, 0, 0), q}), InvalidInput);
         CHECK_THROWS_AS(e.interpolate(GpuMode::slerp, a, b, kNaN, q), InvalidInput);
         std::vector<glm::quat> good = random_quats(n, 100), out(n);
         e.interpolate(GpuMode::slerp, good, good, 0.5f, out);  // the engine still works
@@ -182,29 +182,29 @@ TEST_CASE("invalid inputs: the status span flags each invalid element, not_finit
         check_status("interpolate", status, want_interp);
         e.interpolate(GpuMode::nlerp, a, b, 0.5f, out, status);
         check_status("interpolate, constant t", status, want_compose);
-        e.compose(a, b, out, status);
+        e.run(quatvk::ComposeJob{a, b, out, status});
         check_status("compose", status, want_compose);
-        e.compose(a, glm::quat(1, 0, 0, 0), out, status);
+        e.run(quatvk::ComposeJob{a, glm::quat(1, 0, 0, 0), out, status});
         check_status("compose, constant right", status, want_a_only);
-        e.rotate(a, p, out3, status);
+        e.run(quatvk::RotateJob{a, p, out3, status});
         check_status("rotate", status, want_rotate);
-        e.to_matrix(a, p, outm, status);
+        e.run(quatvk::ToMatrixJob{a, p, outm, status});
         check_status("to-matrix with translations", status, want_rotate);
-        e.to_matrix(a, {}, outm, status);
+        e.run(quatvk::ToMatrixJob{a, {}, outm, status});
         check_status("to-matrix", status, want_a_only);
         // Asynchronous: the span is written by wait().
         std::vector<S> later(n, S(7));
-        e.submit_compose(glm::quat(1, 0, 0, 0), b, out, later);
+        e.submit(quatvk::ComposeJob{glm::quat(1, 0, 0, 0), b, out, later});
         e.wait();
         check_status("submit_compose, constant left", later, {{3, S::not_finite}, {300, S::zero}});
         // All valid: every element ok.
         auto good = random_quats(n, 95);
-        e.compose(good, good, out, status);
+        e.run(quatvk::ComposeJob{good, good, out, status});
         CHECK(e.last_invalid().count == 0);
         CHECK(std::count(status.begin(), status.end(), S::ok) == static_cast<long>(n));
         // A status span of the wrong length is refused before anything runs.
         std::vector<S> short_status(n - 1);
-        CHECK_THROWS_WITH(e.compose(good, good, out, short_status),
+        CHECK_THROWS_WITH(e.run(quatvk::ComposeJob{good, good, out, short_status}),
                           Catch::Matchers::Contains("status has 699 elements, expected 700"));
     }
     watch.check();

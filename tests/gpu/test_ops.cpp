@@ -26,7 +26,7 @@ TEST_CASE("compose: a[i] ⊗ b[i] and a constant on either side", "[gpu][compose
         std::vector<glm::quat> out(n), cpu(n);
         std::vector<glm::dquat> f64(n);
 
-        gpu->compose(a, b, out);
+        gpu->run(quatvk::ComposeJob{a, b, out});
         cpu_compose(a, b, cpu);
         reference_compose(a, b, f64);
         auto r64 = compare(out, f64), rc = compare(out, std::span<const glm::quat>(cpu));
@@ -38,25 +38,25 @@ TEST_CASE("compose: a[i] ⊗ b[i] and a constant on either side", "[gpu][compose
 
         const glm::quat c = glm::normalize(glm::quat(0.3f, -0.5f, 0.7f, 0.1f));
         std::vector<glm::quat> cs(n, c);
-        gpu->compose(c, b, out);  // c ⊗ b[i]
+        gpu->run(quatvk::ComposeJob{c, b, out});  // c ⊗ b[i]
         reference_compose(cs, b, f64);
         auto left = compare(out, f64);
         report("compose c⊗b", left, left);
         CHECK(left.max_error <= gpu_tolerance(GpuOp::compose));
-        gpu->compose(a, c, out);  // a[i] ⊗ c
+        gpu->run(quatvk::ComposeJob{a, c, out});  // a[i] ⊗ c
         reference_compose(a, cs, f64);
         auto right = compare(out, f64);
         report("compose a⊗c", right, right);
         CHECK(right.max_error <= gpu_tolerance(GpuOp::compose));
         // Order matters: c ⊗ b is not b ⊗ c.
-        gpu->compose(c, b, out);
+        gpu->run(quatvk::ComposeJob{c, b, out});
         reference_compose(b, cs, f64);
         CHECK(compare(out, f64).max_error > 1e-2);
 
         // Non-unit inputs: the product of the raw components (no normalization), |a⊗b| = |a||b|.
         auto s = random_floats(n, 103, 0.1f, 10.0f);
         for (std::size_t i = 0; i < n; ++i) a[i] *= s[i];
-        gpu->compose(a, b, out);
+        gpu->run(quatvk::ComposeJob{a, b, out});
         reference_compose(a, b, f64);
         for (std::size_t i = 0; i < n; ++i) REQUIRE(std::fabs(glm::length(out[i]) - s[i]) <= 6e-7 * s[i]);
         CHECK(compare(out, f64).max_error <= gpu_tolerance(GpuOp::compose));
@@ -74,7 +74,7 @@ TEST_CASE("rotate: points by unit quaternions", "[gpu][rotate]") {
         auto p = random_points(n, 202, 1.0f);  // |p| ≤ √3
         std::vector<glm::vec3> out(n), cpu(n);
         std::vector<glm::dvec3> f64(n);
-        gpu->rotate(q, p, out);
+        gpu->run(quatvk::RotateJob{q, p, out});
         cpu_rotate(q, p, cpu);
         reference_rotate(q, p, f64);  // the sandwich q⊗(0,p)⊗q̄ in double
         auto r64 = compare(out, f64), rc = compare(out, std::span<const glm::vec3>(cpu));
@@ -99,7 +99,7 @@ TEST_CASE("to_matrix: quaternions (and translations) to 3x4 rigid matrices", "[g
         std::vector<Mat3x4> out(n), cpu(n);
         std::vector<Mat3x4d> f64(n);
 
-        gpu->to_matrix(q, {}, out);
+        gpu->run(quatvk::ToMatrixJob{q, {}, out});
         cpu_to_matrix(q, {}, cpu);
         reference_to_matrix(q, {}, f64);
         auto r64 = compare(out, f64), rc = compare(out, std::span<const Mat3x4>(cpu));
@@ -110,7 +110,7 @@ TEST_CASE("to_matrix: quaternions (and translations) to 3x4 rigid matrices", "[g
         for (std::size_t i = 0; i < n; ++i)
             for (int r = 0; r < 3; ++r) REQUIRE(out[i].rows[r].w == 0.0f);
 
-        gpu->to_matrix(q, tr, out);
+        gpu->run(quatvk::ToMatrixJob{q, tr, out});
         reference_to_matrix(q, tr, f64);
         auto rt = compare(out, f64);
         report("to-matrix (with T)", rt, rt);
@@ -121,7 +121,7 @@ TEST_CASE("to_matrix: quaternions (and translations) to 3x4 rigid matrices", "[g
         // Non-unit quaternions are normalized first: same matrices.
         std::vector<glm::quat> scaled(q);
         for (auto& s : scaled) s *= 7.5f;
-        gpu->to_matrix(scaled, {}, out);
+        gpu->run(quatvk::ToMatrixJob{scaled, {}, out});
         reference_to_matrix(q, {}, f64);
         CHECK(compare(out, f64).max_error <= gpu_tolerance(GpuOp::to_matrix));
     }
@@ -152,7 +152,7 @@ TEST_CASE("normalize: unit results and a flag for zero, NaN and Inf", "[gpu][nor
         std::vector<glm::quat> out(n);
         std::vector<NormalizeStatus> status(n), ref_status(n);
         std::vector<glm::dquat> f64(n);
-        gpu->normalize(q, out, status);
+        gpu->run(quatvk::NormalizeJob{q, out, status});
         reference_normalize(q, f64, ref_status);
         CHECK(status[0] == NormalizeStatus::zero);
         CHECK(status[1] == NormalizeStatus::not_finite);
