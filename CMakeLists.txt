@@ -120,6 +120,9 @@ target_link_libraries(quatvk_gpu
 # The GPU sampler runs its own shaders through "gpu/compute.hpp".
 quatvk_part(quatvk_anim anim)
 target_link_libraries(quatvk_anim PUBLIC quatvk_math PRIVATE quatvk_gpu quatvk_shaders)
+# quatvk/vulkan.hpp, the embedding interface over both engines (src/vulkan/interop.cpp).
+quatvk_part(quatvk_vulkan vulkan)
+target_link_libraries(quatvk_vulkan PUBLIC quatvk_math Vulkan::Headers PRIVATE quatvk_gpu quatvk_anim quatvk_shaders)
 # The importer builds anim::Clip and anim::Skeleton.
 quatvk_part(quatvk_import import)
 target_link_libraries(quatvk_import
@@ -132,7 +135,7 @@ target_link_libraries(quatvk_import
 add_library(quatvk STATIC)
 target_sources(quatvk PRIVATE
   $<TARGET_OBJECTS:quatvk_math> $<TARGET_OBJECTS:quatvk_gpu> $<TARGET_OBJECTS:quatvk_anim>
-  $<TARGET_OBJECTS:quatvk_import> $<TARGET_OBJECTS:quatvk_shaders>)
+  $<TARGET_OBJECTS:quatvk_vulkan> $<TARGET_OBJECTS:quatvk_import> $<TARGET_OBJECTS:quatvk_shaders>)
 set_target_properties(quatvk PROPERTIES LINKER_LANGUAGE CXX POSITION_INDEPENDENT_CODE ON)
 quatvk_public_usage(quatvk)
 # Vulkan::Headers is public for <quatvk/vulkan.hpp> (Vulkan handles at the API); the private

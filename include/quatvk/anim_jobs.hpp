@@ -40,6 +40,10 @@
 #include <string>
 #include <vector>
 
+namespace quatvk::vulkan {
+struct GpuInstances;  // quatvk/vulkan.hpp
+}
+
 namespace quatvk::anim {
 
 using quatvk::JobResult;  // quatvk/job.hpp
@@ -97,7 +101,7 @@ private:
 // sample: the instances' clips at their times (clamped or wrapped as sample() does) → local
 // transforms. instances[i].skeleton must be output's layout skeleton i.
 struct SampleJob {
-    std::span<const Instance> instances;
+    std::span<const Instance> instances = {};
     LocalPoses* output = nullptr;
     JobResult validate() const;
 };
@@ -107,10 +111,17 @@ struct SampleJob {
 // given, `skinning` (model · inverse bind, written for instances whose skeleton has inverse bind
 // matrices; the others' are left as they were). instances[i].skeleton must be the layout's
 // skeleton i; skinning has model's layout.
+//
+// GPU-driven input: with `gpu_instances` (quatvk/vulkan.hpp: the caller's VkBuffer ranges of
+// instance records and their count) instead of `instances`, the GPU reads the list and its count
+// (no host read-back); model and skinning are then slot layouts of at least its capacity
+// (AnimationEngine::make_model_slots). vulkan.hpp states the record layout and what a bad record
+// gets.
 struct PoseJob {
-    std::span<const Instance> instances;
+    std::span<const Instance> instances = {};
     ModelPoses* model = nullptr;
     ModelPoses* skinning = nullptr;
+    const vulkan::GpuInstances* gpu_instances = nullptr;
     JobResult validate() const;
 };
 

@@ -6,6 +6,7 @@
 
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
 #include <quatvk/anim_resident.hpp>
 
 #include "gpu/compute.hpp"
@@ -188,7 +189,6 @@ struct AnimationEngine::Impl {
     gpu::ComputePipeline* grid = nullptr;
     gpu::Buffer instances, local, model, skin;
     gpu::Commands cmd;
-    std::unique_ptr<gpu::Commands> external_cmd;  // recording into the caller's command buffers
     AnimationEngineOptions options;
     std::vector<std::uint32_t> first_joint;
     std::vector<float> clip_times;  // per instance, after clamping / wrapping
@@ -201,8 +201,7 @@ struct AnimationEngine::Impl {
     Impl(const Device& device, const AnimationEngineOptions& o)
         : context(device.context()),
           ctx(*context),
-          instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o), placeholder(ctx),
-          borrowed_instances(ctx), borrowed_count(ctx) {
+          instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o), placeholder(ctx) {
         for (gpu::Buffer* b : {&instances, &local, &model, &skin, &placeholder}) b->resize(256);
     }
 
@@ -212,20 +211,6 @@ struct AnimationEngine::Impl {
 
     // Samples `resident` from now on (its device must be this engine's).
     void use(std::shared_ptr<ResidentSet::Impl> resident);
-    // GPU-driven input (vulkan.hpp record_sample_indirect): the caller's instance records and
-    // count, bound where the host's records and a placeholder would be.
-    struct GpuInput {
-        VkBuffer instances = VK_NULL_HANDLE;
-        std::size_t instances_offset = 0, instances_bytes = 0;
-        VkBuffer count = VK_NULL_HANDLE;
-        std::size_t count_offset = 0, count_bytes = 0;
-        std::size_t capacity = 0;
-    };
-    gpu::Buffer borrowed_instances, borrowed_count;
-    // Validates `in` and sizes the outputs for capacity × the largest skeleton (false: capacity 0),
-    // then record_gpu_input records the barrier after the caller's writes and the dispatch.
-    bool prepare_gpu_input(const GpuInput& in);
-    void record_gpu_input(gpu::Commands& c, const GpuInput& in);
     void sample(std::span<const Instance> in);
     // The parts of a frame: prepare() validates and writes the instances and sizes the outputs
     // (false for an empty batch), record() records the instance upload and every dispatch.
@@ -237,5 +222,107 @@ struct AnimationEngine::Impl {
     }
 };
 
+namespace detail {
+
+// A pose buffer of a layout: three vec4 per joint (data) and one instance record per instance
+// (records: skeleton, 0, 0, first joint — the layout the stage shaders read).
+struct PoseBuffer {
+    AnimationEngine::Impl* engine = nullptr;
+    std::uint64_t set_id = 0;  // the resident set it was laid out for
+    gpu::Buffer data, records;
+    std::vector<std::uint32_t> first_joint, skeletons;
+    std::size_t joints = 0;
+    // A slot layout (make_model_slots): instance i at i × the set's largest skeleton, its skeleton
+    // chosen on the GPU (GPU-driven input); only a PoseJob with gpu_instances writes it.
+    bool slots = false;
+    PoseBuffer(AnimationEngine::Impl& e) : engine(&e), set_id(e.set->id), data(e.ctx), records(e.ctx) {}
+};
+
+}  // namespace detail
+
+// A frame: the command buffer its jobs record into (its own, or the caller's through
+// quatvk/vulkan.hpp begin_frame), and the transient memory it owns.
+struct Frame::Impl {
+    AnimationEngine::Impl& engine;
+    gpu::Commands own;
+    gpu::Commands* cmd = &own;  // own, or the one recording into the caller's command buffer
+    std::unique_ptr<gpu::Commands> external;
+    std::vector<std::unique_ptr<gpu::Buffer>> scratch;  // the jobs' small buffers, reused
+    std::size_t scratch_used = 0;
+    std::vector<const detail::PoseBuffer*> touched;  // inputs uploaded or outputs written this frame
+    std::vector<const detail::PoseBuffer*> outputs;
+    std::vector<float> times;  // a sample or pose job's clip times, clamped/wrapped (reused)
+    std::vector<std::unique_ptr<gpu::Buffer>> borrowed;  // the caller's buffers of GPU-driven jobs
+    std::size_t borrowed_used = 0;
+    bool recording = false;
+    std::size_t jobs = 0;
+    double device_seconds = 0;
+
+    explicit Impl(AnimationEngine::Impl& e) : engine(e), own(e.ctx) {}
+
+    gpu::Buffer& next_scratch(std::size_t bytes) {
+        if (scratch_used == scratch.size()) scratch.push_back(std::make_unique<gpu::Buffer>(engine.ctx));
+        gpu::Buffer& b = *scratch[scratch_used++];
+        b.resize(bytes);
+        return b;
+    }
+    void upload_scratch(gpu::Buffer& b) { cmd->upload(b); }
+    gpu::Buffer& borrow(VkBuffer buffer, std::size_t size) {
+        if (borrowed_used == borrowed.size()) borrowed.push_back(std::make_unique<gpu::Buffer>(engine.ctx));
+        gpu::Buffer& b = *borrowed[borrowed_used++];
+        b = gpu::Buffer::borrow(engine.ctx, buffer, size);
+        return b;
+    }
+
+    // Before a job: inputs the host may have written are uploaded (no-op on unified memory), and
+    // the previous job's writes are made visible.
+    void before_job(std::initializer_list<const detail::PoseBuffer*> inputs) {
+        if (!recording) throw InvalidInput("anim::Frame: add() before begin()");
+        if (jobs > 0) cmd->barrier();
+        for (const detail::PoseBuffer* p : inputs) {
+            if (!p || std::find(touched.begin(), touched.end(), p) != touched.end()) continue;
+            cmd->upload(p->records);
+            cmd->upload(p->data);
+            touched.push_back(p);
+        }
+    }
+    void wrote(const detail::PoseBuffer* p) {
+        if (std::find(touched.begin(), touched.end(), p) == touched.end()) {
+            cmd->upload(p->records);  // the records are host-written at creation
+            touched.push_back(p);
+        }
+        if (std::find(outputs.begin(), outputs.end(), p) == outputs.end()) outputs.push_back(p);
+        ++jobs;
+    }
+    // Ends the frame begun by begin(): its outputs' host copies, then the submission.
+    void submit(const gpu::Commands::Semaphores& sync) {
+        if (!recording || cmd != &own) throw InvalidInput("anim::Frame: submit or run without begin()");
+        for (const detail::PoseBuffer* p : outputs) own.download(p->data);
+        recording = false;
+        own.submit(sync);
+    }
+    // Recording into the caller's command buffer (quatvk/vulkan.hpp begin_frame / end_frame).
+    void begin_external(VkCommandBuffer caller) {
+        if (!external) external = std::make_unique<gpu::Commands>(engine.ctx);
+        if (own.pending()) own.wait();  // its last submission still reads this frame's buffers
+        external->begin_external(caller);
+        start(*external);
+    }
+    void end_external() {
+        if (!recording || cmd != external.get()) throw InvalidInput("vulkan::end_frame without begin_frame()");
+        recording = false;
+        external->end_external();
+        cmd = &own;
+    }
+    void start(gpu::Commands& c) {
+        cmd = &c;
+        scratch_used = 0;
+        borrowed_used = 0;
+        touched.clear();
+        outputs.clear();
+        jobs = 0;
+        recording = true;
+    }
+};
 
 }  // namespace quatvk::anim

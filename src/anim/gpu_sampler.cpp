@@ -2,11 +2,9 @@
 // Buffer layouts are documented in shaders/anim_sample.glsl.
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
-#include <quatvk/vulkan.hpp>  // the animation part of the embedding interface, implemented here
 
 #include "anim/engine_impl.hpp"
 #include "anim/instance_check.hpp"
-#include "gpu/impl_access.hpp"
 
 #include <cstddef>
 #include <string>
@@ -198,73 +196,6 @@ void AnimationEngine::Impl::record(gpu::Commands& cmd) {
     timing.dispatches = dispatches;
 }
 
-bool AnimationEngine::Impl::prepare_gpu_input(const GpuInput& in) {
-    static_assert(sizeof(Instance) == 16 && offsetof(Instance, clip) == 4 && offsetof(Instance, time) == 8 &&
-                      offsetof(Instance, wrap) == 12 && static_cast<int>(WrapMode::clamp) == 0 &&
-                      static_cast<int>(WrapMode::loop) == 1,
-                  "GPU-driven instance records are anim::Instance as laid out in C++ (vulkan.hpp)");
-    if (!set) throw InvalidInput("record_sample_indirect: nothing uploaded: call AnimationEngine::upload or use first");
-    batch_joints = 0;
-    if (in.capacity == 0) return false;
-    const auto& lim = ctx.limits();
-    const std::string who = "record_sample_indirect: ";
-    if (in.instances == VK_NULL_HANDLE || in.count == VK_NULL_HANDLE)
-        throw InvalidInput(who + "the instance or count buffer is VK_NULL_HANDLE");
-    if (in.instances_bytes / 16 < in.capacity)
-        throw InvalidInput(who + "the instance range has " + std::to_string(in.instances_bytes) + " bytes, less than " +
-                           std::to_string(in.capacity) + " records of 16 bytes (the capacity)");
-    if (in.count_bytes < 4) throw InvalidInput(who + "the count range has fewer than 4 bytes");
-    if (in.instances_offset % lim.minStorageBufferOffsetAlignment || in.count_offset % lim.minStorageBufferOffsetAlignment)
-        throw InvalidInput(who + "a range's offset is not a multiple of minStorageBufferOffsetAlignment (" +
-                           std::to_string(lim.minStorageBufferOffsetAlignment) + ")");
-    const std::size_t stride = set->max_joints;
-    const std::size_t max_instances = std::size_t(QUATVK_MAX_GROUPS) * kLocalSize * QUATVK_MAX_GROUPS;
-    if (in.capacity > max_instances || stride == 0 || in.capacity > lim.maxStorageBufferRange / kJointBytes / stride ||
-        in.capacity * 16 > lim.maxStorageBufferRange)
-        throw InvalidInput(who + "capacity " + std::to_string(in.capacity) + " × " + std::to_string(stride) +
-                           " joints is more than one output binding of this device covers (" +
-                           std::to_string(lim.maxStorageBufferRange) + " bytes): split the list");
-    const std::size_t total = in.capacity * stride;
-    if (first_joint.size() < in.capacity) first_joint.resize(in.capacity);
-    for (std::size_t i = 0; i < in.capacity; ++i) first_joint[i] = static_cast<std::uint32_t>(i * stride);
-    if (model.size() < total * kJointBytes) model.resize(total * kJointBytes);
-    if (options.write_local && local.size() < total * kJointBytes) local.resize(total * kJointBytes);
-    if (set->any_bind && skin.size() < total * kJointBytes) skin.resize(total * kJointBytes);
-    borrowed_instances = gpu::Buffer::borrow(ctx, in.instances, in.instances_offset + in.capacity * 16);
-    borrowed_count = gpu::Buffer::borrow(ctx, in.count, in.count_offset + 4);
-    batch_joints = total;
-    return true;
-}
-
-void AnimationEngine::Impl::record_gpu_input(gpu::Commands& c, const GpuInput& in) {
-    const std::size_t stride = set->max_joints, total = batch_joints;
-    c.barrier_after_caller_writes();
-    const std::uint32_t flags = QUATVK_ANIM_FLAG_GPU_INPUT | (options.write_local ? kWriteLocal : 0u);
-    const std::size_t groups = (in.capacity + kLocalSize - 1) / kLocalSize;
-    const auto gx = static_cast<std::uint32_t>(std::min<std::size_t>(groups, QUATVK_MAX_GROUPS));
-    const auto gy = static_cast<std::uint32_t>((groups + gx - 1) / gx);
-    Push push{};
-    push.instance_count = static_cast<std::uint32_t>(in.capacity);
-    push.groups_x = gx;
-    push.flags = flags;
-    push.skeleton_count = static_cast<std::uint32_t>(set->skeleton_info.size());
-    push.clip_count = static_cast<std::uint32_t>(set->clip_info.size());
-    push.stride = static_cast<std::uint32_t>(stride);
-    const gpu::ComputePipeline& p = *serial;  // the general path: any clip, checks on the GPU
-    const std::size_t bytes = total * kJointBytes;
-    auto out = [&](const gpu::Buffer& b, bool used) {
-        return used ? b.range(0, bytes) : b.range(0, std::min<std::size_t>(b.size(), 256));
-    };
-    c.dispatch(p,
-               {set->resident(p, 0), set->resident(p, 1), set->resident(p, 2), set->resident(p, 3), set->resident(p, 4),
-                set->resident(p, 5), set->resident(p, 6), set->resident(p, 7),
-                borrowed_instances.range(in.instances_offset, in.capacity * 16), out(local, options.write_local),
-                out(model, true), out(skin, set->any_bind), set->resident(p, 12), set->resident(p, 13),
-                borrowed_count.range(in.count_offset, 4), set->resident(p, 15)},
-               &push, sizeof push, gx, gy);
-    timing.dispatches = 1;
-}
-
 AnimationEngine::AnimationEngine(const AnimationEngineOptions& options)
     : AnimationEngine(Device(options.context), options) {}
 AnimationEngine::AnimationEngine(const Device& device, const AnimationEngineOptions& options)
@@ -330,80 +261,3 @@ bool AnimationEngine::device_lost() const { return impl_->context->lost(); }
 bool AnimationEngine::validation_enabled() const { return impl_->ctx.validation_enabled(); }
 
 }  // namespace quatvk::anim
-
-namespace quatvk::vulkan {
-
-PoseBuffers pose_buffers(const anim::AnimationEngine& engine) {
-    const anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
-    PoseBuffers out;
-    const std::size_t bytes = impl.batch_joints * anim::kJointBytes;
-    if (bytes == 0) return out;
-    out.first_joint = {impl.first_joint.data(), impl.timing.instances};
-    if (impl.options.write_local) out.local = {impl.local.handle(), 0, bytes};
-    out.model = {impl.model.handle(), 0, bytes};
-    out.skinning = impl.set->any_bind ? BufferRange{impl.skin.handle(), 0, bytes} : out.model;
-    return out;
-}
-
-namespace {
-
-// The frame of a record_* call: the engine's work in flight waited for, the host view cleared
-// (recorded work does not write it), `prepare` (false: nothing to record), then `record` into the
-// caller's command buffer between begin_external/end_external, and the pose's ranges.
-template <class Prepare, class Record>
-PoseBuffers record_into(anim::AnimationEngine& engine, VkCommandBuffer cmd, std::size_t instances, Prepare prepare,
-                        Record record) {
-    anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
-    impl.wait_pending();
-    impl.view = anim::PoseView{};
-    impl.timing = anim::SampleTiming{};
-    if (!prepare(impl)) return {};
-    if (!impl.external_cmd) impl.external_cmd = std::make_unique<gpu::Commands>(impl.ctx);
-    impl.external_cmd->begin_external(cmd);
-    try {
-        record(impl, *impl.external_cmd);
-    } catch (...) {
-        impl.external_cmd->end_external();
-        throw;
-    }
-    impl.external_cmd->end_external();
-    impl.timing.instances = instances;
-    impl.timing.joints = impl.batch_joints;
-    return pose_buffers(engine);
-}
-
-}  // namespace
-
-PoseBuffers record_sample(anim::AnimationEngine& engine, VkCommandBuffer cmd,
-                          std::span<const anim::Instance> instances) {
-    return record_into(
-        engine, cmd, instances.size(), [&](anim::AnimationEngine::Impl& impl) { return impl.prepare(instances); },
-        [](anim::AnimationEngine::Impl& impl, gpu::Commands& c) { impl.record(c); });
-}
-
-PoseBuffers record_sample_indirect(anim::AnimationEngine& engine, VkCommandBuffer cmd, const GpuInstances& input) {
-    const anim::AnimationEngine::Impl::GpuInput in{input.instances.buffer, input.instances.offset, input.instances.range,
-                                                   input.count.buffer,     input.count.offset,     input.count.range,
-                                                   input.capacity};
-    return record_into(
-        engine, cmd, input.capacity, [&](anim::AnimationEngine::Impl& impl) { return impl.prepare_gpu_input(in); },
-        [&](anim::AnimationEngine::Impl& impl, gpu::Commands& c) { impl.record_gpu_input(c, in); });
-}
-
-PoseBuffers submit_sample(anim::AnimationEngine& engine, std::span<const anim::Instance> instances,
-                          const SubmitSync& sync) {
-    anim::AnimationEngine::Impl& impl = detail::ImplAccess::of(engine);
-    impl.wait_pending();
-    impl.view = anim::PoseView{};  // readable on the host only once the frame has finished
-    impl.timing = anim::SampleTiming{};
-    if (!impl.prepare(instances)) return {};
-    impl.cmd.begin();
-    impl.record(impl.cmd);
-    impl.record_downloads(impl.cmd);
-    impl.cmd.submit(sync);
-    impl.timing.instances = instances.size();
-    impl.timing.joints = impl.batch_joints;
-    return pose_buffers(engine);
-}
-
-}  // namespace quatvk::vulkan

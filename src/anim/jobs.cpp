@@ -1,7 +1,7 @@
 // The animation stages (quatvk/anim_jobs.hpp): pose buffers, the jobs' validation, and Frame,
 // which records each job's dispatch into one command buffer with a barrier between jobs.
 #include <quatvk/anim_jobs.hpp>
-#include <quatvk/vulkan.hpp>
+#include <quatvk/vulkan.hpp>  // GpuInstances (GPU-driven PoseJob)
 
 #include "anim/engine_impl.hpp"
 #include "anim/instance_check.hpp"
@@ -10,24 +10,11 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 namespace quatvk::anim {
 
-namespace detail {
-
-// A pose buffer of a layout: three vec4 per joint (data) and one instance record per instance
-// (records: skeleton, 0, 0, first joint — the layout the stage shaders read).
-struct PoseBuffer {
-    AnimationEngine::Impl* engine = nullptr;
-    std::uint64_t set_id = 0;  // the resident set it was laid out for
-    gpu::Buffer data, records;
-    std::vector<std::uint32_t> first_joint, skeletons;
-    std::size_t joints = 0;
-    PoseBuffer(AnimationEngine::Impl& e) : engine(&e), set_id(e.set->id), data(e.ctx), records(e.ctx) {}
-};
-
-}  // namespace detail
 
 namespace {
 
@@ -35,18 +22,24 @@ using detail::PoseBuffer;
 
 JobResult fail(const std::string& job, const std::string& why) { return JobResult::failure(job + ": " + why); }
 
-std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout) {
+constexpr std::uint32_t kSlotSkeleton = ~0u;  // a slot layout's skeleton: the GPU's choice
+
+// `layout`'s skeletons, or with `slots` (layout empty) that many slots of the largest skeleton.
+std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout,
+                                        std::size_t slots = 0) {
     if (!e.set) throw InvalidInput("pose buffers: nothing uploaded: call AnimationEngine::upload or use first");
     auto b = std::make_unique<PoseBuffer>(e);
-    b->first_joint.reserve(layout.size());
-    for (std::size_t i = 0; i < layout.size(); ++i) {
-        if (layout[i].skeleton >= e.set->skeleton_info.size())
+    const std::size_t n = slots ? slots : layout.size();
+    b->slots = slots != 0;
+    b->first_joint.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!b->slots && layout[i].skeleton >= e.set->skeleton_info.size())
             throw InvalidInput("pose buffers: instance " + std::to_string(i) + ": skeleton " +
                                std::to_string(layout[i].skeleton) + " out of range (" +
                                std::to_string(e.set->skeleton_info.size()) + " skeletons)");
         b->first_joint.push_back(static_cast<std::uint32_t>(b->joints));
-        b->skeletons.push_back(layout[i].skeleton);
-        b->joints += e.set->skeleton_info[layout[i].skeleton].joints;
+        b->skeletons.push_back(b->slots ? kSlotSkeleton : layout[i].skeleton);
+        b->joints += b->slots ? e.set->max_joints : e.set->skeleton_info[layout[i].skeleton].joints;
     }
     const std::size_t bytes = b->joints * kJointBytes;
     if (bytes > e.ctx.limits().maxStorageBufferRange || b->joints >= (std::size_t(1) << 31))
@@ -54,9 +47,9 @@ std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<cons
                            " bytes) are more than one storage binding of this device covers (" +
                            std::to_string(e.ctx.limits().maxStorageBufferRange) + "): split the batch");
     b->data.resize(bytes);
-    b->records.resize(layout.size() * sizeof(glm::uvec4));
+    b->records.resize(std::max<std::size_t>(1, n) * sizeof(glm::uvec4));
     auto* r = b->records.as<glm::uvec4>();
-    for (std::size_t i = 0; i < layout.size(); ++i) r[i] = glm::uvec4(b->skeletons[i], 0, 0, b->first_joint[i]);
+    for (std::size_t i = 0; i < n; ++i) r[i] = glm::uvec4(b->skeletons[i], 0, 0, b->first_joint[i]);
     // Identity transforms / matrices until something writes them (never garbage).
     auto* v = b->data.as<glm::vec4>();
     for (std::size_t j = 0; j < b->joints; ++j) {
@@ -67,11 +60,16 @@ std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<cons
     return b;
 }
 
-// Common checks of a pose argument.
-JobResult check_pose(const std::string& job, const char* what, const PoseBuffer* p) {
+// Common checks of a pose argument; a slot layout only where `slots` (a GPU-driven PoseJob's).
+JobResult check_pose(const std::string& job, const char* what, const PoseBuffer* p, bool slots = false) {
     if (!p) return fail(job, std::string(what) + " is missing (null, or a pose buffer made by default)");
     if (p->set_id != p->engine->set->id)
         return fail(job, std::string(what) + " was made before the engine's last upload() or use(): make it again");
+    if (p->slots != slots)
+        return fail(job, std::string(what) + (slots ? " is not a slot layout (make_model_slots): GPU-driven input "
+                                                      "writes instance i at i × the largest skeleton's joints"
+                                                    : " is a slot layout (make_model_slots), whose skeletons only "
+                                                      "the GPU knows: only a GPU-driven PoseJob writes it"));
     return {};
 }
 
@@ -168,6 +166,12 @@ ModelPoses AnimationEngine::make_model_poses(std::span<const Instance> layout) {
     p.buffer_ = make_buffer(*impl_, layout);
     return p;
 }
+ModelPoses AnimationEngine::make_model_slots(std::size_t capacity) {
+    if (capacity == 0) throw InvalidInput("make_model_slots: capacity 0 (at least one slot)");
+    ModelPoses p;
+    p.buffer_ = make_buffer(*impl_, {}, capacity);
+    return p;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Validation
@@ -201,17 +205,42 @@ JobResult SampleJob::validate() const {
     return check_instances(job, instances, *out);
 }
 
+// GPU-driven input's buffers: ranges long enough and aligned, for a slot layout of ≥ capacity.
+JobResult check_gpu_instances(const std::string& job, const vulkan::GpuInstances& in, const PoseBuffer& out) {
+    const auto& lim = out.engine->ctx.limits();
+    if (in.capacity == 0) return fail(job, "gpu_instances has capacity 0");
+    if (in.capacity > out.skeletons.size())
+        return fail(job, "gpu_instances has capacity " + std::to_string(in.capacity) + ", the model's slot layout " +
+                             std::to_string(out.skeletons.size()) + " slots");
+    if (in.instances.buffer == VK_NULL_HANDLE || in.count.buffer == VK_NULL_HANDLE)
+        return fail(job, "the instance or count buffer is VK_NULL_HANDLE");
+    if (in.instances.range / 16 < in.capacity)
+        return fail(job, "the instance range has " + std::to_string(in.instances.range) + " bytes, less than " +
+                             std::to_string(in.capacity) + " records of 16 bytes (the capacity)");
+    if (in.capacity * 16 > lim.maxStorageBufferRange)
+        return fail(job, "capacity " + std::to_string(in.capacity) + " records are more than one binding of this "
+                             "device covers (" + std::to_string(lim.maxStorageBufferRange) + " bytes): split the list");
+    if (in.count.range < 4) return fail(job, "the count range has fewer than 4 bytes");
+    if (in.instances.offset % lim.minStorageBufferOffsetAlignment || in.count.offset % lim.minStorageBufferOffsetAlignment)
+        return fail(job, "a range's offset is not a multiple of minStorageBufferOffsetAlignment (" +
+                             std::to_string(lim.minStorageBufferOffsetAlignment) + ")");
+    return {};
+}
+
 JobResult PoseJob::validate() const {
     const std::string job = "PoseJob";
+    const bool gpu = gpu_instances != nullptr;
     const PoseBuffer* out = model ? ::quatvk::detail::ImplAccess::pose(*model) : nullptr;
-    if (JobResult r = check_pose(job, "model", out); !r) return r;
+    if (JobResult r = check_pose(job, "model", out, gpu); !r) return r;
     if (skinning) {
         const PoseBuffer* s = ::quatvk::detail::ImplAccess::pose(*skinning);
-        if (JobResult r = check_pose(job, "skinning", s); !r) return r;
+        if (JobResult r = check_pose(job, "skinning", s, gpu); !r) return r;
         if (s == out) return fail(job, "model and skinning are the same buffer");
         if (s->skeletons != out->skeletons) return fail(job, "model and skinning have different layouts (skeletons per instance)");
     }
-    return check_instances(job, instances, *out);
+    if (!gpu) return check_instances(job, instances, *out);
+    if (!instances.empty()) return fail(job, "both instances and gpu_instances are given (one input)");
+    return check_gpu_instances(job, *gpu_instances, *out);
 }
 
 JobResult BlendJob::validate() const {
@@ -274,67 +303,6 @@ JobResult SkinJob::validate() const {
 // ---------------------------------------------------------------------------------------------
 // Frame
 // ---------------------------------------------------------------------------------------------
-struct Frame::Impl {
-    AnimationEngine::Impl& engine;
-    gpu::Commands own;
-    gpu::Commands* cmd = &own;  // own, or the one recording into the caller's command buffer
-    std::unique_ptr<gpu::Commands> external;
-    std::vector<std::unique_ptr<gpu::Buffer>> scratch;  // the jobs' small buffers, reused
-    std::size_t scratch_used = 0;
-    std::vector<const PoseBuffer*> touched;  // inputs uploaded or outputs written this frame
-    std::vector<const PoseBuffer*> outputs;
-    std::vector<float> times;  // a sample or pose job's clip times, clamped/wrapped (reused)
-    bool recording = false;
-    std::size_t jobs = 0;
-    double device_seconds = 0;
-
-    explicit Impl(AnimationEngine::Impl& e) : engine(e), own(e.ctx) {}
-
-    gpu::Buffer& next_scratch(std::size_t bytes) {
-        if (scratch_used == scratch.size()) scratch.push_back(std::make_unique<gpu::Buffer>(engine.ctx));
-        gpu::Buffer& b = *scratch[scratch_used++];
-        b.resize(bytes);
-        return b;
-    }
-    void upload_scratch(gpu::Buffer& b) { cmd->upload(b); }
-
-    // Before a job: inputs the host may have written are uploaded (no-op on unified memory), and
-    // the previous job's writes are made visible.
-    void before_job(std::initializer_list<const PoseBuffer*> inputs) {
-        if (!recording) throw InvalidInput("anim::Frame: add() before begin()");
-        if (jobs > 0) cmd->barrier();
-        for (const PoseBuffer* p : inputs) {
-            if (!p || std::find(touched.begin(), touched.end(), p) != touched.end()) continue;
-            cmd->upload(p->records);
-            cmd->upload(p->data);
-            touched.push_back(p);
-        }
-    }
-    void wrote(const PoseBuffer* p) {
-        if (std::find(touched.begin(), touched.end(), p) == touched.end()) {
-            cmd->upload(p->records);  // the records are host-written at creation
-            touched.push_back(p);
-        }
-        if (std::find(outputs.begin(), outputs.end(), p) == outputs.end()) outputs.push_back(p);
-        ++jobs;
-    }
-    // Ends the frame begun by begin(): its outputs' host copies, then the submission.
-    void submit(const gpu::Commands::Semaphores& sync) {
-        if (!recording || cmd != &own) throw InvalidInput("anim::Frame: submit or run without begin()");
-        for (const PoseBuffer* p : outputs) own.download(p->data);
-        recording = false;
-        own.submit(sync);
-    }
-    void start(gpu::Commands& c) {
-        if (engine.cmd.pending()) engine.cmd.wait();  // sample()/submit_sample() share the engine's buffers
-        cmd = &c;
-        scratch_used = 0;
-        touched.clear();
-        outputs.clear();
-        jobs = 0;
-        recording = true;
-    }
-};
 
 Frame::Frame(AnimationEngine& engine) : impl_(std::make_unique<Impl>(::quatvk::detail::ImplAccess::of(engine))) {}
 Frame::~Frame() = default;
@@ -382,6 +350,38 @@ void record_sampling(Frame::Impl& f, std::span<const Instance> instances, const 
     dispatch(e.set->serial_pipeline(hierarchy, local != nullptr, skin != nullptr), grid, n - grid);
 }
 
+// GPU-driven input: after a barrier from the caller's writes, one dispatch of the general (serial)
+// path over `capacity` records, the count and every record read and checked on the GPU
+// (shaders/anim_sample.glsl, QUATVK_ANIM_FLAG_GPU_INPUT).
+void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, const PoseBuffer* model,
+                         const PoseBuffer* skin) {
+    static_assert(sizeof(Instance) == 16 && offsetof(Instance, clip) == 4 && offsetof(Instance, time) == 8 &&
+                      offsetof(Instance, wrap) == 12 && static_cast<int>(WrapMode::clamp) == 0 &&
+                      static_cast<int>(WrapMode::loop) == 1,
+                  "GPU-driven instance records are anim::Instance as laid out in C++ (vulkan.hpp)");
+    AnimationEngine::Impl& e = f.engine;
+    gpu::Buffer& records = f.borrow(in.instances.buffer, in.instances.offset + in.capacity * 16);
+    gpu::Buffer& count = f.borrow(in.count.buffer, in.count.offset + 4);
+    f.cmd->barrier_after_caller_writes();
+    std::uint32_t gx = 0, gy = 0;
+    per_instance_groups(in.capacity, gx, gy);
+    Push push{};
+    push.instance_count = static_cast<std::uint32_t>(in.capacity);
+    push.groups_x = gx;
+    push.flags = QUATVK_ANIM_FLAG_GPU_INPUT;
+    push.skeleton_count = static_cast<std::uint32_t>(e.set->skeleton_info.size());
+    push.clip_count = static_cast<std::uint32_t>(e.set->clip_info.size());
+    push.stride = static_cast<std::uint32_t>(e.set->max_joints);
+    gpu::ComputePipeline& p = e.set->serial_pipeline(true, false, skin != nullptr);
+    f.cmd->dispatch(p,
+                    {e.set->resident(p, 0), e.set->resident(p, 1), e.set->resident(p, 2), e.set->resident(p, 3),
+                     e.set->resident(p, 4), e.set->resident(p, 5), e.set->resident(p, 6), e.set->resident(p, 7),
+                     records.range(in.instances.offset, in.capacity * 16), e.placeholder.range(), model->data.range(),
+                     skin ? skin->data.range() : e.placeholder.range(), e.set->resident(p, 12), e.set->resident(p, 13),
+                     count.range(in.count.offset, 4), e.set->resident(p, 15)},
+                    &push, sizeof push, gx, gy);
+}
+
 }  // namespace
 
 JobResult Frame::add(const SampleJob& job) {
@@ -403,7 +403,10 @@ JobResult Frame::add(const PoseJob& job) {
     if (&f.engine != model.engine || (skin && &f.engine != skin->engine))
         return JobResult::failure("PoseJob: an output belongs to another engine");
     f.before_job({});
-    record_sampling(f, job.instances, model, true, nullptr, &model, skin);
+    if (job.gpu_instances)
+        record_gpu_sampling(f, *job.gpu_instances, &model, skin);
+    else
+        record_sampling(f, job.instances, model, true, nullptr, &model, skin);
     f.wrote(&model);
     if (skin) f.wrote(skin);
     return {};
@@ -557,35 +560,3 @@ bool Frame::ready() {
 }
 
 }  // namespace quatvk::anim
-
-namespace quatvk::vulkan {
-
-void submit_frame(anim::Frame& frame, const SubmitSync& sync) { ::quatvk::detail::ImplAccess::of(frame).submit(sync); }
-
-void begin_frame(anim::Frame& frame, VkCommandBuffer cmd) {
-    anim::Frame::Impl& f = ::quatvk::detail::ImplAccess::of(frame);
-    if (!f.external) f.external = std::make_unique<gpu::Commands>(f.engine.ctx);
-    if (f.own.pending()) f.own.wait();
-    f.external->begin_external(cmd);
-    f.start(*f.external);
-}
-
-void end_frame(anim::Frame& frame) {
-    anim::Frame::Impl& f = ::quatvk::detail::ImplAccess::of(frame);
-    if (!f.recording || f.cmd != f.external.get()) throw InvalidInput("vulkan::end_frame without begin_frame()");
-    f.recording = false;
-    f.external->end_external();
-    f.cmd = &f.own;
-}
-
-namespace {
-BufferRange range_of(const anim::detail::PoseBuffer* p) {
-    if (!p) return {};
-    return {p->data.handle(), 0, p->joints * anim::kJointBytes};
-}
-}  // namespace
-
-BufferRange buffer(const anim::LocalPoses& poses) { return range_of(::quatvk::detail::ImplAccess::pose(poses)); }
-BufferRange buffer(const anim::ModelPoses& poses) { return range_of(::quatvk::detail::ImplAccess::pose(poses)); }
-
-}  // namespace quatvk::vulkan

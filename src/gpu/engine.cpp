@@ -2,8 +2,8 @@
 // engine is; each batch is cut into chunks that stream round-robin through `chunks_in_flight`
 // sets of reused buffers, and each chunk into dispatches of at most 65535 workgroups.
 #include <quatvk/engine.hpp>
-#include <quatvk/vulkan.hpp>  // the batch part of the embedding interface, implemented here
 
+#include "gpu/batch_recording.hpp"
 #include "gpu/compute.hpp"
 #include "gpu/impl_access.hpp"
 
@@ -866,20 +866,18 @@ void Engine::interpolate(GpuMode mode, std::span<const glm::quat> a, std::span<c
     run(InterpolateJob{mode, a, b, t, out, status});
 }
 
-namespace vulkan {
+namespace detail {
 
-InterpolateBuffers mapped_buffers(const Engine& engine) {
-    const Engine::Impl& impl = detail::ImplAccess::of(engine);
-    const std::size_t n = impl.mapped_n;
-    if (n == 0) return {};
-    auto range = [](const gpu::Buffer& b, std::size_t bytes) { return BufferRange{b.handle(), 0, bytes}; };
-    return {range(impl.mapped[0], n * 16), range(impl.mapped[1], n * 16), range(impl.mapped[2], n * 4),
-            range(impl.mapped[3], n * 16)};
+MappedBatch mapped_batch(const Engine& engine) {
+    const Engine::Impl& impl = ImplAccess::of(engine);
+    if (impl.mapped_n == 0) return {};
+    return {impl.mapped[0].handle(), impl.mapped[1].handle(), impl.mapped[2].handle(), impl.mapped[3].handle(),
+            impl.mapped_n};
 }
 
-void record_interpolate_mapped(Engine& engine, VkCommandBuffer cmd, GpuMode mode) {
-    detail::ImplAccess::of(engine).record_mapped_external(cmd, mode);
+void record_mapped(Engine& engine, VkCommandBuffer cmd, GpuMode mode) {
+    ImplAccess::of(engine).record_mapped_external(cmd, mode);
 }
 
-}  // namespace vulkan
+}  // namespace detail
 }  // namespace quatvk

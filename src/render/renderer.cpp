@@ -251,8 +251,17 @@ void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
 // embedding interface prescribes, then the render pass reading them in the vertex shader.
 void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene) {
     bool bones = false, skinned = false;
-    if (scene.engine && !scene.animated.empty() && !scene.bone_ends.empty()) {
-        const vulkan::PoseBuffers pose = vulkan::record_sample(*scene.engine, cmd, scene.animated);
+    if (scene.pose_frame && scene.pose.model && !scene.bone_ends.empty()) {
+        vulkan::begin_frame(*scene.pose_frame, cmd);
+        if (anim::JobResult r = scene.pose_frame->add(scene.pose); !r) {
+            vulkan::end_frame(*scene.pose_frame);
+            throw InvalidInput(r.message);
+        }
+        vulkan::end_frame(*scene.pose_frame);
+        struct {
+            vulkan::BufferRange model, skinning;
+        } pose{vulkan::buffer(*scene.pose.model),
+               vulkan::buffer(scene.pose.skinning ? *scene.pose.skinning : *scene.pose.model)};
         if (!scene.skinned.empty()) {
             // The meshes go up once (while the same ones are drawn); the skinning buffer is quatvk's.
             if (skinned_uploaded != scene.skinned.data()) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/anim_jobs.hpp>
 #include <quatvk/gltf.hpp>
 #include <quatvk/device.hpp>
 
@@ -39,15 +40,15 @@ struct Mesh {
 };
 Mesh letter_f();  // an asymmetric shape (a block letter F, 1 tall) for the comparison scene
 
-// What one picture shows: copies of a mesh, and the bones of the pose the engine last sampled
-// (record_sample in the same frame; `bone_ends` lists joint pairs of the batch).
+// What one picture shows: copies of a mesh, and the bones of a pose that `pose_frame` records
+// (its `pose` job, in the same command buffer; `bone_ends` lists joint pairs of pose.model).
 struct Scene {
     glm::mat4 view_projection{1.0f};
     glm::vec4 background{0.96f, 0.96f, 0.94f, 1.0f};
     const Mesh* mesh = nullptr;
     std::vector<MeshInstance> instances;
-    anim::AnimationEngine* engine = nullptr;  // with the instances to sample
-    std::span<const anim::Instance> animated;
+    anim::Frame* pose_frame = nullptr;  // the frame slot's (frames in flight: one Frame per slot)
+    anim::PoseJob pose;                 // instances, model and (for `skinned`) skinning poses
     std::vector<std::uint32_t> bone_ends;
     glm::vec4 bone_color{0.1f, 0.1f, 0.1f, 1.0f};
     // Skinned meshes of instance 0's skeleton, drawn by its skinning matrices (the same buffer).
@@ -111,8 +112,8 @@ public:
     void restore();
     glm::uvec2 size() const;                 // drawable size in pixels (0 when minimized)
     // Draws one frame and presents it; with `keep` the frame is also read back (screenshot).
-    // Two frames in flight: draw() waits only for the frame two before, so a scene's engine must
-    // be the one of frame_slot() (each slot's engine is reused once its frame has completed).
+    // Two frames in flight: draw() waits only for the frame two before, so a scene's pose_frame
+    // and pose buffers must be those of frame_slot() (reused once that slot's frame completed).
     void draw(const Scene& scene, Image* keep = nullptr);
     std::size_t frame_slot() const;          // the slot (0 or 1) of the next draw()
     static constexpr std::size_t frame_slots = 2;

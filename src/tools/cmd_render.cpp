@@ -100,11 +100,17 @@ int run_render(const RenderArgs& a) {
     render::Offscreen renderer(width, height);
     const render::Mesh mesh = render::letter_f();
     std::unique_ptr<anim::AnimationEngine> engine;
+    std::unique_ptr<anim::Frame> frame;  // the pose job, recorded into the renderer's command buffer
+    anim::ModelPoses model, skinning;
     anim::AnimationSet set;
     if (asset) {
         set = {{asset->skeleton}, asset->clips};
         engine = std::make_unique<anim::AnimationEngine>(renderer.device());
         engine->upload(set);
+        frame = std::make_unique<anim::Frame>(*engine);
+        const anim::Instance layout{0, 0, 0, anim::WrapMode::clamp};  // one instance of skeleton 0
+        model = engine->make_model_poses({&layout, 1});
+        skinning = engine->make_model_poses({&layout, 1});
     }
     for (std::size_t k = 0; k < times.size(); ++k) {
         render::Scene scene;
@@ -119,8 +125,8 @@ int run_render(const RenderArgs& a) {
             const std::vector<glm::vec3> points = render::framing_points(cpu, asset->meshes);
             scene.view_projection = render::frame_points(points, float(width) / float(height));
             if (!a.plain) render::add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
-            scene.engine = engine.get();
-            scene.animated = instances;
+            scene.pose_frame = frame.get();
+            scene.pose = {instances, &model, &skinning};
             scene.skinned = asset->meshes;
             scene.bone_ends = render::bone_ends(asset->skeleton);
         }

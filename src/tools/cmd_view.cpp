@@ -55,14 +55,23 @@ int run_view(const ViewArgs& a) {
     render::Window window{static_cast<std::uint32_t>(wh[0]), static_cast<std::uint32_t>(wh[1]), "quatvk view"};
     const render::Mesh mesh = render::letter_f();
     anim::AnimationSet set;
-    // Two frames in flight over one resident set: the set uploaded once, an engine per frame slot.
-    std::vector<std::unique_ptr<anim::AnimationEngine>> engines;
+    // Two frames in flight over one engine: the set uploaded once, a Frame and its pose buffers
+    // per frame slot.
+    std::unique_ptr<anim::AnimationEngine> engine;
+    struct Slot {
+        std::unique_ptr<anim::Frame> frame;
+        anim::ModelPoses model, skinning;
+    };
+    std::vector<Slot> slots;
     std::vector<std::uint32_t> bone_ends;
     if (asset) {
         set = {{asset->skeleton}, asset->clips};
-        const anim::ResidentSet resident(window.device(), set);
+        engine = std::make_unique<anim::AnimationEngine>(window.device());
+        engine->upload(set);
+        const anim::Instance layout{0, 0, 0, anim::WrapMode::clamp};  // one instance of skeleton 0
         for (std::size_t k = 0; k < render::Window::frame_slots; ++k)
-            engines.push_back(std::make_unique<anim::AnimationEngine>(resident));
+            slots.push_back({std::make_unique<anim::Frame>(*engine), engine->make_model_poses({&layout, 1}),
+                             engine->make_model_poses({&layout, 1})});
         bone_ends = render::bone_ends(asset->skeleton);
     }
     std::uint32_t clip = std::uint32_t(a.animation);
@@ -110,8 +119,9 @@ int run_view(const ViewArgs& a) {
             const std::vector<glm::vec3> points = render::framing_points(cpu, asset->meshes);
             scene.view_projection = render::frame_points(points, aspect, orbit);
             render::add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
-            scene.engine = engines[window.frame_slot()].get();
-            scene.animated = instances;
+            Slot& slot = slots[window.frame_slot()];
+            scene.pose_frame = slot.frame.get();
+            scene.pose = {instances, &slot.model, &slot.skinning};
             scene.skinned = asset->meshes;
             scene.bone_ends = bone_ends;
             char buf[160];

@@ -227,7 +227,7 @@ TEST_CASE("batching: submit, other work, wait", "[gpu][batching]") {
     watch.check();
 }
 
-TEST_CASE("batching: a job's validate() names the job and the argument; run refuses it before any work",
+TEST_CASE("batching: a job's validate() names the job and the argument, and run refuses it before any work",
           "[gpu][batching]") {
     const std::vector<glm::quat> q(4), q3(3);
     std::vector<glm::quat> out(4);

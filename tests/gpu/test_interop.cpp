@@ -529,16 +529,22 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
             CHECK(vulkan::queue(device) == host.queue);
             anim::AnimationEngine engine(device);
             engine.upload(crowd.set);
+            anim::Frame frame(engine);
+            anim::ModelPoses model = engine.make_model_poses(crowd.instances);
+            anim::ModelPoses skin = engine.make_model_poses(crowd.instances);
+            const anim::PoseJob pose{crowd.instances, &model, &skin};
 
             // 1. quatvk records into the host's command buffer; the host's pass reads the result.
             host.begin();
-            const vulkan::PoseBuffers pose = vulkan::record_sample(engine, host.cmd, crowd.instances);
-            REQUIRE(pose.first_joint.size() == crowd.instances.size());
-            for (std::size_t i = 0; i < crowd.instances.size(); ++i) CHECK(pose.first_joint[i] == want.first_joint[i]);
-            CHECK(pose.skinning.buffer != pose.model.buffer);
-            CHECK(pose.skinning.range == joints * sizeof(anim::Mat3x4));
+            vulkan::begin_frame(frame, host.cmd);
+            REQUIRE(frame.add(pose));
+            vulkan::end_frame(frame);
+            REQUIRE(skin.first_joint().size() == crowd.instances.size());
+            for (std::size_t i = 0; i < crowd.instances.size(); ++i) CHECK(skin.first_joint()[i] == want.first_joint[i]);
+            CHECK(vulkan::buffer(skin).buffer != vulkan::buffer(model).buffer);
+            CHECK(vulkan::buffer(skin).range == joints * sizeof(anim::Mat3x4));
             vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-            host.record_copy(pose.skinning);
+            host.record_copy(vulkan::buffer(skin));
             host.submit_and_wait();
             const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
             const double err = max_relative_matrix_error({got, joints}, want.skinning);
@@ -548,34 +554,40 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
             // 2. quatvk submits and signals the host's semaphore; the host's submission waits on it.
             std::memset(host.dst_mapped, 0xff, host.dst_bytes);
             VkSemaphore done = host.make_semaphore();
-            const vulkan::PoseBuffers pose2 = vulkan::submit_sample(engine, crowd.instances, {.signal = done});
+            frame.begin();
+            REQUIRE(frame.add(pose));
+            vulkan::submit_frame(frame, {.signal = done});
             host.begin();
-            host.record_copy(pose2.model);
+            host.record_copy(vulkan::buffer(model));
             host.submit_and_wait(done);
             const double err2 = max_relative_matrix_error({got, joints}, want.model);
-            INFO("model matrices after submit_sample + semaphore vs sample_cpu: " << err2);
+            INFO("model matrices after submit_frame + semaphore vs sample_cpu: " << err2);
             CHECK(err2 <= kMatrixTolerance);
+            frame.wait();  // quatvk's submission (its fence) done: the host views are current too
+            CHECK(max_relative_matrix_error(model.matrices(), want.model) <= kMatrixTolerance);
             // 3. The same with a timeline semaphore and a value, where the device has them.
             VkSemaphore tl = VK_NULL_HANDLE;
             if (host.timeline) {
                 std::memset(host.dst_mapped, 0xff, host.dst_bytes);
                 tl = host.make_semaphore(true);
-                const vulkan::PoseBuffers pose3 =
-                    vulkan::submit_sample(engine, crowd.instances, {.signal = tl, .signal_value = 5});
+                frame.begin();
+                REQUIRE(frame.add(pose));
+                vulkan::submit_frame(frame, {.signal = tl, .signal_value = 5});
                 host.begin();
-                host.record_copy(pose3.skinning);
+                host.record_copy(vulkan::buffer(skin));
                 host.submit_and_wait(tl, 5);
                 const double err3 = max_relative_matrix_error({got, joints}, want.skinning);
-                INFO("skinning matrices after submit_sample + timeline semaphore (value 5): " << err3);
+                INFO("skinning matrices after submit_frame + timeline semaphore (value 5): " << err3);
                 CHECK(err3 <= kMatrixTolerance);
+                frame.wait();
             } else {
                 WARN("SKIPPED timeline part: the device has no timeline semaphores");
             }
-            // The engine's next call waits for its own frame; the host view is whole again.
+            // The one-call convenience on the same engine gives the same matrices.
             const anim::PoseView& view = engine.sample(crowd.instances);
             CHECK(max_relative_matrix_error(view.model, want.model) <= kMatrixTolerance);
             // Only now has quatvk's submission that signals them completed (its fence, waited by
-            // that call): a semaphore may be destroyed only after every batch using it. Before,
+            // frame.wait()): a semaphore may be destroyed only after every batch using it. Before,
             // lavapipe's queue thread could still be signalling the timeline semaphore when it
             // went (a SEGV in its pthread_mutex_lock, seen once under ASan).
             if (tl) host.destroy_semaphore(tl);
@@ -606,16 +618,25 @@ TEST_CASE("interop: three frames in flight over one resident set, recorded into 
         {
             Device device = Device::adopt(host.adopt_info());
             const anim::ResidentSet set(device, crowd.set);  // uploaded once
-            anim::AnimationEngine slot0(set), slot1(set), slot2(set);
-            anim::AnimationEngine* engines[] = {&slot0, &slot1, &slot2};
-            for (std::size_t k = 0; k < 3; ++k) host.add_slot(bytes);
+            anim::AnimationEngine engine(set);
+            // Three frames over the one engine, each with its own instances and pose buffers.
+            std::vector<std::unique_ptr<anim::Frame>> slots;
+            std::vector<anim::ModelPoses> model, skin;
+            for (std::size_t k = 0; k < 3; ++k) {
+                slots.push_back(std::make_unique<anim::Frame>(engine));
+                model.push_back(engine.make_model_poses(frames[k]));
+                skin.push_back(engine.make_model_poses(frames[k]));
+                host.add_slot(bytes);
+            }
             for (std::size_t k = 0; k < 3; ++k) {
                 const HostRenderer::Slot& s = host.slots[k];
                 host.begin(s.cmd);
-                const vulkan::PoseBuffers pose = vulkan::record_sample(*engines[k], s.cmd, frames[k]);
-                REQUIRE(pose.skinning.range == want[k].skinning.size() * sizeof(anim::Mat3x4));
+                vulkan::begin_frame(*slots[k], s.cmd);
+                REQUIRE(slots[k]->add(anim::PoseJob{frames[k], &model[k], &skin[k]}));
+                vulkan::end_frame(*slots[k]);
+                REQUIRE(vulkan::buffer(skin[k]).range == want[k].skinning.size() * sizeof(anim::Mat3x4));
                 vulkan::barrier_before_read(device, s.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-                host.record_copy(s.cmd, s.set, s.dst, s.bytes, pose.skinning);
+                host.record_copy(s.cmd, s.set, s.dst, s.bytes, vulkan::buffer(skin[k]));
                 host.submit(s);  // no host wait between the frames
             }
             for (std::size_t k = 0; k < 3; ++k) {
@@ -644,25 +665,29 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
             Device device = Device::adopt(host.adopt_info());
             const anim::ResidentSet set(device, crowd.set);
             anim::AnimationEngine engine(set);
+            anim::Frame frame_slot(engine);
+            anim::ModelPoses model = engine.make_model_slots(kCapacity);
+            REQUIRE(model.first_joint().size() == kCapacity);
+            CHECK(model.first_joint()[5] == 5 * stride);
+            REQUIRE(vulkan::buffer(model).range == kCapacity * stride * sizeof(anim::Mat3x4));
             VkBuffer list = VK_NULL_HANDLE, count = VK_NULL_HANDLE;
             VkDeviceMemory list_memory = VK_NULL_HANDLE, count_memory = VK_NULL_HANDLE;
             void* list_mapped = nullptr;
             void* count_mapped = nullptr;
             host.make_host_buffer(kCapacity * 16, list, list_memory, list_mapped);
             host.make_host_buffer(4, count, count_memory, count_mapped);
+            const vulkan::GpuInstances ok{.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity};
             std::vector<anim::Mat3x4> previous;
             for (std::uint32_t frame = 0; frame < 3; ++frame) {
                 INFO("frame " << frame);
                 std::memset(host.dst_mapped, 0xff, host.dst_bytes);
                 host.begin();
                 host.record_instance_list(host.cmd, list, count, frame);  // the renderer's culling pass
-                const vulkan::PoseBuffers pose = vulkan::record_sample_indirect(
-                    engine, host.cmd, {.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity});
-                REQUIRE(pose.first_joint.size() == kCapacity);
-                CHECK(pose.first_joint[5] == 5 * stride);
-                REQUIRE(pose.model.range == kCapacity * stride * sizeof(anim::Mat3x4));
+                vulkan::begin_frame(frame_slot, host.cmd);
+                REQUIRE(frame_slot.add(anim::PoseJob{.model = &model, .gpu_instances = &ok}));
+                vulkan::end_frame(frame_slot);
                 vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-                host.record_copy(pose.model);
+                host.record_copy(vulkan::buffer(model));
                 host.submit_and_wait();
                 // The same records on the host (test_instance_list.comp's formula), for the reference.
                 const std::size_t n = kCapacity - 3 * frame;
@@ -695,30 +720,37 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
             }
             // What cannot be read is refused, naming it, before anything is recorded.
             using Catch::Matchers::Contains;
+            auto refusal = [](const anim::PoseJob& job) { return job.validate().message; };
             anim::AnimationEngine empty(device);
-            const vulkan::GpuInstances ok{.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity};
-            CHECK_THROWS_WITH(vulkan::record_sample_indirect(empty, host.cmd, ok), Contains("nothing uploaded"));
+            CHECK_THROWS_WITH(empty.make_model_slots(kCapacity), Contains("nothing uploaded"));
+            CHECK_THROWS_WITH(engine.make_model_slots(0), Contains("capacity 0"));
+            CHECK_THROWS_WITH(engine.make_model_slots(std::size_t(1) << 30), Contains("more than one storage binding"));
             vulkan::GpuInstances bad = ok;
             bad.count.buffer = VK_NULL_HANDLE;
-            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad), Contains("is VK_NULL_HANDLE"));
+            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("PoseJob: the instance or count buffer is VK_NULL_HANDLE"));
             bad = ok;
             bad.instances.range = 16 * kCapacity - 1;
-            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad),
-                              Contains("less than 20 records of 16 bytes"));
+            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("less than 20 records of 16 bytes"));
             bad = ok;
             bad.count.range = 2;
-            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad), Contains("fewer than 4 bytes"));
+            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("fewer than 4 bytes"));
             bad = ok;
             bad.count.offset = 1;
-            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad), Contains("minStorageBufferOffsetAlignment"));
+            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("minStorageBufferOffsetAlignment"));
             bad = ok;
-            bad.capacity = std::size_t(1) << 40;
-            bad.instances.range = VkDeviceSize(1) << 44;
-            CHECK_THROWS_WITH(vulkan::record_sample_indirect(engine, host.cmd, bad),
-                              Contains("more than one output binding of this device covers"));
+            bad.capacity = kCapacity + 1;
+            bad.instances.range = 16 * (kCapacity + 1);
+            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("the model's slot layout 20 slots"));
             bad = ok;
             bad.capacity = 0;
-            CHECK(vulkan::record_sample_indirect(engine, host.cmd, bad).model.buffer == VK_NULL_HANDLE);
+            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("capacity 0"));
+            // A slot layout is the GPU-driven job's alone, and it needs one.
+            anim::ModelPoses laid_out = engine.make_model_poses(crowd.instances);
+            CHECK_THAT(refusal({.model = &laid_out, .gpu_instances = &ok}), Contains("model is not a slot layout"));
+            CHECK_THAT(refusal({crowd.instances, &model}), Contains("model is a slot layout"));
+            anim::ModelPoses other_slots = engine.make_model_slots(kCapacity);
+            CHECK_THAT((anim::SkinJob{&model, &other_slots}.validate().message), Contains("input is a slot layout"));
+            CHECK_THAT(refusal({crowd.instances, &model, nullptr, &ok}), Contains("both instances and gpu_instances"));
             host.destroy_buffer(list, list_memory);
             host.destroy_buffer(count, count_memory);
         }
