@@ -23,6 +23,7 @@
 #include <memory>
 #include <mutex>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace quatvk::anim {
@@ -180,30 +181,26 @@ struct ResidentSet::Impl {
                                    const gpu::PipelineDesc& desc);
 };
 
+namespace detail {
+struct PoseBuffer;
+}
+
 struct AnimationEngine::Impl {
     std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
     gpu::Context& ctx;
-    // The set sampled (null until upload() or use()), and its pipelines for this engine's options.
+    // The set sampled (null until upload() or use()).
     std::shared_ptr<ResidentSet::Impl> set;
-    gpu::ComputePipeline* serial = nullptr;
-    gpu::ComputePipeline* grid = nullptr;
-    gpu::Buffer instances, local, model, skin;
-    gpu::Commands cmd;
     AnimationEngineOptions options;
-    std::vector<std::uint32_t> first_joint;
-    std::vector<float> clip_times;  // per instance, after clamping / wrapping
-    std::vector<Chunk> chunks;
+    gpu::Buffer placeholder;  // bound where a job has a binding it does not read
+    // sample(), the one-call convenience: a pose job in a private frame, into pose buffers of its
+    // own that each call lays out for its instances (grown, never shrunk).
+    std::unique_ptr<Frame::Impl> frame;
+    std::unique_ptr<detail::PoseBuffer> local, model, skin;
     PoseView view;
     SampleTiming timing;
-    std::size_t batch_joints = 0;  // output joints of the last prepared batch
-    gpu::Buffer placeholder;  // bound where a stage has a binding it does not read
 
-    Impl(const Device& device, const AnimationEngineOptions& o)
-        : context(device.context()),
-          ctx(*context),
-          instances(ctx), local(ctx), model(ctx), skin(ctx), cmd(ctx), options(o), placeholder(ctx) {
-        for (gpu::Buffer* b : {&instances, &local, &model, &skin, &placeholder}) b->resize(256);
-    }
+    Impl(const Device& device, const AnimationEngineOptions& o);
+    ~Impl();
 
     HierarchyScheme effective() const {
         return options.scheme == HierarchyScheme::automatic ? HierarchyScheme::serial : options.scheme;
@@ -212,14 +209,7 @@ struct AnimationEngine::Impl {
     // Samples `resident` from now on (its device must be this engine's).
     void use(std::shared_ptr<ResidentSet::Impl> resident);
     void sample(std::span<const Instance> in);
-    // The parts of a frame: prepare() validates and writes the instances and sizes the outputs
-    // (false for an empty batch), record() records the instance upload and every dispatch.
-    bool prepare(std::span<const Instance> in);
-    void record(gpu::Commands& c);
-    void record_downloads(gpu::Commands& c);
-    void wait_pending() {
-        if (cmd.pending()) cmd.wait();
-    }
+    void wait_pending();  // sample()'s frame, if in flight
 };
 
 namespace detail {
@@ -252,6 +242,10 @@ struct Frame::Impl {
     std::vector<const detail::PoseBuffer*> touched;  // inputs uploaded or outputs written this frame
     std::vector<const detail::PoseBuffer*> outputs;
     std::vector<float> times;  // a sample or pose job's clip times, clamped/wrapped (reused)
+    std::vector<Chunk> chunks;  // a sampling's chunks (one output binding each)
+    // The set the frame's work reads, kept alive until the frame has finished (an engine's use()
+    // or upload() may replace it meanwhile).
+    std::shared_ptr<ResidentSet::Impl> set;
     std::vector<std::unique_ptr<gpu::Buffer>> borrowed;  // the caller's buffers of GPU-driven jobs
     std::size_t borrowed_used = 0;
     bool recording = false;
@@ -315,6 +309,7 @@ struct Frame::Impl {
         cmd = &own;
     }
     void start(gpu::Commands& c) {
+        if (set != engine.set) set = engine.set;  // (a copy only when it changed: no atomics per frame)
         cmd = &c;
         scratch_used = 0;
         borrowed_used = 0;
@@ -324,5 +319,30 @@ struct Frame::Impl {
         recording = true;
     }
 };
+
+namespace detail {
+
+JobResult fail(const std::string& job, const std::string& why);  // "job: why"
+// Pose buffers for `layout`'s skeletons, or with `slots` (layout empty) that many slots of the
+// set's largest skeleton; identity until written. Throws InvalidInput (over one binding, ...).
+std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout, std::size_t slots);
+// Common checks of a pose argument; a slot layout only where `slots` (a GPU-driven PoseJob's).
+JobResult check_pose(const std::string& job, const char* what, const PoseBuffer* p, bool slots = false);
+// One invocation per instance, eight per workgroup, rows of at most 65535 workgroups.
+void per_instance_groups(std::size_t n, std::uint32_t& gx, std::uint32_t& gy);
+
+// Validates instances as sample() does (throws InvalidInput naming the instance) and writes each
+// one's clip time, clamped or wrapped, into `times`.
+void clip_times(const ResidentSet::Impl& set, std::span<const Instance> in, std::vector<float>& times);
+// The one recorder of sampling (SampleJob, PoseJob, AnimationEngine::sample): the instance records,
+// grid-clip instances first, then per chunk of outputs within one binding the dispatches of the
+// engine's scheme (only local transforms without `hierarchy`). Returns the dispatches recorded.
+struct SamplingOutputs {
+    const PoseBuffer *local = nullptr, *model = nullptr, *skin = nullptr;
+};
+std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::span<const float> times,
+                            std::span<const std::uint32_t> first_joint, bool hierarchy, const SamplingOutputs& out);
+
+}  // namespace detail
 
 }  // namespace quatvk::anim

@@ -138,18 +138,30 @@ void measure_frames_in_flight(const Device& device, bool quick, FramesInFlight& 
     const anim::Crowd crowd = anim::generate_crowd(co);
     out.instances = co.instances;
     out.clips = co.clips;
-    anim::AnimationEngineOptions eo;
-    eo.write_local = false;  // model (and skinning) matrices: what a renderer reads
     const std::size_t before = device.buffer_bytes();
     const anim::ResidentSet set(device, crowd.set);
     out.set_bytes = device.buffer_bytes() - before;
-    anim::AnimationEngine first(set, eo);
-    first.sample(crowd.instances);
+    // Frames in flight as a renderer keeps them: one engine over the set, a Frame and its pose
+    // buffer (the model matrices a renderer reads: the generated skeleton has no inverse binds,
+    // so skinning matrices would be the same) per frame slot.
+    anim::AnimationEngine engine(set);
+    struct Slot {
+        anim::Frame frame;
+        anim::ModelPoses model;
+    };
+    auto pose = [&](Slot& s) {
+        s.frame.begin();
+        if (anim::JobResult r = s.frame.add(anim::PoseJob{crowd.instances, &s.model}); !r) throw Error(r.message);
+        s.frame.run();
+    };
+    Slot first{anim::Frame(engine), engine.make_model_poses(crowd.instances)};
+    pose(first);
     out.one_frame_bytes = device.buffer_bytes() - before;
     const std::size_t pipelines = device.context()->pipelines_made();
-    anim::AnimationEngine second(set, eo), third(set, eo);
-    second.sample(crowd.instances);
-    third.sample(crowd.instances);
+    Slot second{anim::Frame(engine), engine.make_model_poses(crowd.instances)};
+    Slot third{anim::Frame(engine), engine.make_model_poses(crowd.instances)};
+    pose(second);
+    pose(third);
     out.three_frame_bytes = device.buffer_bytes() - before;
     out.pipelines_added = device.context()->pipelines_made() - pipelines;
 }
