@@ -2,7 +2,7 @@
 // (instances) and the outputs, and pose_joint(): sample one joint's local transform (glTF 2.0
 // semantics, as sample_cpu() in src/anim/sample_cpu.cpp) and compose it with its parent's model
 // matrix. The three anim_pose_*.comp shaders differ only in which invocation poses which joint,
-// i.e. in how they walk the hierarchy. Layouts are written by src/anim/gpu_sampler.cpp.
+// i.e. in how they walk the hierarchy. Layouts are written by src/anim/build.cpp (resident) and src/anim/sample_jobs.cpp (per call).
 #extension GL_EXT_control_flow_attributes : enable
 
 #include "shared.h"
@@ -342,10 +342,14 @@ bool load_instance(out uvec4 inst, out uvec4 skeleton, out uint bind) {
                  gpu_clip_time(range.x, range.y, uintBitsToFloat(raw.z), raw.w, t);
         }
         if (!ok) {
-            write_identity_slot(first, pc.stride);
+            if (pc.clip_base == 0u) write_identity_slot(first, pc.stride);  // by the first page's dispatch
             return false;
         }
-        inst = uvec4(raw.x, raw.y, floatBitsToUint(t), first);
+        // Clips [clip_base, clip_base + level) are this dispatch's page (its clip buffers, local
+        // clip indices); another page's dispatch poses the others.
+        uint local_clip = raw.y - pc.clip_base;
+        if (raw.y < pc.clip_base || local_clip >= pc.level) return false;
+        inst = uvec4(raw.x, local_clip, floatBitsToUint(t), first);
         bind = skeletons[2u * inst.x + 1u].x;
         return true;
     }

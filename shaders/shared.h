@@ -70,9 +70,11 @@
 #define QUATVK_ANIM_BINDING_CLIP_RANGES 15  // per clip: (start, end, bits of the joints it animates, 0)
 #define QUATVK_ANIM_BINDINGS 16u
 // Push constants of the anim_pose_* shaders. instance_count: the batch, or with GPU_INPUT the
-// capacity (the count itself is read from binding COUNT); the three last fields are GPU_INPUT's:
-// the set's skeleton and clip counts, and the output joints of one instance (instance i's first
-// output joint is i · stride).
+// capacity (the count itself is read from binding COUNT); the four last fields are GPU_INPUT's:
+// the set's skeleton and clip counts, the output joints of one instance (instance i's first
+// output joint is i · stride), and the first clip of the page this dispatch samples (a set split
+// into pages: ResidentSet::Impl::Page), whose clip count is then in `level` (a GPU_INPUT dispatch
+// is serial: no level of its own).
 #define QUATVK_ANIM_PUSH_FIELDS \
     uint instance_count;        \
     uint groups_x;              \
@@ -81,7 +83,7 @@
     uint skeleton_count;        \
     uint clip_count;            \
     uint stride;                \
-    uint reserved;
+    uint clip_base;
 #define QUATVK_ANIM_FLAG_WRITE_LOCAL 1u
 // The instance records are the caller's anim::Instance (skeleton, clip, time as float bits,
 // wrap: 0 clamp, 1 loop), validated, clamped/wrapped on the GPU (anim_sample.glsl).

@@ -27,9 +27,12 @@ struct ImplAccess;
 namespace quatvk::anim {
 
 struct ResidentSetOptions {
-    // Most bytes one of the set's buffers may have (key values, times, tracks, joints, quantized
-    // keys: each is one binding); 0: maxStorageBufferRange (128 MiB on lavapipe). A set over it is
-    // refused with quatvk::InvalidInput naming the buffer. A small value lets tests exercise that.
+    // Most bytes one of the set's buffers may have (each is one binding); 0: maxStorageBufferRange
+    // (128 MiB on lavapipe). A set whose clip data (key values, times, tracks, quantized keys,
+    // grid records) passes it is split by clips into pages that each fit, sampled page by page:
+    // the set is bounded by device memory, not by one binding. Refused with quatvk::InvalidInput
+    // naming it: one clip, or the skeletons' joint records, over the limit. A small value lets
+    // tests exercise the split.
     std::size_t max_set_buffer_bytes = 0;
     // The grid and serial paths read the set through uniform texel buffers where the device
     // supports them and the set fits maxTexelBufferElements (same bits; measured faster on
@@ -49,6 +52,8 @@ public:
     std::size_t device_bytes() const;  // the set's buffers on the device, counted once however many engines share it
     std::size_t skeleton_count() const;
     std::size_t clip_count() const;
+    // How many pages the clips were split into (1 unless the set's clip data passes one binding).
+    std::size_t pages() const;
     Device device() const;
 
     struct Impl;

@@ -9,7 +9,7 @@
 //          32  payload
 #include <quatvk/anim_build.hpp>
 
-#include "anim/quantize.hpp"  // key_words
+#include "anim/set_layout.hpp"
 #include "shared.h"           // shaders/shared.h: the track descriptor bits
 
 #include <bit>
@@ -87,84 +87,6 @@ struct ClipWords {
     float start, end;
     std::uint32_t min_joints, grid;
 };
-
-// Every index the shaders follow stays inside its array: a file with a valid checksum may still
-// be hostile, and the GPU must never read out of bounds.
-void check_indices(const GpuAnimationSet& set, const std::string& file) {
-    auto bad = [&](const std::string& what) { throw InvalidInput(file + ": corrupt: " + what); };
-    auto within = [](std::uint64_t first, std::uint64_t count, std::uint64_t size) {
-        return first <= size && count <= size - first;
-    };
-    std::uint64_t joint0 = 0;
-    for (std::size_t s = 0; s < set.skeleton_summaries.size(); ++s) {
-        const glm::uvec4 a = set.skeletons[2 * s], b = set.skeletons[2 * s + 1];
-        const std::uint32_t n = set.skeleton_summaries[s].joints;
-        if (a.x != joint0 || a.y != n) bad("skeleton " + std::to_string(s) + " joint range");
-        if (!within(a.z, std::uint64_t(a.w) + 1 + n, set.levels.size()) || a.w > n || set.level_width.size() < a.w)
-            bad("skeleton " + std::to_string(s) + " levels");
-        for (std::uint32_t k = 0; k <= a.w; ++k)
-            if (set.levels[a.z + k] > n) bad("skeleton " + std::to_string(s) + " level starts");
-        for (std::uint32_t k = 0; k < n; ++k)
-            if (set.levels[a.z + a.w + 1 + k] >= n) bad("skeleton " + std::to_string(s) + " level order");
-        const bool has_bind = b.x != QUATVK_NO_BIND;
-        if (has_bind != set.skeleton_summaries[s].has_bind || (has_bind && !within(3ull * b.x, 3ull * n, set.binds.size())))
-            bad("skeleton " + std::to_string(s) + " inverse binds");
-        for (std::uint32_t k = 0; k < n; ++k) {
-            const GpuJoint& j = set.joints[joint0 + k];
-            const float parent = j.translation.w;
-            if (!(parent >= -1.0f && parent < float(k)) || float(j.info.x) != parent)
-                bad("skeleton " + std::to_string(s) + " joint " + std::to_string(k) + " parent");
-        }
-        joint0 += n;
-    }
-    for (std::size_t c = 0; c < set.clip_summaries.size(); ++c) {
-        const glm::uvec4 a = set.clips[2 * c], g = set.clips[2 * c + 1];
-        const auto& summary = set.clip_summaries[c];
-        if (a.y != summary.min_joints || !within(a.x, 3ull * a.y, set.tracks.size()) || (a.z & ~7u))
-            bad("clip " + std::to_string(c) + " track table");
-        for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
-            const glm::uvec4 t = set.tracks[a.x + d];
-            const std::uint32_t keys = t.z & QUATVK_TRACK_KEY_MASK, flags = t.z >> QUATVK_TRACK_FLAGS_SHIFT;
-            if (keys == 0) continue;
-            const std::uint32_t interp = flags & QUATVK_TRACK_INTERPOLATION_MASK;
-            const bool quantized = (flags & QUATVK_TRACK_QUANTIZED) != 0;
-            // A quantized track: its keys (and a vector's range) in packed, and never CUBICSPLINE;
-            // a shader compiled without the decoder (features) would read it as float keys.
-            const std::uint64_t range = d % 3 == 0 ? 0 : QUATVK_QUANT_RANGE_WORDS;
-            const bool in_bounds =
-                quantized ? interp != QUATVK_INTERPOLATION_CUBIC && set.features.has_quantized &&
-                                within(t.y, range + quantize::key_words(keys), set.packed.size())
-                          : within(t.y, std::uint64_t(keys) * (interp == QUATVK_INTERPOLATION_CUBIC ? 3 : 1), set.values.size());
-            if (interp > QUATVK_INTERPOLATION_CUBIC || !within(t.x, keys, set.times.size()) || !in_bounds)
-                bad("clip " + std::to_string(c) + " track " + std::to_string(d) + " keys");
-        }
-        if (summary.grid) {
-            // The blocks as the grid shader reads them for the set's formats (anim_grid.glsl).
-            const std::uint32_t qmask =
-                (set.features.quantized_rotations ? 1u : 0u) | (set.features.quantized_vectors ? 6u : 0u);
-            const std::uint64_t blocks = static_cast<std::uint64_t>(std::popcount(a.z & ~qmask));
-            const std::uint64_t qblocks = static_cast<std::uint64_t>(std::popcount(a.z & qmask));
-            const std::uint64_t ranges = static_cast<std::uint64_t>(std::popcount(a.z & qmask & 6u));
-            const std::uint64_t packed_words =
-                qblocks == 0 ? 0 : QUATVK_QUANT_RANGE_WORDS * ranges * a.y + quantize::key_words(g.y * qblocks * a.y);
-            if (g.y == 0 || !within(g.x, g.y, set.times.size()) || !within(g.z, g.y * blocks * a.y, set.values.size()) ||
-                !within(a.w, packed_words, set.packed.size()) || (ranges && (a.w % 2)) ||
-                !within(g.w, set.joints.size(), set.grid_joints.size()))
-                bad("clip " + std::to_string(c) + " grid record");
-            std::size_t k = 0;  // records follow the joints, skeleton after skeleton
-            for (const auto& sk : set.skeleton_summaries)
-                for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
-                    const std::uint32_t w = set.grid_joints[g.w + k].w;
-                    if ((w & QUATVK_TRACK_KEY_MASK) > local)  // parent + 1 ≤ local
-                        bad("clip " + std::to_string(c) + " grid joint " + std::to_string(k) + " parent");
-                    // The paths it reads: the clip's, and none past the table (block indices stay inside).
-                    const std::uint32_t paths = w >> QUATVK_TRACK_FLAGS_SHIFT;
-                    if ((paths & ~a.z) || (local >= a.y && paths))
-                        bad("clip " + std::to_string(c) + " grid joint " + std::to_string(k) + " paths");
-                }
-        }
-    }
-}
 
 }  // namespace
 
@@ -263,13 +185,7 @@ GpuAnimationSet load(const std::filesystem::path& path) {
                     (flags & 64u) != 0, (flags & 128u) != 0, (flags & 256u) != 0};
     if (!r.done()) throw InvalidInput(file + ": corrupt: bytes after the last array");
     // The arrays must fit together (a checksum guards against damage, not against a hostile file).
-    if (set.skeletons.size() != 2 * set.skeleton_summaries.size() || set.clips.size() != 2 * set.clip_summaries.size())
-        throw InvalidInput(file + ": corrupt: skeleton or clip records do not match their summaries");
-    std::size_t joints = 0;
-    for (const auto& s : set.skeleton_summaries) joints += s.joints;
-    if (joints != set.joints.size() || set.features.slerp_terms < 1 || set.features.slerp_terms > 8)
-        throw InvalidInput(file + ": corrupt: joint counts or features out of range");
-    check_indices(set, file);
+    detail::check_layout(set, file);
     return set;
 }
 

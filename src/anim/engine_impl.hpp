@@ -85,10 +85,10 @@ struct GridVariant {
     }
 };
 
-// One chunk of a batch: instances [first, first + count), output joints [joint0, joint0 + joints);
-// its first `grid` instance records are grid-clip instances.
+// One chunk of a batch: instances [first, first + count), output joints [joint0, joint0 + joints)
+// (within one output binding).
 struct Chunk {
-    std::size_t first = 0, count = 0, joint0 = 0, joints = 0, grid = 0;
+    std::size_t first = 0, count = 0, joint0 = 0, joints = 0;
 };
 
 // The bindings the texel-read shaders (anim_pose_grid_texel*.comp, anim_pose_serial_texel.comp)
@@ -113,15 +113,33 @@ template <class T> inline void write(gpu::Buffer& b, const std::vector<T>& v) {
     if (!v.empty()) std::memcpy(b.data(), v.data(), v.size() * sizeof(T));
 }
 
+// Where one page's records lie in a sampling's instance records: [first, first + count), the
+// first `grid` of them grid-clip instances (ResidentSet::Impl::write_instance_records).
+struct PageSegment {
+    std::size_t first = 0, grid = 0, count = 0;
+    std::size_t next_grid = 0, next_general = 0;  // write cursors
+};
+
 // A built set on one device (quatvk/anim_resident.hpp): its buffers, what sampling needs to know
 // of it, and the pipelines made for it, shared by every engine sampling it. The buffers and
 // records are written once, by the constructor; only the pipeline caches change later, under
 // `pipelines_mutex` (engines on several threads).
 struct ResidentSet::Impl {
+    // The clip data of clips [first_clip, first_clip + clip_count) in buffers of its own. A set
+    // whose clip arrays fit one binding is one page (its arrays as built); a larger one is split
+    // by clips into pages that each fit, their records rebased to the page's arrays, so a set is
+    // bounded by device memory, not by maxStorageBufferRange. Instances are sampled page by page.
+    struct Page {
+        explicit Page(gpu::Context& c) : clips(c), tracks(c), times(c), values(c), grid_joints(c), packed(c) {}
+        gpu::Buffer clips, tracks, times, values, grid_joints, packed;
+        std::uint32_t first_clip = 0, clip_count = 0;
+    };
     std::shared_ptr<gpu::Context> context;
     gpu::Context& ctx;
-    gpu::Buffer skeletons, joints, binds, level_lists, clips, tracks, times, values, grid_joints, packed;
+    gpu::Buffer skeletons, joints, binds, level_lists;  // the skeletons: every page's
     gpu::Buffer clip_ranges;  // per clip (start, end, bits of min_joints, 0): GPU-driven input's checks
+    std::vector<Page> pages;
+    std::vector<std::uint32_t> clip_page;  // the page of each clip
     std::size_t max_joints = 0;  // of the largest skeleton: a GPU-driven instance's output slot
     std::vector<SkeletonInfo> skeleton_info;
     std::vector<ClipInfo> clip_info;
@@ -141,34 +159,47 @@ struct ResidentSet::Impl {
 
     Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options);
 
-    // The resident bindings 0..7, 12, 13 and 15 of a dispatch of p (the instance, output and
-    // count bindings are the caller's), in binding order.
-    gpu::Buffer::Range resident(const gpu::ComputePipeline& p, std::uint32_t binding) const {
-        return resident_range(p, binding, *resident_buffer(binding));
+    // The resident bindings 0..7, 12, 13 and 15 of a dispatch of p over `page` (the instance,
+    // output and count bindings are the caller's).
+    gpu::Buffer::Range resident(const gpu::ComputePipeline& p, std::uint32_t binding, std::size_t page = 0) const {
+        return resident_range(p, binding, *resident_buffer(binding, page));
     }
-    const gpu::Buffer* resident_buffer(std::uint32_t binding) const {
-        const gpu::Buffer* b[QUATVK_ANIM_BINDINGS] = {&skeletons, &joints,      &binds,  &level_lists, &clips,  &tracks,
-                                                      &times,     &values,      nullptr, nullptr,      nullptr, nullptr,
-                                                      &grid_joints, &packed,    nullptr, &clip_ranges};
+    const gpu::Buffer* resident_buffer(std::uint32_t binding, std::size_t page) const {
+        const Page& g = pages[page];
+        const gpu::Buffer* b[QUATVK_ANIM_BINDINGS] = {&skeletons, &joints,      &binds,  &level_lists, &g.clips, &g.tracks,
+                                                      &g.times,   &g.values,    nullptr, nullptr,      nullptr,  nullptr,
+                                                      &g.grid_joints, &g.packed, nullptr, &clip_ranges};
         return b[binding];
     }
     std::size_t device_bytes() const;
 
-    // Instance records in the order the sampling dispatches take them: grid-clip instances first
-    // (the grid shader's, where `grid_path`), then the rest. Record: (skeleton, clip, bits of
-    // times[i], first_joint[i] − joint_base). Returns how many are grid-clip records.
-    std::size_t write_instance_records(glm::uvec4* dst, std::span<const Instance> in, const float* times,
-                                       const std::uint32_t* first_joint, std::uint32_t joint_base, bool grid_path) const {
-        std::size_t grid = 0;
-        if (grid_path)
-            for (const Instance& x : in) grid += clip_info[x.clip].grid;
-        std::size_t g = 0, o = grid;
+    // Instance records in the order the sampling dispatches take them: page after page and, in
+    // each, grid-clip instances first (the grid shader's, where `grid_path`), then the rest.
+    // Record: (skeleton, the clip's index in its page, bits of times[i], first_joint[i] −
+    // joint_base). segments (one per page) says where each page's records went.
+    void write_instance_records(glm::uvec4* dst, std::span<const Instance> in, const float* times,
+                                const std::uint32_t* first_joint, std::uint32_t joint_base, bool grid_path,
+                                std::span<PageSegment> segments) const {
+        for (PageSegment& s : segments) s = PageSegment{};
+        for (const Instance& x : in) {
+            PageSegment& s = segments[clip_page[x.clip]];
+            s.count++;
+            if (grid_path && clip_info[x.clip].grid) s.grid++;
+        }
+        std::size_t first = 0;
+        for (PageSegment& s : segments) {
+            s.first = s.next_grid = first;
+            s.next_general = first + s.grid;
+            first += s.count;
+        }
         for (std::size_t i = 0; i < in.size(); ++i) {
             const Instance& x = in[i];
-            dst[grid_path && clip_info[x.clip].grid ? g++ : o++] =
-                glm::uvec4(x.skeleton, x.clip, std::bit_cast<std::uint32_t>(times[i]), first_joint[i] - joint_base);
+            const std::uint32_t page = clip_page[x.clip];
+            PageSegment& s = segments[page];
+            dst[grid_path && clip_info[x.clip].grid ? s.next_grid++ : s.next_general++] =
+                glm::uvec4(x.skeleton, x.clip - pages[page].first_clip, std::bit_cast<std::uint32_t>(times[i]),
+                           first_joint[i] - joint_base);
         }
-        return grid;
     }
 
     // The sampling pipelines of this set, with or without the hierarchy (made on first use).
@@ -243,6 +274,7 @@ struct Frame::Impl {
     std::vector<const detail::PoseBuffer*> outputs;
     std::vector<float> times;  // a sample or pose job's clip times, clamped/wrapped (reused)
     std::vector<Chunk> chunks;  // a sampling's chunks (one output binding each)
+    std::vector<PageSegment> segments;  // per chunk and page of the set
     // The set the frame's work reads, kept alive until the frame has finished (an engine's use()
     // or upload() may replace it meanwhile).
     std::shared_ptr<ResidentSet::Impl> set;

@@ -3,6 +3,7 @@
 #include <quatvk/anim_resident.hpp>
 
 #include "anim/engine_impl.hpp"
+#include "anim/set_layout.hpp"
 
 #include <atomic>
 #include <bit>
@@ -13,40 +14,162 @@ namespace {
 std::atomic<std::uint64_t> next_set_id{1};
 }
 
+namespace {
+
+using detail::ClipArray;
+using detail::kClipArrays;
+
+std::size_t element_bytes(ClipArray a) {
+    switch (a) {
+        case ClipArray::tracks: return sizeof(glm::uvec4);
+        case ClipArray::times: return sizeof(float);
+        case ClipArray::values: return sizeof(glm::vec4);
+        case ClipArray::packed: return sizeof(std::uint32_t);
+        case ClipArray::grid_joints: return sizeof(glm::uvec4);
+    }
+    return 1;
+}
+
+// The elements [lo, hi) of each clip array a run of clips refers to.
+struct Extent {
+    std::uint64_t lo[kClipArrays], hi[kClipArrays];
+    Extent() {
+        for (std::size_t a = 0; a < kClipArrays; ++a) lo[a] = ~std::uint64_t(0), hi[a] = 0;
+    }
+    void add(ClipArray a, std::uint64_t first, std::uint64_t count) {
+        if (count == 0) return;
+        const auto i = static_cast<std::size_t>(a);
+        lo[i] = std::min(lo[i], first & ~std::uint64_t(1));  // even: 8-byte aligned ranges stay so
+        hi[i] = std::max(hi[i], first + count);
+    }
+    void add(const Extent& o) {
+        for (std::size_t a = 0; a < kClipArrays; ++a) lo[a] = std::min(lo[a], o.lo[a]), hi[a] = std::max(hi[a], o.hi[a]);
+    }
+    std::uint64_t bytes(std::size_t a) const { return hi[a] > lo[a] ? (hi[a] - lo[a]) * element_bytes(ClipArray(a)) : 0; }
+    std::uint64_t base(ClipArray a) const {
+        const auto i = static_cast<std::size_t>(a);
+        return hi[i] > lo[i] ? lo[i] : 0;
+    }
+};
+
+template <class T> std::vector<T> slice(const std::vector<T>& v, const Extent& e, ClipArray a) {
+    const auto i = static_cast<std::size_t>(a);
+    if (e.hi[i] <= e.lo[i]) return {};
+    return std::vector<T>(v.begin() + static_cast<std::ptrdiff_t>(e.lo[i]), v.begin() + static_cast<std::ptrdiff_t>(e.hi[i]));
+}
+
+}  // namespace
+
 ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options)
     : context(device.context()),
       ctx(*context),
-      skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clips(ctx), tracks(ctx), times(ctx), values(ctx),
-      grid_joints(ctx), packed(ctx), clip_ranges(ctx), id(next_set_id++) {
+      skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clip_ranges(ctx), id(next_set_id++) {
+    // Any set, built or hand-made: every index the shaders follow stays inside its array.
+    detail::check_layout(set, "ResidentSet");
     // Refused before anything is allocated.
     const std::size_t device_limit = ctx.limits().maxStorageBufferRange;
     const std::size_t limit =
         options.max_set_buffer_bytes ? std::min(options.max_set_buffer_bytes, device_limit) : device_limit;
-    auto fits = [&](const char* what, std::size_t bytes) {
+    const std::string limit_name = options.max_set_buffer_bytes && limit < device_limit
+                                       ? std::string("max_set_buffer_bytes")
+                                       : "maxStorageBufferRange of " + ctx.info().name;
+    auto fits = [&](const std::string& what, std::size_t bytes) {
         if (bytes > limit)
-            throw InvalidInput("animation set too large for the GPU: its " + std::string(what) + " need " +
-                               std::to_string(bytes) + " bytes in one buffer, over the " + std::to_string(limit) +
-                               " bytes one binding may cover (" +
-                               (limit < device_limit ? std::string("max_set_buffer_bytes")
-                                                     : "maxStorageBufferRange of " + ctx.info().name) +
-                               "): split its clips into several sets");
+            throw InvalidInput("animation set too large for the GPU: " + what + " need " + std::to_string(bytes) +
+                               " bytes in one buffer, over the " + std::to_string(limit) + " bytes one binding may cover (" +
+                               limit_name + ")");
     };
-    fits("key values", set.values.size() * sizeof(glm::vec4));
-    fits("key times", set.times.size() * sizeof(float));
-    fits("joint records", set.joints.size() * sizeof(GpuJoint));
-    fits("track records", set.tracks.size() * sizeof(glm::uvec4));
-    fits("grid joint records", set.grid_joints.size() * sizeof(glm::uvec4));
-    fits("quantized keys", set.packed.size() * sizeof(std::uint32_t));
+    fits("its joint records", set.joints.size() * sizeof(GpuJoint));
+    fits("its inverse bind matrices", set.binds.size() * sizeof(glm::vec4));
+    fits("its level lists", set.levels.size() * sizeof(std::uint32_t));
+    fits("its clip ranges", set.clip_summaries.size() * sizeof(glm::vec4));
+
+    // Pages: clips in order, a page closed where the next clip would take one of its arrays past
+    // one binding. One page where the whole set fits: its arrays as they are.
+    const std::size_t clip_count = set.clip_summaries.size();
+    std::vector<Extent> clip_extent(clip_count);
+    for (std::size_t c = 0; c < clip_count; ++c)
+        detail::visit_clip_data(set, c, [&](ClipArray a, std::uint64_t first, std::uint64_t count, const std::string&) {
+            clip_extent[c].add(a, first, count);
+        });
+    std::vector<std::pair<std::size_t, Extent>> cuts;  // (first clip, extent) per page
+    Extent whole;
+    for (const Extent& e : clip_extent) whole.add(e);
+    bool one_page = true;
+    for (std::size_t a = 0; a < kClipArrays; ++a) one_page = one_page && whole.bytes(a) <= limit;
+    if (one_page) {
+        Extent all;
+        for (std::size_t a = 0; a < kClipArrays; ++a) all.lo[a] = 0, all.hi[a] = detail::array_size(set, ClipArray(a));
+        cuts.push_back({0, all});
+    } else {
+        for (std::size_t c = 0; c < clip_count; ++c) {
+            for (std::size_t a = 0; a < kClipArrays; ++a)
+                fits("clip " + std::to_string(c) + "'s " + detail::array_name(ClipArray(a)), clip_extent[c].bytes(a));
+            Extent grown = cuts.empty() ? Extent{} : cuts.back().second;
+            grown.add(clip_extent[c]);
+            bool fit = !cuts.empty();
+            for (std::size_t a = 0; a < kClipArrays; ++a) fit = fit && grown.bytes(a) <= limit;
+            if (fit) cuts.back().second = grown;
+            else cuts.push_back({c, clip_extent[c]});
+        }
+    }
+    for (std::size_t p = 0; p < cuts.size(); ++p) {
+        const std::size_t c0 = cuts[p].first, c1 = p + 1 < cuts.size() ? cuts[p + 1].first : clip_count;
+        const Extent& e = cuts[p].second;
+        Page& page = pages.emplace_back(ctx);
+        page.first_clip = static_cast<std::uint32_t>(c0);
+        page.clip_count = static_cast<std::uint32_t>(c1 - c0);
+        for (std::size_t c = c0; c < c1; ++c) clip_page.push_back(static_cast<std::uint32_t>(p));
+        std::vector<glm::uvec4> clips(set.clips.begin() + static_cast<std::ptrdiff_t>(2 * c0),
+                                      set.clips.begin() + static_cast<std::ptrdiff_t>(2 * c1));
+        std::vector<glm::uvec4> tracks = slice(set.tracks, e, ClipArray::tracks);
+        if (!one_page) {  // records rebased to the page's arrays
+            // An offset into array a, relative to the page's slice (0 where the record reads
+            // nothing there: its range is empty, and may lie before the slice).
+            const auto rebase = [&](std::uint32_t x, ClipArray a) {
+                const auto b = static_cast<std::uint32_t>(e.base(a));
+                return x >= b ? x - b : 0u;
+            };
+            std::vector<bool> rebased(tracks.size(), false);
+            for (std::size_t c = c0; c < c1; ++c) {
+                glm::uvec4& a = clips[2 * (c - c0)];
+                glm::uvec4& g = clips[2 * (c - c0) + 1];
+                const std::uint32_t table = a.y ? rebase(a.x, ClipArray::tracks) : 0u;
+                for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
+                    glm::uvec4& t = tracks[table + d];
+                    if ((t.z & QUATVK_TRACK_KEY_MASK) == 0 || rebased[table + d]) continue;
+                    rebased[table + d] = true;
+                    const bool quantized = ((t.z >> QUATVK_TRACK_FLAGS_SHIFT) & QUATVK_TRACK_QUANTIZED) != 0;
+                    t.x = rebase(t.x, ClipArray::times);
+                    t.y = rebase(t.y, quantized ? ClipArray::packed : ClipArray::values);
+                }
+                a.x = table;
+                if (set.clip_summaries[c].grid) {
+                    g.x = rebase(g.x, ClipArray::times);
+                    g.z = rebase(g.z, ClipArray::values);
+                    g.w = rebase(g.w, ClipArray::grid_joints);
+                    a.w = rebase(a.w, ClipArray::packed);
+                }
+            }
+            for (std::size_t k = 0; k < tracks.size(); ++k)  // another page's descriptors: never read here
+                if (!rebased[k]) tracks[k].z = 0;
+        }
+        write(page.clips, clips);
+        write(page.tracks, tracks);
+        write(page.times, slice(set.times, e, ClipArray::times));
+        write(page.values, slice(set.values, e, ClipArray::values));
+        write(page.grid_joints, slice(set.grid_joints, e, ClipArray::grid_joints));
+        write(page.packed, slice(set.packed, e, ClipArray::packed));
+    }
+    if (pages.empty()) {  // no clips: one empty page, so that every binding has a buffer
+        Page& page = pages.emplace_back(ctx);
+        for (gpu::Buffer* b : {&page.clips, &page.tracks, &page.times, &page.values, &page.grid_joints, &page.packed})
+            b->resize(16);
+    }
     write(skeletons, set.skeletons);
     write(joints, set.joints);
     write(binds, set.binds);
     write(level_lists, set.levels);
-    write(clips, set.clips);
-    write(tracks, set.tracks);
-    write(times, set.times);
-    write(values, set.values);
-    write(grid_joints, set.grid_joints);
-    write(packed, set.packed);
     features = set.features;
     skeleton_info = set.skeleton_summaries;
     clip_info = set.clip_summaries;
@@ -59,14 +182,18 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     for (const SkeletonInfo& sk : skeleton_info) max_joints = std::max<std::size_t>(max_joints, sk.joints);
     // Texel reads where the device has them and every view stays within maxTexelBufferElements.
     const std::size_t max_texels = ctx.limits().maxTexelBufferElements;
-    texel_reads = options.texel_reads && ctx.texel_reads() && std::max(packed.size(), times.size()) / 4 <= max_texels &&
-                  std::max({joints.size(), binds.size(), tracks.size(), values.size(), grid_joints.size()}) / 16 <= max_texels;
+    texel_reads = options.texel_reads && ctx.texel_reads() &&
+                  std::max({joints.size(), binds.size()}) / 16 <= max_texels;
+    for (const Page& g : pages)
+        texel_reads = texel_reads && std::max(g.packed.size(), g.times.size()) / 4 <= max_texels &&
+                      std::max({g.tracks.size(), g.values.size(), g.grid_joints.size()}) / 16 <= max_texels;
     if (texel_reads) {  // made now, so that dispatches on several threads only look them up
-        for (std::uint32_t binding = 0; binding < QUATVK_ANIM_BINDINGS; ++binding)
-            if (kAnimTexelBindings >> binding & 1u) {
-                const gpu::Buffer& b = *resident_buffer(binding);
-                b.view(anim_texel_format(binding), 0, b.size());
-            }
+        for (std::size_t page = 0; page < pages.size(); ++page)
+            for (std::uint32_t binding = 0; binding < QUATVK_ANIM_BINDINGS; ++binding)
+                if (kAnimTexelBindings >> binding & 1u) {
+                    const gpu::Buffer& b = *resident_buffer(binding, page);
+                    b.view(anim_texel_format(binding), 0, b.size());
+                }
     }
     const gpu::PipelineDesc hierarchy_desc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push)};
     levels = std::make_unique<gpu::ComputePipeline>(
@@ -75,17 +202,18 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
         ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words), hierarchy_desc);
     gpu::Commands cmd(ctx);
     cmd.begin();
-    for (gpu::Buffer* buffer :
-         {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed, &clip_ranges})
-        cmd.upload(*buffer);
+    for (gpu::Buffer* buffer : {&skeletons, &joints, &binds, &level_lists, &clip_ranges}) cmd.upload(*buffer);
+    for (Page& g : pages)
+        for (gpu::Buffer* buffer : {&g.clips, &g.tracks, &g.times, &g.values, &g.grid_joints, &g.packed}) cmd.upload(*buffer);
     cmd.run();
 }
 
 std::size_t ResidentSet::Impl::device_bytes() const {
     std::size_t bytes = 0;
-    for (const gpu::Buffer* b :
-         {&skeletons, &joints, &binds, &level_lists, &clips, &tracks, &times, &values, &grid_joints, &packed, &clip_ranges})
-        bytes += b->size();
+    for (const gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clip_ranges}) bytes += b->size();
+    for (const Page& g : pages)
+        for (const gpu::Buffer* b : {&g.clips, &g.tracks, &g.times, &g.values, &g.grid_joints, &g.packed})
+            bytes += b->size();
     return bytes;
 }
 
@@ -145,6 +273,7 @@ ResidentSet::ResidentSet(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
 std::size_t ResidentSet::device_bytes() const { return impl_->device_bytes(); }
 std::size_t ResidentSet::skeleton_count() const { return impl_->skeleton_info.size(); }
 std::size_t ResidentSet::clip_count() const { return impl_->clip_info.size(); }
+std::size_t ResidentSet::pages() const { return impl_->pages.size(); }
 Device ResidentSet::device() const { return Device(impl_->context); }
 
 }  // namespace quatvk::anim

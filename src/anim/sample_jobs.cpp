@@ -136,20 +136,16 @@ std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::s
         const std::size_t joints = set.skeleton_info[in[i].skeleton].joints;
         if (chunk.joints + joints > max_joints || chunk.count == max_instances) {
             f.chunks.push_back(chunk);
-            chunk = Chunk{i, 0, first_joint[i], 0, 0};
+            chunk = Chunk{i, 0, first_joint[i], 0};
         }
         chunk.count++;
         chunk.joints += joints;
-        if (use_grid && set.clip_info[in[i].clip].grid) chunk.grid++;
     }
     f.chunks.push_back(chunk);
 
-    // The instance records, grid-clip instances first in each chunk, joints relative to it.
+    // The instance records (written chunk by chunk below, before the frame is submitted).
     gpu::Buffer& records = f.next_scratch(n * sizeof(glm::uvec4));
     auto* dst = records.as<glm::uvec4>();
-    for (const Chunk& ch : f.chunks)
-        set.write_instance_records(dst + ch.first, in.subspan(ch.first, ch.count), times.data() + ch.first,
-                                   first_joint.data() + ch.first, static_cast<std::uint32_t>(ch.joint0), use_grid);
     f.upload_scratch(records);
 
     const bool local = out.local != nullptr, skin = out.skin != nullptr;
@@ -157,55 +153,65 @@ std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::s
     gpu::ComputePipeline& serial = set.serial_pipeline(hierarchy, local, skin);
     const std::uint32_t flags = local ? kWriteLocal : 0u;
     std::size_t dispatches = 0;
+    f.segments.resize(set.pages.size());
     for (const Chunk& ch : f.chunks) {
+        // Page after page, grid-clip instances first in each, joints relative to the chunk.
+        set.write_instance_records(dst + ch.first, in.subspan(ch.first, ch.count), times.data() + ch.first,
+                                   first_joint.data() + ch.first, static_cast<std::uint32_t>(ch.joint0), use_grid,
+                                   f.segments);
         auto range = [&](const PoseBuffer* p) {
             return p ? p->data.range(ch.joint0 * kJointBytes, ch.joints * kJointBytes) : e.placeholder.range();
         };
-        // Instances [first, first + count) of the records, through pipeline p.
-        auto dispatch = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count, std::uint32_t level,
-                            std::uint32_t gx, std::uint32_t gy, std::uint32_t gz, std::uint32_t groups_x) {
-            const Push push{static_cast<std::uint32_t>(count), groups_x, level, flags, 0, 0, 0, 0};
-            // Bindings in the order of shared.h's QUATVK_ANIM_BINDING_* numbers.
-            static_assert(QUATVK_ANIM_BINDING_SKELETONS == 0 && QUATVK_ANIM_BINDING_JOINTS == 1 &&
-                          QUATVK_ANIM_BINDING_BINDS == 2 && QUATVK_ANIM_BINDING_LEVELS == 3 &&
-                          QUATVK_ANIM_BINDING_CLIPS == 4 && QUATVK_ANIM_BINDING_TRACKS == 5 &&
-                          QUATVK_ANIM_BINDING_TIMES == 6 && QUATVK_ANIM_BINDING_VALUES == 7 &&
-                          QUATVK_ANIM_BINDING_INSTANCES == 8 && QUATVK_ANIM_BINDING_LOCAL == 9 &&
-                          QUATVK_ANIM_BINDING_MODEL == 10 && QUATVK_ANIM_BINDING_SKIN == 11 &&
-                          QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDING_PACKED == 13 &&
-                          QUATVK_ANIM_BINDING_COUNT == 14 && QUATVK_ANIM_BINDING_CLIP_RANGES == 15 &&
-                          QUATVK_ANIM_BINDINGS == 16);
-            f.cmd->dispatch(p,
-                            {set.resident(p, 0), set.resident(p, 1), set.resident(p, 2), set.resident(p, 3),
-                             set.resident(p, 4), set.resident(p, 5), set.resident(p, 6), set.resident(p, 7),
-                             records.range(first * sizeof(glm::uvec4), count * sizeof(glm::uvec4)), range(out.local),
-                             range(out.model), range(out.skin), set.resident(p, 12), set.resident(p, 13),
-                             e.placeholder.range(), set.resident(p, 15)},
-                            &push, sizeof push, gx, gy, gz);
-            ++dispatches;
-        };
-        // One invocation per instance, eight per workgroup, rows of at most 65535 workgroups.
-        auto per_instance = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count) {
-            if (count == 0) return;
-            std::uint32_t gx = 0, gy = 0;
-            per_instance_groups(count, gx, gy);
-            dispatch(p, first, count, 0, gx, gy, 1, gx);
-        };
-        const std::size_t general = ch.first + ch.grid, general_count = ch.count - ch.grid;
-        if (scheme == HierarchyScheme::serial) {
-            per_instance(grid, ch.first, ch.grid);
-            per_instance(serial, general, general_count);
-        } else if (scheme == HierarchyScheme::levels) {  // a workgroup per instance
-            const auto gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
-            const auto gy = static_cast<std::uint32_t>((general_count + gx - 1) / gx);
-            dispatch(*set.levels, general, general_count, 0, gx, gy, 1, gx);
-        } else {  // a dispatch per depth level
-            const auto gy = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
-            const auto gz = static_cast<std::uint32_t>((general_count + gy - 1) / gy);
-            for (std::uint32_t d = 0; d < set.level_width.size(); ++d) {
-                if (d > 0) f.cmd->barrier();
-                dispatch(*set.level, general, general_count, d, (set.level_width[d] + kLocalSize - 1) / kLocalSize, gy,
-                         gz, 0);
+        for (std::size_t page = 0; page < set.pages.size(); ++page) {
+            const PageSegment& seg = f.segments[page];
+            if (seg.count == 0) continue;
+            // Records [ch.first + first, + count) through pipeline p, over this page's clip buffers.
+            auto dispatch = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count, std::uint32_t level,
+                                std::uint32_t gx, std::uint32_t gy, std::uint32_t gz, std::uint32_t groups_x) {
+                const Push push{static_cast<std::uint32_t>(count), groups_x, level, flags, 0, 0, 0, 0};
+                // Bindings in the order of shared.h's QUATVK_ANIM_BINDING_* numbers.
+                static_assert(QUATVK_ANIM_BINDING_SKELETONS == 0 && QUATVK_ANIM_BINDING_JOINTS == 1 &&
+                              QUATVK_ANIM_BINDING_BINDS == 2 && QUATVK_ANIM_BINDING_LEVELS == 3 &&
+                              QUATVK_ANIM_BINDING_CLIPS == 4 && QUATVK_ANIM_BINDING_TRACKS == 5 &&
+                              QUATVK_ANIM_BINDING_TIMES == 6 && QUATVK_ANIM_BINDING_VALUES == 7 &&
+                              QUATVK_ANIM_BINDING_INSTANCES == 8 && QUATVK_ANIM_BINDING_LOCAL == 9 &&
+                              QUATVK_ANIM_BINDING_MODEL == 10 && QUATVK_ANIM_BINDING_SKIN == 11 &&
+                              QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDING_PACKED == 13 &&
+                              QUATVK_ANIM_BINDING_COUNT == 14 && QUATVK_ANIM_BINDING_CLIP_RANGES == 15 &&
+                              QUATVK_ANIM_BINDINGS == 16);
+                const std::size_t r0 = (ch.first + first) * sizeof(glm::uvec4);
+                f.cmd->dispatch(p,
+                                {set.resident(p, 0), set.resident(p, 1), set.resident(p, 2), set.resident(p, 3),
+                                 set.resident(p, 4, page), set.resident(p, 5, page), set.resident(p, 6, page),
+                                 set.resident(p, 7, page), records.range(r0, count * sizeof(glm::uvec4)),
+                                 range(out.local), range(out.model), range(out.skin), set.resident(p, 12, page),
+                                 set.resident(p, 13, page), e.placeholder.range(), set.resident(p, 15)},
+                                &push, sizeof push, gx, gy, gz);
+                ++dispatches;
+            };
+            // One invocation per instance, eight per workgroup, rows of at most 65535 workgroups.
+            auto per_instance = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count) {
+                if (count == 0) return;
+                std::uint32_t gx = 0, gy = 0;
+                per_instance_groups(count, gx, gy);
+                dispatch(p, first, count, 0, gx, gy, 1, gx);
+            };
+            const std::size_t general = seg.first + seg.grid, general_count = seg.count - seg.grid;
+            if (scheme == HierarchyScheme::serial) {
+                per_instance(grid, seg.first, seg.grid);
+                per_instance(serial, general, general_count);
+            } else if (scheme == HierarchyScheme::levels) {  // a workgroup per instance
+                const auto gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
+                const auto gy = static_cast<std::uint32_t>((general_count + gx - 1) / gx);
+                dispatch(*set.levels, general, general_count, 0, gx, gy, 1, gx);
+            } else {  // a dispatch per depth level
+                const auto gy = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
+                const auto gz = static_cast<std::uint32_t>((general_count + gy - 1) / gy);
+                for (std::uint32_t d = 0; d < set.level_width.size(); ++d) {
+                    if (d > 0) f.cmd->barrier();
+                    dispatch(*set.level, general, general_count, d, (set.level_width[d] + kLocalSize - 1) / kLocalSize,
+                             gy, gz, 0);
+                }
             }
         }
     }
@@ -217,8 +223,9 @@ std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::s
 namespace {
 
 // GPU-driven input: after a barrier from the caller's writes, one dispatch of the general (serial)
-// path over `capacity` records, the count and every record read and checked on the GPU
-// (shaders/anim_sample.glsl, QUATVK_ANIM_FLAG_GPU_INPUT).
+// path over `capacity` records per page of the set, the count and every record read and checked
+// on the GPU (shaders/anim_sample.glsl, QUATVK_ANIM_FLAG_GPU_INPUT); each page's dispatch poses
+// the records of its clips.
 void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, const PoseBuffer* model,
                          const PoseBuffer* skin) {
     static_assert(sizeof(Instance) == 16 && offsetof(Instance, clip) == 4 && offsetof(Instance, time) == 8 &&
@@ -239,13 +246,19 @@ void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, const P
     push.clip_count = static_cast<std::uint32_t>(e.set->clip_info.size());
     push.stride = static_cast<std::uint32_t>(e.set->max_joints);
     gpu::ComputePipeline& p = e.set->serial_pipeline(true, false, skin != nullptr);
-    f.cmd->dispatch(p,
-                    {e.set->resident(p, 0), e.set->resident(p, 1), e.set->resident(p, 2), e.set->resident(p, 3),
-                     e.set->resident(p, 4), e.set->resident(p, 5), e.set->resident(p, 6), e.set->resident(p, 7),
-                     records.range(in.instances.offset, in.capacity * 16), e.placeholder.range(), model->data.range(),
-                     skin ? skin->data.range() : e.placeholder.range(), e.set->resident(p, 12), e.set->resident(p, 13),
-                     count.range(in.count.offset, 4), e.set->resident(p, 15)},
-                    &push, sizeof push, gx, gy);
+    const ResidentSet::Impl& set = *e.set;
+    for (std::size_t page = 0; page < set.pages.size(); ++page) {
+        push.clip_base = set.pages[page].first_clip;
+        push.level = set.pages[page].clip_count;
+        f.cmd->dispatch(p,
+                        {set.resident(p, 0), set.resident(p, 1), set.resident(p, 2), set.resident(p, 3),
+                         set.resident(p, 4, page), set.resident(p, 5, page), set.resident(p, 6, page),
+                         set.resident(p, 7, page), records.range(in.instances.offset, in.capacity * 16),
+                         e.placeholder.range(), model->data.range(), skin ? skin->data.range() : e.placeholder.range(),
+                         set.resident(p, 12, page), set.resident(p, 13, page), count.range(in.count.offset, 4),
+                         set.resident(p, 15)},
+                        &push, sizeof push, gx, gy);
+    }
 }
 
 }  // namespace

@@ -843,41 +843,68 @@ TEST_CASE("GPU full-TRS crowd matches the CPU reference (seed 7, 300 × 64), flo
     check_no_validation_messages();
 }
 
-TEST_CASE("GPU sampler: a set over one binding is refused at upload, naming the buffer, and the set before stays in use",
-          "[anim][gpu][validation][faults]") {
+TEST_CASE("GPU sampler: a set over one binding is split by clips into pages and samples bit for bit as the whole set",
+          "[anim][gpu][validation][faults][pages]") {
     QUATVK_REQUIRE_DEVICE();
     {
-        // Two clips against eight: the bigger set's key values need four times the bytes. The
-        // limit (AnimationEngineOptions::max_set_buffer_bytes, as maxStorageBufferRange would
-        // be with a 128 MiB set) admits the small set's largest buffer and not the big one's.
+        // Eight clips; the limit (AnimationEngineOptions::max_set_buffer_bytes, as
+        // maxStorageBufferRange would be with a set over 128 MiB) admits a quarter of the key
+        // values: the set is cut into pages of at most two clips.
         CrowdOptions co;
-        co.instances = 12;
-        co.clips = 2;
-        const Crowd small = generate_crowd(co);
+        co.instances = 40;
         co.clips = 8;
         const Crowd big = generate_crowd(co);
-        const GpuAnimationSet small_built = build(small.set), big_built = build(big.set);
-        const std::size_t small_values = small_built.values.size() * sizeof(glm::vec4);
-        const std::size_t big_values = big_built.values.size() * sizeof(glm::vec4);
-        REQUIRE(big_values > 2 * small_values);
+        const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16};
+        for (const BuildOptions& bo : {BuildOptions{}, quantized}) {
+            const GpuAnimationSet built = build(big.set, bo);
+            const std::size_t values = std::max<std::size_t>(built.values.size() * sizeof(glm::vec4),
+                                                             built.packed.size() * sizeof(std::uint32_t));
+            for (const bool grid : {true, false})
+                for (const HierarchyScheme scheme : {HierarchyScheme::serial, HierarchyScheme::levels}) {
+                    INFO((bo == quantized ? "quantized" : "float") << " keys, " << (grid ? "grid" : "general") << " path, "
+                                                                   << hierarchy_scheme_name(scheme));
+                    AnimationEngineOptions whole_options;
+                    whole_options.grid_fast_path = grid;
+                    whole_options.scheme = scheme;
+                    AnimationEngine whole(whole_options);
+                    whole.upload(built);
+                    REQUIRE(whole.resident_set().pages() == 1);
+                    AnimationEngineOptions paged_options = whole_options;
+                    paged_options.max_set_buffer_bytes = values / 4 + 64;
+                    AnimationEngine paged(whole.shared_device(), paged_options);
+                    paged.upload(built);
+                    CHECK(paged.resident_set().pages() >= 4);
+                    CHECK(paged.resident_set().clip_count() == 8);
+                    PoseBatch a, b;
+                    whole.sample(big.instances, a);
+                    paged.sample(big.instances, b);
+                    REQUIRE(a.model.size() == b.model.size());
+                    CHECK(std::memcmp(a.model.data(), b.model.data(), a.model.size() * sizeof(Mat3x4)) == 0);
+                    CHECK(std::memcmp(a.local.data(), b.local.data(), a.local.size() * sizeof(Transform)) == 0);
+                    if (bo == BuildOptions{}) check_within(compare(b, sample_cpu(big.set, big.instances)));
+                }
+        }
+        // One clip over the limit cannot be split: refused naming the clip and the limit, and
+        // the set uploaded before stays in use.
+        const GpuAnimationSet built = build(big.set);
         AnimationEngineOptions o;
-        o.max_set_buffer_bytes = small_values;
+        co.clips = 1;
+        co.character.duration = 0.1f;
+        const Crowd tiny = generate_crowd(co);
+        const std::size_t tiny_values = build(tiny.set).values.size() * sizeof(glm::vec4);
+        const std::size_t clip_values = built.values.size() * sizeof(glm::vec4) / 8;  // eight clips alike
+        REQUIRE(clip_values > 2 * tiny_values);
+        o.max_set_buffer_bytes = 2 * tiny_values;  // the tiny set fits, one clip of the big one not
         AnimationEngine e(o);
-        e.upload(small_built);
+        e.upload(tiny.set);
         PoseBatch before;
-        e.sample(small.instances, before);
-        CHECK_THROWS_WITH(e.upload(big_built), Contains("key values need " + std::to_string(big_values) + " bytes") &&
-                                                   Contains("max_set_buffer_bytes"));
-        // Still the small set, whole: the same poses, within tolerance of the CPU reference.
+        e.sample(tiny.instances, before);
+        CHECK_THROWS_WITH(e.upload(built), Contains("animation set too large for the GPU: clip 0's key values need") &&
+                                               Contains("max_set_buffer_bytes"));
         PoseBatch after;
-        e.sample(small.instances, after);
+        e.sample(tiny.instances, after);
         REQUIRE(after.model.size() == before.model.size());
         CHECK(std::memcmp(after.model.data(), before.model.data(), after.model.size() * sizeof(Mat3x4)) == 0);
-        check_within(compare(after, sample_cpu(small.set, small.instances)));
-        // And the device's own limit is what an engine without the option refuses at.
-        AnimationEngine plain;
-        CHECK(plain.device().max_storage_buffer_range > big_values);
-        CHECK_NOTHROW(plain.upload(big_built));
     }
     check_no_validation_messages();
 }

@@ -663,13 +663,6 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
         HostRenderer host(kCapacity * stride * sizeof(anim::Mat3x4));
         {
             Device device = Device::adopt(host.adopt_info());
-            const anim::ResidentSet set(device, crowd.set);
-            anim::AnimationEngine engine(set);
-            anim::Frame frame_slot(engine);
-            anim::ModelPoses model = engine.make_model_slots(kCapacity);
-            REQUIRE(model.first_joint().size() == kCapacity);
-            CHECK(model.first_joint()[5] == 5 * stride);
-            REQUIRE(vulkan::buffer(model).range == kCapacity * stride * sizeof(anim::Mat3x4));
             VkBuffer list = VK_NULL_HANDLE, count = VK_NULL_HANDLE;
             VkDeviceMemory list_memory = VK_NULL_HANDLE, count_memory = VK_NULL_HANDLE;
             void* list_mapped = nullptr;
@@ -677,47 +670,64 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
             host.make_host_buffer(kCapacity * 16, list, list_memory, list_mapped);
             host.make_host_buffer(4, count, count_memory, count_mapped);
             const vulkan::GpuInstances ok{.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity};
-            std::vector<anim::Mat3x4> previous;
-            for (std::uint32_t frame = 0; frame < 3; ++frame) {
-                INFO("frame " << frame);
-                std::memset(host.dst_mapped, 0xff, host.dst_bytes);
-                host.begin();
-                host.record_instance_list(host.cmd, list, count, frame);  // the renderer's culling pass
-                vulkan::begin_frame(frame_slot, host.cmd);
-                REQUIRE(frame_slot.add(anim::PoseJob{.model = &model, .gpu_instances = &ok}));
-                vulkan::end_frame(frame_slot);
-                vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
-                host.record_copy(vulkan::buffer(model));
-                host.submit_and_wait();
-                // The same records on the host (test_instance_list.comp's formula), for the reference.
-                const std::size_t n = kCapacity - 3 * frame;
-                std::vector<anim::Instance> valid;
-                std::vector<std::size_t> slot;
-                for (std::uint32_t i = 0; i < n; ++i) {
-                    if (i == 3 && frame % 2 == 1) continue;  // clip 7: out of range
-                    valid.push_back({0, (i + frame) % 3, float(i) * 0.25f + float(frame) * 0.5f - 0.75f,
-                                     i % 2 ? anim::WrapMode::loop : anim::WrapMode::clamp});
-                    slot.push_back(i);
+            // The set whole, then split by clips into pages (a set over one binding: a page per clip
+            // here): each page's dispatch poses its clips' records, the first one the invalid ones.
+            const std::size_t clip_bytes = anim::build(crowd.set).values.size() * sizeof(glm::vec4) / 3;
+            for (const std::size_t limit : {std::size_t(0), clip_bytes + clip_bytes / 2}) {
+                INFO((limit ? "paged set" : "whole set"));
+                const anim::ResidentSet set(device, crowd.set, anim::ResidentSetOptions{.max_set_buffer_bytes = limit});
+                CHECK(set.pages() == (limit ? 3u : 1u));
+                anim::AnimationEngine engine(set);
+                anim::Frame frame_slot(engine);
+                anim::ModelPoses model = engine.make_model_slots(kCapacity);
+                REQUIRE(model.first_joint().size() == kCapacity);
+                CHECK(model.first_joint()[5] == 5 * stride);
+                REQUIRE(vulkan::buffer(model).range == kCapacity * stride * sizeof(anim::Mat3x4));
+                std::vector<anim::Mat3x4> previous;
+                for (std::uint32_t frame = 0; frame < 3; ++frame) {
+                    INFO("frame " << frame);
+                    std::memset(host.dst_mapped, 0xff, host.dst_bytes);
+                    host.begin();
+                    host.record_instance_list(host.cmd, list, count, frame);  // the renderer's culling pass
+                    vulkan::begin_frame(frame_slot, host.cmd);
+                    REQUIRE(frame_slot.add(anim::PoseJob{.model = &model, .gpu_instances = &ok}));
+                    vulkan::end_frame(frame_slot);
+                    vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                    host.record_copy(vulkan::buffer(model));
+                    host.submit_and_wait();
+                    // The same records on the host (test_instance_list.comp's formula), for the reference.
+                    const std::size_t n = kCapacity - 3 * frame;
+                    std::vector<anim::Instance> valid;
+                    std::vector<std::size_t> slot;
+                    for (std::uint32_t i = 0; i < n; ++i) {
+                        if (i == 3 && frame % 2 == 1) continue;  // clip 7: out of range
+                        valid.push_back({0, (i + frame) % 3, float(i) * 0.25f + float(frame) * 0.5f - 0.75f,
+                                         i % 2 ? anim::WrapMode::loop : anim::WrapMode::clamp});
+                        slot.push_back(i);
+                    }
+                    const anim::PoseBatch want = anim::sample_cpu(crowd.set, valid);
+                    const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
+                    double worst = 0;
+                    for (std::size_t k = 0; k < valid.size(); ++k)
+                        worst = std::max(worst, max_relative_matrix_error({got + slot[k] * stride, stride},
+                                                                          {want.model.data() + want.first_joint[k], stride}));
+                    INFO("model matrices of the GPU-driven list vs sample_cpu of the same records: " << worst);
+                    CHECK(worst <= kMatrixTolerance);
+                    if (frame % 2 == 1) {  // the invalid record: identity transforms in its slot
+                        const anim::Mat3x4 identity{};
+                        const std::vector<anim::Mat3x4> ids(stride, identity);
+                        CHECK(max_relative_matrix_error({got + 3 * stride, stride}, ids) == 0);
+                    }
+                    // Past the count: not written (what the frame before left there).
+                    if (frame > 0)
+                        CHECK(std::memcmp(got + n * stride, previous.data() + n * stride,
+                                          (kCapacity - n) * stride * sizeof(anim::Mat3x4)) == 0);
+                    previous.assign(got, got + kCapacity * stride);
                 }
-                const anim::PoseBatch want = anim::sample_cpu(crowd.set, valid);
-                const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
-                double worst = 0;
-                for (std::size_t k = 0; k < valid.size(); ++k)
-                    worst = std::max(worst, max_relative_matrix_error({got + slot[k] * stride, stride},
-                                                                      {want.model.data() + want.first_joint[k], stride}));
-                INFO("model matrices of the GPU-driven list vs sample_cpu of the same records: " << worst);
-                CHECK(worst <= kMatrixTolerance);
-                if (frame % 2 == 1) {  // the invalid record: identity transforms in its slot
-                    const anim::Mat3x4 identity{};
-                    const std::vector<anim::Mat3x4> ids(stride, identity);
-                    CHECK(max_relative_matrix_error({got + 3 * stride, stride}, ids) == 0);
-                }
-                // Past the count: not written (what the frame before left there).
-                if (frame > 0)
-                    CHECK(std::memcmp(got + n * stride, previous.data() + n * stride,
-                                      (kCapacity - n) * stride * sizeof(anim::Mat3x4)) == 0);
-                previous.assign(got, got + kCapacity * stride);
             }
+            const anim::ResidentSet set(device, crowd.set);
+            anim::AnimationEngine engine(set);
+            anim::ModelPoses model = engine.make_model_slots(kCapacity);
             // What cannot be read is refused, naming it, before anything is recorded.
             using Catch::Matchers::Contains;
             auto refusal = [](const anim::PoseJob& job) { return job.validate().message; };
