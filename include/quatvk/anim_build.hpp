@@ -8,8 +8,9 @@
 //   GpuAnimationSet loaded = anim::load("crowd.qvk");   // at run time: no validation or packing
 //   engine.upload(loaded);
 //
-// The arrays are the bytes the shaders read (layouts: shaders/anim_sample.glsl, shaders/shared.h);
-// the per-skeleton and per-clip summaries are what sample() checks instances against.
+// The set's arrays are the bytes the shaders read (layouts: shaders/anim_sample.glsl,
+// shaders/shared.h), private to the library; the per-skeleton and per-clip summaries are what
+// sample() checks instances against.
 // Threading: build, save and load are pure functions of their arguments (no shared state): any
 // thread may call them at the same time; a GpuAnimationSet is a value.
 
@@ -19,8 +20,10 @@
 
 #include <glm/glm.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <vector>
 
 namespace quatvk::anim {
@@ -73,19 +76,16 @@ struct BuildOptions {
 };
 inline constexpr double kHalfTurnDot = 1e-3;  // |dot| of adjacent LINEAR rotation keys below which they stay float
 
-struct GpuAnimationSet {
-    // Resident buffers, in binding order (shared.h QUATVK_ANIM_BINDING_*).
-    std::vector<glm::uvec4> skeletons;    // two per skeleton
-    std::vector<GpuJoint> joints;         // every skeleton's joints, skeleton after skeleton
-    std::vector<glm::vec4> binds;         // inverse bind matrices, three rows per joint
-    std::vector<std::uint32_t> levels;    // per skeleton: level starts, then joints by level
-    std::vector<glm::uvec4> clips;        // two per clip
-    std::vector<glm::uvec4> tracks;       // three descriptors per animated joint of each clip
-    std::vector<float> times;             // key times
-    std::vector<glm::vec4> values;        // key values (and dense grid blocks)
-    std::vector<glm::uvec4> grid_joints;  // grid clips: one record per joint of every skeleton
-    std::vector<std::uint32_t> packed;    // quantized keys (48 bits each) and their tracks' ranges
+namespace detail {
+struct GpuSetAccess;  // the library's own access to the arrays (src/anim/set_access.hpp)
+}
 
+// A built set: a value, immutable once built or loaded. Its packed, shader-layout arrays are
+// private to the library (the builder, load/save and ResidentSet read them), as ozz-animation's
+// runtime Animation keeps its data private with the builder as a friend: what a user reads are
+// the counts, the summaries sampling checks instances against, and the bytes.
+class GpuAnimationSet {
+public:
     struct SkeletonSummary {
         std::uint32_t joints = 0;
         bool has_bind = false;
@@ -97,12 +97,40 @@ struct GpuAnimationSet {
         bool grid = false;             // every track LINEAR on one key-time array: the grid shader
         auto operator<=>(const ClipSummary&) const = default;
     };
-    std::vector<SkeletonSummary> skeleton_summaries;
-    std::vector<ClipSummary> clip_summaries;
-    std::vector<std::uint32_t> level_width;  // per depth level: the widest over the skeletons
-    PipelineFeatures features;
+    std::size_t skeleton_count() const { return a_.skeleton_summaries.size(); }
+    std::size_t clip_count() const { return a_.clip_summaries.size(); }
+    std::size_t joint_count() const { return a_.joints.size(); }  // of every skeleton
+    std::span<const SkeletonSummary> skeletons() const { return a_.skeleton_summaries; }
+    std::span<const ClipSummary> clips() const { return a_.clip_summaries; }
+    std::uint32_t skeleton_depth(std::size_t skeleton) const;  // levels below the root; throws InvalidInput
+    // Whether the clip animates `path` of joint `joint` (false past the joints it animates);
+    // throws InvalidInput for a clip out of range.
+    bool animates(std::size_t clip, std::uint32_t joint, TrackPath path) const;
+    const PipelineFeatures& features() const { return a_.features; }
+    std::size_t bytes() const;      // of every array: what a ResidentSet uploads
+    std::size_t key_bytes() const;  // of the key values and quantized keys among them
 
     bool operator==(const GpuAnimationSet&) const;
+
+private:
+    friend struct detail::GpuSetAccess;
+    // Resident buffers, in binding order (shared.h QUATVK_ANIM_BINDING_*), and the summaries.
+    struct Arrays {
+        std::vector<glm::uvec4> skeletons;    // two per skeleton
+        std::vector<GpuJoint> joints;         // every skeleton's joints, skeleton after skeleton
+        std::vector<glm::vec4> binds;         // inverse bind matrices, three rows per joint
+        std::vector<std::uint32_t> levels;    // per skeleton: level starts, then joints by level
+        std::vector<glm::uvec4> clips;        // two per clip
+        std::vector<glm::uvec4> tracks;       // three descriptors per animated joint of each clip
+        std::vector<float> times;             // key times
+        std::vector<glm::vec4> values;        // key values (and dense grid blocks)
+        std::vector<glm::uvec4> grid_joints;  // grid clips: one record per joint of every skeleton
+        std::vector<std::uint32_t> packed;    // quantized keys (48 bits each) and their tracks' ranges
+        std::vector<SkeletonSummary> skeleton_summaries;
+        std::vector<ClipSummary> clip_summaries;
+        std::vector<std::uint32_t> level_width;  // per depth level: the widest over the skeletons
+        PipelineFeatures features;
+    } a_;
 };
 
 // Validates every skeleton (Skeleton::validate) and every clip (as Clip::build, against the

@@ -6,6 +6,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "anim/quantize.hpp"
+#include "anim/set_access.hpp"
 #include "shared.h"  // shaders/shared.h
 
 #include <algorithm>
@@ -81,7 +82,8 @@ bool quantized_track(const Track& t, const BuildOptions& o) {
 // The packing of one set, a step per part; `out` is written in place.
 struct Builder {
     BuildOptions options;
-    GpuAnimationSet out;
+    GpuAnimationSet built;
+    detail::SetArrays& out = detail::arrays(built);
     std::vector<std::uint32_t> joint_local;  // per joint record: its index in its skeleton
     std::size_t max_joints = 0;
     PipelineFeatures& f = out.features;
@@ -330,17 +332,44 @@ GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options) {
     for (std::size_t s = 0; s < set.skeletons.size(); ++s) b.add_skeleton(s, set.skeletons[s]);
     for (const Clip& clip : set.clips) b.add_clip(clip);
     b.f.slerp_terms = slerp_terms_for(b.slerp_x_min);
-    return std::move(b.out);
+    return std::move(b.built);
 }
 
-bool GpuAnimationSet::operator==(const GpuAnimationSet& o) const {
+bool GpuAnimationSet::operator==(const GpuAnimationSet& other) const {
     auto same = [](const auto& a, const auto& b) {
         return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
     };
-    return same(skeletons, o.skeletons) && same(joints, o.joints) && same(binds, o.binds) && same(levels, o.levels) &&
-           same(clips, o.clips) && same(tracks, o.tracks) && same(times, o.times) && same(values, o.values) &&
-           same(grid_joints, o.grid_joints) && same(packed, o.packed) && skeleton_summaries == o.skeleton_summaries &&
-           clip_summaries == o.clip_summaries && level_width == o.level_width && features == o.features;
+    const Arrays& o = other.a_;
+    return same(a_.skeletons, o.skeletons) && same(a_.joints, o.joints) && same(a_.binds, o.binds) &&
+           same(a_.levels, o.levels) && same(a_.clips, o.clips) && same(a_.tracks, o.tracks) &&
+           same(a_.times, o.times) && same(a_.values, o.values) && same(a_.grid_joints, o.grid_joints) &&
+           same(a_.packed, o.packed) && a_.skeleton_summaries == o.skeleton_summaries &&
+           a_.clip_summaries == o.clip_summaries && a_.level_width == o.level_width && a_.features == o.features;
+}
+
+std::uint32_t GpuAnimationSet::skeleton_depth(std::size_t skeleton) const {
+    if (skeleton >= skeleton_count())
+        throw InvalidInput("skeleton " + std::to_string(skeleton) + " out of range (" + std::to_string(skeleton_count()) +
+                           " skeletons)");
+    return a_.skeletons[2 * skeleton].w;
+}
+
+bool GpuAnimationSet::animates(std::size_t clip, std::uint32_t joint, TrackPath path) const {
+    if (clip >= clip_count())
+        throw InvalidInput("clip " + std::to_string(clip) + " out of range (" + std::to_string(clip_count()) + " clips)");
+    const glm::uvec4 table = a_.clips[2 * clip];  // (first descriptor, joints in the table)
+    if (joint >= table.y) return false;
+    return (a_.tracks[table.x + 3 * joint + static_cast<std::uint32_t>(path)].z & QUATVK_TRACK_KEY_MASK) != 0;
+}
+
+std::size_t GpuAnimationSet::bytes() const {
+    auto b = [](const auto& v) { return v.size() * sizeof(v[0]); };
+    return b(a_.skeletons) + b(a_.joints) + b(a_.binds) + b(a_.levels) + b(a_.clips) + b(a_.tracks) + b(a_.times) +
+           b(a_.values) + b(a_.grid_joints) + b(a_.packed);
+}
+
+std::size_t GpuAnimationSet::key_bytes() const {
+    return a_.values.size() * sizeof(glm::vec4) + a_.packed.size() * sizeof(std::uint32_t);
 }
 
 }  // namespace quatvk::anim

@@ -9,6 +9,7 @@
 //          32  payload
 #include <quatvk/anim_build.hpp>
 
+#include "anim/set_access.hpp"
 #include "anim/set_layout.hpp"
 #include "shared.h"           // shaders/shared.h: the track descriptor bits
 
@@ -91,25 +92,26 @@ struct ClipWords {
 }  // namespace
 
 void save(const GpuAnimationSet& set, const std::filesystem::path& file) {
+    const detail::SetArrays& A = detail::arrays(set);
     Writer w;
-    w.array(set.skeletons);
-    w.array(set.joints);
-    w.array(set.binds);
-    w.array(set.levels);
-    w.array(set.clips);
-    w.array(set.tracks);
-    w.array(set.times);
-    w.array(set.values);
-    w.array(set.grid_joints);
-    w.array(set.packed);
+    w.array(A.skeletons);
+    w.array(A.joints);
+    w.array(A.binds);
+    w.array(A.levels);
+    w.array(A.clips);
+    w.array(A.tracks);
+    w.array(A.times);
+    w.array(A.values);
+    w.array(A.grid_joints);
+    w.array(A.packed);
     std::vector<SkeletonWords> sk;
-    for (const auto& s : set.skeleton_summaries) sk.push_back({s.joints, s.has_bind ? 1u : 0u});
+    for (const auto& s : A.skeleton_summaries) sk.push_back({s.joints, s.has_bind ? 1u : 0u});
     w.array(sk);
     std::vector<ClipWords> cl;
-    for (const auto& c : set.clip_summaries) cl.push_back({c.start, c.end, c.min_joints, c.grid ? 1u : 0u});
+    for (const auto& c : A.clip_summaries) cl.push_back({c.start, c.end, c.min_joints, c.grid ? 1u : 0u});
     w.array(cl);
-    w.array(set.level_width);
-    const PipelineFeatures& f = set.features;
+    w.array(A.level_width);
+    const PipelineFeatures& f = A.features;
     const std::uint32_t flags = (f.has_bind ? 1u : 0u) | (f.has_step ? 2u : 0u) | (f.has_cubic ? 4u : 0u) |
                                 (f.has_search ? 8u : 0u) | (f.has_scale ? 16u : 0u) | (f.scale_used ? 32u : 0u) |
                                 (f.has_quantized ? 64u : 0u) | (f.quantized_rotations ? 128u : 0u) |
@@ -163,24 +165,25 @@ GpuAnimationSet load(const std::filesystem::path& path) {
 
     Reader r(bytes, kHeaderBytes, file);
     GpuAnimationSet set;
-    set.skeletons = r.array<glm::uvec4>("skeletons");
-    set.joints = r.array<GpuJoint>("joints");
-    set.binds = r.array<glm::vec4>("inverse binds");
-    set.levels = r.array<std::uint32_t>("levels");
-    set.clips = r.array<glm::uvec4>("clips");
-    set.tracks = r.array<glm::uvec4>("tracks");
-    set.times = r.array<float>("key times");
-    set.values = r.array<glm::vec4>("key values");
-    set.grid_joints = r.array<glm::uvec4>("grid records");
-    set.packed = r.array<std::uint32_t>("quantized keys");
+    detail::SetArrays& A = detail::arrays(set);
+    A.skeletons = r.array<glm::uvec4>("skeletons");
+    A.joints = r.array<GpuJoint>("joints");
+    A.binds = r.array<glm::vec4>("inverse binds");
+    A.levels = r.array<std::uint32_t>("levels");
+    A.clips = r.array<glm::uvec4>("clips");
+    A.tracks = r.array<glm::uvec4>("tracks");
+    A.times = r.array<float>("key times");
+    A.values = r.array<glm::vec4>("key values");
+    A.grid_joints = r.array<glm::uvec4>("grid records");
+    A.packed = r.array<std::uint32_t>("quantized keys");
     for (const SkeletonWords& s : r.array<SkeletonWords>("skeleton summaries"))
-        set.skeleton_summaries.push_back({s.joints, s.has_bind != 0});
+        A.skeleton_summaries.push_back({s.joints, s.has_bind != 0});
     for (const ClipWords& c : r.array<ClipWords>("clip summaries"))
-        set.clip_summaries.push_back({c.start, c.end, c.min_joints, c.grid != 0});
-    set.level_width = r.array<std::uint32_t>("level widths");
+        A.clip_summaries.push_back({c.start, c.end, c.min_joints, c.grid != 0});
+    A.level_width = r.array<std::uint32_t>("level widths");
     const auto flags = r.value<std::uint32_t>("features");
     if (flags >> 9) throw InvalidInput(file + ": corrupt: unknown feature bits");
-    set.features = {(flags & 1u) != 0, (flags & 2u) != 0, (flags & 4u) != 0, (flags & 8u) != 0,
+    A.features = {(flags & 1u) != 0, (flags & 2u) != 0, (flags & 4u) != 0, (flags & 8u) != 0,
                     (flags & 16u) != 0, (flags & 32u) != 0, r.value<std::uint32_t>("features"),
                     (flags & 64u) != 0, (flags & 128u) != 0, (flags & 256u) != 0};
     if (!r.done()) throw InvalidInput(file + ": corrupt: bytes after the last array");

@@ -3,6 +3,7 @@
 #include <quatvk/anim_resident.hpp>
 
 #include "anim/engine_impl.hpp"
+#include "anim/set_access.hpp"
 #include "anim/set_layout.hpp"
 
 #include <atomic>
@@ -64,6 +65,7 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     : context(device.context()),
       ctx(*context),
       skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clip_ranges(ctx), id(next_set_id++) {
+    const detail::SetArrays& A = detail::arrays(set);
     // Any set, built or hand-made: every index the shaders follow stays inside its array.
     detail::check_layout(set, "ResidentSet");
     // Refused before anything is allocated.
@@ -79,14 +81,14 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
                                " bytes in one buffer, over the " + std::to_string(limit) + " bytes one binding may cover (" +
                                limit_name + ")");
     };
-    fits("its joint records", set.joints.size() * sizeof(GpuJoint));
-    fits("its inverse bind matrices", set.binds.size() * sizeof(glm::vec4));
-    fits("its level lists", set.levels.size() * sizeof(std::uint32_t));
-    fits("its clip ranges", set.clip_summaries.size() * sizeof(glm::vec4));
+    fits("its joint records", A.joints.size() * sizeof(GpuJoint));
+    fits("its inverse bind matrices", A.binds.size() * sizeof(glm::vec4));
+    fits("its level lists", A.levels.size() * sizeof(std::uint32_t));
+    fits("its clip ranges", A.clip_summaries.size() * sizeof(glm::vec4));
 
     // Pages: clips in order, a page closed where the next clip would take one of its arrays past
     // one binding. One page where the whole set fits: its arrays as they are.
-    const std::size_t clip_count = set.clip_summaries.size();
+    const std::size_t clip_count = A.clip_summaries.size();
     std::vector<Extent> clip_extent(clip_count);
     for (std::size_t c = 0; c < clip_count; ++c)
         detail::visit_clip_data(set, c, [&](ClipArray a, std::uint64_t first, std::uint64_t count, const std::string&) {
@@ -120,9 +122,9 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
         page.first_clip = static_cast<std::uint32_t>(c0);
         page.clip_count = static_cast<std::uint32_t>(c1 - c0);
         for (std::size_t c = c0; c < c1; ++c) clip_page.push_back(static_cast<std::uint32_t>(p));
-        std::vector<glm::uvec4> clips(set.clips.begin() + static_cast<std::ptrdiff_t>(2 * c0),
-                                      set.clips.begin() + static_cast<std::ptrdiff_t>(2 * c1));
-        std::vector<glm::uvec4> tracks = slice(set.tracks, e, ClipArray::tracks);
+        std::vector<glm::uvec4> clips(A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c0),
+                                      A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c1));
+        std::vector<glm::uvec4> tracks = slice(A.tracks, e, ClipArray::tracks);
         if (!one_page) {  // records rebased to the page's arrays
             // An offset into array a, relative to the page's slice (0 where the record reads
             // nothing there: its range is empty, and may lie before the slice).
@@ -144,7 +146,7 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
                     t.y = rebase(t.y, quantized ? ClipArray::packed : ClipArray::values);
                 }
                 a.x = table;
-                if (set.clip_summaries[c].grid) {
+                if (A.clip_summaries[c].grid) {
                     g.x = rebase(g.x, ClipArray::times);
                     g.z = rebase(g.z, ClipArray::values);
                     g.w = rebase(g.w, ClipArray::grid_joints);
@@ -156,25 +158,25 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
         }
         write(page.clips, clips);
         write(page.tracks, tracks);
-        write(page.times, slice(set.times, e, ClipArray::times));
-        write(page.values, slice(set.values, e, ClipArray::values));
-        write(page.grid_joints, slice(set.grid_joints, e, ClipArray::grid_joints));
-        write(page.packed, slice(set.packed, e, ClipArray::packed));
+        write(page.times, slice(A.times, e, ClipArray::times));
+        write(page.values, slice(A.values, e, ClipArray::values));
+        write(page.grid_joints, slice(A.grid_joints, e, ClipArray::grid_joints));
+        write(page.packed, slice(A.packed, e, ClipArray::packed));
     }
     if (pages.empty()) {  // no clips: one empty page, so that every binding has a buffer
         Page& page = pages.emplace_back(ctx);
         for (gpu::Buffer* b : {&page.clips, &page.tracks, &page.times, &page.values, &page.grid_joints, &page.packed})
             b->resize(16);
     }
-    write(skeletons, set.skeletons);
-    write(joints, set.joints);
-    write(binds, set.binds);
-    write(level_lists, set.levels);
-    features = set.features;
-    skeleton_info = set.skeleton_summaries;
-    clip_info = set.clip_summaries;
-    level_width = set.level_width;
-    any_bind = set.features.has_bind;
+    write(skeletons, A.skeletons);
+    write(joints, A.joints);
+    write(binds, A.binds);
+    write(level_lists, A.levels);
+    features = A.features;
+    skeleton_info = A.skeleton_summaries;
+    clip_info = A.clip_summaries;
+    level_width = A.level_width;
+    any_bind = A.features.has_bind;
     std::vector<glm::vec4> ranges;
     for (const ClipInfo& c : clip_info)
         ranges.emplace_back(c.start, c.end, std::bit_cast<float>(static_cast<std::uint32_t>(c.min_joints)), 0.0f);

@@ -3,6 +3,7 @@
 #include "anim/set_layout.hpp"
 
 #include "anim/quantize.hpp"  // key_words
+#include "anim/set_access.hpp"
 #include "shared.h"           // shaders/shared.h: the track descriptor bits
 
 #include <bit>
@@ -10,12 +11,13 @@
 namespace quatvk::anim::detail {
 
 std::size_t array_size(const GpuAnimationSet& set, ClipArray a) {
+    const SetArrays& A = arrays(set);
     switch (a) {
-        case ClipArray::tracks: return set.tracks.size();
-        case ClipArray::times: return set.times.size();
-        case ClipArray::values: return set.values.size();
-        case ClipArray::packed: return set.packed.size();
-        case ClipArray::grid_joints: return set.grid_joints.size();
+        case ClipArray::tracks: return A.tracks.size();
+        case ClipArray::times: return A.times.size();
+        case ClipArray::values: return A.values.size();
+        case ClipArray::packed: return A.packed.size();
+        case ClipArray::grid_joints: return A.grid_joints.size();
     }
     return 0;
 }
@@ -32,10 +34,11 @@ const char* array_name(ClipArray a) {
 }
 
 void visit_clip_data(const GpuAnimationSet& set, std::size_t c, const ClipDataVisitor& visit) {
-    const glm::uvec4 a = set.clips[2 * c], g = set.clips[2 * c + 1];
+    const SetArrays& A = arrays(set);
+    const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
     visit(ClipArray::tracks, a.x, 3ull * a.y, "track table");
     for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
-        const glm::uvec4 t = set.tracks[a.x + d];
+        const glm::uvec4 t = A.tracks[a.x + d];
         const std::uint32_t keys = t.z & QUATVK_TRACK_KEY_MASK, flags = t.z >> QUATVK_TRACK_FLAGS_SHIFT;
         if (keys == 0) continue;  // no track: the rest value
         const std::string what = "track " + std::to_string(d) + " keys";
@@ -47,9 +50,9 @@ void visit_clip_data(const GpuAnimationSet& set, std::size_t c, const ClipDataVi
                   std::uint64_t(keys) * ((flags & QUATVK_TRACK_INTERPOLATION_MASK) == QUATVK_INTERPOLATION_CUBIC ? 3 : 1),
                   what);
     }
-    if (!set.clip_summaries[c].grid) return;
+    if (!A.clip_summaries[c].grid) return;
     // The blocks as the grid shader reads them for the set's formats (anim_grid.glsl).
-    const std::uint32_t qmask = (set.features.quantized_rotations ? 1u : 0u) | (set.features.quantized_vectors ? 6u : 0u);
+    const std::uint32_t qmask = (A.features.quantized_rotations ? 1u : 0u) | (A.features.quantized_vectors ? 6u : 0u);
     const std::uint64_t blocks = static_cast<std::uint64_t>(std::popcount(a.z & ~qmask));
     const std::uint64_t qblocks = static_cast<std::uint64_t>(std::popcount(a.z & qmask));
     const std::uint64_t ranges = static_cast<std::uint64_t>(std::popcount(a.z & qmask & 6u));
@@ -58,70 +61,71 @@ void visit_clip_data(const GpuAnimationSet& set, std::size_t c, const ClipDataVi
     if (qblocks > 0)
         visit(ClipArray::packed, a.w, QUATVK_QUANT_RANGE_WORDS * ranges * a.y + quantize::key_words(g.y * qblocks * a.y),
               "grid record");
-    visit(ClipArray::grid_joints, g.w, set.joints.size(), "grid record");
+    visit(ClipArray::grid_joints, g.w, A.joints.size(), "grid record");
 }
 
 void check_layout(const GpuAnimationSet& set, const std::string& who) {
+    const SetArrays& A = arrays(set);
     auto bad = [&](const std::string& what) { throw InvalidInput(who + ": corrupt: " + what); };
     auto within = [](std::uint64_t first, std::uint64_t count, std::uint64_t size) {
         return first <= size && count <= size - first;
     };
-    if (set.skeletons.size() != 2 * set.skeleton_summaries.size() || set.clips.size() != 2 * set.clip_summaries.size())
+    if (A.skeletons.size() != 2 * A.skeleton_summaries.size() || A.clips.size() != 2 * A.clip_summaries.size())
         bad("skeleton or clip records do not match their summaries");
     std::size_t joints = 0;
-    for (const auto& s : set.skeleton_summaries) joints += s.joints;
-    if (joints != set.joints.size() || set.features.slerp_terms < 1 || set.features.slerp_terms > 8)
+    for (const auto& s : A.skeleton_summaries) joints += s.joints;
+    if (joints != A.joints.size() || A.features.slerp_terms < 1 || A.features.slerp_terms > 8)
         bad("joint counts or features out of range");
     std::uint64_t joint0 = 0;
-    for (std::size_t s = 0; s < set.skeleton_summaries.size(); ++s) {
-        const glm::uvec4 a = set.skeletons[2 * s], b = set.skeletons[2 * s + 1];
-        const std::uint32_t n = set.skeleton_summaries[s].joints;
+    for (std::size_t s = 0; s < A.skeleton_summaries.size(); ++s) {
+        const glm::uvec4 a = A.skeletons[2 * s], b = A.skeletons[2 * s + 1];
+        const std::uint32_t n = A.skeleton_summaries[s].joints;
         if (a.x != joint0 || a.y != n) bad("skeleton " + std::to_string(s) + " joint range");
-        if (!within(a.z, std::uint64_t(a.w) + 1 + n, set.levels.size()) || a.w > n || set.level_width.size() < a.w)
+        if (!within(a.z, std::uint64_t(a.w) + 1 + n, A.levels.size()) || a.w > n || A.level_width.size() < a.w)
             bad("skeleton " + std::to_string(s) + " levels");
         for (std::uint32_t k = 0; k <= a.w; ++k)
-            if (set.levels[a.z + k] > n) bad("skeleton " + std::to_string(s) + " level starts");
+            if (A.levels[a.z + k] > n) bad("skeleton " + std::to_string(s) + " level starts");
         for (std::uint32_t k = 0; k < n; ++k)
-            if (set.levels[a.z + a.w + 1 + k] >= n) bad("skeleton " + std::to_string(s) + " level order");
+            if (A.levels[a.z + a.w + 1 + k] >= n) bad("skeleton " + std::to_string(s) + " level order");
         const bool has_bind = b.x != QUATVK_NO_BIND;
-        if (has_bind != set.skeleton_summaries[s].has_bind || (has_bind && !within(3ull * b.x, 3ull * n, set.binds.size())))
+        if (has_bind != A.skeleton_summaries[s].has_bind || (has_bind && !within(3ull * b.x, 3ull * n, A.binds.size())))
             bad("skeleton " + std::to_string(s) + " inverse binds");
         for (std::uint32_t k = 0; k < n; ++k) {
-            const GpuJoint& j = set.joints[joint0 + k];
+            const GpuJoint& j = A.joints[joint0 + k];
             const float parent = j.translation.w;
             if (!(parent >= -1.0f && parent < float(k)) || float(j.info.x) != parent)
                 bad("skeleton " + std::to_string(s) + " joint " + std::to_string(k) + " parent");
         }
         joint0 += n;
     }
-    for (std::size_t c = 0; c < set.clip_summaries.size(); ++c) {
-        const glm::uvec4 a = set.clips[2 * c], g = set.clips[2 * c + 1];
-        const auto& summary = set.clip_summaries[c];
+    for (std::size_t c = 0; c < A.clip_summaries.size(); ++c) {
+        const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
+        const auto& summary = A.clip_summaries[c];
         const std::string clip = "clip " + std::to_string(c) + " ";
-        if (a.y != summary.min_joints || !within(a.x, 3ull * a.y, set.tracks.size()) || (a.z & ~7u))
+        if (a.y != summary.min_joints || !within(a.x, 3ull * a.y, A.tracks.size()) || (a.z & ~7u))
             bad(clip + "track table");
         // Bits no shader reads as meant: an unknown interpolation; a quantized track that is
         // CUBICSPLINE, or in a set whose shaders are compiled without the decoder (features).
         for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
-            const glm::uvec4 t = set.tracks[a.x + d];
+            const glm::uvec4 t = A.tracks[a.x + d];
             const std::uint32_t flags = t.z >> QUATVK_TRACK_FLAGS_SHIFT;
             if ((t.z & QUATVK_TRACK_KEY_MASK) == 0) continue;
             const std::uint32_t interp = flags & QUATVK_TRACK_INTERPOLATION_MASK;
             const bool quantized = (flags & QUATVK_TRACK_QUANTIZED) != 0;
             if (interp > QUATVK_INTERPOLATION_CUBIC ||
-                (quantized && (interp == QUATVK_INTERPOLATION_CUBIC || !set.features.has_quantized)))
+                (quantized && (interp == QUATVK_INTERPOLATION_CUBIC || !A.features.has_quantized)))
                 bad(clip + "track " + std::to_string(d) + " keys");
         }
         visit_clip_data(set, c, [&](ClipArray array, std::uint64_t first, std::uint64_t count, const std::string& what) {
             if (!within(first, count, array_size(set, array))) bad(clip + what);
         });
         if (!summary.grid) continue;
-        const std::uint32_t qmask = (set.features.quantized_rotations ? 1u : 0u) | (set.features.quantized_vectors ? 6u : 0u);
+        const std::uint32_t qmask = (A.features.quantized_rotations ? 1u : 0u) | (A.features.quantized_vectors ? 6u : 0u);
         if (g.y == 0 || (std::popcount(a.z & qmask & 6u) && (a.w % 2))) bad(clip + "grid record");
         std::size_t k = 0;  // records follow the joints, skeleton after skeleton
-        for (const auto& sk : set.skeleton_summaries)
+        for (const auto& sk : A.skeleton_summaries)
             for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
-                const std::uint32_t w = set.grid_joints[g.w + k].w;
+                const std::uint32_t w = A.grid_joints[g.w + k].w;
                 if ((w & QUATVK_TRACK_KEY_MASK) > local)  // parent + 1 ≤ local
                     bad(clip + "grid joint " + std::to_string(k) + " parent");
                 // The paths it reads: the clip's, and none past the table (block indices stay inside).

@@ -222,8 +222,7 @@ int run_crowd(const CrowdArgs& a) {
     Crowd crowd = generate_crowd(co);
     // The set as the engine reads it, and the bytes of its keys (float and packed arrays).
     const GpuAnimationSet built = build(crowd.set, formats);
-    auto key_bytes = [](const GpuAnimationSet& b) { return b.values.size() * 16 + b.packed.size() * 4; };
-    const std::size_t bytes = key_bytes(built), float_bytes = a.keys == "float" ? bytes : key_bytes(build(crowd.set));
+    const std::size_t bytes = built.key_bytes(), float_bytes = a.keys == "float" ? bytes : build(crowd.set).key_bytes();
     std::size_t keys = 0;
     for (const Clip& clip : crowd.set.clips)
         for (const Track& t : clip.tracks) keys += t.times.size();

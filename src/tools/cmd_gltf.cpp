@@ -90,21 +90,20 @@ int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
     if (o.device == "cpu")
         throw UsageError(o.file + " is a built set (GPU data only): --device cpu needs the glTF file it was built from");
     const anim::GpuAnimationSet set = anim::load(o.file);
-    if (set.clip_summaries.empty()) throw UsageError(o.file + ": the set has no clips");
-    if (set.skeleton_summaries.size() != 1)
-        throw UsageError(o.file + ": " + std::to_string(set.skeleton_summaries.size()) +
+    if (set.clip_count() == 0) throw UsageError(o.file + ": the set has no clips");
+    if (set.skeleton_count() != 1)
+        throw UsageError(o.file + ": " + std::to_string(set.skeleton_count()) +
                          " skeletons; quatvk sample reads sets of one skeleton");
-    if (o.animation < 0 || std::size_t(o.animation) >= set.clip_summaries.size())
+    if (o.animation < 0 || std::size_t(o.animation) >= set.clip_count())
         throw UsageError("--animation " + std::to_string(o.animation) + ": " + o.file + " has " +
-                         std::to_string(set.clip_summaries.size()) + " clip(s), 0 to " +
-                         std::to_string(set.clip_summaries.size() - 1));
-    const auto& clip = set.clip_summaries[std::size_t(o.animation)];
+                         std::to_string(set.clip_count()) + " clip(s), 0 to " + std::to_string(set.clip_count() - 1));
+    const auto& clip = set.clips()[std::size_t(o.animation)];
     anim::AnimationEngine gpu;
     gpu.upload(set);
     std::vector<anim::Instance> instances;
     for (float t : times) instances.push_back({0, std::uint32_t(o.animation), t, anim::WrapMode::clamp});
     const anim::PoseView& pose = gpu.sample(instances);
-    const std::uint32_t joints = set.skeleton_summaries[0].joints;
+    const std::uint32_t joints = set.skeletons()[0].joints;
     auto clamped = [&](float t) { return format_float(std::clamp(t, clip.start, clip.end)); };
     std::ostringstream out;
     if (o.model_space) {
@@ -121,11 +120,10 @@ int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
                 out << '\n';
             }
     } else {
-        // Animated rotations: the clip's track table (first descriptor, joints in the table).
-        const glm::uvec4 table = set.clips[2 * std::size_t(o.animation)];
+        // Animated rotations.
         out << "animation,joint,time,x,y,z,w\n";
-        for (std::uint32_t j = 0; j < table.y; ++j) {
-            if ((set.tracks[table.x + 3 * j].z & 0xffffffu) == 0) continue;  // no rotation track
+        for (std::uint32_t j = 0; j < clip.min_joints; ++j) {
+            if (!set.animates(std::size_t(o.animation), j, anim::TrackPath::rotation)) continue;
             for (std::size_t i = 0; i < times.size(); ++i) {
                 const glm::quat& q = pose.local[pose.first_joint[i] + j].rotation;
                 out << o.animation << ',' << j << ',' << clamped(times[i]) << ',' << format_float(q.x) << ','
@@ -195,23 +193,22 @@ int run_info_built(const std::string& file) {
     const anim::GpuAnimationSet set = anim::load(file);
     std::ostringstream out;
     out << file << ": built animation set (format " << anim::gpu_animation_format_version << ")\n";
-    out << "skeletons: " << set.skeleton_summaries.size() << "\n";
-    for (std::size_t s = 0; s < set.skeleton_summaries.size(); ++s)
-        out << "  " << s << ": " << set.skeleton_summaries[s].joints << " joints, depth " << set.skeletons[2 * s].w
-            << (set.skeleton_summaries[s].has_bind ? ", inverse bind matrices" : "") << "\n";
-    out << "clips: " << set.clip_summaries.size() << "\n";
-    for (std::size_t c = 0; c < set.clip_summaries.size(); ++c) {
-        const auto& summary = set.clip_summaries[c];
-        const glm::uvec4 table = set.clips[2 * c];
+    out << "skeletons: " << set.skeleton_count() << "\n";
+    for (std::size_t s = 0; s < set.skeleton_count(); ++s)
+        out << "  " << s << ": " << set.skeletons()[s].joints << " joints, depth " << set.skeleton_depth(s)
+            << (set.skeletons()[s].has_bind ? ", inverse bind matrices" : "") << "\n";
+    out << "clips: " << set.clip_count() << "\n";
+    for (std::size_t c = 0; c < set.clip_count(); ++c) {
+        const auto& summary = set.clips()[c];
         int paths[3] = {0, 0, 0};
-        for (std::uint32_t j = 0; j < table.y; ++j)
-            for (int p = 0; p < 3; ++p) paths[p] += (set.tracks[table.x + 3 * j + std::uint32_t(p)].z & 0xffffffu) != 0;
+        for (std::uint32_t j = 0; j < summary.min_joints; ++j)
+            for (int p = 0; p < 3; ++p) paths[p] += set.animates(c, j, anim::TrackPath(p));
         out << "  " << c << ": tracks (rotation " << paths[0] << ", translation " << paths[1] << ", scale "
             << paths[2] << ")" << (summary.grid ? ", grid (one key-time array)" : "") << "; "
             << format_float(summary.start) << "-" << format_float(summary.end) << " s (duration "
             << format_float(summary.end - summary.start) << " s)\n";
     }
-    out << "slerp series terms: " << set.features.slerp_terms << "\n";
+    out << "slerp series terms: " << set.features().slerp_terms << "\n";
     std::cout << out.str() << std::flush;
     return 0;
 }
@@ -282,8 +279,8 @@ int run_build(const std::string& file, const std::string& output) {
     } catch (const Error& e) {
         throw UsageError(std::string("-o ") + e.what());
     }
-    std::cout << "wrote " << output << ": " << set.skeleton_summaries.size() << " skeleton, "
-              << set.joints.size() << " joints, " << set.clip_summaries.size() << " clip(s), "
+    std::cout << "wrote " << output << ": " << set.skeleton_count() << " skeleton, " << set.joint_count()
+              << " joints, " << set.clip_count() << " clip(s), "
               << std::filesystem::file_size(output) << " bytes\n";
     return 0;
 }

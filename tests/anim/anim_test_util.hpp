@@ -1,6 +1,7 @@
 // Helpers shared by the animation tests: tiny skeletons and clips, and comparisons.
 #pragma once
 
+#include "anim/set_access.hpp"
 #include <quatvk/anim_build.hpp>
 #include <quatvk/animation.hpp>
 #include <quatvk/generator.hpp>
@@ -77,9 +78,9 @@ inline void check_bitwise_equal(const PoseBatch& a, const PoseBatch& b) {
 
 // The descriptor of (clip, joint, path) in a built set, or null where the joint has no track.
 inline const glm::uvec4* descriptor(const GpuAnimationSet& b, std::size_t clip, int joint, TrackPath path) {
-    const glm::uvec4 c0 = b.clips[2 * clip];
+    const glm::uvec4 c0 = detail::arrays(b).clips[2 * clip];
     if (static_cast<std::uint32_t>(joint) >= c0.y) return nullptr;
-    const glm::uvec4& d = b.tracks[c0.x + 3u * static_cast<std::uint32_t>(joint) + static_cast<std::uint32_t>(path)];
+    const glm::uvec4& d = detail::arrays(b).tracks[c0.x + 3u * static_cast<std::uint32_t>(joint) + static_cast<std::uint32_t>(path)];
     return (d.z & 0xffffffu) ? &d : nullptr;
 }
 // Whether a descriptor's keys are quantized (shaders/shared.h QUATVK_TRACK_QUANTIZED, flags << 24).

@@ -2,6 +2,7 @@
 // interpolation kind, the grid layout, the slerp series length per key rate, pipeline features;
 // the .qvk file round trip and its errors; and, with a device, that a loaded set samples the same
 // bits as the set it was built from.
+#include "anim/set_access.hpp"
 #include "anim/anim_test_util.hpp"
 #include "device_skip.hpp"
 
@@ -42,21 +43,21 @@ TEST_CASE("build: level order, joint records and skeleton summaries", "[anim][bu
     AnimationSet set;
     set.skeletons.push_back(small_tree());
     const GpuAnimationSet b = build(set);
-    REQUIRE(b.skeletons.size() == 2);
-    CHECK(b.skeletons[0] == glm::uvec4(0, 4, 0, 3));  // first joint, joints, level offset, depth
-    CHECK(b.skeletons[1].x == 0xffffffffu);  // no inverse binds
+    REQUIRE(detail::arrays(b).skeletons.size() == 2);
+    CHECK(detail::arrays(b).skeletons[0] == glm::uvec4(0, 4, 0, 3));  // first joint, joints, level offset, depth
+    CHECK(detail::arrays(b).skeletons[1].x == 0xffffffffu);  // no inverse binds
     // Level starts 0, 1, 3, 4, then the joints level by level: 0 | 1 2 | 3.
-    CHECK(b.levels == std::vector<std::uint32_t>{0, 1, 3, 4, 0, 1, 2, 3});
-    CHECK(b.level_width == std::vector<std::uint32_t>{1, 2, 1});
-    REQUIRE(b.joints.size() == 4);
-    CHECK(b.joints[1].translation == glm::vec4(1, 2, 3, 0.0f));  // .w = parent 0
-    CHECK(b.joints[3].translation.w == 1.0f);                    // parent 1, as a float
-    CHECK(b.joints[3].info == glm::ivec4(1, 2, 0, 0));           // parent, depth
-    CHECK(b.joints[2].scale == glm::vec4(2, 2, 2, 0));
-    CHECK(b.joints[0].rotation == glm::vec4(0, 0, 0, 1));
-    CHECK(b.skeleton_summaries == std::vector<GpuAnimationSet::SkeletonSummary>{{4, false}});
-    CHECK(b.features.scale_used);  // a rest scale of 2
-    CHECK_FALSE(b.features.has_bind);
+    CHECK(detail::arrays(b).levels == std::vector<std::uint32_t>{0, 1, 3, 4, 0, 1, 2, 3});
+    CHECK(detail::arrays(b).level_width == std::vector<std::uint32_t>{1, 2, 1});
+    REQUIRE(detail::arrays(b).joints.size() == 4);
+    CHECK(detail::arrays(b).joints[1].translation == glm::vec4(1, 2, 3, 0.0f));  // .w = parent 0
+    CHECK(detail::arrays(b).joints[3].translation.w == 1.0f);                    // parent 1, as a float
+    CHECK(detail::arrays(b).joints[3].info == glm::ivec4(1, 2, 0, 0));           // parent, depth
+    CHECK(detail::arrays(b).joints[2].scale == glm::vec4(2, 2, 2, 0));
+    CHECK(detail::arrays(b).joints[0].rotation == glm::vec4(0, 0, 0, 1));
+    CHECK(detail::arrays(b).skeleton_summaries == std::vector<GpuAnimationSet::SkeletonSummary>{{4, false}});
+    CHECK(detail::arrays(b).features.scale_used);  // a rest scale of 2
+    CHECK_FALSE(detail::arrays(b).features.has_bind);
 }
 
 TEST_CASE("build: tracks of every interpolation kind are packed as the shaders read them", "[anim][build]") {
@@ -71,12 +72,12 @@ TEST_CASE("build: tracks of every interpolation kind are packed as the shaders r
     };
     set.clips.push_back(Clip::build("kinds", tracks, 4));
     const GpuAnimationSet b = build(set);
-    REQUIRE(b.clips.size() == 2);
-    CHECK(b.clips[0] == glm::uvec4(0, 2, 0, 0));  // first descriptor, joints in the table (1 + 1)
-    CHECK(b.clips[1] == glm::uvec4(0));           // not a grid clip
-    REQUIRE(b.tracks.size() == 6);                // three paths × two joints
-    const glm::uvec4 rot = b.tracks[0 * 3 + 0], tr = b.tracks[1 * 3 + 1], sc = b.tracks[1 * 3 + 2];
-    CHECK(b.tracks[0 * 3 + 1] == glm::uvec4(0));  // joint 0 has no translation track: rest value
+    REQUIRE(detail::arrays(b).clips.size() == 2);
+    CHECK(detail::arrays(b).clips[0] == glm::uvec4(0, 2, 0, 0));  // first descriptor, joints in the table (1 + 1)
+    CHECK(detail::arrays(b).clips[1] == glm::uvec4(0));           // not a grid clip
+    REQUIRE(detail::arrays(b).tracks.size() == 6);                // three paths × two joints
+    const glm::uvec4 rot = detail::arrays(b).tracks[0 * 3 + 0], tr = detail::arrays(b).tracks[1 * 3 + 1], sc = detail::arrays(b).tracks[1 * 3 + 2];
+    CHECK(detail::arrays(b).tracks[0 * 3 + 1] == glm::uvec4(0));  // joint 0 has no translation track: rest value
     // (first time, first value, keys | flags << 24, bits of 1 / key interval)
     CHECK(rot.x == 0);
     CHECK((rot.z & 0xffffffu) == 2);
@@ -88,20 +89,20 @@ TEST_CASE("build: tracks of every interpolation kind are packed as the shaders r
     CHECK(tr.w == 0);
     CHECK(sc.x == 5);
     CHECK((sc.z >> 24) == (2u | 4u));  // CUBICSPLINE, uniform
-    REQUIRE(b.times == std::vector<float>{0, 1, 0, 0.5f, 2, 0, 1});
+    REQUIRE(detail::arrays(b).times == std::vector<float>{0, 1, 0, 0.5f, 2, 0, 1});
     // Values: 2 rotation keys, 3 translation keys (w 0), 2 × 3 cubic elements.
-    REQUIRE(b.values.size() == 2 + 3 + 6);
-    CHECK(b.values[1] == glm::vec4(h, 0, 0, h));
+    REQUIRE(detail::arrays(b).values.size() == 2 + 3 + 6);
+    CHECK(detail::arrays(b).values[1] == glm::vec4(h, 0, 0, h));
     CHECK(rot.y == 0);
     CHECK(tr.y == 2);
-    CHECK(b.values[tr.y + 2] == glm::vec4(7, 8, 9, 0));
+    CHECK(detail::arrays(b).values[tr.y + 2] == glm::vec4(7, 8, 9, 0));
     CHECK(sc.y == 5);
-    CHECK(b.values[sc.y + 4] == glm::vec4(2, 2, 2, 0));  // key 1's value (in-tangent, value, out)
-    CHECK(b.features.has_step);
-    CHECK(b.features.has_cubic);
-    CHECK(b.features.has_search);
-    CHECK(b.features.has_scale);
-    CHECK(b.clip_summaries == std::vector<GpuAnimationSet::ClipSummary>{{0.0f, 2.0f, 2, false}});
+    CHECK(detail::arrays(b).values[sc.y + 4] == glm::vec4(2, 2, 2, 0));  // key 1's value (in-tangent, value, out)
+    CHECK(detail::arrays(b).features.has_step);
+    CHECK(detail::arrays(b).features.has_cubic);
+    CHECK(detail::arrays(b).features.has_search);
+    CHECK(detail::arrays(b).features.has_scale);
+    CHECK(detail::arrays(b).clip_summaries == std::vector<GpuAnimationSet::ClipSummary>{{0.0f, 2.0f, 2, false}});
 }
 
 TEST_CASE("build: a grid clip gets dense key blocks and one record per joint", "[anim][build]") {
@@ -123,29 +124,29 @@ TEST_CASE("build: a grid clip gets dense key blocks and one record per joint", "
                                                 {0, 0, 0, 1, 0, 0, h, h, 0, 0, 1, 0})},
                                     4));
     const GpuAnimationSet b = build(set);
-    REQUIRE(b.clip_summaries.size() == 2);
-    CHECK(b.clip_summaries[0].grid);
-    CHECK_FALSE(b.clip_summaries[1].grid);
-    const glm::uvec4 g = b.clips[1];  // (first key time, keys, first value, first grid record)
+    REQUIRE(detail::arrays(b).clip_summaries.size() == 2);
+    CHECK(detail::arrays(b).clip_summaries[0].grid);
+    CHECK_FALSE(detail::arrays(b).clip_summaries[1].grid);
+    const glm::uvec4 g = detail::arrays(b).clips[1];  // (first key time, keys, first value, first grid record)
     CHECK(g.y == 3);
-    CHECK(b.times[g.x] == 0.0f);
-    CHECK(b.times[g.x + 2] == 1.0f);
-    CHECK(b.clips[0].z == 0b011u);  // rotation and translation animated
+    CHECK(detail::arrays(b).times[g.x] == 0.0f);
+    CHECK(detail::arrays(b).times[g.x + 2] == 1.0f);
+    CHECK(detail::arrays(b).clips[0].z == 0b011u);  // rotation and translation animated
     // Dense values: per key, one block per animated path of `table` (= 3) joints.
-    const std::uint32_t table = b.clips[0].y, v0 = g.z;
+    const std::uint32_t table = detail::arrays(b).clips[0].y, v0 = g.z;
     REQUIRE(table == 3);
     auto at = [&](std::uint32_t key, std::uint32_t block, std::uint32_t joint) {
-        return b.values.at(v0 + (key * 2 + block) * table + joint);
+        return detail::arrays(b).values.at(v0 + (key * 2 + block) * table + joint);
     };
     CHECK(at(1, 0, 0) == glm::vec4(0, 0, h, h));  // key 1, rotation, joint 0
     CHECK(at(2, 0, 2) == glm::vec4(h, 0, 0, h));  // key 2, rotation, joint 2
     CHECK(at(1, 1, 2) == glm::vec4(2, 0, 0, 0));  // key 1, translation, joint 2
     // One record per joint: rest translation bits, (parent + 1) | animated paths << 24.
-    REQUIRE(b.grid_joints.size() >= g.w + 4);
-    CHECK(b.grid_joints[g.w + 1] == glm::uvec4(float_bits(1), float_bits(2), float_bits(3), 1u | (0u << 24)));
-    CHECK(b.grid_joints[g.w + 2].w == (1u | (0b011u << 24)));
-    CHECK(b.grid_joints[g.w + 0].w == (0u | (0b001u << 24)));  // the root: parent −1 + 1 = 0
-    CHECK(b.clips[3] == glm::uvec4(0));  // the second clip has no grid record
+    REQUIRE(detail::arrays(b).grid_joints.size() >= g.w + 4);
+    CHECK(detail::arrays(b).grid_joints[g.w + 1] == glm::uvec4(float_bits(1), float_bits(2), float_bits(3), 1u | (0u << 24)));
+    CHECK(detail::arrays(b).grid_joints[g.w + 2].w == (1u | (0b011u << 24)));
+    CHECK(detail::arrays(b).grid_joints[g.w + 0].w == (0u | (0b001u << 24)));  // the root: parent −1 + 1 = 0
+    CHECK(detail::arrays(b).clips[3] == glm::uvec4(0));  // the second clip has no grid record
 }
 
 TEST_CASE("build: the slerp series length follows the widest step between LINEAR rotation keys", "[anim][build]") {
@@ -157,7 +158,7 @@ TEST_CASE("build: the slerp series length follows the widest step between LINEAR
         co.instances = 1;
         co.character.keys_per_second = rate;
         co.seed = 5;
-        const std::uint32_t terms = build(generate_crowd(co).set).features.slerp_terms;
+        const std::uint32_t terms = build(generate_crowd(co).set).features().slerp_terms;
         INFO("keys per second " << rate << ": " << terms << " terms");
         std::printf("measured slerp series at %g keys/s: %u terms\n", double(rate), terms);
         CHECK(terms >= 1);
@@ -169,10 +170,10 @@ TEST_CASE("build: the slerp series length follows the widest step between LINEAR
     set.skeletons.push_back(chain_skeleton(1));
     set.clips.push_back(Clip::build("still", {make_track(0, TrackPath::rotation, Interpolation::linear, {0, 1},
                                                          {0, 0, 0, 1, 0, 0, 0, 1})}, 1));
-    CHECK(build(set).features.slerp_terms == 1);
+    CHECK(build(set).features().slerp_terms == 1);
     set.clips.push_back(Clip::build("half turn", {make_track(0, TrackPath::rotation, Interpolation::linear, {0, 1},
                                                              {0, 0, 0, 1, 1, 0, 0, 0})}, 1));
-    CHECK(build(set).features.slerp_terms == 8);
+    CHECK(build(set).features().slerp_terms == 8);
 }
 
 TEST_CASE("build: invalid skeletons and clips are refused, naming them", "[anim][build]") {
@@ -229,13 +230,13 @@ TEST_CASE("build file: save and load give back the same set, damaged files are r
         save(t, f);
         return f;
     };
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].x = 1u << 30; })), Contains("keys"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].z = (t.tracks[0].z & 0xff000000u) | 0xffffffu; })),
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).tracks[0].x = 1u << 30; })), Contains("keys"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).tracks[0].z = (detail::arrays(t).tracks[0].z & 0xff000000u) | 0xffffffu; })),
                       Contains("keys"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.joints[3].translation.w = 7.0f; })), Contains("parent"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.clips[1].z = 1u << 28; })), Contains("grid record"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.skeletons[1].x = 5; })), Contains("inverse binds"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.levels.back() = 999; })), Contains("level order"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).joints[3].translation.w = 7.0f; })), Contains("parent"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).clips[1].z = 1u << 28; })), Contains("grid record"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).skeletons[1].x = 5; })), Contains("inverse binds"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).levels.back() = 999; })), Contains("level order"));
     std::filesystem::remove(temp_file("tampered.qvk"));
     std::filesystem::remove(temp_file("damaged.qvk"));
     std::filesystem::remove(file);
@@ -314,11 +315,11 @@ TEST_CASE("build: a grid clip with a track that stays float in a quantized set t
     set.clips.push_back(Clip::build("half", {make_track(0, TrackPath::rotation, Interpolation::linear, times,
                                                         {0, 0, 0, 1, 1, 0, 0, 4.49e-11f})}, 4));
     const GpuAnimationSet b = build(set, rotations);
-    CHECK(b.clip_summaries[0].grid);
-    CHECK_FALSE(b.clip_summaries[1].grid);
+    CHECK(detail::arrays(b).clip_summaries[0].grid);
+    CHECK_FALSE(detail::arrays(b).clip_summaries[1].grid);
     CHECK(quantized(*descriptor(b, 0, 0, TrackPath::rotation)));
     CHECK_FALSE(quantized(*descriptor(b, 1, 0, TrackPath::rotation)));
-    CHECK(build(set).clip_summaries[1].grid);  // with float keys it is a grid clip
+    CHECK(build(set).clips()[1].grid);  // with float keys it is a grid clip
 }
 
 TEST_CASE("build file: quantized sets round trip, hostile quantized contents are refused", "[anim][build][quantize]") {
@@ -327,19 +328,19 @@ TEST_CASE("build file: quantized sets round trip, hostile quantized contents are
     co.character.motion = JointMotion::full_trs;
     const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
     const GpuAnimationSet b = build(generate_crowd(co).set, all);
-    REQUIRE_FALSE(b.packed.empty());
+    REQUIRE_FALSE(detail::arrays(b).packed.empty());
     const auto file = temp_file("quantized.qvk");
     save(b, file);
     const GpuAnimationSet loaded = load(file);
     CHECK(loaded == b);
-    CHECK(loaded.features.quantized_rotations);
-    CHECK(loaded.features.quantized_vectors);
+    CHECK(detail::arrays(loaded).features.quantized_rotations);
+    CHECK(detail::arrays(loaded).features.quantized_vectors);
     // operator== sees the packed keys and the formats.
     GpuAnimationSet other = b;
-    other.packed[7] ^= 1u;
+    detail::arrays(other).packed[7] ^= 1u;
     CHECK_FALSE(other == b);
     other = b;
-    other.features.quantized_vectors = false;
+    detail::arrays(other).features.quantized_vectors = false;
     CHECK_FALSE(other == b);
     CHECK_FALSE(build(generate_crowd(co).set) == b);
 
@@ -350,26 +351,26 @@ TEST_CASE("build file: quantized sets round trip, hostile quantized contents are
         return file;
     };
     // A quantized track's keys past the end of the packed array.
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].y = static_cast<std::uint32_t>(t.packed.size()) - 10; })),
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).tracks[0].y = static_cast<std::uint32_t>(detail::arrays(t).packed.size()) - 10; })),
                       Contains("track 0 keys"));
     // Quantized CUBICSPLINE (never built: the shader would read it as neither).
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.tracks[0].z = (t.tracks[0].z & ~(3u << 24)) | (2u << 24); })),
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).tracks[0].z = (detail::arrays(t).tracks[0].z & ~(3u << 24)) | (2u << 24); })),
                       Contains("track 0 keys"));
     // Quantized tracks in a set whose features say none (the shader would read them as floats).
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.features.has_quantized = false; })), Contains("keys"));
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).features.has_quantized = false; })), Contains("keys"));
     // The grid clip's packed region past the end, and read in another format than built.
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.clips[0].w = static_cast<std::uint32_t>(t.packed.size()); })),
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).clips[0].w = static_cast<std::uint32_t>(detail::arrays(t).packed.size()); })),
                       Contains("grid record"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.clips[0].w += 1; })),  // ranges not 8-byte aligned
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).clips[0].w += 1; })),  // ranges not 8-byte aligned
                       Contains("grid record"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.packed.resize(t.packed.size() - 1); })),
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).packed.resize(detail::arrays(t).packed.size() - 1); })),
                       Contains("grid record"));
-    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { t.features.quantized_rotations = false; })),
+    CHECK_THROWS_WITH(load(tampered([](GpuAnimationSet& t) { detail::arrays(t).features.quantized_rotations = false; })),
                       Contains("grid record"));
     // A grid joint record claiming a path the clip does not animate (its block would not exist).
     GpuAnimationSet rot_only = build(generate_crowd(CrowdOptions{}).set, all);  // rotation + root translation
-    REQUIRE(rot_only.clips[0].z == 0b011u);
-    rot_only.grid_joints[rot_only.clips[1].w + 5].w |= 4u << 24;
+    REQUIRE(detail::arrays(rot_only).clips[0].z == 0b011u);
+    detail::arrays(rot_only).grid_joints[detail::arrays(rot_only).clips[1].w + 5].w |= 4u << 24;
     save(rot_only, file);
     CHECK_THROWS_WITH(load(file), Contains("grid joint 5 paths"));
     std::filesystem::remove(file);

@@ -6,6 +6,7 @@
 // GPU vs CPU ..." lines): local rotation angle 1e-6 rad, local translation and scale 1e-6,
 // model/skinning matrix elements 1e-5 relative to the matrix's largest element (at least 1);
 // 2e-5 for the 60-level chain / 1200-joint batch.
+#include "anim/set_access.hpp"
 #include "anim/anim_test_util.hpp"
 #include "anim/quantize.hpp"
 #include "device_skip.hpp"
@@ -149,8 +150,8 @@ struct KeyError {
 qz::Range range_at(const GpuAnimationSet& b, std::uint32_t w) {
     qz::Range r;
     for (int i = 0; i < 3; ++i) {
-        r.min[i] = std::bit_cast<float>(b.packed.at(w + std::size_t(i)));
-        r.extent[i] = std::bit_cast<float>(b.packed.at(w + 3 + std::size_t(i)));
+        r.min[i] = std::bit_cast<float>(detail::arrays(b).packed.at(w + std::size_t(i)));
+        r.extent[i] = std::bit_cast<float>(detail::arrays(b).packed.at(w + 3 + std::size_t(i)));
     }
     return r;
 }
@@ -166,13 +167,13 @@ AnimationSet decoded_keys(const AnimationSet& set, const GpuAnimationSet& b) {
             const std::size_t keys = t.times.size();
             if (t.path == TrackPath::rotation) {
                 for (std::size_t k = 0; k < keys; ++k) {
-                    const glm::vec4 q = qz::decode_rotation(qz::get_key(b.packed, 2 * d->y + 3 * k));
+                    const glm::vec4 q = qz::decode_rotation(qz::get_key(detail::arrays(b).packed, 2 * d->y + 3 * k));
                     for (int e = 0; e < 4; ++e) t.values[4 * k + std::size_t(e)] = q[e];
                 }
             } else {
                 const qz::Range r = range_at(b, d->y);
                 for (std::size_t k = 0; k < keys; ++k) {
-                    const glm::vec3 v = qz::decode_vector(qz::get_key(b.packed, 2 * (d->y + 6) + 3 * k), r);
+                    const glm::vec3 v = qz::decode_vector(qz::get_key(detail::arrays(b).packed, 2 * (d->y + 6) + 3 * k), r);
                     for (int e = 0; e < 3; ++e) t.values[3 * k + std::size_t(e)] = v[e];
                 }
             }
@@ -187,7 +188,7 @@ AnimationSet decoded_keys(const AnimationSet& set, const GpuAnimationSet& b) {
 std::vector<std::vector<KeyError>> key_errors(const AnimationSet& set, const GpuAnimationSet& b) {
     std::vector<std::vector<KeyError>> out(set.clips.size());
     for (std::size_t c = 0; c < set.clips.size(); ++c) {
-        out[c].resize(b.clips[2 * c].y);
+        out[c].resize(detail::arrays(b).clips[2 * c].y);
         for (const Track& t : set.clips[c].tracks) {
             const glm::uvec4* d = descriptor(b, c, t.joint, t.path);
             if (!d || !quantized(*d)) continue;
@@ -551,7 +552,7 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     co.character.motion = JointMotion::full_trs;
     const Crowd trs = generate_crowd(co);
     const GpuAnimationSet q = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
-    REQUIRE(q.clip_summaries[0].grid);
+    REQUIRE(detail::arrays(q).clip_summaries[0].grid);
     wide.upload(q);
     narrow.upload(q);
     wide.sample(trs.instances, a);
@@ -577,7 +578,7 @@ TEST_CASE("GPU sampling: texel-buffer and storage-buffer reads agree bitwise (gr
     co.character.motion = JointMotion::full_trs;
     const Crowd trs = generate_crowd(co);
     const GpuAnimationSet quantized = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
-    REQUIRE(quantized.clip_summaries[0].grid);
+    REQUIRE(detail::arrays(quantized).clip_summaries[0].grid);
     const GpuAnimationSet sets[] = {build(plain.set), build(bound.set), quantized};
     const std::vector<Instance>* instances[] = {&plain.instances, &bound.instances, &trs.instances};
     struct Path {
@@ -762,7 +763,7 @@ TEST_CASE("GPU quantized keys: the default crowd (seed 7, 1000 × 64) within the
     }
     // The grid path really runs on quantized grid clips, and gives the general path's bits.
     const GpuAnimationSet built = build(crowd.set, all);
-    CHECK(built.clip_summaries[0].grid);
+    CHECK(detail::arrays(built).clip_summaries[0].grid);
     AnimationEngineOptions general;
     general.grid_fast_path = false;
     AnimationEngine fast, slow(general);
@@ -785,7 +786,7 @@ TEST_CASE("GPU quantized keys: STEP, CUBICSPLINE and a half turn stay exact wher
     const auto in = times_over(2, -1.0f, 3.5f, 181);
     const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
     const GpuAnimationSet built = build(set, all);
-    CHECK_FALSE(built.clip_summaries[1].grid);
+    CHECK_FALSE(detail::arrays(built).clip_summaries[1].grid);
     for (const Track& t : set.clips[1].tracks) {
         const glm::uvec4* d = descriptor(built, 1, t.joint, t.path);
         REQUIRE(d);
@@ -816,7 +817,7 @@ TEST_CASE("GPU full-TRS crowd matches the CPU reference (seed 7, 300 × 64), flo
     co.character.motion = JointMotion::full_trs;
     co.character.inverse_bind = true;
     const Crowd crowd = generate_crowd(co);
-    REQUIRE(build(crowd.set).clip_summaries[0].grid);
+    REQUIRE(build(crowd.set).clips()[0].grid);
     for (HierarchyScheme s : {HierarchyScheme::serial, HierarchyScheme::levels, HierarchyScheme::dispatch_per_level}) {
         const Diff d = gpu_vs_cpu(crowd.set, crowd.instances, s);
         std::printf("measured GPU vs CPU (%s, full-TRS crowd seed 7, 300 x 64): rotation %.3g rad, translation %.3g, "
@@ -857,8 +858,8 @@ TEST_CASE("GPU sampler: a set over one binding is split by clips into pages and 
         const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16};
         for (const BuildOptions& bo : {BuildOptions{}, quantized}) {
             const GpuAnimationSet built = build(big.set, bo);
-            const std::size_t values = std::max<std::size_t>(built.values.size() * sizeof(glm::vec4),
-                                                             built.packed.size() * sizeof(std::uint32_t));
+            const std::size_t values = std::max<std::size_t>(detail::arrays(built).values.size() * sizeof(glm::vec4),
+                                                             detail::arrays(built).packed.size() * sizeof(std::uint32_t));
             for (const bool grid : {true, false})
                 for (const HierarchyScheme scheme : {HierarchyScheme::serial, HierarchyScheme::levels}) {
                     INFO((bo == quantized ? "quantized" : "float") << " keys, " << (grid ? "grid" : "general") << " path, "
@@ -891,8 +892,8 @@ TEST_CASE("GPU sampler: a set over one binding is split by clips into pages and 
         co.clips = 1;
         co.character.duration = 0.1f;
         const Crowd tiny = generate_crowd(co);
-        const std::size_t tiny_values = build(tiny.set).values.size() * sizeof(glm::vec4);
-        const std::size_t clip_values = built.values.size() * sizeof(glm::vec4) / 8;  // eight clips alike
+        const std::size_t tiny_values = build(tiny.set).key_bytes();
+        const std::size_t clip_values = detail::arrays(built).values.size() * sizeof(glm::vec4) / 8;  // eight clips alike
         REQUIRE(clip_values > 2 * tiny_values);
         o.max_set_buffer_bytes = 2 * tiny_values;  // the tiny set fits, one clip of the big one not
         AnimationEngine e(o);

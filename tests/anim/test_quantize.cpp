@@ -2,6 +2,7 @@
 // q ≡ −q, each component largest in turn, a fixed-seed random round trip within the derived bound
 // (quantize.hpp: 2√3·step = 1.50e-4 rad), 16-bit vectors over a range, the 48-bit packing into
 // words, and bytes per key of a built set.
+#include "anim/set_access.hpp"
 #include "anim/anim_test_util.hpp"
 #include "anim/quantize.hpp"
 
@@ -134,26 +135,26 @@ TEST_CASE("quantize: bytes per key of a built default crowd, float against quant
     const std::size_t keys = 61, tracks = 64;
     // Float: 16 bytes per key, once per track and once in the grid blocks (a block per path
     // holds every joint of the table: the translation block 64 per key for the root's track).
-    CHECK(f.values.size() == 4 * ((tracks + 1) * keys + keys * 2 * tracks));
-    CHECK(f.packed.empty());
+    CHECK(detail::arrays(f).values.size() == 4 * ((tracks + 1) * keys + keys * 2 * tracks));
+    CHECK(detail::arrays(f).packed.empty());
     // Rotations quantized: per track ⌈61·3/2⌉ = 92 words (6.03 bytes per key), the grid block
     // 61·64 keys × 6 bytes; the root's translation keys stay float (its track and the grid block).
-    CHECK(r.packed.size() == 4 * (tracks * q::key_words(keys) + q::key_words(keys * tracks)));
+    CHECK(detail::arrays(r).packed.size() == 4 * (tracks * q::key_words(keys) + q::key_words(keys * tracks)));
     CHECK(q::key_words(keys * tracks) * 4 == keys * tracks * 6);
-    CHECK(r.values.size() == 4 * (keys + keys * tracks));
+    CHECK(detail::arrays(r).values.size() == 4 * (keys + keys * tracks));
     // Everything quantized: the translation's range (6 words) per track and per grid block joint.
-    CHECK(v.values.empty());
+    CHECK(detail::arrays(v).values.empty());
     // Per clip: 65 tracks' keys, the translation track's range, the grid's 64 translation ranges
     // (the table holds every joint) and its two blocks of 61 × 64 keys.
-    CHECK(v.packed.size() == 4 * ((tracks + 1) * q::key_words(keys) + 6 + 6 * tracks + q::key_words(keys * 2 * tracks)));
+    CHECK(detail::arrays(v).packed.size() == 4 * ((tracks + 1) * q::key_words(keys) + 6 + 6 * tracks + q::key_words(keys * 2 * tracks)));
     std::printf("measured bytes of the default crowd's keys (4 clips, 64 joints, 61 keys): float %zu, "
                 "rotations quantized %zu, all quantized %zu\n",
-                (f.values.size() * 16 + f.packed.size() * 4), (r.values.size() * 16 + r.packed.size() * 4),
-                (v.values.size() * 16 + v.packed.size() * 4));
-    CHECK(r.features.has_quantized);
-    CHECK(r.features.quantized_rotations);
-    CHECK_FALSE(r.features.quantized_vectors);
-    CHECK(r.clip_summaries[0].grid);
-    CHECK(v.clip_summaries[0].grid);
-    CHECK_FALSE(f.features.has_quantized);
+                (detail::arrays(f).values.size() * 16 + detail::arrays(f).packed.size() * 4), (detail::arrays(r).values.size() * 16 + detail::arrays(r).packed.size() * 4),
+                (detail::arrays(v).values.size() * 16 + detail::arrays(v).packed.size() * 4));
+    CHECK(detail::arrays(r).features.has_quantized);
+    CHECK(detail::arrays(r).features.quantized_rotations);
+    CHECK_FALSE(detail::arrays(r).features.quantized_vectors);
+    CHECK(detail::arrays(r).clip_summaries[0].grid);
+    CHECK(detail::arrays(v).clip_summaries[0].grid);
+    CHECK_FALSE(detail::arrays(f).features.has_quantized);
 }

@@ -2,6 +2,7 @@
 // slots) at the same time — each engine's results as sample_cpu's and bit for bit as an engine
 // with its own upload, the set's bytes counted once, no pipeline made for an engine added, and
 // the misuses refused.
+#include "anim/set_access.hpp"
 #include "anim/anim_test_util.hpp"
 #include "device_skip.hpp"
 #include "gpu/gpu_test_support.hpp"  // ValidationWatch
@@ -66,13 +67,13 @@ TEST_CASE("resident set: three engines over one set uploaded once sample their o
         const ResidentSet set(device, built);
         const std::size_t with_set = ctx.pipelines_made();
         // The set's bytes: each of its arrays once, in 256-byte allocation units.
-        const std::size_t payload = padded(built.skeletons.size() * sizeof(glm::uvec4)) +
-                                    padded(built.joints.size() * sizeof(GpuJoint)) + padded(built.binds.size() * sizeof(Mat3x4)) +
-                                    padded(built.levels.size() * 4) + padded(built.clips.size() * sizeof(glm::uvec4)) +
-                                    padded(built.tracks.size() * sizeof(glm::uvec4)) + padded(built.times.size() * 4) +
-                                    padded(built.values.size() * sizeof(glm::vec4)) +
-                                    padded(built.grid_joints.size() * sizeof(glm::uvec4)) + padded(built.packed.size() * 4) +
-                                    padded(built.clip_summaries.size() * sizeof(glm::vec4));  // clip ranges (GPU-driven input)
+        const std::size_t payload = padded(detail::arrays(built).skeletons.size() * sizeof(glm::uvec4)) +
+                                    padded(detail::arrays(built).joints.size() * sizeof(GpuJoint)) + padded(detail::arrays(built).binds.size() * sizeof(Mat3x4)) +
+                                    padded(detail::arrays(built).levels.size() * 4) + padded(detail::arrays(built).clips.size() * sizeof(glm::uvec4)) +
+                                    padded(detail::arrays(built).tracks.size() * sizeof(glm::uvec4)) + padded(detail::arrays(built).times.size() * 4) +
+                                    padded(detail::arrays(built).values.size() * sizeof(glm::vec4)) +
+                                    padded(detail::arrays(built).grid_joints.size() * sizeof(glm::uvec4)) + padded(detail::arrays(built).packed.size() * 4) +
+                                    padded(detail::arrays(built).clip_summaries.size() * sizeof(glm::vec4));  // clip ranges (GPU-driven input)
         CHECK(set.device_bytes() == payload);
         CHECK(set.skeleton_count() == 1);
         CHECK(set.clip_count() == 3);

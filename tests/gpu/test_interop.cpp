@@ -5,6 +5,7 @@
 // test_copy_words.comp) — no host read-back of quatvk's outputs. Validation: the test's own
 // messenger counts every message, up to and including the destruction of its device, which
 // happens after quatvk is gone (quatvk must not destroy it, and must leave nothing behind).
+#include "anim/set_access.hpp"
 #include "gpu/gpu_test_support.hpp"
 
 #include <quatvk/generator.hpp>
@@ -672,7 +673,7 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
             const vulkan::GpuInstances ok{.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity};
             // The set whole, then split by clips into pages (a set over one binding: a page per clip
             // here): each page's dispatch poses its clips' records, the first one the invalid ones.
-            const std::size_t clip_bytes = anim::build(crowd.set).values.size() * sizeof(glm::vec4) / 3;
+            const std::size_t clip_bytes = anim::build(crowd.set).key_bytes() / 3;
             for (const std::size_t limit : {std::size_t(0), clip_bytes + clip_bytes / 2}) {
                 INFO((limit ? "paged set" : "whole set"));
                 const anim::ResidentSet set(device, crowd.set, anim::ResidentSetOptions{.max_set_buffer_bytes = limit});
