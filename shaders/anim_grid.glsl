@@ -10,7 +10,7 @@
 // bounds test on grid_joints padded away (no measurable change). Kept: one record per joint
 // (rest translation, parent, animated paths) instead of the joint's rest record plus the clip's
 // path flags (−3 % call time, −3..−5 % CPU time, same bits).
-// Specialization constants, chosen per uploaded set (src/anim/gpu_sampler.cpp): code that a set
+// Specialization constants, chosen per uploaded set (src/anim/resident.cpp): code that a set
 // does not need is compiled out instead of running masked off (which costs on lavapipe).
 #include "shared.h"
 layout(constant_id = QUATVK_GRID_SPEC_WRITE_LOCAL) const bool WRITE_LOCAL_OUTPUT = true;  // write_local option
@@ -135,19 +135,14 @@ void main() {
     // Held at the first / last key: the stored key itself, as anim_sample_track returns it.
     bool hold = count == 1u || t <= anim_time(c1.x);
     if (!hold) {
-        uint lo = 0u, hi = count - 1u;
-        if (t >= anim_time(c1.x + hi)) {
-            lo = hi;
+        if (t >= anim_time(c1.x + count - 1u)) {
+            k = count - 1u;
             hold = true;
         } else {
-            while (hi - lo > 1u) {  // times[lo] ≤ t < times[hi]
-                uint mid = (lo + hi) >> 1;
-                if (anim_time(c1.x + mid) <= t) lo = mid; else hi = mid;
-            }
-            float t0 = anim_time(c1.x + lo), t1 = anim_time(c1.x + lo + 1u);
+            k = anim_search_key(c1.x, count, t);
+            float t0 = anim_time(c1.x + k), t1 = anim_time(c1.x + k + 1u);
             u = (t - t0) / (t1 - t0);
         }
-        k = lo;
     }
     uint k1 = min(k + 1u, count - 1u);
     uint table = c0.y;

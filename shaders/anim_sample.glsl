@@ -2,7 +2,8 @@
 // (instances) and the outputs, and pose_joint(): sample one joint's local transform (glTF 2.0
 // semantics, as sample_cpu() in src/anim/sample_cpu.cpp) and compose it with its parent's model
 // matrix. The three anim_pose_*.comp shaders differ only in which invocation poses which joint,
-// i.e. in how they walk the hierarchy. Layouts are written by src/anim/build.cpp (resident) and src/anim/sample_jobs.cpp (per call).
+// i.e. in how they walk the hierarchy. Layouts are written by src/anim/build.cpp (resident) and
+// src/anim/sample_jobs.cpp (per call).
 #extension GL_EXT_control_flow_attributes : enable
 
 #include "shared.h"
@@ -65,6 +66,17 @@ vec4 anim_rest_scale(uint jj) { return joints[jj].scale; }
 uint anim_word(uint w) { return packed_words[w]; }
 #endif
 #include "anim_keys.glsl"
+
+// The one key search of both samplers (this file's tracks, anim_grid.glsl's shared key times):
+// the largest k with times[first + k] ≤ t, for times[first] < t < times[first + count − 1].
+uint anim_search_key(uint first, uint count, float t) {
+    uint lo = 0u, hi = count - 1u;  // times[lo] ≤ t < times[hi]
+    while (hi - lo > 1u) {
+        uint mid = (lo + hi) >> 1;
+        if (anim_time(first + mid) <= t) lo = mid; else hi = mid;
+    }
+    return lo;
+}
 
 // --- Per call ------------------------------------------------------------------------------------
 // Per instance: (skeleton, clip, bits of the clip time — already clamped/wrapped on the host,
@@ -195,12 +207,7 @@ vec4 anim_sample_track(uvec4 tr, float t, bool rotation) {
         while (k > 0u && anim_time(tr.x + k) > t) --k;
         while (k + 2u < count && anim_time(tr.x + k + 1u) <= t) ++k;
     } else {
-        uint lo = 0u, hi = count - 1u;  // times[lo] ≤ t < times[hi]
-        while (hi - lo > 1u) {
-            uint mid = (lo + hi) >> 1;
-            if (anim_time(tr.x + mid) <= t) lo = mid; else hi = mid;
-        }
-        k = lo;
+        k = anim_search_key(tr.x, count, t);
     }
     float t0 = anim_time(tr.x + k), t1 = anim_time(tr.x + k + 1u);
     float dt = t1 - t0;

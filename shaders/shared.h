@@ -50,7 +50,7 @@
 #define QUATVK_SLERP_V(i) ((i) / (2.0 * (i) + 1.0))
 #define QUATVK_SLERP_MAX_TERMS 8
 
-// ---- Animation (anim_sample.glsl, src/anim/gpu_sampler.cpp) --------------------------------------
+// ---- Animation (anim_sample.glsl, src/anim/sample_jobs.cpp) --------------------------------------
 #define QUATVK_ANIM_LOCAL_SIZE 8u
 #define QUATVK_ANIM_BINDING_SKELETONS 0
 #define QUATVK_ANIM_BINDING_JOINTS 1

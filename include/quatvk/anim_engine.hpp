@@ -1,11 +1,19 @@
-// quatvk::anim::AnimationEngine: samples a batch of animated instances on the GPU — key lookup,
-// interpolation and the hierarchy in one submission — with the same semantics as sample_cpu()
+// quatvk::anim::AnimationEngine: the device, the resident set it samples and the pipelines, for
+// the jobs of anim_jobs.hpp — and sample(), the one-call convenience: key lookup, interpolation
+// and the hierarchy of a batch of instances with the same semantics as sample_cpu()
 // (quatvk/animation.hpp), within the tolerances below.
 //
 //   AnimationEngine gpu;                 // device, pipelines (once)
 //   gpu.upload(set);                     // skeletons and clips into resident GPU buffers (once)
 //   const PoseView& pose = gpu.sample(instances);   // per frame: only the instances travel
 //   pose.model[pose.first_joint[i] + j]  // 3×4 model matrix of joint j of instance i
+//
+// sample() is a PoseJob (anim_jobs.hpp) run in a private Frame, into pose buffers of the engine's
+// own that each call lays out for its instances: the same recording, the same bits, as a frame's
+// pose job. It stays for the command line, the README and tests, and for what a one-off caller
+// wants: any batch size (split across output bindings), the local transforms beside the matrices
+// (write_local), and the hierarchy schemes kept for measurement. A renderer keeps Frames and pose
+// buffers of its own instead (frames in flight, its command buffers, GPU-driven input).
 //
 // Per call the host validates the instances, clamps/wraps their times (clip_time, so both paths
 // sample the very same time), writes them into mapped memory and submits once; outputs stay in
@@ -18,8 +26,8 @@
 // model and skinning matrix elements 1e-5 relative to the matrix's largest element, at least 1
 // [2e-6] (float rounding accumulates along a chain). A bigger difference is a bug.
 //
-// An engine is used by one thread at a time. Vulkan headers are not needed (pimpl). The pose as
-// VkBuffer ranges, and recording into the caller's command buffer: quatvk/vulkan.hpp.
+// An engine is used by one thread at a time. Vulkan headers are not needed (pimpl). Pose buffers
+// as VkBuffer ranges, and frames recorded into the caller's command buffer: quatvk/vulkan.hpp.
 #pragma once
 
 #include <quatvk/anim_build.hpp>
@@ -104,8 +112,7 @@ class AnimationEngine {
 public:
     explicit AnimationEngine(const AnimationEngineOptions& options = {});  // on a device of its own
     explicit AnimationEngine(const Device& device, const AnimationEngineOptions& options = {});
-    // Samples a set uploaded once (anim_resident.hpp) on its device: N frames in flight are N
-    // engines over one ResidentSet, each holding only its instances and outputs.
+    // Samples a set uploaded once (anim_resident.hpp) on its device, shared with other engines.
     explicit AnimationEngine(const ResidentSet& set, const AnimationEngineOptions& options = {});
     ~AnimationEngine();
     AnimationEngine(const AnimationEngine&) = delete;

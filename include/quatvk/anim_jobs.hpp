@@ -24,10 +24,14 @@
 // host view before run() (for instance IK edits of `blended` between frames, or a caller-made
 // pose as a blend layer).
 //
-// AnimationEngine::sample() stays the one-call convenience: the fused sampler, whose results the
-// stages reproduce bit for bit (tests/anim/test_jobs.cpp).
-// Threading: a Frame and the pose buffers it records into belong to their AnimationEngine and are
-// used by the thread that uses the engine (one at a time); jobs are plain structs.
+// AnimationEngine::sample() is the one-call convenience: a PoseJob in a private frame (the fused
+// sampler), whose results the stages reproduce bit for bit (tests/anim/test_jobs.cpp).
+// Frames in flight: N Frames over one engine, each with its own pose buffers; each is finished
+// by run(), submit() + wait()/ready(), or recorded into the caller's command buffer
+// (vulkan::begin_frame / end_frame), and its begin() waits only for its own last submission.
+// Threading: a Frame and the pose buffers it records into belong to their AnimationEngine; one
+// thread at a time records a given Frame, and its engine is not changed (upload, use) meanwhile.
+// Jobs are plain structs.
 
 #pragma once
 
@@ -49,7 +53,7 @@ namespace quatvk::anim {
 using quatvk::JobResult;  // quatvk/job.hpp
 
 namespace detail {
-struct PoseBuffer;  // src/anim/jobs.cpp
+struct PoseBuffer;  // src/anim/engine_impl.hpp
 }
 
 // One local transform (anim::Transform) per joint of each instance of a layout: the instances'

@@ -2,8 +2,9 @@
 // every engine (frame slot) that samples it.
 //
 //   Device device;
-//   ResidentSet set(device, build(animations));          // upload once: buffers and pipelines
-//   AnimationEngine frame0(set), frame1(set), frame2(set);  // frames in flight: outputs only
+//   ResidentSet set(device, build(animations));  // upload once: buffers and pipelines
+//   AnimationEngine engine(set);                 // or several engines over it, on several threads
+//   Frame f0(engine), f1(engine), f2(engine);    // frames in flight: their pose buffers only
 //
 // A ResidentSet is a handle with shared ownership: copies refer to the same device buffers, which
 // live until the last copy and the last engine sampling them are gone. The pipelines that sample

@@ -11,15 +11,17 @@
 //   quatvk::Device device = quatvk::Device::adopt(info);
 //   quatvk::anim::AnimationEngine crowd(device);       // pipelines, once
 //   crowd.upload(set);                                 // the resident set, once
-//   // frames in flight: one Frame and its pose buffers per frame slot, over the one engine
-//   quatvk::anim::Frame frame[3] = {crowd, crowd, crowd};
-//   quatvk::anim::ModelPoses skin[3] = {...crowd.make_model_poses(instances)...};
+//   // frames in flight: a Frame and its pose buffers per frame slot, over the one engine
+//   struct Slot { quatvk::anim::Frame frame; quatvk::anim::ModelPoses model, skin; };
+//   Slot slot[3] = {{quatvk::anim::Frame(crowd), crowd.make_model_poses(instances),
+//                    crowd.make_model_poses(instances)}, ...};
 //   // per frame k, in the renderer's command buffer (after slot k's fence):
-//   quatvk::vulkan::begin_frame(frame[k % 3], cmd);
-//   frame[k % 3].add(quatvk::anim::PoseJob{instances, &model[k % 3], &skin[k % 3]});
-//   quatvk::vulkan::end_frame(frame[k % 3]);
+//   Slot& s = slot[k % 3];
+//   quatvk::vulkan::begin_frame(s.frame, cmd);
+//   s.frame.add(quatvk::anim::PoseJob{instances, &s.model, &s.skin});  // a JobResult: check it
+//   quatvk::vulkan::end_frame(s.frame);
 //   quatvk::vulkan::barrier_before_read(device, cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT);
-//   // bind quatvk::vulkan::buffer(skin[k % 3]) (buffer / offset / range) as a storage buffer and draw
+//   // bind quatvk::vulkan::buffer(s.skin) (buffer / offset / range) as a storage buffer and draw
 //
 // Requirements on an adopted device: Vulkan 1.1, a queue family with compute (the one given), the
 // core storage-buffer support every Vulkan device has. Optional: shaderInt64 (faster shaders on

@@ -1,6 +1,7 @@
-// AnimationEngine's internals, shared by the fused sampler (gpu_sampler.cpp) and the stage jobs
-// (jobs.cpp), and ResidentSet's (resident.cpp): the set's buffers and the pipelines and their
-// variants, which engines share; each engine's instances, outputs and commands.
+// The internals of the animation part: ResidentSet's (resident.cpp: the set's buffers, pages,
+// pipelines and their variants, which engines share), AnimationEngine's (animation_engine.cpp),
+// Frame's and the pose buffers' (frame.cpp), shared by the jobs (sample_jobs.cpp, blend_job.cpp,
+// hierarchy_jobs.cpp) and quatvk/vulkan.hpp's implementation (src/vulkan/interop.cpp).
 // Internal header.
 #pragma once
 

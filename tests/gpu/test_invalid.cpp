@@ -196,7 +196,7 @@ TEST_CASE("invalid inputs: the status span flags each invalid element, not_finit
         std::vector<S> later(n, S(7));
         e.submit(quatvk::ComposeJob{glm::quat(1, 0, 0, 0), b, out, later});
         e.wait();
-        check_status("submit_compose, constant left", later, {{3, S::not_finite}, {300, S::zero}});
+        check_status("submit(ComposeJob), constant left", later, {{3, S::not_finite}, {300, S::zero}});
         // All valid: every element ok.
         auto good = random_quats(n, 95);
         e.run(quatvk::ComposeJob{good, good, out, status});
