@@ -21,10 +21,6 @@
 #include <cstddef>
 #include <memory>
 
-namespace quatvk::detail {
-struct ImplAccess;
-}
-
 namespace quatvk::anim {
 
 struct ResidentSetOptions {
@@ -61,7 +57,6 @@ public:
 
 private:
     explicit ResidentSet(std::shared_ptr<Impl> impl);
-    friend struct ::quatvk::detail::ImplAccess;
     friend class AnimationEngine;
     std::shared_ptr<Impl> impl_;
 };

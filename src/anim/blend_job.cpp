@@ -23,7 +23,7 @@ bool finite_nonnegative(float w) { return std::isfinite(w) && w >= 0.0f; }
 
 JobResult check_layer(const std::string& job, const std::string& name, const BlendLayer& l, const PoseBuffer& out,
                       const PoseBuffer* shared) {
-    const PoseBuffer* p = l.pose ? ::quatvk::detail::ImplAccess::pose(*l.pose) : nullptr;
+    const PoseBuffer* p = detail::buffer_of(l.pose);
     if (JobResult r = check_pose(job, name.c_str(), p); !r) return r;
     if (p->engine != out.engine) return fail(job, name + " belongs to another engine");
     if (shared && p != shared)
@@ -63,7 +63,7 @@ JobResult check_layer(const std::string& job, const std::string& name, const Ble
 
 JobResult BlendJob::validate() const {
     const std::string job = "BlendJob";
-    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    const PoseBuffer* out = detail::buffer_of(output);
     if (JobResult r = check_pose(job, "output", out); !r) return r;
     if (layers.empty()) return fail(job, "no layers (at least one normal layer blends)");
     if (layers.size() > QUATVK_MAX_BLEND_LAYERS || additive.size() > QUATVK_MAX_BLEND_LAYERS)
@@ -74,13 +74,13 @@ JobResult BlendJob::validate() const {
     const PoseBuffer* first = nullptr;
     for (std::size_t l = 0; l < layers.size(); ++l) {
         if (JobResult r = check_layer(job, "layer " + std::to_string(l), layers[l], *out, first); !r) return r;
-        first = ::quatvk::detail::ImplAccess::pose(*layers[l].pose);
+        first = detail::buffer_of(layers[l].pose);
     }
     first = nullptr;
     for (std::size_t a = 0; a < additive.size(); ++a) {
         if (JobResult r = check_layer(job, "additive layer " + std::to_string(a), additive[a], *out, first); !r)
             return r;
-        first = ::quatvk::detail::ImplAccess::pose(*additive[a].pose);
+        first = detail::buffer_of(additive[a].pose);
     }
     return {};
 }
@@ -89,10 +89,10 @@ JobResult Frame::add(const BlendJob& job) {
     if (JobResult r = job.validate(); !r) return r;
     Impl& f = *impl_;
     AnimationEngine::Impl& e = f.engine;
-    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    PoseBuffer& out = *detail::buffer_of(job.output);
     if (&e != out.engine) return JobResult::failure("BlendJob: the output belongs to another engine");
-    const PoseBuffer& layers = *::quatvk::detail::ImplAccess::pose(*job.layers.front().pose);
-    const PoseBuffer* additive = job.additive.empty() ? nullptr : ::quatvk::detail::ImplAccess::pose(*job.additive.front().pose);
+    const PoseBuffer& layers = *detail::buffer_of(job.layers.front().pose);
+    const PoseBuffer* additive = job.additive.empty() ? nullptr : detail::buffer_of(job.additive.front().pose);
     f.before_job({&layers, additive});
     const std::size_t n = out.skeletons.size(), total = job.layers.size() + job.additive.size();
     // Weights (layer-major) and, where any layer has a mask, every layer's joint weights (1 unmasked).

@@ -11,6 +11,7 @@
 #include <quatvk/anim_resident.hpp>
 
 #include "gpu/compute.hpp"
+#include "gpu/impl_access.hpp"
 
 #include <quatvk_shaders.hpp>  // the embedded SPIR-V (cmake/EmbedShaders.cmake)
 
@@ -259,6 +260,12 @@ struct PoseBuffer {
     bool slots = false;
     PoseBuffer(AnimationEngine::Impl& e) : engine(&e), set_id(e.set->id), data(e.ctx), records(e.ctx) {}
 };
+
+// The buffer behind a pose argument (null for none, or one made by default): how the jobs and
+// vulkan.hpp reach LocalPoses / ModelPoses internals (ImplAccess, in this one place).
+template <class Poses> PoseBuffer* buffer_of(const Poses* poses) {
+    return poses ? ::quatvk::detail::ImplAccess::pose(*poses) : nullptr;
+}
 
 }  // namespace detail
 

@@ -19,8 +19,8 @@ using detail::per_instance_groups;
 
 JobResult LocalToModelJob::validate() const {
     const std::string job = "LocalToModelJob";
-    const PoseBuffer* in = input ? ::quatvk::detail::ImplAccess::pose(*input) : nullptr;
-    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    const PoseBuffer* in = detail::buffer_of(input);
+    const PoseBuffer* out = detail::buffer_of(output);
     if (JobResult r = check_pose(job, "input", in); !r) return r;
     if (JobResult r = check_pose(job, "output", out); !r) return r;
     if (in->engine != out->engine) return fail(job, "input and output belong to different engines");
@@ -40,8 +40,8 @@ JobResult LocalToModelJob::validate() const {
 
 JobResult SkinJob::validate() const {
     const std::string job = "SkinJob";
-    const PoseBuffer* in = input ? ::quatvk::detail::ImplAccess::pose(*input) : nullptr;
-    const PoseBuffer* out = output ? ::quatvk::detail::ImplAccess::pose(*output) : nullptr;
+    const PoseBuffer* in = detail::buffer_of(input);
+    const PoseBuffer* out = detail::buffer_of(output);
     if (JobResult r = check_pose(job, "input", in); !r) return r;
     if (JobResult r = check_pose(job, "output", out); !r) return r;
     if (in == out) return fail(job, "input and output are the same ModelPoses: skin into another");
@@ -84,8 +84,8 @@ JobResult Frame::add(const LocalToModelJob& job) {
     if (JobResult r = job.validate(); !r) return r;
     Impl& f = *impl_;
     AnimationEngine::Impl& e = f.engine;
-    const PoseBuffer& in = *::quatvk::detail::ImplAccess::pose(*job.input);
-    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    const PoseBuffer& in = *detail::buffer_of(job.input);
+    PoseBuffer& out = *detail::buffer_of(job.output);
     if (&e != out.engine) return JobResult::failure("LocalToModelJob: the output belongs to another engine");
     f.before_job({&in});
     gpu::Buffer* roots = nullptr;
@@ -105,8 +105,8 @@ JobResult Frame::add(const SkinJob& job) {
     if (JobResult r = job.validate(); !r) return r;
     Impl& f = *impl_;
     AnimationEngine::Impl& e = f.engine;
-    const PoseBuffer& in = *::quatvk::detail::ImplAccess::pose(*job.input);
-    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    const PoseBuffer& in = *detail::buffer_of(job.input);
+    PoseBuffer& out = *detail::buffer_of(job.output);
     if (&e != out.engine) return JobResult::failure("SkinJob: the output belongs to another engine");
     f.before_job({&in});
     record_hierarchy_stage(f, hierarchy_pipeline(e, e.set->skin_stage, gpu::spirv(quatvk_spv_anim_skin, quatvk_spv_anim_skin_words)),

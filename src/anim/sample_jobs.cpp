@@ -61,7 +61,7 @@ JobResult check_instances(const std::string& job, std::span<const Instance> inst
 // validate() of each, with the clip times it computes (kept by Frame::add, which records them).
 JobResult validate_sample(const SampleJob& j, std::vector<float>& times) {
     const std::string job = "SampleJob";
-    const PoseBuffer* out = j.output ? ::quatvk::detail::ImplAccess::pose(*j.output) : nullptr;
+    const PoseBuffer* out = detail::buffer_of(j.output);
     if (JobResult r = check_pose(job, "output", out); !r) return r;
     return check_instances(job, j.instances, *out, times);
 }
@@ -92,10 +92,10 @@ JobResult validate_pose(const PoseJob& j, std::vector<float>& times) {
     const auto& [instances, model, skinning, gpu_instances] = j;
     const std::string job = "PoseJob";
     const bool gpu = gpu_instances != nullptr;
-    const PoseBuffer* out = model ? ::quatvk::detail::ImplAccess::pose(*model) : nullptr;
+    const PoseBuffer* out = detail::buffer_of(model);
     if (JobResult r = check_pose(job, "model", out, gpu); !r) return r;
     if (skinning) {
-        const PoseBuffer* s = ::quatvk::detail::ImplAccess::pose(*skinning);
+        const PoseBuffer* s = detail::buffer_of(skinning);
         if (JobResult r = check_pose(job, "skinning", s, gpu); !r) return r;
         if (s == out) return fail(job, "model and skinning are the same buffer");
         if (s->skeletons != out->skeletons) return fail(job, "model and skinning have different layouts (skeletons per instance)");
@@ -266,7 +266,7 @@ void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, const P
 JobResult Frame::add(const SampleJob& job) {
     Impl& f = *impl_;
     if (JobResult r = validate_sample(job, f.times); !r) return r;
-    PoseBuffer& out = *::quatvk::detail::ImplAccess::pose(*job.output);
+    PoseBuffer& out = *detail::buffer_of(job.output);
     if (&f.engine != out.engine) return JobResult::failure("SampleJob: the output belongs to another engine");
     f.before_job({});
     detail::record_sampling(f, job.instances, f.times, out.first_joint, false, {&out, nullptr, nullptr});
@@ -277,8 +277,8 @@ JobResult Frame::add(const SampleJob& job) {
 JobResult Frame::add(const PoseJob& job) {
     Impl& f = *impl_;
     if (JobResult r = validate_pose(job, f.times); !r) return r;
-    PoseBuffer& model = *::quatvk::detail::ImplAccess::pose(*job.model);
-    PoseBuffer* skin = job.skinning ? ::quatvk::detail::ImplAccess::pose(*job.skinning) : nullptr;
+    PoseBuffer& model = *detail::buffer_of(job.model);
+    PoseBuffer* skin = detail::buffer_of(job.skinning);
     if (&f.engine != model.engine || (skin && &f.engine != skin->engine))
         return JobResult::failure("PoseJob: an output belongs to another engine");
     f.before_job({});

@@ -40,8 +40,8 @@ BufferRange range_of(const anim::detail::PoseBuffer* p) {
 anim::Frame::Impl& frame_of(anim::Frame& frame) { return ::quatvk::detail::ImplAccess::of(frame); }
 }  // namespace
 
-BufferRange buffer(const anim::LocalPoses& poses) { return range_of(::quatvk::detail::ImplAccess::pose(poses)); }
-BufferRange buffer(const anim::ModelPoses& poses) { return range_of(::quatvk::detail::ImplAccess::pose(poses)); }
+BufferRange buffer(const anim::LocalPoses& poses) { return range_of(anim::detail::buffer_of(&poses)); }
+BufferRange buffer(const anim::ModelPoses& poses) { return range_of(anim::detail::buffer_of(&poses)); }
 
 void begin_frame(anim::Frame& frame, VkCommandBuffer cmd) {
     if (cmd == VK_NULL_HANDLE) throw InvalidInput("vulkan::begin_frame: the command buffer is VK_NULL_HANDLE");
