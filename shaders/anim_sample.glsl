@@ -322,6 +322,7 @@ void write_identity_slot(uint first, uint joints) {
             local_out[3u * o + 1u] = vec4(0.0);
             local_out[3u * o + 2u] = vec4(1.0, 1.0, 1.0, 0.0);
         }
+        if (!ANIM_HIERARCHY) continue;  // a sample job's local transforms only: no model binding
         for (uint r = 0u; r < 3u; ++r) {
             vec4 row = vec4(r == 0u ? 1.0 : 0.0, r == 1u ? 1.0 : 0.0, r == 2u ? 1.0 : 0.0, 0.0);
             model_out[3u * o + r] = row;

@@ -149,9 +149,10 @@ public:
     ModelPoses make_model_poses(std::span<const Instance> layout);
     // A slot layout for GPU-driven input (PoseJob::gpu_instances): `capacity` slots, instance i's
     // joints from i × the set's largest skeleton's joint count (vulkan.hpp GpuInstances). Only a
-    // GPU-driven PoseJob writes it (the skeletons are the GPU's choice). Throws as above, and for
+    // GPU-driven job writes it (the skeletons are the GPU's choice). Throws as above, and for
     // capacity 0.
     ModelPoses make_model_slots(std::size_t capacity);
+    LocalPoses make_local_slots(std::size_t capacity);  // the same, for a GPU-driven SampleJob
 
     void set_scheme(HierarchyScheme scheme);
     HierarchyScheme scheme() const;             // as set (may be automatic)

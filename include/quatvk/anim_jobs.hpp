@@ -103,10 +103,13 @@ private:
 };
 
 // sample: the instances' clips at their times (clamped or wrapped as sample() does) → local
-// transforms. instances[i].skeleton must be output's layout skeleton i.
+// transforms. instances[i].skeleton must be output's layout skeleton i. GPU-driven input as the
+// pose job's (below): with `gpu_instances` instead of `instances`, into a slot layout of at least
+// its capacity (AnimationEngine::make_local_slots).
 struct SampleJob {
     std::span<const Instance> instances = {};
     LocalPoses* output = nullptr;
+    const vulkan::GpuInstances* gpu_instances = nullptr;
     JobResult validate() const;
 };
 

@@ -78,22 +78,22 @@ std::uint32_t queue_family(const Device& device);
 // and/or VK_PIPELINE_STAGE_TRANSFER_BIT; the access mask follows from them.
 void barrier_before_read(const Device& device, VkCommandBuffer cmd, VkPipelineStageFlags reader_stages);
 
-// ---- GPU-driven input (anim::PoseJob::gpu_instances) -----------------------------------------
+// ---- GPU-driven input (anim::PoseJob and anim::SampleJob gpu_instances) ---------------------
 // A renderer that culls and picks its instances on the GPU hands quatvk its list and count as they
 // lie in its own buffers; quatvk never reads them on the host.
 //  - `instances`: capacity records, each an anim::Instance as laid out in C++ (skeleton, clip:
 //    uint32; time: float; wrap: uint32, 0 clamp, 1 loop — 16 bytes).
 //  - `count`: one uint32, the number of records this frame (records past min(count, capacity) are
 //    not read, their output slots not written).
-//  - Output: a slot layout (AnimationEngine::make_model_slots): instance i's joints start at
+//  - Output: a slot layout (AnimationEngine::make_model_slots, make_local_slots): instance i's joints start at
 //    i · the set's largest skeleton's joint count. A record the host would refuse (skeleton or
 //    clip out of range, NaN time, infinite time with loop, an unknown wrap, a clip animating
 //    joints its skeleton lacks) gets identity transforms in its slot.
 //  - Times are clamped/wrapped on the GPU as clip_time() does (loop: within float rounding of it).
 //  - Every instance takes the general (serial) path, whatever its clip.
 // The job records a memory barrier from the caller's compute-shader and transfer writes recorded
-// before it, then one dispatch. PoseJob::validate refuses a capacity over the slots or one
-// binding, ranges too short or misaligned, and a null buffer.
+// before it, then one dispatch per page of the set. validate() refuses a capacity over the slots
+// or one binding, ranges too short or misaligned, and a null buffer.
 struct GpuInstances {
     BufferRange instances;     // capacity × 16 bytes (storage buffer usage)
     BufferRange count;         // at least 4 bytes (storage buffer usage)

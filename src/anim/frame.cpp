@@ -127,6 +127,12 @@ ModelPoses AnimationEngine::make_model_slots(std::size_t capacity) {
     p.buffer_ = make_buffer(*impl_, {}, capacity);
     return p;
 }
+LocalPoses AnimationEngine::make_local_slots(std::size_t capacity) {
+    if (capacity == 0) throw InvalidInput("make_local_slots: capacity 0 (at least one slot)");
+    LocalPoses p;
+    p.buffer_ = make_buffer(*impl_, {}, capacity);
+    return p;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Frame

@@ -59,11 +59,16 @@ JobResult check_instances(const std::string& job, std::span<const Instance> inst
 }
 
 // validate() of each, with the clip times it computes (kept by Frame::add, which records them).
+JobResult check_gpu_instances(const std::string& job, const vulkan::GpuInstances& in, const PoseBuffer& out);
+
 JobResult validate_sample(const SampleJob& j, std::vector<float>& times) {
     const std::string job = "SampleJob";
+    const bool gpu = j.gpu_instances != nullptr;
     const PoseBuffer* out = detail::buffer_of(j.output);
-    if (JobResult r = check_pose(job, "output", out); !r) return r;
-    return check_instances(job, j.instances, *out, times);
+    if (JobResult r = check_pose(job, "output", out, gpu); !r) return r;
+    if (!gpu) return check_instances(job, j.instances, *out, times);
+    if (!j.instances.empty()) return fail(job, "both instances and gpu_instances are given (one input)");
+    return check_gpu_instances(job, *j.gpu_instances, *out);
 }
 
 // GPU-driven input's buffers: ranges long enough and aligned, for a slot layout of ≥ capacity.
@@ -71,7 +76,7 @@ JobResult check_gpu_instances(const std::string& job, const vulkan::GpuInstances
     const auto& lim = out.engine->ctx.limits();
     if (in.capacity == 0) return fail(job, "gpu_instances has capacity 0");
     if (in.capacity > out.skeletons.size())
-        return fail(job, "gpu_instances has capacity " + std::to_string(in.capacity) + ", the model's slot layout " +
+        return fail(job, "gpu_instances has capacity " + std::to_string(in.capacity) + ", the output's slot layout " +
                              std::to_string(out.skeletons.size()) + " slots");
     if (in.instances.buffer == VK_NULL_HANDLE || in.count.buffer == VK_NULL_HANDLE)
         return fail(job, "the instance or count buffer is VK_NULL_HANDLE");
@@ -226,8 +231,8 @@ namespace {
 // path over `capacity` records per page of the set, the count and every record read and checked
 // on the GPU (shaders/anim_sample.glsl, QUATVK_ANIM_FLAG_GPU_INPUT); each page's dispatch poses
 // the records of its clips.
-void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, const PoseBuffer* model,
-                         const PoseBuffer* skin) {
+void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, bool hierarchy,
+                         const detail::SamplingOutputs& out) {
     static_assert(sizeof(Instance) == 16 && offsetof(Instance, clip) == 4 && offsetof(Instance, time) == 8 &&
                       offsetof(Instance, wrap) == 12 && static_cast<int>(WrapMode::clamp) == 0 &&
                       static_cast<int>(WrapMode::loop) == 1,
@@ -241,11 +246,12 @@ void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, const P
     Push push{};
     push.instance_count = static_cast<std::uint32_t>(in.capacity);
     push.groups_x = gx;
-    push.flags = QUATVK_ANIM_FLAG_GPU_INPUT;
+    push.flags = QUATVK_ANIM_FLAG_GPU_INPUT | (out.local ? kWriteLocal : 0u);
     push.skeleton_count = static_cast<std::uint32_t>(e.set->skeleton_info.size());
     push.clip_count = static_cast<std::uint32_t>(e.set->clip_info.size());
     push.stride = static_cast<std::uint32_t>(e.set->max_joints);
-    gpu::ComputePipeline& p = e.set->serial_pipeline(true, false, skin != nullptr);
+    gpu::ComputePipeline& p = e.set->serial_pipeline(hierarchy, out.local != nullptr, out.skin != nullptr);
+    auto range = [&](const PoseBuffer* b) { return b ? b->data.range() : e.placeholder.range(); };
     const ResidentSet::Impl& set = *e.set;
     for (std::size_t page = 0; page < set.pages.size(); ++page) {
         push.clip_base = set.pages[page].first_clip;
@@ -254,7 +260,7 @@ void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, const P
                         {set.resident(p, 0), set.resident(p, 1), set.resident(p, 2), set.resident(p, 3),
                          set.resident(p, 4, page), set.resident(p, 5, page), set.resident(p, 6, page),
                          set.resident(p, 7, page), records.range(in.instances.offset, in.capacity * 16),
-                         e.placeholder.range(), model->data.range(), skin ? skin->data.range() : e.placeholder.range(),
+                         range(out.local), range(out.model), range(out.skin),
                          set.resident(p, 12, page), set.resident(p, 13, page), count.range(in.count.offset, 4),
                          set.resident(p, 15)},
                         &push, sizeof push, gx, gy);
@@ -269,7 +275,10 @@ JobResult Frame::add(const SampleJob& job) {
     PoseBuffer& out = *detail::buffer_of(job.output);
     if (&f.engine != out.engine) return JobResult::failure("SampleJob: the output belongs to another engine");
     f.before_job({});
-    detail::record_sampling(f, job.instances, f.times, out.first_joint, false, {&out, nullptr, nullptr});
+    if (job.gpu_instances)
+        record_gpu_sampling(f, *job.gpu_instances, false, {&out, nullptr, nullptr});
+    else
+        detail::record_sampling(f, job.instances, f.times, out.first_joint, false, {&out, nullptr, nullptr});
     f.wrote(&out);
     return {};
 }
@@ -283,7 +292,7 @@ JobResult Frame::add(const PoseJob& job) {
         return JobResult::failure("PoseJob: an output belongs to another engine");
     f.before_job({});
     if (job.gpu_instances)
-        record_gpu_sampling(f, *job.gpu_instances, &model, skin);
+        record_gpu_sampling(f, *job.gpu_instances, true, {nullptr, &model, skin});
     else
         detail::record_sampling(f, job.instances, f.times, model.first_joint, true, {nullptr, &model, skin});
     f.wrote(&model);

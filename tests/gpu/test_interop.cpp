@@ -681,6 +681,7 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
                 anim::AnimationEngine engine(set);
                 anim::Frame frame_slot(engine);
                 anim::ModelPoses model = engine.make_model_slots(kCapacity);
+                anim::LocalPoses local = engine.make_local_slots(kCapacity);
                 REQUIRE(model.first_joint().size() == kCapacity);
                 CHECK(model.first_joint()[5] == 5 * stride);
                 REQUIRE(vulkan::buffer(model).range == kCapacity * stride * sizeof(anim::Mat3x4));
@@ -724,6 +725,26 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
                         CHECK(std::memcmp(got + n * stride, previous.data() + n * stride,
                                           (kCapacity - n) * stride * sizeof(anim::Mat3x4)) == 0);
                     previous.assign(got, got + kCapacity * stride);
+                    // The sample job reads the same list into local transforms (a frame quatvk
+                    // submits: its host view is then current on any device).
+                    frame_slot.begin();
+                    REQUIRE(frame_slot.add(anim::SampleJob{.output = &local, .gpu_instances = &ok}));
+                    frame_slot.run();
+                    double local_worst = 0;
+                    for (std::size_t k = 0; k < valid.size(); ++k)
+                        for (std::size_t j = 0; j < stride; ++j) {
+                            const anim::Transform& g = local.transforms()[slot[k] * stride + j];
+                            const anim::Transform& w = want.local[want.first_joint[k] + j];
+                            local_worst = std::max(local_worst, double(quatvk::angle_between(g.rotation, w.rotation)));
+                        }
+                    INFO("local rotations of the GPU-driven sample job vs sample_cpu: " << local_worst << " rad");
+                    CHECK(local_worst <= 1e-6);  // anim_engine.hpp: local rotations 1e-6 rad
+                    if (frame % 2 == 1)  // the invalid record: identity transforms in its slot
+                        for (std::size_t j = 0; j < stride; ++j) {
+                            const anim::Transform& g = local.transforms()[3 * stride + j];
+                            CHECK((g.rotation == glm::quat(1, 0, 0, 0) && g.translation == glm::vec3(0) &&
+                                   g.scale == glm::vec3(1)));
+                        }
                 }
             }
             const anim::ResidentSet set(device, crowd.set);
@@ -751,7 +772,7 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
             bad = ok;
             bad.capacity = kCapacity + 1;
             bad.instances.range = 16 * (kCapacity + 1);
-            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("the model's slot layout 20 slots"));
+            CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("the output's slot layout 20 slots"));
             bad = ok;
             bad.capacity = 0;
             CHECK_THAT(refusal({.model = &model, .gpu_instances = &bad}), Contains("capacity 0"));
