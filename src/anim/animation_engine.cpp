@@ -41,8 +41,9 @@ HierarchyScheme parse_hierarchy_scheme(std::string_view name) {
 }
 
 AnimationEngine::Impl::Impl(const Device& device, const AnimationEngineOptions& o)
-    : context(device.context()), ctx(*context), options(o), placeholder(ctx) {
+    : context(device.context()), ctx(*context), options(o), placeholder(ctx), read_placeholder(ctx) {
     placeholder.resize(256);
+    read_placeholder.resize(256);
 }
 
 AnimationEngine::Impl::~Impl() {

@@ -224,7 +224,11 @@ struct AnimationEngine::Impl {
     // The set sampled (null until upload() or use()).
     std::shared_ptr<ResidentSet::Impl> set;
     AnimationEngineOptions options;
-    gpu::Buffer placeholder;  // bound where a job has a binding it does not read
+    gpu::Buffer placeholder;  // bound where a job has a binding it does not use
+    // Bound only where a shader reads (a host-input dispatch's count binding): never where one may
+    // write, so that consecutive dispatches without a barrier (pages, the grid and general paths)
+    // do not write and then read the same buffer (synchronization validation reports that).
+    gpu::Buffer read_placeholder;
     // sample(), the one-call convenience: a pose job in a private frame, into pose buffers of its
     // own that each call lays out for its instances (grown, never shrunk).
     std::unique_ptr<Frame::Impl> frame;

@@ -190,7 +190,7 @@ std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::s
                                  set.resident(p, 4, page), set.resident(p, 5, page), set.resident(p, 6, page),
                                  set.resident(p, 7, page), records.range(r0, count * sizeof(glm::uvec4)),
                                  range(out.local), range(out.model), range(out.skin), set.resident(p, 12, page),
-                                 set.resident(p, 13, page), e.placeholder.range(), set.resident(p, 15)},
+                                 set.resident(p, 13, page), e.read_placeholder.range(), set.resident(p, 15)},
                                 &push, sizeof push, gx, gy, gz);
                 ++dispatches;
             };
