@@ -13,13 +13,15 @@ layout(local_size_x = QUATVK_BATCH_LOCAL_SIZE) in;
 layout(push_constant) uniform Push { QUATVK_BATCH_PUSH_FIELDS } pc;
 
 // Input checks, where the shader defines QUATVK_INVALID_BINDING: an element whose inputs are
-// invalid (input_check.h: zero, NaN or infinite) gets the documented output (identity, or zeros)
-// and is counted, with the smallest such index of the chunk.
+// invalid (input_check.h: zero, NaN or infinite) always gets the documented output (identity, or
+// zeros); with CHECK_INPUTS it is also counted, with the smallest such index of the chunk (the
+// count's atomics are what the option costs).
 #ifdef QUATVK_INVALID_BINDING
 #include "input_check.h"
 layout(constant_id = QUATVK_SPEC_CHECK_INPUTS) const bool CHECK_INPUTS = true;
 layout(std430, binding = QUATVK_INVALID_BINDING) buffer Invalid { uint count; uint first; } invalid;
 void report_invalid(uint i) {
+    if (!CHECK_INPUTS) return;
     atomicAdd(invalid.count, 1u);
     atomicMin(invalid.first, i);
 }

@@ -18,7 +18,7 @@ void main() {
     vec4 l = (pc.flags & FLAG_CONSTANT_LEFT) != 0 ? pc.param : a[i];
     vec4 r = (pc.flags & FLAG_CONSTANT_RIGHT) != 0 ? pc.param : b[i];
     // One store, the invalid case selected (see interpolate.glsl).
-    const bool valid = !CHECK_INPUTS || (usable_quat(l) && usable_quat(r));
+    const bool valid = usable_quat(l) && usable_quat(r);
     result[i] = valid ? hamilton(l, r) : QUAT_IDENTITY;
     if (!valid) report_invalid(i);
 }

@@ -69,7 +69,7 @@ void main() {
     // One store for valid and invalid elements alike (a select, not a second store in a branch:
     // on lavapipe each store instruction is a loop over the lanes, and the check cost 12 % of the
     // slerp dispatch written with its own store and return).
-    const bool valid = !CHECK_INPUTS || (usable_quat(qa) && usable_quat(qb) && finite4(vec4(t)));
+    const bool valid = usable_quat(qa) && usable_quat(qb) && finite4(vec4(t));
     if (MODE == MODE_LERP) r = lerp(qa, qb, t);
     else if (MODE == MODE_NLERP) r = nlerp(qa, qb, t);
     else if (MODE == MODE_SLERP_FAST) r = slerp_fast(qa, qb, t);

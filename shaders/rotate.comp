@@ -15,7 +15,7 @@ void main() {
     if (i == 0xFFFFFFFFu) return;
     vec4 qi = q[i], pi = vec4(p[i].xyz, 0.0);
     // One store, the invalid case selected (see interpolate.glsl).
-    const bool valid = !CHECK_INPUTS || (usable_quat(qi) && finite4(pi));
+    const bool valid = usable_quat(qi) && finite4(pi);
     result[i] = valid ? vec4(rotate(qi, pi.xyz), 0.0) : vec4(0.0);
     if (!valid) report_invalid(i);
 }

@@ -17,7 +17,7 @@ void main() {
     if (i == 0xFFFFFFFFu) return;
     vec4 qi = q[i];
     vec3 tr = (pc.flags & FLAG_TRANSLATION) != 0 ? translation[i].xyz : vec3(0.0);
-    if (CHECK_INPUTS && !(usable_quat(qi) && finite4(vec4(tr, 0.0)))) {
+    if (!(usable_quat(qi) && finite4(vec4(tr, 0.0)))) {
         report_invalid(i);
         qi = QUAT_IDENTITY;
         tr = vec3(0.0);

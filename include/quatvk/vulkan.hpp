@@ -123,5 +123,27 @@ InterpolateBuffers mapped_buffers(const Engine& engine);
 // the GPU.
 void record_interpolate_mapped(Engine& engine, VkCommandBuffer cmd, GpuMode mode);
 
+// A batch job whose operands lie in the caller's storage buffers, n elements each, laid out as the
+// host jobs' spans (engine.hpp): quaternions x,y,z,w (16 bytes); t one float (4); points and
+// translations as vec4 (16, w ignored); to-matrix's output a Mat3x4 (48); normalize's status one
+// uint32 per element (InputStatus values). Every operand is per element (constants are the host
+// jobs'), interpolation takes the shader that extrapolates (any t), and invalid elements get each
+// operation's documented output, not counted.
+//   interpolate: a, b, t → out          compose: a ⊗ b → out       rotate: a (q), b (points) → out
+//   to_matrix: a (q), b (translations; VK_NULL_HANDLE: none) → out   normalize: a → out, status
+struct DeviceBatchJob {
+    GpuOp op = GpuOp::interpolate;
+    GpuMode mode = GpuMode::slerp;  // interpolate only
+    BufferRange a = {}, b = {}, t = {}, out = {}, status = {};
+    std::size_t n = 0;  // 0: nothing is recorded
+};
+// Records the job into `cmd`: a memory barrier after the caller's compute-shader and transfer
+// writes, then its dispatches (chunks within one binding, at most 64 of them: about 1.8e8
+// elements on lavapipe). out (and status) stay on the GPU: barrier_before_read before reading
+// them. Throws InvalidInput for a null buffer, a range shorter than n elements, an offset not a
+// multiple of minStorageBufferOffsetAlignment, or too many chunks. As record_interpolate_mapped,
+// the work recorded by the engine's previous record call must have completed first.
+void record_batch(Engine& engine, VkCommandBuffer cmd, const DeviceBatchJob& job);
+
 }  // namespace vulkan
 }  // namespace quatvk

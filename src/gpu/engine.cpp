@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -56,6 +57,7 @@ std::vector<std::uint32_t> check_specialization(bool check) { return {0u, 0u, ch
 
 // The invalid-element counter a chunk's dispatches share: (count, first index in the chunk).
 constexpr std::size_t kCounterBytes = 256;  // one per chunk, at offsets any device can bind
+constexpr std::size_t kDeviceChunks = 64;   // chunks one record_batch call records (2^27+ elements)
 void reset_counter(void* at) {
     auto* c = static_cast<std::uint32_t*>(at);
     c[0] = 0;
@@ -298,11 +300,17 @@ struct Engine::Impl {
     std::vector<gpu::Buffer> mapped;
     std::unique_ptr<gpu::Commands> mapped_commands;
     std::unique_ptr<gpu::Commands> external_commands;  // recording into the caller's buffers
+    // Batch jobs on the caller's buffers (vulkan.hpp record_batch): storage-buffer pipelines without
+    // the input count (nothing reads it back), made on first use, and one counter slot per chunk.
+    std::map<std::pair<GpuOp, GpuMode>, std::unique_ptr<gpu::ComputePipeline>> device_pipelines;
+    gpu::Buffer device_counters;
+    std::vector<gpu::Buffer> borrowed;  // the caller's buffers of the job being recorded
     std::size_t mapped_n = 0;
     bool mapped_in_flight = false;
 
     Impl(const Device& device, const EngineOptions& o)
-        : options(o), context(device.context()), ctx(*context), placeholder(ctx), mapped_counters(ctx) {
+        : options(o), context(device.context()), ctx(*context), placeholder(ctx), mapped_counters(ctx),
+          device_counters(ctx) {
         // 64-bit buffer accesses where the device allows them (same bits, fewer accesses), and
         // texel-buffer reads where it has them (see EngineOptions::texel_reads).
         const bool wide = o.int64_access && ctx.shader_int64();
@@ -627,6 +635,42 @@ struct Engine::Impl {
         return !mapped_in_flight || mapped_commands->poll();
     }
 
+    gpu::ComputePipeline& device_pipeline(GpuOp op, GpuMode mode) {
+        const GpuMode key = op == GpuOp::interpolate ? mode : GpuMode::slerp;
+        auto& slot = device_pipelines[{op, key}];
+        if (slot) return *slot;
+        const bool wide = options.int64_access && ctx.shader_int64();
+        switch (op) {
+            case GpuOp::interpolate:
+                slot = std::make_unique<gpu::ComputePipeline>(
+                    ctx,
+                    gpu::ShaderBuilds{code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
+                                      code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words), {}, {}}
+                        .pick(false, wide),
+                    gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(mode, true, false)});
+                break;
+            case GpuOp::compose:
+                slot = std::make_unique<gpu::ComputePipeline>(ctx, code(quatvk_spv_compose, quatvk_spv_compose_words),
+                                                              gpu::PipelineDesc{4, sizeof(Push), check_specialization(false)});
+                break;
+            case GpuOp::rotate:
+                slot = std::make_unique<gpu::ComputePipeline>(ctx, code(quatvk_spv_rotate, quatvk_spv_rotate_words),
+                                                              gpu::PipelineDesc{4, sizeof(Push), check_specialization(false)});
+                break;
+            case GpuOp::to_matrix:
+                slot = std::make_unique<gpu::ComputePipeline>(
+                    ctx, code(quatvk_spv_to_matrix, quatvk_spv_to_matrix_words),
+                    gpu::PipelineDesc{4, sizeof(Push), check_specialization(false)});
+                break;
+            case GpuOp::normalize:
+                slot = std::make_unique<gpu::ComputePipeline>(ctx, code(quatvk_spv_normalize, quatvk_spv_normalize_words),
+                                                              gpu::PipelineDesc{3, sizeof(Push)});
+                break;
+        }
+        return *slot;
+    }
+    void record_device(VkCommandBuffer caller, const detail::DeviceBatch& job);
+
     Job make(const InterpolateJob& job);
     Job make(const ComposeJob& job);
     Job make(const RotateJob& job);
@@ -879,5 +923,91 @@ void record_mapped(Engine& engine, VkCommandBuffer cmd, GpuMode mode) {
     ImplAccess::of(engine).record_mapped_external(cmd, mode);
 }
 
+void record_device_batch(Engine& engine, VkCommandBuffer cmd, const DeviceBatch& job) {
+    ImplAccess::of(engine).record_device(cmd, job);
+}
+
 }  // namespace detail
+
+void Engine::Impl::record_device(VkCommandBuffer caller, const detail::DeviceBatch& job) {
+    // Per operation: its bindings in order (the operand, its stride in bytes), as make() binds them.
+    struct Operand {
+        const detail::DeviceRange* range;
+        std::size_t stride;
+        const char* name;
+        bool optional;
+    };
+    std::vector<Operand> ops;
+    switch (job.op) {
+        case GpuOp::interpolate: ops = {{&job.a, 16, "a", false}, {&job.b, 16, "b", false}, {&job.t, 4, "t", false}, {&job.out, 16, "out", false}}; break;
+        case GpuOp::compose: ops = {{&job.a, 16, "a", false}, {&job.b, 16, "b", false}, {&job.out, 16, "out", false}}; break;
+        case GpuOp::rotate: ops = {{&job.a, 16, "a (q)", false}, {&job.b, 16, "b (points)", false}, {&job.out, 16, "out", false}}; break;
+        case GpuOp::to_matrix: ops = {{&job.a, 16, "a (q)", false}, {&job.b, 16, "b (translations)", true}, {&job.out, 48, "out", false}}; break;
+        case GpuOp::normalize: ops = {{&job.a, 16, "a", false}, {&job.out, 16, "out", false}, {&job.status, 4, "status", false}}; break;
+    }
+    const std::string who = std::string("record_batch (") + std::string(gpu_op_name(job.op)) + "): ";
+    const auto& lim = ctx.limits();
+    for (const Operand& o : ops) {
+        if (o.optional && o.range->buffer == VK_NULL_HANDLE) continue;
+        if (job.n == 0) break;
+        if (o.range->buffer == VK_NULL_HANDLE) throw InvalidInput(who + o.name + " is VK_NULL_HANDLE");
+        if (o.range->range / o.stride < job.n)
+            throw InvalidInput(who + o.name + " has " + std::to_string(o.range->range) + " bytes, less than " +
+                               std::to_string(job.n) + " elements of " + std::to_string(o.stride));
+        if (o.range->offset % lim.minStorageBufferOffsetAlignment)
+            throw InvalidInput(who + o.name + "'s offset is not a multiple of minStorageBufferOffsetAlignment (" +
+                               std::to_string(lim.minStorageBufferOffsetAlignment) + ")");
+    }
+    finish();
+    if (job.n == 0) return;
+    gpu::ComputePipeline& pipeline = device_pipeline(job.op, job.mode);
+    // Chunks within one binding (the widest operand's), at offsets any device can bind.
+    std::size_t chunk = lim.maxStorageBufferRange / 48;
+    if (options.max_elements_per_chunk) chunk = std::min(chunk, options.max_elements_per_chunk);
+    chunk = std::max<std::size_t>(1024, chunk / 1024 * 1024);
+    const std::size_t chunks = (job.n + chunk - 1) / chunk;
+    // Each chunk its own counter slot (no write after write between its dispatches), in a buffer
+    // made once: never resized while recorded work that binds it may be waiting to run.
+    if (chunks > kDeviceChunks)
+        throw InvalidInput(who + std::to_string(job.n) + " elements are " + std::to_string(chunks) +
+                           " chunks of at most " + std::to_string(chunk) + ", over the " +
+                           std::to_string(kDeviceChunks) + " one call records: split the job");
+    if (device_counters.size() == 0) device_counters.resize(kDeviceChunks * kCounterBytes);
+    borrowed.clear();
+    for (const Operand& o : ops)
+        borrowed.push_back(o.range->buffer ? gpu::Buffer::borrow(ctx, o.range->buffer, o.range->offset + o.range->range)
+                                           : gpu::Buffer(ctx));
+    if (!external_commands) external_commands = std::make_unique<gpu::Commands>(ctx);
+    gpu::Commands& cmd = *external_commands;
+    cmd.begin_external(caller);
+    try {
+        cmd.barrier_after_caller_writes();
+        for (std::size_t c = 0; c < chunks; ++c) {
+            const std::size_t first = c * chunk, count = std::min(chunk, job.n - first);
+            std::vector<gpu::Buffer::Range>& ranges = ranges_scratch;
+            ranges.clear();
+            for (std::size_t k = 0; k < ops.size(); ++k) {
+                const Operand& o = ops[k];
+                ranges.push_back(o.range->buffer ? borrowed[k].range(o.range->offset + first * o.stride, count * o.stride)
+                                                 : placeholder.range());
+            }
+            if (job.op != GpuOp::normalize) ranges.push_back(device_counters.range(c * kCounterBytes, 8));
+            Push push{};
+            if (job.op == GpuOp::interpolate) push.flags = QUATVK_FLAG_T_PER_ELEMENT;
+            if (job.op == GpuOp::to_matrix && job.b.buffer) push.flags = QUATVK_FLAG_TRANSLATION;
+            gpu::for_each_dispatch(ctx, count, kLocalSize, options.max_elements_per_dispatch,
+                                   [&](std::size_t base, std::size_t m) {
+                                       Push p = push;
+                                       p.base = static_cast<std::uint32_t>(base);
+                                       p.count = static_cast<std::uint32_t>(m);
+                                       dispatch(cmd, pipeline, ranges, p, gpu::group_count(m, kLocalSize));
+                                   });
+        }
+    } catch (...) {
+        cmd.end_external();
+        throw;
+    }
+    cmd.end_external();
+}
+
 }  // namespace quatvk

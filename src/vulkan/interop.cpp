@@ -57,6 +57,13 @@ InterpolateBuffers mapped_buffers(const Engine& engine) {
     return {{m.a, 0, m.n * 16}, {m.b, 0, m.n * 16}, {m.t, 0, m.n * 4}, {m.out, 0, m.n * 16}};
 }
 
+void record_batch(Engine& engine, VkCommandBuffer cmd, const DeviceBatchJob& job) {
+    if (cmd == VK_NULL_HANDLE) throw InvalidInput("record_batch: the command buffer is VK_NULL_HANDLE");
+    auto range = [](const BufferRange& r) { return detail::DeviceRange{r.buffer, r.offset, r.range}; };
+    detail::record_device_batch(engine, cmd,
+                                {job.op, job.mode, range(job.a), range(job.b), range(job.t), range(job.out), range(job.status), job.n});
+}
+
 void record_interpolate_mapped(Engine& engine, VkCommandBuffer cmd, GpuMode mode) {
     if (cmd == VK_NULL_HANDLE) throw InvalidInput("record_interpolate_mapped: the command buffer is VK_NULL_HANDLE");
     detail::record_mapped(engine, cmd, mode);

@@ -901,6 +901,111 @@ TEST_CASE("interop: the batch engine's mapped buffers are bound by the host and 
     CHECK(g_messages.load() == 0);
 }
 
+TEST_CASE("interop: batch jobs on the host's own buffers (vulkan::record_batch), in chunks, read by its shader",
+          "[gpu][interop][batch]") {
+    QUATVK_REQUIRE_DEVICE();
+    const std::size_t n = 3000;  // three chunks of 1024 with the engine's small chunk limit
+    auto a = random_quats(n, 81);
+    const auto b = random_quats(n, 82);
+    const auto t = random_floats(n, 83, 0.0f, 1.0f);
+    a[7] = glm::quat(0, 0, 0, 0);  // invalid: the documented outputs (identity, [I | 0]), not counted
+    const auto points = random_points(n, 84, 10.0f);
+    std::vector<glm::vec4> translation(n);  // the device layout: vec4, w ignored
+    for (std::size_t i = 0; i < n; ++i) translation[i] = glm::vec4(points[i], 0.0f);
+    g_messages = 0;
+    {
+        HostRenderer host(n * sizeof(Mat3x4));
+        {
+            Device device = Device::adopt(host.adopt_info());
+            EngineOptions o;
+            o.max_elements_per_chunk = 1024;
+            Engine engine(device, o);
+            // The host's buffers: inputs written in place, outputs its own too.
+            struct HostBuffer {
+                VkBuffer buffer = VK_NULL_HANDLE;
+                VkDeviceMemory memory = VK_NULL_HANDLE;
+                void* mapped = nullptr;
+                std::size_t bytes = 0;
+                vulkan::BufferRange range() const { return {buffer, 0, bytes}; }
+            };
+            auto make = [&](std::size_t bytes, const void* data) {
+                HostBuffer h;
+                h.bytes = bytes;
+                host.make_host_buffer(bytes, h.buffer, h.memory, h.mapped);
+                if (data) std::memcpy(h.mapped, data, bytes);
+                return h;
+            };
+            const HostBuffer ha = make(n * 16, a.data()), hb = make(n * 16, b.data()), ht = make(n * 4, t.data());
+            const HostBuffer hp = make(n * 16, translation.data()), out = make(n * sizeof(Mat3x4), nullptr);
+            const HostBuffer status = make(n * 4, nullptr);
+            const auto* got_q = static_cast<const glm::quat*>(host.dst_mapped);
+            const auto* got_m = static_cast<const Mat3x4*>(host.dst_mapped);
+            auto run = [&](const vulkan::DeviceBatchJob& job, std::size_t out_bytes) {
+                host.begin();
+                vulkan::record_batch(engine, host.cmd, job);
+                vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+                host.record_copy({out.buffer, 0, out_bytes});
+                host.submit_and_wait();
+            };
+            // slerp
+            run({.op = GpuOp::interpolate, .mode = GpuMode::slerp, .a = ha.range(), .b = hb.range(), .t = ht.range(),
+                 .out = out.range(), .n = n},
+                n * 16);
+            double worst = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (i == 7) {
+                    CHECK(got_q[i] == glm::quat(1, 0, 0, 0));
+                    continue;
+                }
+                const glm::dquat want = quatvk::slerp(glm::dquat(a[i]), glm::dquat(b[i]), double(t[i]));
+                worst = std::max(worst, angle_between(glm::dquat(got_q[i]), want));
+            }
+            INFO("record_batch slerp vs float64: " << worst << " rad");
+            CHECK(worst <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
+            // to-matrix with the host's translations
+            run({.op = GpuOp::to_matrix, .a = ha.range(), .b = hp.range(), .out = out.range(), .n = n}, n * sizeof(Mat3x4));
+            std::vector<glm::quat> valid(a);
+            valid[7] = glm::quat(1, 0, 0, 0);  // the invalid element's documented output: [I | 0]
+            std::vector<glm::vec3> valid_points(points);
+            valid_points[7] = glm::vec3(0);
+            std::vector<Mat3x4d> want_m(n);
+            reference_to_matrix(valid, valid_points, want_m);
+            const CompareReport rm = compare(std::span<const Mat3x4>(got_m, n), want_m);
+            INFO("record_batch to-matrix vs float64: " << rm.summary());
+            CHECK(rm.max_error <= gpu_tolerance(GpuOp::to_matrix));
+            // normalize writes the status of each element into the host's buffer
+            run({.op = GpuOp::normalize, .a = ha.range(), .out = out.range(), .status = status.range(), .n = n}, n * 16);
+            const auto* st = static_cast<const std::uint32_t*>(status.mapped);
+            CHECK(st[7] == std::uint32_t(InputStatus::zero));
+            CHECK(std::count(st, st + n, std::uint32_t(InputStatus::ok)) == static_cast<long>(n - 1));
+            // What cannot be read is refused, naming it, before anything is recorded.
+            using Catch::Matchers::Contains;
+            host.begin();
+            vulkan::DeviceBatchJob bad{.op = GpuOp::compose, .a = ha.range(), .b = hb.range(), .out = out.range(), .n = n};
+            bad.b.buffer = VK_NULL_HANDLE;
+            CHECK_THROWS_WITH(vulkan::record_batch(engine, host.cmd, bad), Contains("record_batch (compose): b is VK_NULL_HANDLE"));
+            bad.b = hb.range();
+            bad.b.range = n * 16 - 1;
+            CHECK_THROWS_WITH(vulkan::record_batch(engine, host.cmd, bad), Contains("b has 47999 bytes, less than 3000 elements of 16"));
+            bad.b = hb.range();
+            bad.out.offset = 4;
+            CHECK_THROWS_WITH(vulkan::record_batch(engine, host.cmd, bad), Contains("out's offset is not a multiple of minStorageBufferOffsetAlignment"));
+            EngineOptions tiny;
+            tiny.max_elements_per_chunk = 1;  // chunks of 1024 (the least), so 3000 elements are 3
+            Engine small(device, tiny);
+            vulkan::DeviceBatchJob many{.op = GpuOp::compose, .a = ha.range(), .b = hb.range(), .out = out.range(), .n = n};
+            many.n = 65 * 1024;  // 65 chunks: over the 64 one call records
+            many.a.range = many.b.range = many.out.range = many.n * 16;
+            CHECK_THROWS_WITH(vulkan::record_batch(small, host.cmd, many), Contains("over the 64 one call records"));
+            CHECK_NOTHROW(vulkan::record_batch(engine, host.cmd, {.op = GpuOp::compose, .n = 0}));  // nothing to record
+            host.submit_and_wait();
+            for (const HostBuffer* h : {&ha, &hb, &ht, &hp, &out, &status}) host.destroy_buffer(h->buffer, h->memory);
+        }
+    }
+    INFO("validation messages (synchronization validation on) to the host renderer's messenger (stderr has them)");
+    CHECK(g_messages.load() == 0);
+}
+
 TEST_CASE("interop: Device::adopt refuses what it cannot use, naming it", "[gpu][interop]") {
     QUATVK_REQUIRE_DEVICE();
     CHECK_THROWS_WITH(Device::adopt(AdoptInfo{}), Catch::Contains("instance, physical_device, device and queue"));

@@ -49,8 +49,12 @@ TEST_CASE("invalid inputs: interpolate counts them, gives the identity, and leav
                 CHECK(e.last_invalid().first == 5);
                 for (std::size_t i = 0; i < n; ++i) {
                     const bool invalid = std::find(bad.begin(), bad.end(), i) != bad.end();
-                    if (invalid) CHECK(is_identity(out[i]));
-                    else CHECK(same_bits(out[i], ref[i]));
+                    if (invalid) {
+                        CHECK(is_identity(out[i]));
+                        CHECK(is_identity(ref[i]));  // unchecked: the same documented output, uncounted
+                    } else {
+                        CHECK(same_bits(out[i], ref[i]));
+                    }
                 }
                 CHECK(plain.last_invalid().count == 0);  // unchecked: not counted
             }
@@ -130,6 +134,37 @@ TEST_CASE("invalid inputs: compose, rotate and to-matrix count them, and constan
         std::vector<glm::quat> good = random_quats(n, 100), out(n);
         e.interpolate(GpuMode::slerp, good, good, 0.5f, out);  // the engine still works
         CHECK(e.last_invalid().count == 0);
+    }
+    watch.check();
+}
+
+TEST_CASE("invalid inputs: without the check (the default) every op still gives the documented outputs, uncounted",
+          "[gpu][invalid]") {
+    QUATVK_REQUIRE_DEVICE();
+    ValidationWatch watch;
+    {
+        Engine e;  // EngineOptions::check_inputs is off by default
+        const std::size_t n = 300;
+        auto a = random_quats(n, 91), b = random_quats(n, 92);
+        a[3] = glm::quat(0, 0, 0, 0);
+        b[4].y = kNaN;
+        std::vector<glm::vec3> p = random_points(n, 93);
+        p[5].x = kInf;
+        std::vector<glm::quat> q(n);
+        e.run(quatvk::ComposeJob{a, b, q});
+        CHECK(is_identity(q[3]));
+        CHECK(is_identity(q[4]));
+        CHECK(e.last_invalid().count == 0);
+        std::vector<glm::vec3> r(n);
+        e.run(quatvk::RotateJob{a, p, r});
+        CHECK(r[3] == glm::vec3(0));
+        CHECK(r[5] == glm::vec3(0));
+        std::vector<Mat3x4> m(n);
+        e.run(quatvk::ToMatrixJob{a, p, m});
+        for (const std::size_t i : {std::size_t(3), std::size_t(5)})
+            for (int row = 0; row < 3; ++row) CHECK(m[i].rows[row] == Mat3x4{}.rows[row]);  // [I | 0]
+        for (std::size_t i = 0; i < n; ++i)
+            for (int row = 0; row < 3; ++row) CHECK(std::isfinite(m[i].rows[row].x));
     }
     watch.check();
 }
