@@ -266,8 +266,9 @@ public:
     // unified (lavapipe, integrated GPUs); on a discrete GPU the spans are staging memory and the
     // engine copies on the device. map_interpolate first finishes any pending batch; the spans
     // stay valid until the next map_interpolate() or the engine's end (contents are kept while n
-    // does not grow), and must not be touched between submit(MappedInterpolateJob) and wait(). The buffers are one allocation each (
-    // 16·n bytes for a, b, out): n is bounded by device memory (quatvk::Error when it does not fit).
+    // does not grow), and must not be touched between submit(MappedInterpolateJob) and wait().
+    // The buffers are one allocation each (16·n bytes for a, b, out): n is bounded by device
+    // memory (quatvk::Error when it does not fit).
     struct MappedInterpolate {
         std::span<glm::quat> a, b;
         std::span<float> t;
