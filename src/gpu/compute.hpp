@@ -61,7 +61,9 @@ inline std::span<const std::uint32_t> spirv(const std::uint32_t* words, std::siz
 }
 // Shader variants, the one way: what changes a shader's declarations (texel-buffer reads, 64-bit
 // accesses) is a wrapper .comp per build, picked here by this table; everything else a set or
-// option decides is a specialization constant (PipelineDesc::specialization).
+// option decides is a specialization constant (PipelineDesc::specialization). Those two cannot
+// be specialization constants: a binding's descriptor type is fixed in the module, and a module
+// declaring the Int64 capability cannot be loaded on a device without shaderInt64.
 struct ShaderBuilds {
     std::span<const std::uint32_t> plain, wide, texel, texel_wide;  // wide: 64-bit buffer accesses
     std::span<const std::uint32_t> pick(bool texel_reads, bool wide_access) const {
