@@ -74,11 +74,15 @@ void AnimationEngine::Impl::use(std::shared_ptr<ResidentSet::Impl> resident) {
 
 namespace {
 
-// sample()'s pose buffer `b` laid out for `in` (contiguous, skeleton after skeleton): storage
-// grown where the batch is larger, never shrunk, so a repeated call allocates nothing.
-void lay_out(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffer>& b, std::span<const Instance> in,
-             std::size_t joints) {
+// sample()'s pose buffer `b` with room for `joints` (grown, never shrunk, so a repeated call
+// allocates nothing); with `in`, also laid out for it (contiguous, skeleton after skeleton): the
+// model buffer carries the layout, local and skinning are storage beside it.
+void lay_out(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffer>& b, std::size_t joints,
+             std::span<const Instance> in = {}) {
     if (!b) b = std::make_unique<detail::PoseBuffer>(e);
+    b->joints = joints;
+    b->data.resize(std::max<std::size_t>(1, joints) * kJointBytes);
+    if (in.empty()) return;
     b->skeletons.resize(in.size());
     b->first_joint.resize(in.size());
     std::size_t total = 0;
@@ -87,8 +91,6 @@ void lay_out(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffer>& b, s
         b->first_joint[i] = static_cast<std::uint32_t>(total);
         total += e.set->skeleton_info[in[i].skeleton].joints;
     }
-    b->joints = joints;
-    b->data.resize(std::max<std::size_t>(1, joints) * kJointBytes);
 }
 
 }  // namespace
@@ -108,9 +110,9 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
         timing.call_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         return;
     }
-    lay_out(*this, model, in, total);
-    if (options.write_local) lay_out(*this, local, in, total);
-    if (set->any_bind) lay_out(*this, skin, in, total);
+    lay_out(*this, model, total, in);
+    if (options.write_local) lay_out(*this, local, total);
+    if (set->any_bind) lay_out(*this, skin, total);
     const detail::SamplingOutputs out{options.write_local ? local.get() : nullptr, model.get(),
                                       set->any_bind ? skin.get() : nullptr};
 

@@ -52,67 +52,55 @@ JobResult SkinJob::validate() const {
 
 namespace {
 
-// local-to-model and skin: the same bindings (shared.h QUATVK_HIERARCHY_BINDING_*).
-void record_hierarchy_stage(Frame::Impl& f, gpu::ComputePipeline& pipeline, const PoseBuffer& in, PoseBuffer& out,
-                            gpu::Buffer* roots) {
+// local-to-model and skin, validated: the same bindings (shared.h QUATVK_HIERARCHY_BINDING_*) and
+// one dispatch; `roots` (one matrix per instance, or empty) only for local-to-model.
+JobResult record_hierarchy_stage(Frame::Impl& f, const char* job, const PoseBuffer& in, PoseBuffer& out,
+                                 std::unique_ptr<gpu::ComputePipeline>& slot, std::span<const std::uint32_t> code,
+                                 std::span<const Mat3x4> roots) {
     AnimationEngine::Impl& e = f.engine;
+    if (&e != out.engine) return JobResult::failure(std::string(job) + ": the output belongs to another engine");
+    f.before_job({&in});
+    gpu::Buffer* root_buffer = nullptr;
+    if (!roots.empty()) {
+        root_buffer = &f.next_scratch(roots.size() * sizeof(Mat3x4));
+        std::memcpy(root_buffer->data(), roots.data(), roots.size() * sizeof(Mat3x4));
+        f.upload_scratch(*root_buffer);
+    }
+    gpu::ComputePipeline& pipeline = e.set->pipeline(
+        slot, code, gpu::PipelineDesc{.buffers = QUATVK_HIERARCHY_BINDINGS, .push_constant_bytes = sizeof(shader::HierarchyPush)});
     const std::size_t n = out.skeletons.size();
     shader::HierarchyPush push{};
     std::uint32_t gy = 0;
     per_instance_groups(n, push.groups_x, gy);
     push.instance_count = static_cast<std::uint32_t>(n);
-    push.flags = roots ? QUATVK_HIERARCHY_FLAG_ROOTS : 0u;
+    push.flags = root_buffer ? QUATVK_HIERARCHY_FLAG_ROOTS : 0u;
     static_assert(QUATVK_HIERARCHY_BINDING_SKELETONS == 0 && QUATVK_HIERARCHY_BINDING_JOINTS == 1 &&
                   QUATVK_HIERARCHY_BINDING_BINDS == 2 && QUATVK_HIERARCHY_BINDING_RECORDS == 3 &&
                   QUATVK_HIERARCHY_BINDING_IN == 4 && QUATVK_HIERARCHY_BINDING_ROOTS == 5 &&
                   QUATVK_HIERARCHY_BINDING_OUT == 6 && QUATVK_HIERARCHY_BINDINGS == 7);
     f.cmd->dispatch(pipeline,
                     {e.set->skeletons.range(), e.set->joints.range(), e.set->binds.range(), out.records.range(), in.data.range(),
-                     roots ? roots->range() : e.placeholder.range(), out.data.range()},
+                     root_buffer ? root_buffer->range() : e.placeholder.range(), out.data.range()},
                     &push, sizeof push, push.groups_x, gy);
-}
-
-gpu::ComputePipeline& hierarchy_pipeline(AnimationEngine::Impl& e, std::unique_ptr<gpu::ComputePipeline>& slot,
-                                         std::span<const std::uint32_t> code) {
-    return e.set->pipeline(
-        slot, code, gpu::PipelineDesc{.buffers = QUATVK_HIERARCHY_BINDINGS, .push_constant_bytes = sizeof(shader::HierarchyPush)});
+    f.wrote(&out);
+    return {};
 }
 
 }  // namespace
 
 JobResult Frame::add(const LocalToModelJob& job) {
     if (JobResult r = job.validate(); !r) return r;
-    Impl& f = *impl_;
-    AnimationEngine::Impl& e = f.engine;
-    const PoseBuffer& in = *detail::buffer_of(job.input);
-    PoseBuffer& out = *detail::buffer_of(job.output);
-    if (&e != out.engine) return JobResult::failure("LocalToModelJob: the output belongs to another engine");
-    f.before_job({&in});
-    gpu::Buffer* roots = nullptr;
-    if (!job.roots.empty()) {
-        roots = &f.next_scratch(job.roots.size() * sizeof(Mat3x4));
-        std::memcpy(roots->data(), job.roots.data(), job.roots.size() * sizeof(Mat3x4));
-        f.upload_scratch(*roots);
-    }
-    record_hierarchy_stage(f, hierarchy_pipeline(e, e.set->local_to_model, gpu::spirv(quatvk_spv_anim_local_to_model,
-                                                                                   quatvk_spv_anim_local_to_model_words)),
-                           in, out, roots);
-    f.wrote(&out);
-    return {};
+    return record_hierarchy_stage(*impl_, "LocalToModelJob", *detail::buffer_of(job.input), *detail::buffer_of(job.output),
+                                  impl_->engine.set->local_to_model,
+                                  gpu::spirv(quatvk_spv_anim_local_to_model, quatvk_spv_anim_local_to_model_words),
+                                  job.roots);
 }
 
 JobResult Frame::add(const SkinJob& job) {
     if (JobResult r = job.validate(); !r) return r;
-    Impl& f = *impl_;
-    AnimationEngine::Impl& e = f.engine;
-    const PoseBuffer& in = *detail::buffer_of(job.input);
-    PoseBuffer& out = *detail::buffer_of(job.output);
-    if (&e != out.engine) return JobResult::failure("SkinJob: the output belongs to another engine");
-    f.before_job({&in});
-    record_hierarchy_stage(f, hierarchy_pipeline(e, e.set->skin_stage, gpu::spirv(quatvk_spv_anim_skin, quatvk_spv_anim_skin_words)),
-                           in, out, nullptr);
-    f.wrote(&out);
-    return {};
+    return record_hierarchy_stage(*impl_, "SkinJob", *detail::buffer_of(job.input), *detail::buffer_of(job.output),
+                                  impl_->engine.set->skin_stage,
+                                  gpu::spirv(quatvk_spv_anim_skin, quatvk_spv_anim_skin_words), {});
 }
 
 }  // namespace quatvk::anim

@@ -937,14 +937,16 @@ void Engine::Impl::record_device(VkCommandBuffer caller, const detail::DeviceBat
         const char* name;
         bool optional;
     };
-    std::vector<Operand> ops;
+    std::array<Operand, 4> all{};  // a fixed array: nothing allocated per call for the bindings
+    std::size_t count = 0;
     switch (job.op) {
-        case GpuOp::interpolate: ops = {{&job.a, 16, "a", false}, {&job.b, 16, "b", false}, {&job.t, 4, "t", false}, {&job.out, 16, "out", false}}; break;
-        case GpuOp::compose: ops = {{&job.a, 16, "a", false}, {&job.b, 16, "b", false}, {&job.out, 16, "out", false}}; break;
-        case GpuOp::rotate: ops = {{&job.a, 16, "a (q)", false}, {&job.b, 16, "b (points)", false}, {&job.out, 16, "out", false}}; break;
-        case GpuOp::to_matrix: ops = {{&job.a, 16, "a (q)", false}, {&job.b, 16, "b (translations)", true}, {&job.out, 48, "out", false}}; break;
-        case GpuOp::normalize: ops = {{&job.a, 16, "a", false}, {&job.out, 16, "out", false}, {&job.status, 4, "status", false}}; break;
+        case GpuOp::interpolate: all = {{{&job.a, 16, "a", false}, {&job.b, 16, "b", false}, {&job.t, 4, "t", false}, {&job.out, 16, "out", false}}}; count = 4; break;
+        case GpuOp::compose: all = {{{&job.a, 16, "a", false}, {&job.b, 16, "b", false}, {&job.out, 16, "out", false}}}; count = 3; break;
+        case GpuOp::rotate: all = {{{&job.a, 16, "a (q)", false}, {&job.b, 16, "b (points)", false}, {&job.out, 16, "out", false}}}; count = 3; break;
+        case GpuOp::to_matrix: all = {{{&job.a, 16, "a (q)", false}, {&job.b, 16, "b (translations)", true}, {&job.out, 48, "out", false}}}; count = 3; break;
+        case GpuOp::normalize: all = {{{&job.a, 16, "a", false}, {&job.out, 16, "out", false}, {&job.status, 4, "status", false}}}; count = 3; break;
     }
+    const std::span<const Operand> ops(all.data(), count);
     const std::string who = std::string("record_batch (") + std::string(gpu_op_name(job.op)) + "): ";
     const auto& lim = ctx.limits();
     for (const Operand& o : ops) {
