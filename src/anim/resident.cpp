@@ -122,10 +122,19 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
         page.first_clip = static_cast<std::uint32_t>(c0);
         page.clip_count = static_cast<std::uint32_t>(c1 - c0);
         for (std::size_t c = c0; c < c1; ++c) clip_page.push_back(static_cast<std::uint32_t>(p));
+        if (one_page) {  // the arrays as built: written straight from the set, no host copy
+            write(page.clips, A.clips);
+            write(page.tracks, A.tracks);
+            write(page.times, A.times);
+            write(page.values, A.values);
+            write(page.grid_joints, A.grid_joints);
+            write(page.packed, A.packed);
+            continue;
+        }
         std::vector<glm::uvec4> clips(A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c0),
                                       A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c1));
         std::vector<glm::uvec4> tracks = slice(A.tracks, e, ClipArray::tracks);
-        if (!one_page) {  // records rebased to the page's arrays
+        {  // records rebased to the page's arrays
             // An offset into array a, relative to the page's slice (0 where the record reads
             // nothing there: its range is empty, and may lie before the slice).
             const auto rebase = [&](std::uint32_t x, ClipArray a) {
