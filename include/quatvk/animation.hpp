@@ -4,7 +4,8 @@
 //  - a Skeleton is a parent-index array in parent-before-child order (several roots allowed),
 //    with a rest pose and optional inverse bind matrices;
 //  - a Clip holds tracks (one joint × one path: rotation, translation or scale), each with its
-//    own strictly increasing key times and an interpolation (STEP, LINEAR, CUBICSPLINE);
+//    own strictly increasing key times and an interpolation (STEP, LINEAR, CUBICSPLINE), and
+//    weight tracks (glTF `weights` channels: K morph-target weights a key, for one joint's slot);
 //  - sampling a clip at time t holds the first/last key outside a track's key range; a joint
 //    without a track keeps its rest value; LINEAR rotations are shortest-path slerps;
 //    CUBICSPLINE is glTF's Hermite with tangents scaled by the key interval, rotations
@@ -59,10 +60,23 @@ struct Skeleton {
     std::vector<int> parents;              // −1 for a root; parents[j] < j
     std::vector<Transform> rest_pose;      // one per joint
     std::vector<glm::mat4> inverse_bind;   // empty, or one per joint
+    // Morph-target weights: one slot per joint (node) whose mesh has K morph targets, with K
+    // default weights (node.weights, else mesh.weights, else 0) used where no weight track of the
+    // clip drives it. An instance's weights are the slots' in this order (weight_offset).
+    struct MorphSlot {
+        int joint = 0;
+        std::vector<float> defaults;
+    };
+    std::vector<MorphSlot> morph_slots;
+
+    std::size_t weight_count() const;  // Σ K over the slots: weights per instance
+    // Index of joint's first weight in an instance's weights; −1 when the joint has no slot.
+    std::ptrdiff_t weight_offset(int joint) const;
 
     std::size_t joint_count() const { return parents.size(); }
     int depth() const;  // nodes on the longest root-to-leaf path (a lone root: 1)
-    // Throws InvalidInput naming the joint: parent out of order, counts that differ, NaN.
+    // Throws InvalidInput naming the joint: parent out of order, counts that differ, NaN, a
+    // morph slot of a joint out of range, twice, without weights, or with non-finite defaults.
     void validate() const;
 };
 
@@ -78,17 +92,33 @@ struct Track {
     int source_channel = -1;  // index of the glTF channel it came from, −1 if none
 };
 
+// Morph-target weights of one joint's slot (Skeleton::MorphSlot): `targets` weights a key, stored
+// key-major (the K weights of key k consecutive; CUBICSPLINE: in-tangents, values, out-tangents,
+// K each, per key, as glTF stores them). Sampled like a translation component: held outside the
+// key range, LINEAR lerped, not clamped to [0, 1].
+struct WeightTrack {
+    int joint = 0;
+    std::uint32_t targets = 0;  // K
+    Interpolation interpolation = Interpolation::linear;
+    std::vector<float> times;
+    std::vector<float> values;
+    int source_channel = -1;
+};
+
 struct Clip {
     std::string name;
     std::vector<Track> tracks;
-    float start_time = 0;  // first key time over all tracks
+    std::vector<WeightTrack> weight_tracks;
+    float start_time = 0;  // first key time over all tracks (weight tracks included)
     float end_time = 0;    // last key time over all tracks
 
     float duration() const { return end_time - start_time; }
     // Validates (key times strictly increasing and finite, values finite, counts that match the
-    // interpolation, joint indices < joint_count, no zero rotation key) and normalizes rotation
-    // keys. Throws InvalidInput naming the clip, track and key that fail.
-    static Clip build(std::string name, std::vector<Track> tracks, std::size_t joint_count);
+    // interpolation, joint indices < joint_count, no zero rotation key; weight tracks: K ≥ 1, one
+    // per joint) and normalizes rotation keys. Throws InvalidInput naming the clip, track and key
+    // that fail.
+    static Clip build(std::string name, std::vector<Track> tracks, std::size_t joint_count,
+                      std::vector<WeightTrack> weight_tracks = {});
 };
 
 // One animated character: which clip on which skeleton, at what time.
@@ -112,6 +142,9 @@ struct PoseBatch {
     std::vector<Transform> local;   // sampled local transforms
     std::vector<Mat3x4> model;      // model[j] = model[parent[j]] · local[j]
     std::vector<Mat3x4> skinning;   // model[j] · inverse_bind[j] (identity bind when absent)
+    // Morph weights: instance i's Skeleton::weight_count() weights from first_weight[i].
+    std::vector<std::uint32_t> first_weight;
+    std::vector<float> weights;
 };
 
 // Time actually sampled for an instance: clamped to, or wrapped into, the clip's range.
@@ -125,6 +158,9 @@ float clip_time(float start_time, float end_time, float time, WrapMode wrap);  /
 // 3.5e-7 rad of a float64 slerp), normalized. Skeletons are validated (Skeleton::validate).
 // An empty batch gives an empty pose. Throws InvalidInput for an instance whose skeleton or clip
 // index is out of range, a NaN time, or a clip that animates a joint the instance's skeleton does not have.
+// Weights: each slot's defaults, replaced by the clip's weight track of the slot's joint (one whose
+// joint has no slot in the skeleton is not sampled); a track whose K differs from the slot's is
+// refused, named.
 PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instances);
 
 }  // namespace quatvk::anim

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <quatvk/animation.hpp>
+#include <quatvk/mesh.hpp>
 
 #include <glm/glm.hpp>
 
@@ -16,8 +17,8 @@ namespace quatvk::gltf {
 // Summary of one animation, for `quatvk info`.
 struct AnimationSummary {
     std::string name;
-    int rotation_channels = 0, translation_channels = 0, scale_channels = 0;
-    int ignored_channels = 0;  // weights (morph targets) channels: not imported
+    int rotation_channels = 0, translation_channels = 0, scale_channels = 0, weights_channels = 0;
+    int ignored_channels = 0;  // channels without a target node (extension targets): not imported
     int step_channels = 0, linear_channels = 0, cubic_spline_channels = 0;
     std::size_t min_keys = 0, max_keys = 0;
     float start_time = 0, end_time = 0;
@@ -44,22 +45,15 @@ struct Asset {
     std::vector<anim::Clip> clips;   // one per glTF animation, same order
     std::vector<AnimationSummary> animations;
     std::size_t skin_count = 0;      // glTF skins; their inverse bind matrices are in skeleton
-    // Skinned triangle meshes (primitives with JOINTS_0 and WEIGHTS_0 on a node with a skin), in
-    // bind space: a vertex's pose is Σ weights[k] · skinning[joints[k]] · position, with our joint
-    // indices and the skeleton's skinning matrices (model · inverse bind). Unskinned meshes are
-    // not kept (a note says so).
-    struct SkinnedMesh {
-        std::string name;
-        // As stored (dequantized by normalization only): a quantized file's positions are integers
-        // that its inverse bind matrices scale back, as the spec has them do.
-        std::vector<glm::vec3> positions, normals;  // normals: from the file, else per face
-        std::vector<glm::vec4> tangents;            // TANGENT, where the file has it (w: handedness)
-        std::vector<glm::vec2> texcoords;           // TEXCOORD_0, where the file has it
-        std::vector<glm::uvec4> joints;
-        std::vector<glm::vec4> weights;
-        std::vector<std::uint32_t> indices;  // three per triangle
-    };
-    std::vector<SkinnedMesh> meshes;
+    // Triangle primitives that are skinned (JOINTS_0 and WEIGHTS_0 on a node with a skin) or have
+    // morph targets, in node order (a mesh on several nodes appears once per node), in bind space:
+    // joints are our joint indices, skinning matrices the skeleton's (model · inverse bind);
+    // node_joint is the node's joint, whose Skeleton::MorphSlot holds the weights. As stored
+    // (dequantized by normalization only): a quantized file's positions are integers that its
+    // inverse bind matrices (or node transforms) scale back, as the spec has them do. Normals from
+    // the file, else per face from the base triangles (file_normals false). Other meshes are not
+    // kept (a note says so).
+    std::vector<anim::Mesh> meshes;
     EncodingSummary encodings;
     std::vector<std::string> notes;  // what was ignored, e.g. weights channels
 };
@@ -75,12 +69,18 @@ struct Asset {
 //    depth-first from each root in node order (several roots and scenes are fine);
 //  - skins: the inverse bind matrix of each joint node (identity for other nodes); if two skins
 //    give one node different matrices the first skin's is kept and a note says so;
+//  - morph targets: each node with a mesh with targets gets a Skeleton::MorphSlot (defaults:
+//    node.weights, else mesh.weights, else 0); a target count that differs between the primitives
+//    of a mesh, or from mesh/node weights or a weights channel, is refused, named;
 //  - animations: rotation, translation and scale channels become Tracks (source_channel = the
-//    channel's index in the file); weights channels and channels without a target node are
-//    ignored with a note; rotation outputs may be FLOAT or normalized BYTE/UNSIGNED_BYTE/SHORT/
+//    channel's index in the file); weights channels become WeightTracks (K = the node's target
+//    count); channels without a target node are ignored with a note; rotation outputs may be FLOAT or normalized BYTE/UNSIGNED_BYTE/SHORT/
 //    UNSIGNED_SHORT; key times FLOAT; sparse accessors and strided bufferViews are read.
-//  - meshes: every attribute encoding of glTF 2.0 and KHR_mesh_quantization (quantized and
-//    normalized integers, sparse); EXT_meshopt_compression bufferViews are decoded with
+//  - meshes: POSITION, NORMAL, TANGENT, TEXCOORD_0, JOINTS_0/1, WEIGHTS_0/1 and the targets'
+//    POSITION/NORMAL/TANGENT deltas, in every attribute encoding of glTF 2.0 and
+//    KHR_mesh_quantization (quantized and normalized integers, sparse); refused, naming the
+//    accessor: a joint out of the skin, influence weights that are negative, NaN or sum to 0,
+//    NaN deltas; EXT_meshopt_compression bufferViews are decoded with
 //    libmeshoptimizer (filters included); the fallback buffer is never read.
 // Images are never decoded. A required extension other than KHR_mesh_quantization,
 // EXT_meshopt_compression and those of textures and materials is refused, named.

@@ -113,12 +113,53 @@ void Skeleton::validate() const {
                 for (int r = 0; r < 4; ++r)
                     if (!std::isfinite(inverse_bind[j][c][r])) joint_error(j, "inverse bind matrix is not finite");
     }
+    std::vector<char> has_slot(n, 0);
+    for (std::size_t s = 0; s < morph_slots.size(); ++s) {
+        const MorphSlot& m = morph_slots[s];
+        const std::string who = "skeleton morph slot " + std::to_string(s) + " (joint " + std::to_string(m.joint) + ")";
+        if (m.joint < 0 || static_cast<std::size_t>(m.joint) >= n)
+            throw InvalidInput(who + ": joint out of range (the skeleton has " + std::to_string(n) + " joints)");
+        if (has_slot[static_cast<std::size_t>(m.joint)]++) throw InvalidInput(who + ": the joint has another slot");
+        if (m.defaults.empty()) throw InvalidInput(who + ": no weights (a slot has one per morph target)");
+        for (float w : m.defaults)
+            if (!std::isfinite(w)) throw InvalidInput(who + ": a default weight is not finite");
+    }
+}
+
+std::size_t Skeleton::weight_count() const {
+    std::size_t n = 0;
+    for (const MorphSlot& m : morph_slots) n += m.defaults.size();
+    return n;
+}
+
+std::ptrdiff_t Skeleton::weight_offset(int joint) const {
+    std::ptrdiff_t at = 0;
+    for (const MorphSlot& m : morph_slots) {
+        if (m.joint == joint) return at;
+        at += static_cast<std::ptrdiff_t>(m.defaults.size());
+    }
+    return -1;
 }
 
 // ------------------------------------------------------------------------------------------------
 // Clip
 // ------------------------------------------------------------------------------------------------
-Clip Clip::build(std::string name, std::vector<Track> tracks, std::size_t joint_count) {
+namespace {
+// Empty when the key times are usable: at least one, finite, strictly increasing.
+std::string key_time_problem(const std::vector<float>& times) {
+    if (times.empty()) return "no keys";
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        if (!std::isfinite(times[k])) return "key " + std::to_string(k) + ": time is not finite";
+        if (k > 0 && !(times[k] > times[k - 1]))
+            return "key " + std::to_string(k) + ": time " + num(times[k]) + " is not greater than key " +
+                   std::to_string(k - 1) + "'s time " + num(times[k - 1]) + " (key times must be strictly increasing)";
+    }
+    return {};
+}
+}  // namespace
+
+Clip Clip::build(std::string name, std::vector<Track> tracks, std::size_t joint_count,
+                 std::vector<WeightTrack> weight_tracks) {
     Clip clip;
     clip.name = std::move(name);
     auto fail = [&](std::size_t i, const Track& tr, const std::string& what) {
@@ -128,6 +169,11 @@ Clip Clip::build(std::string name, std::vector<Track> tracks, std::size_t joint_
     std::vector<int> seen(joint_count * 3, -1);
     bool any = false;
     float start = 0, end = 0;
+    auto extend = [&](const std::vector<float>& times) {  // the clip's range over every track
+        start = any ? std::min(start, times.front()) : times.front();
+        end = any ? std::max(end, times.back()) : times.back();
+        any = true;
+    };
     for (std::size_t i = 0; i < tracks.size(); ++i) {
         Track& tr = tracks[i];
         if (tr.joint < 0 || static_cast<std::size_t>(tr.joint) >= joint_count)
@@ -140,14 +186,7 @@ Clip Clip::build(std::string name, std::vector<Track> tracks, std::size_t joint_
         if (slot >= 0) fail(i, tr, "the same joint and path as track " + std::to_string(slot));
         slot = static_cast<int>(i);
         const std::size_t keys = tr.times.size();
-        if (keys == 0) fail(i, tr, "no keys");
-        for (std::size_t k = 0; k < keys; ++k) {
-            if (!std::isfinite(tr.times[k])) fail(i, tr, "key " + std::to_string(k) + ": time is not finite");
-            if (k > 0 && !(tr.times[k] > tr.times[k - 1]))
-                fail(i, tr, "key " + std::to_string(k) + ": time " + num(tr.times[k]) +
-                                " is not greater than key " + std::to_string(k - 1) + "'s time " +
-                                num(tr.times[k - 1]) + " (key times must be strictly increasing)");
-        }
+        if (std::string why = key_time_problem(tr.times); !why.empty()) fail(i, tr, why);
         const std::size_t comps = static_cast<std::size_t>(components(tr.path));
         const std::size_t per_key = tr.interpolation == Interpolation::cubic_spline ? 3 : 1;
         const std::size_t expected = keys * per_key * comps;
@@ -169,16 +208,35 @@ Clip Clip::build(std::string name, std::vector<Track> tracks, std::size_t joint_
                 for (int c = 0; c < 4; ++c) q[c] = static_cast<float>(q[c] * inv);
             }
         }
-        if (!any) {
-            start = tr.times.front();
-            end = tr.times.back();
-            any = true;
-        } else {
-            start = std::min(start, tr.times.front());
-            end = std::max(end, tr.times.back());
-        }
+        extend(tr.times);
+    }
+    std::vector<int> weighted(joint_count, -1);
+    for (std::size_t i = 0; i < weight_tracks.size(); ++i) {
+        const WeightTrack& tr = weight_tracks[i];
+        auto wfail = [&](const std::string& what) {
+            throw InvalidInput("clip '" + clip.name + "': weight track " + std::to_string(i) + " (joint " +
+                               std::to_string(tr.joint) + "): " + what);
+        };
+        if (tr.joint < 0 || static_cast<std::size_t>(tr.joint) >= joint_count)
+            wfail("joint index out of range (the skeleton has " + std::to_string(joint_count) + " joints)");
+        int& slot = weighted[static_cast<std::size_t>(tr.joint)];
+        if (slot >= 0) wfail("the same joint as weight track " + std::to_string(slot));
+        slot = static_cast<int>(i);
+        const int ip = static_cast<int>(tr.interpolation);
+        if (ip < 0 || ip > 2) wfail("unknown interpolation " + std::to_string(ip));
+        if (tr.targets == 0) wfail("no morph targets (K = 0)");
+        if (std::string why = key_time_problem(tr.times); !why.empty()) wfail(why);
+        const std::size_t per_key = (tr.interpolation == Interpolation::cubic_spline ? 3 : 1) * std::size_t(tr.targets);
+        if (tr.values.size() != tr.times.size() * per_key)
+            wfail(std::to_string(tr.times.size()) + " keys of " + std::string(interpolation_name(tr.interpolation)) +
+                  " weights for " + std::to_string(tr.targets) + " targets need " +
+                  std::to_string(tr.times.size() * per_key) + " values, got " + std::to_string(tr.values.size()));
+        for (std::size_t v = 0; v < tr.values.size(); ++v)
+            if (!std::isfinite(tr.values[v])) wfail("key " + std::to_string(v / per_key) + ": weight is not finite");
+        extend(tr.times);
     }
     clip.tracks = std::move(tracks);
+    clip.weight_tracks = std::move(weight_tracks);
     clip.start_time = start;
     clip.end_time = end;
     return clip;

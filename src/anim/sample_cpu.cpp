@@ -70,6 +70,33 @@ glm::vec4 sample_track(const Track& tr, float t) {
     return element(k, 0);
 }
 
+// Weight w of a weight track at clip time t: as sample_track does a translation component.
+float sample_weight(const WeightTrack& tr, float t, std::size_t w) {
+    const std::size_t K = tr.targets;
+    const bool cubic = tr.interpolation == Interpolation::cubic_spline;
+    const std::size_t stride = cubic ? 3 * K : K;  // floats per key
+    const std::size_t value_at = cubic ? K : 0;
+    auto at = [&](std::size_t k, std::size_t part) { return tr.values[k * stride + part + w]; };
+    const std::size_t n = tr.times.size();
+    if (n == 1 || t <= tr.times.front()) return at(0, value_at);
+    if (t >= tr.times.back()) return at(n - 1, value_at);
+    const std::size_t k =
+        static_cast<std::size_t>(std::upper_bound(tr.times.begin(), tr.times.end(), t) - tr.times.begin()) - 1;
+    const float dt = tr.times[k + 1] - tr.times[k];
+    const float u = (t - tr.times[k]) / dt;
+    switch (tr.interpolation) {
+        case Interpolation::step: return at(k, 0);
+        case Interpolation::linear: return at(k, 0) + (at(k + 1, 0) - at(k, 0)) * u;
+        case Interpolation::cubic_spline: {
+            const float u2 = u * u, u3 = u2 * u;
+            const float h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u;
+            const float h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+            return h00 * at(k, K) + (h10 * dt) * at(k, 2 * K) + h01 * at(k + 1, K) + (h11 * dt) * at(k + 1, 0);
+        }
+    }
+    return at(k, 0);
+}
+
 }  // namespace
 
 PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instances) {
@@ -97,6 +124,21 @@ PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instance
         out.first_joint[i] = static_cast<std::uint32_t>(total);
         total += joints;
     }
+    out.first_weight.resize(instances.size());
+    std::size_t weights = 0;
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+        const Skeleton& sk = set.skeletons[instances[i].skeleton];
+        for (const WeightTrack& tr : set.clips[instances[i].clip].weight_tracks)
+            for (const Skeleton::MorphSlot& slot : sk.morph_slots)
+                if (slot.joint == tr.joint && slot.defaults.size() != tr.targets)
+                    throw InvalidInput(detail::instance_prefix(i) + "clip " + std::to_string(instances[i].clip) +
+                                       "'s weight track of joint " + std::to_string(tr.joint) + " has " +
+                                       std::to_string(tr.targets) + " weights a key, the skeleton's slot " +
+                                       std::to_string(slot.defaults.size()));
+        out.first_weight[i] = static_cast<std::uint32_t>(weights);
+        weights += sk.weight_count();
+    }
+    out.weights.resize(weights);
     out.local.resize(total);
     out.model.resize(total);
     out.skinning.resize(total);
@@ -132,6 +174,13 @@ PoseBatch sample_cpu(const AnimationSet& set, std::span<const Instance> instance
             out.skinning[base + j] =
                 sk.inverse_bind.empty() ? out.model[base + j]
                                         : multiply(out.model[base + j], to_mat3x4(sk.inverse_bind[j]));
+        }
+        float* w = out.weights.data() + out.first_weight[i];
+        for (const Skeleton::MorphSlot& slot : sk.morph_slots) {
+            const WeightTrack* tr = nullptr;
+            for (const WeightTrack& c : clip.weight_tracks)
+                if (c.joint == slot.joint) tr = &c;
+            for (std::size_t k = 0; k < slot.defaults.size(); ++k) *w++ = tr ? sample_weight(*tr, t, k) : slot.defaults[k];
         }
     }
     return out;

@@ -77,6 +77,7 @@ struct Node {
     std::vector<double> scale;        // empty or 3
     int skin = -1;
     int mesh = -1;
+    std::vector<double> weights;  // morph-target default weights (empty: the mesh's)
 };
 
 struct Primitive {
@@ -84,11 +85,17 @@ struct Primitive {
     int indices = -1;
     // Accessors of the attributes the importer reads (−1: absent).
     int position = -1, normal = -1, tangent = -1, texcoord = -1, joints = -1, weights = -1;
+    int joints1 = -1, weights1 = -1;  // JOINTS_1, WEIGHTS_1: influences 4–7
     std::vector<std::pair<std::string, int>> attributes;  // every attribute, for the encoding summary
+    struct Target {
+        int position = -1, normal = -1, tangent = -1;  // delta accessors (−1: absent)
+    };
+    std::vector<Target> targets;  // morph targets
 };
 struct Mesh {
     std::string name;
     std::vector<Primitive> primitives;
+    std::vector<double> weights;  // morph-target default weights (empty: zeros)
 };
 
 struct Skin {

@@ -230,11 +230,60 @@ void read_skins(const Document& doc, Asset& asset, EncodingTally& tally) {
     for (std::size_t j = 0; j < n; ++j) out[j] = ibm[std::size_t(asset.node_of_joint[j])];
 }
 
+// The morph targets of a node's mesh: K, the same for every primitive, and mesh/node weights of K.
+std::size_t morph_target_count(const Document& doc, std::size_t n) {
+    const Node& node = doc.nodes[n];
+    if (node.mesh < 0 || std::size_t(node.mesh) >= doc.meshes.size()) return 0;
+    const Mesh& mesh = doc.meshes[std::size_t(node.mesh)];
+    const std::string who = "mesh " + std::to_string(node.mesh);
+    std::size_t k = mesh.primitives.empty() ? 0 : mesh.primitives.front().targets.size();
+    for (std::size_t p = 1; p < mesh.primitives.size(); ++p)
+        if (mesh.primitives[p].targets.size() != k)
+            fail(doc.path, who + " primitive " + std::to_string(p) + " has " +
+                               std::to_string(mesh.primitives[p].targets.size()) + " morph targets, primitive 0 has " +
+                               std::to_string(k) + " (the primitives of a mesh must have the same count)");
+    if (!mesh.weights.empty() && mesh.weights.size() != k)
+        fail(doc.path, who + " has " + std::to_string(mesh.weights.size()) + " weights for " + std::to_string(k) +
+                           " morph targets");
+    if (!node.weights.empty() && node.weights.size() != k)
+        fail(doc.path, node_name(int(n)) + " has " + std::to_string(node.weights.size()) + " weights for the " +
+                           std::to_string(k) + " morph targets of " + who);
+    return k;
+}
+
+// A Skeleton::MorphSlot per node whose mesh has morph targets, in node order.
+void read_morph_slots(const Document& doc, Asset& asset) {
+    for (std::size_t n = 0; n < doc.nodes.size(); ++n) {
+        const std::size_t k = morph_target_count(doc, n);
+        if (k == 0) continue;
+        const Node& node = doc.nodes[n];
+        const std::vector<double>& w =
+            !node.weights.empty() ? node.weights : doc.meshes[std::size_t(node.mesh)].weights;
+        anim::Skeleton::MorphSlot slot;
+        slot.joint = asset.joint_of_node[n];
+        slot.defaults.assign(k, 0.0f);
+        for (std::size_t i = 0; i < w.size(); ++i) {
+            if (!std::isfinite(w[i]))
+                fail(doc.path, node_name(int(n)) + " default weight " + std::to_string(i) + " is not finite");
+            slot.defaults[i] = static_cast<float>(w[i]);
+        }
+        asset.skeleton.morph_slots.push_back(std::move(slot));
+    }
+}
+
 anim::Interpolation parse_interpolation(const Document& doc, const std::string& who, const std::string& s) {
     if (s == "LINEAR" || s.empty()) return anim::Interpolation::linear;
     if (s == "STEP") return anim::Interpolation::step;
     if (s == "CUBICSPLINE") return anim::Interpolation::cubic_spline;
     fail(doc.path, who + ": unknown interpolation '" + s + "' (expected LINEAR, STEP or CUBICSPLINE)");
+}
+
+void count_interpolation(AnimationSummary& sum, anim::Interpolation interp) {
+    switch (interp) {
+        case anim::Interpolation::step: ++sum.step_channels; break;
+        case anim::Interpolation::linear: ++sum.linear_channels; break;
+        case anim::Interpolation::cubic_spline: ++sum.cubic_spline_channels; break;
+    }
 }
 
 void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTally& tally) {
@@ -243,7 +292,8 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
     AnimationSummary sum;
     sum.name = anim_in.name;
     std::vector<anim::Track> tracks;
-    int weights = 0, untargeted = 0;
+    std::vector<anim::WeightTrack> weight_tracks;
+    int untargeted = 0;
     std::map<std::pair<int, int>, std::size_t> targeted;  // (node, path) → channel
 
     for (std::size_t ci = 0; ci < anim_in.channels.size(); ++ci) {
@@ -269,8 +319,8 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
             path = anim::TrackPath::scale;
             comps = 3;
         } else if (ch.target_path == "weights") {
-            ++weights;
-            continue;
+            path = anim::TrackPath::rotation;  // unused: a WeightTrack
+            comps = 0;                         // K: the target node's morph targets (below)
         } else {
             fail(doc.path, who + ": unknown target path '" + ch.target_path +
                                "' (expected rotation, translation, scale or weights)");
@@ -279,7 +329,14 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
         if (ch.target_node < 0 || std::size_t(ch.target_node) >= doc.nodes.size())
             fail(doc.path, who + ": target node " + std::to_string(ch.target_node) +
                                " does not exist (the file has " + std::to_string(doc.nodes.size()) + " nodes)");
-        auto [it, fresh] = targeted.emplace(std::pair{ch.target_node, int(path)}, ci);
+        const bool weights = ch.target_path == "weights";
+        if (weights) {
+            comps = int(morph_target_count(doc, std::size_t(ch.target_node)));
+            if (comps == 0)
+                fail(doc.path, who + ": weights channel of node " + std::to_string(ch.target_node) +
+                                   ", which has no mesh with morph targets");
+        }
+        auto [it, fresh] = targeted.emplace(std::pair{ch.target_node, weights ? 3 : int(path)}, ci);
         if (!fresh)
             fail(doc.path, who + ": channels " + std::to_string(it->second) + " and " + std::to_string(ci) +
                                " both animate node " + std::to_string(ch.target_node) + " " + ch.target_path);
@@ -292,7 +349,16 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
         std::size_t keys = accessor_count(doc, smp.input, swho + " input");
         std::size_t values = accessor_count(doc, smp.output, swho + " output");
         if (keys == 0) fail(doc.path, swho + " input accessor " + std::to_string(smp.input) + " has no keys");
-        if (interp == anim::Interpolation::cubic_spline) {
+        if (weights) {
+            // One scalar per target per key (three per CUBICSPLINE key): the output's count says K.
+            const std::size_t per_key = std::size_t(comps) * (interp == anim::Interpolation::cubic_spline ? 3 : 1);
+            if (values != keys * per_key)
+                fail(doc.path, swho + ": output accessor " + std::to_string(smp.output) + " has " +
+                                   std::to_string(values) + " weights for " + std::to_string(keys) + " " +
+                                   std::string(anim::interpolation_name(interp)) + " keys of node " +
+                                   std::to_string(ch.target_node) + "'s " + std::to_string(comps) +
+                                   " morph targets (expected " + std::to_string(keys * per_key) + ")");
+        } else if (interp == anim::Interpolation::cubic_spline) {
             if (values % 3 != 0 || values / 3 != keys)
                 fail(doc.path, swho + ": CUBICSPLINE needs 3 output values per key (in-tangent, value, out-tangent): " +
                                    std::to_string(keys) + " keys, " + std::to_string(values) + " output values");
@@ -314,6 +380,25 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
                 fail(doc.path, swho + ": key times are not strictly increasing (key " + std::to_string(k) + " at " +
                                    float_text(t.times[k]) + " s after key " + std::to_string(k - 1) + " at " +
                                    float_text(t.times[k - 1]) + " s)");
+        }
+        if (weights) {
+            anim::WeightTrack w;
+            w.joint = t.joint;
+            w.targets = std::uint32_t(comps);
+            w.interpolation = interp;
+            w.source_channel = int(ci);
+            w.times = std::move(t.times);
+            w.values = read_accessor(doc, smp.output, Semantic::weights_output, swho + " output", &tally);
+            for (std::size_t v = 0; v < w.values.size(); ++v)
+                if (!std::isfinite(w.values[v]))
+                    fail(doc.path, swho + ": output accessor " + std::to_string(smp.output) + ": weight of key " +
+                                       std::to_string(v / (w.values.size() / keys)) + " is not finite (NaN or infinite)");
+            ++sum.weights_channels;
+            count_interpolation(sum, interp);
+            sum.min_keys = tracks.empty() && weight_tracks.empty() ? keys : std::min(sum.min_keys, keys);
+            sum.max_keys = std::max(sum.max_keys, keys);
+            weight_tracks.push_back(std::move(w));
+            continue;
         }
         const Semantic output = path == anim::TrackPath::rotation      ? Semantic::rotation_output
                                 : path == anim::TrackPath::translation ? Semantic::translation_output
@@ -337,26 +422,20 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
             case anim::TrackPath::translation: ++sum.translation_channels; break;
             case anim::TrackPath::scale: ++sum.scale_channels; break;
         }
-        switch (interp) {
-            case anim::Interpolation::step: ++sum.step_channels; break;
-            case anim::Interpolation::linear: ++sum.linear_channels; break;
-            case anim::Interpolation::cubic_spline: ++sum.cubic_spline_channels; break;
-        }
-        sum.min_keys = tracks.empty() ? keys : std::min(sum.min_keys, keys);
+        count_interpolation(sum, interp);
+        sum.min_keys = tracks.empty() && weight_tracks.empty() ? keys : std::min(sum.min_keys, keys);
         sum.max_keys = std::max(sum.max_keys, keys);
         tracks.push_back(std::move(t));
     }
-    sum.ignored_channels = weights + untargeted;
-    if (weights)
-        asset.notes.push_back(aname + ": " + std::to_string(weights) +
-                              " weights channel(s) ignored (morph targets are not imported)");
+    sum.ignored_channels = untargeted;
     if (untargeted)
         asset.notes.push_back(aname + ": " + std::to_string(untargeted) +
                               " channel(s) without a target node ignored (extension targets are not imported)");
 
     std::string clip_name = anim_in.name.empty() ? aname : anim_in.name;
     try {
-        asset.clips.push_back(anim::Clip::build(clip_name, std::move(tracks), asset.skeleton.joint_count()));
+        asset.clips.push_back(
+            anim::Clip::build(clip_name, std::move(tracks), asset.skeleton.joint_count(), std::move(weight_tracks)));
     } catch (const Error& e) {
         fail(doc.path, aname + ": " + e.what());
     }
@@ -370,10 +449,57 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
 
 namespace detail {
 
-// Skinned triangle primitives: every attribute bounds-checked (accessor.cpp), joint indices
-// mapped through the node's skin to our joints, vertex indices checked against the vertices.
+// JOINTS_0/WEIGHTS_0 and, where present, JOINTS_1/WEIGHTS_1 of `count` vertices: joints through
+// the skin to our joint indices; weights finite, ≥ 0, with a positive sum.
+void read_influences(const Document& doc, const std::string& who, const Primitive& prim, const Skin& skin,
+                     std::size_t count, const Asset& asset, EncodingTally& tally, anim::Mesh& out) {
+    if ((prim.joints1 >= 0) != (prim.weights1 >= 0))
+        fail(doc.path, who + " has " + (prim.joints1 >= 0 ? "JOINTS_1 without WEIGHTS_1" : "WEIGHTS_1 without JOINTS_1"));
+    const int sets = prim.joints1 >= 0 ? 2 : 1;
+    std::vector<float> jt[2], wt[2];
+    const int ja[2] = {prim.joints, prim.joints1}, wa[2] = {prim.weights, prim.weights1};
+    for (int s = 0; s < sets; ++s) {
+        const std::string jn = "JOINTS_" + std::to_string(s), wn = "WEIGHTS_" + std::to_string(s);
+        for (auto [a, name] : {std::pair{ja[s], jn}, std::pair{wa[s], wn}})
+            if (accessor_count(doc, a, who + " " + name) != count)
+                fail(doc.path, who + " " + name + " accessor " + std::to_string(a) + " has another count than POSITION (" +
+                                   std::to_string(count) + ")");
+        jt[s] = read_accessor(doc, ja[s], Semantic::joints, who + " " + jn, &tally);
+        wt[s] = read_accessor(doc, wa[s], Semantic::weights, who + " " + wn, &tally);
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        float sum = 0;
+        for (int s = 0; s < sets; ++s) {
+            glm::uvec4 j;
+            glm::vec4 w;
+            for (int k = 0; k < 4; ++k) {
+                const std::size_t e = 4 * i + std::size_t(k);
+                const std::size_t sj = std::size_t(jt[s][e]);
+                if (sj >= skin.joints.size())
+                    fail(doc.path, who + " JOINTS_" + std::to_string(s) + " accessor " + std::to_string(ja[s]) + ": vertex " +
+                                       std::to_string(i) + " names skin joint " + std::to_string(sj) + " (the skin has " +
+                                       std::to_string(skin.joints.size()) + ")");
+                j[k] = std::uint32_t(asset.joint_of_node[std::size_t(skin.joints[sj])]);
+                w[k] = wt[s][e];
+                if (!std::isfinite(w[k]) || w[k] < 0)
+                    fail(doc.path, who + " WEIGHTS_" + std::to_string(s) + " accessor " + std::to_string(wa[s]) +
+                                       ": vertex " + std::to_string(i) + " has a weight that is negative or not finite");
+                sum += w[k];
+            }
+            (s == 0 ? out.joints : out.joints1).push_back(j);
+            (s == 0 ? out.weights : out.weights1).push_back(w);
+        }
+        if (!(sum > 0))
+            fail(doc.path, who + " WEIGHTS_0 accessor " + std::to_string(wa[0]) + (sets == 2 ? " (with WEIGHTS_1)" : "") +
+                               ": the weights of vertex " + std::to_string(i) + " sum to 0");
+    }
+}
+
+// Skinned or morphed triangle primitives: every attribute bounds-checked (accessor.cpp), joint
+// indices mapped through the node's skin to our joints, vertex indices checked against the
+// vertices, influence weights and deltas checked, each refusal naming its accessor.
 void read_meshes(const Document& doc, Asset& asset, EncodingTally& tally) {
-    std::size_t unskinned = 0, other_modes = 0;
+    std::size_t plain = 0, other_modes = 0;
     for (std::size_t n = 0; n < doc.nodes.size(); ++n) {
         const Node& node = doc.nodes[n];
         if (node.mesh == -1) continue;
@@ -383,68 +509,71 @@ void read_meshes(const Document& doc, Asset& asset, EncodingTally& tally) {
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
             const Primitive& prim = mesh.primitives[p];
             const std::string who = "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(p);
-            if (node.skin < 0 || prim.joints < 0 || prim.weights < 0 || prim.position < 0) {
-                ++unskinned;
+            const bool skinned = node.skin >= 0 && prim.joints >= 0 && prim.weights >= 0;
+            if (prim.position < 0 || (!skinned && prim.targets.empty())) {
+                ++plain;
                 continue;
             }
             if (prim.mode != 4) {
                 ++other_modes;
                 continue;
             }
-            const Skin& skin = doc.skins[std::size_t(node.skin)];
-            Asset::SkinnedMesh out;
+            anim::Mesh out;
             out.name = mesh.name;
+            out.mesh = node.mesh;
+            out.primitive = int(p);
+            out.node_joint = asset.joint_of_node[n];
+            out.skinned = skinned;
             const std::vector<float> pos = read_accessor(doc, prim.position, Semantic::position, who + " POSITION", &tally);
             const std::size_t count = pos.size() / 3;
             if (count >= (std::size_t(1) << 24)) fail(doc.path, who + " has over 2^24 vertices");
-            auto same_count = [&](int accessor, const char* what) {
+            auto same_count = [&](int accessor, const std::string& what) {
                 if (accessor_count(doc, accessor, who + " " + what) != count)
-                    fail(doc.path, who + " " + what + " has another count than POSITION (" + std::to_string(count) + ")");
+                    fail(doc.path, who + " " + what + " accessor " + std::to_string(accessor) +
+                                       " has another count than POSITION (" + std::to_string(count) + ")");
             };
-            same_count(prim.joints, "JOINTS_0");
-            same_count(prim.weights, "WEIGHTS_0");
-            const std::vector<float> jt = read_accessor(doc, prim.joints, Semantic::joints, who + " JOINTS_0", &tally);
-            const std::vector<float> wt = read_accessor(doc, prim.weights, Semantic::weights, who + " WEIGHTS_0", &tally);
-            std::vector<float> nrm, tan, uv;
-            if (prim.normal >= 0) {
-                same_count(prim.normal, "NORMAL");
-                nrm = read_accessor(doc, prim.normal, Semantic::normal, who + " NORMAL", &tally);
+            auto read = [&](int accessor, Semantic semantic, const std::string& what) {
+                if (accessor < 0) return std::vector<float>{};
+                same_count(accessor, what);
+                return read_accessor(doc, accessor, semantic, who + " " + what, &tally);
+            };
+            auto vec3s = [&](const std::vector<float>& v, int accessor, const std::string& what) {
+                std::vector<glm::vec3> r;
+                r.reserve(v.size() / 3);
+                for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
+                    if (!std::isfinite(v[i] + v[i + 1] + v[i + 2]))
+                        fail(doc.path, who + " " + what + " accessor " + std::to_string(accessor) + ": vertex " +
+                                           std::to_string(i / 3) + " is not finite");
+                    r.emplace_back(v[i], v[i + 1], v[i + 2]);
+                }
+                return r;
+            };
+            out.positions = vec3s(pos, prim.position, "POSITION");
+            const std::vector<float> nrm = read(prim.normal, Semantic::normal, "NORMAL");
+            const std::vector<float> tan = read(prim.tangent, Semantic::tangent, "TANGENT");
+            const std::vector<float> uv = read(prim.texcoord, Semantic::texcoord, "TEXCOORD_0");
+            out.normals = vec3s(nrm, prim.normal, "NORMAL");
+            out.file_normals = !out.normals.empty();
+            for (std::size_t i = 0; i + 3 < tan.size(); i += 4) out.tangents.emplace_back(tan[i], tan[i + 1], tan[i + 2], tan[i + 3]);
+            for (std::size_t i = 0; i + 1 < uv.size(); i += 2) out.texcoords.emplace_back(uv[i], uv[i + 1]);
+            if (skinned) read_influences(doc, who, prim, doc.skins[std::size_t(node.skin)], count, asset, tally, out);
+            for (std::size_t k = 0; k < prim.targets.size(); ++k) {
+                const Primitive::Target& t = prim.targets[k];
+                const std::string tw = "target " + std::to_string(k) + " ";
+                anim::MorphTarget target;
+                target.positions = vec3s(read(t.position, Semantic::morph_position, tw + "POSITION"), t.position, tw + "POSITION");
+                target.normals = vec3s(read(t.normal, Semantic::morph_normal, tw + "NORMAL"), t.normal, tw + "NORMAL");
+                target.tangents = vec3s(read(t.tangent, Semantic::morph_tangent, tw + "TANGENT"), t.tangent, tw + "TANGENT");
+                out.targets.push_back(std::move(target));
             }
-            if (prim.tangent >= 0) {
-                same_count(prim.tangent, "TANGENT");
-                tan = read_accessor(doc, prim.tangent, Semantic::tangent, who + " TANGENT", &tally);
-            }
-            if (prim.texcoord >= 0) {
-                same_count(prim.texcoord, "TEXCOORD_0");
-                uv = read_accessor(doc, prim.texcoord, Semantic::texcoord, who + " TEXCOORD_0", &tally);
-            }
+            for (const anim::Skeleton::MorphSlot& m : asset.skeleton.morph_slots)  // its node's (read_morph_slots)
+                if (!out.targets.empty() && m.joint == out.node_joint) out.default_weights = m.defaults;
             std::vector<float> idx;
             if (prim.indices >= 0)
                 idx = read_accessor(doc, prim.indices, Semantic::indices, who + " indices", &tally);
             else
                 for (std::size_t i = 0; i < count; ++i) idx.push_back(float(i));
             if (idx.size() % 3) fail(doc.path, who + " indices: " + std::to_string(idx.size()) + " is not a whole number of triangles");
-            for (std::size_t i = 0; i < count; ++i) {
-                if (!std::isfinite(pos[3 * i] + pos[3 * i + 1] + pos[3 * i + 2]))
-                    fail(doc.path, who + " POSITION of vertex " + std::to_string(i) + " is not finite");
-                out.positions.emplace_back(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-                glm::uvec4 j;
-                for (int k = 0; k < 4; ++k) {
-                    const std::size_t s = std::size_t(jt[4 * i + std::size_t(k)]);
-                    if (s >= skin.joints.size())
-                        fail(doc.path, who + " JOINTS_0 of vertex " + std::to_string(i) + " names skin joint " +
-                                           std::to_string(s) + " (the skin has " + std::to_string(skin.joints.size()) + ")");
-                    j[k] = std::uint32_t(asset.joint_of_node[std::size_t(skin.joints[s])]);
-                }
-                out.joints.push_back(j);
-                const glm::vec4 w(wt[4 * i], wt[4 * i + 1], wt[4 * i + 2], wt[4 * i + 3]);
-                if (!std::isfinite(w.x + w.y + w.z + w.w))
-                    fail(doc.path, who + " WEIGHTS_0 of vertex " + std::to_string(i) + " is not finite");
-                out.weights.push_back(w);
-                if (!nrm.empty()) out.normals.emplace_back(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
-                if (!tan.empty()) out.tangents.emplace_back(tan[4 * i], tan[4 * i + 1], tan[4 * i + 2], tan[4 * i + 3]);
-                if (!uv.empty()) out.texcoords.emplace_back(uv[2 * i], uv[2 * i + 1]);
-            }
             for (float f : idx) {
                 if (f >= float(count)) fail(doc.path, who + " index " + std::to_string(std::size_t(f)) + " is out of range (" +
                                                       std::to_string(count) + " vertices)");
@@ -462,8 +591,8 @@ void read_meshes(const Document& doc, Asset& asset, EncodingTally& tally) {
             asset.meshes.push_back(std::move(out));
         }
     }
-    if (unskinned) asset.notes.push_back(std::to_string(unskinned) + " mesh primitive(s) without a skin ignored");
-    if (other_modes) asset.notes.push_back(std::to_string(other_modes) + " skinned primitive(s) not of triangles ignored");
+    if (plain) asset.notes.push_back(std::to_string(plain) + " mesh primitive(s) without a skin or morph targets ignored");
+    if (other_modes) asset.notes.push_back(std::to_string(other_modes) + " skinned or morphed primitive(s) not of triangles ignored");
 }
 
 }  // namespace detail
@@ -526,6 +655,12 @@ Asset load(const std::string& path) {
     detail::EncodingTally tally;
     detail::build_hierarchy(doc, asset);
     detail::read_skins(doc, asset, tally);
+    try {
+        asset.skeleton.validate();
+    } catch (const Error& e) {
+        detail::fail(path, e.what());
+    }
+    detail::read_morph_slots(doc, asset);
     try {
         asset.skeleton.validate();
     } catch (const Error& e) {

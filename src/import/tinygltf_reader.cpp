@@ -400,11 +400,13 @@ Document read_document(const std::string& path) {
         out.scale = std::move(n.scale);
         out.skin = n.skin;
         out.mesh = n.mesh;
+        out.weights = std::move(n.weights);
         doc.nodes.push_back(std::move(out));
     }
     for (auto& m : model.meshes) {
         Mesh out;
         out.name = std::move(m.name);
+        out.weights = std::move(m.weights);
         for (auto& p : m.primitives) {
             auto attribute = [&p](const char* name) {
                 auto it = p.attributes.find(name);
@@ -419,7 +421,16 @@ Document read_document(const std::string& path) {
             prim.texcoord = attribute("TEXCOORD_0");
             prim.joints = attribute("JOINTS_0");
             prim.weights = attribute("WEIGHTS_0");
+            prim.joints1 = attribute("JOINTS_1");
+            prim.weights1 = attribute("WEIGHTS_1");
             prim.attributes.assign(p.attributes.begin(), p.attributes.end());
+            for (const auto& target : p.targets) {
+                auto delta = [&target](const char* name) {
+                    auto it = target.find(name);
+                    return it == target.end() ? -1 : it->second;
+                };
+                prim.targets.push_back({delta("POSITION"), delta("NORMAL"), delta("TANGENT")});
+            }
             out.primitives.push_back(std::move(prim));
         }
         doc.meshes.push_back(std::move(out));

@@ -231,27 +231,30 @@ TEST_CASE("skins give inverse bind matrices per joint, and conflicting skins kee
     require_error(ref, "skin_ref.gltf", "node 2 refers to skin 5");
 }
 
-TEST_CASE("weights channels are ignored with a note, and CUBICSPLINE and STEP tracks import") {
+TEST_CASE("CUBICSPLINE and STEP tracks import, and a weights channel of a node without morph targets is refused") {
     GltfWriter w = simple_file();
     int t = w.add_floats({0, 1}, "SCALAR");
-    int weights = w.add_floats({0, 1, 1, 0}, "SCALAR");
     int cubic = w.add_floats({0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0}, "VEC4");
     int step = w.add_floats({1, 1, 1, 2, 2, 2}, "VEC3");
-    w.add_animation({{0, "weights", t, weights}, {0, "rotation", t, cubic, "CUBICSPLINE"}, {1, "scale", t, step, "STEP"}});
-    gltf::Asset a = gltf::load(w.write_glb("weights.glb"));
+    GltfWriter weights = w;
+    w.add_animation({{0, "rotation", t, cubic, "CUBICSPLINE"}, {1, "scale", t, step, "STEP"}});
+    gltf::Asset a = gltf::load(w.write_glb("interp.glb"));
     REQUIRE(a.animations.size() == 2);
     const auto& s = a.animations[1];
-    CHECK(s.ignored_channels == 1);
+    CHECK(s.ignored_channels == 0);
     CHECK(s.rotation_channels == 1);
     CHECK(s.scale_channels == 1);
     CHECK(s.cubic_spline_channels == 1);
     CHECK(s.step_channels == 1);
-    REQUIRE(a.notes.size() == 1);
-    CHECK(a.notes[0].find("animation 1: 1 weights channel(s) ignored") != std::string::npos);
+    CHECK(a.notes.empty());
     REQUIRE(a.clips[1].tracks.size() == 2);
-    CHECK(a.clips[1].tracks[0].source_channel == 1);
+    CHECK(a.clips[1].tracks[0].source_channel == 0);
     CHECK(a.clips[1].tracks[0].values.size() == 24);
-    CHECK(a.clips[1].tracks[1].source_channel == 2);
+    CHECK(a.clips[1].tracks[1].source_channel == 1);
+    // Morph targets and their channels: tests/import/test_morph_import.cpp.
+    int k = weights.add_floats({0, 1, 1, 0}, "SCALAR");
+    weights.add_animation({{0, "weights", t, k}});
+    require_error(weights, "weights.gltf", "animation 1 channel 0: weights channel of node 0, which has no mesh with morph targets");
 }
 
 TEST_CASE("sparse accessors and strided bufferViews are read") {

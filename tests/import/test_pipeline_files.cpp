@@ -182,7 +182,7 @@ TEST_CASE("gltfpack -cc: the filtered file samples within its measured bound of 
         for (std::size_t m = 0; m < a.meshes.size(); ++m) {
             const auto &ma = a.meshes[m], &mb = b.meshes[m];
             REQUIRE(ma.positions.size() == mb.positions.size());
-            auto key = [](const gltf::Asset::SkinnedMesh& mesh, std::size_t v) {
+            auto key = [](const anim::Mesh& mesh, std::size_t v) {
                 std::array<float, 5> k{mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z, 0, 0};
                 if (!mesh.texcoords.empty()) k[3] = mesh.texcoords[v].x, k[4] = mesh.texcoords[v].y;
                 return k;
