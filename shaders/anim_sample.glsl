@@ -67,16 +67,7 @@ uint anim_word(uint w) { return packed_words[w]; }
 #endif
 #include "anim_keys.glsl"
 
-// The one key search of both samplers (this file's tracks, anim_grid.glsl's shared key times):
-// the largest k with times[first + k] ≤ t, for times[first] < t < times[first + count − 1].
-uint anim_search_key(uint first, uint count, float t) {
-    uint lo = 0u, hi = count - 1u;  // times[lo] ≤ t < times[hi]
-    while (hi - lo > 1u) {
-        uint mid = (lo + hi) >> 1;
-        if (anim_time(first + mid) <= t) lo = mid; else hi = mid;
-    }
-    return lo;
-}
+#include "anim_search.glsl"
 
 // --- Per call ------------------------------------------------------------------------------------
 // Per instance: (skeleton, clip, bits of the clip time — already clamped/wrapped on the host,

@@ -38,6 +38,30 @@ mat3 matrix_from_quat(vec4 q) {
                 vec3(2.0 * (xz + wy), 2.0 * (yz - wx), 1.0 - 2.0 * (xx + yy)));
 }
 
+// Unit quaternion (w ≥ 0) of rotation matrix m (columns: m[c][r]) by Shepperd's method, as
+// quatvk::quat_from_matrix: the square root of the largest of 4w², 4x², 4y², 4z², the others from
+// off-diagonal sums, then normalized.
+vec4 quat_from_matrix(mat3 m) {
+    float r00 = m[0][0], r11 = m[1][1], r22 = m[2][2];
+    float tr = r00 + r11 + r22;
+    vec4 q;
+    if (tr >= r00 && tr >= r11 && tr >= r22) {
+        float f = 2.0 * sqrt(max(1.0 + tr, 0.0));
+        q = vec4((m[1][2] - m[2][1]) / f, (m[2][0] - m[0][2]) / f, (m[0][1] - m[1][0]) / f, f / 4.0);
+    } else if (r00 >= r11 && r00 >= r22) {
+        float f = 2.0 * sqrt(max(1.0 + r00 - r11 - r22, 0.0));
+        q = vec4(f / 4.0, (m[1][0] + m[0][1]) / f, (m[2][0] + m[0][2]) / f, (m[1][2] - m[2][1]) / f);
+    } else if (r11 >= r22) {
+        float f = 2.0 * sqrt(max(1.0 - r00 + r11 - r22, 0.0));
+        q = vec4((m[1][0] + m[0][1]) / f, f / 4.0, (m[2][1] + m[1][2]) / f, (m[2][0] - m[0][2]) / f);
+    } else {
+        float f = 2.0 * sqrt(max(1.0 - r00 - r11 + r22, 0.0));
+        q = vec4((m[2][0] + m[0][2]) / f, (m[2][1] + m[1][2]) / f, f / 4.0, (m[0][1] - m[1][0]) / f);
+    }
+    q = normalize(q);
+    return q.w < 0.0 ? -q : q;
+}
+
 // (1−t)·a + t·b, raw components (as quatvk::lerp): no shortest path, no normalization.
 vec4 lerp(vec4 a, vec4 b, float t) { return (1.0 - t) * a + t * b; }
 

@@ -176,6 +176,57 @@
     uint unused;
 #define QUATVK_HIERARCHY_FLAG_ROOTS 1u
 
+// ---- Morph weights (anim_weights.comp, src/anim/weights_job.cpp) --------------------------------
+// One invocation per instance (the stage shaders' grid): its skeleton's slots, each from its
+// clip's weight track of the slot's joint, or the slot's defaults. Records: anim_build.hpp
+// GpuAnimationSet::Arrays::morph.
+#define QUATVK_WEIGHTS_BINDING_RECORDS 0    // uvec4 morph records
+#define QUATVK_WEIGHTS_BINDING_VALUES 1     // float: defaults, key times and weights
+#define QUATVK_WEIGHTS_BINDING_INSTANCES 2  // per instance: (skeleton, clip, bits of the clip time, first weight)
+#define QUATVK_WEIGHTS_BINDING_OUT 3        // float weights
+#define QUATVK_WEIGHTS_BINDINGS 4u
+#define QUATVK_WEIGHTS_TARGET_MASK 0xffffu  // a weight-track record's .y: K | interpolation << 16
+#define QUATVK_WEIGHTS_INTERPOLATION_SHIFT 16
+#define QUATVK_WEIGHTS_PUSH_FIELDS \
+    uint instance_count;           \
+    uint groups_x;                 \
+    uint skeleton_count;           \
+    uint unused;
+
+// ---- Skin cache (anim_jobs.hpp SkinMeshJob, anim_skin_mesh.comp) ------------------------------
+// One invocation per vertex per instance: x the vertex (rows of at most 65535 workgroups, then
+// more dispatches), y the instance within the dispatch. Vertices are anim::SkinnedVertex (three
+// vec4: position, normal, tangent), in the base, the deltas and the output alike.
+#define QUATVK_SKIN_LOCAL_SIZE 64u
+#define QUATVK_SKIN_BINDING_BASE 0            // per vertex: the mesh's own attributes
+#define QUATVK_SKIN_BINDING_INFLUENCES 1      // per vertex: JOINTS_0, WEIGHTS_0 bits (, JOINTS_1, WEIGHTS_1)
+#define QUATVK_SKIN_BINDING_DELTAS 2          // target-major: target k's delta of vertex v at k · vertices + v
+#define QUATVK_SKIN_BINDING_WEIGHTS 3         // morph weights (floats)
+#define QUATVK_SKIN_BINDING_WEIGHT_OFFSETS 4  // per instance of the job: its first weight in WEIGHTS
+#define QUATVK_SKIN_BINDING_RECORDS 5         // the skinning ModelPoses' instance records (first joint: .w)
+#define QUATVK_SKIN_BINDING_MATRICES 6        // the skinning matrices (three vec4 rows per joint)
+#define QUATVK_SKIN_BINDING_OUT 7             // instance k of the job's vertex v at k · vertices + v
+#define QUATVK_SKIN_BINDING_COUNTERS 8        // uint: vertices that fell back from DQS to LBS
+#define QUATVK_SKIN_BINDINGS 9u
+#define QUATVK_SKIN_SPEC_METHOD 0      // the order of anim::SkinningMethod: 0 LBS, 1 DQS
+#define QUATVK_SKIN_SPEC_INFLUENCES 1  // 0 (morph only), 4 or 8
+#define QUATVK_SKIN_SPECS 2
+#define QUATVK_SKIN_METHOD_LBS 0u
+#define QUATVK_SKIN_METHOD_DQS 1u
+// A skinning matrix is rigid (DQS) when every element of R·Rᵀ − I is within this and det R > 0.
+#define QUATVK_SKIN_RIGID_TOLERANCE 1e-4
+// vertex_base, instance_base: this dispatch's first vertex and first instance (of the job's);
+// first_record: the job's first instance in RECORDS.
+#define QUATVK_SKIN_PUSH_FIELDS \
+    uint vertex_count;          \
+    uint vertex_base;           \
+    uint instance_base;         \
+    uint first_record;          \
+    uint targets;               \
+    uint unused0;               \
+    uint unused1;               \
+    uint unused2;
+
 #ifdef __cplusplus
 #include <glm/vec4.hpp>
 
@@ -202,6 +253,14 @@ struct HierarchyPush {
     QUATVK_HIERARCHY_PUSH_FIELDS
 };
 static_assert(sizeof(HierarchyPush) == 16);
+struct WeightsPush {
+    QUATVK_WEIGHTS_PUSH_FIELDS
+};
+static_assert(sizeof(WeightsPush) == 16);
+struct SkinPush {
+    QUATVK_SKIN_PUSH_FIELDS
+};
+static_assert(sizeof(SkinPush) == 32 && offsetof(SkinPush, targets) == 16);
 }  // namespace quatvk::shader
 #endif
 

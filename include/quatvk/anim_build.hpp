@@ -89,6 +89,7 @@ public:
     struct SkeletonSummary {
         std::uint32_t joints = 0;
         bool has_bind = false;
+        std::uint32_t weights = 0;  // morph weights per instance (Skeleton::weight_count)
         auto operator<=>(const SkeletonSummary&) const = default;
     };
     struct ClipSummary {
@@ -126,6 +127,13 @@ private:
         std::vector<glm::vec4> values;        // key values (and dense grid blocks)
         std::vector<glm::uvec4> grid_joints;  // grid clips: one record per joint of every skeleton
         std::vector<std::uint32_t> packed;    // quantized keys (48 bits each) and their tracks' ranges
+        // Morph weights (shaders/anim_weights.comp), empty when no skeleton has morph slots: a
+        // record per skeleton (first slot record, slots, weights per instance, 0), per clip (first
+        // weight-track record, tracks, 0, 0), then the slots (joint, K, first default in
+        // morph_values, first weight in an instance's weights) and the weight tracks (joint,
+        // K | interpolation << 16, keys, first key time in morph_values; the values follow the times).
+        std::vector<glm::uvec4> morph;
+        std::vector<float> morph_values;
         std::vector<SkeletonSummary> skeleton_summaries;
         std::vector<ClipSummary> clip_summaries;
         std::vector<std::uint32_t> level_width;  // per depth level: the widest over the skeletons
@@ -143,7 +151,7 @@ GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options = {})
 // little-endian byte order. save throws Error when the file cannot be written; load throws
 // InvalidInput "<file>: …" for a missing file, another format or version, a truncated or corrupt
 // file, or arrays that do not fit together.
-inline constexpr std::uint32_t gpu_animation_format_version = 2;  // 2: quantized keys
+inline constexpr std::uint32_t gpu_animation_format_version = 3;  // 2: quantized keys; 3: morph weights
 void save(const GpuAnimationSet& set, const std::filesystem::path& file);
 GpuAnimationSet load(const std::filesystem::path& file);
 // True when the file starts with the magic of save() (how the CLI tells .qvk from glTF).

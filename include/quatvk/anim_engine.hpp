@@ -44,6 +44,10 @@ namespace quatvk::anim {
 
 class LocalPoses;  // quatvk/anim_jobs.hpp
 class ModelPoses;
+class MorphWeights;
+class ResidentMesh;
+class SkinnedVertices;
+struct Mesh;  // quatvk/mesh.hpp
 
 // How the GPU walks the hierarchy (all compose model[j] = model[parent[j]] · local[j] after
 // sampling joint j in the same invocation; they differ in which invocation poses which joint).
@@ -72,6 +76,10 @@ struct PoseView {
     // model · inverse bind, written only for instances whose skeleton has inverse bind matrices
     // (for the others it is model: read model, or use to_pose_batch).
     std::span<const Mat3x4> skinning;
+    // Morph weights (empty when no skeleton of the set has morph slots): instance i's from
+    // first_weight[i] (PoseBatch's layout).
+    std::span<const std::uint32_t> first_weight;
+    std::span<const float> weights;
 };
 
 struct AnimationEngineOptions {
@@ -152,7 +160,20 @@ public:
     // GPU-driven job writes it (the skeletons are the GPU's choice). Throws as above, and for
     // capacity 0.
     ModelPoses make_model_slots(std::size_t capacity);
+    // Morph weights for `layout`'s skeletons (only .skeleton is read), their defaults until written.
+    // Throws as above.
+    MorphWeights make_morph_weights(std::span<const Instance> layout);
     LocalPoses make_local_slots(std::size_t capacity);  // the same, for a GPU-driven SampleJob
+
+    // The skin cache (anim_jobs.hpp SkinMeshJob). upload_mesh: the mesh's vertices, influences and
+    // morph deltas copied once into resident buffers, after Mesh::validate against the largest
+    // skeleton of the set in use (a skinned mesh needs a set: upload() or use() first; a
+    // morph-only mesh does not). The job checks each instance's own skeleton. Throws InvalidInput
+    // naming the attribute and vertex, or over one storage binding.
+    ResidentMesh upload_mesh(const Mesh& mesh);
+    // Room for `vertices` skinned vertices (48 bytes each), a storage and a vertex buffer
+    // (vulkan::buffer). Throws InvalidInput for 0 or more than one storage binding covers.
+    SkinnedVertices make_skinned_vertices(std::size_t vertices);
 
     void set_scheme(HierarchyScheme scheme);
     HierarchyScheme scheme() const;             // as set (may be automatic)

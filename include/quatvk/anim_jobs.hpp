@@ -37,6 +37,7 @@
 
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/job.hpp>
+#include <quatvk/mesh.hpp>
 
 #include <cstdint>
 #include <memory>
@@ -46,6 +47,7 @@
 
 namespace quatvk::vulkan {
 struct GpuInstances;  // quatvk/vulkan.hpp
+struct BufferRange;
 }
 
 namespace quatvk::anim {
@@ -54,6 +56,8 @@ using quatvk::JobResult;  // quatvk/job.hpp
 
 namespace detail {
 struct PoseBuffer;  // src/anim/engine_impl.hpp
+struct MeshBuffers;  // src/anim/skin_impl.hpp
+struct VertexBuffer;
 }
 
 // One local transform (anim::Transform) per joint of each instance of a layout: the instances'
@@ -102,14 +106,45 @@ private:
     std::unique_ptr<detail::PoseBuffer> buffer_;
 };
 
+// Morph-target weights of each instance of a layout (AnimationEngine::make_morph_weights): its
+// skeleton's Skeleton::weight_count() floats from first_weight()[i], slot after slot as the
+// skeleton lists its morph slots; the defaults until a sample or pose job writes them. Tied to
+// the engine's upload, movable, not copyable.
+class MorphWeights {
+public:
+    MorphWeights();
+    ~MorphWeights();
+    MorphWeights(MorphWeights&&) noexcept;
+    MorphWeights& operator=(MorphWeights&&) noexcept;
+
+    std::size_t instances() const;
+    std::size_t size() const;  // weights of every instance
+    std::span<const std::uint32_t> first_weight() const;
+    std::span<const std::uint32_t> skeletons() const;
+    // Index of the first weight of `joint`'s slot for instance i (a mesh's node_joint). Throws
+    // InvalidInput for an instance out of range or a joint without a slot in its skeleton.
+    std::size_t offset_of(std::size_t instance, int joint) const;
+    // Host view: the results of the last Frame::run() that wrote it (as LocalPoses).
+    std::span<float> values();
+    std::span<const float> values() const;
+
+private:
+    friend struct ::quatvk::detail::ImplAccess;
+    friend class AnimationEngine;
+    std::unique_ptr<detail::PoseBuffer> buffer_;
+};
+
 // sample: the instances' clips at their times (clamped or wrapped as sample() does) → local
 // transforms. instances[i].skeleton must be output's layout skeleton i. GPU-driven input as the
 // pose job's (below): with `gpu_instances` instead of `instances`, into a slot layout of at least
 // its capacity (AnimationEngine::make_local_slots).
+// With `weights` (a layout of the same skeletons), also each instance's morph weights: its clip's
+// weight tracks, the slots' defaults where none drives them (one more dispatch; host instances only).
 struct SampleJob {
     std::span<const Instance> instances = {};
     LocalPoses* output = nullptr;
     const vulkan::GpuInstances* gpu_instances = nullptr;
+    MorphWeights* weights = nullptr;
     JobResult validate() const;
 };
 
@@ -124,11 +159,13 @@ struct SampleJob {
 // (no host read-back); model and skinning are then slot layouts of at least its capacity
 // (AnimationEngine::make_model_slots). vulkan.hpp states the record layout and what a bad record
 // gets.
+// `weights`: the morph weights, as SampleJob's.
 struct PoseJob {
     std::span<const Instance> instances = {};
     ModelPoses* model = nullptr;
     ModelPoses* skinning = nullptr;
     const vulkan::GpuInstances* gpu_instances = nullptr;
+    MorphWeights* weights = nullptr;
     JobResult validate() const;
 };
 
@@ -174,6 +211,76 @@ struct SkinJob {
     JobResult validate() const;
 };
 
+// A mesh resident on the engine's device for the skin cache (AnimationEngine::upload_mesh):
+// vertices, influences and morph deltas, uploaded once, read by any number of SkinMeshJobs and
+// frames. Movable, not copyable.
+class ResidentMesh {
+public:
+    ResidentMesh();
+    ~ResidentMesh();
+    ResidentMesh(ResidentMesh&&) noexcept;
+    ResidentMesh& operator=(ResidentMesh&&) noexcept;
+
+    const std::string& name() const;
+    std::size_t vertex_count() const;
+    std::size_t targets() const;      // morph targets
+    std::size_t influences() const;   // 0 (not skinned), 4 or 8
+    bool skinned() const;
+    std::span<const float> default_weights() const;
+
+private:
+    friend struct ::quatvk::detail::ImplAccess;
+    friend class AnimationEngine;
+    std::unique_ptr<detail::MeshBuffers> buffer_;
+};
+
+// The skin cache's output (AnimationEngine::make_skinned_vertices): SkinnedVertex records, a
+// storage buffer and a vertex buffer (quatvk/vulkan.hpp buffer()). Movable, not copyable.
+class SkinnedVertices {
+public:
+    SkinnedVertices();
+    ~SkinnedVertices();
+    SkinnedVertices(SkinnedVertices&&) noexcept;
+    SkinnedVertices& operator=(SkinnedVertices&&) noexcept;
+
+    std::size_t size() const;  // vertices
+    // Host view: what the last Frame::run() (or wait()) that wrote it left.
+    std::span<SkinnedVertex> vertices();
+    std::span<const SkinnedVertex> vertices() const;
+    // DQS: vertices skinned by LBS instead because an influence was not rigid (mesh.hpp), summed
+    // over the jobs of the last frame that wrote this output (read after run() or wait()).
+    std::size_t rigid_fallbacks() const;
+
+private:
+    friend struct ::quatvk::detail::ImplAccess;
+    friend class AnimationEngine;
+    std::unique_ptr<detail::VertexBuffer> buffer_;
+};
+
+// skin mesh (the skin cache): instances [first_instance, first_instance + instances) of
+// `skinning`'s layout (its skinning matrices: PoseJob's or SkinJob's output) skin `mesh`, morphed
+// first, by `method` (quatvk/mesh.hpp states the formulas; skin_cpu is the reference). Instance
+// k of the job (0 ≤ k < instances) writes its vertex v at k × mesh.vertex_count() + v of the
+// output. An unskinned mesh is only morphed (skinning null, `instances` copies).
+// Morph weights: `weights`, targets × instances floats (instance-major); or `sampled_weights`,
+// a sample or pose job's MorphWeights over the same instances (its instance first_instance + k,
+// the slot of the mesh's node_joint: read on the GPU, written earlier in the frame or by the
+// caller); or neither: the mesh's default weights for every instance.
+// Output: `output` (quatvk's), or `caller_output`, a range of the caller's VkBuffer with storage
+// usage and an offset a multiple of minStorageBufferOffsetAlignment; with it the rigid
+// fallbacks are not counted. At most one storage binding (maxStorageBufferRange) of output.
+struct SkinMeshJob {
+    const ResidentMesh* mesh = nullptr;
+    const ModelPoses* skinning = nullptr;
+    std::size_t first_instance = 0, instances = 1;
+    std::span<const float> weights = {};
+    SkinningMethod method = SkinningMethod::lbs;
+    SkinnedVertices* output = nullptr;
+    const vulkan::BufferRange* caller_output = nullptr;
+    const MorphWeights* sampled_weights = nullptr;
+    JobResult validate() const;
+};
+
 // The CPU reference of BlendJob on host data: the layers' and the output's transforms as spans
 // laid out like their LocalPoses (first_joint per instance), rest poses from the set's skeletons.
 // Same formulas as the shader (shaders/anim_blend.comp), on the CPU library.
@@ -203,6 +310,7 @@ public:
     JobResult add(const BlendJob& job);
     JobResult add(const LocalToModelJob& job);
     JobResult add(const SkinJob& job);
+    JobResult add(const SkinMeshJob& job);
     // Three ways to finish a frame (Kompute's eval / evalAsync + evalAwait / record):
     void run();     // submits and waits; every output's host view is then current
     void submit();  // submits and returns at once (with semaphores: vulkan::submit_frame)

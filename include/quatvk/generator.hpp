@@ -6,6 +6,7 @@
 #pragma once
 
 #include <quatvk/animation.hpp>
+#include <quatvk/mesh.hpp>
 
 #include <cstdint>
 #include <vector>
@@ -65,5 +66,28 @@ Crowd generate_crowd(const CrowdOptions& options);
 
 // New random times (and clips) for the instances of a crowd, as a game would each frame.
 void randomize_times(Crowd& crowd, std::uint32_t seed);
+
+// The candy wrapper: a twisted cylinder, what linear blend skinning collapses and dual-quaternion
+// skinning keeps round. An open tube of `radius` along +y from y = 0 to `height`, `rings` rings
+// (odd: one at mid-height) of `segments` vertices; joint 0 at the origin, joint 1 its child at
+// (0, height/2, 0); vertex weights by height, joint 1's y / height (the middle ring 50/50). The
+// clip ("twist", LINEAR, two keys) turns joint 1 about +y from 0 at t = 0 to `twist` radians at
+// t = `duration`: the angle at t is twist·t/duration (< π: one slerp, no sign flip). At angle θ
+// the middle ring's radius is radius·|cos(θ/2)| under LBS and `radius` under DQS.
+struct TwistOptions {
+    float radius = 0.5f, height = 2.0f;
+    std::size_t rings = 9, segments = 32;
+    float twist = 2.96705973f;  // 170°
+    float duration = 2.0f;
+};
+struct TwistCylinder {
+    Skeleton skeleton;  // inverse bind matrices: the rest pose's inverse
+    Clip clip;
+    Mesh mesh;          // skinned, normals and tangents radial/around, indices three per triangle
+    std::size_t middle_ring_first = 0;  // the middle ring's vertices: [first, first + segments)
+};
+// Throws InvalidInput for an even or < 3 ring count, < 3 segments, a non-positive or non-finite
+// size or duration, or a twist outside [0, π).
+TwistCylinder generate_twist_cylinder(const TwistOptions& options = {});
 
 }  // namespace quatvk::anim

@@ -74,8 +74,9 @@ std::uint32_t queue_family(const Device& device);
 
 // Records the barrier that makes quatvk's compute-shader writes visible to shader reads (or
 // transfer reads) at `reader_stages` later in the same queue: the one rule a reader must follow.
-// reader_stages: shader stages (VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, ..._COMPUTE_SHADER_BIT, ...)
-// and/or VK_PIPELINE_STAGE_TRANSFER_BIT; the access mask follows from them.
+// reader_stages: shader stages (VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, ..._COMPUTE_SHADER_BIT, ...),
+// VK_PIPELINE_STAGE_VERTEX_INPUT_BIT (the skin cache bound as vertices) and/or
+// VK_PIPELINE_STAGE_TRANSFER_BIT; the access mask follows from them.
 void barrier_before_read(const Device& device, VkCommandBuffer cmd, VkPipelineStageFlags reader_stages);
 
 // ---- GPU-driven input (anim::PoseJob and anim::SampleJob gpu_instances) ---------------------
@@ -104,6 +105,12 @@ struct GpuInstances {
 // A pose buffer as a storage-buffer range (three vec4 per joint; instance i from first_joint()[i]).
 BufferRange buffer(const anim::LocalPoses& poses);
 BufferRange buffer(const anim::ModelPoses& poses);
+// Morph weights (one float per weight; instance i from first_weight()[i]).
+BufferRange buffer(const anim::MorphWeights& weights);
+// The skin cache's output (anim::SkinMeshJob): anim::SkinnedVertex records (48 bytes: position,
+// normal, tangent as vec4), a storage buffer with VK_BUFFER_USAGE_VERTEX_BUFFER_BIT: bind it with
+// vkCmdBindVertexBuffers (offset) after barrier_before_read(..., VK_PIPELINE_STAGE_VERTEX_INPUT_BIT).
+BufferRange buffer(const anim::SkinnedVertices& vertices);
 // A frame recorded into the caller's command buffer: begin_frame instead of Frame::begin (it
 // waits for the frame's own last submission, if any), the jobs added as usual, end_frame instead
 // of Frame::run (nothing submitted, no read-back: the outputs stay on the GPU; the host views are

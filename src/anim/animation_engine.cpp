@@ -69,6 +69,7 @@ void AnimationEngine::Impl::use(std::shared_ptr<ResidentSet::Impl> resident) {
     local.reset();  // sample()'s pose buffers are laid out for a set: made again on the next call
     model.reset();
     skin.reset();
+    weights.reset();
     view = PoseView{};
 }
 
@@ -93,6 +94,22 @@ void lay_out(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffer>& b, s
     }
 }
 
+// sample()'s weights, laid out for `in` (grown, never shrunk).
+void lay_out_weights(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffer>& b, std::span<const Instance> in) {
+    if (!b) b = std::make_unique<detail::PoseBuffer>(e);
+    b->weights = true;
+    b->skeletons.resize(in.size());
+    b->first_joint.resize(in.size());
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        b->skeletons[i] = in[i].skeleton;
+        b->first_joint[i] = static_cast<std::uint32_t>(total);
+        total += e.set->skeleton_info[in[i].skeleton].weights;
+    }
+    b->joints = total;
+    b->data.resize(std::max<std::size_t>(16, total * sizeof(float)));
+}
+
 }  // namespace
 
 void AnimationEngine::Impl::sample(std::span<const Instance> in) {
@@ -115,12 +132,18 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     if (set->any_bind) lay_out(*this, skin, total);
     const detail::SamplingOutputs out{options.write_local ? local.get() : nullptr, model.get(),
                                       set->any_bind ? skin.get() : nullptr};
+    if (set->has_weights) lay_out_weights(*this, weights, in);
 
     f.own.begin();
     f.start(f.own);
     std::size_t dispatches = 0;
     try {
         dispatches = detail::record_sampling(f, in, f.times, model->first_joint, true, out);
+        if (set->has_weights && weights->joints > 0) {
+            detail::record_weights(f, in, f.times, *weights);
+            f.outputs.push_back(weights.get());
+            ++dispatches;
+        }
     } catch (...) {
         f.recording = false;
         throw;
@@ -134,6 +157,10 @@ void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     view.local = out.local ? std::span<const Transform>(local->data.as<Transform>(), total) : std::span<const Transform>();
     view.model = {model->data.as<Mat3x4>(), total};
     view.skinning = out.skin ? std::span<const Mat3x4>(skin->data.as<Mat3x4>(), total) : view.model;
+    if (set->has_weights) {
+        view.first_weight = {weights->first_joint.data(), in.size()};
+        view.weights = {weights->data.as<float>(), weights->joints};
+    }
     timing.instances = in.size();
     timing.joints = total;
     timing.dispatches = dispatches;
@@ -175,6 +202,9 @@ void AnimationEngine::sample(std::span<const Instance> instances, PoseBatch& out
     out.first_joint.assign(impl_->view.first_joint.begin(), impl_->view.first_joint.end());
     out.model.assign(impl_->view.model.begin(), impl_->view.model.end());
     out.local.assign(impl_->view.local.begin(), impl_->view.local.end());
+    out.first_weight.assign(impl_->view.first_weight.begin(), impl_->view.first_weight.end());
+    out.weights.assign(impl_->view.weights.begin(), impl_->view.weights.end());
+    if (out.first_weight.empty()) out.first_weight.assign(instances.size(), 0);  // no morph slots
     out.skinning = out.model;
     for (std::size_t i = 0; i < instances.size(); ++i) {
         const SkeletonInfo& s = impl_->set->skeleton_info[instances[i].skeleton];
@@ -188,6 +218,9 @@ void AnimationEngine::to_pose_batch(const PoseView& view, const AnimationSet& se
     out.first_joint.assign(view.first_joint.begin(), view.first_joint.end());
     out.model.assign(view.model.begin(), view.model.end());
     out.local.assign(view.local.begin(), view.local.end());
+    out.first_weight.assign(view.first_weight.begin(), view.first_weight.end());
+    out.weights.assign(view.weights.begin(), view.weights.end());
+    if (out.first_weight.empty()) out.first_weight.assign(out.first_joint.size(), 0);  // no morph slots
     out.skinning = out.model;
     for (std::size_t i = 0; i < instances.size() && i < out.first_joint.size(); ++i) {
         const Skeleton& s = set.skeletons.at(instances[i].skeleton);

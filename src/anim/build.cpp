@@ -291,7 +291,7 @@ struct Builder {
     // A clip: re-checked as Clip::build does against the largest skeleton (it may have been
     // edited after its build), its track table, and the grid layout where it qualifies.
     void add_clip(const Clip& clip) {
-        const Clip checked = Clip::build(clip.name, clip.tracks, std::max<std::size_t>(max_joints, 1));
+        const Clip checked = Clip::build(clip.name, clip.tracks, std::max<std::size_t>(max_joints, 1), clip.weight_tracks);
         std::uint32_t table = 0;
         for (const Track& t : checked.tracks) table = std::max(table, static_cast<std::uint32_t>(t.joint) + 1);
         const std::uint32_t first_track = static_cast<std::uint32_t>(out.tracks.size());
@@ -320,6 +320,53 @@ struct Builder {
         out.clips.push_back(grid_record);
         out.clip_summaries.push_back({checked.start_time, checked.end_time, table, grid});
     }
+
+    // The morph records (GpuAnimationSet::Arrays::morph), after the skeletons and clips. A weight
+    // track whose K differs from a skeleton's slot of the same joint is refused: the shader samples
+    // K weights into the slot without a check.
+    void add_morph(const AnimationSet& set) {
+        bool any = false;
+        for (const Skeleton& s : set.skeletons) any = any || !s.morph_slots.empty();
+        if (!any) return;  // no weights output: weight tracks are not uploaded
+        auto index = [](const std::vector<glm::uvec4>& v) { return static_cast<std::uint32_t>(v.size()); };
+        auto at = [](const std::vector<float>& v) { return static_cast<std::uint32_t>(v.size()); };
+        std::vector<glm::uvec4>& M = out.morph;
+        std::vector<float>& V = out.morph_values;
+        const std::size_t S = set.skeletons.size();
+        M.assign(S + set.clips.size(), glm::uvec4(0));
+        for (std::size_t s = 0; s < S; ++s) {
+            const Skeleton& sk = set.skeletons[s];
+            M[s] = glm::uvec4(index(M), static_cast<std::uint32_t>(sk.morph_slots.size()),
+                              static_cast<std::uint32_t>(sk.weight_count()), 0);
+            std::uint32_t offset = 0;
+            for (const Skeleton::MorphSlot& slot : sk.morph_slots) {
+                const auto k = static_cast<std::uint32_t>(slot.defaults.size());
+                M.push_back({static_cast<std::uint32_t>(slot.joint), k, at(V), offset});
+                V.insert(V.end(), slot.defaults.begin(), slot.defaults.end());
+                offset += k;
+            }
+            out.skeleton_summaries[s].weights = offset;
+        }
+        for (std::size_t c = 0; c < set.clips.size(); ++c) {
+            const Clip& clip = set.clips[c];
+            M[S + c] = glm::uvec4(index(M), static_cast<std::uint32_t>(clip.weight_tracks.size()), 0, 0);
+            for (std::size_t i = 0; i < clip.weight_tracks.size(); ++i) {
+                const WeightTrack& t = clip.weight_tracks[i];
+                for (std::size_t s = 0; s < S; ++s)
+                    for (const Skeleton::MorphSlot& slot : set.skeletons[s].morph_slots)
+                        if (slot.joint == t.joint && slot.defaults.size() != t.targets)
+                            throw InvalidInput("clip '" + clip.name + "': weight track " + std::to_string(i) + " (joint " +
+                                               std::to_string(t.joint) + ") has " + std::to_string(t.targets) +
+                                               " weights a key, skeleton " + std::to_string(s) + "'s morph slot of the joint " +
+                                               std::to_string(slot.defaults.size()));
+                if (t.targets > 0xffffu) throw InvalidInput("clip '" + clip.name + "': weight track " + std::to_string(i) + " has over 65535 targets");
+                M.push_back({static_cast<std::uint32_t>(t.joint), t.targets | static_cast<std::uint32_t>(t.interpolation) << 16,
+                             static_cast<std::uint32_t>(t.times.size()), at(V)});
+                V.insert(V.end(), t.times.begin(), t.times.end());
+                V.insert(V.end(), t.values.begin(), t.values.end());
+            }
+        }
+    }
 };
 
 }  // namespace
@@ -331,6 +378,7 @@ GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options) {
     b.f.quantized_vectors = options.translations_scales != VectorFormat::float32;
     for (std::size_t s = 0; s < set.skeletons.size(); ++s) b.add_skeleton(s, set.skeletons[s]);
     for (const Clip& clip : set.clips) b.add_clip(clip);
+    b.add_morph(set);
     b.f.slerp_terms = slerp_terms_for(b.slerp_x_min);
     return std::move(b.built);
 }
@@ -343,7 +391,8 @@ bool GpuAnimationSet::operator==(const GpuAnimationSet& other) const {
     return same(a_.skeletons, o.skeletons) && same(a_.joints, o.joints) && same(a_.binds, o.binds) &&
            same(a_.levels, o.levels) && same(a_.clips, o.clips) && same(a_.tracks, o.tracks) &&
            same(a_.times, o.times) && same(a_.values, o.values) && same(a_.grid_joints, o.grid_joints) &&
-           same(a_.packed, o.packed) && a_.skeleton_summaries == o.skeleton_summaries &&
+           same(a_.packed, o.packed) && same(a_.morph, o.morph) && same(a_.morph_values, o.morph_values) &&
+           a_.skeleton_summaries == o.skeleton_summaries &&
            a_.clip_summaries == o.clip_summaries && a_.level_width == o.level_width && a_.features == o.features;
 }
 
@@ -365,7 +414,7 @@ bool GpuAnimationSet::animates(std::size_t clip, std::uint32_t joint, TrackPath 
 std::size_t GpuAnimationSet::bytes() const {
     auto b = [](const auto& v) { return v.size() * sizeof(v[0]); };
     return b(a_.skeletons) + b(a_.joints) + b(a_.binds) + b(a_.levels) + b(a_.clips) + b(a_.tracks) + b(a_.times) +
-           b(a_.values) + b(a_.grid_joints) + b(a_.packed);
+           b(a_.values) + b(a_.grid_joints) + b(a_.packed) + b(a_.morph) + b(a_.morph_values);
 }
 
 std::size_t GpuAnimationSet::key_bytes() const {

@@ -82,7 +82,7 @@ private:
 
 // The summaries as plain words (no padding bytes in the file).
 struct SkeletonWords {
-    std::uint32_t joints, has_bind;
+    std::uint32_t joints, has_bind, weights;
 };
 struct ClipWords {
     float start, end;
@@ -104,8 +104,10 @@ void save(const GpuAnimationSet& set, const std::filesystem::path& file) {
     w.array(A.values);
     w.array(A.grid_joints);
     w.array(A.packed);
+    w.array(A.morph);
+    w.array(A.morph_values);
     std::vector<SkeletonWords> sk;
-    for (const auto& s : A.skeleton_summaries) sk.push_back({s.joints, s.has_bind ? 1u : 0u});
+    for (const auto& s : A.skeleton_summaries) sk.push_back({s.joints, s.has_bind ? 1u : 0u, s.weights});
     w.array(sk);
     std::vector<ClipWords> cl;
     for (const auto& c : A.clip_summaries) cl.push_back({c.start, c.end, c.min_joints, c.grid ? 1u : 0u});
@@ -176,8 +178,10 @@ GpuAnimationSet load(const std::filesystem::path& path) {
     A.values = r.array<glm::vec4>("key values");
     A.grid_joints = r.array<glm::uvec4>("grid records");
     A.packed = r.array<std::uint32_t>("quantized keys");
+    A.morph = r.array<glm::uvec4>("morph records");
+    A.morph_values = r.array<float>("morph values");
     for (const SkeletonWords& s : r.array<SkeletonWords>("skeleton summaries"))
-        A.skeleton_summaries.push_back({s.joints, s.has_bind != 0});
+        A.skeleton_summaries.push_back({s.joints, s.has_bind != 0, s.weights});
     for (const ClipWords& c : r.array<ClipWords>("clip summaries"))
         A.clip_summaries.push_back({c.start, c.end, c.min_joints, c.grid != 0});
     A.level_width = r.array<std::uint32_t>("level widths");

@@ -140,6 +140,10 @@ struct ResidentSet::Impl {
     gpu::Context& ctx;
     gpu::Buffer skeletons, joints, binds, level_lists;  // the skeletons: every page's
     gpu::Buffer clip_ranges;  // per clip (start, end, bits of min_joints, 0): GPU-driven input's checks
+    gpu::Buffer morph, morph_values;  // the morph records and values (anim_weights.comp), whole
+    bool has_weights = false;         // some skeleton has morph slots
+    std::vector<std::vector<glm::uvec2>> morph_slots;  // per skeleton: (joint, first weight) per slot
+    std::vector<std::vector<float>> morph_defaults;    // per skeleton: its slots' defaults, in order
     std::vector<Page> pages;
     std::vector<std::uint32_t> clip_page;  // the page of each clip
     std::size_t max_joints = 0;  // of the largest skeleton: a GPU-driven instance's output slot
@@ -157,7 +161,7 @@ struct ResidentSet::Impl {
     std::mutex pipelines_mutex;
     std::map<SerialVariant, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
     std::map<GridVariant, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
-    std::unique_ptr<gpu::ComputePipeline> levels, level, blend, local_to_model, skin_stage;
+    std::unique_ptr<gpu::ComputePipeline> levels, level, blend, local_to_model, skin_stage, weights;
 
     Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options);
 
@@ -229,10 +233,13 @@ struct AnimationEngine::Impl {
     // write, so that consecutive dispatches without a barrier (pages, the grid and general paths)
     // do not write and then read the same buffer (synchronization validation reports that).
     gpu::Buffer read_placeholder;
+    // SkinMeshJob's pipelines (skin_job.cpp), [method][influences / 4], made on first use: they do
+    // not depend on the set (a morph-only mesh needs none).
+    std::unique_ptr<gpu::ComputePipeline> skin_mesh[2][3];
     // sample(), the one-call convenience: a pose job in a private frame, into pose buffers of its
     // own that each call lays out for its instances (grown, never shrunk).
     std::unique_ptr<Frame::Impl> frame;
-    std::unique_ptr<detail::PoseBuffer> local, model, skin;
+    std::unique_ptr<detail::PoseBuffer> local, model, skin, weights;
     PoseView view;
     SampleTiming timing;
 
@@ -262,6 +269,9 @@ struct PoseBuffer {
     // A slot layout (make_model_slots): instance i at i × the set's largest skeleton, its skeleton
     // chosen on the GPU (GPU-driven input); only a PoseJob with gpu_instances writes it.
     bool slots = false;
+    // Morph weights (MorphWeights): data holds floats, first_joint each instance's first weight,
+    // joints the weights of every instance.
+    bool weights = false;
     PoseBuffer(AnimationEngine::Impl& e) : engine(&e), set_id(e.set->id), data(e.ctx), records(e.ctx) {}
 };
 
@@ -284,6 +294,9 @@ struct Frame::Impl {
     std::size_t scratch_used = 0;
     std::vector<const detail::PoseBuffer*> touched;  // inputs uploaded or outputs written this frame
     std::vector<const detail::PoseBuffer*> outputs;
+    // Outputs that are not pose buffers (the skin cache's vertices and counters), read back by
+    // submit() too.
+    std::vector<const gpu::Buffer*> read_back;
     std::vector<float> times;  // a sample or pose job's clip times, clamped/wrapped (reused)
     std::vector<Chunk> chunks;  // a sampling's chunks (one output binding each)
     std::vector<PageSegment> segments;  // per chunk and page of the set
@@ -336,6 +349,7 @@ struct Frame::Impl {
     void submit(const gpu::Commands::Semaphores& sync) {
         if (!recording || cmd != &own) throw InvalidInput("anim::Frame: submit or run without begin()");
         for (const detail::PoseBuffer* p : outputs) own.download(p->data);
+        for (const gpu::Buffer* b : read_back) own.download(*b);
         recording = false;
         own.submit(sync);
     }
@@ -359,6 +373,7 @@ struct Frame::Impl {
         borrowed_used = 0;
         touched.clear();
         outputs.clear();
+        read_back.clear();
         jobs = 0;
         recording = true;
     }
@@ -386,6 +401,14 @@ struct SamplingOutputs {
 };
 std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::span<const float> times,
                             std::span<const std::uint32_t> first_joint, bool hierarchy, const SamplingOutputs& out);
+
+// Morph weights (weights_job.cpp): a weights output for `layout`'s skeletons (identity: the
+// defaults); the check of a job's given weights (null: a MorphWeights made by default) against its instances' skeletons; and the one recorder
+// of weight sampling (sample and pose jobs, sample()): one dispatch, clip times as computed.
+std::unique_ptr<PoseBuffer> make_weights(AnimationEngine::Impl& e, std::span<const Instance> layout);
+JobResult check_weights(const std::string& job, const PoseBuffer* weights, std::span<const std::uint32_t> skeletons,
+                        bool gpu_input);
+void record_weights(Frame::Impl& f, std::span<const Instance> in, std::span<const float> times, const PoseBuffer& out);
 
 }  // namespace detail
 

@@ -200,4 +200,54 @@ void randomize_times(Crowd& crowd, std::uint32_t seed) {
     }
 }
 
+TwistCylinder generate_twist_cylinder(const TwistOptions& o) {
+    const auto finite_positive = [](float v) { return std::isfinite(v) && v > 0; };
+    if (o.rings < 3 || o.rings % 2 == 0) throw InvalidInput("twist cylinder: the ring count must be odd and at least 3");
+    if (o.segments < 3) throw InvalidInput("twist cylinder: at least 3 segments a ring");
+    if (!finite_positive(o.radius) || !finite_positive(o.height) || !finite_positive(o.duration))
+        throw InvalidInput("twist cylinder: radius, height and duration must be positive numbers");
+    if (!(o.twist >= 0 && o.twist < std::numbers::pi_v<float>))
+        throw InvalidInput("twist cylinder: the twist must be in [0, pi) radians");
+    TwistCylinder out;
+    Skeleton& s = out.skeleton;
+    s.joint_names = {"base", "twist"};
+    s.parents = {-1, 0};
+    s.rest_pose = {Transform(), Transform(glm::quat(1, 0, 0, 0), glm::vec3(0, 0.5f * o.height, 0))};
+    s.inverse_bind = {glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), glm::vec3(0, -0.5f * o.height, 0))};
+    const float half = 0.5f * o.twist;
+    Track twist;
+    twist.joint = 1;
+    twist.path = TrackPath::rotation;
+    twist.interpolation = Interpolation::linear;
+    twist.times = {0.0f, o.duration};
+    twist.values = {0, 0, 0, 1, 0, std::sin(half), 0, std::cos(half)};
+    out.clip = Clip::build("twist", {twist}, 2);
+
+    Mesh& m = out.mesh;
+    m.name = "twist cylinder";
+    m.skinned = true;
+    m.file_normals = true;  // given here, not derived from the triangles
+    const std::size_t n = o.segments;
+    for (std::size_t r = 0; r < o.rings; ++r) {
+        const float h = float(r) / float(o.rings - 1);  // joint 1's weight
+        for (std::size_t k = 0; k < n; ++k) {
+            const double phi = 2.0 * std::numbers::pi * double(k) / double(n);
+            const float c = float(std::cos(phi)), sn = float(std::sin(phi));
+            m.positions.emplace_back(o.radius * c, h * o.height, o.radius * sn);
+            m.normals.emplace_back(c, 0.0f, sn);
+            m.tangents.emplace_back(-sn, 0.0f, c, 1.0f);
+            m.joints.emplace_back(0, 1, 0, 0);
+            m.weights.emplace_back(1.0f - h, h, 0.0f, 0.0f);
+        }
+    }
+    for (std::size_t r = 0; r + 1 < o.rings; ++r)
+        for (std::size_t k = 0; k < n; ++k) {
+            const auto at = [n](std::size_t ring, std::size_t seg) { return std::uint32_t(ring * n + seg % n); };
+            for (std::uint32_t i : {at(r, k), at(r, k + 1), at(r + 1, k + 1), at(r, k), at(r + 1, k + 1), at(r + 1, k)})
+                m.indices.push_back(i);
+        }
+    out.middle_ring_first = (o.rings / 2) * n;
+    return out;
+}
+
 }  // namespace quatvk::anim

@@ -64,7 +64,8 @@ template <class T> std::vector<T> slice(const std::vector<T>& v, const Extent& e
 ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options)
     : context(device.context()),
       ctx(*context),
-      skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clip_ranges(ctx), id(next_set_id++) {
+      skeletons(ctx), joints(ctx), binds(ctx), level_lists(ctx), clip_ranges(ctx), morph(ctx), morph_values(ctx),
+      id(next_set_id++) {
     const detail::SetArrays& A = detail::arrays(set);
     // Any set, built or hand-made: every index the shaders follow stays inside its array.
     detail::check_layout(set, "ResidentSet");
@@ -85,6 +86,8 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     fits("its inverse bind matrices", A.binds.size() * sizeof(glm::vec4));
     fits("its level lists", A.levels.size() * sizeof(std::uint32_t));
     fits("its clip ranges", A.clip_summaries.size() * sizeof(glm::vec4));
+    fits("its morph records", A.morph.size() * sizeof(glm::uvec4));  // not paged: weights are small
+    fits("its morph weights", A.morph_values.size() * sizeof(float));
 
     // Pages: clips in order, a page closed where the next clip would take one of its arrays past
     // one binding. One page where the whole set fits: its arrays as they are.
@@ -181,6 +184,18 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     write(joints, A.joints);
     write(binds, A.binds);
     write(level_lists, A.levels);
+    write(morph, A.morph);
+    write(morph_values, A.morph_values);
+    has_weights = !A.morph.empty();
+    morph_slots.resize(A.skeleton_summaries.size());
+    morph_defaults.resize(A.skeleton_summaries.size());
+    for (std::size_t sk = 0; has_weights && sk < morph_slots.size(); ++sk)
+        for (std::uint32_t k = 0; k < A.morph[sk].y; ++k) {
+            const glm::uvec4 slot = A.morph[A.morph[sk].x + k];  // (joint, K, first default, first weight)
+            morph_slots[sk].emplace_back(slot.x, slot.w);
+            morph_defaults[sk].insert(morph_defaults[sk].end(), A.morph_values.begin() + slot.z,
+                                      A.morph_values.begin() + slot.z + slot.y);
+        }
     features = A.features;
     skeleton_info = A.skeleton_summaries;
     clip_info = A.clip_summaries;
@@ -213,7 +228,8 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
         ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words), hierarchy_desc);
     gpu::Commands cmd(ctx);
     cmd.begin();
-    for (gpu::Buffer* buffer : {&skeletons, &joints, &binds, &level_lists, &clip_ranges}) cmd.upload(*buffer);
+    for (gpu::Buffer* buffer : {&skeletons, &joints, &binds, &level_lists, &clip_ranges, &morph, &morph_values})
+        cmd.upload(*buffer);
     for (Page& g : pages)
         for (gpu::Buffer* buffer : {&g.clips, &g.tracks, &g.times, &g.values, &g.grid_joints, &g.packed}) cmd.upload(*buffer);
     cmd.run();
@@ -221,7 +237,8 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
 
 std::size_t ResidentSet::Impl::device_bytes() const {
     std::size_t bytes = 0;
-    for (const gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clip_ranges}) bytes += b->size();
+    for (const gpu::Buffer* b : {&skeletons, &joints, &binds, &level_lists, &clip_ranges, &morph, &morph_values})
+        bytes += b->size();
     for (const Page& g : pages)
         for (const gpu::Buffer* b : {&g.clips, &g.tracks, &g.times, &g.values, &g.grid_joints, &g.packed})
             bytes += b->size();

@@ -66,6 +66,8 @@ JobResult validate_sample(const SampleJob& j, std::vector<float>& times) {
     const bool gpu = j.gpu_instances != nullptr;
     const PoseBuffer* out = detail::buffer_of(j.output);
     if (JobResult r = check_pose(job, "output", out, gpu); !r) return r;
+    if (j.weights)
+        if (JobResult r = detail::check_weights(job, detail::buffer_of(j.weights), out->skeletons, gpu); !r) return r;
     if (!gpu) return check_instances(job, j.instances, *out, times);
     if (!j.instances.empty()) return fail(job, "both instances and gpu_instances are given (one input)");
     return check_gpu_instances(job, *j.gpu_instances, *out);
@@ -94,7 +96,7 @@ JobResult check_gpu_instances(const std::string& job, const vulkan::GpuInstances
 }
 
 JobResult validate_pose(const PoseJob& j, std::vector<float>& times) {
-    const auto& [instances, model, skinning, gpu_instances] = j;
+    const auto& [instances, model, skinning, gpu_instances, weights] = j;
     const std::string job = "PoseJob";
     const bool gpu = gpu_instances != nullptr;
     const PoseBuffer* out = detail::buffer_of(model);
@@ -105,6 +107,8 @@ JobResult validate_pose(const PoseJob& j, std::vector<float>& times) {
         if (s == out) return fail(job, "model and skinning are the same buffer");
         if (s->skeletons != out->skeletons) return fail(job, "model and skinning have different layouts (skeletons per instance)");
     }
+    if (weights)
+        if (JobResult r = detail::check_weights(job, detail::buffer_of(weights), out->skeletons, gpu); !r) return r;
     if (!gpu) return check_instances(job, instances, *out, times);
     if (!instances.empty()) return fail(job, "both instances and gpu_instances are given (one input)");
     return check_gpu_instances(job, *gpu_instances, *out);
@@ -273,12 +277,18 @@ JobResult Frame::add(const SampleJob& job) {
     Impl& f = *impl_;
     if (JobResult r = validate_sample(job, f.times); !r) return r;
     PoseBuffer& out = *detail::buffer_of(job.output);
-    if (&f.engine != out.engine) return JobResult::failure("SampleJob: the output belongs to another engine");
+    PoseBuffer* weights = detail::buffer_of(job.weights);
+    if (&f.engine != out.engine || (weights && &f.engine != weights->engine))
+        return JobResult::failure("SampleJob: an output belongs to another engine");
     f.before_job({});
     if (job.gpu_instances)
         record_gpu_sampling(f, *job.gpu_instances, false, {&out, nullptr, nullptr});
     else
         detail::record_sampling(f, job.instances, f.times, out.first_joint, false, {&out, nullptr, nullptr});
+    if (weights) {
+        detail::record_weights(f, job.instances, f.times, *weights);
+        f.wrote(weights);
+    }
     f.wrote(&out);
     return {};
 }
@@ -288,13 +298,18 @@ JobResult Frame::add(const PoseJob& job) {
     if (JobResult r = validate_pose(job, f.times); !r) return r;
     PoseBuffer& model = *detail::buffer_of(job.model);
     PoseBuffer* skin = detail::buffer_of(job.skinning);
-    if (&f.engine != model.engine || (skin && &f.engine != skin->engine))
+    PoseBuffer* weights = detail::buffer_of(job.weights);
+    if (&f.engine != model.engine || (skin && &f.engine != skin->engine) || (weights && &f.engine != weights->engine))
         return JobResult::failure("PoseJob: an output belongs to another engine");
     f.before_job({});
     if (job.gpu_instances)
         record_gpu_sampling(f, *job.gpu_instances, true, {nullptr, &model, skin});
     else
         detail::record_sampling(f, job.instances, f.times, model.first_joint, true, {nullptr, &model, skin});
+    if (weights) {
+        detail::record_weights(f, job.instances, f.times, *weights);
+        f.wrote(weights);
+    }
     f.wrote(&model);
     if (skin) f.wrote(skin);
     return {};

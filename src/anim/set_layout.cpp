@@ -64,6 +64,49 @@ void visit_clip_data(const GpuAnimationSet& set, std::size_t c, const ClipDataVi
     visit(ClipArray::grid_joints, g.w, A.joints.size(), "grid record");
 }
 
+namespace {
+
+// The morph records as anim_weights.comp follows them (anim_build.hpp Arrays::morph).
+template <class Bad> void check_morph_layout(const GpuAnimationSet& set, const Bad& bad) {
+    const SetArrays& A = arrays(set);
+    const std::size_t S = A.skeleton_summaries.size(), C = A.clip_summaries.size();
+    const std::uint64_t values = A.morph_values.size();
+    auto within = [](std::uint64_t first, std::uint64_t count, std::uint64_t size) { return first <= size && count <= size - first; };
+    if (A.morph.empty()) {
+        if (!A.morph_values.empty()) bad("morph values without records");
+        for (const auto& s : A.skeleton_summaries)
+            if (s.weights) bad("morph weights without records");
+        return;
+    }
+    if (A.morph.size() < S + C) bad("morph records");
+    for (std::size_t s = 0; s < S; ++s) {
+        const glm::uvec4 r = A.morph[s];
+        if (r.x < S + C || !within(r.x, r.y, A.morph.size()) || r.z != A.skeleton_summaries[s].weights)
+            bad("skeleton " + std::to_string(s) + " morph record");
+        std::uint64_t next = 0;  // slots follow one another in an instance's weights
+        for (std::uint32_t k = 0; k < r.y; ++k) {
+            const glm::uvec4 slot = A.morph[r.x + k];
+            if (slot.y == 0 || slot.w != next || !within(slot.z, slot.y, values))
+                bad("skeleton " + std::to_string(s) + " morph slot " + std::to_string(k));
+            next += slot.y;
+        }
+        if (next != r.z) bad("skeleton " + std::to_string(s) + " morph weights");
+    }
+    for (std::size_t c = 0; c < C; ++c) {
+        const glm::uvec4 r = A.morph[S + c];
+        if (r.x < S + C || !within(r.x, r.y, A.morph.size())) bad("clip " + std::to_string(c) + " morph record");
+        for (std::uint32_t k = 0; k < r.y; ++k) {
+            const glm::uvec4 t = A.morph[r.x + k];
+            const std::uint64_t targets = t.y & 0xffffu, interp = t.y >> 16;
+            const std::uint64_t per_key = targets * (interp == QUATVK_INTERPOLATION_CUBIC ? 3 : 1);
+            if (targets == 0 || interp > QUATVK_INTERPOLATION_CUBIC || t.z == 0 || !within(t.w, t.z * (1 + per_key), values))
+                bad("clip " + std::to_string(c) + " weight track " + std::to_string(k));
+        }
+    }
+}
+
+}  // namespace
+
 void check_layout(const GpuAnimationSet& set, const std::string& who) {
     const SetArrays& A = arrays(set);
     auto bad = [&](const std::string& what) { throw InvalidInput(who + ": corrupt: " + what); };
@@ -98,6 +141,7 @@ void check_layout(const GpuAnimationSet& set, const std::string& who) {
         }
         joint0 += n;
     }
+    check_morph_layout(set, bad);
     for (std::size_t c = 0; c < A.clip_summaries.size(); ++c) {
         const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
         const auto& summary = A.clip_summaries[c];

@@ -68,7 +68,7 @@ Buffer::Buffer(Buffer&& o) noexcept
       staging_(std::exchange(o.staging_, VK_NULL_HANDLE)),
       staging_memory_(std::exchange(o.staging_memory_, VK_NULL_HANDLE)),
       mapped_(std::exchange(o.mapped_, nullptr)), size_(std::exchange(o.size_, 0)),
-      borrowed_(std::exchange(o.borrowed_, false)), views_(std::exchange(o.views_, {})) {}
+      borrowed_(std::exchange(o.borrowed_, false)), extra_usage_(o.extra_usage_), views_(std::exchange(o.views_, {})) {}
 
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
     if (this != &o) {
@@ -81,6 +81,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
         mapped_ = std::exchange(o.mapped_, nullptr);
         size_ = std::exchange(o.size_, 0);
         borrowed_ = std::exchange(o.borrowed_, false);
+        extra_usage_ = o.extra_usage_;
         views_ = std::exchange(o.views_, {});
     }
     return *this;
@@ -115,10 +116,8 @@ void Buffer::resize(std::size_t bytes) {
     bytes = std::max<std::size_t>(256, (bytes + 255) & ~std::size_t(255));
     if (bytes <= size_) return;
     release();
-    constexpr VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                         VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
-                                         VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-                                         VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT | extra_usage_;
     if (ctx_->unified_memory()) {
         Allocation a = allocate(*ctx_, bytes, usage, kHostMemory, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
         buffer_ = a.buffer;

@@ -81,6 +81,9 @@ inline std::uint32_t group_count(std::size_t n, std::uint32_t local_size) {
 class Buffer {
 public:
     explicit Buffer(Context& ctx) : ctx_(&ctx) {}
+    // With usages beyond storage, texel and transfer (the skin cache's vertex buffers:
+    // VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, so that a renderer draws them directly).
+    Buffer(Context& ctx, VkBufferUsageFlags extra_usage) : ctx_(&ctx), extra_usage_(extra_usage) {}
     // A Buffer over the caller's VkBuffer of at least `size` bytes, bound like quatvk's own but
     // never destroyed, resized or mapped here (vulkan.hpp's GPU-driven input).
     static Buffer borrow(Context& ctx, VkBuffer buffer, std::size_t size) {
@@ -140,6 +143,7 @@ private:
     void* mapped_ = nullptr;
     std::size_t size_ = 0;
     bool borrowed_ = false;  // the caller's VkBuffer (borrow): release() only forgets it
+    VkBufferUsageFlags extra_usage_ = 0;
     mutable std::vector<View> views_;
 };
 

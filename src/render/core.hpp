@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -76,13 +77,24 @@ struct Allocation {
     VkDeviceSize size = 0;
 };
 
-// One vertex of a skinned mesh as render_skinned.vert reads it.
-struct SkinnedVertex {
-    glm::vec3 position, normal;
-    glm::uvec4 joints;
-    glm::vec4 weights;
+// The push constants of render_text.vert.
+struct TextPush {
+    glm::vec4 color;
+    glm::vec2 extent;  // the picture's size in pixels
 };
-static_assert(sizeof(SkinnedVertex) == 56);
+static_assert(sizeof(TextPush) == 24);
+
+// The push constants of render_vertices.vert (128 bytes: Vulkan's guaranteed minimum).
+struct VerticesPush {
+    glm::mat4 view_projection;
+    glm::vec4 color;
+    Mat3x4 model;
+};
+static_assert(sizeof(VerticesPush) == 128);
+
+// The labels as triangles in pixels (x right, y down from the top-left corner), three a triangle
+// (src/render/labels.cpp).
+std::vector<glm::vec2> label_triangles(std::span<const Label> labels, const glm::mat4& view_projection, VkExtent2D extent);
 
 // The push constants of render_bones.vert.
 struct LinePush {
@@ -110,28 +122,28 @@ struct Core {
     VkRenderPass pass = VK_NULL_HANDLE;
     VkDescriptorSetLayout mesh_layout = VK_NULL_HANDLE, bones_layout = VK_NULL_HANDLE;
     VkPipelineLayout mesh_pipeline_layout = VK_NULL_HANDLE, bones_pipeline_layout = VK_NULL_HANDLE;
-    VkPipeline mesh_pipeline = VK_NULL_HANDLE, bones_pipeline = VK_NULL_HANDLE, skinned_pipeline = VK_NULL_HANDLE;
-    VkPipelineLayout skinned_pipeline_layout = VK_NULL_HANDLE;
-    VkDescriptorSet skinned_set = VK_NULL_HANDLE;
-    Allocation skinned_vertices, skinned_indices;
-    const void* skinned_uploaded = nullptr;  // the meshes now in skinned_vertices / skinned_indices
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> skinned_ranges;  // (first index, count) per mesh
+    VkPipeline mesh_pipeline = VK_NULL_HANDLE, bones_pipeline = VK_NULL_HANDLE;
+    // Labels (render_text.vert: pixels in, one colour) and meshes from a vertex buffer of
+    // anim::SkinnedVertex (render_vertices.vert): push constants only, no descriptor set.
+    VkPipelineLayout text_pipeline_layout = VK_NULL_HANDLE, vertices_pipeline_layout = VK_NULL_HANDLE;
+    VkPipeline text_pipeline = VK_NULL_HANDLE, vertices_pipeline = VK_NULL_HANDLE;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     VkDescriptorSet mesh_set = VK_NULL_HANDLE, bones_set = VK_NULL_HANDLE;
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     Allocation vertices, instances, ends, readback;
+    Allocation text, mesh_vertices, mesh_indices;  // the labels' triangles, Scene::vertex_meshes
     // Frames in flight: what a frame's commands use while the frame before may still be drawn —
     // its command buffer, fence, descriptor sets and the buffers the host writes each frame. The
-    // members above (cmd, fence, the three sets, vertices, instances, ends) are the current
-    // slot's; use_slot() puts them back and takes another slot's.
+    // members above (cmd, fence, the two sets, vertices, instances, ends, text, mesh_vertices,
+    // mesh_indices) are the current slot's; use_slot() puts them back and takes another slot's.
     static constexpr std::size_t kSlots = Window::frame_slots;
     struct Slot {
         VkCommandBuffer cmd = VK_NULL_HANDLE;
         VkFence fence = VK_NULL_HANDLE;
-        VkDescriptorSet mesh_set = VK_NULL_HANDLE, bones_set = VK_NULL_HANDLE, skinned_set = VK_NULL_HANDLE;
-        Allocation vertices, instances, ends;
+        VkDescriptorSet mesh_set = VK_NULL_HANDLE, bones_set = VK_NULL_HANDLE;
+        Allocation vertices, instances, ends, text, mesh_vertices, mesh_indices;
     };
     std::vector<Slot> slots;  // kSlots, slots[current] is stale while it is current
     std::size_t current = 0;
@@ -141,17 +153,19 @@ struct Core {
             std::swap(fence, s.fence);
             std::swap(mesh_set, s.mesh_set);
             std::swap(bones_set, s.bones_set);
-            std::swap(skinned_set, s.skinned_set);
             std::swap(vertices, s.vertices);
             std::swap(instances, s.instances);
             std::swap(ends, s.ends);
+            std::swap(text, s.text);
+            std::swap(mesh_vertices, s.mesh_vertices);
+            std::swap(mesh_indices, s.mesh_indices);
         };
         if (k == current) return;
         swap_state(slots[current]);  // the current state back into its slot
         swap_state(slots[k]);        // and slot k's out
         current = k;
     }
-    enum class Input { none, mesh, skinned };
+    enum class Input { none, mesh, text, vertices };
     std::unique_ptr<Device> quatvk;  // adopted; destroyed before the device
 
     std::uint32_t memory_type(std::uint32_t bits, VkMemoryPropertyFlags want) const {
@@ -244,20 +258,26 @@ struct Core {
         stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
         stages[1].module = frag;
         stages[1].pName = "main";
-        // mesh: position, normal; skinned: position, normal, four joints, four weights (SkinnedVertex).
-        const VkVertexInputBindingDescription binding{
-            0, input == Input::skinned ? std::uint32_t(sizeof(SkinnedVertex)) : std::uint32_t(2 * sizeof(glm::vec3)),
-            VK_VERTEX_INPUT_RATE_VERTEX};
-        const VkVertexInputAttributeDescription attributes[4] = {
-            {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, sizeof(glm::vec3)},
-            {2, 0, VK_FORMAT_R32G32B32A32_UINT, offsetof(SkinnedVertex, joints)},
-            {3, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(SkinnedVertex, weights)}};
+        // mesh: position, normal; text: a pixel position; vertices: anim::SkinnedVertex's position
+        // and normal (its tangent unread).
+        VkVertexInputBindingDescription binding{0, std::uint32_t(2 * sizeof(glm::vec3)), VK_VERTEX_INPUT_RATE_VERTEX};
+        VkVertexInputAttributeDescription attributes[2] = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                                                           {1, 0, VK_FORMAT_R32G32B32_SFLOAT, sizeof(glm::vec3)}};
+        std::uint32_t attribute_count = 2;
+        if (input == Input::text) {
+            binding.stride = sizeof(glm::vec2);
+            attributes[0].format = VK_FORMAT_R32G32_SFLOAT;
+            attribute_count = 1;
+        } else if (input == Input::vertices) {
+            binding.stride = sizeof(anim::SkinnedVertex);
+            attributes[0] = {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(anim::SkinnedVertex, position)};
+            attributes[1] = {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(anim::SkinnedVertex, normal)};
+        }
         auto vin = info<VkPipelineVertexInputStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO);
         if (input != Input::none) {
             vin.vertexBindingDescriptionCount = 1;
             vin.pVertexBindingDescriptions = &binding;
-            vin.vertexAttributeDescriptionCount = input == Input::skinned ? 4 : 2;
+            vin.vertexAttributeDescriptionCount = attribute_count;
             vin.pVertexAttributeDescriptions = attributes;
         }
         auto ia = info<VkPipelineInputAssemblyStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO);

@@ -216,86 +216,62 @@ void Core::create_pipelines(VkFormat color_format, VkImageLayout final_layout) {
     VkShaderModule mesh_vert = module(quatvk_spv_render_mesh, quatvk_spv_render_mesh_words);
     VkShaderModule bones_vert = module(quatvk_spv_render_bones, quatvk_spv_render_bones_words);
     VkShaderModule flat = module(quatvk_spv_render_flat, quatvk_spv_render_flat_words);
-    pl.pSetLayouts = &mesh_layout;  // one storage buffer: the skinning matrices
-    push.size = sizeof(glm::mat4) + sizeof(glm::vec4);
-    ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &skinned_pipeline_layout), "vkCreatePipelineLayout");
-    VkShaderModule skinned_vert = module(quatvk_spv_render_skinned, quatvk_spv_render_skinned_words);
     mesh_pipeline = pipeline(mesh_pipeline_layout, mesh_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, Input::mesh, true);
     bones_pipeline = pipeline(bones_pipeline_layout, bones_vert, flat, VK_PRIMITIVE_TOPOLOGY_LINE_LIST, Input::none, false);
-    skinned_pipeline =
-        pipeline(skinned_pipeline_layout, skinned_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, Input::skinned, true);
-    for (VkShaderModule m : {mesh_vert, bones_vert, flat, skinned_vert}) fn.vkDestroyShaderModule(dev, m, nullptr);
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4 * kSlots};
+    // Labels and vertex-buffer meshes: push constants only.
+    pl.setLayoutCount = 0;
+    push.size = sizeof(TextPush);
+    ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &text_pipeline_layout), "vkCreatePipelineLayout");
+    push.size = sizeof(VerticesPush);
+    ok(fn.vkCreatePipelineLayout(dev, &pl, nullptr, &vertices_pipeline_layout), "vkCreatePipelineLayout");
+    VkShaderModule text_vert = module(quatvk_spv_render_text, quatvk_spv_render_text_words);
+    VkShaderModule vertices_vert = module(quatvk_spv_render_vertices, quatvk_spv_render_vertices_words);
+    text_pipeline = pipeline(text_pipeline_layout, text_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, Input::text, false);
+    vertices_pipeline =
+        pipeline(vertices_pipeline_layout, vertices_vert, flat, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, Input::vertices, true);
+    for (VkShaderModule m : {mesh_vert, bones_vert, flat, text_vert, vertices_vert})
+        fn.vkDestroyShaderModule(dev, m, nullptr);
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3 * kSlots};
     auto dp = info<VkDescriptorPoolCreateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO);
-    dp.maxSets = 3 * kSlots;
+    dp.maxSets = 2 * kSlots;
     dp.poolSizeCount = 1;
     dp.pPoolSizes = &size;
     ok(fn.vkCreateDescriptorPool(dev, &dp, nullptr, &pool), "vkCreateDescriptorPool");
-    const VkDescriptorSetLayout set_layouts[3] = {mesh_layout, bones_layout, mesh_layout};
+    const VkDescriptorSetLayout set_layouts[2] = {mesh_layout, bones_layout};
     auto da = info<VkDescriptorSetAllocateInfo>(VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO);
     da.descriptorPool = pool;
-    da.descriptorSetCount = 3;
+    da.descriptorSetCount = 2;
     da.pSetLayouts = set_layouts;
     for (std::size_t k = 0; k < kSlots; ++k) {  // each frame slot its own sets
         use_slot(k);
-        VkDescriptorSet sets[3];
+        VkDescriptorSet sets[2];
         ok(fn.vkAllocateDescriptorSets(dev, &da, sets), "vkAllocateDescriptorSets");
         mesh_set = sets[0];
         bones_set = sets[1];
-        skinned_set = sets[2];
     }
     use_slot(0);
 }
 
-// Records the frame into `cmd` (begun): quatvk samples into its buffers, the barrier the
-// embedding interface prescribes, then the render pass reading them in the vertex shader.
+// Records the frame into `cmd` (begun): quatvk poses and skins into its buffers, the barrier the
+// embedding interface prescribes, then the render pass reading them (bones: the model matrices in
+// the vertex shader; skinned meshes: the skin cache's output as vertex buffers).
 void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene) {
-    bool bones = false, skinned = false;
-    if (scene.pose_frame && scene.pose.model && !scene.bone_ends.empty()) {
+    bool bones = false;
+    if (scene.pose_frame && scene.pose.model) {
         vulkan::begin_frame(*scene.pose_frame, cmd);
-        if (anim::JobResult r = scene.pose_frame->add(scene.pose); !r) {
-            vulkan::end_frame(*scene.pose_frame);
-            throw InvalidInput(r.message);
-        }
+        anim::JobResult r = scene.pose_frame->add(scene.pose);
+        for (std::size_t k = 0; k < scene.skin_jobs.size() && r; ++k) r = scene.pose_frame->add(scene.skin_jobs[k]);
         vulkan::end_frame(*scene.pose_frame);
-        struct {
-            vulkan::BufferRange model, skinning;
-        } pose{vulkan::buffer(*scene.pose.model),
-               vulkan::buffer(scene.pose.skinning ? *scene.pose.skinning : *scene.pose.model)};
-        if (!scene.skinned.empty()) {
-            // The meshes go up once (while the same ones are drawn); the skinning buffer is quatvk's.
-            if (skinned_uploaded != scene.skinned.data()) {
-                std::size_t nv = 0, ni = 0;
-                for (const auto& m : scene.skinned) nv += m.positions.size(), ni += m.indices.size();
-                ensure(skinned_vertices, nv * sizeof(SkinnedVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-                ensure(skinned_indices, ni * sizeof(std::uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-                auto* v = static_cast<SkinnedVertex*>(skinned_vertices.mapped);
-                auto* x = static_cast<std::uint32_t*>(skinned_indices.mapped);
-                skinned_ranges.clear();
-                std::uint32_t base = 0, first = 0;
-                for (const auto& m : scene.skinned) {
-                    for (std::size_t i = 0; i < m.positions.size(); ++i)
-                        *v++ = {m.positions[i], m.normals[i], m.joints[i], m.weights[i]};
-                    for (std::uint32_t k : m.indices) *x++ = base + k;
-                    skinned_ranges.emplace_back(first, std::uint32_t(m.indices.size()));
-                    base += std::uint32_t(m.positions.size());
-                    first += std::uint32_t(m.indices.size());
-                }
-                skinned_uploaded = scene.skinned.data();
-            }
-            const VkDescriptorBufferInfo skin_info{pose.skinning.buffer, pose.skinning.offset, pose.skinning.range};
-            auto w = info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET);
-            w.dstSet = skinned_set;
-            w.descriptorCount = 1;
-            w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            w.pBufferInfo = &skin_info;
-            fn.vkUpdateDescriptorSets(dev, 1, &w, 0, nullptr);
-            skinned = true;
-        }
-        vulkan::barrier_before_read(*quatvk, cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT);
+        if (!r) throw InvalidInput(r.message);
+        vulkan::barrier_before_read(*quatvk, cmd,
+                                    VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+                                        (scene.skin_jobs.empty() ? VkPipelineStageFlags(0) : VkPipelineStageFlags(VK_PIPELINE_STAGE_VERTEX_INPUT_BIT)));
+    }
+    if (scene.pose_frame && scene.pose.model && !scene.bone_ends.empty()) {
+        const vulkan::BufferRange model = vulkan::buffer(*scene.pose.model);
         ensure(ends, scene.bone_ends.size() * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
         std::memcpy(ends.mapped, scene.bone_ends.data(), scene.bone_ends.size() * sizeof(std::uint32_t));
-        const VkDescriptorBufferInfo infos[2] = {{pose.model.buffer, pose.model.offset, pose.model.range},
+        const VkDescriptorBufferInfo infos[2] = {{model.buffer, model.offset, model.range},
                                                  {ends.buffer, 0, VK_WHOLE_SIZE}};
         VkWriteDescriptorSet w[2] = {info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET),
                                      info<VkWriteDescriptorSet>(VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET)};
@@ -328,6 +304,43 @@ void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& sce
         w.pBufferInfo = &buffer_info;
         fn.vkUpdateDescriptorSets(dev, 1, &w, 0, nullptr);
     }
+    // Meshes from vertex buffers: the skin cache's (written above), or host vertices into this
+    // slot's buffer; the indices into this slot's buffer. Then the labels' triangles.
+    struct VertexDraw {
+        VkBuffer buffer;
+        VkDeviceSize offset;
+        std::uint32_t first_index;
+    };
+    std::vector<VertexDraw> vertex_draws;
+    {
+        std::size_t nv = 0, ni = 0;
+        for (const VertexMesh& m : scene.vertex_meshes) nv += m.skinned ? 0 : m.vertices.size(), ni += m.indices.size();
+        if (ni > 0) {
+            ensure(mesh_vertices, nv * sizeof(anim::SkinnedVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+            ensure(mesh_indices, ni * sizeof(std::uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+            auto* v = static_cast<anim::SkinnedVertex*>(mesh_vertices.mapped);
+            auto* x = static_cast<std::uint32_t*>(mesh_indices.mapped);
+            std::size_t base = 0, first = 0;
+            for (const VertexMesh& m : scene.vertex_meshes) {
+                std::copy(m.indices.begin(), m.indices.end(), x + first);
+                if (m.skinned) {
+                    const vulkan::BufferRange range = vulkan::buffer(*m.skinned);
+                    vertex_draws.push_back({range.buffer, range.offset + m.first_vertex * sizeof(anim::SkinnedVertex),
+                                            std::uint32_t(first)});
+                } else {
+                    std::copy(m.vertices.begin(), m.vertices.end(), v + base);
+                    vertex_draws.push_back({mesh_vertices.buffer, base * sizeof(anim::SkinnedVertex), std::uint32_t(first)});
+                    base += m.vertices.size();
+                }
+                first += m.indices.size();
+            }
+        }
+    }
+    const std::vector<glm::vec2> text_triangles = label_triangles(scene.labels, scene.view_projection, extent);
+    if (!text_triangles.empty()) {
+        ensure(text, text_triangles.size() * sizeof(glm::vec2), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+        std::memcpy(text.mapped, text_triangles.data(), text_triangles.size() * sizeof(glm::vec2));
+    }
     VkClearValue clear[2]{};
     std::memcpy(clear[0].color.float32, &scene.background, sizeof(float) * 4);
     clear[1].depthStencil = {1.0f, 0};
@@ -352,19 +365,16 @@ void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& sce
         fn.vkCmdDraw(cmd, static_cast<std::uint32_t>(scene.mesh->positions.size()),
                      static_cast<std::uint32_t>(scene.instances.size()), 0, 0);
     }
-    if (skinned) {
-        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, skinned_pipeline);
-        fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, skinned_pipeline_layout, 0, 1, &skinned_set, 0,
-                                   nullptr);
-        const VkDeviceSize offset = 0;
-        fn.vkCmdBindVertexBuffers(cmd, 0, 1, &skinned_vertices.buffer, &offset);
-        fn.vkCmdBindIndexBuffer(cmd, skinned_indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-        struct {
-            glm::mat4 vp;
-            glm::vec4 color;
-        } push{scene.view_projection, scene.skin_color};
-        fn.vkCmdPushConstants(cmd, skinned_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
-        for (const auto& [first, count] : skinned_ranges) fn.vkCmdDrawIndexed(cmd, count, 1, first, 0, 0);
+    if (!vertex_draws.empty()) {
+        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, vertices_pipeline);
+        fn.vkCmdBindIndexBuffer(cmd, mesh_indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+        for (std::size_t k = 0; k < vertex_draws.size(); ++k) {
+            const VertexMesh& m = scene.vertex_meshes[k];
+            fn.vkCmdBindVertexBuffers(cmd, 0, 1, &vertex_draws[k].buffer, &vertex_draws[k].offset);
+            const VerticesPush push{scene.view_projection, m.color, m.model};
+            fn.vkCmdPushConstants(cmd, vertices_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+            fn.vkCmdDrawIndexed(cmd, std::uint32_t(m.indices.size()), 1, vertex_draws[k].first_index, 0, 0);
+        }
     }
     if (bones) {
         // Lines from quatvk's buffer: the ground grid, the bones, the joints' axis triads.
@@ -379,6 +389,14 @@ void Core::record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& sce
         if (scene.grid.w > 0) lines(2, 2 * 42);
         lines(0, static_cast<std::uint32_t>(scene.bone_ends.size()));
         if (scene.triad > 0) lines(1, 6 * static_cast<std::uint32_t>(scene.animated_joints));
+    }
+    if (!text_triangles.empty()) {  // last, over everything
+        fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, text_pipeline);
+        const VkDeviceSize offset = 0;
+        fn.vkCmdBindVertexBuffers(cmd, 0, 1, &text.buffer, &offset);
+        const TextPush push{scene.label_color, glm::vec2(float(extent.width), float(extent.height))};
+        fn.vkCmdPushConstants(cmd, text_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+        fn.vkCmdDraw(cmd, std::uint32_t(text_triangles.size()), 1, 0, 0);
     }
     fn.vkCmdEndRenderPass(cmd);
 }
@@ -411,18 +429,21 @@ void Core::destroy() noexcept {
     if (dev) {
         fn.vkDeviceWaitIdle(dev);
         quatvk.reset();  // quatvk's objects first: the device is ours
-        for (Allocation* a : {&vertices, &instances, &ends, &readback, &skinned_vertices, &skinned_indices}) release(*a);
+        for (Allocation* a : {&vertices, &instances, &ends, &readback, &text, &mesh_vertices, &mesh_indices})
+            release(*a);
         if (fence) fn.vkDestroyFence(dev, fence, nullptr);
         for (std::size_t k = 0; k < slots.size(); ++k) {  // the other slots (slots[current] is stale)
             if (k == current) continue;
-            for (Allocation* a : {&slots[k].vertices, &slots[k].instances, &slots[k].ends}) release(*a);
+            for (Allocation* a : {&slots[k].vertices, &slots[k].instances, &slots[k].ends, &slots[k].text,
+                                  &slots[k].mesh_vertices, &slots[k].mesh_indices})
+                release(*a);
             if (slots[k].fence) fn.vkDestroyFence(dev, slots[k].fence, nullptr);
         }
         if (command_pool) fn.vkDestroyCommandPool(dev, command_pool, nullptr);
         if (pool) fn.vkDestroyDescriptorPool(dev, pool, nullptr);
-        for (VkPipeline p : {mesh_pipeline, bones_pipeline, skinned_pipeline})
+        for (VkPipeline p : {mesh_pipeline, bones_pipeline, text_pipeline, vertices_pipeline})
             if (p) fn.vkDestroyPipeline(dev, p, nullptr);
-        for (VkPipelineLayout l : {mesh_pipeline_layout, bones_pipeline_layout, skinned_pipeline_layout})
+        for (VkPipelineLayout l : {mesh_pipeline_layout, bones_pipeline_layout, text_pipeline_layout, vertices_pipeline_layout})
             if (l) fn.vkDestroyPipelineLayout(dev, l, nullptr);
         for (VkDescriptorSetLayout l : {mesh_layout, bones_layout})
             if (l) fn.vkDestroyDescriptorSetLayout(dev, l, nullptr);

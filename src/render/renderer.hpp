@@ -10,6 +10,7 @@
 #include <quatvk/anim_jobs.hpp>
 #include <quatvk/gltf.hpp>
 #include <quatvk/device.hpp>
+#include <quatvk/mesh.hpp>
 
 #include <glm/glm.hpp>
 
@@ -40,23 +41,53 @@ struct Mesh {
 };
 Mesh letter_f();  // an asymmetric shape (a block letter F, 1 tall) for the comparison scene
 
-// What one picture shows: copies of a mesh, and the bones of a pose that `pose_frame` records
-// (its `pose` job, in the same command buffer; `bone_ends` lists joint pairs of pose.model).
+// A line of text over the picture (stb_easy_font's segments, drawn after the scene, no depth test).
+// Its size follows the picture's height: label_scale() pixels per font unit (a capital is 7 units
+// tall). The anchor is the ink's vertical centre and, by `align`, its left end, centre or right end.
+struct Label {
+    enum class Anchor { world, picture };  // world: a point projected by view_projection;
+                                           // picture: (x, y) in [0, 1] from the top-left corner
+    enum class Align { left, centre, right };
+    std::string text;
+    glm::vec3 at{0.0f};
+    Anchor anchor = Anchor::world;
+    Align align = Align::left;
+};
+float label_scale(std::uint32_t picture_height);  // max(1, round(height / 270))
+
+// A mesh drawn from a vertex buffer of anim::SkinnedVertex (48 bytes: position, normal, tangent,
+// what the skin cache writes) as it is, in every pass: placed by `model` (rigid; normals turned by
+// its 3×3), in one colour.
+struct VertexMesh {
+    // The skin cache's output, written by one of Scene::skin_jobs in this frame (vertices from
+    // first_vertex), or else host vertices, copied into the frame slot's buffer.
+    const anim::SkinnedVertices* skinned = nullptr;
+    std::size_t first_vertex = 0;
+    std::span<const anim::SkinnedVertex> vertices;
+    std::span<const std::uint32_t> indices;  // three per triangle
+    Mat3x4 model;
+    glm::vec4 color{0.80f, 0.72f, 0.62f, 1.0f};
+};
+
+// What one picture shows: copies of a mesh, meshes from vertex buffers, and the bones of a pose
+// that `pose_frame` records (its `pose` job, then the `skin_jobs`, in the same command buffer;
+// `bone_ends` lists joint pairs of pose.model).
 struct Scene {
     glm::mat4 view_projection{1.0f};
     glm::vec4 background{0.96f, 0.96f, 0.94f, 1.0f};
     const Mesh* mesh = nullptr;
     std::vector<MeshInstance> instances;
     anim::Frame* pose_frame = nullptr;  // the frame slot's (frames in flight: one Frame per slot)
-    anim::PoseJob pose;                 // instances, model and (for `skinned`) skinning poses
+    anim::PoseJob pose;                 // instances, model and (for skin jobs) skinning poses
+    std::vector<anim::SkinMeshJob> skin_jobs;  // the skin cache: outputs that vertex_meshes draw
     std::vector<std::uint32_t> bone_ends;
     glm::vec4 bone_color{0.1f, 0.1f, 0.1f, 1.0f};
-    // Skinned meshes of instance 0's skeleton, drawn by its skinning matrices (the same buffer).
-    std::span<const gltf::Asset::SkinnedMesh> skinned;
-    glm::vec4 skin_color{0.80f, 0.72f, 0.62f, 1.0f};
     float triad = 0;         // > 0: an axis triad of this length at each of the first animated_joints joints
     std::size_t animated_joints = 0;
     glm::vec4 grid{0.0f};    // w > 0: a ground grid at y = grid.y around (grid.x, grid.z), half size w
+    std::vector<VertexMesh> vertex_meshes;
+    std::vector<Label> labels;
+    glm::vec4 label_color{0.1f, 0.1f, 0.1f, 1.0f};
 };
 
 struct Core;  // renderer.cpp: the instance, device, pipelines shared by both targets

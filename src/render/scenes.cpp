@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 namespace quatvk::render {
 
@@ -50,16 +52,26 @@ Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerS
         const float y = (2.0f - float(c)) * row_height;
         scene.instances.push_back({rows_of(matrix(columns[c].mode, t), glm::vec3(-6.0f, y, 0.0f)),
                                    glm::vec4(columns[c].color, 1.0f)});
+        std::string name(mode_name(columns[c].mode));
+        if (columns[c].mode == InterpMode::euler_lerp) {
+            name += ' ';  // appended piece by piece: `" " + std::string` trips GCC 12's false -Wrestrict
+            name += seq.name();
+        }
+        scene.labels.push_back({name, glm::vec3(kCompareLabelRight, y, 0.0f), Label::Anchor::world, Label::Align::right});
         const glm::vec3 pale = glm::mix(columns[c].color, glm::vec3(1.0f), 0.45f);
         for (int k = 0; k <= ghosts && ghosts > 0; ++k)
             scene.instances.push_back({rows_of(0.8 * matrix(columns[c].mode, double(k) / ghosts),
                                                glm::vec3(-4.0f + float(k) * ghost_step, y, 0.0f)),
                                        glm::vec4(pale, 1.0f)});
     }
-    // x from −7 to 6, y over the five rows, widened to the picture's aspect.
-    float half_w = 6.5f, half_h = 3.3f;
+    char time[32];
+    std::snprintf(time, sizeof time, "t = %.2f", double(t));
+    scene.labels.push_back({time, glm::vec3(0.01f, 0.04f, 0.0f), Label::Anchor::picture, Label::Align::left});
+    // x from −9.8 (the labels' column left of kCompareLabelRight) to 6, y over the five rows,
+    // widened to the picture's aspect.
+    float half_w = 7.9f, half_h = 3.3f;
     if (half_w / half_h < aspect) half_w = half_h * aspect; else half_h = half_w / aspect;
-    const glm::vec3 centre(-0.5f, 0.0f, 0.0f);
+    const glm::vec3 centre(-1.9f, 0.0f, 0.0f);
     const float zoom = std::exp(-0.1f * orbit.zoom);
     scene.view_projection = glm::orthoRH_ZO(-half_w * zoom, half_w * zoom, -half_h * zoom, half_h * zoom, 0.1f, 40.0f) *
                             orbit_view(centre, 12.0f, orbit);
@@ -81,12 +93,12 @@ bool compare_preset(const std::string& name, std::string& from, std::string& to,
     return true;
 }
 
-std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<const gltf::Asset::SkinnedMesh> meshes) {
+std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<const anim::Mesh> meshes) {
     std::vector<glm::vec3> out;
     for (const Mat3x4& m : cpu.model) out.emplace_back(m.rows[0].w, m.rows[1].w, m.rows[2].w);
     const std::size_t joints = out.size();
     for (const auto& mesh : meshes)
-        for (std::size_t i = 0; i < mesh.positions.size(); i += 8) {
+        for (std::size_t i = 0; mesh.skinned && i < mesh.positions.size(); i += 8) {
             const glm::vec4 p(mesh.positions[i], 1.0f);
             glm::vec3 q(0.0f);
             for (int k = 0; k < 4; ++k) {
@@ -95,6 +107,25 @@ std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<cons
             }
             out.push_back(q);
         }
+    // Morphed meshes, placed by their node: the corners of the box that every weight in [0, 1]
+    // keeps each vertex in (base + Σ min(0, Δ) … base + Σ max(0, Δ)), so the framing holds still
+    // while the weights move.
+    for (const auto& mesh : meshes) {
+        if (mesh.skinned || mesh.node_joint < 0 || mesh.positions.empty()) continue;
+        glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            glm::vec3 a = mesh.positions[i], b = a;
+            for (const anim::MorphTarget& t : mesh.targets)
+                if (!t.positions.empty()) a += glm::min(t.positions[i], glm::vec3(0.0f)), b += glm::max(t.positions[i], glm::vec3(0.0f));
+            lo = glm::min(lo, a);
+            hi = glm::max(hi, b);
+        }
+        const Mat3x4& n = cpu.model.at(std::size_t(mesh.node_joint));
+        for (int c = 0; c < 8; ++c) {
+            const glm::vec4 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z, 1.0f);
+            out.emplace_back(glm::dot(n.rows[0], p), glm::dot(n.rows[1], p), glm::dot(n.rows[2], p));
+        }
+    }
     out.resize(std::max(out.size(), joints));
     return out;
 }

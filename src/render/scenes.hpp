@@ -24,7 +24,11 @@ glm::mat4 orbit_view(glm::vec3 centre, float distance, const Orbit& orbit);
 
 // The letter F turned from q1 to q2 by matrix-lerp, nlerp, slerp, euler-lerp (seq) and the matrix
 // power, a row each (top to bottom, or only row `solo` ≥ 0): the copy at t on the left, then
-// `ghosts` + 1 copies at t = 0, 1/ghosts, ..., 1. Orthographic, framed for the aspect (w / h).
+// `ghosts` + 1 copies at t = 0, 1/ghosts, ..., 1. Orthographic, framed for the aspect (w / h):
+// x from −9.8 to 6 (at least), the rows at y = 2.6, 1.3, 0, −1.3, −2.6. Labels: each row's mode
+// name (mode_name; euler-lerp with its sequence), right-aligned at x = kCompareLabelRight on the
+// row's centre line, and "t = 0.50" at the picture's top-left corner.
+inline constexpr float kCompareLabelRight = -6.8f;
 Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerSequence& seq, float t, int ghosts,
                     float aspect, const Mesh& mesh, int solo = -1, const Orbit& orbit = {});
 
@@ -33,8 +37,9 @@ Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerS
 glm::mat4 frame_points(std::span<const glm::vec3> points, float aspect, const Orbit& orbit = {});
 
 // What to frame for a posed model: its joints' positions and, posed on the CPU by the same
-// skinning matrices (sample_cpu's), every 8th vertex of its skinned meshes.
-std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<const gltf::Asset::SkinnedMesh> meshes);
+// skinning matrices (sample_cpu's), every 8th vertex of its skinned meshes (LBS), and of its
+// morphed meshes the corners of the box their vertices keep to for weights in [0, 1], placed by their nodes.
+std::vector<glm::vec3> framing_points(const anim::PoseBatch& cpu, std::span<const anim::Mesh> meshes);
 
 // The bones of a skeleton as joint pairs (parent, child) for Scene::bone_ends.
 std::vector<std::uint32_t> bone_ends(const anim::Skeleton& skeleton);

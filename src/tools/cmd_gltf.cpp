@@ -1,5 +1,5 @@
 // glTF and built-set subcommands of the quatvk CLI:
-//   quatvk sample FILE [--animation N] --times T1,T2,... [--device gpu|cpu] [--model-space] --csv OUT
+//   quatvk sample FILE [--animation N] --times T1,T2,... [--device gpu|cpu] [--model-space | --weights] --csv OUT
 //   quatvk info FILE
 //   quatvk build FILE.gltf -o FILE.qvk
 // FILE is a .gltf/.glb, or a .qvk built set (anim_build.hpp), told apart by the .qvk header.
@@ -31,6 +31,7 @@ struct SampleOptions {
     std::string times;
     std::string device = "gpu";
     bool model_space = false;
+    bool weights = false;
     std::string csv;
 };
 
@@ -87,6 +88,9 @@ anim::PoseBatch sample(const gltf::Asset& asset, int animation, const std::vecto
 // A .qvk built set holds what the GPU reads, not the glTF nodes and channels: rows name joints.
 // animation,joint,time,x,y,z,w per animated rotation, or animation,joint,time,m00..m23 per joint.
 int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
+    if (o.weights)
+        throw UsageError(o.file + " is a built set: --weights rows name glTF channels and nodes, which it does not "
+                                  "keep; sample the glTF file it was built from");
     if (o.device == "cpu")
         throw UsageError(o.file + " is a built set (GPU data only): --device cpu needs the glTF file it was built from");
     const anim::GpuAnimationSet set = anim::load(o.file);
@@ -138,6 +142,7 @@ int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
 int run_sample(const SampleOptions& o) {
     if (o.device != "cpu" && o.device != "gpu")
         throw UsageError("--device: unknown device '" + o.device + "' (expected gpu or cpu)");
+    if (o.weights && o.model_space) throw UsageError("--weights and --model-space: choose one output");
     std::vector<float> times = parse_times(o.times);
     if (anim::is_gpu_animation_file(o.file)) return run_sample_built(o, times);
     gltf::Asset asset = gltf::load(o.file);
@@ -164,6 +169,28 @@ int run_sample(const SampleOptions& o) {
                     << format_float(anim::clip_time(clip, times[i], anim::WrapMode::clamp));
                 for (int r = 0; r < 3; ++r)
                     for (int c = 0; c < 4; ++c) out << ',' << format_float(m.rows[r][c]);
+                out << '\n';
+            }
+        }
+    } else if (o.weights) {
+        // One row per weights channel (file order) and time: the K weights of its node's slot.
+        std::vector<const anim::WeightTrack*> channels;
+        for (const auto& t : clip.weight_tracks) channels.push_back(&t);
+        std::sort(channels.begin(), channels.end(), [](const anim::WeightTrack* x, const anim::WeightTrack* y) {
+            return x->source_channel < y->source_channel;
+        });
+        std::uint32_t most = 0;
+        for (const auto& slot : asset.skeleton.morph_slots) most = std::max(most, std::uint32_t(slot.defaults.size()));
+        out << "animation,channel,node,time";
+        for (std::uint32_t k = 0; k < most; ++k) out << ",w" << k;
+        out << '\n';
+        for (const anim::WeightTrack* t : channels) {
+            const std::size_t slot = std::size_t(asset.skeleton.weight_offset(t->joint));
+            for (std::size_t i = 0; i < times.size(); ++i) {
+                out << o.animation << ',' << t->source_channel << ',' << asset.node_of_joint[std::size_t(t->joint)]
+                    << ',' << format_float(anim::clip_time(clip, times[i], anim::WrapMode::clamp));
+                for (std::uint32_t k = 0; k < t->targets; ++k)
+                    out << ',' << format_float(pose.weights[pose.first_weight[i] + slot + k]);
                 out << '\n';
             }
         }
@@ -223,16 +250,24 @@ int run_info(const std::string& file) {
     out << "joints: " << sk.joint_count() << " (all nodes), roots " << roots << ", depth " << sk.depth()
         << ", skins " << asset.skin_count << (sk.inverse_bind.empty() ? "" : " (inverse bind matrices per joint)")
         << "\n";
-    std::size_t vertices = 0, triangles = 0;
-    for (const auto& m : asset.meshes) vertices += m.positions.size(), triangles += m.indices.size() / 3;
+    std::size_t vertices = 0, triangles = 0, skinned = 0, morphed = 0;
+    for (const auto& m : asset.meshes) {
+        vertices += m.positions.size(), triangles += m.indices.size() / 3;
+        skinned += m.skinned;
+        morphed += !m.targets.empty();
+    }
     if (!asset.meshes.empty())
-        out << "skinned meshes: " << asset.meshes.size() << " (" << vertices << " vertices, " << triangles << " triangles)\n";
+        out << "meshes: " << asset.meshes.size() << " primitive(s), " << skinned << " skinned, " << morphed
+            << " with morph targets (" << vertices << " vertices, " << triangles << " triangles)\n";
+    if (!sk.morph_slots.empty()) out << "morph weights: " << sk.weight_count() << " per instance, " << sk.morph_slots.size() << " node(s)\n";
     out << "animations: " << asset.animations.size() << "\n";
     for (std::size_t i = 0; i < asset.animations.size(); ++i) {
         const gltf::AnimationSummary& s = asset.animations[i];
-        int channels = s.rotation_channels + s.translation_channels + s.scale_channels;
+        int channels = s.rotation_channels + s.translation_channels + s.scale_channels + s.weights_channels;
         out << "  " << i << " '" << s.name << "': " << channels << " channels (rotation " << s.rotation_channels
-            << ", translation " << s.translation_channels << ", scale " << s.scale_channels << ")";
+            << ", translation " << s.translation_channels << ", scale " << s.scale_channels;
+        if (s.weights_channels) out << ", weights " << s.weights_channels;
+        out << ")";
         if (s.ignored_channels) out << " + " << s.ignored_channels << " ignored";
         out << "; ";
         std::string kinds;
@@ -297,6 +332,9 @@ void add_gltf_commands(CLI::App& app, Action& action) {
     s->add_option("--device", so->device, "gpu (default: the GPU sampler, anim_engine.hpp) or cpu (the reference, sample_cpu)");
     s->add_flag("--model-space", so->model_space,
                 "write each node's model-space 3x4 matrix (animation,node,time,m00..m23) instead of rotations");
+    s->add_flag("--weights", so->weights,
+                "write each weights channel's morph-target weights (animation,channel,node,time,w0,w1,...) instead "
+                "of rotations");
     s->add_option("--csv", so->csv, "output file, - for stdout")->required();
     s->callback([&action, so] { action = [so] { return run_sample(*so); }; });
 

@@ -4,6 +4,7 @@
 //   ... --frames-at T1,T2,... -o DIR      one PNG per time (frame_000.png, ...)
 #include "tools/commands.hpp"
 
+#include "render/models.hpp"
 #include "render/renderer.hpp"
 #include "render/scenes.hpp"
 
@@ -31,10 +32,12 @@ using Q = Quat<double>;
 struct RenderArgs {
     std::string file, scene, size = "960x540", out;
     CompareArgs compare;
-    std::string time = "0.5", frames_at;
+    std::string time, frames_at;  // time: empty for the scene's default
+    std::string skinning = "lbs";
     int animation = 0;
     int ghosts = 8;
     bool plain = false;  // bones only: no ground grid, no axis triads
+    bool no_labels = false;
 };
 
 std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text) {
@@ -69,12 +72,17 @@ std::vector<float> parse_time_list(const std::string& text, const char* option) 
 
 int run_render(const RenderArgs& a) {
     if (a.file.empty() == a.scene.empty())
-        throw UsageError(a.file.empty() ? "render needs a glTF FILE or --scene compare" : "render takes a FILE or --scene, not both");
-    if (!a.scene.empty() && a.scene != "compare") throw UsageError("--scene: unknown scene '" + a.scene + "' (known: compare)");
+        throw UsageError(a.file.empty() ? "render needs a glTF FILE or --scene compare|twist"
+                                        : "render takes a FILE or --scene, not both");
+    if (!a.scene.empty() && a.scene != "compare" && a.scene != "twist")
+        throw UsageError("--scene: unknown scene '" + a.scene + "' (known: compare, twist)");
+    const anim::SkinningMethod skinning = parse_skinning(a.skinning);
     if (a.out.empty()) throw UsageError("-o: the PNG file (or, with --frames-at, the folder) to write");
     if (a.ghosts < 0 || a.ghosts > 64) throw UsageError("--ghosts must be between 0 and 64");
     const auto [width, height] = parse_size(a.size);
-    const std::vector<float> times = a.frames_at.empty() ? parse_time_list(a.time, "--time") : parse_time_list(a.frames_at, "--frames-at");
+    // twist: by default its last frame (the full twist); otherwise t = 0.5 (compare) or 0.5 s.
+    const std::string time = !a.time.empty() ? a.time : a.scene == "twist" ? "1e9" : "0.5";
+    const std::vector<float> times = a.frames_at.empty() ? parse_time_list(time, "--time") : parse_time_list(a.frames_at, "--frames-at");
     if (a.frames_at.empty() && times.size() != 1) throw UsageError("--time takes one time (--frames-at takes several)");
     if (!a.frames_at.empty()) {
         std::error_code ec;
@@ -93,43 +101,29 @@ int run_render(const RenderArgs& a) {
     CompareRotations rotations;
     if (a.scene == "compare") {
         rotations = resolve_compare(a.compare);
-    } else {
+    } else if (a.scene.empty()) {
         asset = load_animated_model(a.file, a.animation);
     }
 
     render::Offscreen renderer(width, height);
     const render::Mesh mesh = render::letter_f();
-    std::unique_ptr<anim::AnimationEngine> engine;
-    std::unique_ptr<anim::Frame> frame;  // the pose job, recorded into the renderer's command buffer
-    anim::ModelPoses model, skinning;
-    anim::AnimationSet set;
-    if (asset) {
-        set = {{asset->skeleton}, asset->clips};
-        engine = std::make_unique<anim::AnimationEngine>(renderer.device());
-        engine->upload(set);
-        frame = std::make_unique<anim::Frame>(*engine);
-        const anim::Instance layout{0, 0, 0, anim::WrapMode::clamp};  // one instance of skeleton 0
-        model = engine->make_model_poses({&layout, 1});
-        skinning = engine->make_model_poses({&layout, 1});
-    }
+    const float aspect = float(width) / float(height);
+    // The model's set and meshes uploaded once; its pose and skin jobs recorded into the
+    // renderer's command buffer each picture (declared after the renderer: destroyed before it).
+    std::unique_ptr<render::PosedModel> model;
+    std::unique_ptr<render::TwistModel> twist;
+    if (asset) model = std::make_unique<render::PosedModel>(renderer.device(), *asset, skinning, 1);
+    if (a.scene == "twist") twist = std::make_unique<render::TwistModel>(renderer.device(), 1);
     for (std::size_t k = 0; k < times.size(); ++k) {
         render::Scene scene;
-        std::vector<anim::Instance> instances;
-        if (!asset) {
-            scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, times[k], a.ghosts,
-                                          float(width) / float(height), mesh);
+        if (model) {
+            scene = model->scene(0, std::uint32_t(a.animation), times[k], aspect, {}, a.plain);
+        } else if (twist) {
+            scene = twist->scene(0, times[k], aspect, {});
         } else {
-            instances = {{0, std::uint32_t(a.animation), times[k], anim::WrapMode::clamp}};
-            // Framing from the CPU reference's joint positions (the picture itself is the GPU's).
-            const anim::PoseBatch cpu = anim::sample_cpu(set, instances);
-            const std::vector<glm::vec3> points = render::framing_points(cpu, asset->meshes);
-            scene.view_projection = render::frame_points(points, float(width) / float(height));
-            if (!a.plain) render::add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
-            scene.pose_frame = frame.get();
-            scene.pose = {instances, &model, &skinning};
-            scene.skinned = asset->meshes;
-            scene.bone_ends = render::bone_ends(asset->skeleton);
+            scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, times[k], a.ghosts, aspect, mesh);
         }
+        if (a.no_labels) scene.labels.clear();
         try {
             renderer.draw(scene).save_png(output(k));
         } catch (const Error& e) {
@@ -145,6 +139,14 @@ int run_render(const RenderArgs& a) {
 }
 
 }  // namespace
+
+anim::SkinningMethod parse_skinning(const std::string& name) {
+    try {
+        return anim::parse_skinning_method(name);
+    } catch (const InvalidInput& e) {
+        throw UsageError(std::string("--skinning: ") + e.what());
+    }
+}
 
 gltf::Asset load_animated_model(const std::string& file, int animation) {
     gltf::Asset asset = gltf::load(file);
@@ -184,13 +186,17 @@ void add_render_commands(CLI::App& app, Action& action) {
     auto r = app.add_subcommand("render", "Render a picture offscreen (no window, no display) with quatvk's renderer: "
                                           "a glTF model's bones posed by the GPU sampler, or the comparison scene");
     r->add_option("file", ra->file, ".gltf or .glb file (or use --scene)");
-    r->add_option("--scene", ra->scene, "compare: the letter F turned by matrix-lerp, nlerp, slerp, euler-lerp and "
+    r->add_option("--scene", ra->scene, "twist: a cylinder twisted 0 to 170 degrees over 2 s, skinned by LBS (left) and "
+                                        "DQS (right); compare: the letter F turned by matrix-lerp, nlerp, slerp, euler-lerp and "
                                         "the matrix power, a row each (the copy at --time, then ghosts at even t)");
     add_compare_options(r, ra->compare);
     r->add_option("--ghosts", ra->ghosts, "compare: ghost copies at t = k/N (default 8; 0: none)");
     r->add_option("--animation", ra->animation, "FILE: animation index (default 0)");
     r->add_flag("--plain", ra->plain, "FILE: the bones only (no ground grid, no axis triads at the joints)");
-    r->add_option("--time", ra->time, "the time (FILE: seconds, clamped to the clip) or t (compare), default 0.5");
+    r->add_option("--skinning", ra->skinning, "FILE: lbs (default) or dqs, the skin cache's method for the skinned meshes");
+    r->add_flag("--no-labels", ra->no_labels, "no text over the picture (the rows' modes, the panels' skinning, the time)");
+    r->add_option("--time", ra->time,
+                  "the time (FILE, twist: seconds, clamped to the clip) or t (compare); default 0.5 (twist: the clip's end)");
     r->add_option("--frames-at", ra->frames_at, "several times T1,T2,...: one PNG per time into the folder -o");
     r->add_option("--size", ra->size, "WxH in pixels (default 960x540)");
     r->add_option("-o,--output", ra->out, "the PNG file (a folder with --frames-at)")->required();

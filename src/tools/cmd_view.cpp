@@ -8,6 +8,7 @@
 // Tab next clip, Esc quit. Drag to orbit, wheel to zoom.
 #include "tools/commands.hpp"
 
+#include "render/models.hpp"
 #include "render/renderer.hpp"
 #include "render/scenes.hpp"
 
@@ -35,7 +36,8 @@ struct ViewArgs {
     long long frames = 0;  // 0: until closed
     bool radians = false;
     bool exercise = false;  // resize, minimize, restore the window during the run (tests)
-    std::string preset;
+    bool no_labels = false;
+    std::string preset, scene, skinning = "lbs";
 };
 
 int run_view(const ViewArgs& a) {
@@ -46,6 +48,10 @@ int run_view(const ViewArgs& a) {
     const std::vector<double> wh = parse_numbers({a.size.substr(0, x), a.size.substr(x + 1)});
     if (wh[0] < 1 || wh[1] < 1 || wh[0] > 16384 || wh[1] > 16384 || wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]))
         throw UsageError("--size '" + a.size + "': width and height are whole numbers from 1 to 16384");
+    if (!a.scene.empty() && a.scene != "compare" && a.scene != "twist")
+        throw UsageError("--scene: unknown scene '" + a.scene + "' (known: compare, twist)");
+    if (!a.scene.empty() && !a.file.empty()) throw UsageError("view takes a FILE or --scene, not both");
+    const anim::SkinningMethod skinning = parse_skinning(a.skinning);
     const CompareRotations rotations = resolve_compare(a.compare);
     std::optional<gltf::Asset> asset;
     if (!a.file.empty()) {
@@ -54,26 +60,12 @@ int run_view(const ViewArgs& a) {
 
     render::Window window{static_cast<std::uint32_t>(wh[0]), static_cast<std::uint32_t>(wh[1]), "quatvk view"};
     const render::Mesh mesh = render::letter_f();
-    anim::AnimationSet set;
-    // Two frames in flight over one engine: the set uploaded once, a Frame and its pose buffers
-    // per frame slot.
-    std::unique_ptr<anim::AnimationEngine> engine;
-    struct Slot {
-        std::unique_ptr<anim::Frame> frame;
-        anim::ModelPoses model, skinning;
-    };
-    std::vector<Slot> slots;
-    std::vector<std::uint32_t> bone_ends;
-    if (asset) {
-        set = {{asset->skeleton}, asset->clips};
-        engine = std::make_unique<anim::AnimationEngine>(window.device());
-        engine->upload(set);
-        const anim::Instance layout{0, 0, 0, anim::WrapMode::clamp};  // one instance of skeleton 0
-        for (std::size_t k = 0; k < render::Window::frame_slots; ++k)
-            slots.push_back({std::make_unique<anim::Frame>(*engine), engine->make_model_poses({&layout, 1}),
-                             engine->make_model_poses({&layout, 1})});
-        bone_ends = render::bone_ends(asset->skeleton);
-    }
+    // Two frames in flight over one engine: the set and meshes uploaded once, a Frame, pose
+    // buffers and skinned vertices per frame slot.
+    std::unique_ptr<render::PosedModel> model;
+    std::unique_ptr<render::TwistModel> twist;
+    if (asset) model = std::make_unique<render::PosedModel>(window.device(), *asset, skinning, render::Window::frame_slots);
+    if (a.scene == "twist") twist = std::make_unique<render::TwistModel>(window.device(), render::Window::frame_slots);
     std::uint32_t clip = std::uint32_t(a.animation);
     // Models seen a little from above and the side (the ground grid shows); the comparison head-on.
     const render::Orbit start = asset ? render::Orbit{0.5f, 0.3f, 0.0f} : render::Orbit{};
@@ -86,7 +78,8 @@ int run_view(const ViewArgs& a) {
     double frame_seconds = 0;
     for (long long frame = 0; window.open() && (a.frames == 0 || frame < a.frames); ++frame) {
         const render::WindowInput in = window.poll();
-        const double duration = asset ? std::max(1e-3f, set.clips[clip].duration()) : 2.0;  // compare: t over 2 s
+        // compare: t over 2 s
+        const double duration = model ? std::max(1e-3f, model->set().clips[clip].duration()) : twist ? twist->duration() : 2.0;
         for (int key : in.keys) {
             if (key == GLFW_KEY_ESCAPE) window.close();
             else if (key == GLFW_KEY_SPACE) paused = !paused;
@@ -95,8 +88,8 @@ int run_view(const ViewArgs& a) {
             else if (key == GLFW_KEY_R) orbit = start;
             else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) speed *= 1.5;
             else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) speed /= 1.5;
-            else if (key == GLFW_KEY_TAB && asset) clip = (clip + 1) % std::uint32_t(set.clips.size());
-            else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5 && !asset) solo = key - GLFW_KEY_1;
+            else if (key == GLFW_KEY_TAB && model) clip = (clip + 1) % std::uint32_t(model->set().clips.size());
+            else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5 && !model && !twist) solo = key - GLFW_KEY_1;
             else if (key == GLFW_KEY_0) solo = -1;
         }
         orbit.yaw -= 0.01f * in.drag.x;
@@ -109,33 +102,32 @@ int run_view(const ViewArgs& a) {
         const glm::uvec2 size = window.size();
         const float aspect = size.y ? float(size.x) / float(size.y) : 1.0f;
         render::Scene scene;
-        std::vector<anim::Instance> instances;
         std::string what;
-        if (asset) {
-            const anim::Clip& c = set.clips[clip];
+        // 0 → 1 → 0 over twice the duration (compare, twist)
+        const float u = float(std::fmod(std::fmod(t, 2 * duration) + 2 * duration, 2 * duration) / duration);
+        const float ping_pong = u <= 1 ? u : 2 - u;
+        if (model) {
+            const anim::Clip& c = model->set().clips[clip];
             const float time = c.start_time + float(std::fmod(std::fmod(t, duration) + duration, duration));
-            instances = {{0, clip, time, anim::WrapMode::clamp}};
-            const anim::PoseBatch cpu = anim::sample_cpu(set, instances);  // framing only
-            const std::vector<glm::vec3> points = render::framing_points(cpu, asset->meshes);
-            scene.view_projection = render::frame_points(points, aspect, orbit);
-            render::add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
-            Slot& slot = slots[window.frame_slot()];
-            scene.pose_frame = slot.frame.get();
-            scene.pose = {instances, &slot.model, &slot.skinning};
-            scene.skinned = asset->meshes;
-            scene.bone_ends = bone_ends;
+            scene = model->scene(window.frame_slot(), clip, time, aspect, orbit, false);
             char buf[160];
             std::snprintf(buf, sizeof buf, "%s, animation %u '%s', %.3f s", a.file.c_str(), clip, c.name.c_str(), double(time));
             what = buf;
+        } else if (twist) {
+            const float time = ping_pong * float(duration);
+            scene = twist->scene(window.frame_slot(), time, aspect, orbit);
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "twist (left LBS, right DQS), %.2f s", double(time));
+            what = buf;
         } else {
-            const float u = float(std::fmod(std::fmod(t, 2 * duration) + 2 * duration, 2 * duration) / duration);
-            const float tt = u <= 1 ? u : 2 - u;  // 0 → 1 → 0
+            const float tt = ping_pong;
             scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, tt, 8, aspect, mesh, solo, orbit);
             char buf[160];
             std::snprintf(buf, sizeof buf, "compare (top to bottom: matrix-lerp, nlerp, slerp, euler-lerp %s, matrix-power), t = %.2f",
                           rotations.seq.name().c_str(), double(tt));
             what = buf;
         }
+        if (a.no_labels) scene.labels.clear();
         if (a.exercise) {  // what a user does to a window, each on its own frame
             if (frame == 1) window.resize(std::uint32_t(wh[0]) / 2, std::uint32_t(wh[1]) / 2);
             if (frame == 2) window.minimize();
@@ -145,7 +137,7 @@ int run_view(const ViewArgs& a) {
         const bool keep = !a.screenshot.empty() && a.frames > 0 && frame == a.frames - 1;
         window.draw(scene, keep ? &last : nullptr);
         char title[320];
-        const double joints = asset ? double(asset->skeleton.joint_count()) : 0.0;
+        const double joints = model ? double(asset->skeleton.joint_count()) : 0.0;
         std::snprintf(title, sizeof title, "quatvk view - %s - %.1f ms/frame%s", what.c_str(), frame_seconds * 1e3,
                       asset ? (", " + std::to_string(std::lround(joints / std::max(frame_seconds, 1e-6) / 1e3)) + " k joints/s").c_str()
                             : "");
@@ -172,12 +164,16 @@ void add_view_commands(CLI::App& app, Action& action) {
     auto va = std::make_shared<ViewArgs>();
     auto v = app.add_subcommand("view", "Open a window: a glTF model's skeleton posed every frame by the GPU sampler, or "
                                         "without a file the comparison scene (keys: space, arrows, 1-5, 0, R, +/-, Tab, Esc)");
-    v->add_option("file", va->file, ".gltf or .glb file (none: the comparison scene)");
+    v->add_option("file", va->file, ".gltf or .glb file (none: the comparison scene, or --scene)");
+    v->add_option("--scene", va->scene, "compare (the default without FILE) or twist: a cylinder twisted 0 to 170 degrees "
+                                        "and back, skinned by LBS (left) and DQS (right)");
+    v->add_option("--skinning", va->skinning, "FILE: lbs (default) or dqs, the skin cache's method for the skinned meshes");
     v->add_option("--animation", va->animation, "animation index to start with (default 0; Tab: the next)");
     add_compare_options(v, va->compare);
     v->add_option("--size", va->size, "window size WxH (default 960x540)");
     v->add_option("--frames", va->frames, "draw N frames, then exit (0: until closed)");
     v->add_option("--screenshot", va->screenshot, "with --frames N: save frame N as PNG");
+    v->add_flag("--no-labels", va->no_labels, "no text over the picture (the rows' modes, the panels' skinning, the time)");
     v->add_flag("--exercise-window", va->exercise, "resize, minimize and restore the window in the first frames (tests)");
     v->callback([&action, va] { action = [va] { return run_view(*va); }; });
 }

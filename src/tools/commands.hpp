@@ -30,6 +30,7 @@ void add_math_commands(CLI::App& app, Action& action);   // tour, convert, check
 void add_gpu_commands(CLI::App& app, Action& action);    // devices, batch
 void add_anim_commands(CLI::App& app, Action& action);   // crowd
 void add_gltf_commands(CLI::App& app, Action& action);   // sample, info, build
+void add_skin_commands(CLI::App& app, Action& action);   // skin
 void add_render_commands(CLI::App& app, Action& action); // render
 void add_view_commands(CLI::App& app, Action& action);   // view
 void add_bench_commands(CLI::App& app, Action& action);  // bench
@@ -62,6 +63,11 @@ namespace quatvk::gltf { struct Asset; }
 namespace quatvk::tools {
 // A glTF file with at least one animation and animation index `animation` in range (UsageError).
 gltf::Asset load_animated_model(const std::string& file, int animation);
+}  // namespace quatvk::tools
+namespace quatvk::anim { enum class SkinningMethod; }
+namespace quatvk::tools {
+// `render` and `view`'s --skinning: lbs or dqs (UsageError naming the option).
+anim::SkinningMethod parse_skinning(const std::string& name);
 // Shortest text that reads back as the same float (for round-tripping output).
 std::string format_float(double value);
 

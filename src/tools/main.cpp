@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     add_gpu_commands(app, action);
     add_anim_commands(app, action);
     add_gltf_commands(app, action);
+    add_skin_commands(app, action);
     add_render_commands(app, action);
     add_view_commands(app, action);
     add_bench_commands(app, action);

@@ -6,6 +6,7 @@
 #include <quatvk/vulkan.hpp>
 
 #include "anim/engine_impl.hpp"
+#include "anim/skin_impl.hpp"
 #include "gpu/batch_recording.hpp"
 #include "gpu/context.hpp"
 #include "gpu/impl_access.hpp"
@@ -26,7 +27,9 @@ void barrier_before_read(const Device& d, VkCommandBuffer cmd, VkPipelineStageFl
     // Only the access types the reader's stages support (the validation layer checks this).
     const VkPipelineStageFlags transfer = reader_stages & VK_PIPELINE_STAGE_TRANSFER_BIT;
     if (transfer) mb.dstAccessMask |= VK_ACCESS_TRANSFER_READ_BIT;
-    if (reader_stages & ~transfer) mb.dstAccessMask |= VK_ACCESS_SHADER_READ_BIT;
+    const VkPipelineStageFlags vertex_input = reader_stages & VK_PIPELINE_STAGE_VERTEX_INPUT_BIT;
+    if (vertex_input) mb.dstAccessMask |= VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;  // the skin cache as vertices
+    if (reader_stages & ~(transfer | vertex_input)) mb.dstAccessMask |= VK_ACCESS_SHADER_READ_BIT;
     d.context()->fn().vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, reader_stages, 0, 1, &mb, 0,
                                            nullptr, 0, nullptr);
 }
@@ -35,13 +38,19 @@ void barrier_before_read(const Device& d, VkCommandBuffer cmd, VkPipelineStageFl
 namespace {
 BufferRange range_of(const anim::detail::PoseBuffer* p) {
     if (!p) return {};
-    return {p->data.handle(), 0, p->joints * anim::kJointBytes};
+    return {p->data.handle(), 0, p->joints * (p->weights ? sizeof(float) : anim::kJointBytes)};
 }
 anim::Frame::Impl& frame_of(anim::Frame& frame) { return ::quatvk::detail::ImplAccess::of(frame); }
 }  // namespace
 
 BufferRange buffer(const anim::LocalPoses& poses) { return range_of(anim::detail::buffer_of(&poses)); }
 BufferRange buffer(const anim::ModelPoses& poses) { return range_of(anim::detail::buffer_of(&poses)); }
+BufferRange buffer(const anim::MorphWeights& weights) { return range_of(anim::detail::buffer_of(&weights)); }
+BufferRange buffer(const anim::SkinnedVertices& vertices) {
+    const anim::detail::VertexBuffer* b = ::quatvk::detail::ImplAccess::pose(vertices);
+    if (!b) return {};
+    return {b->data.handle(), 0, b->vertices * sizeof(anim::SkinnedVertex)};
+}
 
 void begin_frame(anim::Frame& frame, VkCommandBuffer cmd) {
     if (cmd == VK_NULL_HANDLE) throw InvalidInput("vulkan::begin_frame: the command buffer is VK_NULL_HANDLE");

@@ -213,7 +213,7 @@ TEST_CASE("build file: save and load give back the same set, damaged files are r
     };
     std::string other = bytes;
     other[8] = 7;  // format version 7
-    CHECK_THROWS_WITH(load(write_variant(other)), Contains("format version 7, this quatvk reads version 2"));
+    CHECK_THROWS_WITH(load(write_variant(other)), Contains("format version 7, this quatvk reads version " + std::to_string(gpu_animation_format_version)));
     std::string flipped = bytes;
     flipped[bytes.size() / 2] ^= 0x10;
     CHECK_THROWS_WITH(load(write_variant(flipped)), Contains("corrupt (checksum mismatch)"));

@@ -73,7 +73,9 @@ TEST_CASE("resident set: three engines over one set uploaded once sample their o
                                     padded(detail::arrays(built).tracks.size() * sizeof(glm::uvec4)) + padded(detail::arrays(built).times.size() * 4) +
                                     padded(detail::arrays(built).values.size() * sizeof(glm::vec4)) +
                                     padded(detail::arrays(built).grid_joints.size() * sizeof(glm::uvec4)) + padded(detail::arrays(built).packed.size() * 4) +
-                                    padded(detail::arrays(built).clip_summaries.size() * sizeof(glm::vec4));  // clip ranges (GPU-driven input)
+                                    padded(detail::arrays(built).clip_summaries.size() * sizeof(glm::vec4)) +  // clip ranges (GPU-driven input)
+                                    padded(detail::arrays(built).morph.size() * sizeof(glm::uvec4)) +
+                                    padded(detail::arrays(built).morph_values.size() * 4);
         CHECK(set.device_bytes() == payload);
         CHECK(set.skeleton_count() == 1);
         CHECK(set.clip_count() == 3);

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <fstream>
 #include <sstream>
 
@@ -199,6 +200,54 @@ TEST_CASE("quatvk sample (cpu and gpu) on the shared BoxAnimated and CesiumMan m
     }
 }
 
+TEST_CASE("quatvk sample --weights: bad combinations exit 2 with one line") {
+    const std::string file = test_file();
+    require_usage_error(run_quatvk({"sample", file, "--times", "0", "--weights", "--model-space", "--csv", "-"}),
+                        "--weights and --model-space: choose one output");
+    // A file without morph targets: the header only.
+    CliResult r = run_quatvk({"sample", file, "--times", "0", "--weights", "--csv", "-", "--device", "cpu"});
+    CHECK(r.exit_code == 0);
+    CHECK(r.out == "animation,channel,node,time\n");
+}
+
+// The weights within 1e-6 of the float64 reference (the import tests measure 1.3e-7 at most).
+TEST_CASE("quatvk sample --weights (cpu and gpu) on the shared morph models matches reference_weights.csv") {
+    const auto shared = std::filesystem::path(QUATVK_SOURCE_DIR) / ".." / "shared" / "gltf";
+    if (!std::filesystem::is_directory(shared)) {
+        WARN("skipped: " << shared.string() << " is absent");
+        return;
+    }
+    for (const std::string device : {"cpu", "gpu"})
+    for (const auto& [model, file] : {std::pair{"AnimatedMorphCube", "AnimatedMorphCube.glb"},
+                                      std::pair{"SimpleMorph", "SimpleMorph.gltf"},
+                                      std::pair{"MorphStressTest", "MorphStressTest.glb"}}) {
+        if (device == "gpu") QUATVK_REQUIRE_DEVICE();
+        auto ref = lines(slurp(shared / model / "reference_weights.csv"));
+        REQUIRE(ref.size() > 1);
+        // Seven rows per channel (one channel per animation here), the seventh at its last key.
+        for (std::size_t first = 1; first + 6 < ref.size(); first += 7) {
+            const auto last = fields(ref[first + 6]);
+            const std::string animation = std::to_string(int(last[0]));
+            std::ostringstream times;
+            times << "0,0.1,0.37,0.5,1.0,1.733," << std::setprecision(9) << last[3];
+            CliResult r = run_quatvk({"sample", (shared / model / file).string(), "--animation", animation, "--weights",
+                                      "--times", times.str(), "--device", device, "--csv", "-"});
+            INFO(model << " animation " << animation << " --device " << device << ": " << r.err);
+            REQUIRE(r.exit_code == 0);
+            auto got = lines(r.out);
+            REQUIRE(got.size() == 8);
+            CHECK(got[0] == ref[0]);
+            for (std::size_t i = 1; i < 8; ++i) {
+                auto a = fields(got[i]), b = fields(ref[first + i - 1]);
+                REQUIRE(a.size() == b.size());
+                for (int k = 0; k < 3; ++k) CHECK(a[std::size_t(k)] == b[std::size_t(k)]);
+                CHECK(a[3] == Approx(b[3]).epsilon(1e-6));
+                for (std::size_t k = 4; k < a.size(); ++k) CHECK(std::abs(a[k] - b[k]) <= 1e-6);
+            }
+        }
+    }
+}
+
 TEST_CASE("quatvk sample --device gpu agrees with --device cpu (rotations and model-space matrices)") {
     QUATVK_REQUIRE_DEVICE();
     std::string file = test_file();
@@ -328,7 +377,7 @@ TEST_CASE("quatvk info, sample and build on gltfpack's files: encodings shown, -
         CHECK(r.out.find("POSITION UNSIGNED_SHORT (1)") != std::string::npos);
         CHECK(r.out.find("rotation output normalized SHORT (19)") != std::string::npos);
         CHECK(r.out.find("ATTRIBUTES QUATERNION (1)") != std::string::npos);
-        CHECK(r.out.find("skinned meshes: 1 (3273 vertices, 4672 triangles)") != std::string::npos);
+        CHECK(r.out.find("meshes: 1 primitive(s), 1 skinned, 0 with morph targets (3273 vertices, 4672 triangles)") != std::string::npos);
     }
     const std::string times = "0,0.1,0.37,0.5,1.0,1.733,2.0";
     for (const char* device : {"cpu", "gpu"}) {

@@ -29,6 +29,28 @@ struct Picture {
         const unsigned char* p = &rgba[4 * (std::size_t(y) * std::size_t(width) + std::size_t(x))];
         return std::abs(p[0] - 245) > 6 || std::abs(p[1] - 245) > 6 || std::abs(p[2] - 240) > 6;
     }
+    // The labels' colour (0.1, 0.1, 0.1: 26 in 8 bits); the scenes' shaded colours all have a
+    // channel above 60.
+    bool text(int x, int y) const {
+        const unsigned char* p = &rgba[4 * (std::size_t(y) * std::size_t(width) + std::size_t(x))];
+        return p[0] < 45 && p[1] < 45 && p[2] < 45;
+    }
+    // The box of text pixels in [x0, x1) × [y0, y1); empty (x_max < x_min) when there are none.
+    struct Box {
+        int x_min = 1 << 30, x_max = -1, y_min = 1 << 30, y_max = -1;
+        long pixels = 0;
+    };
+    Box text_box(int x0, int y0, int x1, int y1) const {
+        Box b;
+        for (int y = std::max(y0, 0); y < std::min(y1, height); ++y)
+            for (int x = std::max(x0, 0); x < std::min(x1, width); ++x)
+                if (text(x, y)) {
+                    b.x_min = std::min(b.x_min, x), b.x_max = std::max(b.x_max, x);
+                    b.y_min = std::min(b.y_min, y), b.y_max = std::max(b.y_max, y);
+                    ++b.pixels;
+                }
+        return b;
+    }
 };
 
 Picture load_png(const std::filesystem::path& file) {
@@ -48,21 +70,22 @@ TEST_CASE("cli render --scene compare: the matrix lerp's object shrinks, the rot
     const auto png = temp_dir() / "compare.png";
     // Identity to 150° about z, t = ½, no ghosts: one copy per mode, a row each.
     const auto r = run_cli({"render", "--scene", "compare", "--to", "euler-ZYX:150,0,0", "--time", "0.5", "--ghosts", "0",
-                            "--size", "480x270", "-o", png.string()},
+                            "--size", "640x360", "-o", png.string()},
                            {"QUATVK_VALIDATION=1"});
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     CHECK(r.err.empty());  // no validation message
     const Picture p = load_png(png);
-    REQUIRE(p.width == 480);
-    REQUIRE(p.height == 270);
+    REQUIRE(p.width == 640);
+    REQUIRE(p.height == 360);
     // The rows' centres in world units are y = 2.6, 1.3, 0, −1.3, −2.6 (1.3 apart), and the view
-    // spans x ∈ [−7, 6] widened to the aspect: half height 6.5 / (480/270) = 3.656 around y = 0.
-    const double half_h = 6.5 / (480.0 / 270.0);
+    // spans x ∈ [−9.8, 6] widened to the aspect: half height 7.9 / (640/360) = 4.444 around y = 0.
+    // Left of x = −6.7 are the labels (the next test), not counted here.
+    const double half_w = 7.9, half_h = 7.9 / (640.0 / 360.0);
     std::vector<long> area(5, 0);
     for (int y = 0; y < p.height; ++y)
         for (int x = 0; x < p.width; ++x)
-            if (p.drawn(x, y)) {
+            if (p.drawn(x, y) && -1.9 - half_w + (x + 0.5) / p.width * 2 * half_w > -6.7) {
                 const double world_y = half_h - (y + 0.5) / p.height * 2 * half_h;
                 const int row = static_cast<int>(std::lround((2.6 - world_y) / 1.3));
                 REQUIRE(row >= 0);
@@ -72,16 +95,94 @@ TEST_CASE("cli render --scene compare: the matrix lerp's object shrinks, the rot
     INFO("areas (matrix-lerp, nlerp, slerp, euler-lerp, matrix-power): " << area[0] << " " << area[1] << " " << area[2]
                                                                         << " " << area[3] << " " << area[4]);
     // By hand: the F's front is 0.2·1 + 0.5·0.2 + 0.3·0.2 = 0.36 square units, and a unit is
-    // 270 / (2 · 3.656) = 36.9 pixels: 491 pixels (rasterization: within 5 %).
-    const double unit_px = 270.0 / (2 * half_h), f_area = 0.36 * unit_px * unit_px;
+    // 360 / (2 · 4.444) = 40.5 pixels: 591 pixels (rasterization: within 5 %).
+    const double unit_px = 360.0 / (2 * half_h), f_area = 0.36 * unit_px * unit_px;
     CHECK(std::abs(double(area[2]) - f_area) <= 0.05 * f_area);
     // The matrix lerp's (I + R(150°))/2 scales the plane's areas by its determinant
-    // (1 + cos 150°)/2 = 0.067: 33 pixels (a small shape: within 40 %), far below slerp's.
+    // (1 + cos 150°)/2 = 0.067: 40 pixels (a small shape: within 40 %), far below slerp's.
     const double shrunk = 0.5 * (1 + std::cos(150.0 * 3.14159265358979323846 / 180.0)) * f_area;
     CHECK(std::abs(double(area[0]) - shrunk) <= 0.4 * shrunk);
     CHECK(double(area[0]) < 0.5 * double(area[2]));
     // The other modes draw the same rotation here (about one axis): the same area within 5 %.
     for (int row : {1, 3, 4}) CHECK(std::abs(double(area[std::size_t(row)]) - double(area[2])) <= 0.05 * double(area[2]));
+}
+
+TEST_CASE("cli render --scene compare: each row carries its mode's name, the picture its time", "[cli][render][labels]") {
+    QUATVK_REQUIRE_DEVICE();
+    const auto png = temp_dir() / "compare_labels.png", bare = temp_dir() / "compare_bare.png";
+    for (const auto& [file, extra] : {std::pair{png, std::string("--time")}, std::pair{bare, std::string("--no-labels")}}) {
+        std::vector<std::string> args = {"render", "--scene", "compare", "--size", "640x360", "-o", file.string(), extra};
+        if (extra == "--time") args.push_back("0.25");
+        const auto r = run_cli(args, {"QUATVK_VALIDATION=1"});
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.err.empty());
+    }
+    const Picture p = load_png(png), q = load_png(bare);
+    // Framing as above: x = −9.8 … 6 over 640 pixels, y = ±4.444 over 360 (40.5 pixels a unit). A label is right-aligned at x = −6.8 (pixel 121.5) on its row's centre line, one pixel
+    // a font unit at this height (round(360 / 270) = 1): its ink spans stb_easy_font's quads,
+    // 57, 24, 23, 76 and 67 units wide for the five names (the default sequence XYZ), 9 tall
+    // with a descender, from round(centre − 3.5).
+    const double half_w = 7.9, half_h = 7.9 / (640.0 / 360.0);
+    const double right = (-6.8 - (-1.9 - half_w)) / (2 * half_w) * 640;
+    const int ink[5] = {57, 24, 23, 76, 67};
+    for (int row = 0; row < 5; ++row) {
+        const double centre = (half_h - (2.6 - 1.3 * row)) / (2 * half_h) * 360;
+        const Picture::Box b = p.text_box(0, int(centre) - 12, int(right) + 8, int(centre) + 12);
+        INFO("row " << row << ": text pixels " << b.pixels << " in x " << b.x_min << ".." << b.x_max << ", y " << b.y_min
+                    << ".." << b.y_max << " (right edge expected at " << right << ", centre " << centre << ")");
+        REQUIRE(b.pixels > 0);
+        CHECK(std::abs(b.x_max + 1 - right) <= 1.5);  // the ink's right end, within rounding
+        CHECK(std::abs((b.x_max - b.x_min + 1) - ink[row]) <= 1);
+        CHECK(std::abs(b.y_min - std::round(centre - 3.5)) <= 1);
+        CHECK(b.y_max - b.y_min + 1 == 9);
+        CHECK(q.text_box(0, int(centre) - 12, int(right) + 8, int(centre) + 12).pixels == 0);
+    }
+    // "t = 0.25" at the top-left corner (x from 1 % of the width, centred at 4 % of the height),
+    // 42 units wide; nothing there without labels.
+    const Picture::Box t = p.text_box(0, 0, 100, 30);
+    CHECK(t.pixels > 0);
+    CHECK(std::abs(t.x_min - 6) <= 1);
+    CHECK(std::abs((t.x_max - t.x_min + 1) - 42) <= 1);
+    CHECK(q.text_box(0, 0, 640, 360).pixels == 0);  // no text-coloured pixel anywhere
+}
+
+TEST_CASE("cli render --scene twist: LBS collapses the middle ring to r|cos(theta/2)|, DQS keeps r", "[cli][render][twist]") {
+    QUATVK_REQUIRE_DEVICE();
+    // The cylinder (radius 0.5, y from 0 to 2) at x = −1 (LBS) and +1 (DQS), head-on: the view
+    // spans y ∈ [−0.5, 2.5] over 360 pixels (120 a unit), x ∈ ±2.667 over 640: the panels' axes at
+    // columns 200 and 440, the middle ring (y = 1) between rows 179 and 180.
+    for (const auto& [time, degrees] : {std::pair{"2", 170.0}, std::pair{"1", 85.0}}) {
+        const auto png = temp_dir() / (std::string("twist_") + time + ".png");
+        const auto r = run_cli({"render", "--scene", "twist", "--time", time, "--size", "640x360", "-o", png.string()},
+                               {"QUATVK_VALIDATION=1"});
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.err.empty());
+        const Picture p = load_png(png);
+        auto width_at = [&](int axis, int y) {
+            int n = 0;
+            for (int x = axis - 100; x < axis + 100; ++x) n += p.drawn(x, y) && !p.text(x, y);
+            return n;
+        };
+        const double theta = degrees * 3.14159265358979323846 / 180;
+        // The silhouette of the 32-gon ring: between 2r·cos(π/32) and 2r of its radius, plus a
+        // pixel of rasterization on each side (and the next rings' slope over half a pixel).
+        const double lbs = 2 * 0.5 * std::abs(std::cos(theta / 2)) * 120, dqs = 2 * 0.5 * 120;
+        for (int y : {179, 180}) {
+            INFO("t = " << time << " s, row " << y << ": LBS " << width_at(200, y) << " px (by hand " << lbs << "), DQS "
+                        << width_at(440, y) << " px (by hand " << dqs << ")");
+            CHECK(std::abs(width_at(200, y) - lbs) <= 2.5);
+            CHECK(std::abs(width_at(440, y) - dqs) <= 2.5);
+        }
+        // The labels: "LBS" and "DQS" centred above the panels (y = 2.25: row 30), 16 and 17 units wide.
+        const Picture::Box l = p.text_box(150, 22, 250, 40), d = p.text_box(390, 22, 490, 40);
+        CHECK(std::abs((l.x_min + l.x_max + 1) / 2.0 - 200) <= 1.5);
+        CHECK(std::abs((l.x_max - l.x_min + 1) - 16) <= 1);
+        CHECK(std::abs((d.x_min + d.x_max + 1) / 2.0 - 440) <= 1.5);
+        CHECK(std::abs((d.x_max - d.x_min + 1) - 17) <= 1);
+        CHECK(p.text_box(0, 0, 200, 14).pixels > 0);  // the twist angle and time, top-left
+    }
 }
 
 TEST_CASE("cli render FILE: the bones, posed on the GPU, where the CPU reference's joints project", "[cli][render]") {
@@ -95,7 +196,7 @@ TEST_CASE("cli render FILE: the bones, posed on the GPU, where the CPU reference
     w.add_animation({{0, "translation", t, tr}}, "move");
     const std::string file = w.write_glb("render.glb");
     const auto png = temp_dir() / "bones.png";
-    const auto r = run_cli({"render", file, "--time", "1.5", "--size", "200x200", "--plain", "-o", png.string()},
+    const auto r = run_cli({"render", file, "--time", "1.5", "--size", "200x200", "--plain", "--no-labels", "-o", png.string()},
                            {"QUATVK_VALIDATION=1"});
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
@@ -154,7 +255,8 @@ TEST_CASE("cli render: bad input is one line on stderr and exit 2", "[cli][rende
         CHECK_THAT(r.err, Contains(needle));
     };
     const std::string out = (temp_dir() / "bad.png").string();
-    bad({"render", "-o", out}, "render needs a glTF FILE or --scene compare");
+    bad({"render", "-o", out}, "render needs a glTF FILE or --scene compare|twist");
+    bad({"render", "--scene", "twist", "--skinning", "quat", "-o", out}, "--skinning: unknown skinning method 'quat' (known: lbs, dqs)");
     bad({"render", "--scene", "cube", "-o", out}, "unknown scene 'cube'");
     bad({"render", "--scene", "compare", "--size", "0x10", "-o", out}, "--size '0x10'");
     bad({"render", "--scene", "compare", "--size", "wide", "-o", out}, "expected WxH");
@@ -294,6 +396,28 @@ TEST_CASE("cli render: CesiumMan's skinned mesh, posed by the GPU sampler's skin
     long changed = 0;
     for (std::size_t i = 0; i < skin[0].size(); ++i) changed += skin[0][i] != skin[1][i];
     CHECK(changed > 500);  // it walks: the silhouette moves between the two times
+
+    // --skinning dqs: the same figure (CesiumMan's joints are rigid: no collapse to undo), its
+    // silhouette within a few percent of LBS's at the same time.
+    const auto dqs_png = temp_dir() / "cesium_dqs.png";
+    const auto r = run_cli({"render", model.string(), "--time", "0.3", "--skinning", "dqs", "--size", "200x250", "--plain",
+                            "-o", dqs_png.string()},
+                           {"QUATVK_VALIDATION=1"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const Picture d = load_png(dqs_png);
+    long count = 0, differ = 0;
+    for (int y = 0; y < d.height; ++y)
+        for (int x = 0; x < d.width; ++x) {
+            const unsigned char* c = &d.rgba[4 * (std::size_t(y) * 200 + std::size_t(x))];
+            const bool s = d.drawn(x, y) && c[0] > c[1] + 4 && c[1] > c[2] + 4;
+            count += s;
+            differ += s != skin[0][std::size_t(y * d.width + x)];
+        }
+    INFO("DQS mesh pixels " << count << ", differing from LBS " << differ);
+    CHECK(count > 4000);
+    CHECK(differ < count / 20);
 }
 
 TEST_CASE("cli render: gltfpack's quantized, meshopt-compressed CesiumMan renders as the float file does", "[cli][render][mesh]") {
