@@ -383,8 +383,10 @@ namespace detail {
 
 JobResult fail(const std::string& job, const std::string& why);  // "job: why"
 // Pose buffers for `layout`'s skeletons, or with `slots` (layout empty) that many slots of the
-// set's largest skeleton; identity until written. Throws InvalidInput (over one binding, ...).
-std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout, std::size_t slots);
+// set's largest skeleton; identity until written (identity transforms, or with `matrices` identity
+// 3×4 matrices). Throws InvalidInput (over one binding, ...).
+std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout, std::size_t slots,
+                                        bool matrices);
 // Common checks of a pose argument; a slot layout only where `slots` (a GPU-driven PoseJob's).
 JobResult check_pose(const std::string& job, const char* what, const PoseBuffer* p, bool slots = false);
 // One invocation per instance, eight per workgroup, rows of at most 65535 workgroups.

@@ -20,7 +20,8 @@ JobResult fail(const std::string& job, const std::string& why) { return JobResul
 
 constexpr std::uint32_t kSlotSkeleton = ~0u;  // a slot layout's skeleton: the GPU's choice
 
-std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout, std::size_t slots) {
+std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<const Instance> layout, std::size_t slots,
+                                        bool matrices) {
     if (!e.set) throw InvalidInput("pose buffers: nothing uploaded: call AnimationEngine::upload or use first");
     auto b = std::make_unique<PoseBuffer>(e);
     const std::size_t n = slots ? slots : layout.size();
@@ -44,13 +45,14 @@ std::unique_ptr<PoseBuffer> make_buffer(AnimationEngine::Impl& e, std::span<cons
     b->records.resize(std::max<std::size_t>(1, n) * sizeof(glm::uvec4));
     auto* r = b->records.as<glm::uvec4>();
     for (std::size_t i = 0; i < n; ++i) r[i] = glm::uvec4(b->skeletons[i], 0, 0, b->first_joint[i]);
-    // Identity transforms / matrices until something writes them (never garbage).
+    // Identity transforms (rotation, translation, scale) or matrices (rows) until something
+    // writes them: never garbage, and a skin job reading unwritten matrices sees rigid ones.
     auto* v = b->data.as<glm::vec4>();
-    for (std::size_t j = 0; j < b->joints; ++j) {
-        v[3 * j] = glm::vec4(0, 0, 0, 1);
-        v[3 * j + 1] = glm::vec4(0);
-        v[3 * j + 2] = glm::vec4(1, 1, 1, 0);
-    }
+    const glm::vec4 rows[3] = {matrices ? glm::vec4(1, 0, 0, 0) : glm::vec4(0, 0, 0, 1),
+                               matrices ? glm::vec4(0, 1, 0, 0) : glm::vec4(0),
+                               matrices ? glm::vec4(0, 0, 1, 0) : glm::vec4(1, 1, 1, 0)};
+    for (std::size_t j = 0; j < b->joints; ++j)
+        for (int r = 0; r < 3; ++r) v[3 * j + std::size_t(r)] = rows[r];
     return b;
 }
 
@@ -113,24 +115,24 @@ std::span<const Mat3x4> ModelPoses::matrices() const {
 
 LocalPoses AnimationEngine::make_local_poses(std::span<const Instance> layout) {
     LocalPoses p;
-    p.buffer_ = make_buffer(*impl_, layout, 0);
+    p.buffer_ = make_buffer(*impl_, layout, 0, false);
     return p;
 }
 ModelPoses AnimationEngine::make_model_poses(std::span<const Instance> layout) {
     ModelPoses p;
-    p.buffer_ = make_buffer(*impl_, layout, 0);
+    p.buffer_ = make_buffer(*impl_, layout, 0, true);
     return p;
 }
 ModelPoses AnimationEngine::make_model_slots(std::size_t capacity) {
     if (capacity == 0) throw InvalidInput("make_model_slots: capacity 0 (at least one slot)");
     ModelPoses p;
-    p.buffer_ = make_buffer(*impl_, {}, capacity);
+    p.buffer_ = make_buffer(*impl_, {}, capacity, true);
     return p;
 }
 LocalPoses AnimationEngine::make_local_slots(std::size_t capacity) {
     if (capacity == 0) throw InvalidInput("make_local_slots: capacity 0 (at least one slot)");
     LocalPoses p;
-    p.buffer_ = make_buffer(*impl_, {}, capacity);
+    p.buffer_ = make_buffer(*impl_, {}, capacity, false);
     return p;
 }
 

@@ -117,6 +117,14 @@ struct Target {
 };
 std::vector<Target> targets(const Report& report);
 
+// Measured ratios of rows of this run that have no goal (skin_cases.cpp): the skin cache's DQS
+// over LBS time, GPU over CPU reference speed, and LBS with K morph targets over K = 0.
+struct Ratio {
+    std::string what;
+    double value = 0;
+};
+std::vector<Ratio> ratios(const Report& report);
+
 // A readable table (one block per family and size), the machine first.
 void print_table(const Report& report, std::FILE* out);
 // Google Benchmark's JSON format (context + one entry per row, counters for the rest), so that

@@ -23,6 +23,7 @@ int runs_for(std::size_t n, int base);
 void measure_memory(Machine& machine, bool quick);                      // machine.cpp
 void run_batch(Engine& engine, const Options& options, Report& report);  // batch_cases.cpp
 void run_crowd(const Device& device, const Options& options, Report& report);  // crowd_cases.cpp
+void run_skin(const Device& device, const Options& options, Report& report);   // skin_cases.cpp
 void check_warm_calls(Report& report);                                   // machine.cpp
 void measure_cold_start(Report& report);                                 // machine.cpp
 void measure_frames_in_flight(const Device& device, bool quick, FramesInFlight& out);  // machine.cpp

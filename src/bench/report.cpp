@@ -85,6 +85,10 @@ void print_table(const Report& report, std::FILE* out) {
                      "3 frames %.1f MiB (%.2fx), %zu pipelines made by frames 2 and 3\n",
                      f.instances, f.clips, double(f.set_bytes) / 1048576.0, double(f.one_frame_bytes) / 1048576.0,
                      double(f.three_frame_bytes) / 1048576.0, f.ratio(), f.pipelines_added);
+    if (const std::vector<Ratio> rs = ratios(report); !rs.empty()) {
+        std::fprintf(out, "\nratios of rows of this run (measured, no goal):\n");
+        for (const Ratio& r : rs) std::fprintf(out, "  %-72s %10.3g\n", r.what.c_str(), r.value);
+    }
     std::fprintf(out, "\ntargets (ratios of rows of this run):\n");
     for (const Target& t : targets(report))
         std::fprintf(out, "  %-72s %10.3g  goal %-14s %s\n", t.what.c_str(), t.value, t.goal.c_str(),
@@ -122,6 +126,9 @@ std::string to_json(const Report& report) {
                                    {"set_bytes", f.set_bytes},          {"one_frame_bytes", f.one_frame_bytes},
                                    {"three_frame_bytes", f.three_frame_bytes}, {"pipelines_added", f.pipelines_added}};
     context["allocations_counted"] = report.allocations_counted;
+    json measured = json::array();
+    for (const Ratio& r : ratios(report)) measured.push_back({{"what", r.what}, {"value", r.value}});
+    context["ratios"] = measured;
     json benchmarks = json::array();
     std::map<std::string, int> family_index;
     for (const Result& r : report.results) {

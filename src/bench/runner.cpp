@@ -79,6 +79,7 @@ Report run(const Options& options) {
     measure_submit(engine, device, options, report);
     run_batch(engine, options, report);
     run_crowd(device, options, report);
+    run_skin(device, options, report);
     if (options.progress) options.progress("frames in flight");
     measure_frames_in_flight(device, options.quick, report.frames_in_flight);
     if (options.progress) options.progress("warm calls, cold starts");

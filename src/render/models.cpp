@@ -32,7 +32,8 @@ PosedModel::PosedModel(Device& device, const gltf::Asset& asset, anim::SkinningM
         Slot s{std::make_unique<anim::Frame>(*engine_), engine_->make_model_poses({&kLayout, 1}),
                engine_->make_model_poses({&kLayout, 1}), {}, {}, {}};
         for (const anim::Mesh& m : asset.meshes) s.outputs.push_back(engine_->make_skinned_vertices(m.vertex_count()));
-        s.weights.resize(asset.meshes.size());
+        if (asset.skeleton.weight_count() > 0)
+            s.weights = std::make_unique<anim::MorphWeights>(engine_->make_morph_weights({&kLayout, 1}));
         slots_.push_back(std::move(s));
     }
     bone_ends_ = bone_ends(asset.skeleton);
@@ -41,30 +42,25 @@ PosedModel::PosedModel(Device& device, const gltf::Asset& asset, anim::SkinningM
 Scene PosedModel::scene(std::size_t slot, std::uint32_t clip, float time, float aspect, const Orbit& orbit, bool plain) {
     Slot& s = slots_.at(slot);
     s.instances = {{0, clip, time, anim::WrapMode::clamp}};
-    // The CPU reference frames the picture, and gives morphed meshes their weights and nodes.
+    // The CPU reference frames the picture and places the unskinned morphed meshes.
     const anim::PoseBatch cpu = anim::sample_cpu(set_, s.instances);
     const std::vector<glm::vec3> points = framing_points(cpu, asset_.meshes);
     Scene scene;
     scene.view_projection = frame_points(points, aspect, orbit);
     if (!plain) add_grid_and_triads(scene, std::span(points).first(cpu.model.size()));
     scene.pose_frame = s.frame.get();
-    scene.pose = {s.instances, &s.model, &s.skinning};
+    scene.pose = {.instances = s.instances, .model = &s.model, .skinning = &s.skinning, .weights = s.weights.get()};
     scene.bone_ends = bone_ends_;
     const anim::Skeleton& skeleton = set_.skeletons[0];
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
         const anim::Mesh& mesh = asset_.meshes[m];
-        std::vector<float>& w = s.weights[m];
-        w.clear();
-        const std::ptrdiff_t offset = mesh.targets.empty() || mesh.node_joint < 0 ? -1 : skeleton.weight_offset(mesh.node_joint);
-        if (offset >= 0) {
-            const auto first = cpu.weights.begin() + std::ptrdiff_t(cpu.first_weight[0]) + offset;
-            w.assign(first, first + std::ptrdiff_t(mesh.targets.size()));
-        }
+        // The sampled weights where the mesh's node has a slot, else the mesh's defaults.
+        const bool sampled = !mesh.targets.empty() && mesh.node_joint >= 0 && skeleton.weight_offset(mesh.node_joint) >= 0;
         scene.skin_jobs.push_back({.mesh = &meshes_[m],
                                    .skinning = mesh.skinned ? &s.skinning : nullptr,
-                                   .weights = w,
                                    .method = method_,
-                                   .output = &s.outputs[m]});
+                                   .output = &s.outputs[m],
+                                   .sampled_weights = sampled ? s.weights.get() : nullptr});
         VertexMesh v;
         v.skinned = &s.outputs[m];
         v.indices = mesh.indices;

@@ -22,7 +22,8 @@ std::string skinning_label(anim::SkinningMethod method);
 
 // A glTF model: its bones, and its meshes drawn from the skin cache — skinned ones by the pose's
 // skinning matrices (model space: the mesh node's own transform ignored, as the spec says),
-// morphed ones by the clip's weights (the CPU reference's, sample_cpu) placed by their node.
+// morphed ones by the clip's weights (sampled on the GPU by the pose job, read there by the skin
+// job), unskinned morphed ones placed by their node (its matrix from the CPU reference, sample_cpu).
 class PosedModel {
 public:
     // Throws InvalidInput from the upload of the set or a mesh.
@@ -39,7 +40,7 @@ private:
         anim::ModelPoses model, skinning;
         std::vector<anim::SkinnedVertices> outputs;  // one per mesh
         std::vector<anim::Instance> instances;
-        std::vector<std::vector<float>> weights;     // one per mesh: its morph weights this frame
+        std::unique_ptr<anim::MorphWeights> weights;  // where the skeleton has morph slots
     };
     const gltf::Asset& asset_;
     anim::SkinningMethod method_;

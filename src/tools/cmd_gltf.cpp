@@ -221,9 +221,12 @@ int run_info_built(const std::string& file) {
     std::ostringstream out;
     out << file << ": built animation set (format " << anim::gpu_animation_format_version << ")\n";
     out << "skeletons: " << set.skeleton_count() << "\n";
-    for (std::size_t s = 0; s < set.skeleton_count(); ++s)
+    for (std::size_t s = 0; s < set.skeleton_count(); ++s) {
         out << "  " << s << ": " << set.skeletons()[s].joints << " joints, depth " << set.skeleton_depth(s)
-            << (set.skeletons()[s].has_bind ? ", inverse bind matrices" : "") << "\n";
+            << (set.skeletons()[s].has_bind ? ", inverse bind matrices" : "");
+        if (set.skeletons()[s].weights) out << ", " << set.skeletons()[s].weights << " morph weights";
+        out << "\n";
+    }
     out << "clips: " << set.clip_count() << "\n";
     for (std::size_t c = 0; c < set.clip_count(); ++c) {
         const auto& summary = set.clips()[c];

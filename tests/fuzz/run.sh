@@ -6,7 +6,11 @@
 # timeout (libFuzzer writes the input as crash-*/leak-*/timeout-* in the current folder).
 #
 # The glTF seeds include a skinned bar of our own (skinned_float.gltf) and what gltfpack 0.18 makes
-# of it: `gltfpack -i skinned_float.gltf -o skinned_quantized.glb` and `… -cc` (meshopt + filters).
+# of it: `gltfpack -i skinned_float.gltf -o skinned_quantized.glb` and `… -cc` (meshopt + filters);
+# a skinned and morphed triangle (skinned_morph.gltf: 8 influences, a sparse quantized delta, a
+# CUBICSPLINE weights channel; its .qvk is `quatvk build` of it) and four malformed variants of it
+# (target and weight counts, a joint out of range, zero-sum weights, a NaN delta), which
+# tests/import/test_morph_import.cpp checks are refused as they should be.
 #
 #   tests/fuzz/run.sh BUILD [RUNS]     CI (.ci/hardening): RUNS = 20000; long runs: 1000000
 set -euo pipefail

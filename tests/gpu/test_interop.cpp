@@ -15,9 +15,11 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <optional>
+#include <random>
 #include <string>
 
 using namespace quatvk;
@@ -596,6 +598,93 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
         }  // quatvk gone: engine, then the last Device handle. The host's device lives on.
         CHECK(host.device != VK_NULL_HANDLE);
     }  // the host destroys its device and instance
+    INFO("validation messages to the host renderer's messenger (stderr has them)");
+    CHECK(g_messages.load() == 0);
+}
+
+// A random skinned mesh over the crowd's skeleton (fixed seed): 4 influences, normals, tangents.
+anim::Mesh random_skinned_mesh(std::size_t vertices, std::uint32_t joints, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f), weight(0.05f, 1.0f);
+    std::uniform_int_distribution<std::uint32_t> joint(0, joints - 1);
+    anim::Mesh m;
+    m.name = "random";
+    m.skinned = true;
+    m.file_normals = true;
+    for (std::size_t v = 0; v < vertices; ++v) {
+        m.positions.emplace_back(unit(rng), unit(rng), unit(rng));
+        m.normals.push_back(glm::normalize(glm::vec3(unit(rng), unit(rng), 1.5f)));
+        m.tangents.emplace_back(glm::normalize(glm::vec3(1.5f, unit(rng), 0.0f)), 1.0f);
+        glm::vec4 w(weight(rng), weight(rng), weight(rng), weight(rng));
+        m.weights.push_back(w / (w.x + w.y + w.z + w.w));
+        m.joints.emplace_back(joint(rng), joint(rng), joint(rng), joint(rng));
+    }
+    return m;
+}
+
+// The skin cache on the renderer's device: posed and skinned in the host's command buffer, into
+// quatvk's vertex buffer and into the host's own buffer (caller_output); the host's shader reads
+// them. Positions within 2e-6 of the largest coordinate, as the skin-cache tests bound GPU vs CPU.
+TEST_CASE("interop: the skin cache recorded into the host's command buffer, its vertices read by the host's shader",
+          "[gpu][interop][skin]") {
+    QUATVK_REQUIRE_DEVICE();
+    const anim::Crowd crowd = small_crowd();
+    const std::vector<anim::Instance> instances(crowd.instances.begin(), crowd.instances.begin() + 8);
+    const anim::PoseBatch want = anim::sample_cpu(crowd.set, instances);
+    const anim::Mesh mesh = random_skinned_mesh(200, 24, 7);
+    const std::size_t n = instances.size(), V = mesh.vertex_count();
+    for (const anim::Instance& x : instances) REQUIRE(crowd.set.skeletons[x.skeleton].joint_count() >= 24);
+    std::vector<anim::SkinnedVertex> cpu(n * V);
+    for (std::size_t i = 0; i < n; ++i)
+        anim::skin_cpu(mesh, std::span<const anim::Mat3x4>(want.skinning).subspan(want.first_joint[i]), {},
+                       anim::SkinningMethod::dqs, std::span(cpu).subspan(i * V, V));
+    double scale = 0;
+    for (const auto& v : cpu) scale = std::max({scale, std::abs(double(v.position.x)), std::abs(double(v.position.y)), std::abs(double(v.position.z))});
+    auto worst = [&](const anim::SkinnedVertex* got) {
+        double e = 0;
+        for (std::size_t k = 0; k < cpu.size(); ++k)
+            for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(double(got[k].position[c]) - double(cpu[k].position[c])) / scale);
+        return e;
+    };
+    g_messages = 0;
+    {
+        HostRenderer host(n * V * sizeof(anim::SkinnedVertex));
+        {
+            Device device = Device::adopt(host.adopt_info());
+            anim::AnimationEngine engine(device);
+            engine.upload(crowd.set);
+            anim::Frame frame(engine);
+            anim::ModelPoses model = engine.make_model_poses(instances), skin = engine.make_model_poses(instances);
+            const anim::ResidentMesh resident = engine.upload_mesh(mesh);
+            anim::SkinnedVertices vertices = engine.make_skinned_vertices(n * V);
+            host.begin();
+            vulkan::begin_frame(frame, host.cmd);
+            REQUIRE(frame.add(anim::PoseJob{instances, &model, &skin}));
+            REQUIRE(frame.add(anim::SkinMeshJob{&resident, &skin, 0, n, {}, anim::SkinningMethod::dqs, &vertices}));
+            vulkan::end_frame(frame);
+            vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+            host.record_copy(vulkan::buffer(vertices));
+            host.submit_and_wait();
+            const double e1 = worst(static_cast<const anim::SkinnedVertex*>(host.dst_mapped));
+            INFO("skinned vertices (quatvk's buffer) read by the host's shader vs skin_cpu: " << e1);
+            CHECK(e1 <= 2e-6);
+            // Into the host's own buffer: the job writes it directly.
+            std::memset(host.dst_mapped, 0xff, host.dst_bytes);
+            const vulkan::BufferRange mine{host.dst, 0, host.dst_bytes};
+            host.begin();
+            vulkan::begin_frame(frame, host.cmd);
+            REQUIRE(frame.add(anim::PoseJob{instances, &model, &skin}));
+            anim::SkinMeshJob job{&resident, &skin, 0, n, {}, anim::SkinningMethod::dqs};
+            job.caller_output = &mine;
+            REQUIRE(frame.add(job));
+            vulkan::end_frame(frame);
+            vulkan::barrier_before_read(device, host.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT);
+            host.submit_and_wait();
+            const double e2 = worst(static_cast<const anim::SkinnedVertex*>(host.dst_mapped));
+            INFO("skinned vertices written into the host's buffer vs skin_cpu: " << e2);
+            CHECK(e2 <= 2e-6);
+        }
+    }
     INFO("validation messages to the host renderer's messenger (stderr has them)");
     CHECK(g_messages.load() == 0);
 }

@@ -344,3 +344,29 @@ TEST_CASE("shared morph models: sampled weights match reference_weights.csv (flo
         WARN("reference_weights.csv " << dir << ": " << rows.size() << " rows, max |Δw| " << worst);
     }
 }
+
+// The fuzz seeds of morph and skin data (tests/fuzz/corpus/gltf, made by hand): the valid one
+// loads with what it says it holds, each malformed one is refused with its one line.
+TEST_CASE("the morph and skin fuzz seeds: one valid file, four refused with the accessor named", "[import][morph][fuzz]") {
+    const auto corpus = std::filesystem::path(QUATVK_SOURCE_DIR) / "tests" / "fuzz" / "corpus" / "gltf";
+    const gltf::Asset a = gltf::load((corpus / "skinned_morph.gltf").string());
+    REQUIRE(a.meshes.size() == 1);
+    CHECK(a.meshes[0].skinned);
+    CHECK(a.meshes[0].influences() == 8);
+    CHECK(a.meshes[0].targets.size() == 2);
+    CHECK(a.meshes[0].default_weights == std::vector<float>{0.5f, 0.25f});  // the node's, over the mesh's
+    REQUIRE(a.clips.size() == 1);
+    REQUIRE(a.clips[0].weight_tracks.size() == 1);
+    CHECK(a.clips[0].weight_tracks[0].interpolation == anim::Interpolation::cubic_spline);
+    const std::pair<const char*, const char*> refused[] = {
+        {"morph_weights_count.gltf", "mesh 0 has 1 weights for 2 morph targets"},
+        {"skin_joint_range.gltf", "JOINTS_0 accessor 13: vertex 1 names skin joint 7 (the skin has 2)"},
+        {"skin_zero_weights.gltf", "WEIGHTS_0 accessor 14 (with WEIGHTS_1): the weights of vertex 1 sum to 0"},
+        {"morph_nan_delta.gltf", "target 0 POSITION accessor 16: vertex 1 is not finite"}};
+    for (const auto& [file, what] : refused) {
+        const std::string msg = load_error((corpus / file).string());
+        INFO(msg);
+        CHECK(msg.find('\n') == std::string::npos);
+        CHECK_THAT(msg, Contains(what));
+    }
+}

@@ -344,6 +344,51 @@ TEST_CASE("cli view: a window resized, minimized, restored and closed reports no
     CHECK(p.height == 200);
 }
 
+TEST_CASE("cli view --scene twist and --skinning dqs: the skin cache per frame in flight", "[cli][view][twist]") {
+    QUATVK_REQUIRE_DEVICE();
+    const std::string xvfb = xvfb_run();
+    if (xvfb.empty()) {
+        WARN("SKIPPED: xvfb-run is not installed (Debian package xvfb)");
+        return;
+    }
+    // Four frames: both slots' skin outputs written and drawn twice, in flight one after the other.
+    const auto png = temp_dir() / "view_twist.png";
+    const auto r = run_cli({"-a", QUATVK_CLI_PATH, "view", "--scene", "twist", "--frames", "4", "--screenshot", png.string(),
+                            "--size", "320x180"},
+                           {"QUATVK_VALIDATION=1"}, xvfb);
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const Picture p = load_png(png);
+    // Near t = 0 (the first frames): both cylinders untwisted, 2r = 60 pixels wide at mid-height
+    // (y from −0.5 to 2.5 over 180 rows: 60 a unit), their axes at columns 100 and 220.
+    int lbs = 0, dqs = 0;
+    for (int x = 0; x < p.width; ++x) (x < 160 ? lbs : dqs) += p.drawn(x, 90) && !p.text(x, 90);
+    CHECK(std::abs(lbs - 60) <= 3);
+    CHECK(std::abs(dqs - 60) <= 3);
+
+    const auto model = std::filesystem::path(QUATVK_SOURCE_DIR) / ".." / "shared" / "gltf" / "CesiumMan" / "CesiumMan.glb";
+    if (!std::filesystem::exists(model)) {
+        WARN("skipped: " << model.string() << " is absent");
+        return;
+    }
+    const auto man = temp_dir() / "view_cesium_dqs.png";
+    const auto m = run_cli({"-a", QUATVK_CLI_PATH, "view", model.string(), "--skinning", "dqs", "--frames", "3", "--screenshot",
+                            man.string(), "--size", "200x250"},
+                           {"QUATVK_VALIDATION=1"}, xvfb);
+    INFO(m.out << m.err);
+    REQUIRE(m.exit_code == 0);
+    CHECK(m.err.empty());
+    const Picture q = load_png(man);
+    long skin = 0;
+    for (int y = 0; y < q.height; ++y)
+        for (int x = 0; x < q.width; ++x) {
+            const unsigned char* c = &q.rgba[4 * (std::size_t(y) * std::size_t(q.width) + std::size_t(x))];
+            skin += q.drawn(x, y) && c[0] > c[1] + 4 && c[1] > c[2] + 4;
+        }
+    CHECK(skin > 2000);  // seen from above and the side, smaller than head-on
+}
+
 TEST_CASE("cli view: no display, and bad input, are one line on stderr and exit 2", "[cli][view][errors]") {
     const auto r = run_cli({"view", "--frames", "1"}, {"DISPLAY=", "WAYLAND_DISPLAY="});
     INFO(r.err);
@@ -354,6 +399,8 @@ TEST_CASE("cli view: no display, and bad input, are one line on stderr and exit 
              {{"view", "--screenshot", "x.png"}, "--screenshot needs --frames N"},
              {{"view", "--size", "0x5"}, "--size '0x5'"},
              {{"view", "--to", "euler-XXY:1,2,3"}, "--to"},
+             {{"view", "--scene", "cube"}, "unknown scene 'cube'"},
+             {{"view", "--skinning", "dq"}, "--skinning: unknown skinning method 'dq'"},
              {{"view", (temp_dir() / "missing.glb").string()}, "cannot open file"}}) {
         const auto b = run_cli(args);
         INFO(b.err);
@@ -473,4 +520,44 @@ TEST_CASE("cli render: gltfpack's quantized, meshopt-compressed CesiumMan render
                         << ", " << by - ay);
     CHECK(pixels > 4000);
     CHECK(differ <= edge);
+}
+
+TEST_CASE("cli render: SimpleMorph's triangle morphed by its weights channel, drawn from the skin cache", "[cli][render][mesh][morph]") {
+    QUATVK_REQUIRE_DEVICE();
+    const std::string model = (quatvk::test::shared_gltf_dir() / "SimpleMorph" / "SimpleMorph.gltf").string();
+    if (!std::filesystem::exists(model)) {
+        WARN("skipped: " << model << " is absent (the glTF sample models are not part of the project)");
+        return;
+    }
+    // By hand: the base triangle (0,0), (1,0), (0.5,0.5); target 0 moves the third vertex by
+    // (−1, 1), target 1 by (1, 1). Weights (reference_weights.csv): (0, 0) at t = 0, (0, 1) at
+    // t = 1 s: areas 0.25 and 0.75 square units. Framing holds every weight in [0, 1]: x from −0.5
+    // to 1.5, y from 0 to 2.5, so half height 0.6 × 2.5 = 1.5 around y = 1.25: 100 pixels a unit
+    // at 300x300, x = 0.5 at column 150.
+    std::vector<long> areas;
+    std::vector<int> tops;
+    for (const char* time : {"0", "1"}) {
+        const auto png = temp_dir() / (std::string("simple_morph_") + time + ".png");
+        const auto r = run_cli({"render", model, "--time", time, "--size", "300x300", "--plain", "--no-labels", "-o", png.string()},
+                               {"QUATVK_VALIDATION=1"});
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.err.empty());
+        const Picture p = load_png(png);
+        long area = 0;
+        int top = p.height;
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x) {
+                const unsigned char* c = &p.rgba[4 * (std::size_t(y) * 300 + std::size_t(x))];
+                if (p.drawn(x, y) && c[0] > c[1] + 4 && c[1] > c[2] + 4) ++area, top = std::min(top, y);
+            }
+        areas.push_back(area);
+        tops.push_back(top);
+    }
+    INFO("areas " << areas[0] << ", " << areas[1] << " px; top rows " << tops[0] << ", " << tops[1]);
+    CHECK(std::abs(double(areas[0]) - 2500) <= 0.04 * 2500);  // rasterization of the edges: within 4 %
+    CHECK(std::abs(double(areas[1]) - 7500) <= 0.04 * 7500);
+    // The apex: y = 0.5 (row 225) at t = 0, y = 1.5 (row 125) at t = 1 s.
+    CHECK(std::abs(tops[0] - 225) <= 1);
+    CHECK(std::abs(tops[1] - 125) <= 1);
 }
