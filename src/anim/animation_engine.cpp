@@ -75,39 +75,38 @@ void AnimationEngine::Impl::use(std::shared_ptr<ResidentSet::Impl> resident) {
 
 namespace {
 
+// Instance i's first element in `b` for `in` (contiguous, skeleton after skeleton), counting
+// each skeleton's joints, or with `weights` its morph weights; returns the elements in all.
+std::size_t lay_out_instances(AnimationEngine::Impl& e, detail::PoseBuffer& b, std::span<const Instance> in, bool weights) {
+    b.skeletons.resize(in.size());
+    b.first_joint.resize(in.size());
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        const SkeletonInfo& s = e.set->skeleton_info[in[i].skeleton];
+        b.skeletons[i] = in[i].skeleton;
+        b.first_joint[i] = static_cast<std::uint32_t>(total);
+        total += weights ? s.weights : s.joints;
+    }
+    return total;
+}
+
 // sample()'s pose buffer `b` with room for `joints` (grown, never shrunk, so a repeated call
-// allocates nothing); with `in`, also laid out for it (contiguous, skeleton after skeleton): the
-// model buffer carries the layout, local and skinning are storage beside it.
+// allocates nothing); with `in`, also laid out for it: the model buffer carries the layout,
+// local and skinning are storage beside it.
 void lay_out(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffer>& b, std::size_t joints,
              std::span<const Instance> in = {}) {
     if (!b) b = std::make_unique<detail::PoseBuffer>(e);
     b->joints = joints;
     b->data.resize(std::max<std::size_t>(1, joints) * kJointBytes);
-    if (in.empty()) return;
-    b->skeletons.resize(in.size());
-    b->first_joint.resize(in.size());
-    std::size_t total = 0;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-        b->skeletons[i] = in[i].skeleton;
-        b->first_joint[i] = static_cast<std::uint32_t>(total);
-        total += e.set->skeleton_info[in[i].skeleton].joints;
-    }
+    if (!in.empty()) lay_out_instances(e, *b, in, false);
 }
 
-// sample()'s weights, laid out for `in` (grown, never shrunk).
+// sample()'s morph weights, laid out for `in` (grown, never shrunk).
 void lay_out_weights(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffer>& b, std::span<const Instance> in) {
     if (!b) b = std::make_unique<detail::PoseBuffer>(e);
     b->weights = true;
-    b->skeletons.resize(in.size());
-    b->first_joint.resize(in.size());
-    std::size_t total = 0;
-    for (std::size_t i = 0; i < in.size(); ++i) {
-        b->skeletons[i] = in[i].skeleton;
-        b->first_joint[i] = static_cast<std::uint32_t>(total);
-        total += e.set->skeleton_info[in[i].skeleton].weights;
-    }
-    b->joints = total;
-    b->data.resize(std::max<std::size_t>(16, total * sizeof(float)));
+    b->joints = lay_out_instances(e, *b, in, true);
+    b->data.resize(std::max<std::size_t>(16, b->joints * sizeof(float)));
 }
 
 }  // namespace

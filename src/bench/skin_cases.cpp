@@ -122,8 +122,9 @@ const char* const kMorphFamily = "skin/lbs+morph";
 }  // namespace
 
 void run_skin(const Device& device, const Options& options, Report& report) {
-    const std::size_t instances = options.quick ? 16 : 64;
-    const int runs = options.runs > 0 ? std::max(options.runs, 5) : options.quick ? 7 : 15;
+    // Sized to keep the case short on a small lavapipe machine: every round runs every row once.
+    const std::size_t instances = options.quick ? 8 : 32;
+    const int runs = options.runs > 0 ? std::max(options.runs, 5) : options.quick ? 5 : 9;
     GeneratorOptions go;
     go.joints = 64;
     go.inverse_bind = true;
@@ -247,8 +248,8 @@ std::vector<Ratio> ratios(const Report& report) {
     const Result* k0 = report.find(kMorphFamily, targets_device(0), n);
     for (std::size_t k : kTargetCounts)
         if (k > 0)
-            both("skin LBS time with " + std::to_string(k) + " morph targets / 0", report.find(kMorphFamily, targets_device(k), n),
-                 k0);
+            both("skin LBS time with " + std::to_string(k) + (k == 1 ? " morph target" : " morph targets") + " / 0",
+                 report.find(kMorphFamily, targets_device(k), n), k0);
     return out;
 }
 

@@ -58,19 +58,6 @@ std::vector<float> parse_times(const std::string& text) {
     return out;
 }
 
-// Writes `text` to OUT ("-": stdout) in one piece, so a failed command leaves no partial file.
-void write_output(const std::string& out, const std::string& text) {
-    if (out == "-") {
-        std::cout << text << std::flush;
-        return;
-    }
-    std::ofstream f(out, std::ios::binary | std::ios::trunc);
-    if (!f) throw UsageError("--csv " + out + ": cannot open for writing");
-    f << text;
-    f.close();
-    if (!f) throw UsageError("--csv " + out + ": write failed");
-}
-
 anim::PoseBatch sample(const gltf::Asset& asset, int animation, const std::vector<float>& times,
                        const std::string& device) {
     anim::AnimationSet set{{asset.skeleton}, asset.clips};
@@ -135,7 +122,7 @@ int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
             }
         }
     }
-    write_output(o.csv, out.str());
+    write_csv(o.csv, out.str());
     return 0;
 }
 
@@ -212,7 +199,7 @@ int run_sample(const SampleOptions& o) {
         }
     }
     const std::string text = out.str();
-    write_output(o.csv, text);
+    write_csv(o.csv, text);
     return 0;
 }
 

@@ -24,19 +24,6 @@ struct SkinOptions {
     std::string method = "lbs", device = "gpu", csv;
 };
 
-// Writes `text` to OUT ("-": stdout) in one piece, so a failed command leaves no partial file.
-void write_csv(const std::string& out, const std::string& text) {
-    if (out == "-") {
-        std::cout << text << std::flush;
-        return;
-    }
-    std::ofstream f(out, std::ios::binary | std::ios::trunc);
-    if (!f) throw UsageError("--csv " + out + ": cannot open for writing");
-    f << text;
-    f.close();
-    if (!f) throw UsageError("--csv " + out + ": write failed");
-}
-
 // The skinned vertices of every primitive of the asset, one instance at time t.
 struct Skinned {
     std::vector<std::vector<anim::SkinnedVertex>> meshes;

@@ -70,6 +70,9 @@ namespace quatvk::tools {
 anim::SkinningMethod parse_skinning(const std::string& name);
 // Shortest text that reads back as the same float (for round-tripping output).
 std::string format_float(double value);
+// Writes `text` to --csv OUT ("-": stdout) in one piece, so a failed command leaves no partial
+// file; UsageError when it cannot be opened or written.
+void write_csv(const std::string& out, const std::string& text);
 
 
 }  // namespace quatvk::tools

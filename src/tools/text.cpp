@@ -3,6 +3,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,18 @@ std::string format_float(double value) {
     auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, f);
     (void)ec;
     return std::string(buf, ptr);
+}
+
+void write_csv(const std::string& out, const std::string& text) {
+    if (out == "-") {
+        std::cout << text << std::flush;
+        return;
+    }
+    std::ofstream f(out, std::ios::binary | std::ios::trunc);
+    if (!f) throw UsageError("--csv " + out + ": cannot open for writing");
+    f << text;
+    f.close();
+    if (!f) throw UsageError("--csv " + out + ": write failed");
 }
 
 }  // namespace quatvk::tools

@@ -71,6 +71,29 @@ TEST_CASE("cli bench: a small run writes the table, Google Benchmark JSON and SV
                              "normalize/gpu/N:1000", "submit/gpu/N:1", "crowd/sample+hierarchy/gpu/N:512",
                              "crowd/blend 2 clips+hierarchy/gpu/N:512"})
         CHECK(names.count(name) == 1);
+    // The skin cache (--quick: 8 instances of a 10240-vertex limb mesh): GPU LBS and DQS beside
+    // the CPU reference, LBS with 0, 1, 4 and 8 morph targets, every row a positive speed (checked
+    // above) and the ratios of rows: DQS over LBS, GPU over CPU, K targets over none.
+    for (const char* name : {"skin/lbs/gpu/N:81920", "skin/lbs/cpu reference/N:81920", "skin/dqs/gpu/N:81920",
+                             "skin/dqs/cpu reference/N:81920", "skin/lbs+morph/gpu 0 targets/N:81920",
+                             "skin/lbs+morph/gpu 1 target/N:81920", "skin/lbs+morph/gpu 4 targets/N:81920",
+                             "skin/lbs+morph/gpu 8 targets/N:81920"})
+        CHECK(names.count(name) == 1);
+    CHECK(r.out.find("skin/dqs, 81920 vertices") != std::string::npos);
+    CHECK(r.out.find("ratios of rows of this run (measured, no goal):") != std::string::npos);
+    std::set<std::string> ratios;
+    for (const auto& x : j["context"]["ratios"]) {
+        INFO(x["what"]);
+        CHECK(x["value"].get<double>() > 0);
+        ratios.insert(x["what"]);
+    }
+    for (const char* what : {"skin GPU time DQS / LBS, whole call (81920 vertices)",
+                             "skin CPU reference time DQS / LBS (81920 vertices)",
+                             "skin/lbs GPU speed / CPU reference (one thread) (81920 vertices)",
+                             "skin/dqs GPU speed / CPU reference (one thread) (81920 vertices)",
+                             "skin LBS time with 1 morph target / 0, whole call (81920 vertices)",
+                             "skin LBS time with 8 morph targets / 0, whole call (81920 vertices)"})
+        CHECK(ratios.count(what) == 1);
     // The vectorized CPU loop runs the shader's kernel: its error is the kernel's (3.1e-7 rad
     // measured on the GPU; 5e-7 is the slerp bound of README "Tolerances").
     for (const auto& b : j["benchmarks"])
