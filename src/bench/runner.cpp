@@ -4,7 +4,9 @@
 
 #include "gpu/compute.hpp"
 
+#include <quatvk/anim_engine.hpp>
 #include <quatvk/device.hpp>
+#include <quatvk/generator.hpp>
 #include <quatvk/version.hpp>
 
 #include <chrono>
@@ -25,24 +27,37 @@ std::string cpu_model() {
     return "unknown CPU";
 }
 
-// The fixed cost of one call: interpolate of one element, submit + wait, many times; beside it
+// The fixed cost of one call: interpolate of one element, and a crowd call of one instance (the
+// default character: sample + hierarchy, model matrices), submit + wait, many times; beside them
 // (interleaved) the driver's own floor, an empty command buffer submitted and waited for.
 void measure_submit(Engine& engine, const Device& device, const Options& options, Report& report) {
     glm::quat a(1, 0, 0, 0), b = glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f)), out;
     float t = 0.5f;
     const int calls = options.quick ? 300 : 1000;
     gpu::Commands empty(*device.context());
-    std::vector<double> call, dispatch, floor;
+    anim::CrowdOptions co;
+    co.instances = 1;
+    co.character.joints = options.crowd_joints;
+    anim::Crowd one = anim::generate_crowd(co);
+    anim::AnimationEngineOptions eo;
+    eo.write_local = false;  // as the crowd rows: model matrices only
+    anim::AnimationEngine crowd(device, eo);
+    crowd.upload(one.set);
+    std::vector<double> call, dispatch, floor, crowd_call, crowd_dispatch;
     for (int k = 0; k < calls + 10; ++k) {
         engine.interpolate(GpuMode::slerp, {&a, 1}, {&b, 1}, std::span<const float>(&t, 1), {&out, 1});
         const double f = time_seconds([&] {
             empty.begin();
             empty.run();
         });
+        anim::randomize_times(one, static_cast<std::uint32_t>(k));
+        crowd.sample(one.instances);
         if (k < 10) continue;
         call.push_back(engine.last_timing().call_seconds);
         dispatch.push_back(engine.last_timing().dispatch_seconds);
         floor.push_back(f);
+        crowd_call.push_back(crowd.last_timing().call_seconds);
+        crowd_dispatch.push_back(crowd.last_timing().device_seconds);
     }
     Result r;
     r.family = "submit";
@@ -60,6 +75,20 @@ void measure_submit(Engine& engine, const Device& device, const Options& options
     r.bytes_per_item = 0;
     r.note = "an empty command buffer submitted and waited for: the driver's floor";
     report.results.push_back(r);
+    r.device = "gpu crowd, 1 instance";
+    r.call = stats(crowd_call);
+    r.dispatch = stats(crowd_dispatch);
+    r.bytes_per_item = 48.0 * double(co.character.joints);
+    r.note = "AnimationEngine::sample of one " + std::to_string(co.character.joints) +
+             "-joint instance: the fixed cost of a crowd call";
+    report.results.push_back(r);
+}
+
+// The crowd's speed over scalar glm::slerp's (1 thread) in this run, and the goal issue 19 sets:
+// 1.25 × what ozz-animation's forward playback reached over glm::slerp on this kind of processor
+// (3.0 on a 2-core AMD EPYC, 1.95–2.43 on a 2-core Intel Xeon: measured there side by side).
+double crowd_goal_over_glm(const std::string& cpu) {
+    return 1.25 * (cpu.find("AMD") != std::string::npos ? 3.0 : 2.19);
 }
 
 }  // namespace
@@ -123,6 +152,19 @@ std::vector<Target> targets(const Report& report) {
     for (const Result& r : report.results)
         if (r.family == "submit" && r.device == "gpu")
             out.push_back({"fixed cost of one call (N = 1), s", r.call.median, "< 1e-4", r.call.median < 1e-4});
+    const Result* floor = report.find("submit", "gpu empty submit", 1);
+    if (const Result* one = report.find("submit", "gpu crowd, 1 instance", 1); one && floor) {
+        const double v = one->call.median / floor->call.median;
+        out.push_back({"crowd call of 1 instance / empty submit + wait", v, "<= 1.3", v <= 1.3});
+    }
+    for (const Result& r : report.results)
+        if (r.family == "crowd/sample+hierarchy" && r.device == "gpu" && glm) {
+            const double v = (double(r.n) / r.call.median) / (double(glm->n) / glm->call.median);
+            const double goal = crowd_goal_over_glm(report.machine.cpu);
+            char g[64];
+            std::snprintf(g, sizeof g, ">= %.2f (1.25 x ozz forward, this CPU kind)", goal);
+            out.push_back({"crowd joints/s / scalar glm::slerp/s, 1 thread, " + report.machine.cpu, v, g, v >= goal});
+        }
     for (const WarmCallCheck& w : report.warm_calls)
         out.push_back({"allocations in " + std::to_string(w.calls) + " warm calls, " + w.what, double(w.allocations),
                        "0", w.allocations == 0});

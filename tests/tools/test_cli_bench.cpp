@@ -30,6 +30,10 @@ TEST_CASE("cli bench: a small run writes the table, Google Benchmark JSON and SV
     CHECK(r.err.find("Validation") == std::string::npos);
     CHECK(r.out.find("memory bandwidth") != std::string::npos);
     CHECK(r.out.find("targets (ratios of rows of this run)") != std::string::npos);
+    // Issue 19's: the fixed cost of a one-instance crowd call over the driver's floor, and the
+    // crowd's speed over scalar glm::slerp's with the processor named.
+    CHECK(r.out.find("crowd call of 1 instance / empty submit + wait") != std::string::npos);
+    CHECK(r.out.find("crowd joints/s / scalar glm::slerp/s, 1 thread, ") != std::string::npos);
 
     const auto j = nlohmann::json::parse(read_file(json_file));
     for (const char* key : {"date", "num_cpus", "library_build_type", "quatvk_version", "device", "driver",
@@ -68,7 +72,7 @@ TEST_CASE("cli bench: a small run writes the table, Google Benchmark JSON and SV
                              "interpolate/slerp/cpu glm::slerp/N:1000", "interpolate/slerp/cpu vectorized/N:1000",
                              "interpolate/slerp/gpu copy shader/N:1000", "interpolate/nlerp/gpu/N:1000",
                              "compose/gpu/N:1000", "rotate/cpu reference/N:1000", "to-matrix/gpu/N:1000",
-                             "normalize/gpu/N:1000", "submit/gpu/N:1", "crowd/sample+hierarchy/gpu/N:512",
+                             "normalize/gpu/N:1000", "submit/gpu/N:1", "submit/gpu crowd, 1 instance/N:1", "crowd/sample+hierarchy/gpu/N:512",
                              "crowd/blend 2 clips+hierarchy/gpu/N:512"})
         CHECK(names.count(name) == 1);
     // The skin cache (--quick: 8 instances of a 10240-vertex limb mesh): GPU LBS and DQS beside
