@@ -4,6 +4,8 @@
 
 #include "gpu/compute.hpp"
 
+#include <quatvk_bench_shaders.hpp>  // bench/shaders/bench_empty.comp
+
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/device.hpp>
 #include <quatvk/generator.hpp>
@@ -29,12 +31,17 @@ std::string cpu_model() {
 
 // The fixed cost of one call: interpolate of one element, and a crowd call of one instance (the
 // default character: sample + hierarchy, model matrices), submit + wait, many times; beside them
-// (interleaved) the driver's own floor, an empty command buffer submitted and waited for.
+// (interleaved) the driver's floors: an empty command buffer submitted and waited for, and one
+// empty workgroup dispatched (on lavapipe a dispatch also wakes the compute worker threads).
 void measure_submit(Engine& engine, const Device& device, const Options& options, Report& report) {
     glm::quat a(1, 0, 0, 0), b = glm::normalize(glm::quat(0.9f, 0.1f, 0.2f, 0.3f)), out;
     float t = 0.5f;
     const int calls = options.quick ? 300 : 1000;
-    gpu::Commands empty(*device.context());
+    gpu::Commands empty(*device.context()), empty_dispatch(*device.context());
+    gpu::Buffer unused(*device.context());
+    unused.resize(16);
+    const gpu::ComputePipeline nothing(*device.context(), gpu::spirv(quatvk_spv_bench_empty, quatvk_spv_bench_empty_words),
+                                       gpu::PipelineDesc{.buffers = 1});
     anim::CrowdOptions co;
     co.instances = 1;
     co.character.joints = options.crowd_joints;
@@ -43,7 +50,7 @@ void measure_submit(Engine& engine, const Device& device, const Options& options
     eo.write_local = false;  // as the crowd rows: model matrices only
     anim::AnimationEngine crowd(device, eo);
     crowd.upload(one.set);
-    std::vector<double> call, dispatch, floor, crowd_call, crowd_dispatch;
+    std::vector<double> call, dispatch, floor, crowd_call, crowd_dispatch, dispatch_floor;
     for (int k = 0; k < calls + 10; ++k) {
         engine.interpolate(GpuMode::slerp, {&a, 1}, {&b, 1}, std::span<const float>(&t, 1), {&out, 1});
         const double f = time_seconds([&] {
@@ -52,7 +59,13 @@ void measure_submit(Engine& engine, const Device& device, const Options& options
         });
         anim::randomize_times(one, static_cast<std::uint32_t>(k));
         crowd.sample(one.instances);
+        const double d = time_seconds([&] {
+            empty_dispatch.begin();
+            empty_dispatch.dispatch(nothing, {unused.range()}, nullptr, 0, 1, 1, 1);
+            empty_dispatch.run();
+        });
         if (k < 10) continue;
+        dispatch_floor.push_back(d);
         call.push_back(engine.last_timing().call_seconds);
         dispatch.push_back(engine.last_timing().dispatch_seconds);
         floor.push_back(f);
@@ -74,6 +87,10 @@ void measure_submit(Engine& engine, const Device& device, const Options& options
     r.dispatch = {};
     r.bytes_per_item = 0;
     r.note = "an empty command buffer submitted and waited for: the driver's floor";
+    report.results.push_back(r);
+    r.device = "gpu empty dispatch";
+    r.call = stats(dispatch_floor);
+    r.note = "one empty workgroup dispatched, submitted and waited for: a compute call's floor";
     report.results.push_back(r);
     r.device = "gpu crowd, 1 instance";
     r.call = stats(crowd_call);
@@ -156,6 +173,9 @@ std::vector<Target> targets(const Report& report) {
     if (const Result* one = report.find("submit", "gpu crowd, 1 instance", 1); one && floor) {
         const double v = one->call.median / floor->call.median;
         out.push_back({"crowd call of 1 instance / empty submit + wait", v, "<= 1.3", v <= 1.3});
+        if (const Result* d = report.find("submit", "gpu empty dispatch", 1))
+            out.push_back({"crowd call of 1 instance / one empty dispatch + submit + wait (the bound)",
+                           one->call.median / d->call.median, "(measured)", true});
     }
     for (const Result& r : report.results)
         if (r.family == "crowd/sample+hierarchy" && r.device == "gpu" && glm) {
