@@ -235,7 +235,7 @@ struct AnimationEngine::Impl {
     gpu::Buffer read_placeholder;
     // SkinMeshJob's pipelines (skin_job.cpp), [method][influences / 4], made on first use: they do
     // not depend on the set (a morph-only mesh needs none).
-    std::unique_ptr<gpu::ComputePipeline> skin_mesh[2][3];
+    std::unique_ptr<gpu::ComputePipeline> skin_mesh[2][3][2];  // [method][influences / 4][texel reads]
     // sample(), the one-call convenience: a pose job in a private frame, into pose buffers of its
     // own that each call lays out for its instances (grown, never shrunk).
     std::unique_ptr<Frame::Impl> frame;

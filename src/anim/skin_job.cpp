@@ -109,7 +109,7 @@ ResidentMesh AnimationEngine::upload_mesh(const Mesh& mesh) {
             std::memcpy(&inf[(influences / 2) * v + 2 * set + 1], &w, sizeof w);
             for (int i = 0; i < 4; ++i) b.max_joint = std::max(b.max_joint, j[i]);
         }
-    b.deltas.resize(std::max<std::size_t>(delta_bytes, 1));
+    b.deltas.resize(std::max<std::size_t>(delta_bytes, sizeof(SkinnedVertex)));  // a whole texel view without targets
     auto* deltas = b.deltas.as<SkinnedVertex>();
     for (std::size_t k = 0; k < mesh.targets.size(); ++k) {
         const MorphTarget& t = mesh.targets[k];
@@ -291,16 +291,31 @@ JobResult Frame::add(const SkinMeshJob& job) {
     }
 
     const std::size_t influence_index = mesh.influences_per_vertex / 4;
-    std::unique_ptr<gpu::ComputePipeline>& slot = e.skin_mesh[static_cast<int>(job.method)][influence_index];
+    const gpu::Buffer& matrices = skin ? skin->data : e.read_placeholder;
+    // Texel reads where the engine takes them (AnimationEngineOptions::texel_reads) and every
+    // view stays within maxTexelBufferElements; else storage buffers (same bits).
+    const std::size_t max_texels = e.ctx.limits().maxTexelBufferElements;
+    const bool texel = e.options.texel_reads && e.ctx.texel_reads() &&
+                       std::max({mesh.base.size(), mesh.influences.size(), mesh.deltas.size(), matrices.size()}) / 16 <=
+                           max_texels;
+    std::unique_ptr<gpu::ComputePipeline>& slot = e.skin_mesh[static_cast<int>(job.method)][influence_index][texel];
     if (!slot) {
         std::vector<std::uint32_t> spec(QUATVK_SKIN_SPECS);
         spec[QUATVK_SKIN_SPEC_METHOD] = static_cast<std::uint32_t>(job.method);
         spec[QUATVK_SKIN_SPEC_INFLUENCES] = static_cast<std::uint32_t>(mesh.influences_per_vertex);
+        static const gpu::ShaderBuilds builds{gpu::spirv(quatvk_spv_anim_skin_mesh, quatvk_spv_anim_skin_mesh_words), {},
+                                              gpu::spirv(quatvk_spv_anim_skin_mesh_texel, quatvk_spv_anim_skin_mesh_texel_words),
+                                              {}};
+        constexpr std::uint32_t texel_bindings = 1u << QUATVK_SKIN_BINDING_BASE | 1u << QUATVK_SKIN_BINDING_INFLUENCES |
+                                                 1u << QUATVK_SKIN_BINDING_DELTAS | 1u << QUATVK_SKIN_BINDING_MATRICES;
         slot = std::make_unique<gpu::ComputePipeline>(
-            e.ctx, gpu::spirv(quatvk_spv_anim_skin_mesh, quatvk_spv_anim_skin_mesh_words),
+            e.ctx, builds.pick(texel, false),
             gpu::PipelineDesc{.buffers = QUATVK_SKIN_BINDINGS, .push_constant_bytes = sizeof(shader::SkinPush),
-                              .specialization = spec});
+                              .specialization = spec, .texel_bindings = texel ? texel_bindings : 0u});
     }
+    auto read = [texel](const gpu::Buffer& b) {
+        return texel ? b.texels(VK_FORMAT_R32G32B32A32_UINT, 0, b.size()) : b.range();
+    };
     static_assert(QUATVK_SKIN_BINDING_BASE == 0 && QUATVK_SKIN_BINDING_INFLUENCES == 1 && QUATVK_SKIN_BINDING_DELTAS == 2 &&
                   QUATVK_SKIN_BINDING_WEIGHTS == 3 && QUATVK_SKIN_BINDING_WEIGHT_OFFSETS == 4 &&
                   QUATVK_SKIN_BINDING_RECORDS == 5 && QUATVK_SKIN_BINDING_MATRICES == 6 && QUATVK_SKIN_BINDING_OUT == 7 &&
@@ -319,9 +334,9 @@ JobResult Frame::add(const SkinMeshJob& job) {
             const std::size_t vn = std::min(vertices_per_dispatch, mesh.vertices - v0);
             const std::size_t in = std::min<std::size_t>(QUATVK_MAX_GROUPS, n - i0);
             f.cmd->dispatch(*slot,
-                            {mesh.base.range(), mesh.influences.range(), mesh.deltas.range(),
+                            {read(mesh.base), read(mesh.influences), read(mesh.deltas),
                              weights ? weights->range() : read_none, offsets ? offsets->range() : read_none,
-                             skin ? skin->records.range() : read_none, skin ? skin->data.range() : read_none, out_range,
+                             skin ? skin->records.range() : read_none, read(matrices), out_range,
                              counter->range(0, 16)},
                             &push, sizeof push, gpu::group_count(vn, QUATVK_SKIN_LOCAL_SIZE),
                             static_cast<std::uint32_t>(in));

@@ -194,10 +194,42 @@ void run_skin(const Device& device, const Options& options, Report& report) {
         r.result.note = "skin_cpu, one thread";
         return r;
     };
+    // The same jobs with storage-buffer reads (AnimationEngineOptions::texel_reads off): the A/B
+    // of the texel reads, on an engine of its own over the same device.
+    AnimationEngineOptions storage_options;
+    storage_options.texel_reads = false;
+    AnimationEngine storage(device, storage_options);
+    storage.upload(set);
+    ModelPoses storage_model = storage.make_model_poses(layout), storage_skinning = storage.make_model_poses(layout);
+    Frame storage_frame(storage);
+    storage_frame.begin();
+    storage_frame.add(PoseJob{layout, &storage_model, &storage_skinning});
+    storage_frame.run();
+    const ResidentMesh storage_mesh = storage.upload_mesh(mesh);
+    SkinnedVertices storage_output = storage.make_skinned_vertices(n);
+    auto storage_row = [&](const std::string& family, SkinningMethod method) {
+        SkinRow r = row(family, "gpu storage-buffer reads", 128.0);
+        r.run = [&, method] {
+            storage_frame.begin();
+            storage_frame.add(SkinMeshJob{.mesh = &storage_mesh, .skinning = &storage_skinning, .first_instance = 0,
+                                          .instances = instances, .method = method, .output = &storage_output});
+            storage_frame.run();
+            return storage_frame.device_seconds();
+        };
+        r.error = [&, method] {
+            skin_all(mesh, storage_skinning, {}, method, reference);
+            return position_error(storage_output.vertices().first(n), reference);
+        };
+        r.result.tolerance = 1e-6;
+        r.result.note = "the skin shader's storage-buffer build (texel_reads off)";
+        return r;
+    };
     std::vector<SkinRow> rows;
     rows.push_back(gpu_row("skin/lbs", "gpu", 0, SkinningMethod::lbs));
+    rows.push_back(storage_row("skin/lbs", SkinningMethod::lbs));
     rows.push_back(cpu_row("skin/lbs", SkinningMethod::lbs));
     rows.push_back(gpu_row("skin/dqs", "gpu", 0, SkinningMethod::dqs));
+    rows.push_back(storage_row("skin/dqs", SkinningMethod::dqs));
     rows.push_back(cpu_row("skin/dqs", SkinningMethod::dqs));
     for (std::size_t k : kTargetCounts) rows.push_back(gpu_row(kMorphFamily, targets_device(k), k, SkinningMethod::lbs));
 
@@ -245,6 +277,9 @@ std::vector<Ratio> ratios(const Report& report) {
         if (const Result *g = report.find(family, "gpu", n), *c = report.find(family, "cpu reference", n); g && c)
             out.push_back({std::string(family) + " GPU speed / CPU reference (one thread)" + at,
                            c->call.median / g->call.median});
+    for (const char* family : {"skin/lbs", "skin/dqs"})
+        both(std::string(family) + " GPU time texel reads / storage-buffer reads", report.find(family, "gpu", n),
+             report.find(family, "gpu storage-buffer reads", n));
     const Result* k0 = report.find(kMorphFamily, targets_device(0), n);
     for (std::size_t k : kTargetCounts)
         if (k > 0)

@@ -12,8 +12,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <random>
+#include <tuple>
 
 using namespace anim_test;
 using Catch::Matchers::Contains;
@@ -326,4 +328,41 @@ TEST_CASE("skin cache: upload_mesh refuses malformed meshes, naming the attribut
         m.default_weights.push_back(0.5f);
         CHECK_THROWS_WITH(e.upload_mesh(m), "mesh 'random': 1 morph targets but 2 default weights");
     }
+}
+
+TEST_CASE("skin cache: texel-buffer and storage-buffer reads give the same bits (LBS, DQS, morphs, 4 and 8 influences)",
+          "[anim][gpu][skin]") {
+    QUATVK_REQUIRE_DEVICE();
+    quatvk::test::ValidationWatch watch;
+    for (const auto& [seed, influences, targets] : {std::tuple{5u, 4u, 3u}, std::tuple{6u, 8u, 0u}, std::tuple{7u, 0u, 2u}}) {
+        const std::size_t joints = 12;
+        const Mesh mesh = random_mesh(seed, 777, joints, influences, targets);
+        std::vector<SkinnedVertex> result[2];
+        for (int texel = 0; texel < 2; ++texel) {
+            AnimationEngineOptions o;
+            o.texel_reads = texel == 1;
+            AnimationEngine e(o);
+            e.upload(set_of({joints}));
+            const ResidentMesh resident = e.upload_mesh(mesh);
+            const std::vector<Instance> layout(2, Instance{0, 0, 0.0f, WrapMode::clamp});
+            ModelPoses skinning = e.make_model_poses(layout);
+            std::mt19937 rng(seed);
+            random_skinning(rng, skinning.matrices(), 4);
+            const std::size_t n = mesh.vertex_count();
+            SkinnedVertices lbs = e.make_skinned_vertices(2 * n), dqs = e.make_skinned_vertices(2 * n);
+            const ModelPoses* poses = mesh.skinned ? &skinning : nullptr;
+            const std::vector<float> caller(2 * mesh.targets.size(), 0.375f);
+            Frame frame(e);
+            frame.begin();
+            REQUIRE(frame.add(SkinMeshJob{&resident, poses, 0, 2, {}, SkinningMethod::lbs, &lbs}));
+            REQUIRE(frame.add(SkinMeshJob{&resident, poses, 0, 2, caller, SkinningMethod::dqs, &dqs}));
+            frame.run();
+            result[texel].assign(lbs.vertices().begin(), lbs.vertices().end());
+            result[texel].insert(result[texel].end(), dqs.vertices().begin(), dqs.vertices().end());
+        }
+        INFO("seed " << seed);
+        REQUIRE(result[0].size() == result[1].size());
+        CHECK(std::memcmp(result[0].data(), result[1].data(), result[0].size() * sizeof(SkinnedVertex)) == 0);
+    }
+    watch.check();
 }
