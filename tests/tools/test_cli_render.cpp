@@ -352,15 +352,16 @@ TEST_CASE("cli view --scene twist and --skinning dqs: the skin cache per frame i
         return;
     }
     // Four frames: both slots' skin outputs written and drawn twice, in flight one after the other.
+    // A fixed frame step: by the wall clock a slow run (ASan) reached a 160-degree twist by frame 4.
     const auto png = temp_dir() / "view_twist.png";
-    const auto r = run_cli({"-a", QUATVK_CLI_PATH, "view", "--scene", "twist", "--frames", "4", "--screenshot", png.string(),
-                            "--size", "320x180"},
+    const auto r = run_cli({"-a", QUATVK_CLI_PATH, "view", "--scene", "twist", "--frames", "4", "--frame-step", "0.01",
+                            "--screenshot", png.string(), "--size", "320x180"},
                            {"QUATVK_VALIDATION=1"}, xvfb);
     INFO(r.out << r.err);
     REQUIRE(r.exit_code == 0);
     CHECK(r.err.empty());
     const Picture p = load_png(png);
-    // Near t = 0 (the first frames): both cylinders untwisted, 2r = 60 pixels wide at mid-height
+    // At t = 0.03 s: both cylinders untwisted, 2r = 60 pixels wide at mid-height
     // (y from −0.5 to 2.5 over 180 rows: 60 a unit), their axes at columns 100 and 220.
     int lbs = 0, dqs = 0;
     for (int x = 0; x < p.width; ++x) (x < 160 ? lbs : dqs) += p.drawn(x, 90) && !p.text(x, 90);
@@ -398,6 +399,7 @@ TEST_CASE("cli view: no display, and bad input, are one line on stderr and exit 
     for (const auto& [args, needle] : std::vector<std::pair<std::vector<std::string>, std::string>>{
              {{"view", "--screenshot", "x.png"}, "--screenshot needs --frames N"},
              {{"view", "--size", "0x5"}, "--size '0x5'"},
+             {{"view", "--frame-step", "-2"}, "--frame-step must be"},
              {{"view", "--to", "euler-XXY:1,2,3"}, "--to"},
              {{"view", "--scene", "cube"}, "unknown scene 'cube'"},
              {{"view", "--skinning", "dq"}, "--skinning: unknown skinning method 'dq'"},
