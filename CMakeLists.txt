@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(quatvk VERSION 0.1.0
+project(quatvk VERSION 0.2.0
   DESCRIPTION "Rotation interpolation on the GPU with Vulkan compute shaders"
   LANGUAGES CXX)
 
@@ -19,6 +19,7 @@ option(QUATVK_WERROR "Treat warnings as errors (CI)" OFF)
 option(QUATVK_BUILD_TOOLS "Build the quatvk command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(QUATVK_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(QUATVK_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(QUATVK_BUILD_EXAMPLES "Build the examples (examples/; with the tests, each is a test too)" ${PROJECT_IS_TOP_LEVEL})
 # Install rules by default, as a sub-project too (meshoptimizer's rule: MESHOPT_INSTALL is ON):
 # a parent that installs and exports a target linking quatvk::quatvk needs quatvk in an export
 # set. A parent that ships nothing of quatvk sets QUATVK_INSTALL OFF before add_subdirectory.
@@ -201,6 +202,11 @@ endif()
 if(QUATVK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# After the tests: the examples register themselves as tests when they are built.
+if(QUATVK_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 if(QUATVK_FUZZ)

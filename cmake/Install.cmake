@@ -24,8 +24,15 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/quatvkConfig.cmake.in
   ${PROJECT_BINARY_DIR}/quatvkConfig.cmake
   INSTALL_DESTINATION ${QUATVK_CMAKE_DIR}
   NO_SET_AND_CHECK_MACRO)
+# Semantic versioning: before 1.0 a minor version may break the API (0.2 did), so a request for
+# 0.1 must not accept 0.2; from 1.0 on, the same major version is compatible.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(quatvk_compatibility SameMinorVersion)
+else()
+  set(quatvk_compatibility SameMajorVersion)
+endif()
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/quatvkConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
+  COMPATIBILITY ${quatvk_compatibility})
 install(FILES ${PROJECT_BINARY_DIR}/quatvkConfig.cmake ${PROJECT_BINARY_DIR}/quatvkConfigVersion.cmake
   DESTINATION ${QUATVK_CMAKE_DIR})
 

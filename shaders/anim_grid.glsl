@@ -1,15 +1,8 @@
 // The body of anim_pose_grid.comp and anim_pose_grid64.comp (see there).
 //
-// Where the time goes (lavapipe, default crowd, 64-bit shader, 2 slerp terms; each part removed
-// in turn, CPU time per call, December 2026): the fixed cost of a call (an empty shader: submit,
-// lavapipe's queue and worker threads waking, fence) about 0.4 of 1.7–1.9 ms; the two rotation
-// key loads about 20 % of the call; the joint record and the parent re-reads 14 %; the slerp and
-// normalization 10 %; the masked translation loads 5 %; the model stores 3 %. Tried and not kept:
-// 16 instances per workgroup (same within noise; 4 is 40 % slower, 32 and 64 slower), keys k and
-// k+1 side by side for one 4×64-bit load (−2.5 %, for twice the key memory), the key-table
-// bounds test on grid_joints padded away (no measurable change). Kept: one record per joint
-// (rest translation, parent, animated paths) instead of the joint's rest record plus the clip's
-// path flags (−3 % call time, −3..−5 % CPU time, same bits).
+// One invocation per instance walks its skeleton's joints in order; one record per joint
+// (rest translation, parent, animated paths) so a joint costs one record load. Where the time
+// goes, and what was tried here and dropped: docs/speed.md ("Inside the crowd call").
 // Specialization constants, chosen per uploaded set (src/anim/resident.cpp): code that a set
 // does not need is compiled out instead of running masked off (which costs on lavapipe).
 #include "shared.h"
@@ -33,21 +26,15 @@ layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_VECTORS) const bool QUANTIZED_VE
 // Buffer access: as vec4 (32-bit components), or, in anim_pose_grid64.comp (devices with
 // shaderInt64), as two 64-bit words per vec4 through aliases of the same bindings: on lavapipe
 // each buffer access is a loop over the lanes per component, so half the components is cheaper
-// (measured: -12 % CPU time per call on the default crowd). Same bits either way.
+// (measured faster on lavapipe: docs/speed.md). Same bits either way.
 //
 // ANIM_GRID_TEXEL (anim_pose_grid_texel*.comp, AnimationEngineOptions::texel_reads): the resident
 // read-only buffers (key values and times, grid joint records, rest joints, inverse binds,
 // quantized keys) through uniform texel buffers instead (R32G32B32A32_UINT views, Times and
 // Packed R32_UINT; raw bits; anim_sample.glsl's ANIM_TEXEL_READS), as
 // interpolate.glsl does; the writes and the parent re-reads (of the model output) stay storage
-// buffers. Expected (before measuring): lavapipe gathers a texelFetch's lanes at once where an
-// SSBO load loops over them; the key loads and the joint record are ~25-30 % of the call here
-// (header), so if a fetch costs half an SSBO vec4 load, ~10-15 % less call time, +10-20 % joints/s.
-// Measured (lavapipe, shared 2-core machine, December 2026; two engines on one device, the
-// default crowd, model matrices only, random times each round, A and B interleaved, 400–1500
-// calls each, medians, texel/SSBO): 64-bit shader call time 0.86–0.92 (device 0.85–0.91) in most
-// runs, one of twelve 1.02 (device 0.96); with write_local 0.92–0.97; quantized keys 0.92–0.98;
-// the 32-bit shader 0.79–0.83. The general path (anim_pose_serial_texel): 0.75–0.85.
+// buffers. lavapipe gathers a texelFetch's lanes at once where an SSBO load loops over them
+// (measured faster: docs/speed.md).
 #ifdef ANIM_GRID_INT64
 layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };

@@ -5,8 +5,8 @@
 // Why 64-bit accesses: lavapipe turns every SSBO load or store into a loop over the 8 lanes with
 // one bounds-checked scalar access per component, so a vec4 read as two 64-bit words costs about
 // half as much as four floats. The bits are the same, so both shaders give the same results; the
-// engine uses interpolate64 where the device has shaderInt64 (measured on lavapipe, N = 4e6, same
-// run: dispatch 122 -> 138 M/s; a copy shader 233 -> 272 M/s).
+// engine uses interpolate64 where the device has shaderInt64 (measured faster on
+// lavapipe: docs/speed.md).
 #ifndef QUATVK_INTERPOLATE_GLSL
 #define QUATVK_INTERPOLATE_GLSL
 
@@ -39,7 +39,7 @@ layout(std430, binding = 3) writeonly buffer Out { QUAT_WORDS result[]; };
 // Reads: uniform texel buffers (QUATVK_TEXEL_READS: R32G32B32A32_UINT / R32_UINT views, the bits
 // unchanged) or storage buffers of the same words as the writes. On lavapipe texelFetch is
 // its texture path, which gathers the 8 lanes at once, where an SSBO read is a loop over them
-// (measured: dispatch ×1.5 for slerp, docs in README "Speed").
+// (measured faster: docs/speed.md).
 #ifdef QUATVK_TEXEL_READS
 layout(binding = 0) uniform usamplerBuffer a_texels;
 layout(binding = 1) uniform usamplerBuffer b_texels;
@@ -67,8 +67,8 @@ void main() {
     float t = (pc.flags & FLAG_T_PER_ELEMENT) != 0 ? load_t(i) : pc.param.x;
     vec4 qa = load_a(i), qb = load_b(i), r;
     // One store for valid and invalid elements alike (a select, not a second store in a branch:
-    // on lavapipe each store instruction is a loop over the lanes, and the check cost 12 % of the
-    // slerp dispatch written with its own store and return).
+    // on lavapipe each store instruction is a loop over the lanes: a second store measured slower,
+    // docs/speed.md).
     const bool valid = usable_quat(qa) && usable_quat(qb) && finite4(vec4(t));
     if (MODE == MODE_LERP) r = lerp(qa, qb, t);
     else if (MODE == MODE_NLERP) r = nlerp(qa, qb, t);

@@ -166,7 +166,7 @@ vec4 slerp_trig(vec4 a, vec4 b, float t) {
 vec4 matrix_power(vec4 a, vec4 b, float t) { return slerp(a, b, t); }
 
 // slerp for t known to be in [0,1] (the engine checks on the host and picks this pipeline):
-// the same mathematics as slerp there, without the extrapolation code (≈15 % faster on lavapipe).
+// the same mathematics as slerp there, without the extrapolation code (measured faster on lavapipe: docs/speed.md).
 vec4 slerp_no_extrapolation(vec4 a, vec4 b, float t) { return slerp_unit_interval_scalar(a, b, t); }
 
 #endif

@@ -52,8 +52,8 @@ QUATVK_INLINE vec2 slerp_weights_half(vec2 s, float xm1) { return slerp_series(s
 // quaternion space): with â = a/|a|, b̂ = ±b/|b| (the shortest path), cos θ = |â·b̂| = d,
 // cos θ/2 = √((1+d)/2), h = (â+b̂)/(2 cos θ/2), and slerp(â,b̂,t) = slerp(â,h,2t) = w0·â + w1·h
 // for t ≤ ½, slerp(h,b̂,2t−1) = w0·h + w1·b̂ above, the weights being slerp_weights_half of the
-// half angle. 3.1e-7 rad worst from float64 (tests/gpu); about 6 % faster on lavapipe than
-// normalizing first and evaluating the midpoint as a vector (same runs, N = 4e6).
+// half angle. Within the slerp tolerance of docs/accuracy.md; measured faster on lavapipe than
+// normalizing first and evaluating the midpoint as a vector (docs/speed.md).
 QUATVK_INLINE vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
     float ra = inversesqrt(dot(a, a)), rb = inversesqrt(dot(b, b));
     float ab = dot(a, b);
@@ -70,7 +70,7 @@ QUATVK_INLINE vec4 slerp_unit_interval_scalar(vec4 a, vec4 b, float t) {
     float cb = (first_half ? 0.0f : w1) + hw;
     vec4 r = (ca * ra) * a + (ab < 0.0f ? -cb * rb : cb * rb) * b;  // selects, no branch
     // |r| is 1 within a few ULP here, so one Newton step of 1/|r| from 1 normalizes it as well as
-    // normalize() does, with only mul/add (no sqrt, no division): ≈5 % faster on lavapipe.
+    // normalize() does, with only mul/add (no sqrt, no division): measured faster on lavapipe.
     return r * (1.5f - 0.5f * dot(r, r));
 }
 

@@ -20,11 +20,11 @@
 // the engine's mapped buffers (PoseView), valid until the next sample()/upload(). No allocation,
 // pipeline or descriptor-pool creation per call once the output buffers are big enough.
 //
-// Tolerances vs sample_cpu() (tests/anim/test_gpu_sampler.cpp, lavapipe; measured maxima in
-// brackets): local rotations 1e-6 rad [1.3e-7] (polynomial slerp: multiplies and adds only, so
-// the bound does not depend on the driver's acos), local translations and scales 1e-6 [4.5e-8],
+// Tolerances vs sample_cpu() (tests/anim/test_gpu_sampler.cpp; measured maxima in
+// docs/accuracy.md): local rotations 1e-6 rad (polynomial slerp: multiplies and adds only, so
+// the bound does not depend on the driver's acos), local translations and scales 1e-6,
 // model and skinning matrix elements 1e-5 relative to the matrix's largest element, at least 1
-// [2e-6] (float rounding accumulates along a chain). A bigger difference is a bug.
+// (float rounding accumulates along a chain). A bigger difference is a bug.
 //
 // An engine is used by one thread at a time. Vulkan headers are not needed (pimpl). Pose buffers
 // as VkBuffer ranges, and frames recorded into the caller's command buffer: quatvk/vulkan.hpp.
@@ -51,15 +51,14 @@ struct Mesh;  // quatvk/mesh.hpp
 
 // How the GPU walks the hierarchy (all compose model[j] = model[parent[j]] · local[j] after
 // sampling joint j in the same invocation; they differ in which invocation poses which joint).
-// Measured on lavapipe (bench_crowd, 1000 × 64 joints, same sampling code, CPU time per call):
-// serial 3.6–4.4 ms, dispatch_per_level 15–27 ms, levels 25–46 ms. On lavapipe masked-off lanes
+// serial measured fastest on lavapipe by far (docs/speed.md). On lavapipe masked-off lanes
 // still execute and a barrier switches coroutines, so the narrow levels of a skeleton cost as
 // much as full ones; one invocation per instance keeps all 8 lanes busy with no barrier. The
 // model matrices live in the output buffer, never in shared memory, so every scheme takes any
 // joint count (no shared-memory fallback needed). Pointer jumping was not built: it does
 // O(J·log depth) work and needs two buffers, more than levels on the same barriers.
 enum class HierarchyScheme {
-    automatic,           // what measured fastest (README): serial
+    automatic,           // what measured fastest (docs/speed.md): serial
     serial,              // one invocation per instance walks its joints in parent-before-child order
     levels,              // one workgroup per instance, a depth level at a time, barriers between
     dispatch_per_level   // one dispatch per depth level, pipeline barriers between (one submit)

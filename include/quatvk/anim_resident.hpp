@@ -33,7 +33,7 @@ struct ResidentSetOptions {
     std::size_t max_set_buffer_bytes = 0;
     // The grid and serial paths read the set through uniform texel buffers where the device
     // supports them and the set fits maxTexelBufferElements (same bits; measured faster on
-    // lavapipe, README Speed). false: storage buffers.
+    // lavapipe, docs/speed.md). false: storage buffers.
     bool texel_reads = true;
 };
 

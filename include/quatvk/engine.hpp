@@ -78,7 +78,7 @@ std::string_view gpu_op_name(GpuOp op);
 GpuOp parse_gpu_op(std::string_view name);  // "interpolate", "compose", "rotate", "to-matrix", "normalize"
 
 // Documented tolerance against a float64 computation of the same float inputs, measured on
-// lavapipe over random unit inputs with t in [0,1] (README's table): radians of rotation angle
+// lavapipe over random unit inputs with t in [0,1] (docs/accuracy.md): radians of rotation angle
 // for quaternion results (compare()), absolute units for points (|p| ≤ √3) and matrix entries;
 // for lerp the absolute component error (compare_components()). A result farther than this is a
 // bug. Against the CPU library in float the allowance is twice this (the CPU has its own error).
@@ -211,8 +211,7 @@ struct EngineOptions {
     bool texel_reads = true;
     // interpolate, compose, rotate and to-matrix check every element's inputs in the same dispatch
     // and count the invalid ones (last_invalid()). Off by default: on lavapipe the count's atomics
-    // cost 5-9 % of a slerp call (+4-14 % of the dispatch; README "Hardening"), over the 5 % a
-    // default may cost. The quatvk CLI always turns it on. Off, an invalid element's output is
+    // measured over the 5 % of a call a default may cost (docs/speed.md). The quatvk CLI always turns it on. Off, an invalid element's output is
     // still the documented one (identity, (0,0,0), [I | 0]) but nothing counts it, unless the
     // call is given a status span (then the host tests every element).
     bool check_inputs = false;

@@ -1,6 +1,6 @@
 // quatvk CPU rotation library: the reference path every GPU result is compared against.
 //
-// Conventions (also in README.md):
+// Conventions (also in docs/conventions.md):
 //  - quaternions are glm::qua<T>, stored x,y,z,w in memory (GLM and glTF order); Hamilton product
 //    (i·j = k), right-handed, active rotations; a unit quaternion q rotates a point p as q⊗(0,p)⊗q̄.
 //  - matrices act on column vectors: P_w = M · P_obj. glm::mat3 is column-major: m[c][r].
@@ -69,6 +69,9 @@ template <class T> Vec3<T> rotate(const Quat<T>& q, const Vec3<T>& p);
 // (cos Ω = a·b) and the rotation angle is 2Ω: accurate near 0, unlike 2·acos(|a·b|).
 // Inputs are normalized first; throws InvalidInput for zero or non-finite inputs.
 template <class T> T angle_between(const Quat<T>& a, const Quat<T>& b);
+// Angle in [0, π] between two directions (normals, tangents): 2·atan2(|â−b̂|, |â+b̂|) of the
+// normalized vectors, accurate near 0 and near π. Throws InvalidInput for zero or non-finite inputs.
+template <class T> T angle_between_directions(const Vec3<T>& a, const Vec3<T>& b);
 // Returns q or −q, whichever has w ≥ 0 (for printing; same rotation).
 template <class T> Quat<T> canonical_sign(const Quat<T>& q);
 

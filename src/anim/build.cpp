@@ -36,7 +36,7 @@ bool is_grid_clip(const Clip& c) {
 // of the 8 whose truncation error, evaluated here in double against sin(tθ)/sin θ, stays below
 // 2e-9 for every weight t (the error grows as x falls); 8 when none does (8 terms: < 1e-8 on the
 // whole range). Keys 30 per second apart (the default crowd) need 2 terms: results within float
-// rounding of the 8-term series at a quarter of its multiplies (measured −6 % call time).
+// rounding of the 8-term series at a quarter of its multiplies (measured faster: docs/speed.md).
 std::uint32_t slerp_terms_for(double x_min) {
     x_min = std::clamp(x_min - 1e-6, 0.0, 1.0);  // margin for the float dot product on the device
     if (x_min >= 1.0) return 1;

@@ -1,7 +1,7 @@
 // The CPU reference sampler: glTF 2.0 animation semantics, one instance after another, on the
 // project's CPU library (rotation.hpp: slerp, matrix_from_quat), in float. It does not mirror the
 // shader's order of operations: the GPU's slerp series and the CPU's sin-based slerp are
-// independent computations, compared within the README's tolerances.
+// independent computations, compared within the tolerances of docs/accuracy.md.
 #include <quatvk/animation.hpp>
 
 #include "anim/instance_check.hpp"

@@ -224,11 +224,8 @@ GpuOp parse_gpu_op(std::string_view name) {
 }
 
 double gpu_tolerance(GpuOp op, GpuMode mode) {
-    // Measured on lavapipe (Mesa 22.3.6, LLVM 15) against float64 over random unit inputs with
-    // t in [0,1] (tests/gpu, seeds there; `quatvk batch --verify`), then rounded up with margin.
-    // Measured maxima: lerp 1.2e-7 (component), nlerp 2.9e-7, slerp 3.1e-7, slerp-fast 1.7e-5,
-    // slerp-trig 2.0e-5, matrix-power 3.1e-7, compose 2.7e-7, rotate 4.4e-7 (|p| ≤ √3),
-    // to-matrix 4.7e-7, normalize 1.2e-7. See README "GPU tolerances".
+    // The measured maxima against float64 over random unit inputs with t in [0,1] (tests/gpu,
+    // seeds there; `quatvk batch --verify`; docs/accuracy.md), rounded up with margin.
     switch (op) {
         case GpuOp::interpolate:
             switch (mode) {

@@ -75,6 +75,14 @@ template <class T> T angle_between(const Quat<T>& a, const Quat<T>& b) {
     return T(4) * std::atan2(norm(d), norm(s));
 }
 
+template <class T> T angle_between_directions(const Vec3<T>& a, const Vec3<T>& b) {
+    const T la = glm::length(a), lb = glm::length(b);
+    if (!(la > T(0)) || !(lb > T(0)) || !std::isfinite(la) || !std::isfinite(lb))
+        throw InvalidInput("angle_between_directions: a zero or non-finite direction");
+    const Vec3<T> ua = a / la, ub = b / lb;
+    return T(2) * std::atan2(glm::length(ua - ub), glm::length(ua + ub));
+}
+
 template <class T> Quat<T> canonical_sign(const Quat<T>& q) {
     // w ≥ 0; for w = 0 (half turns) the first nonzero of x, y, z is made positive so the printed
     // form is unique too.
@@ -95,6 +103,7 @@ template <class T> Quat<T> canonical_sign(const Quat<T>& q) {
     template Vec3<T> rotate_sandwich<T>(const Quat<T>&, const Vec3<T>&);       \
     template Vec3<T> rotate<T>(const Quat<T>&, const Vec3<T>&);                \
     template T angle_between<T>(const Quat<T>&, const Quat<T>&);               \
+    template T angle_between_directions<T>(const Vec3<T>&, const Vec3<T>&);    \
     template Quat<T> canonical_sign<T>(const Quat<T>&);
 QUATVK_INSTANTIATE_FLOAT_DOUBLE(QUATVK_INST)
 #undef QUATVK_INST

@@ -47,7 +47,7 @@ struct CrowdArgs {
     bool trs = false;            // JointMotion::full_trs: translation and scale tracks on every joint
 };
 
-// Tolerances of --verify (README): angle between local rotations; distance between joint
+// Tolerances of --verify (docs/accuracy.md): angle between local rotations; distance between joint
 // positions (model translation) and local translations, and model matrix elements, both
 // relative to the crowd's extent (the largest joint distance from its root, at least 1).
 constexpr double kAngleTolerance = 1e-6;        // rad (the rotation angle, quatvk::angle_between)

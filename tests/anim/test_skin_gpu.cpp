@@ -32,9 +32,7 @@ constexpr double kDirectionTol = 2e-6;  // radians
 
 double direction_angle(glm::dvec3 a, glm::dvec3 b) {
     if (glm::length(a) == 0 || glm::length(b) == 0) return glm::length(a) == glm::length(b) ? 0 : 4;
-    a = glm::normalize(a);
-    b = glm::normalize(b);
-    return 2 * std::atan2(glm::length(a - b), glm::length(a + b));
+    return quatvk::angle_between_directions(a, b);
 }
 
 Skeleton flat_skeleton(std::size_t joints) {

@@ -11,7 +11,7 @@ set(QUATVK_SOURCE "" CACHE PATH "quatvk's source tree, for add_subdirectory")
 option(CONSUMER_WERROR "Warnings are errors in the consumer's own code" OFF)
 
 if(QUATVK_CONSUMER_MODE STREQUAL "find_package")
-  find_package(quatvk 0.1 CONFIG REQUIRED)
+  find_package(quatvk 0.2 CONFIG REQUIRED)
   message(STATUS "quatvk ${quatvk_VERSION} from ${quatvk_DIR}")
 elseif(QUATVK_CONSUMER_MODE STREQUAL "add_subdirectory")
   if(NOT IS_DIRECTORY "${QUATVK_SOURCE}")

@@ -125,3 +125,19 @@ TEST_CASE("canonical_sign gives w >= 0 and the same rotation", "[math][quat]") {
     CHECK(canonical_sign(Quat<double>(0.0, 0.0, -1.0, 0.0)).y == 1.0);
     CHECK(angle_between(q, c) == 0.0);
 }
+
+TEST_CASE("angle_between_directions: by hand, accurate near 0 and near pi, bad input refused", "[math][quat]") {
+    using glm::dvec3;
+    CHECK(quatvk::angle_between_directions(dvec3(1, 0, 0), dvec3(0, 2, 0)) == Approx(std::acos(0.0)).margin(1e-15));  // lengths ignored
+    CHECK(quatvk::angle_between_directions(dvec3(1, 0, 0), dvec3(-3, 0, 0)) == Approx(4 * std::atan(1.0)).margin(1e-15));
+    CHECK(quatvk::angle_between_directions(dvec3(0, 0, 5), dvec3(0, 0, 5)) == 0.0);
+    // 1e-9 rad apart: acos of the dot would give 0 (cos 1e-9 rounds to 1) or 2.1e-8.
+    const double e = 1e-9;
+    CHECK(quatvk::angle_between_directions(dvec3(1, 0, 0), dvec3(std::cos(e), std::sin(e), 0)) == Approx(e).epsilon(1e-6));
+    CHECK(quatvk::angle_between_directions(dvec3(1, 0, 0), dvec3(-std::cos(e), std::sin(e), 0)) ==
+          Approx(4 * std::atan(1.0) - e).epsilon(1e-15));
+    CHECK(quatvk::angle_between_directions(glm::vec3(0, 1, 0), glm::vec3(1, 1, 0)) == Approx(std::atan(1.0)).epsilon(1e-6));
+    CHECK_THROWS_AS(quatvk::angle_between_directions(dvec3(0), dvec3(1, 0, 0)), quatvk::InvalidInput);
+    CHECK_THROWS_AS(quatvk::angle_between_directions(dvec3(1, 0, 0), dvec3(NAN, 0, 0)), quatvk::InvalidInput);
+    CHECK_THROWS_AS(quatvk::angle_between_directions(dvec3(INFINITY, 0, 0), dvec3(1, 0, 0)), quatvk::InvalidInput);
+}

@@ -90,8 +90,7 @@ TEST_CASE("quatvk skin on the shared CesiumMan: gpu and cpu agree, lbs and dqs",
         }
         for (const auto& r : rows) {
             position = std::max(position, glm::distance(r[0], r[1]) / extent);
-            const glm::dvec3 a = glm::normalize(r[2]), b = glm::normalize(r[3]);
-            direction = std::max(direction, 2 * std::atan2(glm::length(a - b), glm::length(a + b)));
+            direction = std::max(direction, quatvk::angle_between_directions(r[2], r[3]));
         }
         INFO("CesiumMan " << method << ": gpu vs cpu positions " << position << " of the extent, normals " << direction << " rad");
         CHECK(position <= kPositionTol);
@@ -164,9 +163,9 @@ TEST_CASE("quatvk skin on the shared morph models matches reference_vertices.csv
             worst_position = std::max(worst_position, glm::length(pa - pb) / extent);
             REQUIRE(a[6].empty() == b[6].empty());
             if (b[6].empty()) continue;
-            const glm::dvec3 na = glm::normalize(glm::dvec3(std::stod(a[6]), std::stod(a[7]), std::stod(a[8])));
+            const glm::dvec3 na(std::stod(a[6]), std::stod(a[7]), std::stod(a[8]));
             const glm::dvec3 nb(std::stod(b[6]), std::stod(b[7]), std::stod(b[8]));
-            worst_normal = std::max(worst_normal, 2 * std::atan2(glm::length(na - nb), glm::length(na + nb)));
+            worst_normal = std::max(worst_normal, quatvk::angle_between_directions(na, nb));
         }
         WARN("reference_vertices.csv " << model << " (" << device << "): " << ref.size() - 1 << " vertices, position "
                                        << worst_position << " of the extent, normal " << worst_normal << " rad");
