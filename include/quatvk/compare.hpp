@@ -16,6 +16,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -37,6 +38,12 @@ struct CompareReport {
     double max_norm_error = 0;
     // Elements where the GPU result is NaN/Inf and the reference is not (counted as error ∞).
     std::size_t non_finite = 0;
+    // Elements by their max_ulp measure (the largest component difference in ULPs), in the buckets
+    // 0, 1, 2, 3–4, 5–8, 9–16, > 16 (ulp_bucket_names(); a fraction of a ULP rounds up). Empty for
+    // compare_errors().
+    static constexpr std::size_t ulp_buckets = 7;
+    std::array<std::size_t, ulp_buckets> ulp_histogram{};
+    static const std::array<const char*, ulp_buckets>& ulp_bucket_names();  // "0", "1", "2", "3-4", ...
 
     std::string summary() const;  // one line, e.g. "max 2.9e-07 rad (index 17), p99.9 1.6e-07, 3 ULP"
 };
@@ -54,6 +61,10 @@ CompareReport compare_components(std::span<const glm::quat> gpu, std::span<const
 CompareReport compare_components(std::span<const glm::quat> gpu, std::span<const glm::quat> ref);
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::vec3> ref);
 CompareReport compare(std::span<const glm::vec3> gpu, std::span<const glm::dvec3> ref);
+
+// A report of per-element errors measured elsewhere (an animation pose, a skinned vertex): max,
+// its index, p99.9 and non-finite count, by the same rules as compare(); no ULPs.
+CompareReport compare_errors(std::span<const double> errors);
 
 struct Mat3x4d {
     glm::dvec4 rows[3];

@@ -23,6 +23,15 @@ bool finite4(const glm::dvec4& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
 }
 
+// Bucket of a ULP measure: 0, 1, 2, 3–4, 5–8, 9–16, > 16 (NaN: the last).
+std::size_t ulp_bucket(double ulp) {
+    if (ulp == 0) return 0;
+    const double edges[] = {1, 2, 4, 8, 16};
+    for (std::size_t b = 0; b < 5; ++b)
+        if (ulp <= edges[b]) return b + 1;
+    return 6;
+}
+
 class Accumulator {
 public:
     explicit Accumulator(std::size_t n) { errors_.reserve(n); report_.count = n; }
@@ -35,6 +44,11 @@ public:
             report_.worst_index = i;
         }
         report_.max_ulp = std::max(report_.max_ulp, ulp);
+        ++report_.ulp_histogram[ulp_bucket(ulp)];
+    }
+    void add_error(std::size_t i, double error) {  // no ULP measure: histogram left empty
+        add(i, error, 0);
+        --report_.ulp_histogram[0];
     }
     void norm_error(double e) { report_.max_norm_error = std::max(report_.max_norm_error, e); }
     CompareReport finish() {
@@ -148,6 +162,17 @@ template <class M> CompareReport compare_matrices(std::span<const Mat3x4> gpu, s
 }
 
 }  // namespace
+
+const std::array<const char*, CompareReport::ulp_buckets>& CompareReport::ulp_bucket_names() {
+    static const std::array<const char*, ulp_buckets> names = {"0", "1", "2", "3-4", "5-8", "9-16", ">16"};
+    return names;
+}
+
+CompareReport compare_errors(std::span<const double> errors) {
+    Accumulator acc(errors.size());
+    for (std::size_t i = 0; i < errors.size(); ++i) acc.add_error(i, errors[i]);
+    return acc.finish();
+}
 
 std::string CompareReport::summary() const {
     char buf[256];

@@ -2,7 +2,9 @@
 // generator of quatvk/generator.hpp) with the hierarchy pass on the GPU (or the CPU reference),
 // times whole calls, and with --verify compares the GPU poses with the CPU reference.
 #include "tools/commands.hpp"
+#include "tools/blended_crowd.hpp"
 #include "tools/measure.hpp"
+#include "tools/tolerances.hpp"
 
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
@@ -47,12 +49,12 @@ struct CrowdArgs {
     bool trs = false;            // JointMotion::full_trs: translation and scale tracks on every joint
 };
 
-// Tolerances of --verify (README): angle between local rotations; distance between joint
-// positions (model translation) and local translations, and model matrix elements, both
-// relative to the crowd's extent (the largest joint distance from its root, at least 1).
-constexpr double kAngleTolerance = 1e-6;        // rad (the rotation angle, quatvk::angle_between)
-constexpr double kTranslationTolerance = 1e-5;  // × extent
-constexpr double kMatrixTolerance = 1e-5;       // × extent
+// Tolerances of --verify (tools/tolerances.hpp, README): angle between local rotations; distance
+// between joint positions (model translation) and local translations, and model matrix elements,
+// both relative to the crowd's extent (the largest joint distance from its root, at least 1).
+constexpr double kAngleTolerance = kPoseAngleTolerance;
+constexpr double kTranslationTolerance = kCrowdTranslationTolerance;  // × extent
+constexpr double kMatrixTolerance = kCrowdMatrixTolerance;            // × extent
 
 constexpr long long kMaxJointsPerCall = 1ll << 24;
 
@@ -65,13 +67,8 @@ BuildOptions key_formats(const std::string& keys) {
 }
 
 // With quantized keys --verify measures the error they add to the float reference, within the
-// bounds derived in src/anim/quantize.hpp: a local rotation 2√3·step = 1.5e-4 rad per key (the
-// interpolated ones within the larger of their keys'); a joint position moves by at most that
-// angle times its distance to each of its ≤ depth ancestors (≤ 2·extent), plus √3/131070 of each
-// ancestor's translation range (≤ 2·extent): (2·1.5e-4 + 2.7e-5)·depth·extent. Matrix elements:
-// the same bound (the rotation parts' elements move by ≤ depth·1.5e-4, and extent ≥ 1).
-constexpr double kQuantizedAngleTolerance = 1.51e-4;  // rad, + kAngleTolerance
-double quantized_position_tolerance(int depth) { return (2 * 1.51e-4 + 2.7e-5) * depth; }  // × extent
+// bounds derived in src/anim/quantize.hpp (tools/tolerances.hpp: kQuantizedAngleTolerance,
+// quantized_position_tolerance).
 
 glm::dvec3 position(const Mat3x4& m) { return {m.rows[0].w, m.rows[1].w, m.rows[2].w}; }
 
@@ -100,88 +97,6 @@ Comparison compare(const PoseBatch& gpu, const PoseBatch& cpu) {
     }
     return c;
 }
-
-// The blended path through the stages: per instance `blend` clips at its time with random
-// weights, optionally an additive layer, blended, then the hierarchy. Buffers made once.
-struct BlendedCrowd {
-    std::size_t layers = 0;
-    std::vector<Instance> sampled_instances;  // layer-major: layer l of instance i at l·N + i
-    std::vector<std::vector<float>> weights;  // per layer (normal ones, then the additive one)
-    LocalPoses sampled, blended;
-    ModelPoses model;
-    BlendJob job;
-    std::unique_ptr<Frame> frame;
-
-    BlendedCrowd(AnimationEngine& engine, const Crowd& crowd, std::size_t k, bool additive, std::uint32_t seed)
-        : layers(k) {
-        const std::size_t n = crowd.instances.size();
-        std::uint64_t state = seed * 0x9E3779B97F4A7C15ull + 1;
-        auto uniform = [&state] {  // a fixed-seed generator, the same on every machine
-            state = state * 6364136223846793005ull + 1442695040888963407ull;
-            return static_cast<float>(static_cast<double>(state >> 11) * 0x1.0p-53);
-        };
-        for (std::size_t l = 0; l < k + (additive ? 1 : 0); ++l) {
-            weights.emplace_back(n);
-            for (float& w : weights.back()) w = uniform();
-        }
-        retime(crowd);
-        sampled = engine.make_local_poses(sampled_instances);
-        blended = engine.make_local_poses(crowd.instances);
-        model = engine.make_model_poses(crowd.instances);
-        for (std::size_t l = 0; l < k; ++l) job.layers.push_back({&sampled, l * n, weights[l], {}});
-        if (additive) job.additive.push_back({&sampled, k * n, weights[k], {}});
-        job.output = &blended;
-        frame = std::make_unique<Frame>(engine);
-    }
-    // The crowd's times, each layer on another clip.
-    void retime(const Crowd& crowd) {
-        const std::size_t n = crowd.instances.size(), clips = crowd.set.clips.size();
-        sampled_instances.resize(n * weights.size());
-        for (std::size_t l = 0; l < weights.size(); ++l)
-            for (std::size_t i = 0; i < n; ++i) {
-                Instance x = crowd.instances[i];
-                x.clip = static_cast<std::uint32_t>((x.clip + l) % clips);
-                sampled_instances[l * n + i] = x;
-            }
-    }
-    void run(const Crowd& crowd) {
-        retime(crowd);
-        frame->begin();
-        for (const JobResult& r : {frame->add(SampleJob{sampled_instances, &sampled}), frame->add(job),
-                                   frame->add(LocalToModelJob{&blended, {}, &model})})
-            if (!r) throw Error("crowd --blend: " + r.message);
-        frame->run();
-    }
-    // The same on the CPU: sample_cpu of every layer, blend_cpu, the hierarchy with multiply().
-    Comparison verify(const Crowd& crowd) const {
-        const PoseBatch layers_cpu = sample_cpu(crowd.set, sampled_instances);
-        const std::size_t n = crowd.instances.size();
-        std::vector<BlendLayerCpu> normal, add;
-        for (std::size_t l = 0; l < weights.size(); ++l) {
-            const BlendLayerCpu layer{layers_cpu.local, std::span<const std::uint32_t>(layers_cpu.first_joint).subspan(l * n, n),
-                                      weights[l], {}};
-            (l < layers ? normal : add).push_back(layer);
-        }
-        PoseBatch cpu;
-        cpu.first_joint.assign(blended.first_joint().begin(), blended.first_joint().end());
-        cpu.local.resize(blended.joints());
-        blend_cpu(crowd.set, blended.skeletons(), blended.first_joint(), normal, add, job.threshold, cpu.local);
-        cpu.model.resize(cpu.local.size());
-        for (std::size_t i = 0; i < n; ++i) {
-            const Skeleton& sk = crowd.set.skeletons[crowd.instances[i].skeleton];
-            const std::size_t f = cpu.first_joint[i];
-            for (std::size_t j = 0; j < sk.joint_count(); ++j) {
-                const Mat3x4 m = to_mat3x4(cpu.local[f + j]);
-                const int p = sk.parents[j];
-                cpu.model[f + j] = p < 0 ? m : multiply(cpu.model[f + std::size_t(p)], m);
-            }
-        }
-        PoseBatch gpu = cpu;
-        gpu.local.assign(blended.transforms().begin(), blended.transforms().end());
-        gpu.model.assign(model.matrices().begin(), model.matrices().end());
-        return compare(gpu, cpu);
-    }
-};
 
 int run_crowd(const CrowdArgs& a) {
     if (a.instances < 1) throw UsageError("--instances must be 1 or more, got " + std::to_string(a.instances));
@@ -246,7 +161,13 @@ int run_crowd(const CrowdArgs& a) {
     }
     // --blend: the blended path timed in the same run, each call right after a plain one.
     std::unique_ptr<BlendedCrowd> blended;
-    if (a.blend) blended = std::make_unique<BlendedCrowd>(*engine, crowd, std::size_t(a.blend), a.additive, a.seed);
+    if (a.blend) {
+        BlendedCrowdOptions bo;
+        bo.layers = std::size_t(a.blend);
+        bo.additive = a.additive;
+        bo.seed = a.seed;
+        blended = std::make_unique<BlendedCrowd>(*engine, crowd, bo);
+    }
     std::vector<double> blended_seconds;
     double cpu_time = 0;
     for (long long c = 0; c < a.calls + warmup; ++c) {
@@ -279,7 +200,7 @@ int run_crowd(const CrowdArgs& a) {
 
     Comparison cmp;
     if (a.verify && blended) {
-        cmp = blended->verify(crowd);  // the last batch of the blended path against the CPU
+        cmp = compare(blended->gpu_result(), blended->cpu_reference(crowd));  // the last batch of the blended path
     } else if (a.verify) {
         // The last batch again, with local transforms, on both paths.
         AnimationEngineOptions eo;

@@ -2,6 +2,7 @@
 // batch of random input through the GPU engine or the CPU library, timed, optionally verified
 // against the CPU library in float and against float64).
 #include "tools/commands.hpp"
+#include "tools/batch_check.hpp"
 
 #include <quatvk/compare.hpp>
 #include <quatvk/engine.hpp>
@@ -26,29 +27,6 @@
 #include <vector>
 
 namespace quatvk::tools {
-
-namespace {
-
-// --verify keeps float64 copies of the results: above this many elements it checks every k-th.
-constexpr std::size_t kMaxVerified = std::size_t(1) << 22;
-
-struct BatchArgs {
-    std::string op = "interpolate";
-    std::optional<std::string> mode;
-    std::string n;  // an integer, or an exact integer in scientific notation ("4e6")
-    std::uint32_t seed = 1;
-    std::string device = "gpu";
-    bool verify = false;
-    bool json = false;
-    std::string input, output;  // --input / --output files (CSV or .f32)
-    bool seed_given = false;
-};
-
-struct Inputs {
-    std::vector<glm::quat> a, b;
-    std::vector<float> t;
-    std::vector<glm::vec3> p;
-};
 
 // Uniform unit quaternions (normalized 4D Gaussians); t in [0,1]; points in [−1,1]³,
 // translations in [−10,10]³; for normalize, a[i] scaled by 10^u, u in [−3,3].
@@ -82,14 +60,6 @@ Inputs random_inputs(GpuOp op, std::size_t n, std::uint32_t seed) {
     return in;
 }
 
-// The results of one batch, whichever kind the operation makes.
-struct Outputs {
-    std::vector<glm::quat> q;
-    std::vector<glm::vec3> p;
-    std::vector<Mat3x4> m;
-    std::vector<NormalizeStatus> status;
-};
-
 void allocate(GpuOp op, std::size_t n, Outputs& o) {
     switch (op) {
         case GpuOp::rotate: o.p.resize(n); break;
@@ -101,6 +71,119 @@ void allocate(GpuOp op, std::size_t n, Outputs& o) {
         default: o.q.resize(n); break;
     }
 }
+
+void run_gpu(Engine& gpu, GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
+    switch (op) {
+        case GpuOp::interpolate: gpu.interpolate(mode, in.a, in.b, in.t, o.q); break;
+        case GpuOp::compose: gpu.run(quatvk::ComposeJob{in.a, in.b, o.q}); break;
+        case GpuOp::rotate: gpu.run(quatvk::RotateJob{in.a, in.p, o.p}); break;
+        case GpuOp::to_matrix: gpu.run(quatvk::ToMatrixJob{in.a, in.p, o.m}); break;
+        case GpuOp::normalize: gpu.run(quatvk::NormalizeJob{in.a, o.q, o.status}); break;
+    }
+}
+
+void run_cpu(GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
+    switch (op) {
+        case GpuOp::interpolate: cpu_interpolate(mode, in.a, in.b, in.t, o.q); break;
+        case GpuOp::compose: cpu_compose(in.a, in.b, o.q); break;
+        case GpuOp::rotate: cpu_rotate(in.a, in.p, o.p); break;
+        case GpuOp::to_matrix: cpu_to_matrix(in.a, in.p, o.m); break;
+        case GpuOp::normalize: cpu_normalize(in.a, o.q, o.status); break;
+    }
+}
+
+namespace {
+template <class T> std::vector<T> every(const std::vector<T>& v, std::size_t step) {
+    if (step == 1 || v.empty()) return v;
+    std::vector<T> out;
+    out.reserve(v.size() / step + 1);
+    for (std::size_t i = 0; i < v.size(); i += step) out.push_back(v[i]);
+    return out;
+}
+}  // namespace
+
+
+Verification verify_batch(GpuOp op, GpuMode mode, const Inputs& full_in, const Outputs& full_out) {
+    const std::size_t n = full_in.a.size();
+    const std::size_t step = n > kMaxVerified ? (n + kMaxVerified - 1) / kMaxVerified : 1;
+    Inputs in{every(full_in.a, step), every(full_in.b, step), every(full_in.t, step), every(full_in.p, step)};
+    Outputs got{every(full_out.q, step), every(full_out.p, step), every(full_out.m, step), every(full_out.status, step)};
+    const std::size_t m = in.a.size();
+    Verification v;
+    v.elements = m;
+    v.tolerance = gpu_tolerance(op, mode);
+    Outputs cpu;
+    allocate(op, m, cpu);
+    run_cpu(op, mode, in, cpu);
+    switch (op) {
+        case GpuOp::interpolate: {
+            std::vector<glm::dquat> f64(m), alt(m);
+            reference_interpolate(mode, in.a, in.b, in.t, f64, alt);
+            std::vector<glm::dquat> cpu64(cpu.q.begin(), cpu.q.end());
+            if (mode == GpuMode::lerp) {  // not a rotation: raw components
+                v.vs_cpu = compare_components(got.q, cpu64);
+                v.vs_f64 = compare_components(got.q, f64);
+                v.unit = "component";
+                break;
+            }
+            v.vs_cpu = compare(got.q, cpu64, alt);  // either of two equally short paths is right
+            v.vs_f64 = compare(got.q, f64, alt);
+            break;
+        }
+        case GpuOp::compose: {
+            std::vector<glm::dquat> f64(m);
+            reference_compose(in.a, in.b, f64);
+            v.vs_cpu = compare(got.q, std::span<const glm::quat>(cpu.q));
+            v.vs_f64 = compare(got.q, f64);
+            break;
+        }
+        case GpuOp::rotate: {
+            std::vector<glm::dvec3> f64(m);
+            reference_rotate(in.a, in.p, f64);
+            v.vs_cpu = compare(got.p, std::span<const glm::vec3>(cpu.p));
+            v.vs_f64 = compare(got.p, f64);
+            v.unit = "distance";
+            break;
+        }
+        case GpuOp::to_matrix: {
+            std::vector<Mat3x4d> f64(m);
+            reference_to_matrix(in.a, in.p, f64);
+            v.vs_cpu = compare(got.m, std::span<const Mat3x4>(cpu.m));
+            v.vs_f64 = compare(got.m, f64);
+            v.unit = "matrix entry";
+            break;
+        }
+        case GpuOp::normalize: {
+            std::vector<glm::dquat> f64(m);
+            std::vector<NormalizeStatus> status(m);
+            reference_normalize(in.a, f64, status);
+            v.vs_cpu = compare(got.q, std::span<const glm::quat>(cpu.q));
+            v.vs_f64 = compare(got.q, f64);
+            if (status != got.status) v.vs_f64.max_error = std::numeric_limits<double>::infinity();
+            break;
+        }
+    }
+    // Against float64: the documented tolerance. Against the CPU library in float: twice it, as
+    // the CPU's float result has an error of the same size.
+    v.within = v.vs_f64.max_error <= v.tolerance && v.vs_cpu.max_error <= 2 * v.tolerance &&
+               v.vs_f64.non_finite == 0;
+    return v;
+}
+
+namespace {
+
+
+struct BatchArgs {
+    std::string op = "interpolate";
+    std::optional<std::string> mode;
+    std::string n;  // an integer, or an exact integer in scientific notation ("4e6")
+    std::uint32_t seed = 1;
+    std::string device = "gpu";
+    bool verify = false;
+    bool json = false;
+    std::string input, output;  // --input / --output files (CSV or .f32)
+    bool seed_given = false;
+};
 
 // ----- --input / --output: the user's own data ----------------------------------------------
 // Columns of one element, in file order (CSV header and .f32 layout alike).
@@ -277,109 +360,6 @@ void write_outputs(const std::string& path, GpuOp op, const Outputs& o, std::siz
     if (!f) throw UsageError("--output " + path + ": cannot write the file");
 }
 
-void run_gpu(Engine& gpu, GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
-    switch (op) {
-        case GpuOp::interpolate: gpu.interpolate(mode, in.a, in.b, in.t, o.q); break;
-        case GpuOp::compose: gpu.run(quatvk::ComposeJob{in.a, in.b, o.q}); break;
-        case GpuOp::rotate: gpu.run(quatvk::RotateJob{in.a, in.p, o.p}); break;
-        case GpuOp::to_matrix: gpu.run(quatvk::ToMatrixJob{in.a, in.p, o.m}); break;
-        case GpuOp::normalize: gpu.run(quatvk::NormalizeJob{in.a, o.q, o.status}); break;
-    }
-}
-
-void run_cpu(GpuOp op, GpuMode mode, const Inputs& in, Outputs& o) {
-    switch (op) {
-        case GpuOp::interpolate: cpu_interpolate(mode, in.a, in.b, in.t, o.q); break;
-        case GpuOp::compose: cpu_compose(in.a, in.b, o.q); break;
-        case GpuOp::rotate: cpu_rotate(in.a, in.p, o.p); break;
-        case GpuOp::to_matrix: cpu_to_matrix(in.a, in.p, o.m); break;
-        case GpuOp::normalize: cpu_normalize(in.a, o.q, o.status); break;
-    }
-}
-
-template <class T> std::vector<T> every(const std::vector<T>& v, std::size_t step) {
-    if (step == 1 || v.empty()) return v;
-    std::vector<T> out;
-    out.reserve(v.size() / step + 1);
-    for (std::size_t i = 0; i < v.size(); i += step) out.push_back(v[i]);
-    return out;
-}
-
-struct Verification {
-    std::size_t elements = 0;  // how many were checked (all, or every k-th above kMaxVerified)
-    CompareReport vs_cpu, vs_f64;
-    double tolerance = 0;
-    bool within = true;
-    const char* unit = "rad";
-};
-
-Verification verify(GpuOp op, GpuMode mode, const Inputs& full_in, const Outputs& full_out) {
-    const std::size_t n = full_in.a.size();
-    const std::size_t step = n > kMaxVerified ? (n + kMaxVerified - 1) / kMaxVerified : 1;
-    Inputs in{every(full_in.a, step), every(full_in.b, step), every(full_in.t, step), every(full_in.p, step)};
-    Outputs got{every(full_out.q, step), every(full_out.p, step), every(full_out.m, step), every(full_out.status, step)};
-    const std::size_t m = in.a.size();
-    Verification v;
-    v.elements = m;
-    v.tolerance = gpu_tolerance(op, mode);
-    Outputs cpu;
-    allocate(op, m, cpu);
-    run_cpu(op, mode, in, cpu);
-    switch (op) {
-        case GpuOp::interpolate: {
-            std::vector<glm::dquat> f64(m), alt(m);
-            reference_interpolate(mode, in.a, in.b, in.t, f64, alt);
-            std::vector<glm::dquat> cpu64(cpu.q.begin(), cpu.q.end());
-            if (mode == GpuMode::lerp) {  // not a rotation: raw components
-                v.vs_cpu = compare_components(got.q, cpu64);
-                v.vs_f64 = compare_components(got.q, f64);
-                v.unit = "component";
-                break;
-            }
-            v.vs_cpu = compare(got.q, cpu64, alt);  // either of two equally short paths is right
-            v.vs_f64 = compare(got.q, f64, alt);
-            break;
-        }
-        case GpuOp::compose: {
-            std::vector<glm::dquat> f64(m);
-            reference_compose(in.a, in.b, f64);
-            v.vs_cpu = compare(got.q, std::span<const glm::quat>(cpu.q));
-            v.vs_f64 = compare(got.q, f64);
-            break;
-        }
-        case GpuOp::rotate: {
-            std::vector<glm::dvec3> f64(m);
-            reference_rotate(in.a, in.p, f64);
-            v.vs_cpu = compare(got.p, std::span<const glm::vec3>(cpu.p));
-            v.vs_f64 = compare(got.p, f64);
-            v.unit = "distance";
-            break;
-        }
-        case GpuOp::to_matrix: {
-            std::vector<Mat3x4d> f64(m);
-            reference_to_matrix(in.a, in.p, f64);
-            v.vs_cpu = compare(got.m, std::span<const Mat3x4>(cpu.m));
-            v.vs_f64 = compare(got.m, f64);
-            v.unit = "matrix entry";
-            break;
-        }
-        case GpuOp::normalize: {
-            std::vector<glm::dquat> f64(m);
-            std::vector<NormalizeStatus> status(m);
-            reference_normalize(in.a, f64, status);
-            v.vs_cpu = compare(got.q, std::span<const glm::quat>(cpu.q));
-            v.vs_f64 = compare(got.q, f64);
-            if (status != got.status) v.vs_f64.max_error = std::numeric_limits<double>::infinity();
-            break;
-        }
-    }
-    // Against float64: the documented tolerance. Against the CPU library in float: twice it, as
-    // the CPU's float result has an error of the same size.
-    v.within = v.vs_f64.max_error <= v.tolerance && v.vs_cpu.max_error <= 2 * v.tolerance &&
-               v.vs_f64.non_finite == 0;
-    return v;
-}
-
 // Host bytes one element of `op` takes in the inputs and outputs `batch` keeps.
 std::size_t host_bytes_per_element(GpuOp op) {
     switch (op) {
@@ -495,7 +475,7 @@ int run_batch(const BatchArgs& args) {
     }
 
     std::optional<Verification> v;
-    if (args.verify) v = verify(op, mode, in, out);
+    if (args.verify) v = verify_batch(op, mode, in, out);
     if (!args.output.empty()) write_outputs(args.output, op, out, n);
     const std::string mode_text = op == GpuOp::interpolate ? std::string(gpu_mode_name(mode)) : "";
 

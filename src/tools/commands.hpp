@@ -34,6 +34,7 @@ void add_skin_commands(CLI::App& app, Action& action);   // skin
 void add_render_commands(CLI::App& app, Action& action); // render
 void add_view_commands(CLI::App& app, Action& action);   // view
 void add_bench_commands(CLI::App& app, Action& action);  // bench
+void add_verify_commands(CLI::App& app, Action& action); // verify
 
 // What `quatvk` with no arguments runs: the main job on its built-in default.
 int run_default_job();

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
     add_render_commands(app, action);
     add_view_commands(app, action);
     add_bench_commands(app, action);
+    add_verify_commands(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
