@@ -239,8 +239,8 @@ TEST_CASE("cli verify --quick passes on this device and its JUnit - CSV and JSON
     const std::vector<std::string> names = listed_names();
     REQUIRE(r.case_lines.size() == names.size());  // one device, every case
 
-    SECTION("stdout: one line per case, in list order, Pass or Skip with worst - p99.9 and bound") {
-        const std::regex pass(R"((\S+) +Pass +worst (\S+) +p99\.9 (\S+) +bound (\S+) .* ms)");
+    SECTION("stdout: one line per case, in list order, Pass or Skip with worst - p99.9 - bound and the quantity") {
+        const std::regex pass(R"((\S+) +Pass +worst (\S+) +p99\.9 (\S+) +bound (\S+) .* ms  \(.+\))");
         for (std::size_t i = 0; i < names.size(); ++i) {
             INFO(r.case_lines[i]);
             CHECK(r.case_lines[i].rfind(names[i] + " ", 0) == 0);
@@ -330,7 +330,10 @@ TEST_CASE("cli verify --quick passes on this device and its JUnit - CSV and JSON
                 REQUIRE(c.contains("ulp_histogram_vs_cpu"));
                 std::size_t total = 0;
                 for (const char* b : {"0", "1", "2", "3-4", "5-8", "9-16", ">16"}) total += c["ulp_histogram_vs_cpu"][b].get<std::size_t>();
-                CHECK(total == c["elements"].get<std::size_t>());
+                // Every element compared; the *.invalid cases histogram their valid elements only.
+                if (names[i].find(".invalid") == std::string::npos) CHECK(total == c["elements"].get<std::size_t>());
+                CHECK(total > 0);
+                CHECK(total <= c["elements"].get<std::size_t>());
             }
         }
     }
