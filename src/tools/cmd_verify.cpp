@@ -49,6 +49,7 @@ struct CaseResult {
     Outcome outcome;
     double seconds = 0;
     bool injected = false;
+    std::uint64_t validation_messages = 0;  // reported by the layer while the case ran
     // The measure nearest its bound (worst / bound largest): the one the line shows.
     const Measure* headline() const {
         const Measure* best = nullptr;
@@ -103,6 +104,7 @@ CaseResult run_case(const Case& c, const CaseContext& context, const std::set<Fe
         r.message = *why;
         return r;
     }
+    const ValidationCounts before = validation_counts();
     try {
         if (std::find(args.inject_exception.begin(), args.inject_exception.end(), c.name) != args.inject_exception.end())
             throw std::runtime_error("exception injected for testing (--inject-exception)");
@@ -116,6 +118,14 @@ CaseResult run_case(const Case& c, const CaseContext& context, const std::set<Fe
     } catch (const std::exception& e) {
         r.status = Status::fail;
         r.message = std::string("exception: ") + quatvk::printable_line(e.what());
+    }
+    // With the validation layer on (QUATVK_VALIDATION=1), a message during the case fails it, as
+    // it fails the tests. The engines a case made are gone by now, so leaks count too.
+    const std::uint64_t messages = validation_counts().total() - before.total();
+    r.validation_messages = messages;
+    if (messages > 0) {
+        r.status = Status::fail;
+        r.message += (r.message.empty() ? "" : "; ") + std::to_string(messages) + " validation-layer message(s), on stderr";
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
@@ -337,6 +347,8 @@ int run_verify(const VerifyArgs& args) {
     const std::vector<std::string> devices = chosen_devices(args.device, list);
 
     std::vector<DeviceRun> runs;
+    const ValidationCounts validation_before = validation_counts();
+    std::uint64_t in_cases = 0;  // messages the cases were failed for
     for (const std::string& which : devices) {
         ContextOptions options;
         options.device = which;
@@ -360,13 +372,17 @@ int run_verify(const VerifyArgs& args) {
         run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::printf("# %s: %zu cases, %zu passed, %zu failed, %zu skipped, %.1f s\n", run.info.name.c_str(), run.results.size(),
                     run.count(Status::pass), run.count(Status::fail), run.count(Status::skip), run.seconds);
+        for (const CaseResult& r : run.results) in_cases += r.validation_messages;
         runs.push_back(std::move(run));
     }
+    // Messages outside any case (an engine or device destroyed after the last one: leaks).
+    const bool stray_messages = validation_counts().total() - validation_before.total() > in_cases;
+    if (stray_messages) std::printf("# validation-layer messages outside the cases (on stderr): the run fails\n");
     if (!args.junit.empty()) write_file(args.junit, "--junit", junit_xml(runs));
     if (!args.csv.empty()) write_file(args.csv, "--csv", results_csv(runs));
     if (!args.json.empty()) write_file(args.json, "--json", results_json(runs, args).dump(2) + "\n");
     const bool failed = std::any_of(runs.begin(), runs.end(), [](const DeviceRun& d) { return d.count(Status::fail) > 0; });
-    return failed ? 1 : 0;
+    return failed || stray_messages ? 1 : 0;
 }
 
 }  // namespace
