@@ -355,11 +355,30 @@ void add_batch_cases(std::vector<Case>& cases) {
                          return o;
                      }});
     cases.push_back({"batch.interpolate.slerp.large",
-                     "full: 5,000,000 pairs (more than one dispatch of 65535 workgroups, 10 chunks of 2^19); quick: 2^19 + 4099 "
-                     "(two chunks); every element, or every k-th above 2^22, against " + ref + " and the CPU library", {},
+                     "full: 5,000,000 pairs through the default chunks (10 of 2^19) and again through chunks of 65535 x 64 + 100 "
+                     "(a chunk of two dispatches: past the 65535-workgroup limit), the two bit for bit alike; quick: 2^19 + 4099 "
+                     "pairs (two chunks); against " + ref + " (every k-th element above 2^22) and the CPU library", {},
                      [slerp_tol](const CaseContext& c) {
                          const std::size_t n = c.quick ? (std::size_t(1) << 19) + 4099 : 5000000;
-                         return interpolate_case(c, GpuMode::slerp, random_inputs(GpuOp::interpolate, n, 101), slerp_tol, true);
+                         const Inputs in = random_inputs(GpuOp::interpolate, n, 101);
+                         Outputs out;
+                         allocate(GpuOp::interpolate, n, out);
+                         Engine& gpu = batch_engine(c);
+                         run_gpu(gpu, GpuOp::interpolate, GpuMode::slerp, in, out);
+                         if (gpu.last_timing().chunks < 2) throw std::runtime_error("the batch did not cross a chunk boundary");
+                         Outcome o = batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, in, out), slerp_tol, true);
+                         if (!c.quick) {
+                             EngineOptions eo;
+                             eo.max_elements_per_chunk = 65535 * 64 + 100;
+                             Engine big(c.device, eo);
+                             Outputs wide;
+                             allocate(GpuOp::interpolate, n, wide);
+                             run_gpu(big, GpuOp::interpolate, GpuMode::slerp, in, wide);
+                             const BatchTiming t = big.last_timing();
+                             if (t.dispatches <= t.chunks) throw std::runtime_error("no chunk took more than one dispatch");
+                             o.measures.insert(o.measures.begin(), count_measure("elements unlike the default chunks'", differing(wide.q, out.q)));
+                         }
+                         return o;
                      }});
     cases.push_back({"batch.interpolate.slerp.small-chunks",
                      "forced limits (dispatches of 1000 elements, chunks of 4096, one set in flight): bit for bit the default "
