@@ -338,7 +338,8 @@ int run_verify(const VerifyArgs& args) {
     for (const std::string& f : args.pretend_missing) {
         if (f == "shaderInt64") pretend.insert(Feature::shader_int64);
         else if (f == "lavapipe") pretend.insert(Feature::lavapipe_bound);
-        else throw UsageError("--pretend-missing '" + f + "': expected shaderInt64 or lavapipe");
+        else if (f == "wide-chunks") pretend.insert(Feature::wide_chunks);
+        else throw UsageError("--pretend-missing '" + f + "': expected shaderInt64, lavapipe or wide-chunks");
     }
     const std::pair<std::string, const char*> outputs[] = {{args.junit, "--junit"}, {args.csv, "--csv"}, {args.json, "--json"}};
     for (const auto& [path, option] : outputs)
@@ -408,7 +409,7 @@ void add_verify_commands(CLI::App& app, Action& action) {
         ->group("");
     v->add_option("--inject-exception", args->inject_exception, "test only: this case throws instead of running")->group("");
     v->add_option("--pretend-missing", args->pretend_missing,
-                  "test only: the device's features are read as usual, then this one (shaderInt64, lavapipe) is dropped")
+                  "test only: the device's features are read as usual, then this one (shaderInt64, lavapipe, wide-chunks) is dropped")
         ->group("");
     v->callback([&action, args] { action = [args] { return run_verify(*args); }; });
 }

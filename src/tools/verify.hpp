@@ -23,8 +23,11 @@ namespace quatvk::tools::verify {
 enum class Feature {
     shader_int64,       // shaderInt64: the 64-bit buffer-access shaders
     lavapipe_bound,     // a bound measured on lavapipe only (slerp-trig: the driver's acos)
+    wide_chunks,        // maxStorageBufferRange holds a chunk of more than one dispatch (kWideChunk vec4s)
 };
-const char* feature_name(Feature f);  // "shaderInt64", "lavapipe"
+// Elements of a chunk one dispatch of 65535 workgroups of 64 cannot cover: 65535 · 64 + 100.
+constexpr std::size_t kWideChunk = 65535 * 64 + 100;
+const char* feature_name(Feature f);  // "shaderInt64", "lavapipe", "wide-chunks"
 
 // The features a device has, from the device itself (Device::shader_int64(), its driver), less
 // those the caller pretends are absent (the test-only --pretend-missing).

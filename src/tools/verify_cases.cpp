@@ -33,6 +33,7 @@ const char* feature_name(Feature f) {
     switch (f) {
         case Feature::shader_int64: return "shaderInt64";
         case Feature::lavapipe_bound: return "lavapipe";
+        case Feature::wide_chunks: return "wide-chunks";
     }
     return "?";
 }
@@ -43,6 +44,7 @@ std::set<Feature> device_features(const Device& device, const std::set<Feature>&
     const DeviceInfo& info = device.info();
     if (info.name.find("llvmpipe") != std::string::npos || info.driver.find("llvmpipe") != std::string::npos)
         present.insert(Feature::lavapipe_bound);
+    if (info.max_storage_buffer_range >= kWideChunk * sizeof(glm::vec4)) present.insert(Feature::wide_chunks);
     for (Feature f : pretend_absent) present.erase(f);
     return present;
 }
@@ -51,6 +53,9 @@ std::optional<std::string> missing_feature(const std::vector<Feature>& needs, co
     for (Feature f : needs) {
         if (present.count(f)) continue;
         if (f == Feature::shader_int64) return std::string("the device has no shaderInt64 (the 64-bit access shaders are not used)");
+        if (f == Feature::wide_chunks)
+            return "maxStorageBufferRange is under " + std::to_string(kWideChunk * sizeof(glm::vec4)) +
+                   " bytes: no chunk can be larger than one dispatch";
         return std::string("the bound is measured on lavapipe only (the driver's acos and sin; the Vulkan spec allows 4096 ULP)");
     }
     return std::nullopt;
@@ -355,9 +360,8 @@ void add_batch_cases(std::vector<Case>& cases) {
                          return o;
                      }});
     cases.push_back({"batch.interpolate.slerp.large",
-                     "full: 5,000,000 pairs through the default chunks (10 of 2^19) and again through chunks of 65535 x 64 + 100 "
-                     "(a chunk of two dispatches: past the 65535-workgroup limit), the two bit for bit alike; quick: 2^19 + 4099 "
-                     "pairs (two chunks); against " + ref + " (every k-th element above 2^22) and the CPU library", {},
+                     "full: 5,000,000 pairs (10 chunks of 2^19), quick: 2^19 + 4099 (two chunks), against " + ref +
+                     " (every k-th element above 2^22) and the CPU library", {},
                      [slerp_tol](const CaseContext& c) {
                          const std::size_t n = c.quick ? (std::size_t(1) << 19) + 4099 : 5000000;
                          const Inputs in = random_inputs(GpuOp::interpolate, n, 101);
@@ -366,18 +370,37 @@ void add_batch_cases(std::vector<Case>& cases) {
                          Engine& gpu = batch_engine(c);
                          run_gpu(gpu, GpuOp::interpolate, GpuMode::slerp, in, out);
                          if (gpu.last_timing().chunks < 2) throw std::runtime_error("the batch did not cross a chunk boundary");
-                         Outcome o = batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, in, out), slerp_tol, true);
-                         if (!c.quick) {
-                             EngineOptions eo;
-                             eo.max_elements_per_chunk = 65535 * 64 + 100;
-                             Engine big(c.device, eo);
-                             Outputs wide;
-                             allocate(GpuOp::interpolate, n, wide);
-                             run_gpu(big, GpuOp::interpolate, GpuMode::slerp, in, wide);
-                             const BatchTiming t = big.last_timing();
-                             if (t.dispatches <= t.chunks) throw std::runtime_error("no chunk took more than one dispatch");
-                             o.measures.insert(o.measures.begin(), count_measure("elements unlike the default chunks'", differing(wide.q, out.q)));
+                         return batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, in, out), slerp_tol, true);
+                     }});
+    cases.push_back({"batch.interpolate.slerp.dispatch-limit",
+                     "65535 x 64 + 100 pairs in one chunk, so two dispatches (past the 65535-workgroup limit): bit for bit the "
+                     "default chunks' results, and against " + ref + " (every 2nd element; quick: every 64th)", {Feature::wide_chunks},
+                     [slerp_tol](const CaseContext& c) {
+                         const Inputs in = random_inputs(GpuOp::interpolate, kWideChunk, 102);
+                         Outputs out, wide;
+                         allocate(GpuOp::interpolate, kWideChunk, out);
+                         allocate(GpuOp::interpolate, kWideChunk, wide);
+                         run_gpu(batch_engine(c), GpuOp::interpolate, GpuMode::slerp, in, out);
+                         EngineOptions eo;
+                         eo.max_elements_per_chunk = kWideChunk;
+                         Engine big(c.device, eo);
+                         run_gpu(big, GpuOp::interpolate, GpuMode::slerp, in, wide);
+                         const BatchTiming t = big.last_timing();
+                         if (t.chunks != 1 || t.dispatches < 2)
+                             throw std::runtime_error("expected one chunk of two dispatches, got " + std::to_string(t.chunks) +
+                                                      " chunks and " + std::to_string(t.dispatches) + " dispatches");
+                         // Against float64 on every k-th element (the comparison above covers all of them).
+                         const std::size_t step = c.quick ? 64 : 2;
+                         Inputs sampled;
+                         Outputs sampled_out;
+                         for (std::size_t i = 0; i < kWideChunk; i += step) {
+                             sampled.a.push_back(in.a[i]);
+                             sampled.b.push_back(in.b[i]);
+                             sampled.t.push_back(in.t[i]);
+                             sampled_out.q.push_back(wide.q[i]);
                          }
+                         Outcome o = batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, sampled, sampled_out), slerp_tol, false);
+                         o.measures.insert(o.measures.begin(), count_measure("elements unlike the default chunks'", differing(wide.q, out.q)));
                          return o;
                      }});
     cases.push_back({"batch.interpolate.slerp.small-chunks",

@@ -225,7 +225,7 @@ TEST_CASE("cli verify --list names every case once, hierarchical and stable", "[
         CHECK(std::regex_match(n, form));
     }
     for (const char* n : {"batch.interpolate.slerp.extrapolate", "batch.interpolate.lerp.random", "batch.normalize.invalid",
-                          "batch.interpolate.slerp.large", "anim.crowd.grid.quantized", "anim.crowd.general.float",
+                          "batch.interpolate.slerp.large", "batch.interpolate.slerp.dispatch-limit", "anim.crowd.grid.quantized", "anim.crowd.general.float",
                           "anim.blend.masks-additive", "anim.local-to-model", "anim.skin.lbs", "anim.skin.dqs", "anim.skin.morph"})
         CHECK(unique.count(n) == 1);
 }
@@ -395,6 +395,11 @@ TEST_CASE("cli verify: a case the device lacks a feature for is skipped with the
         CHECK(t->all("skipped")[0]->at("message").find("shaderInt64") != std::string::npos);
     }
     CHECK(without.csv.find(",Skip,") != std::string::npos);
+    // A limit: a chunk larger than one dispatch needs maxStorageBufferRange ≥ 67,109,440 bytes.
+    const VerifyRun narrow = run_verify({"--cases", "*.dispatch-limit", "--pretend-missing", "wide-chunks"});
+    CHECK(narrow.cli.exit_code == 0);
+    CHECK(statuses(narrow) == std::map<std::string, std::string>{{"batch.interpolate.slerp.dispatch-limit", "Skip"}});
+    CHECK(narrow.cli.out.find("maxStorageBufferRange") != std::string::npos);
     // Without the pretence the device's own answer decides: these run where it has shaderInt64.
     if (quatvk::Device().shader_int64()) {
         const VerifyRun with = run_verify({"--quick", "--cases", "*.int64-access"});
