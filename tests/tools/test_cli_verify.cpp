@@ -421,7 +421,8 @@ TEST_CASE("cli verify: bad usage is exit 2 with one line on stderr", "[cli][veri
     for (const std::vector<std::string>& args :
          {std::vector<std::string>{"verify", "--bogus"}, {"verify", "--cases", "nothing.matches.*"}, {"verify", "--device", "99"},
           {"verify", "--device", "no-such-device-name"}, {"verify", "--pretend-missing", "wings"},
-          {"verify", "--inject-failure", "no.such.case"}, {"verify", "--quick", "extra"}}) {
+          {"verify", "--inject-failure", "no.such.case"}, {"verify", "--quick", "extra"},
+          {"verify", "--junit", "/nonexistent-dir/results.xml"}}) {
         const CliRun r = run_cli(args);
         INFO(args.back() << ": " << r.out << r.err);
         CHECK(r.exit_code == 2);
