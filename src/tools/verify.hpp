@@ -48,7 +48,7 @@ struct Outcome {
     // Batch operations: the GPU result against the float CPU library, elements per ULP bucket
     // (CompareReport::ulp_bucket_names()).
     std::optional<std::array<std::size_t, CompareReport::ulp_buckets>> ulp_histogram;
-    std::size_t elements = 0;  // elements (or joints, vertices) compared
+    std::size_t elements = 0;  // elements (or joints, vertices) compared with the reference
 };
 
 struct CaseContext {

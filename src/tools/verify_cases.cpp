@@ -21,6 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <optional>
 #include <limits>
 #include <memory>
 #include <random>
@@ -220,6 +222,40 @@ template <class T> std::size_t differing(const std::vector<T>& a, const std::vec
     return d;
 }
 
+// One slerp batch through two engines, `base` (nothing: the shared engine) and `other`, bit for bit
+// alike, and other's results against float64 within `bound` on every `step`-th element. `check`
+// sees other's timing and throws where the batch did not take the path meant.
+Outcome slerp_paths_agree(const CaseContext& c, const Inputs& in, const std::optional<EngineOptions>& base,
+                          const EngineOptions& other, const std::string& quantity, double bound, std::size_t step = 1,
+                          const std::function<void(const BatchTiming&)>& check = {}) {
+    const std::size_t n = in.a.size();
+    Outputs first, second;
+    allocate(GpuOp::interpolate, n, first);
+    allocate(GpuOp::interpolate, n, second);
+    if (base) {
+        Engine gpu(c.device, *base);
+        run_gpu(gpu, GpuOp::interpolate, GpuMode::slerp, in, first);
+    } else {
+        run_gpu(batch_engine(c), GpuOp::interpolate, GpuMode::slerp, in, first);
+    }
+    {
+        Engine gpu(c.device, other);
+        run_gpu(gpu, GpuOp::interpolate, GpuMode::slerp, in, second);
+        if (check) check(gpu.last_timing());
+    }
+    Inputs sampled;
+    Outputs sampled_out;
+    for (std::size_t i = 0; i < n; i += step) {
+        sampled.a.push_back(in.a[i]);
+        sampled.b.push_back(in.b[i]);
+        sampled.t.push_back(in.t[i]);
+        sampled_out.q.push_back(second.q[i]);
+    }
+    Outcome o = batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, sampled, sampled_out), bound, false);
+    o.measures.insert(o.measures.begin(), count_measure(quantity, differing(second.q, first.q)));
+    return o;  // elements: those checked against float64 (the bit-for-bit count covers all n)
+}
+
 void add_batch_cases(std::vector<Case>& cases) {
     const std::string ref = "float64 (reference_interpolate, the CPU library in double)";
     for (GpuMode mode : gpu_modes()) {
@@ -339,25 +375,17 @@ void add_batch_cases(std::vector<Case>& cases) {
                          return o;
                      }});
     cases.push_back({"batch.interpolate.slerp.int64-access",
-                     "the 64-bit buffer-access shaders (shaderInt64) against the 32-bit ones, storage-buffer reads: bit for bit, and against " + ref,
+                     "the 64-bit buffer-access shaders (shaderInt64) against the 32-bit ones, storage-buffer reads, t in [0, 1] "
+                     "and in [-1, 2]: bit for bit, and against " + ref + " (bound 8e-7: extrapolation)",
                      {Feature::shader_int64}, [](const CaseContext& c) {
                          Inputs in = random_inputs(GpuOp::interpolate, random_n(c), 91);
                          in.t = uniform_floats(in.a.size(), 92, -1.0f, 2.0f);  // the extrapolating pipeline too
                          const std::vector<float> inside = uniform_floats(in.a.size() / 2, 93, 0.0f, 1.0f);
                          std::copy(inside.begin(), inside.end(), in.t.begin());
-                         Outputs wide, narrow;
-                         for (bool int64 : {true, false}) {
-                             EngineOptions o;
-                             o.int64_access = int64;
-                             o.texel_reads = false;
-                             Engine gpu(c.device, o);
-                             Outputs& out = int64 ? wide : narrow;
-                             allocate(GpuOp::interpolate, in.a.size(), out);
-                             run_gpu(gpu, GpuOp::interpolate, GpuMode::slerp, in, out);
-                         }
-                         Outcome o = batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, in, wide), 8e-7, false);
-                         o.measures.insert(o.measures.begin(), count_measure("elements unlike the 32-bit shaders'", differing(wide.q, narrow.q)));
-                         return o;
+                         EngineOptions narrow, wide;
+                         narrow.int64_access = false;
+                         narrow.texel_reads = wide.texel_reads = false;
+                         return slerp_paths_agree(c, in, narrow, wide, "elements unlike the 32-bit shaders'", 8e-7);
                      }});
     cases.push_back({"batch.interpolate.slerp.large",
                      "full: 5,000,000 pairs (10 chunks of 2^19), quick: 2^19 + 4099 (two chunks), against " + ref +
@@ -376,51 +404,29 @@ void add_batch_cases(std::vector<Case>& cases) {
                      "65535 x 64 + 100 pairs in one chunk, so two dispatches (past the 65535-workgroup limit): bit for bit the "
                      "default chunks' results, and against " + ref + " (every 2nd element; quick: every 64th)", {Feature::wide_chunks},
                      [slerp_tol](const CaseContext& c) {
-                         const Inputs in = random_inputs(GpuOp::interpolate, kWideChunk, 102);
-                         Outputs out, wide;
-                         allocate(GpuOp::interpolate, kWideChunk, out);
-                         allocate(GpuOp::interpolate, kWideChunk, wide);
-                         run_gpu(batch_engine(c), GpuOp::interpolate, GpuMode::slerp, in, out);
-                         EngineOptions eo;
-                         eo.max_elements_per_chunk = kWideChunk;
-                         Engine big(c.device, eo);
-                         run_gpu(big, GpuOp::interpolate, GpuMode::slerp, in, wide);
-                         const BatchTiming t = big.last_timing();
-                         if (t.chunks != 1 || t.dispatches < 2)
-                             throw std::runtime_error("expected one chunk of two dispatches, got " + std::to_string(t.chunks) +
-                                                      " chunks and " + std::to_string(t.dispatches) + " dispatches");
-                         // Against float64 on every k-th element (the comparison above covers all of them).
-                         const std::size_t step = c.quick ? 64 : 2;
-                         Inputs sampled;
-                         Outputs sampled_out;
-                         for (std::size_t i = 0; i < kWideChunk; i += step) {
-                             sampled.a.push_back(in.a[i]);
-                             sampled.b.push_back(in.b[i]);
-                             sampled.t.push_back(in.t[i]);
-                             sampled_out.q.push_back(wide.q[i]);
-                         }
-                         Outcome o = batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, sampled, sampled_out), slerp_tol, false);
-                         o.measures.insert(o.measures.begin(), count_measure("elements unlike the default chunks'", differing(wide.q, out.q)));
-                         return o;
+                         EngineOptions one_chunk;
+                         one_chunk.max_elements_per_chunk = kWideChunk;
+                         return slerp_paths_agree(c, random_inputs(GpuOp::interpolate, kWideChunk, 102), std::nullopt, one_chunk,
+                                                  "elements unlike the default chunks'", slerp_tol, c.quick ? 64 : 2,
+                                                  [](const BatchTiming& t) {
+                                                      if (t.chunks != 1 || t.dispatches < 2)
+                                                          throw std::runtime_error("expected one chunk of two dispatches, got " +
+                                                                                   std::to_string(t.chunks) + " chunks and " +
+                                                                                   std::to_string(t.dispatches) + " dispatches");
+                                                  });
                      }});
     cases.push_back({"batch.interpolate.slerp.small-chunks",
                      "forced limits (dispatches of 1000 elements, chunks of 4096, one set in flight): bit for bit the default "
                      "engine's results, and against " + ref, {},
                      [slerp_tol](const CaseContext& c) {
-                         Inputs in = random_inputs(GpuOp::interpolate, 20011, 111);
-                         Outputs dflt, small;
-                         allocate(GpuOp::interpolate, in.a.size(), dflt);
-                         allocate(GpuOp::interpolate, in.a.size(), small);
-                         run_gpu(batch_engine(c), GpuOp::interpolate, GpuMode::slerp, in, dflt);
-                         EngineOptions eo;
-                         eo.max_elements_per_dispatch = 1000;
-                         eo.max_elements_per_chunk = 4096;
-                         eo.chunks_in_flight = 1;
-                         Engine gpu(c.device, eo);
-                         run_gpu(gpu, GpuOp::interpolate, GpuMode::slerp, in, small);
-                         Outcome o = batch_outcome(verify_batch(GpuOp::interpolate, GpuMode::slerp, in, small), slerp_tol, false);
-                         o.measures.insert(o.measures.begin(), count_measure("elements unlike the default limits'", differing(small.q, dflt.q)));
-                         return o;
+                         EngineOptions small;
+                         small.max_elements_per_dispatch = 1000;
+                         small.max_elements_per_chunk = 4096;
+                         small.chunks_in_flight = 1;
+                         return slerp_paths_agree(c, random_inputs(GpuOp::interpolate, 20011, 111), std::nullopt, small,
+                                                  "elements unlike the default limits'", slerp_tol, 1, [](const BatchTiming& t) {
+                                                      if (t.chunks < 5) throw std::runtime_error("the forced chunk limit was not used");
+                                                  });
                      }});
     cases.push_back({"batch.interpolate.invalid",
                      "slerp with NaN, infinite and zero quaternions and NaN t: the identity, InputStatus and last_invalid() as "
