@@ -91,7 +91,7 @@ std::string describe_failure(const CaseResult& r) {
         if (!m.within())
             s += (s.empty() ? "" : "; ") + m.quantity + " worst " + number(m.worst) + " " + m.unit + " over the bound " +
                  number(m.bound) + " (p99.9 " + number(m.p999) + ")";
-    if (r.injected) s += " [failure injected for testing: bounds set to 0]";
+    if (r.injected) s += " [failure injected for testing: bounds set to -1, below anything measured]";
     return s;
 }
 
@@ -140,7 +140,7 @@ std::string case_line(const CaseResult& r, const std::string& prefix) {
     }
     std::snprintf(buf, sizeof buf, "%-48s %s  worst %-9s p99.9 %-9s bound %-9s %-12s %8.1f ms", (prefix + r.c->name).c_str(),
                   status_name(r.status), number(m->worst).c_str(), number(m->p999).c_str(),
-                  number(r.injected ? 0.0 : m->bound).c_str(), m->unit.c_str(), r.seconds * 1e3);
+                  number(m->bound).c_str(), m->unit.c_str(), r.seconds * 1e3);
     std::string line = buf;
     line += "  (" + m->quantity + ")";
     if (r.status == Status::fail) line += "  " + r.message;
