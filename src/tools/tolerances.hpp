@@ -1,11 +1,11 @@
 // The animation and skinning tolerances the CLI asserts (`crowd --verify`, `verify`), as the
-// README's Tolerances tables state them; the batch operations' are quatvk::gpu_tolerance.
+// docs/accuracy.md states them; the batch operations' are quatvk::gpu_tolerance.
 // Measured on lavapipe (Mesa 22.3.6); a difference over one of them is a bug.
 #pragma once
 
 namespace quatvk::tools {
 
-// Sampled poses, GPU vs sample_cpu (tests/anim/test_gpu_sampler.cpp; README "Animation").
+// Sampled poses, GPU vs sample_cpu (tests/anim/test_gpu_sampler.cpp; docs/accuracy.md "Animation").
 constexpr double kPoseAngleTolerance = 1e-6;        // rad, local rotations (quatvk::angle_between)
 constexpr double kPoseTranslationTolerance = 1e-6;  // local translations and scales
 constexpr double kPoseMatrixTolerance = 1e-5;       // model/skinning matrix elements, relative to the
@@ -28,7 +28,7 @@ inline double quantized_position_tolerance(int depth) { return (2 * 1.51e-4 + 2.
 constexpr double kBlendAngleTolerance = 1e-6;        // rad
 constexpr double kBlendTranslationTolerance = 1e-6;  // translations and scales
 
-// The skin cache, SkinMeshJob vs skin_cpu (tests/anim/test_skin_gpu.cpp; README "Skinning").
+// The skin cache, SkinMeshJob vs skin_cpu (tests/anim/test_skin_gpu.cpp; docs/accuracy.md "Skinning").
 constexpr double kSkinPositionTolerance = 1e-6;   // relative to the mesh's extent
 constexpr double kSkinDirectionTolerance = 2e-6;  // rad, normals and tangents
 

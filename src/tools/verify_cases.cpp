@@ -639,13 +639,11 @@ Outcome local_to_model_case(const CaseContext& c) {
 }
 
 // ----- the skin cache -----------------------------------------------------------------------------
-// The angle between two directions, 2·atan2(|a − b|, |a + b|) of the normalized vectors (the chord
-// form of the project's angle metric, as tests/anim/test_skin_gpu.cpp measures normals).
+// quatvk::angle_between_directions, where zero directions (a mesh without tangents) are equal
+// to each other and as far as can be from any other.
 double direction_angle(glm::dvec3 a, glm::dvec3 b) {
     if (glm::length(a) == 0 || glm::length(b) == 0) return glm::length(a) == glm::length(b) ? 0 : 4;
-    a = glm::normalize(a);
-    b = glm::normalize(b);
-    return 2 * std::atan2(glm::length(a - b), glm::length(a + b));
+    return quatvk::angle_between_directions(a, b);
 }
 
 // The candy wrapper (generate_twist_cylinder) with three morph targets: target 0 moves positions,

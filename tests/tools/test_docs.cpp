@@ -207,3 +207,21 @@ TEST_CASE("docs: every quatvk command in a sh block of the README and docs runs 
     if (ran == 0) WARN("skipped: no command of the documents could run here");
     CHECK(ran + int(not_run.size()) >= 10);
 }
+
+TEST_CASE("docs: every relative link and picture in the README and docs points to a file of the repository", "[docs]") {
+    int links = 0;
+    // [text](target) and <img src="target">; web addresses and in-page anchors are not files.
+    static const std::regex link(R"re(\]\(([^)\s]+)\)|<img src="([^"]+)")re");
+    for (const fs::path& doc : documents()) {
+        const std::string text = read_file(doc);
+        for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it) {
+            std::string target = (*it)[1].matched ? (*it)[1].str() : (*it)[2].str();
+            if (target.find("://") != std::string::npos || target.rfind('#', 0) == 0) continue;
+            target = target.substr(0, target.find('#'));
+            INFO(fs::relative(doc, kSource).string() << " links to " << target);
+            CHECK(fs::exists(doc.parent_path() / target));
+            ++links;
+        }
+    }
+    CHECK(links >= 20);
+}
