@@ -145,7 +145,6 @@ fs::path make_scratch_root() {
 bool has_program(const std::string& name) {
     return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;
 }
-
 }  // namespace
 
 TEST_CASE("docs: every C++ block in the README and docs is the marked region of an examples/ program, byte for byte", "[docs]") {
@@ -165,13 +164,17 @@ TEST_CASE("docs: every C++ block in the README and docs is the marked region of 
     CHECK(examples >= 4);  // the README's batch, crowd, frames in flight, GPU-driven input
 }
 
-TEST_CASE("docs: every quatvk command in a sh block of the README and docs runs and exits as the text says", "[docs]") {
+namespace {
+
+// Runs the commands of the documents that `pick` selects; see the file's comment.
+void run_document_commands(bool (*pick)(const fs::path&)) {
     const fs::path root = make_scratch_root();
     const bool shared = fs::exists(root / ".." / "shared");
     const bool xvfb = has_program("xvfb-run");
     int ran = 0;
     std::vector<std::string> not_run;
     for (const fs::path& doc : documents()) {
+        if (!pick(doc)) continue;
         for (const Block& b : fenced_blocks(read_file(doc))) {
             if (b.info != "sh" && b.info != "bash" && b.info != "shell") continue;
             for (const Command& c : commands_of(b)) {
@@ -204,8 +207,22 @@ TEST_CASE("docs: every quatvk command in a sh block of the README and docs runs 
     }
     fs::remove_all(root.parent_path());
     for (const std::string& n : not_run) WARN("not run here: " << n);
-    if (ran == 0) WARN("skipped: no command of the documents could run here");
-    CHECK(ran + int(not_run.size()) >= 10);
+    if (ran == 0) WARN("skipped: no command of these documents could run here");
+    CHECK(ran + int(not_run.size()) >= 3);
+}
+
+bool is_cli_reference(const fs::path& doc) { return doc == kSource / "docs" / "cli.md"; }
+
+}  // namespace
+
+// Two cases, so that each stays well inside ctest's time limit: the command-line reference has
+// most of the commands (a quick bench and verify runs among them).
+TEST_CASE("docs: every quatvk command in a sh block of docs/cli.md runs and exits as the text says", "[docs]") {
+    run_document_commands(is_cli_reference);
+}
+
+TEST_CASE("docs: every quatvk command in a sh block of the README and the other docs runs and exits as the text says", "[docs]") {
+    run_document_commands([](const fs::path& doc) { return !is_cli_reference(doc); });
 }
 
 TEST_CASE("docs: every relative link and picture in the README and docs points to a file of the repository", "[docs]") {
