@@ -68,10 +68,7 @@ int main() {
                 worst = std::max(worst, example::matrix_error(host.read<quatvk::Mat3x4>(k % 3, joints), want.model));
             }
         }  // the renderer's device and instance destroyed: what was left on them is reported now
-        if (example::messages() != 0) {
-            std::printf("FAIL: %u validation messages to the host renderer's messenger (see stderr)\n", example::messages().load());
-            return 1;
-        }
+        if (!example::host_validation_clean()) return 1;
         const bool ok = worst <= example::kMatrixTolerance;
         std::printf("%s: %zu frames of %zu characters (%zu joints) in 3 frames in flight on the renderer's device; "
                     "the last 3 frames' model matrices within %.3g of sample_cpu (relative, bound %.3g)\n",

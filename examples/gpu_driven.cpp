@@ -77,10 +77,7 @@ int main() {
                 worst = std::max(worst, example::matrix_error(got.subspan(i * stride, stride),
                                                               std::span(want.model).subspan(want.first_joint[i], stride)));
         }  // the renderer's device and instance destroyed: what was left on them is reported now
-        if (example::messages() != 0) {
-            std::printf("FAIL: %u validation messages to the host renderer's messenger (see stderr)\n", example::messages().load());
-            return 1;
-        }
+        if (!example::host_validation_clean()) return 1;
         const bool ok = worst <= example::kMatrixTolerance;
         std::printf("%s: %zu GPU-driven instances (list of %zu) posed on the renderer's device; model matrices within "
                     "%.3g of sample_cpu (relative, bound %.3g)\n",

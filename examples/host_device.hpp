@@ -38,6 +38,14 @@ inline std::atomic<unsigned>& messages() {
     return count;
 }
 
+// After the host device and instance are gone (so leaks at destruction are counted): true when
+// the messenger saw nothing, else prints the FAIL line.
+inline bool host_validation_clean() {
+    if (messages() == 0) return true;
+    std::printf("FAIL: %u validation messages to the host renderer's messenger (see stderr)\n", messages().load());
+    return false;
+}
+
 inline VKAPI_ATTR VkBool32 VKAPI_CALL count_message(VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
                                                     const VkDebugUtilsMessengerCallbackDataEXT* data, void*) {
     ++messages();

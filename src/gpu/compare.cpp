@@ -36,6 +36,11 @@ class Accumulator {
 public:
     explicit Accumulator(std::size_t n) { errors_.reserve(n); report_.count = n; }
     void add(std::size_t i, double error, double ulp) {
+        add_error(i, error);
+        report_.max_ulp = std::max(report_.max_ulp, ulp);
+        ++report_.ulp_histogram[ulp_bucket(ulp)];
+    }
+    void add_error(std::size_t i, double error) {  // no ULP measure: the histogram stays empty
         if (std::isnan(error)) error = std::numeric_limits<double>::infinity();
         if (!std::isfinite(error)) ++report_.non_finite;
         errors_.push_back(error);
@@ -43,12 +48,6 @@ public:
             report_.max_error = error;
             report_.worst_index = i;
         }
-        report_.max_ulp = std::max(report_.max_ulp, ulp);
-        ++report_.ulp_histogram[ulp_bucket(ulp)];
-    }
-    void add_error(std::size_t i, double error) {  // no ULP measure: histogram left empty
-        add(i, error, 0);
-        --report_.ulp_histogram[0];
     }
     void norm_error(double e) { report_.max_norm_error = std::max(report_.max_norm_error, e); }
     CompareReport finish() {

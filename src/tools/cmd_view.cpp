@@ -34,7 +34,7 @@ struct ViewArgs {
     CompareArgs compare;
     int animation = 0;
     long long frames = 0;  // 0: until closed
-    double frame_step = -1;  // < 0: the wall clock advances the animation
+    std::optional<double> frame_step;  // none: the wall clock advances the animation
     bool radians = false;
     bool exercise = false;  // resize, minimize, restore the window during the run (tests)
     bool no_labels = false;
@@ -44,7 +44,8 @@ struct ViewArgs {
 int run_view(const ViewArgs& a) {
     if (a.frames < 0) throw UsageError("--frames must be 0 or more");
     if (!a.screenshot.empty() && a.frames == 0) throw UsageError("--screenshot needs --frames N (the frame it saves)");
-    if (!(a.frame_step >= 0) && a.frame_step != -1) throw UsageError("--frame-step must be a number of seconds, 0 or more");
+    if (a.frame_step && !(*a.frame_step >= 0 && std::isfinite(*a.frame_step)))
+        throw UsageError("--frame-step must be a number of seconds, 0 or more");
     const std::size_t x = a.size.find('x');
     if (x == std::string::npos) throw UsageError("--size '" + a.size + "': expected WxH, e.g. 960x540");
     const std::vector<double> wh = parse_numbers({a.size.substr(0, x), a.size.substr(x + 1)});
@@ -101,7 +102,7 @@ int run_view(const ViewArgs& a) {
         frame_seconds = std::chrono::duration<double>(now - previous).count();
         previous = now;
         // A fixed step makes a --frames run draw the same times on a slow machine (tests, screenshots).
-        if (!paused && frame > 0) t += (a.frame_step >= 0 ? a.frame_step : frame_seconds) * speed;
+        if (!paused && frame > 0) t += a.frame_step.value_or(frame_seconds) * speed;
         const glm::uvec2 size = window.size();
         const float aspect = size.y ? float(size.x) / float(size.y) : 1.0f;
         render::Scene scene;
@@ -176,7 +177,8 @@ void add_view_commands(CLI::App& app, Action& action) {
     v->add_option("--size", va->size, "window size WxH (default 960x540)");
     v->add_option("--frames", va->frames, "draw N frames, then exit (0: until closed)");
     v->add_option("--screenshot", va->screenshot, "with --frames N: save frame N as PNG");
-    v->add_option("--frame-step", va->frame_step, "advance the animation S seconds a frame instead of by the wall clock "
+    v->add_option_function<double>(
+        "--frame-step", [va](double s) { va->frame_step = s; }, "advance the animation S seconds a frame instead of by the wall clock "
                                                   "(the same pictures on any machine)");
     v->add_flag("--no-labels", va->no_labels, "no text over the picture (the rows' modes, the panels' skinning, the time)");
     v->add_flag("--exercise-window", va->exercise, "resize, minimize and restore the window in the first frames (tests)");

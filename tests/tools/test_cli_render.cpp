@@ -400,6 +400,7 @@ TEST_CASE("cli view: no display, and bad input, are one line on stderr and exit 
              {{"view", "--screenshot", "x.png"}, "--screenshot needs --frames N"},
              {{"view", "--size", "0x5"}, "--size '0x5'"},
              {{"view", "--frame-step", "-2"}, "--frame-step must be"},
+             {{"view", "--frame-step", "-1"}, "--frame-step must be"},
              {{"view", "--to", "euler-XXY:1,2,3"}, "--to"},
              {{"view", "--scene", "cube"}, "unknown scene 'cube'"},
              {{"view", "--skinning", "dq"}, "--skinning: unknown skinning method 'dq'"},
