@@ -146,6 +146,24 @@ target_link_libraries(quatvk
   PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer Threads::Threads ${CMAKE_DL_LIBS})
 add_library(quatvk::quatvk ALIAS quatvk)
 
+# --- The assimp importer (src/import/assimp: FBX, BVH, Collada, .x, SMD → gltf::Asset), an
+# optional library of its own, quatvk::assimp, so that libquatvk never links assimp.
+find_package(assimp QUIET)
+option(QUATVK_ASSIMP "Build the assimp importer quatvk::assimp (libassimp-dev)" ${assimp_FOUND})
+if(QUATVK_ASSIMP)
+  if(NOT assimp_FOUND)
+    find_package(assimp REQUIRED)
+  endif()
+  file(GLOB QUATVK_ASSIMP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/import/assimp/*.cpp)
+  add_library(quatvk_assimp STATIC ${QUATVK_ASSIMP_SOURCES})
+  target_include_directories(quatvk_assimp PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(quatvk_assimp PUBLIC quatvk PRIVATE assimp::assimp)
+  # Installed as libquatvk-assimp.a, exported as quatvk::assimp.
+  set_target_properties(quatvk_assimp PROPERTIES OUTPUT_NAME quatvk-assimp EXPORT_NAME assimp POSITION_INDEPENDENT_CODE ON)
+  quatvk_warnings(quatvk_assimp)
+  add_library(quatvk::assimp ALIAS quatvk_assimp)
+endif()
+
 # --- The command-line tool (built as build/quatvk).
 if(QUATVK_BUILD_TOOLS)
   # The renderer (src/render) is the tool's: a host application of quatvk's embedding interface,
@@ -175,6 +193,10 @@ if(QUATVK_BUILD_TOOLS)
   add_executable(quatvk_cli ${QUATVK_TOOL_SOURCES} $<TARGET_OBJECTS:quatvk_benchmark> ${QUATVK_KEEP_LOADED})
   set_target_properties(quatvk_cli PROPERTIES OUTPUT_NAME quatvk)
   target_include_directories(quatvk_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${QUATVK_STB_INCLUDE})
+  if(QUATVK_ASSIMP)  # FBX, BVH, ... straight into build, info, sample, skin, render and view
+    target_link_libraries(quatvk_cli PRIVATE quatvk::assimp)
+    target_compile_definitions(quatvk_cli PRIVATE QUATVK_HAVE_ASSIMP=1)
+  endif()
   target_link_libraries(quatvk_cli PRIVATE quatvk::quatvk quatvk_render_shaders quatvk_bench_shaders Threads::Threads
                         CLI11::CLI11 nlohmann_json::nlohmann_json
                         ${QUATVK_STB_LIBRARY} glfw ${CMAKE_DL_LIBS})

@@ -66,6 +66,36 @@ quatvk_test_part(test_import import quatvk::quatvk quatvk_test_shaders nlohmann_
 if(TARGET test_import)
   target_compile_definitions(test_import PRIVATE QUATVK_GLTFPACK="${QUATVK_GLTFPACK}")
 endif()
+# The assimp importer (QUATVK_ASSIMP): white-box tests that build aiScenes of their own, and the
+# real files of Debian's assimp-testmodels (skipped, with a message, where that package is absent)
+# compared with `assimp export` (assimp-utils) followed by the glTF importer.
+if(TARGET quatvk_assimp)
+  find_path(QUATVK_ASSIMP_MODELS BVH/01_01.bvh PATHS /usr/share/assimp/models NO_DEFAULT_PATH)
+  if(NOT QUATVK_ASSIMP_MODELS)
+    set(QUATVK_ASSIMP_MODELS "")
+    message(STATUS "quatvk: assimp-testmodels not found: the tests on its files will report themselves skipped")
+  endif()
+  find_program(QUATVK_ASSIMP_PROGRAM assimp)
+  if(NOT QUATVK_ASSIMP_PROGRAM)
+    set(QUATVK_ASSIMP_PROGRAM "")
+    message(STATUS "quatvk: the assimp program (assimp-utils) not found: the glTF-route comparisons will report themselves skipped")
+  endif()
+  quatvk_test_part(test_assimp import/assimp quatvk::assimp assimp::assimp)
+  if(TARGET test_assimp)
+    target_compile_definitions(test_assimp PRIVATE QUATVK_ASSIMP_MODELS="${QUATVK_ASSIMP_MODELS}"
+      QUATVK_ASSIMP_PROGRAM="${QUATVK_ASSIMP_PROGRAM}")
+  endif()
+endif()
+
+# The CLI's model-file dispatch as a CLI built without assimp has it (src/tools/model_file.cpp
+# without QUATVK_HAVE_ASSIMP): a non-glTF file is refused, naming the `assimp export` conversion.
+add_executable(test_tools_without_assimp tools/without_assimp/test_model_file.cpp
+  ${PROJECT_SOURCE_DIR}/src/tools/model_file.cpp $<TARGET_OBJECTS:quatvk_catch_main> ${QUATVK_KEEP_LOADED})
+target_include_directories(test_tools_without_assimp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_tools_without_assimp PRIVATE Catch2::Catch2 quatvk::quatvk)
+quatvk_warnings(test_tools_without_assimp)
+catch_discover_tests(test_tools_without_assimp TEST_PREFIX "test_tools_without_assimp: " TIMEOUT 60)
+
 if(TARGET quatvk_cli)
   quatvk_test_part(test_tools tools quatvk::quatvk quatvk_test_shaders nlohmann_json::nlohmann_json)
   if(TARGET test_tools)

@@ -38,6 +38,12 @@ struct EncodingSummary {
 
 struct Asset {
     std::string path;
+    // What the file was: "glTF", or the assimp importer's name for it (quatvk/assimp.hpp).
+    std::string format = "glTF";
+    // What the importer applied above the file's roots (FBX units to meters and up axis to +Y,
+    // folded into the root joints): identity for glTF and for files without such metadata. A
+    // model-space pose of the file as written is inverse(root_transform) times the Asset's.
+    glm::mat4 root_transform{1.0f};
     // Every node of the file is a joint, reordered parent-before-child.
     anim::Skeleton skeleton;
     std::vector<int> joint_of_node;  // glTF node index → joint index

@@ -4,6 +4,7 @@
 
 #include "import/accessor.hpp"
 #include "import/document.hpp"
+#include "import/geometry.hpp"
 
 #include <glm/gtc/quaternion.hpp>
 
@@ -42,39 +43,14 @@ void expect_numbers(const Document& doc, int n, const char* field, const std::ve
     if (!all_finite(v)) fail(doc.path, node_name(n) + " " + field + " is not finite (NaN or infinite)");
 }
 
-// Splits a column-major affine matrix into translation, rotation and scale. Throws unless it is
-// one: last row (0, 0, 0, 1), no zero-length column, no shear.
+// A column-major glTF matrix as T·R·S (geometry.hpp), refused, named, unless it is one.
 anim::Transform decompose(const Document& doc, int n, const std::vector<double>& m) {
-    const std::string who = node_name(n) + " matrix";
-    auto at = [&](int col, int row) { return m[std::size_t(col * 4 + row)]; };
-    const double tol = 1e-5;
-    if (std::abs(at(0, 3)) > tol || std::abs(at(1, 3)) > tol || std::abs(at(2, 3)) > tol ||
-        std::abs(at(3, 3) - 1.0) > tol)
-        fail(doc.path, who + " is not affine (last row is not 0 0 0 1): not decomposable into translation, "
-                             "rotation and scale");
-    glm::dvec3 c[3];
-    for (int i = 0; i < 3; ++i) c[i] = glm::dvec3(at(i, 0), at(i, 1), at(i, 2));
-    double s[3];
-    for (int i = 0; i < 3; ++i) {
-        s[i] = glm::length(c[i]);
-        if (!(s[i] > 1e-12))
-            fail(doc.path, who + " has a zero-length column " + std::to_string(i) +
-                                 ": not decomposable into translation, rotation and scale");
-    }
-    if (glm::dot(c[0], glm::cross(c[1], c[2])) < 0) s[0] = -s[0];  // a mirror: negative x scale
-    glm::dmat3 r;
-    for (int i = 0; i < 3; ++i) r[i] = c[i] / s[i];
-    const double shear_tol = 1e-4;
-    if (std::abs(glm::dot(r[0], r[1])) > shear_tol || std::abs(glm::dot(r[0], r[2])) > shear_tol ||
-        std::abs(glm::dot(r[1], r[2])) > shear_tol)
-        fail(doc.path, who + " has shear (its columns are not orthogonal): not decomposable into translation, "
-                             "rotation and scale");
-    glm::dquat q = glm::normalize(glm::quat_cast(r));
-    anim::Transform t;
-    t.translation = glm::vec3(at(3, 0), at(3, 1), at(3, 2));
-    t.rotation = glm::quat(float(q.w), float(q.x), float(q.y), float(q.z));
-    t.scale = glm::vec3(float(s[0]), float(s[1]), float(s[2]));
-    return t;
+    glm::dmat4 mat;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) mat[c][r] = m[std::size_t(c * 4 + r)];
+    import::Decomposed d = import::decompose_affine(mat);
+    if (!d.problem.empty()) fail(doc.path, node_name(n) + " matrix " + d.problem);
+    return d.transform;
 }
 
 anim::Transform node_transform(const Document& doc, int n) {
@@ -579,15 +555,7 @@ void read_meshes(const Document& doc, Asset& asset, EncodingTally& tally) {
                                                       std::to_string(count) + " vertices)");
                 out.indices.push_back(std::uint32_t(f));
             }
-            if (out.normals.empty()) {  // per face: area-weighted, from the triangles
-                out.normals.assign(count, glm::vec3(0.0f));
-                for (std::size_t t = 0; t + 2 < out.indices.size(); t += 3) {
-                    const glm::vec3 a = out.positions[out.indices[t]], b = out.positions[out.indices[t + 1]],
-                                    c = out.positions[out.indices[t + 2]];
-                    const glm::vec3 f = glm::cross(b - a, c - a);
-                    for (int k = 0; k < 3; ++k) out.normals[out.indices[t + std::size_t(k)]] += f;
-                }
-            }
+            if (out.normals.empty()) import::set_face_normals(out);  // per face, from the triangles
             asset.meshes.push_back(std::move(out));
         }
     }

@@ -132,7 +132,7 @@ int run_sample(const SampleOptions& o) {
     if (o.weights && o.model_space) throw UsageError("--weights and --model-space: choose one output");
     std::vector<float> times = parse_times(o.times);
     if (anim::is_gpu_animation_file(o.file)) return run_sample_built(o, times);
-    gltf::Asset asset = gltf::load(o.file);
+    gltf::Asset asset = load_model_file(o.file);
     if (asset.clips.empty()) throw UsageError(o.file + ": the file has no animations");
     if (o.animation < 0 || std::size_t(o.animation) >= asset.clips.size())
         throw UsageError("--animation " + std::to_string(o.animation) + ": " + o.file + " has " +
@@ -232,11 +232,20 @@ int run_info_built(const std::string& file) {
 
 int run_info(const std::string& file) {
     if (anim::is_gpu_animation_file(file)) return run_info_built(file);
-    gltf::Asset asset = gltf::load(file);
+    gltf::Asset asset = load_model_file(file);
     const anim::Skeleton& sk = asset.skeleton;
     std::size_t roots = std::count(sk.parents.begin(), sk.parents.end(), -1);
     std::ostringstream out;
     out << file << "\n";
+    if (asset.format != "glTF") out << "format: " << asset.format << " (through assimp)\n";
+    if (asset.root_transform != glm::mat4(1.0f)) {
+        out << "root transform (units to meters, +Y up) applied above the roots: rows";
+        for (int r = 0; r < 3; ++r) {
+            out << (r ? "; " : " ");
+            for (int c = 0; c < 4; ++c) out << (c ? " " : "") << format_float(asset.root_transform[c][r]);
+        }
+        out << "\n";
+    }
     out << "joints: " << sk.joint_count() << " (all nodes), roots " << roots << ", depth " << sk.depth()
         << ", skins " << asset.skin_count << (sk.inverse_bind.empty() ? "" : " (inverse bind matrices per joint)")
         << "\n";
@@ -287,16 +296,18 @@ int run_info(const std::string& file) {
         for (const auto& [k, n] : m) t += (t.empty() ? "" : ", ") + k + " (" + std::to_string(n) + ")";
         return t.empty() ? std::string("none") : t;
     };
-    out << "extensions: required " << join(enc.extensions_required) << "; used " << join(enc.extensions_used) << "\n";
-    out << "encodings: quantized " << counts(enc.quantized) << "; sparse accessors " << enc.sparse_accessors
-        << "; meshopt-compressed bufferViews " << counts(enc.meshopt_views) << "\n";
+    if (asset.format == "glTF") {  // how a glTF file stores its data; an assimp import has none of it
+        out << "extensions: required " << join(enc.extensions_required) << "; used " << join(enc.extensions_used) << "\n";
+        out << "encodings: quantized " << counts(enc.quantized) << "; sparse accessors " << enc.sparse_accessors
+            << "; meshopt-compressed bufferViews " << counts(enc.meshopt_views) << "\n";
+    }
     for (const std::string& n : asset.notes) out << "note: " << n << "\n";
     std::cout << out.str() << std::flush;
     return 0;
 }
 
 int run_build(const std::string& file, const std::string& output) {
-    const gltf::Asset asset = gltf::load(file);
+    const gltf::Asset asset = load_model_file(file);
     if (asset.clips.empty()) throw UsageError(file + ": the file has no animations");
     const anim::GpuAnimationSet set = anim::build(anim::AnimationSet{{asset.skeleton}, asset.clips});
     try {
@@ -315,7 +326,7 @@ int run_build(const std::string& file, const std::string& output) {
 void add_gltf_commands(CLI::App& app, Action& action) {
     auto so = std::make_shared<SampleOptions>();
     auto s = app.add_subcommand("sample", "Sample a glTF file's animation at given times and write CSV");
-    s->add_option("file", so->file, ".gltf, .glb, or a .qvk built set")->required();
+    s->add_option("file", so->file, ".gltf, .glb, a .qvk built set, or FBX, BVH, Collada, .x, SMD (through assimp)")->required();
     s->add_option("--animation", so->animation, "animation index, 0-based (default 0)");
     s->add_option("--times", so->times, "comma-separated times in seconds, e.g. 0,0.5,1 (clamped to the clip)")
         ->required();
@@ -330,13 +341,13 @@ void add_gltf_commands(CLI::App& app, Action& action) {
 
     auto file = std::make_shared<std::string>();
     auto i = app.add_subcommand("info", "Print a glTF file's animations, channels, keys, joints and depth");
-    i->add_option("file", *file, ".gltf, .glb, or a .qvk built set")->required();
+    i->add_option("file", *file, ".gltf, .glb, a .qvk built set, or FBX, BVH, Collada, .x, SMD (through assimp)")->required();
     i->callback([&action, file] { action = [file] { return run_info(*file); }; });
 
     auto bo = std::make_shared<std::pair<std::string, std::string>>();
     auto b = app.add_subcommand("build", "Validate and pack a glTF file's skeleton and animations into a .qvk file "
                                          "that the GPU sampler loads without re-checking (anim::build, anim::save)");
-    b->add_option("file", bo->first, ".gltf or .glb file")->required();
+    b->add_option("file", bo->first, ".gltf/.glb, or FBX, BVH, Collada, .x, SMD (through assimp)")->required();
     b->add_option("-o,--output", bo->second, "output .qvk file")->required();
     b->callback([&action, bo] { action = [bo] { return run_build(bo->first, bo->second); }; });
 }

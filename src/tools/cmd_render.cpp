@@ -149,7 +149,7 @@ anim::SkinningMethod parse_skinning(const std::string& name) {
 }
 
 gltf::Asset load_animated_model(const std::string& file, int animation) {
-    gltf::Asset asset = gltf::load(file);
+    gltf::Asset asset = load_model_file(file);
     if (asset.clips.empty()) throw UsageError(file + ": the file has no animations");
     if (animation < 0 || std::size_t(animation) >= asset.clips.size())
         throw UsageError("--animation " + std::to_string(animation) + ": " + file + " has " +
@@ -185,7 +185,7 @@ void add_render_commands(CLI::App& app, Action& action) {
     auto ra = std::make_shared<RenderArgs>();
     auto r = app.add_subcommand("render", "Render a picture offscreen (no window, no display) with quatvk's renderer: "
                                           "a glTF model's bones posed by the GPU sampler, or the comparison scene");
-    r->add_option("file", ra->file, ".gltf or .glb file (or use --scene)");
+    r->add_option("file", ra->file, ".gltf/.glb, or FBX, BVH, Collada, .x, SMD (through assimp); or use --scene");
     r->add_option("--scene", ra->scene, "twist: a cylinder twisted 0 to 170 degrees over 2 s, skinned by LBS (left) and "
                                         "DQS (right); compare: the letter F turned by matrix-lerp, nlerp, slerp, euler-lerp and "
                                         "the matrix power, a row each (the copy at --time, then ghosts at even t)");

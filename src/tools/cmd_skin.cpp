@@ -128,7 +128,7 @@ void add_skin_commands(CLI::App& app, Action& action) {
     auto o = std::make_shared<SkinOptions>();
     auto s = app.add_subcommand("skin", "Skin and morph a glTF file's primitives at one time of an animation "
                                         "(the skin cache) and write CSV: mesh,primitive,vertex,x,y,z,nx,ny,nz");
-    s->add_option("file", o->file, ".gltf or .glb file")->required();
+    s->add_option("file", o->file, ".gltf/.glb, or FBX, BVH, Collada, .x, SMD (through assimp)")->required();
     s->add_option("--animation", o->animation, "animation index, 0-based (default 0)");
     s->add_option("--time", o->time, "time in seconds (clamped to the clip)")->required();
     s->add_option("--method", o->method, "lbs (linear blend, default) or dqs (dual quaternions)");

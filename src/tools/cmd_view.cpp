@@ -168,7 +168,7 @@ void add_view_commands(CLI::App& app, Action& action) {
     auto va = std::make_shared<ViewArgs>();
     auto v = app.add_subcommand("view", "Open a window: a glTF model's skeleton posed every frame by the GPU sampler, or "
                                         "without a file the comparison scene (keys: space, arrows, 1-5, 0, R, +/-, Tab, Esc)");
-    v->add_option("file", va->file, ".gltf or .glb file (none: the comparison scene, or --scene)");
+    v->add_option("file", va->file, ".gltf/.glb, or FBX, BVH, Collada, .x, SMD (through assimp); none: the comparison scene, or --scene");
     v->add_option("--scene", va->scene, "compare (the default without FILE) or twist: a cylinder twisted 0 to 170 degrees "
                                         "and back, skinned by LBS (left) and DQS (right)");
     v->add_option("--skinning", va->skinning, "FILE: lbs (default) or dqs, the skin cache's method for the skinned meshes");

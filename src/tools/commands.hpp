@@ -62,7 +62,10 @@ CompareRotations resolve_compare(const CompareArgs& args);  // UsageError naming
 }  // namespace quatvk::tools
 namespace quatvk::gltf { struct Asset; }
 namespace quatvk::tools {
-// A glTF file with at least one animation and animation index `animation` in range (UsageError).
+// A model file: .gltf/.glb (gltf::load), or FBX, BVH, Collada, .x, SMD, ... through the assimp
+// importer where the CLI is built with it (else UsageError naming the `assimp export` conversion).
+gltf::Asset load_model_file(const std::string& file);
+// A model file with at least one animation and animation index `animation` in range (UsageError).
 gltf::Asset load_animated_model(const std::string& file, int animation);
 }  // namespace quatvk::tools
 namespace quatvk::anim { enum class SkinningMethod; }
