@@ -13,13 +13,22 @@ if(TARGET quatvk_cli)
 endif()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/quatvk
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  FILES_MATCHING PATTERN "*.hpp")
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "assimp.hpp" EXCLUDE)
 install(FILES ${PROJECT_BINARY_DIR}/include/quatvk/version.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quatvk)
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE
   DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/quatvk)
 
 install(EXPORT quatvkTargets NAMESPACE quatvk:: DESTINATION ${QUATVK_CMAKE_DIR})
+
+# The optional importer (QUATVK_ASSIMP): its library, header, targets file (included by
+# quatvkConfig.cmake for find_package(quatvk COMPONENTS assimp)) and quatvk-assimp.pc. Where it
+# is off none of these is installed, and the package is the same as without it.
+if(TARGET quatvk_assimp)
+  install(TARGETS quatvk_assimp EXPORT quatvkAssimpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ${PROJECT_SOURCE_DIR}/include/quatvk/assimp.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/quatvk)
+  install(EXPORT quatvkAssimpTargets NAMESPACE quatvk:: DESTINATION ${QUATVK_CMAKE_DIR})
+endif()
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/quatvkConfig.cmake.in
   ${PROJECT_BINARY_DIR}/quatvkConfig.cmake
   INSTALL_DESTINATION ${QUATVK_CMAKE_DIR}
@@ -64,3 +73,7 @@ if(CMAKE_THREAD_LIBS_INIT)  # empty where libc has the threads (glibc 2.34+)
 endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/quatvk.pc.in ${PROJECT_BINARY_DIR}/quatvk.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/quatvk.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(TARGET quatvk_assimp)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/quatvk-assimp.pc.in ${PROJECT_BINARY_DIR}/quatvk-assimp.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/quatvk-assimp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()

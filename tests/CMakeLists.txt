@@ -102,6 +102,9 @@ if(TARGET quatvk_cli)
     target_compile_definitions(test_tools PRIVATE QUATVK_CLI_PATH="$<TARGET_FILE:quatvk_cli>"
       QUATVK_GLTFPACK="${QUATVK_GLTFPACK}")
     add_dependencies(test_tools quatvk_cli)
+    if(TARGET quatvk_assimp)  # the CLI reads FBX, BVH, ... (its tests and the docs' commands run)
+      target_compile_definitions(test_tools PRIVATE QUATVK_TEST_HAVE_ASSIMP=1)
+    endif()
     # stb_image reads back the PNG files `quatvk render` writes.
     target_include_directories(test_tools PRIVATE ${QUATVK_STB_INCLUDE})
     target_link_libraries(test_tools PRIVATE ${QUATVK_STB_LIBRARY})

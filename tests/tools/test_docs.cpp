@@ -171,6 +171,11 @@ void run_document_commands(bool (*pick)(const fs::path&)) {
     const fs::path root = make_scratch_root();
     const bool shared = fs::exists(root / ".." / "shared");
     const bool xvfb = has_program("xvfb-run");
+#ifdef QUATVK_TEST_HAVE_ASSIMP  // the CLI reads FBX, BVH, ... (QUATVK_ASSIMP)
+    const bool assimp_models = fs::exists("/usr/share/assimp/models");
+#else
+    const bool assimp_models = false;
+#endif
     int ran = 0;
     std::vector<std::string> not_run;
     for (const fs::path& doc : documents()) {
@@ -184,6 +189,10 @@ void run_document_commands(bool (*pick)(const fs::path&)) {
                 if (c.text.find(" view") != std::string::npos) REQUIRE(c.text.find("--frames") != std::string::npos);
                 if (c.text.find("../shared") != std::string::npos && !shared) {
                     not_run.push_back(where + " (no ../shared)");
+                    continue;
+                }
+                if (c.text.find("/usr/share/assimp/") != std::string::npos && !assimp_models) {
+                    not_run.push_back(where + " (no assimp importer, or no assimp-testmodels)");
                     continue;
                 }
                 if (c.text.rfind("xvfb-run", 0) == 0 && !xvfb) {
