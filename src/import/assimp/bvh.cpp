@@ -122,6 +122,7 @@ BvhMotion read_bvh(const std::string& path) {
     if (frames < 0 || frames != std::floor(frames) || frames > 1e8) fail(path, "line " + std::to_string(line_no) + ": a frame count of " + std::to_string(frames));
     m.frames = std::size_t(frames);
     const double frame_time = header("Frame Time:");
+    m.frame_time = frame_time;
     if (!(frame_time > 0)) fail(path, "line " + std::to_string(line_no) + ": a frame time of " + std::to_string(frame_time) + " s (positive expected)");
     m.values.reserve(m.frames * m.channels);
     std::size_t frame = 0;
@@ -185,6 +186,18 @@ void apply_bvh_rotations(const BvhMotion& motion, gltf::Asset& asset) {
             v[0] = float(q.x), v[1] = float(q.y), v[2] = float(q.z), v[3] = float(q.w);
         }
     }
+    if (motion.frames < 2) return;
+    for (anim::Track& t : clip.tracks)
+        if (t.times.size() == motion.frames)
+            for (std::size_t f = 0; f < motion.frames; ++f) t.times[f] = float(double(f) * motion.frame_time);
+    for (anim::WeightTrack& t : clip.weight_tracks)
+        if (t.times.size() == motion.frames)
+            for (std::size_t f = 0; f < motion.frames; ++f) t.times[f] = float(double(f) * motion.frame_time);
+    clip.start_time = 0;
+    clip.end_time = float(double(motion.frames - 1) * motion.frame_time);
+    gltf::AnimationSummary& sum = asset.animations.front();
+    sum.start_time = clip.start_time;
+    sum.end_time = clip.end_time;
 }
 
 }  // namespace quatvk::assimp::detail

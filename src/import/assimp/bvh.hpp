@@ -21,6 +21,7 @@ struct BvhMotion {
     std::vector<BvhJoint> joints;  // depth-first, as written
     std::size_t channels = 0;      // values a frame line carries
     std::size_t frames = 0;        // declared by "Frames:"
+    double frame_time = 0;         // "Frame Time:", seconds
     std::size_t extra_lines = 0;   // well-formed frame lines after the declared ones (ignored, as assimp does)
     std::vector<double> values;    // frames × channels
 };
@@ -31,8 +32,9 @@ struct BvhMotion {
 BvhMotion read_bvh(const std::string& path);
 
 // Replaces the rotation keys of the asset's clip with the file's angles converted in double
-// (intrinsic, in the CHANNELS' order, degrees). Joints are matched by name; the key count must be
-// the frame count.
+// (intrinsic, in the CHANNELS' order, degrees), and the times of every per-frame track with
+// f × Frame Time rounded once (assimp's are f / float(1 / float(Frame Time)): a third of them
+// one float step off). Joints are matched by name; the key count must be the frame count.
 void apply_bvh_rotations(const BvhMotion& motion, gltf::Asset& asset);
 
 }  // namespace quatvk::assimp::detail

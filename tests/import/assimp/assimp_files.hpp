@@ -329,8 +329,11 @@ inline std::string collada_text(int influences, bool with_weights_source) {
     }
     std::string joint_names, inverse_binds;
     for (int j = 0; j < n; ++j) {
-        joint_names += (j ? " Joint" : "Joint") + std::to_string(j);
-        inverse_binds += (j ? " " : "") + join({1, 0, 0, 0, 0, 1, 0, double(-j), 0, 0, 1, 0, 0, 0, 0, 1});
+        // Appended piece by piece: `"literal" + std::string` trips GCC 12's false -Wrestrict.
+        joint_names += j ? " Joint" : "Joint";
+        joint_names += std::to_string(j);
+        inverse_binds += j ? " " : "";
+        inverse_binds += join({1, 0, 0, 0, 0, 1, 0, double(-j), 0, 0, 1, 0, 0, 0, 0, 1});
     }
     x << "  <library_controllers>\n    <controller id=\"strip-skin\" name=\"skin\">\n"
       << "      <skin source=\"#strip-mesh\">\n"
