@@ -108,6 +108,12 @@ if(TARGET quatvk_cli)
     # stb_image reads back the PNG files `quatvk render` writes.
     target_include_directories(test_tools PRIVATE ${QUATVK_STB_INCLUDE})
     target_link_libraries(test_tools PRIVATE ${QUATVK_STB_LIBRARY})
+    # tools/test_cli_assimp.cpp runs the CLI on FBX, BVH, ... files: only where the CLI has the
+    # importer (else its cases report themselves skipped), on assimp-testmodels where installed.
+    if(TARGET quatvk_assimp)
+      target_compile_definitions(test_tools PRIVATE QUATVK_TEST_HAVE_ASSIMP=1
+        QUATVK_ASSIMP_MODELS="${QUATVK_ASSIMP_MODELS}")
+    endif()
   endif()
 else()
   message(STATUS "quatvk: QUATVK_BUILD_TOOLS is OFF: tests/tools (they run the quatvk program) are not built")

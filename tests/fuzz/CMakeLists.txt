@@ -16,3 +16,9 @@ quatvk_fuzzer(fuzz_qvk fuzz_qvk.cpp)
 quatvk_fuzzer(fuzz_numbers fuzz_numbers.cpp ${PROJECT_SOURCE_DIR}/src/tools/text.cpp
               ${PROJECT_SOURCE_DIR}/src/tools/cmd_math.cpp ${PROJECT_SOURCE_DIR}/src/tools/svg.cpp)
 target_link_libraries(fuzz_numbers PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The assimp importer's conversion (QUATVK_ASSIMP) on aiScenes built from the bytes, not on files:
+# assimp's own parsers are not what is fuzzed (libassimp is Debian's, not instrumented).
+if(TARGET quatvk_assimp)
+  quatvk_fuzzer(fuzz_assimp fuzz_assimp.cpp)
+  target_link_libraries(fuzz_assimp PRIVATE quatvk::assimp assimp::assimp)
+endif()

@@ -12,6 +12,13 @@
 # (target and weight counts, a joint out of range, zero-sum weights, a NaN delta), which
 # tests/import/test_morph_import.cpp checks are refused as they should be.
 #
+# The assimp seeds are not files but the byte descriptions of aiScenes that fuzz_assimp.cpp builds
+# (its header gives the grammar), each mirroring a real file of assimp-testmodels: a BVH chain
+# (bvh_chain.bin), an FBX skin with pivot helpers and unit and axis metadata (fbx_pivot_skin.bin),
+# a Collada skin with a morph target and its weights channel (collada_morph.bin), and a .x skin
+# written in the harness's hostile grammar, its faults all off (x_hostile.bin), whose mutations
+# reach null arrays, null entries and a node reached twice.
+#
 #   tests/fuzz/run.sh BUILD [RUNS]     CI (.ci/hardening): RUNS = 20000; long runs: 1000000
 set -euo pipefail
 build=${1:?usage: tests/fuzz/run.sh BUILD [RUNS]}
@@ -19,8 +26,15 @@ runs=${2:-20000}
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-declare -A max_len=([gltf]=65536 [qvk]=65536 [numbers]=256)
-for h in gltf qvk numbers; do
+declare -A max_len=([gltf]=65536 [qvk]=65536 [numbers]=256 [assimp]=4096)
+harnesses=(gltf qvk numbers)
+# fuzz_assimp is built where the assimp importer is (QUATVK_ASSIMP).
+if [[ -x "$build/tests/fuzz/fuzz_assimp" ]]; then
+  harnesses+=(assimp)
+else
+  echo "fuzz_assimp: not built (QUATVK_ASSIMP is off), skipped"
+fi
+for h in "${harnesses[@]}"; do
   exe="$build/tests/fuzz/fuzz_$h"
   mkdir -p "$work/$h"
   cp "$here/corpus/$h"/* "$work/$h/"

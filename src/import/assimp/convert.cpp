@@ -828,6 +828,15 @@ gltf::Asset convert_scene(const aiScene& scene, const std::string& path) {
             } catch (const Error& e) {
                 fail(path, e.what());
             }
+            // The root joints' keys moved with it: checked again, as built (a huge
+            // UnitScaleFactor takes a translation key past float's range).
+            for (const anim::Clip& clip : asset.clips) {
+                try {
+                    (void)anim::Clip::build(clip.name, clip.tracks, asset.skeleton.joint_count(), clip.weight_tracks);
+                } catch (const Error& e) {
+                    fail(path, std::string("with the root transform of the file's metadata applied, ") + e.what());
+                }
+            }
         }
     }
     return asset;
