@@ -112,7 +112,7 @@ if(TARGET quatvk_cli)
     # importer (else its cases report themselves skipped), on assimp-testmodels where installed.
     if(TARGET quatvk_assimp)
       target_compile_definitions(test_tools PRIVATE QUATVK_TEST_HAVE_ASSIMP=1
-        QUATVK_ASSIMP_MODELS="${QUATVK_ASSIMP_MODELS}")
+        QUATVK_ASSIMP_MODELS="${QUATVK_ASSIMP_MODELS}" QUATVK_ASSIMP_PROGRAM="${QUATVK_ASSIMP_PROGRAM}")
     endif()
   endif()
 else()

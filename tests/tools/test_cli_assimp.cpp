@@ -387,3 +387,67 @@ TEST_CASE("quatvk build of a model without animations (OBJ/box.obj): exit 2, the
     CHECK_FALSE(std::filesystem::exists(qvk));
     require_usage_error(run_cli({"sample", box, "--times", "0", "--device", "cpu", "--csv", "-"}), box, "the file has no animations");
 }
+
+#include <stb_image.h>
+
+namespace {
+
+// The pixels a render drew: anything but the background (0.96, 0.96, 0.94) in 8 bits, as
+// test_cli_render.cpp reads them.
+std::vector<bool> drawn_pixels(const std::filesystem::path& png, int& width, int& height) {
+    int channels = 0;
+    unsigned char* data = stbi_load(png.string().c_str(), &width, &height, &channels, 4);
+    REQUIRE(data);
+    std::vector<bool> drawn(std::size_t(width) * std::size_t(height));
+    for (std::size_t i = 0; i < drawn.size(); ++i) {
+        const unsigned char* p = data + 4 * i;
+        drawn[i] = std::abs(p[0] - 245) > 6 || std::abs(p[1] - 245) > 6 || std::abs(p[2] - 240) > 6;
+    }
+    stbi_image_free(data);
+    return drawn;
+}
+
+}  // namespace
+
+TEST_CASE("cli render: an FBX and a .x file drawn straight from the file as from their assimp export to glb",
+          "[cli][assimp][render]") {
+    QUATVK_REQUIRE_ASSIMP_MODELS();
+#ifdef QUATVK_TEST_HAVE_ASSIMP
+    const std::string assimp_program = QUATVK_ASSIMP_PROGRAM;
+#else
+    const std::string assimp_program;
+#endif
+    if (assimp_program.empty()) {
+        WARN("SKIPPED: the assimp program is absent (install Debian's assimp-utils)");
+        return;
+    }
+    QUATVK_REQUIRE_DEVICE();
+    // The renderer frames the joints' box, so FBX's root transform (cm to m) changes nothing on
+    // the picture: the two routes must draw the same skinned mesh and bones, up to edge pixels.
+    for (const auto& [file, time] : {std::pair<std::string, const char*>{"FBX/huesitos.fbx", "0.6"}, {"X/BCN_Epileptic.X", "1.2"}}) {
+        const std::filesystem::path model = kModels / file, glb = scratch() / (model.stem().string() + "_export.glb");
+        INFO(file);
+        const CliRun exported = run_cli({"export", model.string(), glb.string()}, {}, assimp_program);
+        REQUIRE(exported.exit_code == 0);
+        const auto direct_png = scratch() / (model.stem().string() + "_direct.png");
+        const auto glb_png = scratch() / (model.stem().string() + "_glb.png");
+        for (const auto& [in, out] : {std::pair{model.string(), direct_png}, {glb.string(), glb_png}}) {
+            const CliRun r = run_cli({"render", in, "--time", time, "--size", "240x240", "--no-labels", "-o", out.string()},
+                                     {"QUATVK_VALIDATION=1"});
+            INFO(r.err);
+            REQUIRE(r.exit_code == 0);
+            CHECK(r.err.empty());
+        }
+        int w1 = 0, h1 = 0, w2 = 0, h2 = 0;
+        const std::vector<bool> a = drawn_pixels(direct_png, w1, h1), b = drawn_pixels(glb_png, w2, h2);
+        REQUIRE((w1 == w2 && h1 == h2));
+        std::size_t drawn = 0, differ = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            drawn += a[i];
+            differ += a[i] != b[i];
+        }
+        INFO("drawn " << drawn << ", differing " << differ);
+        CHECK(drawn > a.size() / 50);    // the model covers more than 2 % of the picture
+        CHECK(differ * 100 <= drawn);    // and both routes draw the same pixels, but for 1 % at the edges
+    }
+}

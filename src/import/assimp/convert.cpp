@@ -480,12 +480,25 @@ glm::dmat4 fbx_root_transform(const std::string& path, const aiMetadata* meta) {
     }
     std::int32_t axis[3] = {0, 1, 2}, sign[3] = {1, 1, 1};  // right (coord), up, front
     const char* keys[3][2] = {{"CoordAxis", "CoordAxisSign"}, {"UpAxis", "UpAxisSign"}, {"FrontAxis", "FrontAxisSign"}};
-    bool any = false;
+    bool any = false, given[3] = {false, false, false};
     for (int i = 0; i < 3; ++i) {
-        any = meta->Get(keys[i][0], axis[i]) || any;
+        given[i] = meta->Get(keys[i][0], axis[i]);
+        any = given[i] || any;
         meta->Get(keys[i][1], sign[i]);
         if (axis[i] < 0 || axis[i] > 2) fail(path, std::string("metadata ") + keys[i][0] + " " + std::to_string(axis[i]) + " is not 0, 1 or 2");
         if (sign[i] != 1 && sign[i] != -1) fail(path, std::string("metadata ") + keys[i][1] + " " + std::to_string(sign[i]) + " is not 1 or -1");
+    }
+    // An axis the file leaves out is the one the others leave free (glTF's order where several are).
+    for (int i = 0; i < 3; ++i) {
+        if (given[i]) continue;
+        for (int candidate : {i, 0, 1, 2}) {
+            bool taken = false;
+            for (int k = 0; k < 3; ++k) taken = taken || (k != i && (given[k] || k < i) && axis[k] == candidate);
+            if (!taken) {
+                axis[i] = candidate;
+                break;
+            }
+        }
     }
     if (any && (axis[0] == axis[1] || axis[1] == axis[2] || axis[0] == axis[2]))
         fail(path, "metadata CoordAxis, UpAxis and FrontAxis (" + std::to_string(axis[0]) + ", " + std::to_string(axis[1]) + ", " +
