@@ -157,7 +157,10 @@ if(QUATVK_ASSIMP)
   file(GLOB QUATVK_ASSIMP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/import/assimp/*.cpp)
   add_library(quatvk_assimp STATIC ${QUATVK_ASSIMP_SOURCES})
   target_include_directories(quatvk_assimp PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(quatvk_assimp PUBLIC quatvk PRIVATE assimp::assimp)
+  # libtinygltf before libassimp on every link line: Debian's libdraco (which libassimp links)
+  # exports its own copy of tinygltf, of another layout, and the linker binds quatvk's glTF
+  # importer to the first library that defines its symbols (tests/import/assimp checks which).
+  target_link_libraries(quatvk_assimp PUBLIC quatvk PRIVATE TinyGLTF::TinyGLTF assimp::assimp)
   # Installed as libquatvk-assimp.a, exported as quatvk::assimp.
   set_target_properties(quatvk_assimp PROPERTIES OUTPUT_NAME quatvk-assimp EXPORT_NAME assimp POSITION_INDEPENDENT_CODE ON)
   quatvk_warnings(quatvk_assimp)

@@ -80,7 +80,8 @@ if(TARGET quatvk_assimp)
     set(QUATVK_ASSIMP_PROGRAM "")
     message(STATUS "quatvk: the assimp program (assimp-utils) not found: the glTF-route comparisons will report themselves skipped")
   endif()
-  quatvk_test_part(test_assimp import/assimp quatvk::assimp assimp::assimp)
+  # assimp through quatvk::assimp only, so that libtinygltf comes first (see quatvk_assimp).
+  quatvk_test_part(test_assimp import/assimp quatvk::assimp)
   if(TARGET test_assimp)
     target_compile_definitions(test_assimp PRIVATE QUATVK_ASSIMP_MODELS="${QUATVK_ASSIMP_MODELS}"
       QUATVK_ASSIMP_PROGRAM="${QUATVK_ASSIMP_PROGRAM}")

@@ -20,5 +20,6 @@ target_link_libraries(fuzz_numbers PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_
 # assimp's own parsers are not what is fuzzed (libassimp is Debian's, not instrumented).
 if(TARGET quatvk_assimp)
   quatvk_fuzzer(fuzz_assimp fuzz_assimp.cpp)
-  target_link_libraries(fuzz_assimp PRIVATE quatvk::assimp assimp::assimp)
+  # libtinygltf before libassimp (and the libdraco it links): see quatvk_assimp in CMakeLists.txt.
+  target_link_libraries(fuzz_assimp PRIVATE TinyGLTF::TinyGLTF quatvk::assimp)
 endif()
