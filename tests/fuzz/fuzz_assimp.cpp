@@ -43,6 +43,7 @@
 // Regressions (tests/fuzz/regressions/assimp): root-transform-overflow.bin, an FBX
 // UnitScaleFactor of 1e30 that took a translation key past float's range after Clip::build had
 // checked it (convert_scene returned a clip with an infinite key).
+#include "fuzz_asset.hpp"
 #include "import/assimp/convert.hpp"
 
 #include <quatvk/anim_build.hpp>
@@ -509,25 +510,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         } catch (const Error&) {
             __builtin_trap();
         }
-        if (asset.clips.empty() || asset.skeleton.joint_count() == 0) return 0;
-        anim::AnimationSet set{{asset.skeleton}, asset.clips};
-        (void)anim::build(set);
-        std::vector<anim::Instance> instances;
-        for (std::uint32_t c = 0; c < set.clips.size() && c < 4; ++c)
-            for (float t : {set.clips[c].start_time, 0.5f * (set.clips[c].start_time + set.clips[c].end_time), set.clips[c].end_time})
-                instances.push_back({0, c, t, anim::WrapMode::loop});
-        const anim::PoseBatch pose = anim::sample_cpu(set, instances);
-        for (const anim::Mesh& mesh : asset.meshes) {
-            mesh.validate(asset.skeleton.joint_count());
-            std::vector<anim::SkinnedVertex> out(mesh.vertex_count());
-            const std::ptrdiff_t slot = asset.skeleton.weight_offset(mesh.node_joint);
-            std::span<const float> weights;
-            if (!mesh.targets.empty() && slot >= 0)
-                weights = std::span<const float>(pose.weights).subspan(pose.first_weight[0] + std::size_t(slot), mesh.targets.size());
-            const std::span<const anim::Mat3x4> skinning(pose.skinning.data() + pose.first_joint[0], asset.skeleton.joint_count());
-            for (anim::SkinningMethod m : {anim::SkinningMethod::lbs, anim::SkinningMethod::dqs})
-                (void)anim::skin_cpu(mesh, skinning, weights, m, out);
-        }
+        fuzz::use_asset(asset);
     } catch (const Error& e) {
         if (std::strchr(e.what(), '\n')) __builtin_trap();  // messages are one line
     }
