@@ -16,6 +16,10 @@ layout(constant_id = QUATVK_GRID_SPEC_HIERARCHY) const bool HIERARCHY = true;  /
 // blocks are in Packed instead of Values, 48 bits per key (anim_keys.glsl).
 layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS) const bool QUANTIZED_ROTATIONS = false;
 layout(constant_id = QUATVK_GRID_SPEC_QUANTIZED_VECTORS) const bool QUANTIZED_VECTORS = false;
+// Compact clips (anim::CompressOptions; anim_compact.glsl): some grid clip is compact, some is not.
+layout(constant_id = QUATVK_GRID_SPEC_HAS_COMPACT) const bool HAS_COMPACT = false;
+layout(constant_id = QUATVK_GRID_SPEC_HAS_FLOAT_GRID) const bool HAS_FLOAT_GRID = true;
+#define ANIM_HAS_COMPACT HAS_COMPACT
 #define ANIM_HAS_BIND HAS_BIND
 #define ANIM_SLERP_TERMS SLERP_TERMS
 #ifdef ANIM_GRID_TEXEL
@@ -54,9 +58,8 @@ void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
 #endif
 #if defined(ANIM_GRID_TEXEL)
 // anim_sample.glsl's texel reads (ANIM_TEXEL_READS), and the grid joint records.
-layout(binding = QUATVK_ANIM_BINDING_GRID_JOINTS) uniform usamplerBuffer grid_joints_texels;
 vec4 grid_value(uint i) { return anim_value(i); }
-uvec4 grid_joint(uint i) { return texelFetch(grid_joints_texels, int(i)); }
+uvec4 grid_joint(uint i) { return anim_grid_joint(i); }
 vec4 grid_rest_rotation(uint jj) { return anim_rest_rotation(jj); }
 vec4 grid_rest_scale(uint jj) { return anim_rest_scale(jj); }
 vec4 grid_bind(uint i) { return anim_bind_row(i); }
@@ -115,12 +118,15 @@ void main() {
     uvec4 c0 = clips[2u * inst.y];
     uvec4 c1 = clips[2u * inst.y + 1u];
     float t = uintBitsToFloat(inst.z);
+    bool compact = HAS_COMPACT && (!HAS_FLOAT_GRID || (c0.z & QUATVK_CLIP_COMPACT) != 0u);
+    CompactKeys ck;
+    if (compact) ck = compact_begin(c0, c1, t);
     // The key interval [k, k1] and the weight u, once for every track (t is inside the clip).
     uint count = c1.y;
     uint k = 0u;
     float u = 0.0;
     // Held at the first / last key: the stored key itself, as anim_sample_track returns it.
-    bool hold = count == 1u || t <= anim_time(c1.x);
+    bool hold = compact || count == 1u || t <= anim_time(c1.x);
     if (!hold) {
         if (t >= anim_time(c1.x + count - 1u)) {
             k = count - 1u;
@@ -162,6 +168,11 @@ void main() {
         int parent = int(rec.w & QUATVK_TRACK_KEY_MASK) - 1;
         vec3 rest_translation = uintBitsToFloat(rec.xyz);
         vec4 r, tr, sc;
+        if (compact) {
+            if (!compact_path(ck, g, 0u, r)) r = grid_rest_rotation(jj);
+            if (!compact_path(ck, g, 1u, tr)) tr = vec4(rest_translation, 0.0);
+            if (!compact_path(ck, g, 2u, sc)) sc = HAS_SCALE ? grid_rest_scale(jj) : vec4(1.0, 1.0, 1.0, 0.0);
+        } else {
         if ((g & 1u) != 0u) {
             vec4 a, b;
             if (QUANTIZED_ROTATIONS) {
@@ -188,6 +199,7 @@ void main() {
                                   row0 + block_s * table + j, row1 + block_s * table + j, u);
         } else {
             sc = grid_rest_scale(jj);
+        }
         }
         uint o = inst.w + j;
         if (WRITE_LOCAL_OUTPUT) {

@@ -47,6 +47,8 @@ layout(binding = QUATVK_ANIM_BINDING_TRACKS) uniform usamplerBuffer anim_tracks_
 layout(binding = QUATVK_ANIM_BINDING_TIMES) uniform usamplerBuffer anim_times_texels;  // R32_UINT
 layout(binding = QUATVK_ANIM_BINDING_VALUES) uniform usamplerBuffer anim_values_texels;
 layout(binding = QUATVK_ANIM_BINDING_PACKED) uniform usamplerBuffer anim_packed_texels;  // R32_UINT
+layout(binding = QUATVK_ANIM_BINDING_GRID_JOINTS) uniform usamplerBuffer anim_grid_joints_texels;
+uvec4 anim_grid_joint(uint i) { return texelFetch(anim_grid_joints_texels, int(i)); }
 float anim_time(uint i) { return uintBitsToFloat(texelFetch(anim_times_texels, int(i)).x); }
 vec4 anim_value(uint i) { return uintBitsToFloat(texelFetch(anim_values_texels, int(i))); }
 uvec4 anim_track(uint i) { return texelFetch(anim_tracks_texels, int(i)); }
@@ -81,6 +83,9 @@ layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut { ve
 // of every skeleton (in Joints' order): the rest translation's bits and (parent + 1) | the paths
 // the clip animates << 24 (bit 0 rotation, 1 translation, 2 scale). See anim_pose_grid.comp.
 layout(std430, binding = QUATVK_ANIM_BINDING_GRID_JOINTS) readonly buffer GridJoints { uvec4 grid_joints[]; };
+#ifndef ANIM_TEXEL_READS
+uvec4 anim_grid_joint(uint i) { return grid_joints[i]; }
+#endif
 
 // instance_count; groups_x: workgroups per row of the dispatch grid (instances beyond 65535 use
 // .y); level: anim_pose_level only, the depth level this dispatch poses; flags: WRITE_LOCAL.
@@ -115,6 +120,10 @@ layout(push_constant) uniform Push { QUATVK_ANIM_PUSH_FIELDS } pc;
 //   ANIM_HAS_QUANTIZED some track is QUANTIZED (else no decoding code)
 #ifndef ANIM_HAS_QUANTIZED
 #define ANIM_HAS_QUANTIZED true
+#endif
+//   ANIM_HAS_COMPACT some clip is compact (else no compact decoder)
+#ifndef ANIM_HAS_COMPACT
+#define ANIM_HAS_COMPACT true
 #endif
 //   ANIM_SLERP_TERMS terms of the slerp series (1–8; the engine computes how many the set's
 //                    LINEAR rotation keys need for a truncation error below 2e-9, see slerp_terms())
@@ -158,6 +167,8 @@ vec4 anim_normalize_or_identity(vec4 q) {
     float n2 = dot(q, q);
     return n2 > 1e-30 ? q * inversesqrt(n2) : vec4(0.0, 0.0, 0.0, 1.0);
 }
+
+#include "anim_compact.glsl"
 
 // Keys k and k1 of a QUANTIZED (STEP or LINEAR) track, decoded; the range read once.
 void anim_quantized_keys(uvec4 tr, uint k, uint k1, bool rotation, out vec4 a, out vec4 b) {
@@ -260,6 +271,26 @@ void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     uint jj = s0.x + j;
     vec4 jt = anim_rest_translation(jj);  // rest translation, parent in .w
     int parent = int(jt.w);
+    if (ANIM_HAS_COMPACT && (c.z & QUATVK_CLIP_COMPACT) != 0u) {
+        // A compact clip: walk the grid records of the joints before j to find its tracks' words
+        // (the grid shader walks every joint in order and needs no such walk).
+        uvec4 c1 = clips[2u * inst.y + 1u];
+        CompactKeys ck = compact_begin(c, c1, t);
+        for (uint i = 0u; i < j && i < c.y; ++i) compact_skip_joint(ck, anim_grid_joint(c1.w + s0.x + i).w >> QUATVK_TRACK_FLAGS_SHIFT);
+        uint g = j < c.y ? anim_grid_joint(c1.w + jj).w >> QUATVK_TRACK_FLAGS_SHIFT : 0u;
+        vec4 r, tr, sc;
+        if (!compact_path(ck, g, 0u, r)) r = anim_rest_rotation(jj);
+        if (!compact_path(ck, g, 1u, tr)) tr = vec4(jt.xyz, 0.0);
+        if (!compact_path(ck, g, 2u, sc)) sc = anim_rest_scale(jj);
+        uint o = inst.w + j;
+        if (ANIM_WRITE_LOCAL) {
+            local_out[3u * o] = r;
+            local_out[3u * o + 1u] = tr;
+            local_out[3u * o + 2u] = sc;
+        }
+        if (ANIM_HIERARCHY) compose_and_store(inst.w, o, parent, bind, j, r, tr, sc);
+        return;
+    }
     uvec4 rt = uvec4(0u), tt = uvec4(0u), st = uvec4(0u);
     if (j < c.y) {
         uint d = c.x + 3u * j;

@@ -10,6 +10,7 @@ layout(constant_id = QUATVK_SERIAL_SPEC_HAS_SCALE) const bool HAS_SCALE = true;
 layout(constant_id = QUATVK_SERIAL_SPEC_SLERP_TERMS) const int SLERP_TERMS = 8;
 layout(constant_id = QUATVK_SERIAL_SPEC_HIERARCHY) const bool HIERARCHY = true;  // false: local only
 layout(constant_id = QUATVK_SERIAL_SPEC_HAS_QUANTIZED) const bool HAS_QUANTIZED = true;
+layout(constant_id = QUATVK_SERIAL_SPEC_HAS_COMPACT) const bool HAS_COMPACT = true;
 #define ANIM_HIERARCHY HIERARCHY
 #define ANIM_SLERP_TERMS SLERP_TERMS
 #define ANIM_WRITE_LOCAL WRITE_LOCAL_OUTPUT
@@ -19,6 +20,7 @@ layout(constant_id = QUATVK_SERIAL_SPEC_HAS_QUANTIZED) const bool HAS_QUANTIZED 
 #define ANIM_HAS_SEARCH HAS_SEARCH
 #define ANIM_HAS_SCALE HAS_SCALE
 #define ANIM_HAS_QUANTIZED HAS_QUANTIZED
+#define ANIM_HAS_COMPACT HAS_COMPACT
 #include "anim_sample.glsl"
 layout(local_size_x = QUATVK_ANIM_LOCAL_SIZE) in;
 void main() {

@@ -109,7 +109,8 @@
 #define QUATVK_SERIAL_SPEC_SLERP_TERMS 6
 #define QUATVK_SERIAL_SPEC_HIERARCHY 7  // false: local transforms only (the sample stage)
 #define QUATVK_SERIAL_SPEC_HAS_QUANTIZED 8  // some track has QUANTIZED keys
-#define QUATVK_SERIAL_SPECS 9
+#define QUATVK_SERIAL_SPEC_HAS_COMPACT 9  // some clip is compact
+#define QUATVK_SERIAL_SPECS 10
 // ... and of anim_pose_grid*.comp.
 #define QUATVK_GRID_SPEC_WRITE_LOCAL 0
 #define QUATVK_GRID_SPEC_HAS_BIND 1
@@ -118,7 +119,9 @@
 #define QUATVK_GRID_SPEC_HIERARCHY 4
 #define QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS 5  // every grid clip's rotation keys are quantized
 #define QUATVK_GRID_SPEC_QUANTIZED_VECTORS 6    // every grid clip's translation and scale keys are
-#define QUATVK_GRID_SPECS 7
+#define QUATVK_GRID_SPEC_HAS_COMPACT 7     // some grid clip is compact
+#define QUATVK_GRID_SPEC_HAS_FLOAT_GRID 8  // some grid clip is not
+#define QUATVK_GRID_SPECS 9
 
 // ---- Quantized keys (anim_keys.glsl decodes, src/anim/quantize.cpp encodes) ---------------------
 // Every quantized key is 48 bits: three 16-bit halves, key e of an array at halves 3e..3e+2 of
@@ -132,6 +135,39 @@
 #define QUATVK_QUANT_ROTATION_RANGE 0.70710678118654752  // 1/√2
 #define QUATVK_QUANT_VECTOR_MAX 65535.0         // 2^16 − 1
 #define QUATVK_QUANT_RANGE_WORDS 6u             // min.xyz, extent.xyz as float bits
+
+// ---- Compact clips (anim::CompressOptions; anim_compact.glsl decodes, src/anim/compact.cpp encodes) --
+// A compact clip is uniformly sampled (resampled at build where it was not): sample k at
+// start + k / rate, so the key is found in O(1). Its words in Packed, from word P (clips[2c].w,
+// even):
+//   header (4 words): constant tracks C, animated tracks A, segments G, the segment records'
+//     offset R from P (even)
+//   constants: per constant track x, y, z floats, and w for a rotation (4 words)
+//   clip ranges: per animated track min then extent floats over all its samples: four
+//     components each for a rotation (8 words), three for a translation or scale (6 words)
+//   G segment records from P + R, 2 words each: first data word of the segment (from P), bits
+//     per sample
+//   G × A segment entries, 2 words each (segment-major, from P + R + 2G): the track's range over
+//     the segment as 8-bit fractions of its clip range (word 0: min.x, min.y, min.z, extent.x;
+//     word 1: extent.y, extent.z) of its three stored components, and from bit 16 of word 1
+//     bx + 22·(by + 22·(bz + 22·d)): bits per component (0–21) and, for a rotation, the
+//     component d the segment drops
+//   data: per segment, sample after sample, each sample the animated tracks in joint, path order,
+//     the three components' codes (LSB first, across words); then two words of padding.
+// Tracks are in joint order, rotation, translation, scale; each joint's paths in its grid record
+// (anim_grid.glsl): bits 0–2 the path has a track (else the rest value), bits 3–5 animated
+// (else constant). A rotation stores the three components other than d, of the sign that makes
+// component d ≥ 0 in that segment ("smallest three" per segment: d is the component farthest from
+// 0 over the segment), and d is rebuilt as sqrt(1 − the others' squares).
+// A value: clip min + (segment min + segment extent · code / (2^bits − 1)) · clip extent, with
+// segment min and extent in 1/255ths; 0 bits: the middle of the segment's range.
+#define QUATVK_COMPACT_SEGMENT 16u         // samples per segment
+#define QUATVK_COMPACT_SEGMENT_SHIFT 4u
+#define QUATVK_COMPACT_HEADER_WORDS 4u
+#define QUATVK_COMPACT_MAX_BITS 21u        // per component: 3 components and an offset fit in 3 words
+#define QUATVK_COMPACT_PAD_WORDS 2u        // after a clip's data: every 3-word read stays inside
+#define QUATVK_COMPACT_BIT_CODES 22u       // bits per component 0–21, packed base 22 with the drop index
+#define QUATVK_CLIP_COMPACT 8u             // clips[2c].z bit: a compact clip
 
 // ---- Animation stages (anim_jobs.hpp; anim_blend.comp, anim_local_to_model.comp, anim_skin.comp) ---
 // Every pose buffer holds three vec4 per joint (a Transform, or Mat3x4 rows); its records are

@@ -49,6 +49,8 @@ struct PipelineFeatures {
     bool has_quantized = false;        // some track has quantized keys (BuildOptions)
     bool quantized_rotations = false;  // grid clips' rotation keys are quantized (all or none)
     bool quantized_vectors = false;    // grid clips' translation and scale keys are quantized
+    bool has_compact = false;          // some clip is compact
+    bool has_float_grid = false;       // some grid clip is not compact
     auto operator<=>(const PipelineFeatures&) const = default;
 };
 
@@ -69,10 +71,45 @@ enum class VectorFormat {  // translations and scales
 // kHalfTurnDot of 180° apart (quantization could flip the way round), translations and scales
 // whose range overflows a float. A grid clip with such a track in a quantized set is sampled by
 // the general path (PipelineFeatures::quantized_* hold for every grid clip).
+// Compact clips (anim_build.hpp's third format, the way ACL stores a clip): every clip uniformly
+// sampled (a clip that is not — non-uniform key times, STEP, CUBICSPLINE, tracks on different
+// times — is resampled at `rate`: n = round(duration · rate) + 1 samples, first and last on the
+// clip's ends), tracks equal to the rest pose stripped, constant ones kept as one value, the
+// others quantized per segment of 16 samples over their own range, with a bit count per
+// component picked by the error it causes in object space through the hierarchy (ACL's virtual
+// vertices, quatvk/compare.hpp). Format: shaders/shared.h ("Compact clips").
+// Each clip is measured after encoding against its original curve, at every sample and halfway
+// between them, on the first skeleton that can play it; a clip over `error` there (a resampled
+// STEP track, a curve the rate cannot follow) keeps its float keys, and BuildReport says why.
+// Errors and distances are in the asset's units (meters for glTF).
+struct CompressOptions {
+    bool enabled = false;
+    double error = 1e-4;  // max virtual-vertex error: 0.01 cm in meters (ACL's default precision)
+    double shell = 0.03;  // virtual-vertex distance from each joint: 3 cm (ACL's default)
+    double rate = 30;     // Hz: the resampling rate of clips not uniformly sampled
+    auto operator<=>(const CompressOptions&) const = default;
+};
 struct BuildOptions {
     RotationFormat rotations = RotationFormat::float32;
     VectorFormat translations_scales = VectorFormat::float32;
+    CompressOptions compress;
     auto operator<=>(const BuildOptions&) const = default;
+};
+
+// What build() did with each clip where compression was asked for.
+struct ClipBuildReport {
+    bool compact = false;        // stored compact (else float keys; `note` says why)
+    std::uint32_t samples = 0;   // compact: samples at `rate`
+    double rate = 0;             // samples per second (the clip's own where it was uniform)
+    bool resampled = false;      // the clip was not uniformly sampled
+    std::uint32_t joints = 0;    // of the skeleton measured on
+    std::size_t bytes = 0;       // everything the clip adds to the set: records, keys, ranges
+    std::uint32_t default_tracks = 0, constant_tracks = 0, animated_tracks = 0;
+    double max_error = 0, p99_error = 0;  // virtual-vertex error against the original curve
+    std::string note;
+};
+struct BuildReport {
+    std::vector<ClipBuildReport> clips;
 };
 inline constexpr double kHalfTurnDot = 1e-3;  // |dot| of adjacent LINEAR rotation keys below which they stay float
 
@@ -96,6 +133,7 @@ public:
         float start = 0, end = 0;      // the clip's time range (clip_time clamps/wraps into it)
         std::uint32_t min_joints = 0;  // largest animated joint + 1: smaller skeletons are refused
         bool grid = false;             // every track LINEAR on one key-time array: the grid shader
+        bool compact = false;          // compact keys (CompressOptions); always grid
         auto operator<=>(const ClipSummary&) const = default;
     };
     std::size_t skeleton_count() const { return a_.skeleton_summaries.size(); }
@@ -110,6 +148,7 @@ public:
     const PipelineFeatures& features() const { return a_.features; }
     std::size_t bytes() const;      // of every array: what a ResidentSet uploads
     std::size_t key_bytes() const;  // of the key values and quantized keys among them
+    std::size_t clip_bytes(std::size_t clip) const;  // what one clip adds: records, keys, ranges
 
     bool operator==(const GpuAnimationSet&) const;
 
@@ -144,14 +183,24 @@ private:
 // Validates every skeleton (Skeleton::validate) and every clip (as Clip::build, against the
 // largest skeleton: rotation keys normalized, zero or non-finite keys refused) and packs them,
 // keys in the formats of `options`. Throws InvalidInput naming the skeleton, clip, track or key.
-GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options = {});
+// With options.compress.enabled, `report` (may be null) receives what became of each clip.
+// Throws InvalidInput for a compression error bound or shell distance that is not finite and
+// > 0, or a rate that is not finite and in (0, 10000].
+GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options = {}, BuildReport* report = nullptr);
+
+// The CPU reference of a built set: the skeletons and clips it holds as an AnimationSet that
+// sample_cpu() samples as the GPU samples the set. Float and quantized keys come back as the
+// shaders read them (decoded); a compact clip as LINEAR tracks on its samples, decoded as the
+// shaders decode them. Joint and clip names are not kept in a built set (empty), nor are
+// source channels. Throws InvalidInput for a set whose arrays do not fit together.
+AnimationSet decode(const GpuAnimationSet& set);
 
 // The built set as one binary file: a header (magic "QVKANIM", format version, payload size,
 // FNV-1a 64-bit checksum of the payload), then every array with its length. Written and read in
 // little-endian byte order. save throws Error when the file cannot be written; load throws
 // InvalidInput "<file>: …" for a missing file, another format or version, a truncated or corrupt
 // file, or arrays that do not fit together.
-inline constexpr std::uint32_t gpu_animation_format_version = 3;  // 2: quantized keys; 3: morph weights
+inline constexpr std::uint32_t gpu_animation_format_version = 4;  // 2: quantized keys; 3: morph weights; 4: compact clips
 void save(const GpuAnimationSet& set, const std::filesystem::path& file);
 GpuAnimationSet load(const std::filesystem::path& file);
 // True when the file starts with the magic of save() (how the CLI tells .qvk from glTF).

@@ -10,6 +10,7 @@
 
 #pragma once
 
+#include <quatvk/animation.hpp>
 #include <quatvk/engine.hpp>
 #include <quatvk/rotation.hpp>
 
@@ -20,6 +21,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace quatvk {
 
@@ -96,5 +98,50 @@ void reference_to_matrix(std::span<const glm::quat> q, std::span<const glm::vec3
                          std::span<Mat3x4d> out);
 void reference_normalize(std::span<const glm::quat> q, std::span<glm::dquat> out,
                          std::span<NormalizeStatus> status);
+
+
+// ---------------------------------------------------------------------------------------------
+// The animation-compression error of the field: ACL's virtual vertices (its docs/error_metrics.md).
+// ---------------------------------------------------------------------------------------------
+// Each joint carries three vertices at `shell` from its origin along its own axes, (D,0,0),
+// (0,D,0), (0,0,D), in its object-space frame: model = parent model · [R·S | T] from the root
+// (what skinning uses, so non-uniform scale and its shear are carried exactly). The error of a
+// joint at a sample is the largest distance between a vertex under the reference pose and under
+// the candidate pose; a clip's error is reported as the max and the 99th percentile over every
+// joint at every sample. Everything in float64, from the float local transforms given. ACL's
+// qvvf metric moves two or three vertices the same way (it composes scale per component instead
+// of as a matrix); the units are the asset's.
+struct VirtualVertexReport {
+    std::size_t count = 0;         // joint-samples measured
+    double max_error = 0;          // asset units (meters for glTF)
+    double p99_error = 0;          // 99th percentile
+    std::size_t worst_sample = 0;  // where max_error is
+    std::size_t worst_joint = 0;
+    std::size_t non_finite = 0;    // joint-samples whose candidate is NaN or infinite (error ∞)
+    std::string summary() const;   // "max 1.2e-04, p99 4.1e-05 (sample 17, joint 3)"
+};
+
+class VirtualVertexMetric {
+public:
+    // parents: −1 for a root, parents[j] < j (anim::Skeleton::parents). Throws InvalidInput for a
+    // shell distance that is not finite and > 0, or a parent out of order.
+    VirtualVertexMetric(std::span<const int> parents, double shell);
+    std::size_t joint_count() const { return parents_.size(); }
+    double shell() const { return shell_; }
+    // The three vertices of every joint of one pose (joint_count() local transforms), in object
+    // space: out[3·j + a] for axis a. Throws InvalidInput for a pose of another size.
+    void vertices(std::span<const anim::Transform> pose, std::span<glm::dvec3> out) const;
+    // The error of joint j between two poses' vertices (from vertices()).
+    static double joint_error(std::span<const glm::dvec3> reference, std::span<const glm::dvec3> candidate,
+                              std::size_t j);
+    // Poses sample after sample (samples × joint_count() transforms, sample-major). Throws
+    // InvalidInput when the two differ in size or are not whole poses.
+    VirtualVertexReport compare(std::span<const anim::Transform> reference,
+                                std::span<const anim::Transform> candidate) const;
+
+private:
+    std::vector<int> parents_;
+    double shell_ = 0;
+};
 
 }  // namespace quatvk

@@ -5,13 +5,18 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "anim/compact.hpp"
 #include "anim/quantize.hpp"
+#include "anim/set_layout.hpp"
 #include "anim/set_access.hpp"
 #include "shared.h"  // shaders/shared.h
+
+#include <quatvk/compare.hpp>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -82,6 +87,8 @@ bool quantized_track(const Track& t, const BuildOptions& o) {
 // The packing of one set, a step per part; `out` is written in place.
 struct Builder {
     BuildOptions options;
+    const AnimationSet* set = nullptr;
+    BuildReport* report = nullptr;
     GpuAnimationSet built;
     detail::SetArrays& out = detail::arrays(built);
     std::vector<std::uint32_t> joint_local;  // per joint record: its index in its skeleton
@@ -290,10 +297,88 @@ struct Builder {
 
     // A clip: re-checked as Clip::build does against the largest skeleton (it may have been
     // edited after its build), its track table, and the grid layout where it qualifies.
+    // A compact clip (CompressOptions) where it is within the bound, measured against the
+    // original curve at every sample and halfway between; false: the clip keeps float keys.
+    bool add_compact(const Clip& checked, std::uint32_t table, ClipBuildReport& rep) {
+        const Skeleton* skeleton = nullptr;
+        for (const Skeleton& s : set->skeletons)
+            if (!skeleton && s.joint_count() >= std::max<std::uint32_t>(table, 1)) skeleton = &s;
+        if (!skeleton) {
+            rep.note = "no skeleton has its joints";
+            return false;
+        }
+        if (checked.tracks.empty()) {
+            rep.note = "no tracks";
+            return false;
+        }
+        compact::Encoded enc = compact::encode(*skeleton, checked, table, options.compress);
+        rep = enc.report;
+        if (enc.words.empty()) return false;
+        const compact::View view{enc.words, enc.paths, enc.samples};
+        const Clip decoded = compact::to_clip(view, enc.start, enc.rate, checked.end_time);
+        // The measurement: every sample and the midpoints, the original curve against the decoded.
+        std::vector<Instance> at;
+        for (std::uint32_t k = 0; k < enc.samples; ++k)
+            for (int half = 0; half < (k + 1 < enc.samples ? 2 : 1); ++half)
+                at.push_back({0, 0, static_cast<float>(double(enc.start) + (double(k) + 0.5 * half) / double(enc.rate ? enc.rate : 1)),
+                              WrapMode::clamp});
+        if (enc.samples == 1) at.assign(1, {0, 0, enc.start, WrapMode::clamp});
+        const PoseBatch a = sample_cpu(AnimationSet{{*skeleton}, {checked}}, at);
+        const PoseBatch b = sample_cpu(AnimationSet{{*skeleton}, {decoded}}, at);
+        const VirtualVertexReport e = VirtualVertexMetric(skeleton->parents, options.compress.shell).compare(a.local, b.local);
+        rep.max_error = e.max_error;
+        rep.p99_error = e.p99_error;
+        if (!(e.max_error <= options.compress.error)) {
+            char buf[200];
+            std::snprintf(buf, sizeof buf, "compact error %.3g over the bound %.3g (between samples at %.4g Hz)", e.max_error,
+                          options.compress.error, double(enc.rate));
+            rep.note = buf;
+            rep.compact = false;
+            return false;
+        }
+        for (const Track& t : decoded.tracks) {
+            f.has_scale = f.has_scale || t.path == TrackPath::scale;
+            f.scale_used = f.scale_used || t.path == TrackPath::scale;
+            if (t.path == TrackPath::rotation)  // the series length for the decoded keys
+                for (std::size_t k = 0; k + 1 < t.times.size(); ++k) {
+                    double d = 0;
+                    for (std::size_t c = 0; c < 4; ++c) d += double(t.values[4 * k + c]) * double(t.values[4 * k + 4 + c]);
+                    slerp_x_min = std::min(slerp_x_min, std::sqrt(0.5 + 0.5 * std::min(std::abs(d), 1.0)));
+                }
+        }
+        std::uint32_t present = 0;
+        for (const std::uint32_t p : enc.paths) present |= p & 7u;
+        if (out.packed.size() % 2) out.packed.push_back(0u);
+        const std::uint32_t P = static_cast<std::uint32_t>(out.packed.size());
+        out.packed.insert(out.packed.end(), enc.words.begin(), enc.words.end());
+        const std::uint32_t gj0 = static_cast<std::uint32_t>(out.grid_joints.size());
+        for (std::size_t J = 0; J < out.joints.size(); ++J) {
+            const std::uint32_t j = joint_local[J];
+            const GpuJoint& jt = out.joints[J];
+            out.grid_joints.push_back(glm::uvec4(std::bit_cast<std::uint32_t>(jt.translation.x),
+                                                 std::bit_cast<std::uint32_t>(jt.translation.y),
+                                                 std::bit_cast<std::uint32_t>(jt.translation.z),
+                                                 static_cast<std::uint32_t>(jt.info.x + 1) |
+                                                     ((j < table ? enc.paths[j] : 0u) << QUATVK_TRACK_FLAGS_SHIFT)));
+        }
+        out.clips.push_back({0u, table, present | QUATVK_CLIP_COMPACT, P});
+        out.clips.push_back({std::bit_cast<std::uint32_t>(enc.start), enc.samples, std::bit_cast<std::uint32_t>(enc.rate), gj0});
+        out.clip_summaries.push_back({checked.start_time, checked.end_time, table, true, true});
+        f.has_compact = true;
+        return true;
+    }
+
     void add_clip(const Clip& clip) {
         const Clip checked = Clip::build(clip.name, clip.tracks, std::max<std::size_t>(max_joints, 1), clip.weight_tracks);
         std::uint32_t table = 0;
         for (const Track& t : checked.tracks) table = std::max(table, static_cast<std::uint32_t>(t.joint) + 1);
+        if (options.compress.enabled) {
+            ClipBuildReport rep;
+            const bool compact = add_compact(checked, table, rep);
+            rep.compact = compact;
+            if (report) report->clips.push_back(rep);
+            if (compact) return;
+        }
         const std::uint32_t first_track = static_cast<std::uint32_t>(out.tracks.size());
         out.tracks.resize(out.tracks.size() + 3u * table, glm::uvec4(0));
         for (const Track& t : checked.tracks)
@@ -319,6 +404,7 @@ struct Builder {
         out.clips.push_back({first_track, table, present, packed0});
         out.clips.push_back(grid_record);
         out.clip_summaries.push_back({checked.start_time, checked.end_time, table, grid});
+        f.has_float_grid = f.has_float_grid || grid;
     }
 
     // The morph records (GpuAnimationSet::Arrays::morph), after the skeletons and clips. A weight
@@ -371,15 +457,29 @@ struct Builder {
 
 }  // namespace
 
-GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options) {
+GpuAnimationSet build(const AnimationSet& set, const BuildOptions& options, BuildReport* report) {
+    const CompressOptions& c = options.compress;
+    if (c.enabled) {
+        if (!(std::isfinite(c.error) && c.error > 0))
+            throw InvalidInput("compression error bound must be finite and > 0 (got " + std::to_string(c.error) + ")");
+        if (!(std::isfinite(c.shell) && c.shell > 0))
+            throw InvalidInput("compression shell distance must be finite and > 0 (got " + std::to_string(c.shell) + ")");
+        if (!(std::isfinite(c.rate) && c.rate > 0 && c.rate <= 10000))
+            throw InvalidInput("compression resampling rate must be in (0, 10000] Hz (got " + std::to_string(c.rate) + ")");
+    }
+    if (report) report->clips.clear();
     Builder b;
     b.options = options;
+    b.set = &set;
+    b.report = report;
     b.f.quantized_rotations = options.rotations != RotationFormat::float32;
     b.f.quantized_vectors = options.translations_scales != VectorFormat::float32;
     for (std::size_t s = 0; s < set.skeletons.size(); ++s) b.add_skeleton(s, set.skeletons[s]);
     for (const Clip& clip : set.clips) b.add_clip(clip);
     b.add_morph(set);
     b.f.slerp_terms = slerp_terms_for(b.slerp_x_min);
+    if (report)
+        for (std::size_t i = 0; i < report->clips.size(); ++i) report->clips[i].bytes = b.built.clip_bytes(i);
     return std::move(b.built);
 }
 
@@ -408,6 +508,17 @@ bool GpuAnimationSet::animates(std::size_t clip, std::uint32_t joint, TrackPath 
         throw InvalidInput("clip " + std::to_string(clip) + " out of range (" + std::to_string(clip_count()) + " clips)");
     const glm::uvec4 table = a_.clips[2 * clip];  // (first descriptor, joints in the table)
     if (joint >= table.y) return false;
+    if (a_.clip_summaries[clip].compact) {  // the paths in the grid records (a track stripped as rest: no)
+        std::size_t first = 0;
+        for (const SkeletonSummary& s : a_.skeleton_summaries) {
+            if (joint < s.joints) {
+                const std::uint32_t g = a_.grid_joints[a_.clips[2 * clip + 1].w + first + joint].w >> QUATVK_TRACK_FLAGS_SHIFT;
+                return (g >> static_cast<std::uint32_t>(path)) & 1u;
+            }
+            first += s.joints;
+        }
+        return false;
+    }
     return (a_.tracks[table.x + 3 * joint + static_cast<std::uint32_t>(path)].z & QUATVK_TRACK_KEY_MASK) != 0;
 }
 
@@ -415,6 +526,19 @@ std::size_t GpuAnimationSet::bytes() const {
     auto b = [](const auto& v) { return v.size() * sizeof(v[0]); };
     return b(a_.skeletons) + b(a_.joints) + b(a_.binds) + b(a_.levels) + b(a_.clips) + b(a_.tracks) + b(a_.times) +
            b(a_.values) + b(a_.grid_joints) + b(a_.packed) + b(a_.morph) + b(a_.morph_values);
+}
+
+std::size_t GpuAnimationSet::clip_bytes(std::size_t clip) const {
+    if (clip >= clip_count())
+        throw InvalidInput("clip " + std::to_string(clip) + " out of range (" + std::to_string(clip_count()) + " clips)");
+    std::size_t bytes = 2 * sizeof(glm::uvec4);
+    const std::size_t sizes[detail::kClipArrays] = {sizeof(glm::uvec4), sizeof(float), sizeof(glm::vec4),
+                                                    sizeof(std::uint32_t), sizeof(glm::uvec4)};
+    detail::visit_clip_data(*this, clip, [&](detail::ClipArray a, std::uint64_t, std::uint64_t count, const std::string& what) {
+        if (a == detail::ClipArray::times && what == "grid record") return;  // the first track's times, counted there
+        bytes += static_cast<std::size_t>(count) * sizes[static_cast<std::size_t>(a)];
+    });
+    return bytes;
 }
 
 std::size_t GpuAnimationSet::key_bytes() const {

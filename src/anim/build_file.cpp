@@ -110,14 +110,15 @@ void save(const GpuAnimationSet& set, const std::filesystem::path& file) {
     for (const auto& s : A.skeleton_summaries) sk.push_back({s.joints, s.has_bind ? 1u : 0u, s.weights});
     w.array(sk);
     std::vector<ClipWords> cl;
-    for (const auto& c : A.clip_summaries) cl.push_back({c.start, c.end, c.min_joints, c.grid ? 1u : 0u});
+    for (const auto& c : A.clip_summaries) cl.push_back({c.start, c.end, c.min_joints, (c.grid ? 1u : 0u) | (c.compact ? 2u : 0u)});
     w.array(cl);
     w.array(A.level_width);
     const PipelineFeatures& f = A.features;
     const std::uint32_t flags = (f.has_bind ? 1u : 0u) | (f.has_step ? 2u : 0u) | (f.has_cubic ? 4u : 0u) |
                                 (f.has_search ? 8u : 0u) | (f.has_scale ? 16u : 0u) | (f.scale_used ? 32u : 0u) |
                                 (f.has_quantized ? 64u : 0u) | (f.quantized_rotations ? 128u : 0u) |
-                                (f.quantized_vectors ? 256u : 0u);
+                                (f.quantized_vectors ? 256u : 0u) | (f.has_compact ? 512u : 0u) |
+                                (f.has_float_grid ? 1024u : 0u);
     w.value(flags);
     w.value(f.slerp_terms);
 
@@ -183,13 +184,17 @@ GpuAnimationSet load(const std::filesystem::path& path) {
     for (const SkeletonWords& s : r.array<SkeletonWords>("skeleton summaries"))
         A.skeleton_summaries.push_back({s.joints, s.has_bind != 0, s.weights});
     for (const ClipWords& c : r.array<ClipWords>("clip summaries"))
-        A.clip_summaries.push_back({c.start, c.end, c.min_joints, c.grid != 0});
+    {
+        if (c.grid > 3 || c.grid == 2) throw InvalidInput(file + ": corrupt: clip summary");
+        A.clip_summaries.push_back({c.start, c.end, c.min_joints, (c.grid & 1u) != 0, (c.grid & 2u) != 0});
+    }
     A.level_width = r.array<std::uint32_t>("level widths");
     const auto flags = r.value<std::uint32_t>("features");
-    if (flags >> 9) throw InvalidInput(file + ": corrupt: unknown feature bits");
+    if (flags >> 11) throw InvalidInput(file + ": corrupt: unknown feature bits");
     A.features = {(flags & 1u) != 0, (flags & 2u) != 0, (flags & 4u) != 0, (flags & 8u) != 0,
                     (flags & 16u) != 0, (flags & 32u) != 0, r.value<std::uint32_t>("features"),
-                    (flags & 64u) != 0, (flags & 128u) != 0, (flags & 256u) != 0};
+                    (flags & 64u) != 0, (flags & 128u) != 0, (flags & 256u) != 0, (flags & 512u) != 0,
+                    (flags & 1024u) != 0};
     if (!r.done()) throw InvalidInput(file + ": corrupt: bytes after the last array");
     // The arrays must fit together (a checksum guards against damage, not against a hostile file).
     detail::check_layout(set, file);

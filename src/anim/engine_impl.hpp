@@ -49,6 +49,7 @@ struct SerialVariant {
     std::uint32_t slerp_terms = 8;
     bool hierarchy = true;  // false: local transforms only (SampleJob)
     bool has_quantized = true;
+    bool has_compact = true;
     bool texel = false;  // anim_pose_serial_texel: resident reads through texel buffers (kAnimTexelBindings)
     auto operator<=>(const SerialVariant&) const = default;
     std::vector<std::uint32_t> specialization() const {
@@ -62,6 +63,7 @@ struct SerialVariant {
         spec[QUATVK_SERIAL_SPEC_SLERP_TERMS] = slerp_terms;
         spec[QUATVK_SERIAL_SPEC_HIERARCHY] = hierarchy;
         spec[QUATVK_SERIAL_SPEC_HAS_QUANTIZED] = has_quantized;
+        spec[QUATVK_SERIAL_SPEC_HAS_COMPACT] = has_compact;
         return spec;
     }
 };
@@ -72,6 +74,7 @@ struct GridVariant {
     std::uint32_t slerp_terms = 8;
     bool hierarchy = true;  // false: local transforms only (SampleJob)
     bool quantized_rotations = false, quantized_vectors = false;  // the set's grid key formats
+    bool has_compact = false, has_float_grid = true;             // compact clips; float grid clips
     bool texel = false;  // anim_pose_grid_texel*: resident reads through texel buffers (kAnimTexelBindings)
     auto operator<=>(const GridVariant&) const = default;
     std::vector<std::uint32_t> specialization() const {
@@ -83,6 +86,8 @@ struct GridVariant {
         spec[QUATVK_GRID_SPEC_HIERARCHY] = hierarchy;
         spec[QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS] = quantized_rotations;
         spec[QUATVK_GRID_SPEC_QUANTIZED_VECTORS] = quantized_vectors;
+        spec[QUATVK_GRID_SPEC_HAS_COMPACT] = has_compact;
+        spec[QUATVK_GRID_SPEC_HAS_FLOAT_GRID] = has_float_grid;
         return spec;
     }
 };

@@ -148,6 +148,11 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
             for (std::size_t c = c0; c < c1; ++c) {
                 glm::uvec4& a = clips[2 * (c - c0)];
                 glm::uvec4& g = clips[2 * (c - c0) + 1];
+                if (A.clip_summaries[c].compact) {  // no track table; g.x and g.z are the start and rate
+                    g.w = rebase(g.w, ClipArray::grid_joints);
+                    a.w = rebase(a.w, ClipArray::packed);
+                    continue;
+                }
                 const std::uint32_t table = a.y ? rebase(a.x, ClipArray::tracks) : 0u;
                 for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
                     glm::uvec4& t = tracks[table + d];
@@ -250,7 +255,8 @@ gpu::ComputePipeline& ResidentSet::Impl::grid_pipeline(bool hierarchy, bool writ
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
     const PipelineFeatures& f = features;
     const GridVariant gv{write_local, f.has_bind && write_skin, f.scale_used, ctx.shader_int64() && int64_access,
-                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, texel_reads};
+                         f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, f.has_compact,
+                         f.has_float_grid || !f.has_compact, texel_reads};
     std::lock_guard lock(pipelines_mutex);
     auto& variant = grid_variants[gv];
     if (!variant) {
@@ -271,7 +277,7 @@ gpu::ComputePipeline& ResidentSet::Impl::grid_pipeline(bool hierarchy, bool writ
 gpu::ComputePipeline& ResidentSet::Impl::serial_pipeline(bool hierarchy, bool write_local, bool write_skin) {
     const PipelineFeatures& f = features;
     const SerialVariant sv{write_local, f.has_bind && write_skin, f.has_step, f.has_cubic, f.has_search, f.has_scale,
-                           f.slerp_terms, hierarchy, f.has_quantized, texel_reads};
+                           f.slerp_terms, hierarchy, f.has_quantized, f.has_compact, texel_reads};
     std::lock_guard lock(pipelines_mutex);
     auto& variant = serial_variants[sv];
     if (!variant)

@@ -2,11 +2,13 @@
 // as the shaders read them (shaders/anim_sample.glsl, anim_grid.glsl), and the whole check.
 #include "anim/set_layout.hpp"
 
+#include "anim/compact.hpp"
 #include "anim/quantize.hpp"  // key_words
 #include "anim/set_access.hpp"
 #include "shared.h"           // shaders/shared.h: the track descriptor bits
 
 #include <bit>
+#include <cmath>
 
 namespace quatvk::anim::detail {
 
@@ -33,9 +35,38 @@ const char* array_name(ClipArray a) {
     return "?";
 }
 
+compact::View compact_view(const GpuAnimationSet& set, std::size_t c, std::vector<std::uint32_t>& paths) {
+    const SetArrays& A = arrays(set);
+    const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
+    paths.assign(a.y, 0u);
+    // The paths are the same in every skeleton's records; the first skeleton with the joint has it.
+    std::size_t first = 0;
+    for (const auto& s : A.skeleton_summaries) {
+        for (std::uint32_t j = 0; j < a.y && j < s.joints; ++j)
+            if (g.w + first + j < A.grid_joints.size()) paths[j] = A.grid_joints[g.w + first + j].w >> QUATVK_TRACK_FLAGS_SHIFT;
+        if (s.joints >= a.y) break;
+        first += s.joints;
+    }
+    const std::size_t p = std::min<std::size_t>(a.w, A.packed.size());
+    return {std::span<const std::uint32_t>(A.packed).subspan(p), paths, g.y};
+}
+
+std::uint64_t compact_words(const GpuAnimationSet& set, std::size_t c) {
+    std::vector<std::uint32_t> paths;
+    const compact::View v = compact_view(set, c, paths);
+    compact::check(v, "compact clip");
+    return compact::word_count(v);
+}
+
 void visit_clip_data(const GpuAnimationSet& set, std::size_t c, const ClipDataVisitor& visit) {
     const SetArrays& A = arrays(set);
     const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
+    if (A.clip_summaries[c].compact) {  // its words (check_layout checks them with compact::check)
+        const std::uint64_t words = a.w <= A.packed.size() ? compact_words(set, c) : 0;
+        visit(ClipArray::packed, a.w, words, "compact keys");
+        visit(ClipArray::grid_joints, g.w, A.joints.size(), "grid record");
+        return;
+    }
     visit(ClipArray::tracks, a.x, 3ull * a.y, "track table");
     for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
         const glm::uvec4 t = A.tracks[a.x + d];
@@ -142,10 +173,39 @@ void check_layout(const GpuAnimationSet& set, const std::string& who) {
         joint0 += n;
     }
     check_morph_layout(set, bad);
+    bool any_compact = false, any_float_grid = false;  // the grid shader's variant depends on them
+    for (const auto& c : A.clip_summaries) {
+        any_compact = any_compact || c.compact;
+        any_float_grid = any_float_grid || (c.grid && !c.compact);
+    }
+    if (any_compact != A.features.has_compact || any_float_grid != A.features.has_float_grid)
+        bad("compact features do not match the clips");
     for (std::size_t c = 0; c < A.clip_summaries.size(); ++c) {
         const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
         const auto& summary = A.clip_summaries[c];
         const std::string clip = "clip " + std::to_string(c) + " ";
+        if (summary.compact) {
+            const bool ok = summary.grid && (a.z & QUATVK_CLIP_COMPACT) && !(a.z & ~15u) && a.x == 0 && a.y == summary.min_joints &&
+                            a.w % 2 == 0 && a.w <= A.packed.size() && A.features.has_compact &&
+                            std::isfinite(std::bit_cast<float>(g.x)) && std::isfinite(std::bit_cast<float>(g.z)) &&
+                            (g.y == 1 || std::bit_cast<float>(g.z) > 0) && within(g.w, A.joints.size(), A.grid_joints.size());
+            if (!ok) bad(clip + "compact record");
+            std::vector<std::uint32_t> paths;
+            const compact::View v = compact_view(set, c, paths);
+            compact::check(v, who + ": " + clip);  // counts, offsets, bits and ranges inside the words
+            std::size_t k = 0;
+            for (const auto& sk : A.skeleton_summaries)
+                for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
+                    const std::uint32_t w = A.grid_joints[g.w + k].w;
+                    const std::uint32_t p = w >> QUATVK_TRACK_FLAGS_SHIFT;
+                    if ((w & QUATVK_TRACK_KEY_MASK) > local || (local >= a.y ? p != 0 : p != paths[local]) || (p & 7u & ~a.z))
+                        bad(clip + "grid joint " + std::to_string(k));
+                }
+            visit_clip_data(set, c, [&](ClipArray array, std::uint64_t first, std::uint64_t count, const std::string& what) {
+                if (!within(first, count, array_size(set, array))) bad(clip + what);
+            });
+            continue;
+        }
         if (a.y != summary.min_joints || !within(a.x, 3ull * a.y, A.tracks.size()) || (a.z & ~7u))
             bad(clip + "track table");
         // Bits no shader reads as meant: an unknown interpolation; a quantized track that is

@@ -7,6 +7,8 @@
 
 #include <quatvk/anim_build.hpp>
 
+#include "anim/compact.hpp"
+
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -28,6 +30,11 @@ void visit_clip_data(const GpuAnimationSet& set, std::size_t c, const ClipDataVi
 
 // Throws InvalidInput "<who>: corrupt: …" where the arrays do not fit together, an index leaves
 // its array, or a record has bits no shader reads.
+// A compact clip's words and path bits (compact.hpp), and how many words it has (after
+// compact::check, which throws InvalidInput for words that do not fit).
+compact::View compact_view(const GpuAnimationSet& set, std::size_t c, std::vector<std::uint32_t>& paths);
+std::uint64_t compact_words(const GpuAnimationSet& set, std::size_t c);
+
 void check_layout(const GpuAnimationSet& set, const std::string& who);
 
 }  // namespace quatvk::anim::detail

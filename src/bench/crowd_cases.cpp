@@ -85,7 +85,7 @@ void sample_rows(const Device& device, const std::string& family, const Animatio
     std::vector<Variant> variants = {{"gpu", {}, 2.0 * 16 * paths + 48},
                                      {"gpu storage-buffer reads", {}, 2.0 * 16 * paths + 48, false}};
     if (quantized)
-        variants.push_back({"gpu quantized keys", {RotationFormat::smallest_three_48, VectorFormat::range_16},
+        variants.push_back({"gpu quantized keys", {RotationFormat::smallest_three_48, VectorFormat::range_16, {}},
                             2.0 * 6 * paths + 48});
     std::vector<std::unique_ptr<AnimationEngine>> engines;
     std::vector<const PoseView*> views(variants.size(), nullptr);

@@ -61,8 +61,8 @@ constexpr long long kMaxJointsPerCall = 1ll << 24;
 // --keys: the key formats of the built set.
 BuildOptions key_formats(const std::string& keys) {
     if (keys == "float") return {};
-    if (keys == "quantized-rotations") return {RotationFormat::smallest_three_48, VectorFormat::float32};
-    if (keys == "quantized") return {RotationFormat::smallest_three_48, VectorFormat::range_16};
+    if (keys == "quantized-rotations") return {RotationFormat::smallest_three_48, VectorFormat::float32, {}};
+    if (keys == "quantized") return {RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     throw UsageError("--keys must be float, quantized-rotations or quantized, got '" + keys + "'");
 }
 

@@ -12,6 +12,7 @@
 #include <quatvk/gltf.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <cstdio>
 #include <filesystem>
@@ -306,18 +307,87 @@ int run_info(const std::string& file) {
     return 0;
 }
 
-int run_build(const std::string& file, const std::string& output) {
-    const gltf::Asset asset = load_model_file(file);
-    if (asset.clips.empty()) throw UsageError(file + ": the file has no animations");
-    const anim::GpuAnimationSet set = anim::build(anim::AnimationSet{{asset.skeleton}, asset.clips});
+struct BuildCommand {
+    std::string file, output;
+    bool compress = false;
+    double error = 0, shell = 0, unit = 0, rate = 30;  // 0: not given
+};
+
+}  // namespace
+
+// --compress's bound and shell in the asset's units: given, or the defaults (0.01 cm, 3 cm) over
+// the file's unit (glTF and FBX are meters after import; other formats need --unit).
+anim::CompressOptions compress_options(const gltf::Asset& asset, double error, double shell, double unit, double rate) {
+    anim::CompressOptions c;
+    c.enabled = true;
+    c.rate = rate;
+    if (unit < 0 || (unit != 0 && !std::isfinite(unit))) throw UsageError("--unit must be a finite number of meters > 0");
+    const bool meters = asset.format == "glTF" || asset.format.find("FBX") != std::string::npos;
+    if (unit == 0 && !meters && (error == 0 || shell == 0))
+        throw UsageError(asset.path + ": a " + asset.format +
+                         " file has no unit; give --unit (meters per unit; CMU BVH: 0.0564) or both --error and --shell");
+    const double u = unit != 0 ? unit : 1.0;
+    c.error = error != 0 ? error : 1e-4 / u;
+    c.shell = shell != 0 ? shell : 0.03 / u;
+    if (!(std::isfinite(c.error) && c.error > 0)) throw UsageError("--error must be finite and > 0");
+    if (!(std::isfinite(c.shell) && c.shell > 0)) throw UsageError("--shell must be finite and > 0");
+    if (!(std::isfinite(c.rate) && c.rate > 0 && c.rate <= 10000)) throw UsageError("--rate must be in (0, 10000] Hz");
+    return c;
+}
+
+void add_compress_options(CLI::App* cmd, bool& compress, double& error, double& shell, double& unit, double& rate) {
+    cmd->add_flag("--compress", compress,
+                  "compact keys (anim::CompressOptions): a bit count per track and segment, within a virtual-vertex error");
+    cmd->add_option("--error", error, "with --compress: max virtual-vertex error in the file's units (default 0.01 cm)");
+    cmd->add_option("--shell", shell, "with --compress: virtual-vertex distance from each joint in the file's units (default 3 cm)");
+    cmd->add_option("--unit", unit, "with --compress: meters per unit of the file (BVH, .x, SMD, Collada need it; CMU: 0.0564)");
+    cmd->add_option("--rate", rate, "with --compress: resampling rate (Hz) of clips not uniformly sampled (default 30)");
+}
+
+namespace {
+
+int run_build(const BuildCommand& o) {
+    const gltf::Asset asset = load_model_file(o.file);
+    if (asset.clips.empty()) throw UsageError(o.file + ": the file has no animations");
+    if (!o.compress && (o.error != 0 || o.shell != 0 || o.unit != 0))
+        throw UsageError("--error, --shell and --unit go with --compress");
+    const anim::AnimationSet authored{{asset.skeleton}, asset.clips};
+    anim::BuildOptions options;
+    anim::BuildReport report;
+    if (o.compress) options.compress = compress_options(asset, o.error, o.shell, o.unit, o.rate);
+    const anim::GpuAnimationSet set = anim::build(authored, options, &report);
     try {
-        anim::save(set, output);
+        anim::save(set, o.output);
     } catch (const Error& e) {
         throw UsageError(std::string("-o ") + e.what());
     }
-    std::cout << "wrote " << output << ": " << set.skeleton_count() << " skeleton, " << set.joint_count()
+    std::cout << "wrote " << o.output << ": " << set.skeleton_count() << " skeleton, " << set.joint_count()
               << " joints, " << set.clip_count() << " clip(s), "
-              << std::filesystem::file_size(output) << " bytes\n";
+              << std::filesystem::file_size(o.output) << " bytes\n";
+    if (!o.compress) return 0;
+    const anim::GpuAnimationSet plain = anim::build(authored);
+    const anim::CompressOptions& c = options.compress;
+    std::printf("compressed: error bound %.4g, shell %.4g (the file's units), resampling %.4g Hz\n", c.error, c.shell, c.rate);
+    std::size_t before = 0, after = 0;
+    for (std::size_t i = 0; i < report.clips.size(); ++i) {
+        const anim::ClipBuildReport& r = report.clips[i];
+        const std::size_t b0 = plain.clip_bytes(i), b1 = set.clip_bytes(i);
+        before += b0;
+        after += b1;
+        const double bone_samples = double(r.joints) * double(std::max<std::uint32_t>(r.samples, 1));
+        std::printf("  clip %zu '%s': %s", i, asset.clips[i].name.c_str(), r.compact ? "compact" : "float keys");
+        if (r.compact || r.samples)
+            std::printf(", %u samples at %.6g Hz%s", r.samples, r.rate, r.resampled ? " (resampled)" : "");
+        std::printf(", %zu -> %zu bytes", b0, b1);
+        if (r.compact)
+            std::printf(" (%.3g B per bone-sample, %.2f:1 to raw), tracks: %u rest, %u constant, %u animated; error max %.3g p99 %.3g",
+                        double(b1) / bone_samples, 40.0 * bone_samples / double(b1), r.default_tracks, r.constant_tracks,
+                        r.animated_tracks, r.max_error, r.p99_error);
+        if (!r.note.empty()) std::printf("; %s", r.note.c_str());
+        std::printf("\n");
+    }
+    std::printf("clips: %zu -> %zu bytes (%.2fx smaller)\n", before, after, after ? double(before) / double(after) : 0.0);
+    std::fflush(stdout);
     return 0;
 }
 
@@ -344,12 +414,13 @@ void add_gltf_commands(CLI::App& app, Action& action) {
     i->add_option("file", *file, ".gltf, .glb, a .qvk built set, or FBX, BVH, Collada, .x, SMD (through assimp)")->required();
     i->callback([&action, file] { action = [file] { return run_info(*file); }; });
 
-    auto bo = std::make_shared<std::pair<std::string, std::string>>();
+    auto bo = std::make_shared<BuildCommand>();
     auto b = app.add_subcommand("build", "Validate and pack a glTF file's skeleton and animations into a .qvk file "
                                          "that the GPU sampler loads without re-checking (anim::build, anim::save)");
-    b->add_option("file", bo->first, ".gltf/.glb, or FBX, BVH, Collada, .x, SMD (through assimp)")->required();
-    b->add_option("-o,--output", bo->second, "output .qvk file")->required();
-    b->callback([&action, bo] { action = [bo] { return run_build(bo->first, bo->second); }; });
+    b->add_option("file", bo->file, ".gltf/.glb, or FBX, BVH, Collada, .x, SMD (through assimp)")->required();
+    b->add_option("-o,--output", bo->output, "output .qvk file")->required();
+    add_compress_options(b, bo->compress, bo->error, bo->shell, bo->unit, bo->rate);
+    b->callback([&action, bo] { action = [bo] { return run_build(*bo); }; });
 }
 
 }  // namespace quatvk::tools

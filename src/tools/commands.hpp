@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <quatvk/anim_build.hpp>
 #include <quatvk/rotation.hpp>
 
 #include <functional>
@@ -65,6 +66,11 @@ namespace quatvk::tools {
 // A model file: .gltf/.glb (gltf::load), or FBX, BVH, Collada, .x, SMD, ... through the assimp
 // importer where the CLI is built with it (else UsageError naming the `assimp export` conversion).
 gltf::Asset load_model_file(const std::string& file);
+// --compress [--error E] [--shell D] [--unit U] [--rate HZ] (cmd_gltf.cpp): the options on a
+// subcommand, and anim::CompressOptions from them for an asset (0: not given; the defaults 0.01 cm
+// and 3 cm over the file's unit, which formats without one must give). Throws UsageError.
+void add_compress_options(CLI::App* cmd, bool& compress, double& error, double& shell, double& unit, double& rate);
+anim::CompressOptions compress_options(const gltf::Asset& asset, double error, double shell, double unit, double rate);
 // A model file with at least one animation and animation index `animation` in range (UsageError).
 gltf::Asset load_animated_model(const std::string& file, int animation);
 }  // namespace quatvk::tools

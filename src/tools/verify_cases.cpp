@@ -506,7 +506,7 @@ Outcome crowd_case(const CaseContext& c, bool grid, bool quantized) {
     eo.write_local = true;
     AnimationEngine gpu(c.device, eo);
     BuildOptions formats;
-    if (quantized) formats = {RotationFormat::smallest_three_48, VectorFormat::range_16};
+    if (quantized) formats = {RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     gpu.upload(build(crowd.set, formats));
     PoseBatch got;
     gpu.sample(crowd.instances, got);

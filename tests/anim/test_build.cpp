@@ -267,7 +267,7 @@ TEST_CASE("build: quantized keys refuse bad keys as the float path does, naming 
     // build() re-checks every clip as Clip::build does before it encodes: a NaN key and a zero
     // rotation are refused with the same message as for float keys; a rotation off unit length
     // is normalized first (files in the wild store 2e-4 off), so it gives the unit key's bytes.
-    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     AnimationSet set;
     set.skeletons.push_back(small_tree());
     const float h = std::sqrt(0.5f);
@@ -305,7 +305,7 @@ TEST_CASE("build: a grid clip with a track that stays float in a quantized set t
     // The grid shader reads every grid clip's rotations in the set's one format; a half turn
     // between adjacent keys (|dot| < kHalfTurnDot) keeps its float keys, so its clip is sampled by
     // the general path, which reads the format per track.
-    const BuildOptions rotations{RotationFormat::smallest_three_48, VectorFormat::float32};
+    const BuildOptions rotations{RotationFormat::smallest_three_48, VectorFormat::float32, {}};
     AnimationSet set;
     set.skeletons.push_back(small_tree());
     const float h = std::sqrt(0.5f);
@@ -326,7 +326,7 @@ TEST_CASE("build file: quantized sets round trip, hostile quantized contents are
     CrowdOptions co;
     co.instances = 3;
     co.character.motion = JointMotion::full_trs;
-    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     const GpuAnimationSet b = build(generate_crowd(co).set, all);
     REQUIRE_FALSE(detail::arrays(b).packed.empty());
     const auto file = temp_file("quantized.qvk");
@@ -384,7 +384,7 @@ TEST_CASE("build file: a loaded quantized set samples the same bits on the GPU a
     co.seed = 32;
     co.character.motion = JointMotion::full_trs;
     const Crowd crowd = generate_crowd(co);
-    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     const auto file = temp_file("gpu_quantized.qvk");
     save(build(crowd.set, all), file);
     AnimationEngine direct, loaded;

@@ -551,7 +551,7 @@ TEST_CASE("GPU grid-clip fast path: the 32-bit and the 64-bit (shaderInt64) shad
     co.character.inverse_bind = true;
     co.character.motion = JointMotion::full_trs;
     const Crowd trs = generate_crowd(co);
-    const GpuAnimationSet q = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
+    const GpuAnimationSet q = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16, {}});
     REQUIRE(detail::arrays(q).clip_summaries[0].grid);
     wide.upload(q);
     narrow.upload(q);
@@ -577,7 +577,7 @@ TEST_CASE("GPU sampling: texel-buffer and storage-buffer reads agree bitwise (gr
     co.character.inverse_bind = true;
     co.character.motion = JointMotion::full_trs;
     const Crowd trs = generate_crowd(co);
-    const GpuAnimationSet quantized = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
+    const GpuAnimationSet quantized = build(trs.set, {RotationFormat::smallest_three_48, VectorFormat::range_16, {}});
     REQUIRE(detail::arrays(quantized).clip_summaries[0].grid);
     const GpuAnimationSet sets[] = {build(plain.set), build(bound.set), quantized};
     const std::vector<Instance>* instances[] = {&plain.instances, &bound.instances, &trs.instances};
@@ -752,8 +752,8 @@ TEST_CASE("GPU quantized keys: the default crowd (seed 7, 1000 × 64) within the
     // translation term), computed per joint by point_error. Grid and general path alike, and
     // against the decoded keys within the float tolerances of the other tests.
     const Crowd crowd = generate_crowd(CrowdOptions{});
-    const BuildOptions rotations{RotationFormat::smallest_three_48, VectorFormat::float32};
-    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const BuildOptions rotations{RotationFormat::smallest_three_48, VectorFormat::float32, {}};
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     for (const bool grid : {true, false}) {
         const Diff r = check_quantized("default crowd, rotations quantized", crowd.set, crowd.instances, rotations, grid);
         CHECK(r.angle >= 0.2 * qz::kRotationKeyErrorBound);  // the keys really are quantized
@@ -784,7 +784,7 @@ TEST_CASE("GPU quantized keys: STEP, CUBICSPLINE and a half turn stay exact wher
     // searched key times, single keys and scale tracks are quantized.
     const AnimationSet set = mixed_set(64, 5);
     const auto in = times_over(2, -1.0f, 3.5f, 181);
-    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     const GpuAnimationSet built = build(set, all);
     CHECK_FALSE(detail::arrays(built).clip_summaries[1].grid);
     for (const Track& t : set.clips[1].tracks) {
@@ -839,7 +839,7 @@ TEST_CASE("GPU full-TRS crowd matches the CPU reference (seed 7, 300 × 64), flo
     }
     CHECK(scale_moved > 0.01);
     CHECK(translation_moved > 0.001);
-    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const BuildOptions all{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     for (const bool grid : {true, false}) check_quantized("full-TRS crowd, all quantized", crowd.set, crowd.instances, all, grid);
     check_no_validation_messages();
 }
@@ -855,7 +855,7 @@ TEST_CASE("GPU sampler: a set over one binding is split by clips into pages and 
         co.instances = 40;
         co.clips = 8;
         const Crowd big = generate_crowd(co);
-        const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16};
+        const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
         for (const BuildOptions& bo : {BuildOptions{}, quantized}) {
             const GpuAnimationSet built = build(big.set, bo);
             const std::size_t values = std::max<std::size_t>(detail::arrays(built).values.size() * sizeof(glm::vec4),

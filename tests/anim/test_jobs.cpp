@@ -88,7 +88,7 @@ TEST_CASE("jobs: sample → local-to-model → skin in one frame reproduces samp
     co.seed = 41;  // fixed seed: clips, times, wrap modes
     Crowd crowd = generate_crowd(co);
     // Float and quantized keys (the sample stage runs the sampling shaders of sample()).
-    const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16};
+    const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
     for (const bool grid : {true, false})
     for (const BuildOptions& keys : {BuildOptions{}, quantized}) {
         AnimationEngineOptions o;

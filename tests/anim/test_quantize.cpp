@@ -130,8 +130,8 @@ TEST_CASE("quantize: bytes per key of a built default crowd, float against quant
     co.instances = 1;
     const AnimationSet set = generate_crowd(co).set;  // 4 clips × (64 rotation tracks + 1 translation), 61 keys
     const GpuAnimationSet f = build(set);
-    const GpuAnimationSet r = build(set, {RotationFormat::smallest_three_48, VectorFormat::float32});
-    const GpuAnimationSet v = build(set, {RotationFormat::smallest_three_48, VectorFormat::range_16});
+    const GpuAnimationSet r = build(set, {RotationFormat::smallest_three_48, VectorFormat::float32, {}});
+    const GpuAnimationSet v = build(set, {RotationFormat::smallest_three_48, VectorFormat::range_16, {}});
     const std::size_t keys = 61, tracks = 64;
     // Float: 16 bytes per key, once per track and once in the grid blocks (a block per path
     // holds every joint of the table: the translation block 64 per key for the root's track).

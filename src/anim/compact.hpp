@@ -1,0 +1,65 @@
+// Compact clips (anim::CompressOptions): the encoder anim::build calls, and the CPU decoder that
+// anim::decode and the encoder's own measurement use — the same float operations as the
+// shaders' decoder (shaders/anim_compact.glsl). The format is in shaders/shared.h ("Compact
+// clips"). Internal header.
+#pragma once
+
+#include <quatvk/anim_build.hpp>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace quatvk::anim::compact {
+
+// The grid record's path bits of a compact clip's joint (shared.h): bit p has a track, bit 3 + p
+// animated.
+inline constexpr std::uint32_t kHasTrack = 1u, kAnimated = 8u;
+
+// One clip's words, as they follow word P (P even) in the set's packed keys, and what the clip
+// records and grid joint records hold.
+struct Encoded {
+    std::vector<std::uint32_t> words;  // empty: the clip keeps float keys (report.note says why)
+    std::vector<std::uint32_t> paths;  // per joint of the track table: path bits (above)
+    float start = 0;
+    float rate = 0;  // samples per second (0 for a single sample)
+    std::uint32_t samples = 0;
+    ClipBuildReport report;
+};
+
+// The samples of `clip` for compression: its own keys where they are LINEAR on shared uniform
+// times, else n = round(duration · rate) + 1 samples over [start, end]. Local poses of every
+// skeleton joint, sample-major.
+struct Sampled {
+    std::uint32_t samples = 0;
+    float start = 0;
+    float rate = 0;
+    bool resampled = false;
+    std::vector<Transform> poses;
+};
+Sampled sample_uniform(const Skeleton& skeleton, const Clip& clip, double rate);
+
+// Encodes a built clip (Clip::build) for `skeleton` (it can play the clip), its track table of
+// `table` joints. Throws InvalidInput for a clip over the format's 2^24 samples.
+Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, const CompressOptions& options);
+
+// A compact clip's words (from P) read back: the `table` joints' local transforms at sample k,
+// joints without a track left as `out` has them (the caller's rest values). Throws InvalidInput
+// "corrupt: …" where the words do not hold what the header and paths say.
+struct View {
+    std::span<const std::uint32_t> words;  // from P to the end of the packed keys
+    std::span<const std::uint32_t> paths;  // per joint of the table
+    std::uint32_t samples = 0;
+};
+void check(const View& v, const std::string& who);  // every read decode_sample() makes stays inside
+void decode_sample(const View& v, std::uint32_t k, std::span<Transform> out);
+std::size_t word_count(const View& v);  // the clip's words, padding included (after check)
+
+}  // namespace quatvk::anim::compact
+
+namespace quatvk::anim::compact {
+// A compact clip as float keys: LINEAR tracks on its samples (start + k / rate), one key for a
+// constant track, no track for a stripped one, each key decoded as decode_sample() decodes it.
+// `end` is the clip's end time (the summary's). The CPU reference of a compact clip.
+Clip to_clip(const View& v, float start, float rate, float end);
+}  // namespace quatvk::anim::compact
