@@ -21,14 +21,14 @@ struct CompactKeys {
 CompactKeys compact_begin(uvec4 c0, uvec4 c1, float t) {
     CompactKeys ck;
     uint P = c0.w, n = c1.y;
-    uint C = anim_word(P), A = anim_word(P + 1u), G = anim_word(P + 2u);
+    uint A = anim_word(P + 1u), G = anim_word(P + 2u);
     float f = n > 1u ? clamp((t - uintBitsToFloat(c1.x)) * uintBitsToFloat(c1.z), 0.0, float(n - 1u)) : 0.0;
     uint k = n > 1u ? min(uint(f), n - 2u) : 0u;
     uint k1 = min(k + 1u, n - 1u);
     ck.u = n > 1u ? clamp(f - float(k), 0.0, 1.0) : 0.0;
     ck.constant = P + QUATVK_COMPACT_HEADER_WORDS;
-    ck.range = ck.constant + 3u * C;
-    uint records = (ck.range + 6u * A + 1u) & ~1u;  // P is even
+    ck.range = P + anim_word(P);
+    uint records = P + anim_word(P + 3u);
     uint entries = records + 2u * G;
     uint g0 = k >> QUATVK_COMPACT_SEGMENT_SHIFT, g1 = k1 >> QUATVK_COMPACT_SEGMENT_SHIFT;
     ck.entry0 = entries + 2u * A * g0;
@@ -40,7 +40,12 @@ CompactKeys compact_begin(uvec4 c0, uvec4 c1, float t) {
     return ck;
 }
 
-uvec3 compact_bits(uint e1) { return uvec3((e1 >> 16) & 31u, (e1 >> 21) & 31u, (e1 >> 26) & 31u); }
+// An entry's bits per component (xyz) and dropped component (w): bx + 22·(by + 22·(bz + 22·d)).
+uvec4 compact_bits(uint e1) {
+    uint p = e1 >> 16;
+    const uint B = QUATVK_COMPACT_BIT_CODES;
+    return uvec4(p % B, (p / B) % B, (p / (B * B)) % B, p / (B * B * B));
+}
 
 // b bits (≤ 21) from bit o (< 96) of the three words x.
 uint compact_field(uvec3 x, uint o, uint b) {
@@ -51,52 +56,62 @@ uint compact_field(uvec3 x, uint o, uint b) {
     return v & ((1u << b) - 1u);
 }
 
-// A sample's three components: codes from bit `bit` of the data at `data`, then values.
-vec3 compact_sample(uint data, uint bit, uvec2 entry, vec3 lo, vec3 extent) {
-    uvec3 b = compact_bits(entry.y);
+// The components of v other than d.
+vec3 compact_pick(vec4 v, uint d) { return d == 0u ? v.yzw : (d == 1u ? v.xzw : (d == 2u ? v.xyw : v.xyz)); }
+
+// A rotation from its three stored components, component d rebuilt (≥ 0).
+vec4 compact_rotation(vec3 v, uint d) {
+    float big = sqrt(max(0.0, 1.0 - dot(v, v)));
+    return d == 0u ? vec4(big, v) : (d == 1u ? vec4(v.x, big, v.yz) : (d == 2u ? vec4(v.xy, big, v.z) : vec4(v, big)));
+}
+
+// A sample's three stored components: codes from bit `bit` of the data at `data`, then values
+// over the clip range (lo, extent of those components) and the segment's range in the entry.
+vec3 compact_sample(uint data, uint bit, uvec2 entry, uvec4 b, vec3 lo, vec3 extent) {
     uint at = data + (bit >> 5);
     uvec3 x = uvec3(anim_word(at), anim_word(at + 1u), anim_word(at + 2u));
     uint s = bit & 31u;
     uvec3 code = uvec3(compact_field(x, s, b.x), compact_field(x, s + b.x, b.y), compact_field(x, s + b.x + b.y, b.z));
     vec3 seg_lo = vec3(uvec3(entry.x & 255u, (entry.x >> 8) & 255u, (entry.x >> 16) & 255u)) * (1.0 / 255.0);
     vec3 seg_extent = vec3(uvec3(entry.x >> 24, entry.y & 255u, (entry.y >> 8) & 255u)) * (1.0 / 255.0);
-    vec3 f = vec3(code) / vec3((uvec3(1u) << b) - 1u);
-    f = mix(f, vec3(0.5), equal(b, uvec3(0u)));
+    vec3 f = vec3(code) / vec3((uvec3(1u) << b.xyz) - 1u);
+    f = mix(f, vec3(0.5), equal(b.xyz, uvec3(0u)));
     return lo + (seg_lo + seg_extent * f) * extent;
 }
 
-vec4 compact_rotation(vec3 v) { return vec4(v, sqrt(max(0.0, 1.0 - dot(v, v)))); }
-
-// The next animated track's two keys, consumed.
-void compact_keys(inout CompactKeys ck, out vec3 a, out vec3 b) {
-    vec3 lo = uintBitsToFloat(uvec3(anim_word(ck.range), anim_word(ck.range + 1u), anim_word(ck.range + 2u)));
-    vec3 extent = uintBitsToFloat(uvec3(anim_word(ck.range + 3u), anim_word(ck.range + 4u), anim_word(ck.range + 5u)));
+// The next animated track's two keys (rotations whole; vectors with w = 0), consumed.
+void compact_keys(inout CompactKeys ck, bool rotation, out vec4 a, out vec4 b) {
     uvec2 e0 = uvec2(anim_word(ck.entry0), anim_word(ck.entry0 + 1u));
     uvec2 e1 = uvec2(anim_word(ck.entry1), anim_word(ck.entry1 + 1u));
-    a = compact_sample(ck.data0, ck.bit0, e0, lo, extent);
-    b = compact_sample(ck.data1, ck.bit1, e1, lo, extent);
-    uvec3 b0 = compact_bits(e0.y), b1 = compact_bits(e1.y);
+    uvec4 b0 = compact_bits(e0.y), b1 = compact_bits(e1.y);
+    uint r = ck.range;
+    if (rotation) {
+        vec4 lo = uintBitsToFloat(uvec4(anim_word(r), anim_word(r + 1u), anim_word(r + 2u), anim_word(r + 3u)));
+        vec4 extent = uintBitsToFloat(uvec4(anim_word(r + 4u), anim_word(r + 5u), anim_word(r + 6u), anim_word(r + 7u)));
+        a = compact_rotation(compact_sample(ck.data0, ck.bit0, e0, b0, compact_pick(lo, b0.w), compact_pick(extent, b0.w)), b0.w);
+        b = compact_rotation(compact_sample(ck.data1, ck.bit1, e1, b1, compact_pick(lo, b1.w), compact_pick(extent, b1.w)), b1.w);
+        ck.range += 8u;
+    } else {
+        vec3 lo = uintBitsToFloat(uvec3(anim_word(r), anim_word(r + 1u), anim_word(r + 2u)));
+        vec3 extent = uintBitsToFloat(uvec3(anim_word(r + 3u), anim_word(r + 4u), anim_word(r + 5u)));
+        a = vec4(compact_sample(ck.data0, ck.bit0, e0, b0, lo, extent), 0.0);
+        b = vec4(compact_sample(ck.data1, ck.bit1, e1, b1, lo, extent), 0.0);
+        ck.range += 6u;
+    }
     ck.bit0 += b0.x + b0.y + b0.z;
     ck.bit1 += b1.x + b1.y + b1.z;
-    ck.range += 6u;
     ck.entry0 += 2u;
     ck.entry1 += 2u;
 }
 
 // Skip the next animated track (the general path walks to its joint).
-void compact_skip_animated(inout CompactKeys ck) {
-    uvec3 b0 = compact_bits(anim_word(ck.entry0 + 1u)), b1 = compact_bits(anim_word(ck.entry1 + 1u));
+void compact_skip_animated(inout CompactKeys ck, bool rotation) {
+    uvec4 b0 = compact_bits(anim_word(ck.entry0 + 1u)), b1 = compact_bits(anim_word(ck.entry1 + 1u));
     ck.bit0 += b0.x + b0.y + b0.z;
     ck.bit1 += b1.x + b1.y + b1.z;
-    ck.range += 6u;
+    ck.range += rotation ? 8u : 6u;
     ck.entry0 += 2u;
     ck.entry1 += 2u;
-}
-
-vec3 compact_constant(inout CompactKeys ck) {
-    vec3 v = uintBitsToFloat(uvec3(anim_word(ck.constant), anim_word(ck.constant + 1u), anim_word(ck.constant + 2u)));
-    ck.constant += 3u;
-    return v;
 }
 
 // One path of a joint whose grid record has path bits g: its value at the instance's time
@@ -106,15 +121,16 @@ bool compact_path(inout CompactKeys ck, uint g, uint path, out vec4 v) {
     v = vec4(0.0);
     if (((g >> path) & 1u) == 0u) return false;
     bool rotation = path == 0u;
-    if (((g >> (path + 3u)) & 1u) == 0u) {
-        vec3 c = compact_constant(ck);
-        v = rotation ? compact_rotation(c) : vec4(c, 0.0);
+    if (((g >> (path + 3u)) & 1u) == 0u) {  // a constant: four floats (rotation) or three
+        uint c = ck.constant;
+        v = uintBitsToFloat(uvec4(anim_word(c), anim_word(c + 1u), anim_word(c + 2u), rotation ? anim_word(c + 3u) : 0u));
+        ck.constant += rotation ? 4u : 3u;
         return true;
     }
-    vec3 a, b;
-    compact_keys(ck, a, b);
-    if (rotation) v = anim_normalize_or_identity(anim_slerp_shortest(compact_rotation(a), compact_rotation(b), ck.u));
-    else v = vec4(a + (b - a) * ck.u, 0.0);
+    vec4 a, b;
+    compact_keys(ck, rotation, a, b);
+    if (rotation) v = anim_normalize_or_identity(anim_slerp_shortest(a, b, ck.u));
+    else v = vec4((a + (b - a) * ck.u).xyz, 0.0);
     return true;
 }
 
@@ -122,7 +138,8 @@ bool compact_path(inout CompactKeys ck, uint g, uint path, out vec4 v) {
 void compact_skip_joint(inout CompactKeys ck, uint g) {
     for (uint p = 0u; p < 3u; ++p) {
         if (((g >> p) & 1u) == 0u) continue;
-        if (((g >> (p + 3u)) & 1u) != 0u) compact_skip_animated(ck); else ck.constant += 3u;
+        if (((g >> (p + 3u)) & 1u) != 0u) compact_skip_animated(ck, p == 0u);
+        else ck.constant += p == 0u ? 4u : 3u;
     }
 }
 

@@ -140,8 +140,8 @@
 // A compact clip is uniformly sampled (resampled at build where it was not): sample k at
 // start + k / rate, so the key is found in O(1). Its words in Packed, from word P (clips[2c].w,
 // even):
-//   header (4 words): constant tracks C, animated tracks A, segments G, the segment records'
-//     offset R from P (even)
+//   header (4 words): the clip ranges' offset Q from P (4 + the constants' words), animated
+//     tracks A, segments G, the segment records' offset R from P (even)
 //   constants: per constant track x, y, z floats, and w for a rotation (4 words)
 //   clip ranges: per animated track min then extent floats over all its samples: four
 //     components each for a rotation (8 words), three for a translation or scale (6 words)

@@ -94,7 +94,7 @@ void set_path(Transform& t, std::uint32_t path, const glm::vec4& v) {
 }
 
 struct Header {
-    std::uint32_t constants = 0, animated = 0, segments = 0, records = 0;
+    std::uint32_t ranges = 0, animated = 0, segments = 0, records = 0;
     std::uint32_t entries() const { return records + 2 * segments; }
     std::uint32_t data_start() const { return entries() + 2 * segments * animated; }
 };
@@ -439,7 +439,7 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
     Header h;
     std::uint32_t constant_total = 0, range_total = 0;
     for (const TrackCode& t : tracks) {
-        if (t.kind == TrackCode::constant) ++h.constants, constant_total += constant_words(t.path);
+        if (t.kind == TrackCode::constant) constant_total += constant_words(t.path);
         if (t.kind == TrackCode::animated) ++h.animated, range_total += range_words(t.path);
     }
     h.segments = G;
@@ -461,7 +461,8 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
     }
     std::vector<std::uint32_t>& w = out.words;
     w.assign(static_cast<std::size_t>(word), 0u);
-    w[0] = h.constants;
+    h.ranges = QUATVK_COMPACT_HEADER_WORDS + constant_total;
+    w[0] = h.ranges;
     w[1] = h.animated;
     w[2] = h.segments;
     w[3] = h.records;
@@ -522,7 +523,7 @@ void check(const View& v, const std::string& who) {
     if (v.samples == 0 || v.samples >= kMaxSamples) bad("sample count");
     const std::uint64_t G = (std::uint64_t(v.samples) + kSegment - 1) / kSegment;
     if (h.segments != G) bad("header");
-    std::uint64_t constants = 0, animated = 0, constant_total = 0, range_total = 0;
+    std::uint64_t animated = 0, constant_total = 0, range_total = 0;
     std::vector<std::uint32_t> animated_paths;
     for (const std::uint32_t p : v.paths) {
         if (p & ~0x3fu) bad("joint paths");
@@ -535,11 +536,11 @@ void check(const View& v, const std::string& who) {
                 ++animated, range_total += range_words(k);
                 animated_paths.push_back(k);
             } else {
-                ++constants, constant_total += constant_words(k);
+                constant_total += constant_words(k);
             }
         }
     }
-    if (constants != h.constants || animated != h.animated) bad("track counts");
+    if (animated != h.animated || h.ranges != QUATVK_COMPACT_HEADER_WORDS + constant_total) bad("track counts");
     if (h.records != ((QUATVK_COMPACT_HEADER_WORDS + constant_total + range_total + 1) & ~std::uint64_t(1)) ||
         std::uint64_t(h.records) + 2 * G * (1 + animated) > size)
         bad("record offset");

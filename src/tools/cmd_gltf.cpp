@@ -79,8 +79,6 @@ int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
     if (o.weights)
         throw UsageError(o.file + " is a built set: --weights rows name glTF channels and nodes, which it does not "
                                   "keep; sample the glTF file it was built from");
-    if (o.device == "cpu")
-        throw UsageError(o.file + " is a built set (GPU data only): --device cpu needs the glTF file it was built from");
     const anim::GpuAnimationSet set = anim::load(o.file);
     if (set.clip_count() == 0) throw UsageError(o.file + ": the set has no clips");
     if (set.skeleton_count() != 1)
@@ -90,11 +88,16 @@ int run_sample_built(const SampleOptions& o, const std::vector<float>& times) {
         throw UsageError("--animation " + std::to_string(o.animation) + ": " + o.file + " has " +
                          std::to_string(set.clip_count()) + " clip(s), 0 to " + std::to_string(set.clip_count() - 1));
     const auto& clip = set.clips()[std::size_t(o.animation)];
-    anim::AnimationEngine gpu;
-    gpu.upload(set);
     std::vector<anim::Instance> instances;
     for (float t : times) instances.push_back({0, std::uint32_t(o.animation), t, anim::WrapMode::clamp});
-    const anim::PoseView& pose = gpu.sample(instances);
+    anim::PoseBatch pose;
+    if (o.device == "cpu") {  // the CPU reference of what the set holds (anim::decode), as the GPU decodes it
+        pose = anim::sample_cpu(anim::decode(set), instances);
+    } else {
+        anim::AnimationEngine gpu;
+        gpu.upload(set);
+        gpu.sample(instances, pose);
+    }
     const std::uint32_t joints = set.skeletons()[0].joints;
     auto clamped = [&](float t) { return format_float(std::clamp(t, clip.start, clip.end)); };
     std::ostringstream out;
