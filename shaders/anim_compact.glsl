@@ -22,10 +22,31 @@ CompactKeys compact_begin(uvec4 c0, uvec4 c1, float t) {
     CompactKeys ck;
     uint P = c0.w, n = c1.y;
     uint A = anim_word(P + 1u), G = anim_word(P + 2u);
-    float f = n > 1u ? clamp((t - uintBitsToFloat(c1.x)) * uintBitsToFloat(c1.z), 0.0, float(n - 1u)) : 0.0;
-    uint k = n > 1u ? min(uint(f), n - 2u) : 0u;
+    // Sample k at start + k · step (two roundings, as compact::sample_time): the key guessed from
+    // the rate, then corrected against those times, so that k and u are the CPU reference's.
+    float start = uintBitsToFloat(c1.x), step = uintBitsToFloat(c1.z);
+    uint k = 0u;
+    ck.u = 0.0;
+    if (n > 1u) {
+        k = uint(clamp(floor((t - start) / step), 0.0, float(n - 2u)));
+        precise float o0 = float(k) * step;
+        precise float t0 = start + o0;
+        if (t < t0 && k > 0u) {
+            --k;
+            o0 = float(k) * step;
+            t0 = start + o0;
+        }
+        precise float o1 = float(k + 1u) * step;
+        precise float t1 = start + o1;
+        if (t >= t1 && k + 2u < n) {
+            ++k;
+            t0 = t1;
+            o1 = float(k + 1u) * step;
+            t1 = start + o1;
+        }
+        ck.u = clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+    }
     uint k1 = min(k + 1u, n - 1u);
-    ck.u = n > 1u ? clamp(f - float(k), 0.0, 1.0) : 0.0;
     ck.constant = P + QUATVK_COMPACT_HEADER_WORDS;
     ck.range = P + anim_word(P);
     uint records = P + anim_word(P + 3u);

@@ -138,7 +138,8 @@
 
 // ---- Compact clips (anim::CompressOptions; anim_compact.glsl decodes, src/anim/compact.cpp encodes) --
 // A compact clip is uniformly sampled (resampled at build where it was not): sample k at
-// start + k / rate, so the key is found in O(1). Its words in Packed, from word P (clips[2c].w,
+// start + k · step (float, two roundings; clips[2c + 1] = (start, samples, step, first grid
+// record)), so the key is found in O(1). Its words in Packed, from word P (clips[2c].w,
 // even):
 //   header (4 words): the clip ranges' offset Q from P (4 + the constants' words), animated
 //     tracks A, segments G, the segment records' offset R from P (even)

@@ -315,14 +315,16 @@ struct Builder {
         rep = enc.report;
         if (enc.words.empty()) return false;
         const compact::View view{enc.words, enc.paths, enc.samples};
-        const Clip decoded = compact::to_clip(view, enc.start, enc.rate, checked.end_time);
+        const Clip decoded = compact::to_clip(view, enc.start, enc.step, checked.end_time);
         // The measurement: every sample and the midpoints, the original curve against the decoded.
         std::vector<Instance> at;
-        for (std::uint32_t k = 0; k < enc.samples; ++k)
-            for (int half = 0; half < (k + 1 < enc.samples ? 2 : 1); ++half)
-                at.push_back({0, 0, static_cast<float>(double(enc.start) + (double(k) + 0.5 * half) / double(enc.rate ? enc.rate : 1)),
+        for (std::uint32_t k = 0; k < enc.samples; ++k) {
+            const float t0 = compact::sample_time(enc.start, enc.step, k);
+            at.push_back({0, 0, t0, WrapMode::clamp});
+            if (k + 1 < enc.samples)
+                at.push_back({0, 0, static_cast<float>(0.5 * (double(t0) + double(compact::sample_time(enc.start, enc.step, k + 1)))),
                               WrapMode::clamp});
-        if (enc.samples == 1) at.assign(1, {0, 0, enc.start, WrapMode::clamp});
+        }
         const PoseBatch a = sample_cpu(AnimationSet{{*skeleton}, {checked}}, at);
         const PoseBatch b = sample_cpu(AnimationSet{{*skeleton}, {decoded}}, at);
         const VirtualVertexReport e = VirtualVertexMetric(skeleton->parents, options.compress.shell).compare(a.local, b.local);
@@ -331,7 +333,7 @@ struct Builder {
         if (!(e.max_error <= options.compress.error)) {
             char buf[200];
             std::snprintf(buf, sizeof buf, "compact error %.3g over the bound %.3g (between samples at %.4g Hz)", e.max_error,
-                          options.compress.error, double(enc.rate));
+                          options.compress.error, rep.rate);
             rep.note = buf;
             rep.compact = false;
             return false;
@@ -362,7 +364,7 @@ struct Builder {
                                                      ((j < table ? enc.paths[j] : 0u) << QUATVK_TRACK_FLAGS_SHIFT)));
         }
         out.clips.push_back({0u, table, present | QUATVK_CLIP_COMPACT, P});
-        out.clips.push_back({std::bit_cast<std::uint32_t>(enc.start), enc.samples, std::bit_cast<std::uint32_t>(enc.rate), gj0});
+        out.clips.push_back({std::bit_cast<std::uint32_t>(enc.start), enc.samples, std::bit_cast<std::uint32_t>(enc.step), gj0});
         out.clip_summaries.push_back({checked.start_time, checked.end_time, table, true, true});
         f.has_compact = true;
         return true;

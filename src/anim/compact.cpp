@@ -121,6 +121,11 @@ struct TrackCode {
 
 }  // namespace
 
+float sample_time(float start, float step, std::uint32_t k) {
+    volatile float offset = static_cast<float>(k) * step;  // rounded on its own: never fused into the add
+    return start + offset;
+}
+
 Sampled sample_uniform(const Skeleton& skeleton, const Clip& clip, double rate) {
     Sampled s;
     s.start = clip.start_time;
@@ -149,16 +154,16 @@ Sampled sample_uniform(const Skeleton& skeleton, const Clip& clip, double rate) 
             throw InvalidInput("clip '" + clip.name + "': " + std::to_string(duration) + " s at " + std::to_string(rate) +
                                " Hz is over the compact format's 2^24 samples");
         at.resize(static_cast<std::size_t>(n));
-        for (std::size_t k = 0; k < at.size(); ++k)
-            at[k] = at.size() == 1 ? clip.start_time
-                                   : static_cast<float>(clip.start_time + duration * double(k) / double(at.size() - 1));
+        s.step = at.size() > 1 ? static_cast<float>(duration / double(at.size() - 1)) : 0.0f;
+        for (std::size_t k = 0; k < at.size(); ++k) at[k] = sample_time(clip.start_time, s.step, static_cast<std::uint32_t>(k));
         s.resampled = true;
     }
     if (at.size() >= kMaxSamples)
         throw InvalidInput("clip '" + clip.name + "': " + std::to_string(at.size()) +
                            " samples, over the compact format's 2^24");
     s.samples = static_cast<std::uint32_t>(at.size());
-    s.rate = at.size() >= 2 ? static_cast<float>(double(at.size() - 1) / (double(at.back()) - double(at.front()))) : 0.0f;
+    if (own) s.step = at.size() >= 2 ? static_cast<float>((double(at.back()) - double(at.front())) / double(at.size() - 1)) : 0.0f;
+    s.start = at.front();
     AnimationSet one{{skeleton}, {clip}};
     std::vector<Instance> inst(at.size());
     for (std::size_t k = 0; k < at.size(); ++k) inst[k] = {0, 0, at[k], WrapMode::clamp};
@@ -245,11 +250,11 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
     const std::size_t J = skeleton.joint_count(), n = S.samples;
     out.samples = S.samples;
     out.start = S.start;
-    out.rate = S.rate;
+    out.step = S.step;
     out.paths.assign(table, 0u);
     ClipBuildReport& rep = out.report;
     rep.samples = S.samples;
-    rep.rate = S.rate;
+    rep.rate = S.step > 0 ? 1.0 / double(S.step) : 0.0;
     rep.resampled = S.resampled;
     rep.joints = static_cast<std::uint32_t>(J);
 
@@ -634,7 +639,7 @@ void decode_sample(const View& v, std::uint32_t k, std::span<Transform> out) {
 
 namespace quatvk::anim::compact {
 
-Clip to_clip(const View& v, float start, float rate, float end) {
+Clip to_clip(const View& v, float start, float step, float end) {
     const std::size_t table = v.paths.size();
     std::vector<Track> tracks;
     std::vector<std::size_t> index(3 * table, SIZE_MAX);
@@ -650,7 +655,7 @@ Clip to_clip(const View& v, float start, float rate, float end) {
     std::vector<Transform> pose(table);
     for (std::uint32_t k = 0; k < v.samples; ++k) {
         decode_sample(v, k, pose);
-        const float time = v.samples == 1 ? start : static_cast<float>(double(start) + double(k) / double(rate));
+        const float time = sample_time(start, step, k);
         for (std::size_t j = 0; j < table; ++j)
             for (std::uint32_t p = 0; p < 3; ++p) {
                 if (index[3 * j + p] == SIZE_MAX) continue;

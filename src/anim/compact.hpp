@@ -22,10 +22,15 @@ struct Encoded {
     std::vector<std::uint32_t> words;  // empty: the clip keeps float keys (report.note says why)
     std::vector<std::uint32_t> paths;  // per joint of the track table: path bits (above)
     float start = 0;
-    float rate = 0;  // samples per second (0 for a single sample)
+    float step = 0;  // seconds between samples (0 for a single sample): sample_time()
     std::uint32_t samples = 0;
     ClipBuildReport report;
 };
+
+// The time of sample k: start + k · step in float, two roundings, no fused multiply-add — the
+// shader computes the same floats (anim_compact.glsl, `precise`), so the GPU and the CPU
+// reference (anim::decode's key times) find the same key interval and weight.
+float sample_time(float start, float step, std::uint32_t k);
 
 // The samples of `clip` for compression: its own keys where they are LINEAR on shared uniform
 // times, else n = round(duration · rate) + 1 samples over [start, end]. Local poses of every
@@ -33,12 +38,14 @@ struct Encoded {
 struct Sampled {
     std::uint32_t samples = 0;
     float start = 0;
-    float rate = 0;
+    float step = 0;
     bool resampled = false;
     std::vector<Transform> poses;
 };
 Sampled sample_uniform(const Skeleton& skeleton, const Clip& clip, double rate);
 
+// The clip's own keys (where uniform) are kept as they are: played at sample_time(k) instead of
+// their own times, a difference of float roundings that the measurement includes.
 // Encodes a built clip (Clip::build) for `skeleton` (it can play the clip), its track table of
 // `table` joints. Throws InvalidInput for a clip over the format's 2^24 samples.
 Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, const CompressOptions& options);
@@ -58,8 +65,8 @@ std::size_t word_count(const View& v);  // the clip's words, padding included (a
 }  // namespace quatvk::anim::compact
 
 namespace quatvk::anim::compact {
-// A compact clip as float keys: LINEAR tracks on its samples (start + k / rate), one key for a
+// A compact clip as float keys: LINEAR tracks on its samples (sample_time), one key for a
 // constant track, no track for a stripped one, each key decoded as decode_sample() decodes it.
 // `end` is the clip's end time (the summary's). The CPU reference of a compact clip.
-Clip to_clip(const View& v, float start, float rate, float end);
+Clip to_clip(const View& v, float start, float step, float end);
 }  // namespace quatvk::anim::compact

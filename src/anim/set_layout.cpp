@@ -188,7 +188,7 @@ void check_layout(const GpuAnimationSet& set, const std::string& who) {
             const bool ok = summary.grid && (a.z & QUATVK_CLIP_COMPACT) && !(a.z & ~15u) && a.x == 0 && a.y == summary.min_joints &&
                             a.w % 2 == 0 && a.w <= A.packed.size() && A.features.has_compact &&
                             std::isfinite(std::bit_cast<float>(g.x)) && std::isfinite(std::bit_cast<float>(g.z)) &&
-                            (g.y == 1 || std::bit_cast<float>(g.z) > 0) && within(g.w, A.joints.size(), A.grid_joints.size());
+                            (g.y == 1 || std::bit_cast<float>(g.z) > 0) && std::bit_cast<float>(g.z) >= 0 && within(g.w, A.joints.size(), A.grid_joints.size());
             if (!ok) bad(clip + "compact record");
             std::vector<std::uint32_t> paths;
             const compact::View v = compact_view(set, c, paths);

@@ -9,6 +9,8 @@
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/anim_jobs.hpp>
+#include <quatvk/compare.hpp>
+#include <quatvk/gltf.hpp>
 #include <quatvk/generator.hpp>
 #include <quatvk/rotation.hpp>
 
@@ -47,6 +49,9 @@ struct CrowdArgs {
     bool additive = false;  // an additive layer on top
     std::string keys = "float";  // float, quantized-rotations, quantized (anim::BuildOptions)
     bool trs = false;            // JointMotion::full_trs: translation and scale tracks on every joint
+    std::string set;             // --set FILE: the user's clips (.qvk, glTF, or through assimp)
+    bool compress = false;       // --compress (with --set FILE of a model, or the generated crowd)
+    double error = 0, shell = 0, unit = 0, rate = 30;
 };
 
 // Tolerances of --verify (tools/tolerances.hpp, docs/accuracy.md): angle between local rotations; distance
@@ -63,7 +68,7 @@ BuildOptions key_formats(const std::string& keys) {
     if (keys == "float") return {};
     if (keys == "quantized-rotations") return {RotationFormat::smallest_three_48, VectorFormat::float32, {}};
     if (keys == "quantized") return {RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
-    throw UsageError("--keys must be float, quantized-rotations or quantized, got '" + keys + "'");
+    throw UsageError("--keys must be float, quantized-rotations or quantized (compact keys: --compress), got '" + keys + "'");
 }
 
 // With quantized keys --verify measures the error they add to the float reference, within the
@@ -127,6 +132,12 @@ int run_crowd(const CrowdArgs& a) {
         throw UsageError(std::string("--scheme: ") + e.what());
     }
 
+    if (!a.set.empty() && (a.blend || a.trs || a.keys != "float"))
+        throw UsageError("--set FILE samples the file's clips: --blend, --trs and --keys go with the generated crowd");
+    if (!a.compress && (a.error != 0 || a.shell != 0 || a.unit != 0)) throw UsageError("--error, --shell and --unit go with --compress");
+    if (a.compress && a.keys != "float") throw UsageError("--compress is a key format of its own: no --keys");
+    if (a.compress && a.device != "gpu") throw UsageError("--compress is a GPU key format: --device gpu");
+
     CrowdOptions co;
     co.instances = static_cast<std::size_t>(a.instances);
     co.character.joints = static_cast<std::size_t>(a.joints);
@@ -134,14 +145,60 @@ int run_crowd(const CrowdArgs& a) {
     co.character.shape = a.shape == "random" ? TreeShape::random : TreeShape::limbs;
     co.character.motion = a.trs ? JointMotion::full_trs : JointMotion::rotations;
     co.seed = a.seed;
-    Crowd crowd = generate_crowd(co);
-    // The set as the engine reads it, and the bytes of its keys (float and packed arrays).
-    const GpuAnimationSet built = build(crowd.set, formats);
-    const std::size_t bytes = built.key_bytes(), float_bytes = a.keys == "float" ? bytes : build(crowd.set).key_bytes();
+    Crowd crowd;
+    GpuAnimationSet built;
+    std::size_t float_bytes = 0;
+    // The CPU reference: the authored clips, or what a compact or loaded set holds (anim::decode).
+    AnimationSet authored;
+    if (!a.set.empty()) {
+        if (anim::is_gpu_animation_file(a.set)) {
+            if (a.compress) throw UsageError("--set " + a.set + " is built already: no --compress");
+            built = anim::load(a.set);
+            float_bytes = built.key_bytes();
+        } else {
+            const gltf::Asset asset = load_model_file(a.set);
+            if (asset.clips.empty()) throw UsageError(a.set + ": the file has no animations");
+            authored = AnimationSet{{asset.skeleton}, asset.clips};
+            BuildOptions bo;
+            if (a.compress) bo.compress = compress_options(asset, a.error, a.shell, a.unit, a.rate);
+            built = build(authored, bo);
+            float_bytes = a.compress ? build(authored).key_bytes() : built.key_bytes();
+        }
+        if (built.clip_count() == 0) throw UsageError("--set " + a.set + ": no clips");
+        crowd.set = anim::decode(built);
+        crowd.instances.resize(static_cast<std::size_t>(a.instances));
+    } else {
+        crowd = generate_crowd(co);
+        authored = crowd.set;
+        BuildOptions bo = formats;
+        if (a.compress) {
+            bo.compress.enabled = true;  // the generator's units are meters
+            if (a.error) bo.compress.error = a.error;
+            if (a.shell) bo.compress.shell = a.shell;
+        }
+        built = build(crowd.set, bo);
+        float_bytes = a.keys == "float" && !a.compress ? built.key_bytes() : build(crowd.set).key_bytes();
+        if (a.compress) crowd.set = anim::decode(built);
+    }
+    // The bytes of its keys (float and packed arrays).
+    const std::size_t bytes = built.key_bytes();
+    // Each instance on the first skeleton that can play its clip (a set may hold several).
+    auto place = [&](Crowd& c) {
+        for (Instance& in : c.instances) {
+            in.skeleton = 0;
+            while (in.skeleton + 1 < built.skeleton_count() && built.skeletons()[in.skeleton].joints < built.clips()[in.clip].min_joints)
+                ++in.skeleton;
+        }
+    };
     std::size_t keys = 0;
     for (const Clip& clip : crowd.set.clips)
         for (const Track& t : clip.tracks) keys += t.times.size();
-    const double total_joints = static_cast<double>(a.instances) * static_cast<double>(a.joints);
+    randomize_times(crowd, a.seed);
+    place(crowd);
+    double total_joints = 0;
+    for (const Instance& in : crowd.instances) total_joints += built.skeletons()[in.skeleton].joints;
+    if (total_joints > double(kMaxJointsPerCall))
+        throw UsageError("--instances × the set's joints must be at most " + std::to_string(kMaxJointsPerCall));
 
     // Timed calls: each with new random times (outside the timing), after warm-up calls (the
     // first dispatches compile the shaders).
@@ -172,6 +229,7 @@ int run_crowd(const CrowdArgs& a) {
     double cpu_time = 0;
     for (long long c = 0; c < a.calls + warmup; ++c) {
         randomize_times(crowd, static_cast<std::uint32_t>(a.seed + c));
+        place(crowd);
         if (blended) {
             const auto t0 = std::chrono::steady_clock::now();
             blended->run(crowd);
@@ -213,6 +271,15 @@ int run_crowd(const CrowdArgs& a) {
         cmp = compare(gpu, sample_cpu(crowd.set, crowd.instances));
     }
 
+    // Compact keys against the authored float clips, in the field's metric (the last batch).
+    VirtualVertexReport vv;
+    const bool compact = built.features().has_compact && !authored.clips.empty() && authored.skeletons.size() == 1;
+    if (compact) {
+        const double shell = a.shell ? a.shell : a.unit ? 0.03 / a.unit : 0.03;
+        vv = VirtualVertexMetric(authored.skeletons[0].parents, shell)
+                 .compare(sample_cpu(authored, crowd.instances).local, sample_cpu(crowd.set, crowd.instances).local);
+    }
+
     const int depth = crowd.set.skeletons[0].depth();
     if (a.keys != "float") {
         cmp.added_angle = kQuantizedAngleTolerance;
@@ -234,7 +301,10 @@ int run_crowd(const CrowdArgs& a) {
                             {"trs", a.trs},
                             {"key_count", keys},
                             {"key_bytes", bytes},
-                            {"key_bytes_float", float_bytes}};
+                            {"key_bytes_float", float_bytes},
+                            {"set", a.set},
+                            {"compact", built.features().has_compact}};
+        if (compact) j["virtual_vertex_vs_float"] = {{"max", vv.max_error}, {"p99", vv.p99_error}};
         if (engine) {
             j["scheme"] = std::string(hierarchy_scheme_name(effective));
             j["local_output"] = a.local;
@@ -257,13 +327,24 @@ int run_crowd(const CrowdArgs& a) {
         }
         std::cout << j.dump() << "\n";
     } else {
-        std::printf("crowd: %lld instances x %lld joints (%s skeleton, depth %d), %g keys/s, %zu clips, %s, random times\n",
-                    a.instances, a.joints, a.shape.c_str(), depth, a.keys_per_second, crowd.set.clips.size(),
-                    a.trs ? "rotation, translation and scale tracks on every joint" : "rotation tracks (+ root translation)");
-        std::printf("keys: %s (a rotation key %d bytes, a translation or scale key %d), %zu keys: %zu bytes as built "
-                    "(tracks and grid blocks; float keys: %zu bytes)\n",
-                    a.keys.c_str(), formats.rotations == RotationFormat::float32 ? 16 : 6,
-                    formats.translations_scales == VectorFormat::float32 ? 16 : 6, keys, bytes, float_bytes);
+        if (!a.set.empty())
+            std::printf("crowd: %lld instances over %s (%zu clip(s), %zu skeleton(s), depth %d), %.0f joints a call, random times\n",
+                        a.instances, a.set.c_str(), built.clip_count(), built.skeleton_count(), depth, total_joints);
+        else
+            std::printf("crowd: %lld instances x %lld joints (%s skeleton, depth %d), %g keys/s, %zu clips, %s, random times\n",
+                        a.instances, a.joints, a.shape.c_str(), depth, a.keys_per_second, crowd.set.clips.size(),
+                        a.trs ? "rotation, translation and scale tracks on every joint" : "rotation tracks (+ root translation)");
+        if (built.features().has_compact)
+            std::printf("keys: compact (per track and segment bits, anim::CompressOptions): %zu bytes as built (float keys: %zu bytes)\n",
+                        bytes, float_bytes);
+        else
+            std::printf("keys: %s (a rotation key %d bytes, a translation or scale key %d), %zu keys: %zu bytes as built "
+                        "(tracks and grid blocks; float keys: %zu bytes)\n",
+                        a.keys.c_str(), formats.rotations == RotationFormat::float32 ? 16 : 6,
+                        formats.translations_scales == VectorFormat::float32 ? 16 : 6, keys, bytes, float_bytes);
+        if (compact)
+            std::printf("compact keys vs the float clips (the last batch): virtual-vertex error max %.3g, p99 %.3g\n",
+                        vv.max_error, vv.p99_error);
         if (engine)
             std::printf("device: gpu, %s; hierarchy scheme %s; outputs: model matrices%s\n", device_name.c_str(),
                         std::string(hierarchy_scheme_name(effective)).c_str(), a.local ? " + local transforms" : "");
@@ -325,6 +406,10 @@ void add_anim_commands(CLI::App& app, Action& action) {
                   "key formats: float (default), quantized-rotations (48-bit smallest three), quantized (and "
                   "16-bit translations and scales); --verify then checks the error they add to the float reference");
     c->add_flag("--trs", args->trs, "rotation, translation and scale tracks on every joint (default: rotations)");
+    c->add_option("--set", args->set,
+                  "sample this file's clips instead of the generated crowd: a .qvk built set, .gltf/.glb, or FBX, BVH, "
+                  "Collada, .x, SMD (random clips and times; --verify against the CPU reference of what the set holds)");
+    add_compress_options(c, args->compress, args->error, args->shell, args->unit, args->rate);
     c->callback([&action, args] { action = [args] { return run_crowd(*args); }; });
 }
 
