@@ -23,10 +23,13 @@ namespace {
 constexpr anim::Instance kLayout{0, 0, 0, anim::WrapMode::clamp};  // one instance of skeleton 0
 }  // namespace
 
-PosedModel::PosedModel(Device& device, const gltf::Asset& asset, anim::SkinningMethod method, std::size_t slots)
+PosedModel::PosedModel(Device& device, const gltf::Asset& asset, anim::SkinningMethod method, std::size_t slots,
+                       const anim::BuildOptions& keys)
     : asset_(asset), method_(method), set_{{asset.skeleton}, asset.clips} {
     engine_ = std::make_unique<anim::AnimationEngine>(device);
-    engine_->upload(set_);
+    const anim::GpuAnimationSet built = anim::build(set_, keys);
+    if (keys.compress.enabled) set_ = anim::decode(built);  // the CPU side frames what the GPU draws
+    engine_->upload(built);
     for (const anim::Mesh& m : asset.meshes) meshes_.push_back(engine_->upload_mesh(m));
     for (std::size_t k = 0; k < slots; ++k) {
         Slot s{std::make_unique<anim::Frame>(*engine_), engine_->make_model_poses({&kLayout, 1}),

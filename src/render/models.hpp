@@ -26,8 +26,10 @@ std::string skinning_label(anim::SkinningMethod method);
 // job), unskinned morphed ones placed by their node (its matrix from the CPU reference, sample_cpu).
 class PosedModel {
 public:
-    // Throws InvalidInput from the upload of the set or a mesh.
-    PosedModel(Device& device, const gltf::Asset& asset, anim::SkinningMethod method, std::size_t slots);
+    // Throws InvalidInput from the build or upload of the set or a mesh. `keys`: the set's key
+    // formats (compact keys: what they do to the picture; set() is then what the set holds).
+    PosedModel(Device& device, const gltf::Asset& asset, anim::SkinningMethod method, std::size_t slots,
+               const anim::BuildOptions& keys = {});
     const anim::AnimationSet& set() const { return set_; }
     // Frame slot `slot`'s scene: clip `clip` at `time` seconds (clamped to the clip), framed for
     // the aspect and orbited; the ground grid and axis triads unless `plain`; labelled with the

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <cstdio>
 #include <filesystem>
@@ -224,12 +225,14 @@ int run_info_built(const std::string& file) {
         int paths[3] = {0, 0, 0};
         for (std::uint32_t j = 0; j < summary.min_joints; ++j)
             for (int p = 0; p < 3; ++p) paths[p] += set.animates(c, j, anim::TrackPath(p));
+        const char* keys = summary.compact ? "compact keys" : set.features().has_quantized ? "float or 48-bit quantized keys" : "float keys";
         out << "  " << c << ": tracks (rotation " << paths[0] << ", translation " << paths[1] << ", scale "
-            << paths[2] << ")" << (summary.grid ? ", grid (one key-time array)" : "") << "; "
-            << format_float(summary.start) << "-" << format_float(summary.end) << " s (duration "
-            << format_float(summary.end - summary.start) << " s)\n";
+            << paths[2] << ")" << (summary.compact ? ", compact (uniform samples)" : summary.grid ? ", grid (one key-time array)" : "")
+            << "; " << format_float(summary.start) << "-" << format_float(summary.end) << " s (duration "
+            << format_float(summary.end - summary.start) << " s); " << keys << ", " << set.clip_bytes(c) << " bytes\n";
     }
     out << "slerp series terms: " << set.features().slerp_terms << "\n";
+    out << "bytes: " << set.bytes() << " (keys " << set.key_bytes() << ")\n";
     std::cout << out.str() << std::flush;
     return 0;
 }
@@ -338,13 +341,31 @@ anim::CompressOptions compress_options(const gltf::Asset& asset, double error, d
     return c;
 }
 
+anim::BuildOptions keys_of(const gltf::Asset& asset, bool compress, double error, double shell, double unit, double rate) {
+    anim::BuildOptions o;
+    if (!compress && (error != 0 || shell != 0 || unit != 0)) throw UsageError("--error, --shell and --unit go with --compress");
+    if (compress) o.compress = compress_options(asset, error, shell, unit, rate);
+    return o;
+}
+
 void add_compress_options(CLI::App* cmd, bool& compress, double& error, double& shell, double& unit, double& rate) {
+    // A given value is finite and > 0 (0, the default, then means "not given").
+    const CLI::Validator positive(
+        [](std::string& text) {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && *end == 0 && std::isfinite(v) && v > 0 ? std::string()
+                                                                                  : "must be a finite number > 0, got '" + text + "'";
+        },
+        "> 0");
     cmd->add_flag("--compress", compress,
                   "compact keys (anim::CompressOptions): a bit count per track and segment, within a virtual-vertex error");
-    cmd->add_option("--error", error, "with --compress: max virtual-vertex error in the file's units (default 0.01 cm)");
-    cmd->add_option("--shell", shell, "with --compress: virtual-vertex distance from each joint in the file's units (default 3 cm)");
-    cmd->add_option("--unit", unit, "with --compress: meters per unit of the file (BVH, .x, SMD, Collada need it; CMU: 0.0564)");
-    cmd->add_option("--rate", rate, "with --compress: resampling rate (Hz) of clips not uniformly sampled (default 30)");
+    cmd->add_option("--error", error, "with --compress: max virtual-vertex error in the file's units (default 0.01 cm)")->check(positive);
+    cmd->add_option("--shell", shell, "with --compress: virtual-vertex distance from each joint in the file's units (default 3 cm)")
+        ->check(positive);
+    cmd->add_option("--unit", unit, "with --compress: meters per unit of the file (BVH, .x, SMD, Collada need it; CMU: 0.0564)")
+        ->check(positive);
+    cmd->add_option("--rate", rate, "with --compress: resampling rate (Hz) of clips not uniformly sampled (default 30)")->check(positive);
 }
 
 namespace {

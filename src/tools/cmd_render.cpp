@@ -38,6 +38,8 @@ struct RenderArgs {
     int ghosts = 8;
     bool plain = false;  // bones only: no ground grid, no axis triads
     bool no_labels = false;
+    bool compress = false;
+    double error = 0, shell = 0, unit = 0, rate = 30;
 };
 
 std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text) {
@@ -112,7 +114,7 @@ int run_render(const RenderArgs& a) {
     // renderer's command buffer each picture (declared after the renderer: destroyed before it).
     std::unique_ptr<render::PosedModel> model;
     std::unique_ptr<render::TwistModel> twist;
-    if (asset) model = std::make_unique<render::PosedModel>(renderer.device(), *asset, skinning, 1);
+    if (asset) model = std::make_unique<render::PosedModel>(renderer.device(), *asset, skinning, 1, keys_of(*asset, a.compress, a.error, a.shell, a.unit, a.rate));
     if (a.scene == "twist") twist = std::make_unique<render::TwistModel>(renderer.device(), 1);
     for (std::size_t k = 0; k < times.size(); ++k) {
         render::Scene scene;
@@ -192,6 +194,7 @@ void add_render_commands(CLI::App& app, Action& action) {
     add_compare_options(r, ra->compare);
     r->add_option("--ghosts", ra->ghosts, "compare: ghost copies at t = k/N (default 8; 0: none)");
     r->add_option("--animation", ra->animation, "FILE: animation index (default 0)");
+    add_compress_options(r, ra->compress, ra->error, ra->shell, ra->unit, ra->rate);
     r->add_flag("--plain", ra->plain, "FILE: the bones only (no ground grid, no axis triads at the joints)");
     r->add_option("--skinning", ra->skinning, "FILE: lbs (default) or dqs, the skin cache's method for the skinned meshes");
     r->add_flag("--no-labels", ra->no_labels, "no text over the picture (the rows' modes, the panels' skinning, the time)");

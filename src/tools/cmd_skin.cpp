@@ -7,7 +7,9 @@
 #include <quatvk/gltf.hpp>
 #include <quatvk/mesh.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -22,6 +24,8 @@ struct SkinOptions {
     int animation = 0;
     double time = 0;
     std::string method = "lbs", device = "gpu", csv;
+    bool compress = false;
+    double error = 0, shell = 0, unit = 0, rate = 30;
 };
 
 // The skinned vertices of every primitive of the asset, one instance at time t.
@@ -49,7 +53,7 @@ Skinned skin_cpu_path(const gltf::Asset& asset, const anim::AnimationSet& set, c
     return s;
 }
 
-Skinned skin_gpu_path(const gltf::Asset& asset, const anim::AnimationSet& set, const anim::Instance& instance,
+Skinned skin_gpu_path(const gltf::Asset& asset, const anim::GpuAnimationSet& set, const anim::Instance& instance,
                       anim::SkinningMethod method) {
     anim::AnimationEngine engine;
     engine.upload(set);
@@ -90,9 +94,23 @@ int run_skin(const SkinOptions& o) {
     }
     if (!std::isfinite(o.time)) throw UsageError("--time must be finite");
     const gltf::Asset asset = load_animated_model(o.file, o.animation);
-    const anim::AnimationSet set{{asset.skeleton}, asset.clips};
+    if (!o.compress && (o.error != 0 || o.shell != 0 || o.unit != 0)) throw UsageError("--error, --shell and --unit go with --compress");
+    const anim::AnimationSet authored{{asset.skeleton}, asset.clips};
+    anim::BuildOptions options;
+    if (o.compress) options.compress = compress_options(asset, o.error, o.shell, o.unit, o.rate);
+    const anim::GpuAnimationSet built = anim::build(authored, options);
+    // With --compress the CPU reference is what the compact set holds (anim::decode).
+    const anim::AnimationSet set = o.compress ? anim::decode(built) : authored;
     const anim::Instance instance{0, std::uint32_t(o.animation), float(o.time), anim::WrapMode::clamp};
-    const Skinned s = o.device == "cpu" ? skin_cpu_path(asset, set, instance, method) : skin_gpu_path(asset, set, instance, method);
+    const Skinned s = o.device == "cpu" ? skin_cpu_path(asset, set, instance, method) : skin_gpu_path(asset, built, instance, method);
+    // What compression moved: the skinned vertices of the compact keys against the float keys.
+    double moved = 0;
+    if (o.compress) {
+        const Skinned f = skin_cpu_path(asset, authored, instance, method), c = skin_cpu_path(asset, set, instance, method);
+        for (std::size_t m = 0; m < f.meshes.size(); ++m)
+            for (std::size_t v = 0; v < f.meshes[m].size(); ++v)
+                moved = std::max(moved, double(glm::distance(f.meshes[m][v].position, c.meshes[m][v].position)));
+    }
 
     std::ostringstream out;
     out << "mesh,primitive,vertex,x,y,z,nx,ny,nz\n";
@@ -118,6 +136,12 @@ int run_skin(const SkinOptions& o) {
                                                                      anim::WrapMode::clamp))
             << " s, " << anim::skinning_method_name(method) << " on the " << o.device << ", " << s.rigid_fallbacks
             << " rigid fallbacks (DQS vertices skinned by LBS)\n";
+    if (o.compress) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "compact keys: skinned vertices within %.3g of the float keys' (bound %.3g at %.3g from each joint)\n",
+                      moved, options.compress.error, options.compress.shell);
+        summary << buf;
+    }
     (o.csv == "-" ? std::cerr : std::cout) << summary.str() << std::flush;
     return 0;
 }
@@ -134,6 +158,7 @@ void add_skin_commands(CLI::App& app, Action& action) {
     s->add_option("--method", o->method, "lbs (linear blend, default) or dqs (dual quaternions)");
     s->add_option("--device", o->device, "gpu (default: the skin cache, SkinMeshJob) or cpu (the reference, skin_cpu)");
     s->add_option("--csv", o->csv, "output file, - for stdout (the summary then goes to stderr)")->required();
+    add_compress_options(s, o->compress, o->error, o->shell, o->unit, o->rate);
     s->callback([&action, o] { action = [o] { return run_skin(*o); }; });
 }
 

@@ -39,6 +39,8 @@ struct ViewArgs {
     bool exercise = false;  // resize, minimize, restore the window during the run (tests)
     bool no_labels = false;
     std::string preset, scene, skinning = "lbs";
+    bool compress = false;
+    double error = 0, shell = 0, unit = 0, rate = 30;
 };
 
 int run_view(const ViewArgs& a) {
@@ -67,7 +69,8 @@ int run_view(const ViewArgs& a) {
     // buffers and skinned vertices per frame slot.
     std::unique_ptr<render::PosedModel> model;
     std::unique_ptr<render::TwistModel> twist;
-    if (asset) model = std::make_unique<render::PosedModel>(window.device(), *asset, skinning, render::Window::frame_slots);
+    if (asset) model = std::make_unique<render::PosedModel>(window.device(), *asset, skinning, render::Window::frame_slots,
+                                                         keys_of(*asset, a.compress, a.error, a.shell, a.unit, a.rate));
     if (a.scene == "twist") twist = std::make_unique<render::TwistModel>(window.device(), render::Window::frame_slots);
     std::uint32_t clip = std::uint32_t(a.animation);
     // Models seen a little from above and the side (the ground grid shows); the comparison head-on.
@@ -169,6 +172,7 @@ void add_view_commands(CLI::App& app, Action& action) {
     auto v = app.add_subcommand("view", "Open a window: a glTF model's skeleton posed every frame by the GPU sampler, or "
                                         "without a file the comparison scene (keys: space, arrows, 1-5, 0, R, +/-, Tab, Esc)");
     v->add_option("file", va->file, ".gltf/.glb, or FBX, BVH, Collada, .x, SMD (through assimp); none: the comparison scene, or --scene");
+    add_compress_options(v, va->compress, va->error, va->shell, va->unit, va->rate);
     v->add_option("--scene", va->scene, "compare (the default without FILE) or twist: a cylinder twisted 0 to 170 degrees "
                                         "and back, skinned by LBS (left) and DQS (right)");
     v->add_option("--skinning", va->skinning, "FILE: lbs (default) or dqs, the skin cache's method for the skinned meshes");

@@ -71,6 +71,8 @@ gltf::Asset load_model_file(const std::string& file);
 // and 3 cm over the file's unit, which formats without one must give). Throws UsageError.
 void add_compress_options(CLI::App* cmd, bool& compress, double& error, double& shell, double& unit, double& rate);
 anim::CompressOptions compress_options(const gltf::Asset& asset, double error, double shell, double unit, double rate);
+// The key formats of a model drawn with or without --compress (render, view).
+anim::BuildOptions keys_of(const gltf::Asset& asset, bool compress, double error, double shell, double unit, double rate);
 // A model file with at least one animation and animation index `animation` in range (UsageError).
 gltf::Asset load_animated_model(const std::string& file, int animation);
 }  // namespace quatvk::tools
