@@ -84,9 +84,22 @@ void sample_rows(const Device& device, const std::string& family, const Animatio
     // The storage-buffer row is the shader before texel reads (AnimationEngineOptions::texel_reads).
     std::vector<Variant> variants = {{"gpu", {}, 2.0 * 16 * paths + 48},
                                      {"gpu storage-buffer reads", {}, 2.0 * 16 * paths + 48, false}};
-    if (quantized)
+    if (quantized) {
         variants.push_back({"gpu quantized keys", {RotationFormat::smallest_three_48, VectorFormat::range_16, {}},
                             2.0 * 6 * paths + 48});
+        // Compact keys (CompressOptions' defaults: 0.01 cm at 3 cm): bytes per joint read, on
+        // average, the set's compact words over its joint-samples, two samples a joint.
+        BuildOptions compact;
+        compact.compress.enabled = true;
+        const GpuAnimationSet c = build(set, compact);
+        double joint_samples = 0;
+        for (std::size_t k = 0; k < set.clips.size(); ++k) {
+            std::size_t keys = 0;
+            for (const Track& t : set.clips[k].tracks) keys = std::max(keys, t.times.size());
+            joint_samples += double(keys) * double(c.clips()[k].min_joints);
+        }
+        variants.push_back({"gpu compact keys", compact, 2.0 * double(c.key_bytes()) / std::max(joint_samples, 1.0) + 48});
+    }
     std::vector<std::unique_ptr<AnimationEngine>> engines;
     std::vector<const PoseView*> views(variants.size(), nullptr);
     std::vector<CrowdRow> rows(variants.size() + 1);
