@@ -61,14 +61,15 @@ CompactKeys compact_begin(uvec4 c0, uvec4 c1, float t) {
     return ck;
 }
 
-// An entry's bits per component (xyz) and dropped component (w): bx + 22·(by + 22·(bz + 22·d)).
+// An entry's bits per component (xyz: 4-bit codes, 0–13 that many, 14: 16, 15: 19) and the
+// dropped component (w).
+uint compact_bits_of(uint c) { return c < 14u ? c : (c == 14u ? 16u : 19u); }
 uvec4 compact_bits(uint e1) {
     uint p = e1 >> 16;
-    const uint B = QUATVK_COMPACT_BIT_CODES;
-    return uvec4(p % B, (p / B) % B, (p / (B * B)) % B, p / (B * B * B));
+    return uvec4(compact_bits_of(p & 15u), compact_bits_of((p >> 4) & 15u), compact_bits_of((p >> 8) & 15u), (p >> 12) & 3u);
 }
 
-// b bits (≤ 21) from bit o (< 96) of the three words x.
+// b bits (≤ 19) from bit o (< 96) of the three words x.
 uint compact_field(uvec3 x, uint o, uint b) {
     uint lo = o < 32u ? x.x : (o < 64u ? x.y : x.z);
     uint hi = o < 32u ? x.y : (o < 64u ? x.z : 0u);
@@ -95,8 +96,7 @@ vec3 compact_sample(uint data, uint bit, uvec2 entry, uvec4 b, vec3 lo, vec3 ext
     uvec3 code = uvec3(compact_field(x, s, b.x), compact_field(x, s + b.x, b.y), compact_field(x, s + b.x + b.y, b.z));
     vec3 seg_lo = vec3(uvec3(entry.x & 255u, (entry.x >> 8) & 255u, (entry.x >> 16) & 255u)) * (1.0 / 255.0);
     vec3 seg_extent = vec3(uvec3(entry.x >> 24, entry.y & 255u, (entry.y >> 8) & 255u)) * (1.0 / 255.0);
-    vec3 f = vec3(code) / vec3((uvec3(1u) << b.xyz) - 1u);
-    f = mix(f, vec3(0.5), equal(b.xyz, uvec3(0u)));
+    vec3 f = (vec3(code) + 0.5) * uintBitsToFloat((127u - b.xyz) << 23);  // the middle of the code's cell, · 2^−bits
     return lo + (seg_lo + seg_extent * f) * extent;
 }
 

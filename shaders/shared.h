@@ -150,9 +150,9 @@
 //     per sample
 //   G × A segment entries, 2 words each (segment-major, from P + R + 2G): the track's range over
 //     the segment as 8-bit fractions of its clip range (word 0: min.x, min.y, min.z, extent.x;
-//     word 1: extent.y, extent.z) of its three stored components, and from bit 16 of word 1
-//     bx + 22·(by + 22·(bz + 22·d)): bits per component (0–21) and, for a rotation, the
-//     component d the segment drops
+//     word 1: extent.y, extent.z) of its three stored components, and from bit 16 of word 1 three
+//     4-bit codes of the bits per component (codes 0–13: that many bits, 14: 16 bits, 15: 19
+//     bits) and 2 bits: for a rotation, the component d the segment drops
 //   data: per segment, sample after sample, each sample the animated tracks in joint, path order,
 //     the three components' codes (LSB first, across words); then two words of padding.
 // Tracks are in joint order, rotation, translation, scale; each joint's paths in its grid record
@@ -160,14 +160,14 @@
 // (else constant). A rotation stores the three components other than d, of the sign that makes
 // component d ≥ 0 in that segment ("smallest three" per segment: d is the component farthest from
 // 0 over the segment), and d is rebuilt as sqrt(1 − the others' squares).
-// A value: clip min + (segment min + segment extent · code / (2^bits − 1)) · clip extent, with
-// segment min and extent in 1/255ths; 0 bits: the middle of the segment's range.
+// A value: clip min + (segment min + segment extent · (code + ½) / 2^bits) · clip extent, with
+// segment min and extent in 1/255ths (the middle of the code's cell: no division, and 0 bits is
+// the middle of the segment's range).
 #define QUATVK_COMPACT_SEGMENT 16u         // samples per segment
 #define QUATVK_COMPACT_SEGMENT_SHIFT 4u
 #define QUATVK_COMPACT_HEADER_WORDS 4u
-#define QUATVK_COMPACT_MAX_BITS 21u        // per component: 3 components and an offset fit in 3 words
+#define QUATVK_COMPACT_MAX_BITS 19u        // per component: 3 components and an offset fit in 3 words
 #define QUATVK_COMPACT_PAD_WORDS 2u        // after a clip's data: every 3-word read stays inside
-#define QUATVK_COMPACT_BIT_CODES 22u       // bits per component 0–21, packed base 22 with the drop index
 #define QUATVK_CLIP_COMPACT 8u             // clips[2c].z bit: a compact clip
 
 // ---- Animation stages (anim_jobs.hpp; anim_blend.comp, anim_local_to_model.comp, anim_skin.comp) ---

@@ -41,9 +41,16 @@ float u2f(std::uint32_t u) { return std::bit_cast<float>(u); }
 float decode_component(float clip_lo, float clip_extent, std::uint32_t min8, std::uint32_t ext8, std::uint32_t bits,
                        std::uint32_t code) {
     const float seg_lo = float(min8) * (1.0f / 255.0f), seg_extent = float(ext8) * (1.0f / 255.0f);
-    const float f = bits == 0 ? 0.5f : float(code) / float((1u << bits) - 1u);
+    const float f = (float(code) + 0.5f) * std::bit_cast<float>((127u - bits) << 23);  // · 2^−bits, exact
     return clip_lo + (seg_lo + seg_extent * f) * clip_extent;
 }
+
+// The bit counts a component may have (4-bit codes, shared.h), and steps between them.
+std::uint32_t bits_of_code(std::uint32_t c) { return c < 14 ? c : c == 14 ? 16 : 19; }
+std::uint32_t code_of_bits(std::uint32_t b) { return b < 14 ? b : b == 16 ? 14 : 15; }
+std::uint32_t allowed_at_least(std::uint32_t b) { return b < 14 ? b : b <= 16 ? 16 : 19; }
+std::uint32_t lower_bits(std::uint32_t b) { return b == 19 ? 16 : b == 16 ? 13 : b - 1; }
+std::uint32_t higher_bits(std::uint32_t b) { return b < 13 ? b + 1 : b == 13 ? 16 : 19; }
 
 // The stored components of a path: a rotation's three other than d, a vector's x, y, z.
 std::uint32_t component(std::uint32_t path, std::uint32_t drop, std::uint32_t i) { return path == 0 && i >= drop ? i + 1 : i; }
@@ -58,15 +65,11 @@ glm::vec4 rebuild_rotation(const glm::vec3& v, std::uint32_t drop) {
 
 // Word 1 of a segment entry above its 16 range bits: the bits per component and the drop index.
 std::uint32_t pack_bits(const glm::uvec3& b, std::uint32_t drop) {
-    constexpr std::uint32_t B = QUATVK_COMPACT_BIT_CODES;
-    return b.x + B * (b.y + B * (b.z + B * drop));
+    return code_of_bits(b.x) | code_of_bits(b.y) << 4 | code_of_bits(b.z) << 8 | drop << 12;
 }
 void unpack_bits(std::uint32_t packed, glm::uvec3& b, std::uint32_t& drop) {
-    constexpr std::uint32_t B = QUATVK_COMPACT_BIT_CODES;
-    b.x = packed % B;
-    b.y = packed / B % B;
-    b.z = packed / (B * B) % B;
-    drop = packed / (B * B * B);
+    b = glm::uvec3(bits_of_code(packed & 15u), bits_of_code((packed >> 4) & 15u), bits_of_code((packed >> 8) & 15u));
+    drop = (packed >> 12) & 3u;
 }
 
 std::uint32_t read_bits(std::span<const std::uint32_t> w, std::uint64_t bit, std::uint32_t bits) {
@@ -355,9 +358,9 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
             const std::uint32_t b = t.bits[g][int(i)];
             std::uint32_t code = 0;
             const double seg_lo = t.min8[g][int(i)] / 255.0, seg_ext = t.ext8[g][int(i)] / 255.0;
-            if (b > 0 && seg_ext > 0 && t.extent[c] > 0) {
+            if (b > 0 && seg_ext > 0 && t.extent[c] > 0) {  // the cell the value is in
                 const double norm = (double(v[c]) - double(t.lo[c])) / double(t.extent[c]);
-                const double q = std::round((norm - seg_lo) / seg_ext * double((1u << b) - 1u));
+                const double q = std::floor((norm - seg_lo) / seg_ext * double(1u << b));
                 code = static_cast<std::uint32_t>(std::clamp(q, 0.0, double((1u << b) - 1u)));
             }
             if (codes) (*codes)[int(i)] = code;
@@ -398,7 +401,7 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                                                     : target / (4 * std::sqrt(3.0) * reach[t->joint]);
                 std::uint32_t b = 0;
                 if (span > 0) b = static_cast<std::uint32_t>(std::ceil(std::log2(span / (2 * allowed) + 1))) + 2;
-                t->bits[g][int(i)] = std::min(b, kMaxBits);
+                t->bits[g][int(i)] = allowed_at_least(std::min(b, kMaxBits));
             }
         }
         // Raised until the segment is within the bound, then lowered component by component.
@@ -411,7 +414,7 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
             for (TrackCode* t : animated)
                 for (int c = 0; c < 3; ++c)
                     if (t->bits[g][c] < kMaxBits && t->ext8[g][c] > 0) {
-                        ++t->bits[g][c];
+                        t->bits[g][c] = higher_bits(t->bits[g][c]);
                         raised = true;
                     }
             if (!raised) {
@@ -427,12 +430,13 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
             for (auto it = animated.rbegin(); it != animated.rend(); ++it) {
                 TrackCode& t = **it;
                 for (int c = 0; c < 3; ++c) {
-                    if (t.bits[g][c] == 0) continue;
-                    --t.bits[g][c];
+                    const std::uint32_t was = t.bits[g][c];
+                    if (was == 0) continue;
+                    t.bits[g][c] = lower_bits(was);
                     if (apply(t, g, k0, k1) <= target) {
                         changed = true;
                     } else {
-                        ++t.bits[g][c];
+                        t.bits[g][c] = was;
                         apply(t, g, k0, k1);
                     }
                 }
