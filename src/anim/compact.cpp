@@ -165,8 +165,11 @@ Sampled sample_uniform(const Skeleton& skeleton, const Clip& clip, double rate) 
         throw InvalidInput("clip '" + clip.name + "': " + std::to_string(at.size()) +
                            " samples, over the compact format's 2^24");
     s.samples = static_cast<std::uint32_t>(at.size());
-    if (own) s.step = at.size() >= 2 ? static_cast<float>((double(at.back()) - double(at.front())) / double(at.size() - 1)) : 0.0f;
     s.start = at.front();
+    if (own) {  // played at sample_time(k), not the keys' own times: sampled there (floats apart)
+        s.step = at.size() >= 2 ? static_cast<float>((double(at.back()) - double(at.front())) / double(at.size() - 1)) : 0.0f;
+        for (std::size_t k = 0; k < at.size(); ++k) at[k] = sample_time(s.start, s.step, static_cast<std::uint32_t>(k));
+    }
     AnimationSet one{{skeleton}, {clip}};
     std::vector<Instance> inst(at.size());
     for (std::size_t k = 0; k < at.size(); ++k) inst[k] = {0, 0, at[k], WrapMode::clamp};
@@ -175,6 +178,17 @@ Sampled sample_uniform(const Skeleton& skeleton, const Clip& clip, double rate) 
 }
 
 namespace {
+
+// The original curve halfway between the samples of S (n − 1 poses of every joint).
+std::vector<Transform> sample_midpoints(const Skeleton& skeleton, const Clip& clip, const Sampled& S) {
+    if (S.samples < 2) return {};
+    AnimationSet one{{skeleton}, {clip}};
+    std::vector<Instance> inst(S.samples - 1);
+    for (std::uint32_t k = 0; k + 1 < S.samples; ++k)
+        inst[k] = {0, 0, static_cast<float>(0.5 * (double(sample_time(S.start, S.step, k)) + double(sample_time(S.start, S.step, k + 1)))),
+                   WrapMode::clamp};
+    return sample_cpu(one, inst).local;
+}
 
 // The encoder's state over one clip: reference and current poses, model transforms, errors.
 struct Search {
@@ -206,8 +220,9 @@ struct Search {
         model = ref_model;
     }
     // Joint j's current local transforms changed over samples [k0, k1): re-pose its descendants;
-    // the largest error among them.
-    double repose(std::size_t j, std::size_t k0, std::size_t k1) {
+    // the largest error among them. With a `limit`, it stops at the first error over it (the
+    // state is then half updated: restore() a save() from before).
+    double repose(std::size_t j, std::size_t k0, std::size_t k1, double limit = INFINITY) {
         double worst = 0;
         glm::dvec3 v[3];
         for (std::size_t k = k0; k < k1; ++k) {
@@ -218,7 +233,62 @@ struct Search {
                 quatvk::detail::joint_vertices(model[i], shell, v);
                 error[i] = quatvk::detail::vertex_error(&ref_vertices[3 * i], v);
                 worst = std::max(worst, error[i]);
+                if (worst > limit) return worst;
             }
+        }
+        return worst;
+    }
+    // What repose(j, k0, k1) changes, copied and put back (cheaper than re-posing a rejected step).
+    struct Saved {
+        std::vector<quatvk::detail::AffineD> model;
+        std::vector<double> error;
+        std::vector<quatvk::detail::AffineD> local;
+        std::vector<Transform> current;
+    };
+    void save(std::size_t j, std::size_t k0, std::size_t k1, Saved& s) const {
+        s.model.clear(), s.error.clear(), s.local.clear(), s.current.clear();
+        for (std::size_t k = k0; k < k1; ++k) {
+            s.local.push_back(local[k * J + j]);
+            s.current.push_back(current[k * J + j]);
+            for (const std::uint32_t d : descendants[j]) {
+                s.model.push_back(model[k * J + d]);
+                s.error.push_back(error[k * J + d]);
+            }
+        }
+    }
+    void restore(std::size_t j, std::size_t k0, std::size_t k1, const Saved& s) {
+        std::size_t a = 0, b = 0;
+        for (std::size_t k = k0; k < k1; ++k, ++a) {
+            local[k * J + j] = s.local[a];
+            current[k * J + j] = s.current[a];
+            for (const std::uint32_t d : descendants[j]) {
+                model[k * J + d] = s.model[b];
+                error[k * J + d] = s.error[b++];
+            }
+        }
+    }
+    // The largest joint error halfway between samples k and k + 1: the current poses
+    // interpolated (slerp on the shortest path, lerp) against the reference there.
+    double midpoint_error(std::size_t k, const std::vector<Transform>& mid_reference) const {
+        double worst = 0;
+        std::vector<quatvk::detail::AffineD> m(J), r(J);
+        glm::dvec3 a[3], b[3];
+        for (std::size_t j = 0; j < J; ++j) {
+            const Transform& x = current[k * J + j];
+            const Transform& y = current[(k + 1) * J + j];
+            Transform mid = x;
+            glm::dquat qa(x.rotation), qb(y.rotation);
+            if (glm::dot(qa, qb) < 0) qb = -qb;
+            mid.rotation = glm::quat(glm::slerp(qa, qb, 0.5));
+            mid.translation = 0.5f * (x.translation + y.translation);
+            mid.scale = 0.5f * (x.scale + y.scale);
+            const quatvk::detail::AffineD l = quatvk::detail::local_affine(mid);
+            const quatvk::detail::AffineD lr = quatvk::detail::local_affine(mid_reference[k * J + j]);
+            m[j] = parents[j] < 0 ? l : quatvk::detail::compose(m[std::size_t(parents[j])], l);
+            r[j] = parents[j] < 0 ? lr : quatvk::detail::compose(r[std::size_t(parents[j])], lr);
+            quatvk::detail::joint_vertices(r[j], shell, a);
+            quatvk::detail::joint_vertices(m[j], shell, b);
+            worst = std::max(worst, quatvk::detail::vertex_error(a, b));
         }
         return worst;
     }
@@ -379,7 +449,9 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
         t->ext8.assign(G, glm::uvec3(0));
         t->bits.assign(G, glm::uvec3(0));
     }
-    for (std::uint32_t g = 0; g < G; ++g) {
+    // One segment's ranges and bits within `seg_target` at its samples; false where even the
+    // most bits a component has do not reach it (rep.note says so).
+    auto search_segment = [&](std::uint32_t g, double seg_target) {
         const std::size_t k0 = std::size_t(g) * kSegment, k1 = std::min<std::size_t>(n, k0 + kSegment);
         for (TrackCode* t : animated) {
             for (std::uint32_t i = 0; i < 3; ++i) {
@@ -397,19 +469,20 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                 // The local estimate: a component's rounding moves the joint's vertices by about
                 // its error times the reach (rotations) or the parent's scale (translations).
                 const double span = x8 / 255.0 * t->extent[c];
-                const double allowed = t->path == 1 ? target / (std::sqrt(3.0) * pscale[t->joint])
-                                                    : target / (4 * std::sqrt(3.0) * reach[t->joint]);
+                const double allowed = t->path == 1 ? seg_target / (std::sqrt(3.0) * pscale[t->joint])
+                                                    : seg_target / (4 * std::sqrt(3.0) * reach[t->joint]);
                 std::uint32_t b = 0;
                 if (span > 0) b = static_cast<std::uint32_t>(std::ceil(std::log2(span / (2 * allowed) + 1))) + 2;
                 t->bits[g][int(i)] = allowed_at_least(std::min(b, kMaxBits));
             }
         }
-        // Raised until the segment is within the bound, then lowered component by component.
+        // Raised until the segment is within the bound, then lowered component by component,
+        // a rejected step undone from a copy of what it re-posed.
         for (;;) {
             double worst = 0;
             for (TrackCode* t : animated) worst = std::max(worst, apply(*t, g, k0, k1));
             worst = std::max(worst, search.max_error(k0, k1));
-            if (worst <= target) break;
+            if (worst <= seg_target) break;
             bool raised = false;
             for (TrackCode* t : animated)
                 for (int c = 0; c < 3; ++c)
@@ -422,9 +495,10 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                 std::snprintf(buf, sizeof buf, "%.3g over the bound at %u bits a component (samples %zu-%zu)", worst,
                               kMaxBits, k0, k1 - 1);
                 rep.note = buf;
-                return out;
+                return false;
             }
         }
+        Search::Saved saved;
         for (bool changed = true; changed;) {
             changed = false;
             for (auto it = animated.rbegin(); it != animated.rend(); ++it) {
@@ -432,16 +506,40 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                 for (int c = 0; c < 3; ++c) {
                     const std::uint32_t was = t.bits[g][c];
                     if (was == 0) continue;
+                    search.save(t.joint, k0, k1, saved);
                     t.bits[g][c] = lower_bits(was);
-                    if (apply(t, g, k0, k1) <= target) {
+                    for (std::size_t k = k0; k < k1; ++k) set_path(search.current[k * J + t.joint], t.path, quantize(t, g, k, nullptr));
+                    if (search.repose(t.joint, k0, k1, seg_target) <= seg_target) {
                         changed = true;
                     } else {
                         t.bits[g][c] = was;
-                        apply(t, g, k0, k1);
+                        search.restore(t.joint, k0, k1, saved);
                     }
                 }
             }
         }
+        return true;
+    };
+    // Every segment within the bound at its samples; then halfway between samples, where the
+    // decoded keys' interpolation may stray further (a fast turn): a segment next to a midpoint
+    // over 97 % of the bound is searched again for less. (The final measurement, anim::build's,
+    // is against the original curve with sample_cpu.)
+    std::vector<double> seg_target(G, target);
+    for (std::uint32_t g = 0; g < G; ++g)
+        if (!search_segment(g, seg_target[g])) return out;
+    const std::vector<Transform> mid_reference = sample_midpoints(skeleton, clip, S);
+    for (int pass = 0; pass < 6; ++pass) {
+        std::vector<char> redo(G, 0);
+        for (std::size_t k = 0; k + 1 < n; ++k)
+            if (search.midpoint_error(k, mid_reference) > 0.97 * o.error) redo[k / kSegment] = redo[(k + 1) / kSegment] = 1;
+        bool any = false;
+        for (std::uint32_t g = 0; g < G; ++g)
+            if (redo[g]) {
+                any = true;
+                seg_target[g] *= 0.7;
+                if (!search_segment(g, seg_target[g])) return out;
+            }
+        if (!any) break;
     }
 
     // 3. The words.

@@ -192,7 +192,7 @@ void check_layout(const GpuAnimationSet& set, const std::string& who) {
             if (!ok) bad(clip + "compact record");
             std::vector<std::uint32_t> paths;
             const compact::View v = compact_view(set, c, paths);
-            compact::check(v, who + ": " + clip);  // counts, offsets, bits and ranges inside the words
+            compact::check(v, who + ": clip " + std::to_string(c));  // counts, offsets, bits and ranges inside the words
             std::size_t k = 0;
             for (const auto& sk : A.skeleton_summaries)
                 for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {

@@ -69,6 +69,7 @@ VirtualVertexReport VirtualVertexMetric::compare(std::span<const anim::Transform
         }
     }
     r.count = errors.size();
+    if (errors.empty()) return r;  // no poses: nothing measured
     // The 99th percentile: the smallest error at least 99 % of the joint-samples do not exceed.
     const std::size_t k = std::min(errors.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * double(errors.size()))) - 1);
     std::nth_element(errors.begin(), errors.begin() + static_cast<std::ptrdiff_t>(k), errors.end());

@@ -12,6 +12,7 @@
 #include <quatvk/gltf.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -379,7 +380,9 @@ int run_build(const BuildCommand& o) {
     anim::BuildOptions options;
     anim::BuildReport report;
     if (o.compress) options.compress = compress_options(asset, o.error, o.shell, o.unit, o.rate);
+    const auto t0 = std::chrono::steady_clock::now();
     const anim::GpuAnimationSet set = anim::build(authored, options, &report);
+    const double build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     try {
         anim::save(set, o.output);
     } catch (const Error& e) {
@@ -393,6 +396,8 @@ int run_build(const BuildCommand& o) {
     const anim::CompressOptions& c = options.compress;
     std::printf("compressed: error bound %.4g, shell %.4g (the file's units), resampling %.4g Hz\n", c.error, c.shell, c.rate);
     std::size_t before = 0, after = 0;
+    double raw = 0;  // ACL's raw size: 10 floats per bone per sample
+    for (const anim::ClipBuildReport& r : report.clips) raw += 40.0 * r.joints * std::max<std::uint32_t>(r.samples, 1);
     for (std::size_t i = 0; i < report.clips.size(); ++i) {
         const anim::ClipBuildReport& r = report.clips[i];
         const std::size_t b0 = plain.clip_bytes(i), b1 = set.clip_bytes(i);
@@ -410,7 +415,8 @@ int run_build(const BuildCommand& o) {
         if (!r.note.empty()) std::printf("; %s", r.note.c_str());
         std::printf("\n");
     }
-    std::printf("clips: %zu -> %zu bytes (%.2fx smaller)\n", before, after, after ? double(before) / double(after) : 0.0);
+    std::printf("clips: %zu -> %zu bytes (%.2fx smaller); built in %.3f s, one thread (%.1f MB/s of raw)\n", before, after,
+                after ? double(before) / double(after) : 0.0, build_seconds, raw / build_seconds / 1e6);
     std::fflush(stdout);
     return 0;
 }
