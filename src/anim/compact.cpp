@@ -222,10 +222,11 @@ struct Search {
     // Joint j's current local transforms changed over samples [k0, k1): re-pose its descendants;
     // the largest error among them. With a `limit`, it stops at the first error over it (the
     // state is then half updated: restore() a save() from before).
-    double repose(std::size_t j, std::size_t k0, std::size_t k1, double limit = INFINITY) {
+    double repose(std::size_t j, std::size_t k0, std::size_t k1, double limit = INFINITY, std::size_t* stopped = nullptr) {
         double worst = 0;
         glm::dvec3 v[3];
         for (std::size_t k = k0; k < k1; ++k) {
+            if (stopped) *stopped = k;
             local[k * J + j] = quatvk::detail::local_affine(current[k * J + j]);
             for (const std::uint32_t d : descendants[j]) {
                 const std::size_t i = k * J + d;
@@ -361,11 +362,20 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
     for (TrackCode& t : tracks) {
         glm::vec4 rv = path_value(skeleton.rest_pose[t.joint], t.path);
         if (t.path == 0) rv /= std::sqrt(glm::dot(rv, rv));
-        set_all(t, rv);
-        if (search.repose(t.joint, 0, n) <= class_target) {
+        bool exact = true;  // every sample the rest value itself (a one-key track of the rest, often): nothing moves
+        for (std::size_t k = 0; k < n && exact; ++k) exact = raw(t, k) == rv;
+        if (exact) {
             t.kind = TrackCode::rest;
             continue;
         }
+        // A try stops at the first sample over the bound; `touched` samples are re-posed back.
+        std::size_t touched = 0, stop = 0;
+        set_all(t, rv);
+        if (search.repose(t.joint, 0, n, class_target, &stop) <= class_target) {
+            t.kind = TrackCode::rest;
+            continue;
+        }
+        touched = stop + 1;
         glm::vec4 c = raw(t, n / 2);  // a rotation: the middle sample, exact in four floats
         if (t.path != 0) {
             glm::vec4 lo(INFINITY), hi(-INFINITY);
@@ -377,13 +387,14 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
         }
         t.constant_value = c;
         set_all(t, c);
-        if (search.repose(t.joint, 0, n) <= class_target) {
+        if (search.repose(t.joint, 0, n, class_target, &stop) <= class_target) {
             t.kind = TrackCode::constant;
             continue;
         }
+        touched = std::max(touched, stop + 1);
         t.kind = TrackCode::animated;
         for (std::size_t k = 0; k < n; ++k) set_path(search.current[k * J + t.joint], t.path, raw(t, k));
-        search.repose(t.joint, 0, n);
+        search.repose(t.joint, 0, touched);
         // Per segment, the dropped component: the one farthest from 0 at every sample.
         t.drop.assign(G, 0u);
         for (std::uint32_t g = 0; t.path == 0 && g < G; ++g) {
