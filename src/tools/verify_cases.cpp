@@ -499,7 +499,8 @@ Crowd verify_crowd(std::uint32_t seed, std::size_t instances) {
 
 // GPU sample() of a crowd against sample_cpu with the pose tolerances; quantized keys add the
 // derived bounds of crowd --verify (positions and matrices then relative to the crowd's extent).
-Outcome crowd_case(const CaseContext& c, bool grid, bool quantized) {
+// Compact keys: against the CPU reference of what the set holds (anim::decode), float bounds.
+Outcome crowd_case(const CaseContext& c, bool grid, bool quantized, bool compact = false) {
     const Crowd crowd = verify_crowd(7, c.quick ? 100 : 300);
     AnimationEngineOptions eo;
     eo.grid_fast_path = grid;
@@ -507,10 +508,12 @@ Outcome crowd_case(const CaseContext& c, bool grid, bool quantized) {
     AnimationEngine gpu(c.device, eo);
     BuildOptions formats;
     if (quantized) formats = {RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
-    gpu.upload(build(crowd.set, formats));
+    formats.compress.enabled = compact;
+    const GpuAnimationSet built = build(crowd.set, formats);
+    gpu.upload(built);
     PoseBatch got;
     gpu.sample(crowd.instances, got);
-    const PoseBatch want = sample_cpu(crowd.set, crowd.instances);
+    const PoseBatch want = sample_cpu(compact ? decode(built) : crowd.set, crowd.instances);
     const std::size_t n = want.local.size();
     if (got.local.size() != n || got.model.size() != n) throw std::runtime_error("GPU pose of another size");
     std::vector<double> angle(n), translation(n), model(n), skinning(n);
@@ -735,6 +738,13 @@ void add_anim_cases(std::vector<Case>& cases) {
                                             : ", float keys, ") +
                                  crowd,
                              {}, [grid, quantized](const CaseContext& c) { return crowd_case(c, grid, quantized); }});
+    for (bool grid : {true, false})
+        cases.push_back({std::string("anim.crowd.") + (grid ? "grid" : "general") + ".compact",
+                         std::string(grid ? "grid path" : "general path (grid_fast_path off)") +
+                             ", compact keys (BuildOptions::compress, 0.01 cm at 3 cm), the default crowd (seed 7; quick 100, full "
+                             "300 instances x 64 joints, inverse binds, random times), against sample_cpu of anim::decode (what "
+                             "the set holds) with the float bounds",
+                         {}, [grid](const CaseContext& c) { return crowd_case(c, grid, false, true); }});
     cases.push_back({"anim.crowd.grid.int64-access",
                      "grid path with the 64-bit buffer-access shader (shaderInt64) against the 32-bit one, storage-buffer reads: bit for bit",
                      {Feature::shader_int64}, crowd_int64_case});

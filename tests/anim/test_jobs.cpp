@@ -88,9 +88,12 @@ TEST_CASE("jobs: sample → local-to-model → skin in one frame reproduces samp
     co.seed = 41;  // fixed seed: clips, times, wrap modes
     Crowd crowd = generate_crowd(co);
     // Float and quantized keys (the sample stage runs the sampling shaders of sample()).
+    // Compact keys too: the stages decode them with the same shader code as sample().
     const BuildOptions quantized{RotationFormat::smallest_three_48, VectorFormat::range_16, {}};
+    BuildOptions compact;
+    compact.compress.enabled = true;
     for (const bool grid : {true, false})
-    for (const BuildOptions& keys : {BuildOptions{}, quantized}) {
+    for (const BuildOptions& keys : {BuildOptions{}, quantized, compact}) {
         AnimationEngineOptions o;
         o.grid_fast_path = grid;
         AnimationEngine e(o);
@@ -106,7 +109,8 @@ TEST_CASE("jobs: sample → local-to-model → skin in one frame reproduces samp
             REQUIRE(frame.add(LocalToModelJob{&local, {}, &model}));
             REQUIRE(frame.add(SkinJob{&model, &skin}));
             frame.run();
-            INFO((grid ? "grid" : "general") << " path, round " << round << (keys == quantized ? ", quantized keys" : ""));
+            INFO((grid ? "grid" : "general") << " path, round " << round << (keys == quantized ? ", quantized keys" : "")
+                                             << (keys == compact ? ", compact keys" : ""));
             PoseBatch staged;
             staged.first_joint.assign(local.first_joint().begin(), local.first_joint().end());
             staged.local.assign(local.transforms().begin(), local.transforms().end());

@@ -762,10 +762,18 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
             const vulkan::GpuInstances ok{.instances = {list, 0, kCapacity * 16}, .count = {count, 0, 4}, .capacity = kCapacity};
             // The set whole, then split by clips into pages (a set over one binding: a page per clip
             // here): each page's dispatch poses its clips' records, the first one the invalid ones.
-            const std::size_t clip_bytes = anim::build(crowd.set).key_bytes() / 3;
-            for (const std::size_t limit : {std::size_t(0), clip_bytes + clip_bytes / 2}) {
-                INFO((limit ? "paged set" : "whole set"));
-                const anim::ResidentSet set(device, crowd.set, anim::ResidentSetOptions{.max_set_buffer_bytes = limit});
+            // Float keys, then compact keys (decoded by the same general path; the reference is
+            // then what the set holds, anim::decode).
+            for (const bool compact : {false, true})
+            for (const std::size_t part : {0, 1}) {
+                anim::BuildOptions keys;
+                keys.compress.enabled = compact;
+                const anim::GpuAnimationSet built = anim::build(crowd.set, keys);
+                const anim::AnimationSet reference = compact ? anim::decode(built) : crowd.set;
+                const std::size_t clip_bytes = built.key_bytes() / 3;
+                const std::size_t limit = part ? clip_bytes + clip_bytes / 2 : 0;
+                INFO((limit ? "paged set" : "whole set") << (compact ? ", compact keys" : ""));
+                const anim::ResidentSet set(device, built, anim::ResidentSetOptions{.max_set_buffer_bytes = limit});
                 CHECK(set.pages() == (limit ? 3u : 1u));
                 anim::AnimationEngine engine(set);
                 anim::Frame frame_slot(engine);
@@ -796,7 +804,7 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
                                          i % 2 ? anim::WrapMode::loop : anim::WrapMode::clamp});
                         slot.push_back(i);
                     }
-                    const anim::PoseBatch want = anim::sample_cpu(crowd.set, valid);
+                    const anim::PoseBatch want = anim::sample_cpu(reference, valid);
                     const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
                     double worst = 0;
                     for (std::size_t k = 0; k < valid.size(); ++k)

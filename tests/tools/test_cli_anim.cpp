@@ -127,3 +127,36 @@ TEST_CASE("cli crowd rejects bad input with exit 2 and one line", "[cli][anim]")
         CHECK(r.out.empty());
     }
 }
+
+// Compact keys on the generated crowd (issue 27): verified against the CPU reference of what the
+// set holds, and within the requested bound of the float clips in the virtual-vertex metric.
+TEST_CASE("cli crowd --compress: verified, and within the bound of the float clips", "[cli][anim][compact]") {
+    QUATVK_REQUIRE_DEVICE();
+    const auto r = run_cli({"crowd", "--instances", "60", "--calls", "2", "--compress", "--verify", "--json"}, {"QUATVK_VALIDATION=1"});
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j["compact"] == true);
+    CHECK(j["within_tolerance"] == true);
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1e-6);
+    CHECK(j["virtual_vertex_vs_float"]["max"].get<double>() <= 1e-4);  // CompressOptions' default bound, meters
+    CHECK(j["virtual_vertex_vs_float"]["max"].get<double>() > 0);
+    CHECK(j["key_bytes"].get<double>() * 5 < j["key_bytes_float"].get<double>());
+}
+
+TEST_CASE("cli crowd --set and --compress: bad input, one line and exit 2", "[cli][anim][compact]") {
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"crowd", "--compress", "--error", "-1"},
+             {"crowd", "--compress", "--shell", "0"},
+             {"crowd", "--compress", "--error", "nan"},
+             {"crowd", "--error", "0.001"},
+             {"crowd", "--compress", "--keys", "quantized"},
+             {"crowd", "--set", "missing.qvk"},
+             {"crowd", "--set", "missing.glb", "--blend", "2"}}) {
+        const auto r = run_cli(args);
+        INFO(args.back() << ": " << r.err);
+        CHECK(r.exit_code == 2);
+        CHECK(r.err_lines() == 1);
+    }
+}

@@ -451,3 +451,54 @@ TEST_CASE("cli render: an FBX and a .x file drawn straight from the file as from
         CHECK(differ * 100 <= drawn);    // and both routes draw the same pixels, but for 1 % at the edges
     }
 }
+
+// Compact keys on real motion capture (issue 27): a BVH file has no unit, so --compress needs
+// --unit; the measured error the command prints stays within the bound; the .qvk reads back with
+// its key format, and the GPU samples it as the CPU reference of what it holds (anim::decode).
+TEST_CASE("cli build --compress on CMU motion capture: within the bound, info, sample and crowd --set verified",
+          "[cli][assimp][compact]") {
+    QUATVK_REQUIRE_ASSIMP_MODELS();
+    const std::string bvh = (kModels / "BVH" / "01_01.bvh").string();
+    const std::string qvk = (scratch() / "01_01_compact.qvk").string();
+    const CliRun no_unit = run_cli({"build", bvh, "-o", qvk, "--compress"});
+    CHECK(no_unit.exit_code == 2);
+    CHECK(no_unit.err_lines() == 1);
+    CHECK_THAT(no_unit.err, Catch::Matchers::Contains("--unit"));
+    const CliRun r = run_cli({"build", bvh, "-o", qvk, "--compress", "--unit", "0.0564"});
+    INFO(r.out << r.err);
+    REQUIRE(r.exit_code == 0);
+    const std::size_t at = r.out.find("error max ");
+    REQUIRE(at != std::string::npos);
+    CHECK_THAT(r.out, Catch::Matchers::Contains(": compact, 2752 samples at 120 Hz"));
+    const double max_error = std::strtod(r.out.c_str() + at + std::strlen("error max "), nullptr);
+    CHECK(max_error > 0);
+    CHECK(max_error <= 1e-4 / 0.0564);  // 0.01 cm in CMU units
+    const CliRun info = run_cli({"info", qvk});
+    REQUIRE(info.exit_code == 0);
+    CHECK_THAT(info.out, Catch::Matchers::Contains("compact keys"));
+    QUATVK_REQUIRE_DEVICE();
+    const CliRun crowd = run_cli({"crowd", "--set", qvk, "--instances", "40", "--calls", "2", "--verify"}, {"QUATVK_VALIDATION=1"});
+    INFO(crowd.out << crowd.err);
+    CHECK(crowd.exit_code == 0);
+    CHECK(crowd.err.empty());
+    CHECK_THAT(crowd.out, Catch::Matchers::Contains("within tolerance"));
+    // sample: the GPU against the CPU reference of the built set, rotation by rotation.
+    const std::string times = "0,3.3,7.77,12.01,22.9";
+    const CliRun gpu = run_cli({"sample", qvk, "--times", times, "--csv", "-"});
+    const CliRun cpu = run_cli({"sample", qvk, "--times", times, "--device", "cpu", "--csv", "-"});
+    REQUIRE(gpu.exit_code == 0);
+    REQUIRE(cpu.exit_code == 0);
+    const auto g = lines(gpu.out), c = lines(cpu.out);
+    REQUIRE(g.size() == c.size());
+    REQUIRE(g.size() > 100);
+    double worst = 0;
+    for (std::size_t i = 1; i < g.size(); ++i) {
+        const auto a = fields(g[i]), b = fields(c[i]);
+        REQUIRE(a.size() == 7);
+        REQUIRE(b.size() == 7);
+        const glm::dquat qa(std::stod(a[6]), std::stod(a[3]), std::stod(a[4]), std::stod(a[5]));
+        const glm::dquat qb(std::stod(b[6]), std::stod(b[3]), std::stod(b[4]), std::stod(b[5]));
+        worst = std::max(worst, quatvk::angle_between(qa, qb));
+    }
+    CHECK(worst <= 1e-6);  // the pose tolerance (docs/accuracy.md)
+}

@@ -327,8 +327,8 @@ TEST_CASE("quatvk build, info and sample: bad or damaged files exit 2 with one l
     const std::string file = test_file();
     const std::string qvk = (temp_dir() / "cli_bad.qvk").string();
     REQUIRE(run_quatvk({"build", file, "-o", qvk}).exit_code == 0);
-    require_usage_error(run_quatvk({"sample", qvk, "--times", "0", "--device", "cpu", "--csv", "-"}),
-                        "--device cpu needs the glTF file");
+    require_usage_error(run_quatvk({"sample", qvk, "--times", "0", "--device", "tpu", "--csv", "-"}), "tpu");
+    require_usage_error(run_quatvk({"build", file, "-o", qvk, "--error", "0.001"}), "--error, --shell and --unit go with --compress");
     require_usage_error(run_quatvk({"sample", qvk, "--times", "0", "--animation", "5", "--csv", "-"}),
                         "has 2 clip(s)");
     std::string bytes = slurp(qvk);
