@@ -271,6 +271,7 @@ void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
     uint jj = s0.x + j;
     vec4 jt = anim_rest_translation(jj);  // rest translation, parent in .w
     int parent = int(jt.w);
+    vec4 r, tr, sc;
     if (ANIM_HAS_COMPACT && (c.z & QUATVK_CLIP_COMPACT) != 0u) {
         // A compact clip: walk the grid records of the joints before j to find its tracks' words
         // (the grid shader walks every joint in order and needs no such walk).
@@ -278,31 +279,22 @@ void pose_joint_of(uvec4 inst, uvec4 s0, uint bind, uvec4 c, float t, uint j) {
         CompactKeys ck = compact_begin(c, c1, t);
         for (uint i = 0u; i < j && i < c.y; ++i) compact_skip_joint(ck, anim_grid_joint(c1.w + s0.x + i).w >> QUATVK_TRACK_FLAGS_SHIFT);
         uint g = j < c.y ? anim_grid_joint(c1.w + jj).w >> QUATVK_TRACK_FLAGS_SHIFT : 0u;
-        vec4 r, tr, sc;
         if (!compact_path(ck, g, 0u, r)) r = anim_rest_rotation(jj);
         if (!compact_path(ck, g, 1u, tr)) tr = vec4(jt.xyz, 0.0);
         if (!compact_path(ck, g, 2u, sc)) sc = anim_rest_scale(jj);
-        uint o = inst.w + j;
-        if (ANIM_WRITE_LOCAL) {
-            local_out[3u * o] = r;
-            local_out[3u * o + 1u] = tr;
-            local_out[3u * o + 2u] = sc;
+    } else {
+        uvec4 rt = uvec4(0u), tt = uvec4(0u), st = uvec4(0u);
+        if (j < c.y) {
+            uint d = c.x + 3u * j;
+            rt = anim_track(d);
+            tt = anim_track(d + 1u);
+            if (ANIM_HAS_SCALE) st = anim_track(d + 2u);
         }
-        if (ANIM_HIERARCHY) compose_and_store(inst.w, o, parent, bind, j, r, tr, sc);
-        return;
+        // Rest values are read only where a path has no track.
+        if ((rt.z & QUATVK_TRACK_KEY_MASK) != 0u) r = anim_sample_track(rt, t, true); else r = anim_rest_rotation(jj);
+        if ((tt.z & QUATVK_TRACK_KEY_MASK) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0); else tr = vec4(jt.xyz, 0.0);
+        if ((st.z & QUATVK_TRACK_KEY_MASK) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0); else sc = anim_rest_scale(jj);
     }
-    uvec4 rt = uvec4(0u), tt = uvec4(0u), st = uvec4(0u);
-    if (j < c.y) {
-        uint d = c.x + 3u * j;
-        rt = anim_track(d);
-        tt = anim_track(d + 1u);
-        if (ANIM_HAS_SCALE) st = anim_track(d + 2u);
-    }
-    // Rest values are read only where a path has no track.
-    vec4 r, tr, sc;
-    if ((rt.z & QUATVK_TRACK_KEY_MASK) != 0u) r = anim_sample_track(rt, t, true); else r = anim_rest_rotation(jj);
-    if ((tt.z & QUATVK_TRACK_KEY_MASK) != 0u) tr = vec4(anim_sample_track(tt, t, false).xyz, 0.0); else tr = vec4(jt.xyz, 0.0);
-    if ((st.z & QUATVK_TRACK_KEY_MASK) != 0u) sc = vec4(anim_sample_track(st, t, false).xyz, 0.0); else sc = anim_rest_scale(jj);
     uint o = inst.w + j;
     if (ANIM_WRITE_LOCAL) {
         local_out[3u * o] = r;
