@@ -39,43 +39,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr float kRate = 30;  // Hz: the hand-made clips' key rate
 
-// test_gpu_sampler.cpp's tolerances for float keys (GPU vs the CPU reference of the same keys):
-// local rotation angle 1e-6 rad, local translation and scale 1e-6, model/skinning matrix elements
-// 1e-5 relative to the matrix's largest element (at least 1).
-constexpr double kAngleTol = 1e-6;
-constexpr double kTranslationTol = 1e-6;
-constexpr double kMatrixTol = 1e-5;
-
-struct Diff {
-    double angle = 0, translation = 0, scale = 0, model = 0, skinning = 0;
-};
-double magnitude(const Mat3x4& m) {
-    double a = 1;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) a = std::max(a, std::abs(double(m.rows[r][c])));
-    return a;
-}
-Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) {
-    REQUIRE(gpu.first_joint == cpu.first_joint);
-    REQUIRE(gpu.local.size() == cpu.local.size());
-    REQUIRE(gpu.model.size() == cpu.model.size());
-    Diff d;
-    for (std::size_t j = 0; j < cpu.local.size(); ++j) {
-        d.angle = std::max(d.angle, angle_between(gpu.local[j].rotation, cpu.local[j].rotation));
-        d.translation = std::max(d.translation, double(glm::distance(gpu.local[j].translation, cpu.local[j].translation)));
-        d.scale = std::max(d.scale, double(glm::distance(gpu.local[j].scale, cpu.local[j].scale)));
-        d.model = std::max(d.model, max_abs_diff(gpu.model[j], cpu.model[j]) / magnitude(cpu.model[j]));
-        d.skinning = std::max(d.skinning, max_abs_diff(gpu.skinning[j], cpu.skinning[j]) / magnitude(cpu.skinning[j]));
-    }
-    return d;
-}
-void check_within(const Diff& d) {
-    CHECK(d.angle <= kAngleTol);
-    CHECK(d.translation <= kTranslationTol);
-    CHECK(d.scale <= kTranslationTol);
-    CHECK(d.model <= kMatrixTol);
-    CHECK(d.skinning <= kMatrixTol);
-}
 void check_no_validation_messages() { CHECK(quatvk::validation_counts().total() == 0); }
 
 BuildOptions compress(double error = 1e-4, double shell = 0.03, double rate = 30) {

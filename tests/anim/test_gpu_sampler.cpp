@@ -29,39 +29,6 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-constexpr double kAngleTol = 1e-6;        // rad, local rotations
-constexpr double kTranslationTol = 1e-6;  // local translations and scales
-constexpr double kMatrixTol = 1e-5;       // model and skinning matrix elements
-
-
-struct Diff {
-    double angle = 0, translation = 0, scale = 0, model = 0, skinning = 0;
-};
-
-// Matrix differences are relative to the matrix's largest element, at least 1 (scale tracks and
-// long chains make elements large; float rounding grows with them).
-double magnitude(const Mat3x4& m) {
-    double a = 1;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) a = std::max(a, std::abs(double(m.rows[r][c])));
-    return a;
-}
-
-Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) {
-    REQUIRE(gpu.first_joint == cpu.first_joint);
-    REQUIRE(gpu.local.size() == cpu.local.size());
-    REQUIRE(gpu.model.size() == cpu.model.size());
-    Diff d;
-    for (std::size_t j = 0; j < cpu.local.size(); ++j) {
-        d.angle = std::max(d.angle, angle_between(gpu.local[j].rotation, cpu.local[j].rotation));
-        d.translation = std::max(d.translation, double(glm::distance(gpu.local[j].translation, cpu.local[j].translation)));
-        d.scale = std::max(d.scale, double(glm::distance(gpu.local[j].scale, cpu.local[j].scale)));
-        d.model = std::max(d.model, max_abs_diff(gpu.model[j], cpu.model[j]) / magnitude(cpu.model[j]));
-        d.skinning = std::max(d.skinning, max_abs_diff(gpu.skinning[j], cpu.skinning[j]) / magnitude(cpu.skinning[j]));
-    }
-    return d;
-}
-
 Diff gpu_vs_cpu(const AnimationSet& set, const std::vector<Instance>& in,
                 HierarchyScheme scheme = HierarchyScheme::automatic) {
     AnimationEngine e;  // a fresh engine: no state from other cases
@@ -70,14 +37,6 @@ Diff gpu_vs_cpu(const AnimationSet& set, const std::vector<Instance>& in,
     PoseBatch gpu;
     e.sample(in, gpu);
     return compare(gpu, sample_cpu(set, in));
-}
-
-void check_within(const Diff& d, double matrix_tol = kMatrixTol) {
-    CHECK(d.angle <= kAngleTol);
-    CHECK(d.translation <= kTranslationTol);
-    CHECK(d.scale <= kTranslationTol);
-    CHECK(d.model <= matrix_tol);
-    CHECK(d.skinning <= matrix_tol);
 }
 
 void check_no_validation_messages() { CHECK(quatvk::validation_counts().total() == 0); }

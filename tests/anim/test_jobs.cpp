@@ -18,8 +18,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-constexpr double kAngleTol = 1e-6;        // rad: the README's local-rotation bound
-constexpr double kTranslationTol = 1e-6;
+// kAngleTol, kTranslationTol: the README's local bounds (anim_test_util.hpp).
 
 const float h = std::sqrt(0.5f);
 
