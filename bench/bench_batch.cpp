@@ -207,8 +207,8 @@ int main(int argc, char** argv) {
         const char* names[3] = {"vec4 per quaternion", "float array per component", "interleaved {a,b,t}"};
         for (std::uint32_t layout = 0; layout < 3; ++layout)
             for (std::uint32_t per : {1u, 2u, 4u}) {
-                gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_bench_layouts, quatvk_spv_bench_layouts_words),
-                                          {8, 32, {layout, per}});
+                gpu::ComputePipeline& pipe =
+                    ctx.pipeline(QUATVK_SHADER(bench_layouts), gpu::Specialization{}.set(0, layout).set(1, per));
                 struct {
                     std::uint32_t base, count, flags, unused;
                     float p[4];
@@ -217,10 +217,10 @@ int main(int argc, char** argv) {
                 std::vector<double> d;
                 for (int r = 0; r <= runs; ++r) {
                     cmd.begin();
-                    cmd.dispatch(pipe,
-                                 {buf[0].range(0, n * 16), buf[1].range(0, n * 16), buf[2].range(0, n * 4),
-                                  buf[3].range(0, n * 16), buf[4].range(0, n * 16), buf[5].range(0, n * 16),
-                                  buf[6].range(0, n * 16), buf[7].range(0, n * 48)},
+                    const std::size_t bytes[8] = {n * 16, n * 16, n * 4, n * 16, n * 16, n * 16, n * 16, n * 48};
+                    gpu::Bindings bindings;  // bench_layouts.comp's bindings 0..7, each layout's buffers
+                    for (std::uint32_t i = 0; i < 8; ++i) bindings.set(i, buf[i].range(0, bytes[i]));
+                    cmd.dispatch(pipe, bindings,
                                  &push, sizeof push, gpu::group_count(lanes, 64));
                     cmd.download(buf[layout == 1 ? 6 : 3]);
                     cmd.run();

@@ -57,9 +57,7 @@ int main(int argc, char** argv) {
                     e.max_error, e.p99_error, options.compress.error);
     }
     double worst = 0;
-    for (std::size_t j = 0; j < cpu.model.size(); ++j)
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::abs(gpu.model[j].rows[r][c] - cpu.model[j].rows[r][c])));
+    for (std::size_t j = 0; j < cpu.model.size(); ++j) worst = std::max(worst, quatvk::check::matrix_difference(gpu.model[j], cpu.model[j]));
     std::printf("1000 instances over all %zu clips: model matrices vs sample_cpu, max abs diff %.2e\n", co.clips, worst);
     double best = 1e9;
     for (int k = 0; k < 20; ++k) {

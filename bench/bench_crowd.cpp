@@ -128,13 +128,13 @@ int main(int argc, char** argv) {
                     dev = e.last_timing().device_seconds;
                 } else {
                     frame.begin();
-                    if (row < 2) frame.add(SampleJob{crowd.instances, &local});
-                    if (row == 1) frame.add(LocalToModelJob{&local, {}, &model});
+                    if (row < 2) frame.add(SampleJob{crowd.instances, &local}).throw_if_failed();
+                    if (row == 1) frame.add(LocalToModelJob{&local, {}, &model}).throw_if_failed();
                     if (row >= 2) {
-                        frame.add(SampleJob{two, &layers});
-                        frame.add(BlendJob{{{&layers, 0, half, {}}, {&layers, n, half, {}}}, {}, &blended});
+                        frame.add(SampleJob{two, &layers}).throw_if_failed();
+                        frame.add(BlendJob{{{&layers, 0, half, {}}, {&layers, n, half, {}}}, {}, &blended}).throw_if_failed();
                     }
-                    if (row == 3) frame.add(LocalToModelJob{&blended, {}, &model});
+                    if (row == 3) frame.add(LocalToModelJob{&blended, {}, &model}).throw_if_failed();
                     frame.run();
                     dev = frame.device_seconds();
                 }

@@ -5,8 +5,10 @@
 #include "check.hpp"
 
 #include <quatvk/anim_engine.hpp>
+#include <quatvk/compare.hpp>
 #include <quatvk/generator.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <vector>
@@ -38,12 +40,13 @@ int main() {
 
         const quatvk::anim::PoseBatch want = quatvk::anim::sample_cpu(crowd.set, crowd.instances);
         const quatvk::Mat3x4& want_m = want.model[want.first_joint[character] + joint];
-        const double worst = std::max(example::matrix_error(model, want.model), example::matrix_error({&m, 1}, {&want_m, 1}));
-        const bool ok = worst <= example::kMatrixTolerance;
+        const double worst =
+            std::max(quatvk::check::relative_matrix_error(model, want.model), quatvk::check::relative_matrix_error(m, want_m));
+        const bool ok = worst <= quatvk::check::pose_bounds.matrix;
         std::printf("%s: %zu characters, %zu joints posed on the GPU; character %zu's joint %zu at (%.4f, %.4f, %.4f); "
                     "worst model-matrix difference from sample_cpu %.3g (relative, bound %.3g)\n",
                     ok ? "ok" : "FAIL", crowd.instances.size(), model.size(), character, joint, m.rows[0][3],
-                    m.rows[1][3], m.rows[2][3], worst, example::kMatrixTolerance);
+                    m.rows[1][3], m.rows[2][3], worst, quatvk::check::pose_bounds.matrix);
         return ok ? 0 : 1;
     } catch (const std::exception& e) {
         std::printf("FAIL: %s\n", e.what());

@@ -9,9 +9,11 @@
 #include "check.hpp"
 #include "host_device.hpp"
 
+#include <quatvk/compare.hpp>
 #include <quatvk/generator.hpp>
 #include <quatvk/vulkan.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <span>
@@ -30,18 +32,19 @@ void animate(HostDevice& host, const quatvk::anim::AnimationSet& animations,
     const quatvk::anim::ResidentSet set(device, animations);  // built and uploaded once
     quatvk::anim::AnimationEngine anim(set);                  // pipelines, once
     struct Slot { quatvk::anim::Frame frame; quatvk::anim::ModelPoses model; };  // one per frame in flight
-    Slot slot[3] = {{quatvk::anim::Frame(anim), anim.make_model_poses(frames[0])},
-                    {quatvk::anim::Frame(anim), anim.make_model_poses(frames[0])},
-                    {quatvk::anim::Frame(anim), anim.make_model_poses(frames[0])}};
+    std::vector<Slot> slots;
+    for (std::size_t i = 0; i < host.frames_in_flight(); ++i)
+        slots.push_back({quatvk::anim::Frame(anim), anim.make_model_poses(frames[0])});
     for (std::size_t k = 0; k < frames.size(); ++k) {
-        Slot& s = slot[k % 3];
-        VkCommandBuffer cmd = host.begin(k % 3);  // after the fence of the slot's last frame
+        const std::size_t i = k % slots.size();
+        Slot& s = slots[i];
+        VkCommandBuffer cmd = host.begin(i);  // after the fence of the slot's last frame
         quatvk::vulkan::begin_frame(s.frame, cmd);
-        if (auto r = s.frame.add(quatvk::anim::PoseJob{frames[k], &s.model}); !r) throw quatvk::Error(r.message);
+        s.frame.add(quatvk::anim::PoseJob{frames[k], &s.model}).throw_if_failed();  // a job that does not validate records nothing
         quatvk::vulkan::end_frame(s.frame);  // recorded, nothing submitted
         quatvk::vulkan::barrier_before_read(device, cmd, VK_PIPELINE_STAGE_TRANSFER_BIT);  // the reader's stage
-        host.read_back(k % 3, quatvk::vulkan::buffer(s.model));  // the renderer's pass: here a copy
-        host.submit(k % 3);                                       // vkQueueSubmit with the slot's fence
+        host.read_back(i, quatvk::vulkan::buffer(s.model));  // the renderer's pass: here a copy
+        host.submit(i);                                       // vkQueueSubmit with the slot's fence
     }
     host.wait_all();  // the GPU is done with quatvk's buffers before they go, and the VkDevice after them
 }
@@ -65,14 +68,14 @@ int main() {
             // Slot k % 3 holds what the last frame that used it read back: frames 9, 10 and 11.
             for (std::size_t k = frames.size() - 3; k < frames.size(); ++k) {
                 const quatvk::anim::PoseBatch want = quatvk::anim::sample_cpu(crowd.set, frames[k]);
-                worst = std::max(worst, example::matrix_error(host.read<quatvk::Mat3x4>(k % 3, joints), want.model));
+                worst = std::max(worst, quatvk::check::relative_matrix_error(host.read<quatvk::Mat3x4>(k % 3, joints), want.model));
             }
         }  // the renderer's device and instance destroyed: what was left on them is reported now
         if (!example::host_validation_clean()) return 1;
-        const bool ok = worst <= example::kMatrixTolerance;
+        const bool ok = worst <= quatvk::check::pose_bounds.matrix;
         std::printf("%s: %zu frames of %zu characters (%zu joints) in 3 frames in flight on the renderer's device; "
                     "the last 3 frames' model matrices within %.3g of sample_cpu (relative, bound %.3g)\n",
-                    ok ? "ok" : "FAIL", frames.size(), crowd.instances.size(), joints, worst, example::kMatrixTolerance);
+                    ok ? "ok" : "FAIL", frames.size(), crowd.instances.size(), joints, worst, quatvk::check::pose_bounds.matrix);
         return ok ? 0 : 1;
     } catch (const example::NoDevice& e) {
         std::printf("skipped: no Vulkan device (%s)\n", e.what());

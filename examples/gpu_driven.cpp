@@ -9,13 +9,16 @@
 #include "check.hpp"
 #include "host_device.hpp"
 
+#include <quatvk/compare.hpp>
 #include <quatvk/generator.hpp>
 #include <quatvk/vulkan.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <span>
 #include <vector>
 
 using example::HostDevice;
@@ -74,14 +77,14 @@ int main() {
             const quatvk::anim::PoseBatch want = quatvk::anim::sample_cpu(crowd.set, visible);
             const std::span<const quatvk::Mat3x4> got = host.read<quatvk::Mat3x4>(0, capacity * stride);
             for (std::size_t i = 0; i < visible.size(); ++i)
-                worst = std::max(worst, example::matrix_error(got.subspan(i * stride, stride),
-                                                              std::span(want.model).subspan(want.first_joint[i], stride)));
+                worst = std::max(worst, quatvk::check::relative_matrix_error(
+                                            got.subspan(i * stride, stride), std::span(want.model).subspan(want.first_joint[i], stride)));
         }  // the renderer's device and instance destroyed: what was left on them is reported now
         if (!example::host_validation_clean()) return 1;
-        const bool ok = worst <= example::kMatrixTolerance;
+        const bool ok = worst <= quatvk::check::pose_bounds.matrix;
         std::printf("%s: %zu GPU-driven instances (list of %zu) posed on the renderer's device; model matrices within "
                     "%.3g of sample_cpu (relative, bound %.3g)\n",
-                    ok ? "ok" : "FAIL", visible.size(), capacity, worst, example::kMatrixTolerance);
+                    ok ? "ok" : "FAIL", visible.size(), capacity, worst, quatvk::check::pose_bounds.matrix);
         return ok ? 0 : 1;
     } catch (const example::NoDevice& e) {
         std::printf("skipped: no Vulkan device (%s)\n", e.what());

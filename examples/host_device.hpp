@@ -130,6 +130,7 @@ public:
         }
     }
     ~HostDevice() { destroy(); }
+    std::size_t frames_in_flight() const { return slots_.size(); }
     HostDevice(const HostDevice&) = delete;
     HostDevice& operator=(const HostDevice&) = delete;
 

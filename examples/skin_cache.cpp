@@ -7,13 +7,10 @@
 #include "check.hpp"
 
 #include <quatvk/anim_jobs.hpp>
+#include <quatvk/compare.hpp>
 #include <quatvk/generator.hpp>
 #include <quatvk/mesh.hpp>
 
-#include <glm/geometric.hpp>
-
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <span>
@@ -70,19 +67,14 @@ int main() {
         for (std::size_t i = 0; i < instances.size(); ++i)
             quatvk::anim::skin_cpu(twist.mesh, std::span<const quatvk::Mat3x4>(pose.skinning).subspan(pose.first_joint[i], joints), {},
                                    quatvk::anim::SkinningMethod::dqs, std::span(want).subspan(i * v, v));
-        // docs/accuracy.md (skinning): positions within 1e-6 of the mesh's extent (here its height
-        // 2 and diameter 1: 2), normals and tangents within 2e-6 rad.
-        const double extent = 2.0, position_bound = 1e-6, direction_bound = 2e-6;
-        double position = gpu.size() == want.size() ? 0 : INFINITY, direction = 0;
-        for (std::size_t k = 0; k < std::min(gpu.size(), want.size()); ++k) {
-            position = std::max(position, double(glm::length(glm::vec3(gpu[k].position - want[k].position))) / extent);
-            for (const auto& [a, b] : {std::pair{gpu[k].normal, want[k].normal}, std::pair{gpu[k].tangent, want[k].tangent}})
-                direction = std::max(direction, quatvk::angle_between_directions(glm::dvec3(a), glm::dvec3(b)));
-        }
-        const bool ok = position <= position_bound && direction <= direction_bound;  // NaN fails both
+        // docs/accuracy.md (skinning): positions within 1e-6 of the mesh's extent (its largest
+        // coordinate, here the height 2), normals and tangents within 2e-6 rad: check::skin_bounds.
+        const quatvk::check::SkinError e = quatvk::check::compare_skinned(gpu, want);
+        const quatvk::check::SkinBounds bound = quatvk::check::skin_bounds;
+        const bool ok = e.position <= bound.position && e.direction <= bound.direction && e.w_mismatches == 0;  // NaN: ∞
         std::printf("%s: %zu instances × %zu vertices skinned by DQS on the GPU; worst position difference from skin_cpu "
                     "%.3g of the extent (bound %.3g), normal/tangent %.3g rad (bound %.3g)\n",
-                    ok ? "ok" : "FAIL", instances.size(), v, position, position_bound, direction, direction_bound);
+                    ok ? "ok" : "FAIL", instances.size(), v, e.position, bound.position, e.direction, bound.direction);
         return ok ? 0 : 1;
     } catch (const std::exception& e) {
         std::printf("FAIL: %s\n", e.what());

@@ -6,6 +6,7 @@
 #include "check.hpp"
 
 #include <quatvk/anim_jobs.hpp>
+#include <quatvk/compare.hpp>
 #include <quatvk/generator.hpp>
 
 #include <cstdio>
@@ -84,11 +85,11 @@ int main() {
                 want[f + j] = p < 0 ? m : quatvk::anim::multiply(want[f + std::size_t(p)], m);
             }
         }
-        const double worst = example::matrix_error(gpu, want);
-        const bool ok = worst <= example::kMatrixTolerance;
+        const double worst = quatvk::check::relative_matrix_error(gpu, want);
+        const bool ok = worst <= quatvk::check::pose_bounds.matrix;
         std::printf("%s: %zu characters, two clips each blended and posed on the GPU (%zu joints); worst model-matrix "
                     "difference from sample_cpu + blend_cpu + the hierarchy %.3g (relative, bound %.3g)\n",
-                    ok ? "ok" : "FAIL", n, gpu.size(), worst, example::kMatrixTolerance);
+                    ok ? "ok" : "FAIL", n, gpu.size(), worst, quatvk::check::pose_bounds.matrix);
         return ok ? 0 : 1;
     } catch (const std::exception& e) {
         std::printf("FAIL: %s\n", e.what());

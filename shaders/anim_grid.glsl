@@ -22,9 +22,6 @@ layout(constant_id = QUATVK_GRID_SPEC_HAS_FLOAT_GRID) const bool HAS_FLOAT_GRID 
 #define ANIM_HAS_COMPACT HAS_COMPACT
 #define ANIM_HAS_BIND HAS_BIND
 #define ANIM_SLERP_TERMS SLERP_TERMS
-#ifdef ANIM_GRID_TEXEL
-#define ANIM_TEXEL_READS 1
-#endif
 #include "anim_sample.glsl"
 
 // Buffer access: as vec4 (32-bit components), or, in anim_pose_grid64.comp (devices with
@@ -32,14 +29,14 @@ layout(constant_id = QUATVK_GRID_SPEC_HAS_FLOAT_GRID) const bool HAS_FLOAT_GRID 
 // each buffer access is a loop over the lanes per component, so half the components is cheaper
 // (measured faster on lavapipe: docs/speed.md). Same bits either way.
 //
-// ANIM_GRID_TEXEL (anim_pose_grid_texel*.comp, AnimationEngineOptions::texel_reads): the resident
+// QUATVK_TEXEL_READS (anim_pose_grid_texel*.comp, AnimationEngineOptions::texel_reads): the resident
 // read-only buffers (key values and times, grid joint records, rest joints, inverse binds,
 // quantized keys) through uniform texel buffers instead (R32G32B32A32_UINT views, Times and
-// Packed R32_UINT; raw bits; anim_sample.glsl's ANIM_TEXEL_READS), as
+// Packed R32_UINT; raw bits; anim_sample.glsl's QUATVK_TEXEL_READS), as
 // interpolate.glsl does; the writes and the parent re-reads (of the model output) stay storage
 // buffers. lavapipe gathers a texelFetch's lanes at once where an SSBO load loops over them
 // (measured faster: docs/speed.md).
-#ifdef ANIM_GRID_INT64
+#ifdef QUATVK_INT64
 layout(std430, binding = QUATVK_ANIM_BINDING_LOCAL) writeonly buffer LocalOut64 { u64vec2 local_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_MODEL) coherent buffer ModelOut64 { u64vec2 model_out64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut64 { u64vec2 skin_out64[]; };
@@ -56,8 +53,8 @@ void grid_store_model(uint i, vec4 v) { model_out[i] = v; }
 void grid_store_local(uint i, vec4 v) { local_out[i] = v; }
 void grid_store_skin(uint i, vec4 v) { skin_out[i] = v; }
 #endif
-#if defined(ANIM_GRID_TEXEL)
-// anim_sample.glsl's texel reads (ANIM_TEXEL_READS), and the grid joint records.
+#if defined(QUATVK_TEXEL_READS)
+// anim_sample.glsl's texel reads (QUATVK_TEXEL_READS), and the grid joint records.
 vec4 grid_value(uint i) { return anim_value(i); }
 uvec4 grid_joint(uint i) { return anim_grid_joint(i); }
 vec4 grid_rest_rotation(uint jj) { return anim_rest_rotation(jj); }
@@ -65,7 +62,7 @@ vec4 grid_rest_scale(uint jj) { return anim_rest_scale(jj); }
 vec4 grid_bind(uint i) { return anim_bind_row(i); }
 uvec2 grid_key48(uint h) { return anim_key48(h); }
 void grid_key_range(uint w, out vec3 lo, out vec3 extent) { anim_key_range(w, lo, extent); }
-#elif defined(ANIM_GRID_INT64)
+#elif defined(QUATVK_INT64)
 layout(std430, binding = QUATVK_ANIM_BINDING_JOINTS) readonly buffer Joints64 { u64vec2 joints64[]; };  // four per Joint
 layout(std430, binding = QUATVK_ANIM_BINDING_BINDS) readonly buffer Binds64 { u64vec2 binds64[]; };
 layout(std430, binding = QUATVK_ANIM_BINDING_GRID_JOINTS) readonly buffer GridJoints64 { u64vec2 grid_joints64[]; };

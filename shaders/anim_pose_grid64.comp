@@ -3,5 +3,5 @@
 // it where Context::shader_int64() is set). The same body: anim_grid.glsl.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-#define ANIM_GRID_INT64 1
+#define QUATVK_INT64 1
 #include "anim_grid.glsl"

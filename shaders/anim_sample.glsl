@@ -36,11 +36,11 @@ layout(std430, binding = QUATVK_ANIM_BINDING_VALUES) readonly buffer Values { ve
 // first value (rotation) or, after the track's range (six words), from word first value + 6.
 layout(std430, binding = QUATVK_ANIM_BINDING_PACKED) readonly buffer Packed { uint packed_words[]; };
 
-// Reads of the resident buffers: from the storage buffers above or, with ANIM_TEXEL_READS
+// Reads of the resident buffers: from the storage buffers above or, with QUATVK_TEXEL_READS
 // (anim_pose_serial_texel.comp, AnimationEngineOptions::texel_reads), through uniform texel
 // buffers of the same bindings (R32G32B32A32_UINT views; Times and Packed R32_UINT; raw bits):
 // on lavapipe a texelFetch gathers the lanes at once where an SSBO load loops over them.
-#ifdef ANIM_TEXEL_READS
+#ifdef QUATVK_TEXEL_READS
 layout(binding = QUATVK_ANIM_BINDING_JOINTS) uniform usamplerBuffer anim_joints_texels;  // four per Joint
 layout(binding = QUATVK_ANIM_BINDING_BINDS) uniform usamplerBuffer anim_binds_texels;
 layout(binding = QUATVK_ANIM_BINDING_TRACKS) uniform usamplerBuffer anim_tracks_texels;
@@ -83,7 +83,7 @@ layout(std430, binding = QUATVK_ANIM_BINDING_SKIN) writeonly buffer SkinOut { ve
 // of every skeleton (in Joints' order): the rest translation's bits and (parent + 1) | the paths
 // the clip animates << 24 (bit 0 rotation, 1 translation, 2 scale). See anim_pose_grid.comp.
 layout(std430, binding = QUATVK_ANIM_BINDING_GRID_JOINTS) readonly buffer GridJoints { uvec4 grid_joints[]; };
-#ifndef ANIM_TEXEL_READS
+#ifndef QUATVK_TEXEL_READS
 uvec4 anim_grid_joint(uint i) { return grid_joints[i]; }
 #endif
 

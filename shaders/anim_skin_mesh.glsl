@@ -2,7 +2,7 @@
 // skin cache. One invocation per vertex per instance morphs the mesh's vertex (base + Σ w_k·Δ_k)
 // and skins it by LBS or DQS, as skin_cpu (quatvk/mesh.hpp) states.
 //
-// SKIN_TEXEL (anim_skin_mesh_texel.comp, AnimationEngineOptions::texel_reads): the read-only
+// QUATVK_TEXEL_READS (anim_skin_mesh_texel.comp, AnimationEngineOptions::texel_reads): the read-only
 // per-vertex data and the skinning matrices through uniform texel buffers (R32G32B32A32_UINT,
 // raw bits), as the samplers read their resident data: on lavapipe a texel fetch gathers the
 // lanes where a storage-buffer read loops over them. Same bits either way.
@@ -14,7 +14,7 @@ layout(constant_id = QUATVK_SKIN_SPEC_METHOD) const uint METHOD = QUATVK_SKIN_ME
 layout(constant_id = QUATVK_SKIN_SPEC_INFLUENCES) const uint INFLUENCES = 4u;
 
 struct Vertex { vec4 position; vec4 normal; vec4 tangent; };
-#ifdef SKIN_TEXEL
+#ifdef QUATVK_TEXEL_READS
 layout(binding = QUATVK_SKIN_BINDING_BASE) uniform usamplerBuffer base_texels;  // three per vertex
 layout(binding = QUATVK_SKIN_BINDING_INFLUENCES) uniform usamplerBuffer influence_texels;
 layout(binding = QUATVK_SKIN_BINDING_DELTAS) uniform usamplerBuffer delta_texels;  // three per vertex and target

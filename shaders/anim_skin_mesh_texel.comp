@@ -1,5 +1,5 @@
 #version 450
 // SkinMeshJob's shader, texel-buffer reads (anim_skin_mesh.glsl has the body).
 #extension GL_GOOGLE_include_directive : require
-#define SKIN_TEXEL 1
+#define QUATVK_TEXEL_READS 1
 #include "anim_skin_mesh.glsl"

@@ -30,7 +30,7 @@ function(quatvk_test_part name dir)
     return()
   endif()
   add_executable(${name} ${srcs} $<TARGET_OBJECTS:quatvk_catch_main> ${QUATVK_KEEP_LOADED})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARGN})
   target_compile_definitions(${name} PRIVATE QUATVK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   quatvk_warnings(${name})
@@ -106,7 +106,11 @@ if(TARGET quatvk_cli)
     if(TARGET quatvk_assimp)  # the CLI reads FBX, BVH, ... (its tests and the docs' commands run)
       target_compile_definitions(test_tools PRIVATE QUATVK_TEST_HAVE_ASSIMP=1)
     endif()
-    # stb_image reads back the PNG files `quatvk render` writes.
+    # tools/test_render_labels.cpp lays out the renderer's scenes in-process (labels, scenes and
+    # models of src/render: no Vulkan of their own).
+    target_sources(test_tools PRIVATE ${PROJECT_SOURCE_DIR}/src/render/labels.cpp
+      ${PROJECT_SOURCE_DIR}/src/render/scenes.cpp ${PROJECT_SOURCE_DIR}/src/render/models.cpp)
+    # stb_image reads back the PNG files `quatvk render` writes (and stb_easy_font, the labels' font).
     target_include_directories(test_tools PRIVATE ${QUATVK_STB_INCLUDE})
     target_link_libraries(test_tools PRIVATE ${QUATVK_STB_LIBRARY})
     # tools/test_cli_assimp.cpp runs the CLI on FBX, BVH, ... files: only where the CLI has the

@@ -5,13 +5,16 @@
 //   r.max_ulp, r.worst_index
 //
 // and float64 twins of every engine operation on the same float inputs (reference_*), computed
-// with the CPU library in double precision.
+// with the CPU library in double precision; and quatvk::check, the pose and skinned-vertex
+// metrics with the bounds the documentation states (one copy, used by the tests, the examples,
+// `quatvk verify`, the bench and the CLI).
 // Threading: pure functions; call them from any number of threads.
 
 #pragma once
 
 #include <quatvk/animation.hpp>
 #include <quatvk/engine.hpp>
+#include <quatvk/mesh.hpp>
 #include <quatvk/rotation.hpp>
 
 #include <glm/glm.hpp>
@@ -143,5 +146,81 @@ private:
     std::vector<int> parents_;
     double shell_ = 0;
 };
+
+// ---------------------------------------------------------------------------------------------
+// quatvk::check: the animation and skinning metrics and their stated bounds (docs/accuracy.md).
+// ---------------------------------------------------------------------------------------------
+// Every GPU pose and skinned vertex is held to these: GPU jobs against sample_cpu / blend_cpu /
+// skin_cpu on the same float inputs. NaN counts as ∞ (over every bound). Arrays of other sizes
+// throw InvalidInput.
+namespace check {
+
+// The largest absolute difference of the 12 elements.
+double matrix_difference(const Mat3x4& got, const Mat3x4& want);
+// The matrix error of every pose bound: matrix_difference / max(1, largest |element| of want)
+// (scale tracks and long chains make elements large; float rounding grows with them). The array
+// form is the largest over the matrices.
+double relative_matrix_error(const Mat3x4& got, const Mat3x4& want);
+double relative_matrix_error(std::span<const Mat3x4> got, std::span<const Mat3x4> want);
+
+// A pose against a reference, joint by joint: the largest of each quantity and its joint (an
+// index into the arrays of anim::PoseBatch). Rotations by quatvk::angle_between in double.
+struct PoseError {
+    double angle = 0;        // rad, local rotations
+    double translation = 0;  // distance, local translations
+    double scale = 0;        // distance, local scales
+    double model = 0;        // relative_matrix_error, model matrices
+    double skinning = 0;     // relative_matrix_error, skinning matrices
+    std::size_t angle_joint = 0, translation_joint = 0, scale_joint = 0, model_joint = 0, skinning_joint = 0;
+};
+// Throws InvalidInput where the two differ in layout (first_joint) or size.
+PoseError compare_poses(const anim::PoseBatch& got, const anim::PoseBatch& want);
+
+// What a pose may differ by: local rotation angle (rad), local translation and scale distance,
+// model/skinning matrix element (relative_matrix_error, or × extent where stated).
+struct PoseBounds {
+    double angle = 0;
+    double translation = 0;
+    double matrix = 0;
+};
+// GPU sampling (sample(), SampleJob, PoseJob, LocalToModelJob) vs sample_cpu, float keys and
+// compact keys (vs sample_cpu(decode)); BlendJob vs blend_cpu on the same sampled layers.
+inline constexpr PoseBounds pose_bounds{1e-6, 1e-6, 1e-5};
+// The same with a 60-level chain of 1200 joints: matrix rounding grows along the chain.
+inline constexpr PoseBounds long_chain_bounds{1e-6, 1e-6, 2e-5};
+// A crowd end to end (`crowd --verify`, `crowd --blend --verify`): joint positions, local
+// translations and matrix elements (matrix_difference) × the crowd's extent (crowd_extent).
+inline constexpr PoseBounds crowd_bounds{1e-6, 1e-5, 1e-5};
+// Quantized keys (BuildOptions) vs the float reference, a skeleton `depth` levels deep:
+// crowd_bounds plus src/anim/quantize.hpp's derivation, 2√3·step = 1.51e-4 rad per rotation and
+// (2·1.51e-4 + 2.7e-5)·depth × extent for positions and matrix elements.
+PoseBounds quantized_bounds(int depth);
+// The extent of crowd_bounds: the largest joint distance from the origin over the model
+// matrices' translations, at least 1.
+double crowd_extent(std::span<const Mat3x4> model);
+
+// Skinned vertices against a reference (SkinMeshJob vs skin_cpu): position distance relative to
+// the reference's extent (vertex_extent), the angle between normals and between tangents
+// (direction_error), and the w components, which must be the reference's.
+struct SkinError {
+    double position = 0;   // × extent
+    double direction = 0;  // rad
+    std::size_t position_vertex = 0, direction_vertex = 0;
+    std::size_t w_mismatches = 0;  // vertices whose position, normal or tangent w differs
+};
+SkinError compare_skinned(std::span<const anim::SkinnedVertex> got, std::span<const anim::SkinnedVertex> want);
+// The largest |coordinate| of the positions (the whole span: one instance's mesh, or several).
+double vertex_extent(std::span<const anim::SkinnedVertex> vertices);
+// quatvk::angle_between_directions, where zero directions (no tangents) are 0 from each other
+// and 4 (beyond any angle) from any other; ∞ for a non-finite one.
+double direction_error(const glm::dvec3& got, const glm::dvec3& want);
+
+struct SkinBounds {
+    double position = 0;   // × vertex_extent of the reference
+    double direction = 0;  // rad, normals and tangents
+};
+inline constexpr SkinBounds skin_bounds{1e-6, 2e-6};
+
+}  // namespace check
 
 }  // namespace quatvk

@@ -114,8 +114,8 @@ void lay_out_weights(AnimationEngine::Impl& e, std::unique_ptr<detail::PoseBuffe
 void AnimationEngine::Impl::sample(std::span<const Instance> in) {
     const auto start = std::chrono::steady_clock::now();
     if (!set) throw InvalidInput("nothing uploaded: call AnimationEngine::upload or use first");
-    if (!frame) frame = std::make_unique<Frame::Impl>(*this);
-    Frame::Impl& f = *frame;
+    if (!frame) frame = std::make_unique<FrameRecorder>(*this);
+    FrameRecorder& f = *frame;
     wait_pending();
     view = PoseView{};
     timing = SampleTiming{};

@@ -1,9 +1,8 @@
-// The blend job (quatvk/anim_jobs.hpp): validation of its layers and its one dispatch.
-#include <quatvk/anim_jobs.hpp>
+// BlendJob (quatvk/jobs/blend_job.hpp): validation of its layers and its one dispatch of
+// shaders/anim_blend.comp.
+#include <quatvk/jobs/blend_job.hpp>
 
 #include "anim/engine_impl.hpp"
-#include "anim/instance_check.hpp"
-#include "gpu/impl_access.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -85,15 +84,14 @@ JobResult BlendJob::validate() const {
     return {};
 }
 
-JobResult Frame::add(const BlendJob& job) {
-    if (JobResult r = job.validate(); !r) return r;
-    Impl& f = *impl_;
+JobResult BlendJob::record(FrameRecorder& f) const {
+    if (JobResult r = validate(); !r) return r;
+    const BlendJob& job = *this;
     AnimationEngine::Impl& e = f.engine;
     PoseBuffer& out = *detail::buffer_of(job.output);
-    if (&e != out.engine) return JobResult::failure("BlendJob: the output belongs to another engine");
     const PoseBuffer& layers = *detail::buffer_of(job.layers.front().pose);
     const PoseBuffer* additive = job.additive.empty() ? nullptr : detail::buffer_of(job.additive.front().pose);
-    f.before_job({&layers, additive});
+    if (JobResult r = f.begin_job("BlendJob", out.engine, {&layers, additive}); !r) return r;
     const std::size_t n = out.skeletons.size(), total = job.layers.size() + job.additive.size();
     // Weights (layer-major) and, where any layer has a mask, every layer's joint weights (1 unmasked).
     gpu::Buffer& weights = f.next_scratch(std::max<std::size_t>(1, total * n) * sizeof(float));
@@ -118,9 +116,7 @@ JobResult Frame::add(const BlendJob& job) {
     for (std::size_t a = 0; a < job.additive.size(); ++a) push.additive_first[a] = static_cast<std::uint32_t>(job.additive[a].first_instance);
     f.upload_scratch(weights);
     if (masks) f.upload_scratch(mask);
-    gpu::ComputePipeline& blend =
-        e.set->pipeline(e.set->blend, gpu::spirv(quatvk_spv_anim_blend, quatvk_spv_anim_blend_words),
-                        gpu::PipelineDesc{.buffers = QUATVK_BLEND_BINDINGS, .push_constant_bytes = sizeof(shader::BlendPush)});
+    gpu::ComputePipeline& blend = e.ctx.pipeline(QUATVK_SHADER(anim_blend), {});
     per_instance_groups(n, push.groups_x, push.unused);
     const std::uint32_t gy = push.unused;
     push.unused = 0;
@@ -130,18 +126,20 @@ JobResult Frame::add(const BlendJob& job) {
     push.flags = masks ? QUATVK_BLEND_FLAG_MASKS : 0u;
     push.threshold = job.threshold;
     push.total_joints = static_cast<std::uint32_t>(out.joints);
-    static_assert(QUATVK_BLEND_BINDING_SKELETONS == 0 && QUATVK_BLEND_BINDING_JOINTS == 1 &&
-                  QUATVK_BLEND_BINDING_OUT_RECORDS == 2 && QUATVK_BLEND_BINDING_OUT == 3 &&
-                  QUATVK_BLEND_BINDING_LAYER_RECORDS == 4 && QUATVK_BLEND_BINDING_LAYERS == 5 &&
-                  QUATVK_BLEND_BINDING_ADDITIVE_RECORDS == 6 && QUATVK_BLEND_BINDING_ADDITIVE == 7 &&
-                  QUATVK_BLEND_BINDING_WEIGHTS == 8 && QUATVK_BLEND_BINDING_MASKS == 9 && QUATVK_BLEND_BINDINGS == 10);
-    f.cmd->dispatch(blend,
-                    {e.set->skeletons.range(), e.set->joints.range(), out.records.range(), out.data.range(),
-                     layers.records.range(), layers.data.range(),
-                     additive ? additive->records.range() : e.placeholder.range(),
-                     additive ? additive->data.range() : e.placeholder.range(), weights.range(), mask.range()},
-                    &push, sizeof push, push.groups_x, gy);
+    gpu::Bindings b;
+    b.set(QUATVK_BLEND_BINDING_SKELETONS, e.set->skeletons.range())
+        .set(QUATVK_BLEND_BINDING_JOINTS, e.set->joints.range())
+        .set(QUATVK_BLEND_BINDING_OUT_RECORDS, out.records.range())
+        .set(QUATVK_BLEND_BINDING_OUT, out.data.range())
+        .set(QUATVK_BLEND_BINDING_LAYER_RECORDS, layers.records.range())
+        .set(QUATVK_BLEND_BINDING_LAYERS, layers.data.range())
+        .set(QUATVK_BLEND_BINDING_ADDITIVE_RECORDS, additive ? additive->records.range() : e.placeholder.range())
+        .set(QUATVK_BLEND_BINDING_ADDITIVE, additive ? additive->data.range() : e.placeholder.range())
+        .set(QUATVK_BLEND_BINDING_WEIGHTS, weights.range())
+        .set(QUATVK_BLEND_BINDING_MASKS, mask.range());
+    f.cmd->dispatch(blend, b, &push, sizeof push, push.groups_x, gy);
     f.wrote(&out);
+    f.end_job();
     return {};
 }
 

@@ -316,64 +316,67 @@ struct Search {
     }
 };
 
-}  // namespace
+// One clip being encoded: the samples, the search and the tracks that encode()'s steps share.
+struct Encoder {
+    const Skeleton& skeleton;
+    const Clip& clip;
+    const CompressOptions& o;
+    ClipBuildReport& rep;
+    const Sampled S;
+    const std::size_t J, n;
+    const std::uint32_t G;  // segments
+    Search search;
+    std::vector<TrackCode> tracks;     // in joint, path order
+    std::vector<TrackCode*> animated;  // of tracks, in the same order
+    std::vector<double> reach, pscale;  // per joint: Search::reach, Search::parent_scale
 
-Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, const CompressOptions& o) {
-    Encoded out;
-    const Sampled S = sample_uniform(skeleton, clip, o.rate);
-    const std::size_t J = skeleton.joint_count(), n = S.samples;
-    out.samples = S.samples;
-    out.start = S.start;
-    out.step = S.step;
-    out.paths.assign(table, 0u);
-    ClipBuildReport& rep = out.report;
-    rep.samples = S.samples;
-    rep.rate = S.step > 0 ? 1.0 / double(S.step) : 0.0;
-    rep.resampled = S.resampled;
-    rep.joints = static_cast<std::uint32_t>(J);
-
-    Search search(skeleton.parents, S.poses, o.shell);
-    const double target = 0.95 * o.error, class_target = 0.5 * o.error;
-
-    // The clip's tracks in joint, path order.
-    std::vector<TrackCode> tracks;
-    for (const Track& t : clip.tracks) {
-        TrackCode c;
-        c.joint = static_cast<std::uint32_t>(t.joint);
-        c.path = static_cast<std::uint32_t>(t.path);
-        tracks.push_back(std::move(c));
+    Encoder(const Skeleton& sk, const Clip& c, const CompressOptions& options, ClipBuildReport& report)
+        : skeleton(sk), clip(c), o(options), rep(report), S(sample_uniform(sk, c, options.rate)), J(sk.joint_count()),
+          n(S.samples), G(static_cast<std::uint32_t>((n + kSegment - 1) / kSegment)), search(sk.parents, S.poses, options.shell) {
+        for (const Track& t : clip.tracks) {
+            TrackCode code;
+            code.joint = static_cast<std::uint32_t>(t.joint);
+            code.path = static_cast<std::uint32_t>(t.path);
+            tracks.push_back(std::move(code));
+        }
+        std::sort(tracks.begin(), tracks.end(), [](const TrackCode& a, const TrackCode& b) {
+            return a.joint != b.joint ? a.joint < b.joint : a.path < b.path;
+        });
     }
-    std::sort(tracks.begin(), tracks.end(), [](const TrackCode& a, const TrackCode& b) {
-        return a.joint != b.joint ? a.joint < b.joint : a.path < b.path;
-    });
-    auto raw = [&](const TrackCode& t, std::size_t k) { return path_value(S.poses[k * J + t.joint], t.path); };
+
+    glm::vec4 raw(const TrackCode& t, std::size_t k) const { return path_value(S.poses[k * J + t.joint], t.path); }
     // The value as stored: a rotation of the sign that makes its segment's dropped component ≥ 0.
-    auto stored = [&](const TrackCode& t, std::size_t k) {
+    glm::vec4 stored(const TrackCode& t, std::size_t k) const {
         glm::vec4 v = raw(t, k);
         if (t.path == 0 && v[int(t.drop[k / kSegment])] < 0) v = -v;
         return v;
-    };
-    auto set_all = [&](const TrackCode& t, const glm::vec4& v) {
+    }
+    void set_all(const TrackCode& t, const glm::vec4& v) {
         for (std::size_t k = 0; k < n; ++k) set_path(search.current[k * J + t.joint], t.path, v);
-    };
-    const std::uint32_t G = static_cast<std::uint32_t>((n + kSegment - 1) / kSegment);
+    }
 
-    // 1. Rest, constant or animated.
-    for (TrackCode& t : tracks) {
+    // 1. Rest, constant or animated; false where a range is over a float (rep.note says so).
+    bool classify_tracks() {
+        for (TrackCode& t : tracks)
+            if (!classify(t)) return false;
+        return true;
+    }
+    bool classify(TrackCode& t) {
+        const double class_target = 0.5 * o.error;
         glm::vec4 rv = path_value(skeleton.rest_pose[t.joint], t.path);
         if (t.path == 0) rv /= std::sqrt(glm::dot(rv, rv));
         bool exact = true;  // every sample the rest value itself (a one-key track of the rest, often): nothing moves
         for (std::size_t k = 0; k < n && exact; ++k) exact = raw(t, k) == rv;
         if (exact) {
             t.kind = TrackCode::rest;
-            continue;
+            return true;
         }
         // A try stops at the first sample over the bound; `touched` samples are re-posed back.
         std::size_t touched = 0, stop = 0;
         set_all(t, rv);
         if (search.repose(t.joint, 0, n, class_target, &stop) <= class_target) {
             t.kind = TrackCode::rest;
-            continue;
+            return true;
         }
         touched = stop + 1;
         glm::vec4 c = raw(t, n / 2);  // a rotation: the middle sample, exact in four floats
@@ -389,13 +392,17 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
         set_all(t, c);
         if (search.repose(t.joint, 0, n, class_target, &stop) <= class_target) {
             t.kind = TrackCode::constant;
-            continue;
+            return true;
         }
         touched = std::max(touched, stop + 1);
         t.kind = TrackCode::animated;
         for (std::size_t k = 0; k < n; ++k) set_path(search.current[k * J + t.joint], t.path, raw(t, k));
         search.repose(t.joint, 0, touched);
-        // Per segment, the dropped component: the one farthest from 0 at every sample.
+        choose_drops(t);
+        return set_clip_range(t);
+    }
+    // Per segment, the dropped component: the one farthest from 0 at every sample.
+    void choose_drops(TrackCode& t) const {
         t.drop.assign(G, 0u);
         for (std::uint32_t g = 0; t.path == 0 && g < G; ++g) {
             float best = -1;
@@ -406,6 +413,8 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                 if (m > best) best = m, t.drop[g] = d;
             }
         }
+    }
+    bool set_clip_range(TrackCode& t) {
         glm::vec4 lo(INFINITY), hi(-INFINITY);
         for (std::size_t k = 0; k < n; ++k) {
             lo = glm::min(lo, stored(t, k));
@@ -417,21 +426,13 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
             while (t.lo[c4] + t.extent[c4] < hi[c4]) t.extent[c4] = std::nextafter(t.extent[c4], INFINITY);
         if (!std::isfinite(t.extent.x + t.extent.y + t.extent.z + t.extent.w)) {
             rep.note = "joint " + std::to_string(t.joint) + " " + std::string(path_name(TrackPath(t.path))) + ": range over a float";
-            return out;
+            return false;
         }
-    }
-
-    std::vector<TrackCode*> animated;
-    for (TrackCode& t : tracks)
-        if (t.kind == TrackCode::animated) animated.push_back(&t);
-    std::vector<double> reach(J, 0), pscale(J, 1);
-    for (TrackCode* t : animated) {
-        if (reach[t->joint] == 0) reach[t->joint] = search.reach(t->joint);
-        pscale[t->joint] = search.parent_scale(t->joint);
+        return true;
     }
 
     // The decoded value of an animated track at sample k with its segment's codes.
-    auto quantize = [&](const TrackCode& t, std::uint32_t g, std::size_t k, glm::uvec3* codes) {
+    glm::vec4 quantize(const TrackCode& t, std::uint32_t g, std::size_t k, glm::uvec3* codes) const {
         const glm::vec4 v = stored(t, k);
         glm::vec3 d;
         for (std::uint32_t i = 0; i < 3; ++i) {
@@ -448,22 +449,61 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
             d[int(i)] = decode_component(t.lo[c], t.extent[c], t.min8[g][int(i)], t.ext8[g][int(i)], b, code);
         }
         return t.path == 0 ? rebuild_rotation(d, t.drop[g]) : glm::vec4(d, 0.0f);
-    };
-    auto apply = [&](const TrackCode& t, std::uint32_t g, std::size_t k0, std::size_t k1) {
+    }
+    double apply(const TrackCode& t, std::uint32_t g, std::size_t k0, std::size_t k1) {
         for (std::size_t k = k0; k < k1; ++k) set_path(search.current[k * J + t.joint], t.path, quantize(t, g, k, nullptr));
         return search.repose(t.joint, k0, k1);
-    };
+    }
 
-    // 2. Bits per segment.
-    for (TrackCode* t : animated) {
-        t->min8.assign(G, glm::uvec3(0));
-        t->ext8.assign(G, glm::uvec3(0));
-        t->bits.assign(G, glm::uvec3(0));
+    // 2. Bits per segment. Every segment within the bound at its samples; then halfway between
+    // samples, where the decoded keys' interpolation may stray further (a fast turn): a segment
+    // next to a midpoint over 97 % of the bound is searched again for less. (The final
+    // measurement, anim::build's, is against the original curve with sample_cpu.) False where a
+    // segment's search fails (rep.note says so).
+    bool search_bits() {
+        for (TrackCode& t : tracks)
+            if (t.kind == TrackCode::animated) animated.push_back(&t);
+        reach.assign(J, 0);
+        pscale.assign(J, 1);
+        for (TrackCode* t : animated) {
+            if (reach[t->joint] == 0) reach[t->joint] = search.reach(t->joint);
+            pscale[t->joint] = search.parent_scale(t->joint);
+        }
+        for (TrackCode* t : animated) {
+            t->min8.assign(G, glm::uvec3(0));
+            t->ext8.assign(G, glm::uvec3(0));
+            t->bits.assign(G, glm::uvec3(0));
+        }
+        std::vector<double> seg_target(G, 0.95 * o.error);
+        for (std::uint32_t g = 0; g < G; ++g)
+            if (!search_segment(g, seg_target[g])) return false;
+        const std::vector<Transform> mid_reference = sample_midpoints(skeleton, clip, S);
+        for (int pass = 0; pass < 6; ++pass) {
+            std::vector<char> redo(G, 0);
+            for (std::size_t k = 0; k + 1 < n; ++k)
+                if (search.midpoint_error(k, mid_reference) > 0.97 * o.error) redo[k / kSegment] = redo[(k + 1) / kSegment] = 1;
+            bool any = false;
+            for (std::uint32_t g = 0; g < G; ++g)
+                if (redo[g]) {
+                    any = true;
+                    seg_target[g] *= 0.7;
+                    if (!search_segment(g, seg_target[g])) return false;
+                }
+            if (!any) break;
+        }
+        return true;
     }
     // One segment's ranges and bits within `seg_target` at its samples; false where even the
     // most bits a component has do not reach it (rep.note says so).
-    auto search_segment = [&](std::uint32_t g, double seg_target) {
+    bool search_segment(std::uint32_t g, double seg_target) {
         const std::size_t k0 = std::size_t(g) * kSegment, k1 = std::min<std::size_t>(n, k0 + kSegment);
+        estimate_bits(g, k0, k1, seg_target);
+        if (!raise_bits_until_within(g, k0, k1, seg_target)) return false;
+        lower_bits_while_within(g, k0, k1, seg_target);
+        return true;
+    }
+    // Every component's segment range, and the bits a local estimate asks for plus a margin.
+    void estimate_bits(std::uint32_t g, std::size_t k0, std::size_t k1, double seg_target) {
         for (TrackCode* t : animated) {
             for (std::uint32_t i = 0; i < 3; ++i) {
                 const int c = int(component(t->path, t->drop[g], i));
@@ -487,13 +527,15 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                 t->bits[g][int(i)] = allowed_at_least(std::min(b, kMaxBits));
             }
         }
-        // Raised until the segment is within the bound, then lowered component by component,
-        // a rejected step undone from a copy of what it re-posed.
+    }
+    // Every component raised a step until the segment is within the bound; false (rep.note)
+    // where all are at the most bits.
+    bool raise_bits_until_within(std::uint32_t g, std::size_t k0, std::size_t k1, double seg_target) {
         for (;;) {
             double worst = 0;
             for (TrackCode* t : animated) worst = std::max(worst, apply(*t, g, k0, k1));
             worst = std::max(worst, search.max_error(k0, k1));
-            if (worst <= seg_target) break;
+            if (worst <= seg_target) return true;
             bool raised = false;
             for (TrackCode* t : animated)
                 for (int c = 0; c < 3; ++c)
@@ -509,6 +551,10 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                 return false;
             }
         }
+    }
+    // Round after round, each component loses a bit where every joint stays within the bound,
+    // a rejected step undone from a copy of what it re-posed.
+    void lower_bits_while_within(std::uint32_t g, std::size_t k0, std::size_t k1, double seg_target) {
         Search::Saved saved;
         for (bool changed = true; changed;) {
             changed = false;
@@ -529,86 +575,74 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
                 }
             }
         }
-        return true;
-    };
-    // Every segment within the bound at its samples; then halfway between samples, where the
-    // decoded keys' interpolation may stray further (a fast turn): a segment next to a midpoint
-    // over 97 % of the bound is searched again for less. (The final measurement, anim::build's,
-    // is against the original curve with sample_cpu.)
-    std::vector<double> seg_target(G, target);
-    for (std::uint32_t g = 0; g < G; ++g)
-        if (!search_segment(g, seg_target[g])) return out;
-    const std::vector<Transform> mid_reference = sample_midpoints(skeleton, clip, S);
-    for (int pass = 0; pass < 6; ++pass) {
-        std::vector<char> redo(G, 0);
-        for (std::size_t k = 0; k + 1 < n; ++k)
-            if (search.midpoint_error(k, mid_reference) > 0.97 * o.error) redo[k / kSegment] = redo[(k + 1) / kSegment] = 1;
-        bool any = false;
-        for (std::uint32_t g = 0; g < G; ++g)
-            if (redo[g]) {
-                any = true;
-                seg_target[g] *= 0.7;
-                if (!search_segment(g, seg_target[g])) return out;
-            }
-        if (!any) break;
     }
 
-    // 3. The words.
-    Header h;
-    std::uint32_t constant_total = 0, range_total = 0;
-    for (const TrackCode& t : tracks) {
-        if (t.kind == TrackCode::constant) constant_total += constant_words(t.path);
-        if (t.kind == TrackCode::animated) ++h.animated, range_total += range_words(t.path);
-    }
-    h.segments = G;
-    h.records = (QUATVK_COMPACT_HEADER_WORDS + constant_total + range_total + 1) & ~1u;
-    std::vector<std::uint32_t> seg_first(G), seg_bps(G);
-    std::uint64_t word = h.data_start();
-    for (std::uint32_t g = 0; g < G; ++g) {
-        std::uint32_t bps = 0;
-        for (TrackCode* t : animated) bps += t->bits[g].x + t->bits[g].y + t->bits[g].z;
-        const std::size_t len = std::min<std::size_t>(n - std::size_t(g) * kSegment, kSegment);
-        seg_first[g] = static_cast<std::uint32_t>(word);
-        seg_bps[g] = bps;
-        word += (std::uint64_t(bps) * len + 31) / 32;
-    }
-    word += QUATVK_COMPACT_PAD_WORDS;
-    if (word >= (std::uint64_t(1) << 31)) {
-        rep.note = "over 2^31 words";
-        return out;
-    }
-    std::vector<std::uint32_t>& w = out.words;
-    w.assign(static_cast<std::size_t>(word), 0u);
-    h.ranges = QUATVK_COMPACT_HEADER_WORDS + constant_total;
-    w[0] = h.ranges;
-    w[1] = h.animated;
-    w[2] = h.segments;
-    w[3] = h.records;
-    std::uint32_t cw = QUATVK_COMPACT_HEADER_WORDS, rw = QUATVK_COMPACT_HEADER_WORDS + constant_total;
-    for (const TrackCode& t : tracks) {
-        const std::uint32_t j = t.joint, p = t.path;
-        if (t.kind == TrackCode::rest) {
-            ++rep.default_tracks;
-            continue;
+    // 3. The words; false where they are over 2^31 (rep.note says so).
+    bool write_words(Encoded& out) {
+        Header h;
+        std::uint32_t constant_total = 0, range_total = 0;
+        for (const TrackCode& t : tracks) {
+            if (t.kind == TrackCode::constant) constant_total += constant_words(t.path);
+            if (t.kind == TrackCode::animated) ++h.animated, range_total += range_words(t.path);
         }
-        out.paths[j] |= kHasTrack << p;
-        if (t.kind == TrackCode::constant) {
-            ++rep.constant_tracks;
-            for (std::uint32_t c = 0; c < constant_words(p); ++c) w[cw++] = f2u(t.constant_value[int(c)]);
-            continue;
+        h.segments = G;
+        h.records = (QUATVK_COMPACT_HEADER_WORDS + constant_total + range_total + 1) & ~1u;
+        std::vector<std::uint32_t> seg_first(G), seg_bps(G);
+        std::uint64_t word = h.data_start();
+        for (std::uint32_t g = 0; g < G; ++g) {
+            std::uint32_t bps = 0;
+            for (TrackCode* t : animated) bps += t->bits[g].x + t->bits[g].y + t->bits[g].z;
+            const std::size_t len = std::min<std::size_t>(n - std::size_t(g) * kSegment, kSegment);
+            seg_first[g] = static_cast<std::uint32_t>(word);
+            seg_bps[g] = bps;
+            word += (std::uint64_t(bps) * len + 31) / 32;
         }
-        ++rep.animated_tracks;
-        out.paths[j] |= kAnimated << p;
-        const std::uint32_t comps = range_words(p) / 2;
-        for (std::uint32_t c = 0; c < comps; ++c) {
-            w[rw + c] = f2u(t.lo[int(c)]);
-            w[rw + comps + c] = f2u(t.extent[int(c)]);
+        word += QUATVK_COMPACT_PAD_WORDS;
+        if (word >= (std::uint64_t(1) << 31)) {
+            rep.note = "over 2^31 words";
+            return false;
         }
-        rw += 2 * comps;
+        std::vector<std::uint32_t>& w = out.words;
+        w.assign(static_cast<std::size_t>(word), 0u);
+        h.ranges = QUATVK_COMPACT_HEADER_WORDS + constant_total;
+        w[0] = h.ranges;
+        w[1] = h.animated;
+        w[2] = h.segments;
+        w[3] = h.records;
+        write_tracks(out, constant_total);
+        for (std::uint32_t g = 0; g < G; ++g) write_segment(w, h, g, seg_first[g], seg_bps[g]);
+        return true;
     }
-    for (std::uint32_t g = 0; g < G; ++g) {
-        w[h.records + 2 * g] = seg_first[g];
-        w[h.records + 2 * g + 1] = seg_bps[g];
+    // The constants, then the animated tracks' clip ranges; the paths table and the track counts.
+    void write_tracks(Encoded& out, std::uint32_t constant_total) {
+        std::vector<std::uint32_t>& w = out.words;
+        std::uint32_t cw = QUATVK_COMPACT_HEADER_WORDS, rw = QUATVK_COMPACT_HEADER_WORDS + constant_total;
+        for (const TrackCode& t : tracks) {
+            const std::uint32_t j = t.joint, p = t.path;
+            if (t.kind == TrackCode::rest) {
+                ++rep.default_tracks;
+                continue;
+            }
+            out.paths[j] |= kHasTrack << p;
+            if (t.kind == TrackCode::constant) {
+                ++rep.constant_tracks;
+                for (std::uint32_t c = 0; c < constant_words(p); ++c) w[cw++] = f2u(t.constant_value[int(c)]);
+                continue;
+            }
+            ++rep.animated_tracks;
+            out.paths[j] |= kAnimated << p;
+            const std::uint32_t comps = range_words(p) / 2;
+            for (std::uint32_t c = 0; c < comps; ++c) {
+                w[rw + c] = f2u(t.lo[int(c)]);
+                w[rw + comps + c] = f2u(t.extent[int(c)]);
+            }
+            rw += 2 * comps;
+        }
+    }
+    // Segment g's record, its animated tracks' entries and their codes, sample by sample.
+    void write_segment(std::vector<std::uint32_t>& w, const Header& h, std::uint32_t g, std::uint32_t first, std::uint32_t bps) const {
+        w[h.records + 2 * g] = first;
+        w[h.records + 2 * g + 1] = bps;
         const std::size_t k0 = std::size_t(g) * kSegment, k1 = std::min<std::size_t>(n, k0 + kSegment);
         std::uint64_t offset = 0;  // within a sample
         for (std::size_t a = 0; a < animated.size(); ++a) {
@@ -620,7 +654,7 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
             for (std::size_t k = k0; k < k1; ++k) {
                 glm::uvec3 codes;
                 quantize(t, g, k, &codes);
-                std::uint64_t at = std::uint64_t(seg_first[g]) * 32 + std::uint64_t(k - k0) * seg_bps[g] + offset;
+                std::uint64_t at = std::uint64_t(first) * 32 + std::uint64_t(k - k0) * bps + offset;
                 for (int c = 0; c < 3; ++c) {
                     write_bits(w, at, b[c], codes[c]);
                     at += b[c];
@@ -629,7 +663,23 @@ Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, 
             offset += b.x + b.y + b.z;
         }
     }
-    rep.compact = true;
+};
+
+}  // namespace
+
+Encoded encode(const Skeleton& skeleton, const Clip& clip, std::uint32_t table, const CompressOptions& o) {
+    Encoded out;
+    Encoder e(skeleton, clip, o, out.report);
+    out.samples = e.S.samples;
+    out.start = e.S.start;
+    out.step = e.S.step;
+    out.paths.assign(table, 0u);
+    ClipBuildReport& rep = out.report;
+    rep.samples = e.S.samples;
+    rep.rate = e.S.step > 0 ? 1.0 / double(e.S.step) : 0.0;
+    rep.resampled = e.S.resampled;
+    rep.joints = static_cast<std::uint32_t>(e.J);
+    if (e.classify_tracks() && e.search_bits() && e.write_words(out)) rep.compact = true;
     return out;
 }
 

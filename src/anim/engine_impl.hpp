@@ -1,8 +1,10 @@
-// The internals of the animation part: ResidentSet's (resident.cpp: the set's buffers, pages,
-// pipelines and their variants, which engines share), AnimationEngine's (animation_engine.cpp),
-// Frame's and the pose buffers' (frame.cpp), shared by the jobs (sample_jobs.cpp, blend_job.cpp,
-// hierarchy_jobs.cpp) and quatvk/vulkan.hpp's implementation (src/vulkan/interop.cpp).
-// Internal header.
+// The internals of the animation part: ResidentSet's (resident.cpp: the set's buffers, pages and
+// the shader variants it needs, which engines share), AnimationEngine's (animation_engine.cpp),
+// the frame recorder's and the pose buffers' (frame.cpp), which every job's record() uses (one
+// source per job: sample_job.cpp, pose_job.cpp, blend_job.cpp, local_to_model_job.cpp,
+// skin_job.cpp, skin_mesh_job.cpp) and quatvk/vulkan.hpp's implementation (src/vulkan/interop.cpp).
+// Pipelines are not kept here: every job looks its own up in the device's one cache
+// (gpu::Context::pipeline, keyed by shader and specialization). Internal header.
 #pragma once
 
 #include <quatvk/anim_build.hpp>
@@ -33,7 +35,6 @@ namespace quatvk::anim {
 constexpr std::uint32_t kWriteLocal = QUATVK_ANIM_FLAG_WRITE_LOCAL;
 constexpr std::uint32_t kLocalSize = QUATVK_ANIM_LOCAL_SIZE;
 constexpr std::size_t kJointBytes = 48;  // three vec4 per joint in each output
-constexpr std::uint32_t kBuffers = QUATVK_ANIM_BINDINGS;
 
 using Push = shader::AnimPush;
 static_assert(static_cast<std::uint32_t>(Interpolation::step) == QUATVK_INTERPOLATION_STEP &&
@@ -52,19 +53,18 @@ struct SerialVariant {
     bool has_compact = true;
     bool texel = false;  // anim_pose_serial_texel: resident reads through texel buffers (kAnimTexelBindings)
     auto operator<=>(const SerialVariant&) const = default;
-    std::vector<std::uint32_t> specialization() const {
-        std::vector<std::uint32_t> spec(QUATVK_SERIAL_SPECS);
-        spec[QUATVK_SERIAL_SPEC_WRITE_LOCAL] = write_local;
-        spec[QUATVK_SERIAL_SPEC_HAS_BIND] = has_bind;
-        spec[QUATVK_SERIAL_SPEC_HAS_STEP] = has_step;
-        spec[QUATVK_SERIAL_SPEC_HAS_CUBIC] = has_cubic;
-        spec[QUATVK_SERIAL_SPEC_HAS_SEARCH] = has_search;
-        spec[QUATVK_SERIAL_SPEC_HAS_SCALE] = has_scale;
-        spec[QUATVK_SERIAL_SPEC_SLERP_TERMS] = slerp_terms;
-        spec[QUATVK_SERIAL_SPEC_HIERARCHY] = hierarchy;
-        spec[QUATVK_SERIAL_SPEC_HAS_QUANTIZED] = has_quantized;
-        spec[QUATVK_SERIAL_SPEC_HAS_COMPACT] = has_compact;
-        return spec;
+    gpu::Specialization specialization() const {
+        return gpu::Specialization{}
+            .set(QUATVK_SERIAL_SPEC_WRITE_LOCAL, write_local)
+            .set(QUATVK_SERIAL_SPEC_HAS_BIND, has_bind)
+            .set(QUATVK_SERIAL_SPEC_HAS_STEP, has_step)
+            .set(QUATVK_SERIAL_SPEC_HAS_CUBIC, has_cubic)
+            .set(QUATVK_SERIAL_SPEC_HAS_SEARCH, has_search)
+            .set(QUATVK_SERIAL_SPEC_HAS_SCALE, has_scale)
+            .set(QUATVK_SERIAL_SPEC_SLERP_TERMS, slerp_terms)
+            .set(QUATVK_SERIAL_SPEC_HIERARCHY, hierarchy)
+            .set(QUATVK_SERIAL_SPEC_HAS_QUANTIZED, has_quantized)
+            .set(QUATVK_SERIAL_SPEC_HAS_COMPACT, has_compact);
     }
 };
 
@@ -77,18 +77,17 @@ struct GridVariant {
     bool has_compact = false, has_float_grid = true;             // compact clips; float grid clips
     bool texel = false;  // anim_pose_grid_texel*: resident reads through texel buffers (kAnimTexelBindings)
     auto operator<=>(const GridVariant&) const = default;
-    std::vector<std::uint32_t> specialization() const {
-        std::vector<std::uint32_t> spec(QUATVK_GRID_SPECS);
-        spec[QUATVK_GRID_SPEC_WRITE_LOCAL] = write_local;
-        spec[QUATVK_GRID_SPEC_HAS_BIND] = has_bind;
-        spec[QUATVK_GRID_SPEC_HAS_SCALE] = has_scale;
-        spec[QUATVK_GRID_SPEC_SLERP_TERMS] = slerp_terms;
-        spec[QUATVK_GRID_SPEC_HIERARCHY] = hierarchy;
-        spec[QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS] = quantized_rotations;
-        spec[QUATVK_GRID_SPEC_QUANTIZED_VECTORS] = quantized_vectors;
-        spec[QUATVK_GRID_SPEC_HAS_COMPACT] = has_compact;
-        spec[QUATVK_GRID_SPEC_HAS_FLOAT_GRID] = has_float_grid;
-        return spec;
+    gpu::Specialization specialization() const {
+        return gpu::Specialization{}
+            .set(QUATVK_GRID_SPEC_WRITE_LOCAL, write_local)
+            .set(QUATVK_GRID_SPEC_HAS_BIND, has_bind)
+            .set(QUATVK_GRID_SPEC_HAS_SCALE, has_scale)
+            .set(QUATVK_GRID_SPEC_SLERP_TERMS, slerp_terms)
+            .set(QUATVK_GRID_SPEC_HIERARCHY, hierarchy)
+            .set(QUATVK_GRID_SPEC_QUANTIZED_ROTATIONS, quantized_rotations)
+            .set(QUATVK_GRID_SPEC_QUANTIZED_VECTORS, quantized_vectors)
+            .set(QUATVK_GRID_SPEC_HAS_COMPACT, has_compact)
+            .set(QUATVK_GRID_SPEC_HAS_FLOAT_GRID, has_float_grid);
     }
 };
 
@@ -98,9 +97,10 @@ struct Chunk {
     std::size_t first = 0, count = 0, joint0 = 0, joints = 0;
 };
 
-// The bindings the texel-read shaders (anim_pose_grid_texel*.comp, anim_pose_serial_texel.comp)
-// read as uniform texel buffers: the resident, read-only buffers (Times and Packed as R32_UINT
-// words, the others R32G32B32A32_UINT).
+// The resident, read-only buffers the texel-read shaders (anim_pose_grid_texel*.comp,
+// anim_pose_serial_texel.comp) may read as uniform texel buffers (which ones is each shader's
+// declaration: ComputePipeline::texel_bindings): Times and Packed as R32_UINT words, the others
+// R32G32B32A32_UINT.
 constexpr std::uint32_t kAnimTexelBindings = 1u << QUATVK_ANIM_BINDING_JOINTS | 1u << QUATVK_ANIM_BINDING_BINDS |
                                              1u << QUATVK_ANIM_BINDING_TRACKS | 1u << QUATVK_ANIM_BINDING_TIMES |
                                              1u << QUATVK_ANIM_BINDING_VALUES | 1u << QUATVK_ANIM_BINDING_GRID_JOINTS |
@@ -127,10 +127,9 @@ struct PageSegment {
     std::size_t next_grid = 0, next_general = 0;  // write cursors
 };
 
-// A built set on one device (quatvk/anim_resident.hpp): its buffers, what sampling needs to know
-// of it, and the pipelines made for it, shared by every engine sampling it. The buffers and
-// records are written once, by the constructor; only the pipeline caches change later, under
-// `pipelines_mutex` (engines on several threads).
+// A built set on one device (quatvk/anim_resident.hpp): its buffers and what sampling needs to
+// know of it, shared by every engine sampling it. Written once, by the constructor; read-only
+// after, so engines on several threads share it without a lock.
 struct ResidentSet::Impl {
     // The clip data of clips [first_clip, first_clip + clip_count) in buffers of its own. A set
     // whose clip arrays fit one binding is one page (its arrays as built); a larger one is split
@@ -163,24 +162,32 @@ struct ResidentSet::Impl {
     bool texel_reads = false;
     std::uint64_t id = 0;  // unique per set: pose buffers remember the set they were laid out for
 
-    std::mutex pipelines_mutex;
-    std::map<SerialVariant, std::unique_ptr<gpu::ComputePipeline>> serial_variants;
-    std::map<GridVariant, std::unique_ptr<gpu::ComputePipeline>> grid_variants;
-    std::unique_ptr<gpu::ComputePipeline> levels, level, blend, local_to_model, skin_stage, weights;
-
     Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options);
 
-    // The resident bindings 0..7, 12, 13 and 15 of a dispatch of p over `page` (the instance,
-    // output and count bindings are the caller's).
-    gpu::Buffer::Range resident(const gpu::ComputePipeline& p, std::uint32_t binding, std::size_t page = 0) const {
-        return resident_range(p, binding, *resident_buffer(binding, page));
-    }
+    // The resident buffer at anim binding `binding` (shared.h QUATVK_ANIM_BINDING_*) of `page`;
+    // null for the bindings a dispatch's caller gives (instances, outputs, count).
     const gpu::Buffer* resident_buffer(std::uint32_t binding, std::size_t page) const {
         const Page& g = pages[page];
-        const gpu::Buffer* b[QUATVK_ANIM_BINDINGS] = {&skeletons, &joints,      &binds,  &level_lists, &g.clips, &g.tracks,
-                                                      &g.times,   &g.values,    nullptr, nullptr,      nullptr,  nullptr,
-                                                      &g.grid_joints, &g.packed, nullptr, &clip_ranges};
-        return b[binding];
+        switch (binding) {
+        case QUATVK_ANIM_BINDING_SKELETONS: return &skeletons;
+        case QUATVK_ANIM_BINDING_JOINTS: return &joints;
+        case QUATVK_ANIM_BINDING_BINDS: return &binds;
+        case QUATVK_ANIM_BINDING_LEVELS: return &level_lists;
+        case QUATVK_ANIM_BINDING_CLIPS: return &g.clips;
+        case QUATVK_ANIM_BINDING_TRACKS: return &g.tracks;
+        case QUATVK_ANIM_BINDING_TIMES: return &g.times;
+        case QUATVK_ANIM_BINDING_VALUES: return &g.values;
+        case QUATVK_ANIM_BINDING_GRID_JOINTS: return &g.grid_joints;
+        case QUATVK_ANIM_BINDING_PACKED: return &g.packed;
+        case QUATVK_ANIM_BINDING_CLIP_RANGES: return &clip_ranges;
+        default: return nullptr;
+        }
+    }
+    // Binds every resident buffer of `page` that pipeline p declares, as p reads it (storage or texels).
+    void bind_resident(gpu::Bindings& b, const gpu::ComputePipeline& p, std::size_t page) const {
+        for (std::uint32_t i = 0; i < gpu::ShaderInterface::kMaxBindings; ++i)
+            if (p.bindings() >> i & 1u)
+                if (const gpu::Buffer* buffer = resident_buffer(i, page)) b.set(i, resident_range(p, i, *buffer));
     }
     std::size_t device_bytes() const;
 
@@ -213,14 +220,11 @@ struct ResidentSet::Impl {
         }
     }
 
-    // The sampling pipelines of this set, with or without the hierarchy (made on first use).
-    // write_skin false: no skinning output even where skeletons have inverse binds (a PoseJob
-    // without a skinning buffer).
-    gpu::ComputePipeline& serial_pipeline(bool hierarchy, bool write_local, bool write_skin = true);
-    gpu::ComputePipeline& grid_pipeline(bool hierarchy, bool write_local, bool int64_access, bool write_skin = true);
-    // One of the set's other pipelines, made from `code` and `desc` on first use.
-    gpu::ComputePipeline& pipeline(std::unique_ptr<gpu::ComputePipeline>& slot, std::span<const std::uint32_t> code,
-                                   const gpu::PipelineDesc& desc);
+    // The sampling pipelines of this set (the device's cached ones for the variant the set needs),
+    // with or without the hierarchy. write_skin false: no skinning output even where skeletons
+    // have inverse binds (a PoseJob without a skinning buffer).
+    gpu::ComputePipeline& serial_pipeline(bool hierarchy, bool write_local, bool write_skin = true) const;
+    gpu::ComputePipeline& grid_pipeline(bool hierarchy, bool write_local, bool int64_access, bool write_skin = true) const;
 };
 
 namespace detail {
@@ -238,12 +242,9 @@ struct AnimationEngine::Impl {
     // write, so that consecutive dispatches without a barrier (pages, the grid and general paths)
     // do not write and then read the same buffer (synchronization validation reports that).
     gpu::Buffer read_placeholder;
-    // SkinMeshJob's pipelines (skin_job.cpp), [method][influences / 4], made on first use: they do
-    // not depend on the set (a morph-only mesh needs none).
-    std::unique_ptr<gpu::ComputePipeline> skin_mesh[2][3][2];  // [method][influences / 4][texel reads]
     // sample(), the one-call convenience: a pose job in a private frame, into pose buffers of its
     // own that each call lays out for its instances (grown, never shrunk).
-    std::unique_ptr<Frame::Impl> frame;
+    std::unique_ptr<FrameRecorder> frame;
     std::unique_ptr<detail::PoseBuffer> local, model, skin, weights;
     PoseView view;
     SampleTiming timing;
@@ -288,9 +289,12 @@ template <class Poses> PoseBuffer* buffer_of(const Poses* poses) {
 
 }  // namespace detail
 
-// A frame: the command buffer its jobs record into (its own, or the caller's through
-// quatvk/vulkan.hpp begin_frame), and the transient memory it owns.
-struct Frame::Impl {
+// What a job's record() records into (quatvk/anim_jobs.hpp Frame::add): the frame's command
+// buffer (its own, or the caller's through quatvk/vulkan.hpp begin_frame), the transient memory
+// it owns, and what the frame has touched. A job calls begin_job() first, then records its
+// dispatches, then names its outputs with wrote(); nothing here knows which jobs exist.
+class FrameRecorder {
+public:
     AnimationEngine::Impl& engine;
     gpu::Commands own;
     gpu::Commands* cmd = &own;  // own, or the one recording into the caller's command buffer
@@ -314,7 +318,35 @@ struct Frame::Impl {
     std::size_t jobs = 0;
     double device_seconds = 0;
 
-    explicit Impl(AnimationEngine::Impl& e) : engine(e), own(e.ctx) {}
+    explicit FrameRecorder(AnimationEngine::Impl& e) : engine(e), own(e.ctx) {}
+
+    // The start of every job's recording, after its validate(): refused (recording nothing) before
+    // Frame::begin() and for a job whose buffers belong to another engine (`job_engine`: the
+    // engine its validated buffers share). Then inputs the host may have written are uploaded
+    // (no-op on unified memory) and the previous job's writes are made visible.
+    JobResult begin_job(const char* job, const AnimationEngine::Impl* job_engine,
+                        std::initializer_list<const detail::PoseBuffer*> inputs) {
+        if (!recording) return JobResult::failure(std::string(job) + ": Frame::add() before Frame::begin()");
+        if (job_engine != &engine)
+            return JobResult::failure(std::string(job) + ": its buffers belong to another engine than the frame's");
+        if (jobs > 0) cmd->barrier();
+        for (const detail::PoseBuffer* p : inputs) {
+            if (!p || std::find(touched.begin(), touched.end(), p) != touched.end()) continue;
+            cmd->upload(p->records);
+            cmd->upload(p->data);
+            touched.push_back(p);
+        }
+        return {};
+    }
+    // After a job's dispatches: `p` is one of its outputs (read back by submit()).
+    void wrote(const detail::PoseBuffer* p) {
+        if (std::find(touched.begin(), touched.end(), p) == touched.end()) {
+            cmd->upload(p->records);  // the records are host-written at creation
+            touched.push_back(p);
+        }
+        if (std::find(outputs.begin(), outputs.end(), p) == outputs.end()) outputs.push_back(p);
+    }
+    void end_job() { ++jobs; }
 
     gpu::Buffer& next_scratch(std::size_t bytes) {
         if (scratch_used == scratch.size()) scratch.push_back(std::make_unique<gpu::Buffer>(engine.ctx));
@@ -330,26 +362,6 @@ struct Frame::Impl {
         return b;
     }
 
-    // Before a job: inputs the host may have written are uploaded (no-op on unified memory), and
-    // the previous job's writes are made visible.
-    void before_job(std::initializer_list<const detail::PoseBuffer*> inputs) {
-        if (!recording) throw InvalidInput("anim::Frame: add() before begin()");
-        if (jobs > 0) cmd->barrier();
-        for (const detail::PoseBuffer* p : inputs) {
-            if (!p || std::find(touched.begin(), touched.end(), p) != touched.end()) continue;
-            cmd->upload(p->records);
-            cmd->upload(p->data);
-            touched.push_back(p);
-        }
-    }
-    void wrote(const detail::PoseBuffer* p) {
-        if (std::find(touched.begin(), touched.end(), p) == touched.end()) {
-            cmd->upload(p->records);  // the records are host-written at creation
-            touched.push_back(p);
-        }
-        if (std::find(outputs.begin(), outputs.end(), p) == outputs.end()) outputs.push_back(p);
-        ++jobs;
-    }
     // Ends the frame begun by begin(): its outputs' host copies, then the submission.
     void submit(const gpu::Commands::Semaphores& sync) {
         if (!recording || cmd != &own) throw InvalidInput("anim::Frame: submit or run without begin()");
@@ -406,16 +418,32 @@ void clip_times(const ResidentSet::Impl& set, std::span<const Instance> in, std:
 struct SamplingOutputs {
     const PoseBuffer *local = nullptr, *model = nullptr, *skin = nullptr;
 };
-std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::span<const float> times,
+std::size_t record_sampling(FrameRecorder& f, std::span<const Instance> in, std::span<const float> times,
                             std::span<const std::uint32_t> first_joint, bool hierarchy, const SamplingOutputs& out);
+// GPU-driven input (vulkan.hpp GpuInstances): after a barrier from the caller's writes, one
+// dispatch of the general path per page over `capacity` records, read and checked on the GPU.
+void record_gpu_sampling(FrameRecorder& f, const vulkan::GpuInstances& in, bool hierarchy, const SamplingOutputs& out);
+// A sample or pose job's instances against its output's layout, checked as sample() checks them
+// (their clip times into `times`); and GPU-driven input's ranges against a slot layout.
+JobResult check_instances(const std::string& job, std::span<const Instance> instances, const PoseBuffer& out,
+                          std::vector<float>& times);
+JobResult check_gpu_instances(const std::string& job, const vulkan::GpuInstances& in, const PoseBuffer& out);
+// A sample or pose job's one input: host instances (checked, their times into `times`) or GPU-driven.
+JobResult check_input(const std::string& job, std::span<const Instance> instances, const vulkan::GpuInstances* gpu,
+                      const PoseBuffer& out, std::vector<float>& times);
 
 // Morph weights (weights_job.cpp): a weights output for `layout`'s skeletons (identity: the
 // defaults); the check of a job's given weights (null: a MorphWeights made by default) against its instances' skeletons; and the one recorder
 // of weight sampling (sample and pose jobs, sample()): one dispatch, clip times as computed.
 std::unique_ptr<PoseBuffer> make_weights(AnimationEngine::Impl& e, std::span<const Instance> layout);
-JobResult check_weights(const std::string& job, const PoseBuffer* weights, std::span<const std::uint32_t> skeletons,
-                        bool gpu_input);
-void record_weights(Frame::Impl& f, std::span<const Instance> in, std::span<const float> times, const PoseBuffer& out);
+JobResult check_weights(const std::string& job, const PoseBuffer* weights, const PoseBuffer& out, bool gpu_input);
+void record_weights(FrameRecorder& f, std::span<const Instance> in, std::span<const float> times, const PoseBuffer& out);
+
+// The hierarchy stages (hierarchy_stage.cpp: LocalToModelJob, SkinJob), validated: begin_job, one
+// dispatch of `shader` over the shared QUATVK_HIERARCHY_BINDING_* bindings, `roots` (one matrix
+// per instance, or empty) only for local-to-model.
+JobResult record_hierarchy_stage(FrameRecorder& f, const char* job, const gpu::Shader& shader, const PoseBuffer& in,
+                                 PoseBuffer& out, std::span<const Mat3x4> roots);
 
 }  // namespace detail
 

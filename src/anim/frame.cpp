@@ -1,7 +1,8 @@
-// Frame (quatvk/anim_jobs.hpp): the pose buffers the jobs read and write, the checks every job
+// Frame (quatvk/anim_frame.hpp): the pose buffers the jobs read and write, the checks every job
 // shares, and the three ways a frame is finished. Each job's validation and recording is in its
-// own file: sample_jobs.cpp (sample, pose), blend_job.cpp, hierarchy_jobs.cpp (local-to-model, skin).
-#include <quatvk/anim_jobs.hpp>
+// own file (sample_job.cpp, pose_job.cpp, blend_job.cpp, local_to_model_job.cpp, skin_job.cpp,
+// skin_mesh_job.cpp); nothing here names a job.
+#include <quatvk/anim_frame.hpp>
 
 #include "anim/engine_impl.hpp"
 #include "anim/instance_check.hpp"
@@ -82,35 +83,42 @@ using detail::make_buffer;
 // ---------------------------------------------------------------------------------------------
 // Pose buffers
 // ---------------------------------------------------------------------------------------------
-#define QUATVK_POSES_COMMON(Type)                                                                                \
-    Type::Type() = default;                                                                                      \
-    Type::~Type() = default;                                                                                     \
-    Type::Type(Type&&) noexcept = default;                                                                       \
-    Type& Type::operator=(Type&&) noexcept = default;                                                            \
-    std::size_t Type::instances() const { return buffer_ ? buffer_->skeletons.size() : 0; }                     \
-    std::size_t Type::joints() const { return buffer_ ? buffer_->joints : 0; }                                  \
-    std::span<const std::uint32_t> Type::first_joint() const {                                                  \
-        return buffer_ ? std::span<const std::uint32_t>(buffer_->first_joint) : std::span<const std::uint32_t>(); \
-    }                                                                                                            \
-    std::span<const std::uint32_t> Type::skeletons() const {                                                    \
-        return buffer_ ? std::span<const std::uint32_t>(buffer_->skeletons) : std::span<const std::uint32_t>();   \
-    }
-QUATVK_POSES_COMMON(LocalPoses)
-QUATVK_POSES_COMMON(ModelPoses)
-#undef QUATVK_POSES_COMMON
+PoseLayout::PoseLayout() = default;
+PoseLayout::~PoseLayout() = default;
+PoseLayout::PoseLayout(PoseLayout&&) noexcept = default;
+PoseLayout& PoseLayout::operator=(PoseLayout&&) noexcept = default;
+std::size_t PoseLayout::instances() const { return buffer_ ? buffer_->skeletons.size() : 0; }
+std::span<const std::uint32_t> PoseLayout::skeletons() const {
+    return buffer_ ? std::span<const std::uint32_t>(buffer_->skeletons) : std::span<const std::uint32_t>();
+}
+
+namespace {
+std::span<const std::uint32_t> first_of(const PoseBuffer* b) {
+    return b ? std::span<const std::uint32_t>(b->first_joint) : std::span<const std::uint32_t>();
+}
+}  // namespace
+
+std::size_t LocalPoses::joints() const { return detail::buffer_of(this) ? detail::buffer_of(this)->joints : 0; }
+std::size_t ModelPoses::joints() const { return detail::buffer_of(this) ? detail::buffer_of(this)->joints : 0; }
+std::span<const std::uint32_t> LocalPoses::first_joint() const { return first_of(detail::buffer_of(this)); }
+std::span<const std::uint32_t> ModelPoses::first_joint() const { return first_of(detail::buffer_of(this)); }
 
 std::span<Transform> LocalPoses::transforms() {
-    return buffer_ ? std::span<Transform>(buffer_->data.as<Transform>(), buffer_->joints) : std::span<Transform>();
+    const PoseBuffer* b = detail::buffer_of(this);
+    return b ? std::span<Transform>(b->data.as<Transform>(), b->joints) : std::span<Transform>();
 }
 std::span<const Transform> LocalPoses::transforms() const {
-    return buffer_ ? std::span<const Transform>(buffer_->data.as<Transform>(), buffer_->joints)
+    const PoseBuffer* b = detail::buffer_of(this);
+    return b ? std::span<const Transform>(b->data.as<Transform>(), b->joints)
                    : std::span<const Transform>();
 }
 std::span<Mat3x4> ModelPoses::matrices() {
-    return buffer_ ? std::span<Mat3x4>(buffer_->data.as<Mat3x4>(), buffer_->joints) : std::span<Mat3x4>();
+    const PoseBuffer* b = detail::buffer_of(this);
+    return b ? std::span<Mat3x4>(b->data.as<Mat3x4>(), b->joints) : std::span<Mat3x4>();
 }
 std::span<const Mat3x4> ModelPoses::matrices() const {
-    return buffer_ ? std::span<const Mat3x4>(buffer_->data.as<Mat3x4>(), buffer_->joints) : std::span<const Mat3x4>();
+    const PoseBuffer* b = detail::buffer_of(this);
+    return b ? std::span<const Mat3x4>(b->data.as<Mat3x4>(), b->joints) : std::span<const Mat3x4>();
 }
 
 LocalPoses AnimationEngine::make_local_poses(std::span<const Instance> layout) {
@@ -139,13 +147,25 @@ LocalPoses AnimationEngine::make_local_slots(std::size_t capacity) {
 // ---------------------------------------------------------------------------------------------
 // Frame
 // ---------------------------------------------------------------------------------------------
-Frame::Frame(AnimationEngine& engine) : impl_(std::make_unique<Impl>(::quatvk::detail::ImplAccess::of(engine))) {}
+Frame::Frame(AnimationEngine& engine)
+    : impl_(std::make_unique<FrameRecorder>(::quatvk::detail::ImplAccess::of(engine))) {}
 Frame::~Frame() = default;
-double Frame::device_seconds() const { return impl_->device_seconds; }
+Frame::Frame(Frame&&) noexcept = default;
+Frame& Frame::operator=(Frame&&) noexcept = default;
+
+namespace {
+FrameRecorder& live(const std::unique_ptr<FrameRecorder>& impl) {
+    if (!impl) throw InvalidInput("anim::Frame: used after it was moved from");
+    return *impl;
+}
+}  // namespace
+
+double Frame::device_seconds() const { return impl_ ? impl_->device_seconds : 0.0; }
 
 void Frame::begin() {
-    impl_->own.begin();  // waits for the previous run of this frame
-    impl_->start(impl_->own);
+    FrameRecorder& f = live(impl_);
+    f.own.begin();  // waits for the previous run of this frame
+    f.start(f.own);
 }
 
 void Frame::run() {
@@ -153,17 +173,17 @@ void Frame::run() {
     wait();
 }
 
-void Frame::submit() { impl_->submit({}); }
+void Frame::submit() { live(impl_).submit({}); }
 
 void Frame::wait() {
-    Impl& f = *impl_;
+    FrameRecorder& f = live(impl_);
     if (!f.own.pending()) return;  // nothing in flight (or already waited for)
     f.own.wait();
     f.device_seconds = f.own.device_seconds();
 }
 
 bool Frame::ready() {
-    Impl& f = *impl_;
+    FrameRecorder& f = live(impl_);
     if (!f.own.pending()) return true;
     if (!f.own.poll()) return false;
     f.device_seconds = f.own.device_seconds();

@@ -59,6 +59,158 @@ template <class T> std::vector<T> slice(const std::vector<T>& v, const Extent& e
     return std::vector<T>(v.begin() + static_cast<std::ptrdiff_t>(e.lo[i]), v.begin() + static_cast<std::ptrdiff_t>(e.hi[i]));
 }
 
+using Page = ResidentSet::Impl::Page;
+
+// The bytes one binding may cover: the device's maxStorageBufferRange, or the caller's
+// max_set_buffer_bytes where smaller (then named so in the error).
+struct BindingLimit {
+    std::size_t bytes;
+    std::string name;
+
+    BindingLimit(const gpu::Context& ctx, const ResidentSetOptions& options) {
+        const std::size_t device_limit = ctx.limits().maxStorageBufferRange;
+        bytes = options.max_set_buffer_bytes ? std::min(options.max_set_buffer_bytes, device_limit) : device_limit;
+        name = options.max_set_buffer_bytes && bytes < device_limit ? std::string("max_set_buffer_bytes")
+                                                                    : "maxStorageBufferRange of " + ctx.info().name;
+    }
+    void fits(const std::string& what, std::size_t need) const {
+        if (need > bytes)
+            throw InvalidInput("animation set too large for the GPU: " + what + " need " + std::to_string(need) +
+                               " bytes in one buffer, over the " + std::to_string(bytes) + " bytes one binding may cover (" +
+                               name + ")");
+    }
+};
+
+// The arrays that are not paged: each must fit one binding as a whole.
+void check_whole_arrays(const detail::SetArrays& A, const BindingLimit& limit) {
+    limit.fits("its joint records", A.joints.size() * sizeof(GpuJoint));
+    limit.fits("its inverse bind matrices", A.binds.size() * sizeof(glm::vec4));
+    limit.fits("its level lists", A.levels.size() * sizeof(std::uint32_t));
+    limit.fits("its clip ranges", A.clip_summaries.size() * sizeof(glm::vec4));
+    limit.fits("its morph records", A.morph.size() * sizeof(glm::uvec4));  // not paged: weights are small
+    limit.fits("its morph weights", A.morph_values.size() * sizeof(float));
+}
+
+// Pages: clips in order, a page closed where the next clip would take one of its arrays past
+// one binding. One page where the whole set fits (`one_page`): its arrays as they are.
+// (first clip, extent) per page.
+std::vector<std::pair<std::size_t, Extent>> page_cuts(const GpuAnimationSet& set, const BindingLimit& limit, bool& one_page) {
+    const std::size_t clip_count = detail::arrays(set).clip_summaries.size();
+    std::vector<Extent> clip_extent(clip_count);
+    for (std::size_t c = 0; c < clip_count; ++c)
+        detail::visit_clip_data(set, c, [&](ClipArray a, std::uint64_t first, std::uint64_t count, const std::string&) {
+            clip_extent[c].add(a, first, count);
+        });
+    std::vector<std::pair<std::size_t, Extent>> cuts;
+    Extent whole;
+    for (const Extent& e : clip_extent) whole.add(e);
+    one_page = true;
+    for (std::size_t a = 0; a < kClipArrays; ++a) one_page = one_page && whole.bytes(a) <= limit.bytes;
+    if (one_page) {
+        Extent all;
+        for (std::size_t a = 0; a < kClipArrays; ++a) all.lo[a] = 0, all.hi[a] = detail::array_size(set, ClipArray(a));
+        cuts.push_back({0, all});
+    } else {
+        for (std::size_t c = 0; c < clip_count; ++c) {
+            for (std::size_t a = 0; a < kClipArrays; ++a)
+                limit.fits("clip " + std::to_string(c) + "'s " + detail::array_name(ClipArray(a)), clip_extent[c].bytes(a));
+            Extent grown = cuts.empty() ? Extent{} : cuts.back().second;
+            grown.add(clip_extent[c]);
+            bool fit = !cuts.empty();
+            for (std::size_t a = 0; a < kClipArrays; ++a) fit = fit && grown.bytes(a) <= limit.bytes;
+            if (fit) cuts.back().second = grown;
+            else cuts.push_back({c, clip_extent[c]});
+        }
+    }
+    return cuts;
+}
+
+// Clips [c0, c1)'s records (`clips`, from 2·c0) and their track descriptors (`tracks`, the page's
+// slice e) rebased to the page's arrays.
+void rebase_page_records(const detail::SetArrays& A, const Extent& e, std::size_t c0, std::size_t c1,
+                         std::vector<glm::uvec4>& clips, std::vector<glm::uvec4>& tracks) {
+    // An offset into array a, relative to the page's slice (0 where the record reads
+    // nothing there: its range is empty, and may lie before the slice).
+    const auto rebase = [&](std::uint32_t x, ClipArray a) {
+        const auto b = static_cast<std::uint32_t>(e.base(a));
+        return x >= b ? x - b : 0u;
+    };
+    std::vector<bool> rebased(tracks.size(), false);
+    for (std::size_t c = c0; c < c1; ++c) {
+        glm::uvec4& a = clips[2 * (c - c0)];
+        glm::uvec4& g = clips[2 * (c - c0) + 1];
+        if (A.clip_summaries[c].compact) {  // no track table; g.x and g.z are the start and rate
+            g.w = rebase(g.w, ClipArray::grid_joints);
+            a.w = rebase(a.w, ClipArray::packed);
+            continue;
+        }
+        const std::uint32_t table = a.y ? rebase(a.x, ClipArray::tracks) : 0u;
+        for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
+            glm::uvec4& t = tracks[table + d];
+            if ((t.z & QUATVK_TRACK_KEY_MASK) == 0 || rebased[table + d]) continue;
+            rebased[table + d] = true;
+            const bool quantized = ((t.z >> QUATVK_TRACK_FLAGS_SHIFT) & QUATVK_TRACK_QUANTIZED) != 0;
+            t.x = rebase(t.x, ClipArray::times);
+            t.y = rebase(t.y, quantized ? ClipArray::packed : ClipArray::values);
+        }
+        a.x = table;
+        if (A.clip_summaries[c].grid) {
+            g.x = rebase(g.x, ClipArray::times);
+            g.z = rebase(g.z, ClipArray::values);
+            g.w = rebase(g.w, ClipArray::grid_joints);
+            a.w = rebase(a.w, ClipArray::packed);
+        }
+    }
+    for (std::size_t k = 0; k < tracks.size(); ++k)  // another page's descriptors: never read here
+        if (!rebased[k]) tracks[k].z = 0;
+}
+
+// The clip data of clips [c0, c1) into `page`: slices of the set's arrays, records rebased.
+void write_page(Page& page, const detail::SetArrays& A, const Extent& e, std::size_t c0, std::size_t c1, bool one_page) {
+    if (one_page) {  // the arrays as built: written straight from the set, no host copy
+        write(page.clips, A.clips);
+        write(page.tracks, A.tracks);
+        write(page.times, A.times);
+        write(page.values, A.values);
+        write(page.grid_joints, A.grid_joints);
+        write(page.packed, A.packed);
+        return;
+    }
+    std::vector<glm::uvec4> clips(A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c0),
+                                  A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c1));
+    std::vector<glm::uvec4> tracks = slice(A.tracks, e, ClipArray::tracks);
+    rebase_page_records(A, e, c0, c1, clips, tracks);
+    write(page.clips, clips);
+    write(page.tracks, tracks);
+    write(page.times, slice(A.times, e, ClipArray::times));
+    write(page.values, slice(A.values, e, ClipArray::values));
+    write(page.grid_joints, slice(A.grid_joints, e, ClipArray::grid_joints));
+    write(page.packed, slice(A.packed, e, ClipArray::packed));
+}
+
+// Per skeleton, its morph slots (joint, first weight) and their defaults in order, from its records.
+void read_morph_slots(const detail::SetArrays& A, std::vector<std::vector<glm::uvec2>>& slots,
+                      std::vector<std::vector<float>>& defaults) {
+    slots.resize(A.skeleton_summaries.size());
+    defaults.resize(A.skeleton_summaries.size());
+    for (std::size_t sk = 0; !A.morph.empty() && sk < slots.size(); ++sk)
+        for (std::uint32_t k = 0; k < A.morph[sk].y; ++k) {
+            const glm::uvec4 slot = A.morph[A.morph[sk].x + k];  // (joint, K, first default, first weight)
+            slots[sk].emplace_back(slot.x, slot.w);
+            defaults[sk].insert(defaults[sk].end(), A.morph_values.begin() + slot.z, A.morph_values.begin() + slot.z + slot.y);
+        }
+}
+
+// Every buffer's texel view within maxTexelBufferElements (texels of 16 bytes, Times and Packed of 4).
+bool texel_views_fit(const ResidentSet::Impl& r) {
+    const std::size_t max_texels = r.ctx.limits().maxTexelBufferElements;
+    bool fit = std::max({r.joints.size(), r.binds.size()}) / 16 <= max_texels;
+    for (const Page& g : r.pages)
+        fit = fit && std::max(g.packed.size(), g.times.size()) / 4 <= max_texels &&
+              std::max({g.tracks.size(), g.values.size(), g.grid_joints.size()}) / 16 <= max_texels;
+    return fit;
+}
+
 }  // namespace
 
 ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options)
@@ -70,115 +222,18 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     // Any set, built or hand-made: every index the shaders follow stays inside its array.
     detail::check_layout(set, "ResidentSet");
     // Refused before anything is allocated.
-    const std::size_t device_limit = ctx.limits().maxStorageBufferRange;
-    const std::size_t limit =
-        options.max_set_buffer_bytes ? std::min(options.max_set_buffer_bytes, device_limit) : device_limit;
-    const std::string limit_name = options.max_set_buffer_bytes && limit < device_limit
-                                       ? std::string("max_set_buffer_bytes")
-                                       : "maxStorageBufferRange of " + ctx.info().name;
-    auto fits = [&](const std::string& what, std::size_t bytes) {
-        if (bytes > limit)
-            throw InvalidInput("animation set too large for the GPU: " + what + " need " + std::to_string(bytes) +
-                               " bytes in one buffer, over the " + std::to_string(limit) + " bytes one binding may cover (" +
-                               limit_name + ")");
-    };
-    fits("its joint records", A.joints.size() * sizeof(GpuJoint));
-    fits("its inverse bind matrices", A.binds.size() * sizeof(glm::vec4));
-    fits("its level lists", A.levels.size() * sizeof(std::uint32_t));
-    fits("its clip ranges", A.clip_summaries.size() * sizeof(glm::vec4));
-    fits("its morph records", A.morph.size() * sizeof(glm::uvec4));  // not paged: weights are small
-    fits("its morph weights", A.morph_values.size() * sizeof(float));
-
-    // Pages: clips in order, a page closed where the next clip would take one of its arrays past
-    // one binding. One page where the whole set fits: its arrays as they are.
-    const std::size_t clip_count = A.clip_summaries.size();
-    std::vector<Extent> clip_extent(clip_count);
-    for (std::size_t c = 0; c < clip_count; ++c)
-        detail::visit_clip_data(set, c, [&](ClipArray a, std::uint64_t first, std::uint64_t count, const std::string&) {
-            clip_extent[c].add(a, first, count);
-        });
-    std::vector<std::pair<std::size_t, Extent>> cuts;  // (first clip, extent) per page
-    Extent whole;
-    for (const Extent& e : clip_extent) whole.add(e);
+    const BindingLimit limit(ctx, options);
+    check_whole_arrays(A, limit);
     bool one_page = true;
-    for (std::size_t a = 0; a < kClipArrays; ++a) one_page = one_page && whole.bytes(a) <= limit;
-    if (one_page) {
-        Extent all;
-        for (std::size_t a = 0; a < kClipArrays; ++a) all.lo[a] = 0, all.hi[a] = detail::array_size(set, ClipArray(a));
-        cuts.push_back({0, all});
-    } else {
-        for (std::size_t c = 0; c < clip_count; ++c) {
-            for (std::size_t a = 0; a < kClipArrays; ++a)
-                fits("clip " + std::to_string(c) + "'s " + detail::array_name(ClipArray(a)), clip_extent[c].bytes(a));
-            Extent grown = cuts.empty() ? Extent{} : cuts.back().second;
-            grown.add(clip_extent[c]);
-            bool fit = !cuts.empty();
-            for (std::size_t a = 0; a < kClipArrays; ++a) fit = fit && grown.bytes(a) <= limit;
-            if (fit) cuts.back().second = grown;
-            else cuts.push_back({c, clip_extent[c]});
-        }
-    }
+    const std::vector<std::pair<std::size_t, Extent>> cuts = page_cuts(set, limit, one_page);
+    const std::size_t clip_count = A.clip_summaries.size();
     for (std::size_t p = 0; p < cuts.size(); ++p) {
         const std::size_t c0 = cuts[p].first, c1 = p + 1 < cuts.size() ? cuts[p + 1].first : clip_count;
-        const Extent& e = cuts[p].second;
         Page& page = pages.emplace_back(ctx);
         page.first_clip = static_cast<std::uint32_t>(c0);
         page.clip_count = static_cast<std::uint32_t>(c1 - c0);
         for (std::size_t c = c0; c < c1; ++c) clip_page.push_back(static_cast<std::uint32_t>(p));
-        if (one_page) {  // the arrays as built: written straight from the set, no host copy
-            write(page.clips, A.clips);
-            write(page.tracks, A.tracks);
-            write(page.times, A.times);
-            write(page.values, A.values);
-            write(page.grid_joints, A.grid_joints);
-            write(page.packed, A.packed);
-            continue;
-        }
-        std::vector<glm::uvec4> clips(A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c0),
-                                      A.clips.begin() + static_cast<std::ptrdiff_t>(2 * c1));
-        std::vector<glm::uvec4> tracks = slice(A.tracks, e, ClipArray::tracks);
-        {  // records rebased to the page's arrays
-            // An offset into array a, relative to the page's slice (0 where the record reads
-            // nothing there: its range is empty, and may lie before the slice).
-            const auto rebase = [&](std::uint32_t x, ClipArray a) {
-                const auto b = static_cast<std::uint32_t>(e.base(a));
-                return x >= b ? x - b : 0u;
-            };
-            std::vector<bool> rebased(tracks.size(), false);
-            for (std::size_t c = c0; c < c1; ++c) {
-                glm::uvec4& a = clips[2 * (c - c0)];
-                glm::uvec4& g = clips[2 * (c - c0) + 1];
-                if (A.clip_summaries[c].compact) {  // no track table; g.x and g.z are the start and rate
-                    g.w = rebase(g.w, ClipArray::grid_joints);
-                    a.w = rebase(a.w, ClipArray::packed);
-                    continue;
-                }
-                const std::uint32_t table = a.y ? rebase(a.x, ClipArray::tracks) : 0u;
-                for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
-                    glm::uvec4& t = tracks[table + d];
-                    if ((t.z & QUATVK_TRACK_KEY_MASK) == 0 || rebased[table + d]) continue;
-                    rebased[table + d] = true;
-                    const bool quantized = ((t.z >> QUATVK_TRACK_FLAGS_SHIFT) & QUATVK_TRACK_QUANTIZED) != 0;
-                    t.x = rebase(t.x, ClipArray::times);
-                    t.y = rebase(t.y, quantized ? ClipArray::packed : ClipArray::values);
-                }
-                a.x = table;
-                if (A.clip_summaries[c].grid) {
-                    g.x = rebase(g.x, ClipArray::times);
-                    g.z = rebase(g.z, ClipArray::values);
-                    g.w = rebase(g.w, ClipArray::grid_joints);
-                    a.w = rebase(a.w, ClipArray::packed);
-                }
-            }
-            for (std::size_t k = 0; k < tracks.size(); ++k)  // another page's descriptors: never read here
-                if (!rebased[k]) tracks[k].z = 0;
-        }
-        write(page.clips, clips);
-        write(page.tracks, tracks);
-        write(page.times, slice(A.times, e, ClipArray::times));
-        write(page.values, slice(A.values, e, ClipArray::values));
-        write(page.grid_joints, slice(A.grid_joints, e, ClipArray::grid_joints));
-        write(page.packed, slice(A.packed, e, ClipArray::packed));
+        write_page(page, A, cuts[p].second, c0, c1, one_page);
     }
     if (pages.empty()) {  // no clips: one empty page, so that every binding has a buffer
         Page& page = pages.emplace_back(ctx);
@@ -192,15 +247,7 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     write(morph, A.morph);
     write(morph_values, A.morph_values);
     has_weights = !A.morph.empty();
-    morph_slots.resize(A.skeleton_summaries.size());
-    morph_defaults.resize(A.skeleton_summaries.size());
-    for (std::size_t sk = 0; has_weights && sk < morph_slots.size(); ++sk)
-        for (std::uint32_t k = 0; k < A.morph[sk].y; ++k) {
-            const glm::uvec4 slot = A.morph[A.morph[sk].x + k];  // (joint, K, first default, first weight)
-            morph_slots[sk].emplace_back(slot.x, slot.w);
-            morph_defaults[sk].insert(morph_defaults[sk].end(), A.morph_values.begin() + slot.z,
-                                      A.morph_values.begin() + slot.z + slot.y);
-        }
+    read_morph_slots(A, morph_slots, morph_defaults);
     features = A.features;
     skeleton_info = A.skeleton_summaries;
     clip_info = A.clip_summaries;
@@ -212,12 +259,7 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
     write(clip_ranges, ranges);
     for (const SkeletonInfo& sk : skeleton_info) max_joints = std::max<std::size_t>(max_joints, sk.joints);
     // Texel reads where the device has them and every view stays within maxTexelBufferElements.
-    const std::size_t max_texels = ctx.limits().maxTexelBufferElements;
-    texel_reads = options.texel_reads && ctx.texel_reads() &&
-                  std::max({joints.size(), binds.size()}) / 16 <= max_texels;
-    for (const Page& g : pages)
-        texel_reads = texel_reads && std::max(g.packed.size(), g.times.size()) / 4 <= max_texels &&
-                      std::max({g.tracks.size(), g.values.size(), g.grid_joints.size()}) / 16 <= max_texels;
+    texel_reads = options.texel_reads && ctx.texel_reads() && texel_views_fit(*this);
     if (texel_reads) {  // made now, so that dispatches on several threads only look them up
         for (std::size_t page = 0; page < pages.size(); ++page)
             for (std::uint32_t binding = 0; binding < QUATVK_ANIM_BINDINGS; ++binding)
@@ -226,11 +268,6 @@ ResidentSet::Impl::Impl(const Device& device, const GpuAnimationSet& set, const 
                     b.view(anim_texel_format(binding), 0, b.size());
                 }
     }
-    const gpu::PipelineDesc hierarchy_desc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push)};
-    levels = std::make_unique<gpu::ComputePipeline>(
-        ctx, gpu::spirv(quatvk_spv_anim_pose_levels, quatvk_spv_anim_pose_levels_words), hierarchy_desc);
-    level = std::make_unique<gpu::ComputePipeline>(
-        ctx, gpu::spirv(quatvk_spv_anim_pose_level, quatvk_spv_anim_pose_level_words), hierarchy_desc);
     gpu::Commands cmd(ctx);
     cmd.begin();
     for (gpu::Buffer* buffer : {&skeletons, &joints, &binds, &level_lists, &clip_ranges, &morph, &morph_values})
@@ -251,51 +288,23 @@ std::size_t ResidentSet::Impl::device_bytes() const {
 }
 
 gpu::ComputePipeline& ResidentSet::Impl::grid_pipeline(bool hierarchy, bool write_local, bool int64_access,
-                                                       bool write_skin) {
+                                                       bool write_skin) const {
     // 64-bit buffer accesses where the device has shaderInt64 (anim_pose_grid64; same results).
     const PipelineFeatures& f = features;
     const GridVariant gv{write_local, f.has_bind && write_skin, f.scale_used, ctx.shader_int64() && int64_access,
                          f.slerp_terms, hierarchy, f.quantized_rotations, f.quantized_vectors, f.has_compact,
                          f.has_float_grid || !f.has_compact, texel_reads};
-    std::lock_guard lock(pipelines_mutex);
-    auto& variant = grid_variants[gv];
-    if (!variant) {
-        static const gpu::ShaderBuilds builds{
-            gpu::spirv(quatvk_spv_anim_pose_grid, quatvk_spv_anim_pose_grid_words),
-            gpu::spirv(quatvk_spv_anim_pose_grid64, quatvk_spv_anim_pose_grid64_words),
-            gpu::spirv(quatvk_spv_anim_pose_grid_texel, quatvk_spv_anim_pose_grid_texel_words),
-            gpu::spirv(quatvk_spv_anim_pose_grid_texel64, quatvk_spv_anim_pose_grid_texel64_words)};
-        const auto code = builds.pick(gv.texel, gv.int64);
-        variant = std::make_unique<gpu::ComputePipeline>(
-            ctx, code,
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = gv.specialization(),
-                              .texel_bindings = gv.texel ? kAnimTexelBindings : 0u});
-    }
-    return *variant;
+    static const gpu::ShaderBuilds builds{QUATVK_SHADER(anim_pose_grid), QUATVK_SHADER(anim_pose_grid64),
+                                          QUATVK_SHADER(anim_pose_grid_texel), QUATVK_SHADER(anim_pose_grid_texel64)};
+    return ctx.pipeline(builds.pick(gv.texel, gv.int64), gv.specialization());
 }
 
-gpu::ComputePipeline& ResidentSet::Impl::serial_pipeline(bool hierarchy, bool write_local, bool write_skin) {
+gpu::ComputePipeline& ResidentSet::Impl::serial_pipeline(bool hierarchy, bool write_local, bool write_skin) const {
     const PipelineFeatures& f = features;
     const SerialVariant sv{write_local, f.has_bind && write_skin, f.has_step, f.has_cubic, f.has_search, f.has_scale,
                            f.slerp_terms, hierarchy, f.has_quantized, f.has_compact, texel_reads};
-    std::lock_guard lock(pipelines_mutex);
-    auto& variant = serial_variants[sv];
-    if (!variant)
-        variant = std::make_unique<gpu::ComputePipeline>(
-            ctx,
-            gpu::ShaderBuilds{gpu::spirv(quatvk_spv_anim_pose_serial, quatvk_spv_anim_pose_serial_words), {},
-                              gpu::spirv(quatvk_spv_anim_pose_serial_texel, quatvk_spv_anim_pose_serial_texel_words), {}}
-                .pick(sv.texel, false),
-            gpu::PipelineDesc{.buffers = kBuffers, .push_constant_bytes = sizeof(Push), .specialization = sv.specialization(),
-                              .texel_bindings = sv.texel ? kAnimTexelBindings : 0u});
-    return *variant;
-}
-
-gpu::ComputePipeline& ResidentSet::Impl::pipeline(std::unique_ptr<gpu::ComputePipeline>& slot,
-                                                  std::span<const std::uint32_t> code, const gpu::PipelineDesc& desc) {
-    std::lock_guard lock(pipelines_mutex);
-    if (!slot) slot = std::make_unique<gpu::ComputePipeline>(ctx, code, desc);
-    return *slot;
+    static const gpu::ShaderBuilds builds{QUATVK_SHADER(anim_pose_serial), {}, QUATVK_SHADER(anim_pose_serial_texel), {}};
+    return ctx.pipeline(builds.pick(sv.texel, false), sv.specialization());
 }
 
 ResidentSet::ResidentSet(const Device& device, const GpuAnimationSet& set, const ResidentSetOptions& options)

@@ -97,12 +97,14 @@ void visit_clip_data(const GpuAnimationSet& set, std::size_t c, const ClipDataVi
 
 namespace {
 
+// [first, first + count) inside an array of `size` elements (without overflow).
+bool within(std::uint64_t first, std::uint64_t count, std::uint64_t size) { return first <= size && count <= size - first; }
+
 // The morph records as anim_weights.comp follows them (anim_build.hpp Arrays::morph).
 template <class Bad> void check_morph_layout(const GpuAnimationSet& set, const Bad& bad) {
     const SetArrays& A = arrays(set);
     const std::size_t S = A.skeleton_summaries.size(), C = A.clip_summaries.size();
     const std::uint64_t values = A.morph_values.size();
-    auto within = [](std::uint64_t first, std::uint64_t count, std::uint64_t size) { return first <= size && count <= size - first; };
     if (A.morph.empty()) {
         if (!A.morph_values.empty()) bad("morph values without records");
         for (const auto& s : A.skeleton_summaries)
@@ -136,16 +138,9 @@ template <class Bad> void check_morph_layout(const GpuAnimationSet& set, const B
     }
 }
 
-}  // namespace
-
-void check_layout(const GpuAnimationSet& set, const std::string& who) {
+// The skeleton records, their level lists, inverse binds and joints' parents.
+template <class Bad> void check_skeleton_layout(const GpuAnimationSet& set, const Bad& bad) {
     const SetArrays& A = arrays(set);
-    auto bad = [&](const std::string& what) { throw InvalidInput(who + ": corrupt: " + what); };
-    auto within = [](std::uint64_t first, std::uint64_t count, std::uint64_t size) {
-        return first <= size && count <= size - first;
-    };
-    if (A.skeletons.size() != 2 * A.skeleton_summaries.size() || A.clips.size() != 2 * A.clip_summaries.size())
-        bad("skeleton or clip records do not match their summaries");
     std::size_t joints = 0;
     for (const auto& s : A.skeleton_summaries) joints += s.joints;
     if (joints != A.joints.size() || A.features.slerp_terms < 1 || A.features.slerp_terms > 8)
@@ -172,6 +167,87 @@ void check_layout(const GpuAnimationSet& set, const std::string& who) {
         }
         joint0 += n;
     }
+}
+
+// Every range clip c's records refer to inside its array (visit_clip_data).
+template <class Bad> void check_clip_data(const GpuAnimationSet& set, std::size_t c, const std::string& clip, const Bad& bad) {
+    visit_clip_data(set, c, [&](ClipArray array, std::uint64_t first, std::uint64_t count, const std::string& what) {
+        if (!within(first, count, array_size(set, array))) bad(clip + what);
+    });
+}
+
+// A compact clip: its record, its words (compact::check) and its grid joint records' paths.
+template <class Bad>
+void check_compact_clip_layout(const GpuAnimationSet& set, std::size_t c, const std::string& who, const Bad& bad) {
+    const SetArrays& A = arrays(set);
+    const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
+    const auto& summary = A.clip_summaries[c];
+    const std::string clip = "clip " + std::to_string(c) + " ";
+    const bool ok = summary.grid && (a.z & QUATVK_CLIP_COMPACT) && !(a.z & ~15u) && a.x == 0 && a.y == summary.min_joints &&
+                    a.w % 2 == 0 && a.w <= A.packed.size() && A.features.has_compact &&
+                    std::isfinite(std::bit_cast<float>(g.x)) && std::isfinite(std::bit_cast<float>(g.z)) &&
+                    (g.y == 1 || std::bit_cast<float>(g.z) > 0) && std::bit_cast<float>(g.z) >= 0 && within(g.w, A.joints.size(), A.grid_joints.size());
+    if (!ok) bad(clip + "compact record");
+    std::vector<std::uint32_t> paths;
+    const compact::View v = compact_view(set, c, paths);
+    compact::check(v, who + ": clip " + std::to_string(c));  // counts, offsets, bits and ranges inside the words
+    std::size_t k = 0;
+    for (const auto& sk : A.skeleton_summaries)
+        for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
+            const std::uint32_t w = A.grid_joints[g.w + k].w;
+            const std::uint32_t p = w >> QUATVK_TRACK_FLAGS_SHIFT;
+            if ((w & QUATVK_TRACK_KEY_MASK) > local || (local >= a.y ? p != 0 : p != paths[local]) || (p & 7u & ~a.z))
+                bad(clip + "grid joint " + std::to_string(k));
+        }
+    check_clip_data(set, c, clip, bad);
+}
+
+// A clip of float or quantized keys: its track table, its descriptors' bits, its data and, for a
+// grid clip, its grid record and grid joint records.
+template <class Bad> void check_clip_layout(const GpuAnimationSet& set, std::size_t c, const Bad& bad) {
+    const SetArrays& A = arrays(set);
+    const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
+    const auto& summary = A.clip_summaries[c];
+    const std::string clip = "clip " + std::to_string(c) + " ";
+    if (a.y != summary.min_joints || !within(a.x, 3ull * a.y, A.tracks.size()) || (a.z & ~7u))
+        bad(clip + "track table");
+    // Bits no shader reads as meant: an unknown interpolation; a quantized track that is
+    // CUBICSPLINE, or in a set whose shaders are compiled without the decoder (features).
+    for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
+        const glm::uvec4 t = A.tracks[a.x + d];
+        const std::uint32_t flags = t.z >> QUATVK_TRACK_FLAGS_SHIFT;
+        if ((t.z & QUATVK_TRACK_KEY_MASK) == 0) continue;
+        const std::uint32_t interp = flags & QUATVK_TRACK_INTERPOLATION_MASK;
+        const bool quantized = (flags & QUATVK_TRACK_QUANTIZED) != 0;
+        if (interp > QUATVK_INTERPOLATION_CUBIC ||
+            (quantized && (interp == QUATVK_INTERPOLATION_CUBIC || !A.features.has_quantized)))
+            bad(clip + "track " + std::to_string(d) + " keys");
+    }
+    check_clip_data(set, c, clip, bad);
+    if (!summary.grid) return;
+    const std::uint32_t qmask = (A.features.quantized_rotations ? 1u : 0u) | (A.features.quantized_vectors ? 6u : 0u);
+    if (g.y == 0 || (std::popcount(a.z & qmask & 6u) && (a.w % 2))) bad(clip + "grid record");
+    std::size_t k = 0;  // records follow the joints, skeleton after skeleton
+    for (const auto& sk : A.skeleton_summaries)
+        for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
+            const std::uint32_t w = A.grid_joints[g.w + k].w;
+            if ((w & QUATVK_TRACK_KEY_MASK) > local)  // parent + 1 ≤ local
+                bad(clip + "grid joint " + std::to_string(k) + " parent");
+            // The paths it reads: the clip's, and none past the table (block indices stay inside).
+            const std::uint32_t paths = w >> QUATVK_TRACK_FLAGS_SHIFT;
+            if ((paths & ~a.z) || (local >= a.y && paths))
+                bad(clip + "grid joint " + std::to_string(k) + " paths");
+        }
+}
+
+}  // namespace
+
+void check_layout(const GpuAnimationSet& set, const std::string& who) {
+    const SetArrays& A = arrays(set);
+    auto bad = [&](const std::string& what) { throw InvalidInput(who + ": corrupt: " + what); };
+    if (A.skeletons.size() != 2 * A.skeleton_summaries.size() || A.clips.size() != 2 * A.clip_summaries.size())
+        bad("skeleton or clip records do not match their summaries");
+    check_skeleton_layout(set, bad);
     check_morph_layout(set, bad);
     bool any_compact = false, any_float_grid = false;  // the grid shader's variant depends on them
     for (const auto& c : A.clip_summaries) {
@@ -181,62 +257,8 @@ void check_layout(const GpuAnimationSet& set, const std::string& who) {
     if (any_compact != A.features.has_compact || any_float_grid != A.features.has_float_grid)
         bad("compact features do not match the clips");
     for (std::size_t c = 0; c < A.clip_summaries.size(); ++c) {
-        const glm::uvec4 a = A.clips[2 * c], g = A.clips[2 * c + 1];
-        const auto& summary = A.clip_summaries[c];
-        const std::string clip = "clip " + std::to_string(c) + " ";
-        if (summary.compact) {
-            const bool ok = summary.grid && (a.z & QUATVK_CLIP_COMPACT) && !(a.z & ~15u) && a.x == 0 && a.y == summary.min_joints &&
-                            a.w % 2 == 0 && a.w <= A.packed.size() && A.features.has_compact &&
-                            std::isfinite(std::bit_cast<float>(g.x)) && std::isfinite(std::bit_cast<float>(g.z)) &&
-                            (g.y == 1 || std::bit_cast<float>(g.z) > 0) && std::bit_cast<float>(g.z) >= 0 && within(g.w, A.joints.size(), A.grid_joints.size());
-            if (!ok) bad(clip + "compact record");
-            std::vector<std::uint32_t> paths;
-            const compact::View v = compact_view(set, c, paths);
-            compact::check(v, who + ": clip " + std::to_string(c));  // counts, offsets, bits and ranges inside the words
-            std::size_t k = 0;
-            for (const auto& sk : A.skeleton_summaries)
-                for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
-                    const std::uint32_t w = A.grid_joints[g.w + k].w;
-                    const std::uint32_t p = w >> QUATVK_TRACK_FLAGS_SHIFT;
-                    if ((w & QUATVK_TRACK_KEY_MASK) > local || (local >= a.y ? p != 0 : p != paths[local]) || (p & 7u & ~a.z))
-                        bad(clip + "grid joint " + std::to_string(k));
-                }
-            visit_clip_data(set, c, [&](ClipArray array, std::uint64_t first, std::uint64_t count, const std::string& what) {
-                if (!within(first, count, array_size(set, array))) bad(clip + what);
-            });
-            continue;
-        }
-        if (a.y != summary.min_joints || !within(a.x, 3ull * a.y, A.tracks.size()) || (a.z & ~7u))
-            bad(clip + "track table");
-        // Bits no shader reads as meant: an unknown interpolation; a quantized track that is
-        // CUBICSPLINE, or in a set whose shaders are compiled without the decoder (features).
-        for (std::uint32_t d = 0; d < 3 * a.y; ++d) {
-            const glm::uvec4 t = A.tracks[a.x + d];
-            const std::uint32_t flags = t.z >> QUATVK_TRACK_FLAGS_SHIFT;
-            if ((t.z & QUATVK_TRACK_KEY_MASK) == 0) continue;
-            const std::uint32_t interp = flags & QUATVK_TRACK_INTERPOLATION_MASK;
-            const bool quantized = (flags & QUATVK_TRACK_QUANTIZED) != 0;
-            if (interp > QUATVK_INTERPOLATION_CUBIC ||
-                (quantized && (interp == QUATVK_INTERPOLATION_CUBIC || !A.features.has_quantized)))
-                bad(clip + "track " + std::to_string(d) + " keys");
-        }
-        visit_clip_data(set, c, [&](ClipArray array, std::uint64_t first, std::uint64_t count, const std::string& what) {
-            if (!within(first, count, array_size(set, array))) bad(clip + what);
-        });
-        if (!summary.grid) continue;
-        const std::uint32_t qmask = (A.features.quantized_rotations ? 1u : 0u) | (A.features.quantized_vectors ? 6u : 0u);
-        if (g.y == 0 || (std::popcount(a.z & qmask & 6u) && (a.w % 2))) bad(clip + "grid record");
-        std::size_t k = 0;  // records follow the joints, skeleton after skeleton
-        for (const auto& sk : A.skeleton_summaries)
-            for (std::uint32_t local = 0; local < sk.joints; ++local, ++k) {
-                const std::uint32_t w = A.grid_joints[g.w + k].w;
-                if ((w & QUATVK_TRACK_KEY_MASK) > local)  // parent + 1 ≤ local
-                    bad(clip + "grid joint " + std::to_string(k) + " parent");
-                // The paths it reads: the clip's, and none past the table (block indices stay inside).
-                const std::uint32_t paths = w >> QUATVK_TRACK_FLAGS_SHIFT;
-                if ((paths & ~a.z) || (local >= a.y && paths))
-                    bad(clip + "grid joint " + std::to_string(k) + " paths");
-            }
+        if (A.clip_summaries[c].compact) check_compact_clip_layout(set, c, who, bad);
+        else check_clip_layout(set, c, bad);
     }
 }
 

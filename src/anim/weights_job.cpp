@@ -41,10 +41,11 @@ std::unique_ptr<PoseBuffer> make_weights(AnimationEngine::Impl& e, std::span<con
     return b;
 }
 
-JobResult check_weights(const std::string& job, const PoseBuffer* weights, std::span<const std::uint32_t> skeletons,
-                        bool gpu_input) {
+JobResult check_weights(const std::string& job, const PoseBuffer* weights, const PoseBuffer& out, bool gpu_input) {
+    const std::vector<std::uint32_t>& skeletons = out.skeletons;
     if (!weights) return fail(job, "weights is missing (a MorphWeights made by default)");
     if (!weights->weights) return fail(job, "weights is not a MorphWeights output");
+    if (weights->engine != out.engine) return fail(job, "weights and the pose output belong to different engines");
     if (weights->set_id != weights->engine->set->id)
         return fail(job, "weights were made before the engine's last upload() or use(): make them again");
     if (gpu_input)
@@ -56,7 +57,7 @@ JobResult check_weights(const std::string& job, const PoseBuffer* weights, std::
     return {};
 }
 
-void record_weights(Frame::Impl& f, std::span<const Instance> in, std::span<const float> times, const PoseBuffer& out) {
+void record_weights(FrameRecorder& f, std::span<const Instance> in, std::span<const float> times, const PoseBuffer& out) {
     AnimationEngine::Impl& e = f.engine;
     ResidentSet::Impl& set = *e.set;
     if (in.empty() || out.joints == 0) return;  // no instance has a morph slot: nothing to write
@@ -65,49 +66,49 @@ void record_weights(Frame::Impl& f, std::span<const Instance> in, std::span<cons
     for (std::size_t i = 0; i < in.size(); ++i)
         r[i] = glm::uvec4(in[i].skeleton, in[i].clip, std::bit_cast<std::uint32_t>(times[i]), out.first_joint[i]);
     f.upload_scratch(records);
-    gpu::ComputePipeline& p = set.pipeline(
-        set.weights, gpu::spirv(quatvk_spv_anim_weights, quatvk_spv_anim_weights_words),
-        gpu::PipelineDesc{.buffers = QUATVK_WEIGHTS_BINDINGS, .push_constant_bytes = sizeof(shader::WeightsPush)});
+    gpu::ComputePipeline& p = e.ctx.pipeline(QUATVK_SHADER(anim_weights), {});
     shader::WeightsPush push{};
     std::uint32_t gy = 0;
     per_instance_groups(in.size(), push.groups_x, gy);
     push.instance_count = static_cast<std::uint32_t>(in.size());
     push.skeleton_count = static_cast<std::uint32_t>(set.skeleton_info.size());
-    static_assert(QUATVK_WEIGHTS_BINDING_RECORDS == 0 && QUATVK_WEIGHTS_BINDING_VALUES == 1 &&
-                  QUATVK_WEIGHTS_BINDING_INSTANCES == 2 && QUATVK_WEIGHTS_BINDING_OUT == 3 && QUATVK_WEIGHTS_BINDINGS == 4);
-    f.cmd->dispatch(p, {set.morph.range(), set.morph_values.range(), records.range(), out.data.range()}, &push,
-                    sizeof push, push.groups_x, gy);
+    f.cmd->dispatch(p,
+                    gpu::Bindings()
+                        .set(QUATVK_WEIGHTS_BINDING_RECORDS, set.morph.range())
+                        .set(QUATVK_WEIGHTS_BINDING_VALUES, set.morph_values.range())
+                        .set(QUATVK_WEIGHTS_BINDING_INSTANCES, records.range())
+                        .set(QUATVK_WEIGHTS_BINDING_OUT, out.data.range()),
+                    &push, sizeof push, push.groups_x, gy);
 }
 
 }  // namespace detail
 
-MorphWeights::MorphWeights() = default;
-MorphWeights::~MorphWeights() = default;
-MorphWeights::MorphWeights(MorphWeights&&) noexcept = default;
-MorphWeights& MorphWeights::operator=(MorphWeights&&) noexcept = default;
-std::size_t MorphWeights::instances() const { return buffer_ ? buffer_->skeletons.size() : 0; }
-std::size_t MorphWeights::size() const { return buffer_ ? buffer_->joints : 0; }
-std::span<const std::uint32_t> MorphWeights::first_weight() const {
-    return buffer_ ? std::span<const std::uint32_t>(buffer_->first_joint) : std::span<const std::uint32_t>();
+std::size_t MorphWeights::size() const {
+    const detail::PoseBuffer* b = detail::buffer_of(this);
+    return b ? b->joints : 0;
 }
-std::span<const std::uint32_t> MorphWeights::skeletons() const {
-    return buffer_ ? std::span<const std::uint32_t>(buffer_->skeletons) : std::span<const std::uint32_t>();
+std::span<const std::uint32_t> MorphWeights::first_weight() const {
+    const detail::PoseBuffer* b = detail::buffer_of(this);
+    return b ? std::span<const std::uint32_t>(b->first_joint) : std::span<const std::uint32_t>();
 }
 std::span<float> MorphWeights::values() {
-    return buffer_ ? std::span<float>(buffer_->data.as<float>(), buffer_->joints) : std::span<float>();
+    const detail::PoseBuffer* b = detail::buffer_of(this);
+    return b ? std::span<float>(b->data.as<float>(), b->joints) : std::span<float>();
 }
 std::span<const float> MorphWeights::values() const {
-    return buffer_ ? std::span<const float>(buffer_->data.as<float>(), buffer_->joints) : std::span<const float>();
+    const detail::PoseBuffer* b = detail::buffer_of(this);
+    return b ? std::span<const float>(b->data.as<float>(), b->joints) : std::span<const float>();
 }
 std::size_t MorphWeights::offset_of(std::size_t instance, int joint) const {
-    if (!buffer_ || instance >= buffer_->skeletons.size())
+    const detail::PoseBuffer* b = detail::buffer_of(this);
+    if (!b || instance >= b->skeletons.size())
         throw InvalidInput("MorphWeights::offset_of: instance " + std::to_string(instance) + " out of range (" +
                            std::to_string(instances()) + " instances)");
-    if (buffer_->set_id != buffer_->engine->set->id)
+    if (b->set_id != b->engine->set->id)
         throw InvalidInput("MorphWeights::offset_of: made before the engine's last upload() or use(): make it again");
-    const std::uint32_t s = buffer_->skeletons[instance];
-    for (const glm::uvec2& slot : buffer_->engine->set->morph_slots[s])
-        if (static_cast<int>(slot.x) == joint) return buffer_->first_joint[instance] + slot.y;
+    const std::uint32_t s = b->skeletons[instance];
+    for (const glm::uvec2& slot : b->engine->set->morph_slots[s])
+        if (static_cast<int>(slot.x) == joint) return b->first_joint[instance] + slot.y;
     throw InvalidInput("MorphWeights::offset_of: joint " + std::to_string(joint) + " has no morph slot in skeleton " +
                        std::to_string(s));
 }

@@ -174,7 +174,7 @@ void run_crowd(const Device& device, const Options& options, Report& report) {
         rows[0].result.note = "local transforms out (the sample stage)";
         rows[0].run = [&] {
             frame.begin();
-            frame.add(SampleJob{crowd.instances, &local});
+            frame.add(SampleJob{crowd.instances, &local}).throw_if_failed();
             frame.run();
             return frame.device_seconds();
         };
@@ -196,9 +196,9 @@ void run_crowd(const Device& device, const Options& options, Report& report) {
         rows[2].result.note = "two sample stages, blend 50/50, local-to-model (crowd --blend 2)";
         rows[2].run = [&] {
             frame.begin();
-            frame.add(SampleJob{two, &layers});
-            frame.add(BlendJob{{{&layers, 0, half, {}}, {&layers, n, half, {}}}, {}, &blended});
-            frame.add(LocalToModelJob{&blended, {}, &model});
+            frame.add(SampleJob{two, &layers}).throw_if_failed();
+            frame.add(BlendJob{{{&layers, 0, half, {}}, {&layers, n, half, {}}}, {}, &blended}).throw_if_failed();
+            frame.add(LocalToModelJob{&blended, {}, &model}).throw_if_failed();
             frame.run();
             return frame.device_seconds();
         };

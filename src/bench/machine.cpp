@@ -91,8 +91,8 @@ void check_warm_calls(Report& report) {
     anim::Frame frame(slot);
     count("Frame (SampleJob + LocalToModelJob) reused, 100 × 64 joints", [&] {
         frame.begin();
-        frame.add(anim::SampleJob{crowd.instances, &local});
-        frame.add(anim::LocalToModelJob{&local, {}, &model});
+        frame.add(anim::SampleJob{crowd.instances, &local}).throw_if_failed();
+        frame.add(anim::LocalToModelJob{&local, {}, &model}).throw_if_failed();
         frame.run();
     });
 }
@@ -151,7 +151,7 @@ void measure_frames_in_flight(const Device& device, bool quick, FramesInFlight& 
     };
     auto pose = [&](Slot& s) {
         s.frame.begin();
-        if (anim::JobResult r = s.frame.add(anim::PoseJob{crowd.instances, &s.model}); !r) throw Error(r.message);
+        s.frame.add(anim::PoseJob{crowd.instances, &s.model}).throw_if_failed();
         s.frame.run();
     };
     Slot first{anim::Frame(engine), engine.make_model_poses(crowd.instances)};

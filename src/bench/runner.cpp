@@ -40,8 +40,7 @@ void measure_submit(Engine& engine, const Device& device, const Options& options
     gpu::Commands empty(*device.context()), empty_dispatch(*device.context());
     gpu::Buffer unused(*device.context());
     unused.resize(16);
-    const gpu::ComputePipeline nothing(*device.context(), gpu::spirv(quatvk_spv_bench_empty, quatvk_spv_bench_empty_words),
-                                       gpu::PipelineDesc{.buffers = 1});
+    const gpu::ComputePipeline& nothing = device.context()->pipeline(QUATVK_SHADER(bench_empty), {});
     anim::CrowdOptions co;
     co.instances = 1;
     co.character.joints = options.crowd_joints;
@@ -61,7 +60,7 @@ void measure_submit(Engine& engine, const Device& device, const Options& options
         crowd.sample(one.instances);
         const double d = time_seconds([&] {
             empty_dispatch.begin();
-            empty_dispatch.dispatch(nothing, {unused.range()}, nullptr, 0, 1, 1, 1);
+            empty_dispatch.dispatch(nothing, gpu::Bindings().set(0, unused.range()), nullptr, 0, 1, 1, 1);
             empty_dispatch.run();
         });
         if (k < 10) continue;

@@ -7,6 +7,7 @@
 
 #include <quatvk/anim_engine.hpp>
 #include <quatvk/anim_jobs.hpp>
+#include <quatvk/compare.hpp>
 #include <quatvk/generator.hpp>
 #include <quatvk/mesh.hpp>
 
@@ -95,15 +96,9 @@ void skin_all(const Mesh& mesh, const ModelPoses& skinning, std::span<const floa
 }
 
 // Largest position distance between two outputs, relative to the reference's extent (its
-// largest coordinate), as tests/anim/test_skin_gpu.cpp measures it.
+// largest coordinate): quatvk::check::compare_skinned, as tests/anim/test_skin_gpu.cpp measures it.
 double position_error(std::span<const SkinnedVertex> gpu, std::span<const SkinnedVertex> cpu) {
-    double extent = 0, worst = 0;
-    for (const SkinnedVertex& v : cpu)
-        extent = std::max({extent, double(std::abs(v.position.x)), double(std::abs(v.position.y)),
-                           double(std::abs(v.position.z))});
-    for (std::size_t v = 0; v < cpu.size(); ++v)
-        worst = std::max(worst, glm::distance(glm::dvec3(gpu[v].position), glm::dvec3(cpu[v].position)));
-    return extent > 0 ? worst / extent : worst;
+    return quatvk::check::compare_skinned(gpu, cpu).position;
 }
 
 struct SkinRow {
@@ -119,44 +114,58 @@ std::string targets_device(std::size_t k) {
 
 const char* const kMorphFamily = "skin/lbs+morph";
 
-}  // namespace
-
-void run_skin(const Device& device, const Options& options, Report& report) {
-    // Sized to keep the case short on a small lavapipe machine: every round runs every row once.
-    const std::size_t instances = options.quick ? 8 : 32;
-    const int runs = options.runs > 0 ? std::max(options.runs, 5) : options.quick ? 5 : 9;
-    GeneratorOptions go;
-    go.joints = 64;
-    go.inverse_bind = true;
-    const AnimationSet set{{generate_skeleton(go)}, {generate_clip(generate_skeleton(go), go, 1)}};
-    std::vector<Instance> layout(instances);
-    for (std::size_t i = 0; i < instances; ++i) layout[i] = {0, 0, go.duration * float(i) / float(instances), WrapMode::loop};
-
-    AnimationEngine engine(device);
+// The set uploaded, then model poses of `layout` made on it (make_model_poses needs the set).
+ModelPoses upload_and_make_poses(AnimationEngine& engine, const AnimationSet& set, std::span<const Instance> layout) {
     engine.upload(set);
-    ModelPoses model = engine.make_model_poses(layout), skinning = engine.make_model_poses(layout);
-    Frame frame(engine);
-    frame.begin();
-    frame.add(PoseJob{layout, &model, &skinning});
-    frame.run();
+    return engine.make_model_poses(layout);
+}
 
+// An engine over the set with the instances posed once (a PoseJob): the skinning matrices every
+// timed run reads, and the frame the runs record into.
+struct PosedEngine {
+    AnimationEngine engine;
+    ModelPoses model, skinning;
+    Frame frame;
+
+    PosedEngine(const Device& device, const AnimationEngineOptions& options, const AnimationSet& set,
+                std::span<const Instance> layout)
+        : engine(device, options), model(upload_and_make_poses(engine, set, layout)),
+          skinning(engine.make_model_poses(layout)), frame(engine) {
+        frame.begin();
+        frame.add(PoseJob{layout, &model, &skinning}).throw_if_failed();
+        frame.run();
+    }
+};
+
+// The limb mesh with each of kTargetCounts morph targets, on the GPU, and its instances' weights.
+struct TargetMeshes {
     std::map<std::size_t, Mesh> meshes;
     std::map<std::size_t, ResidentMesh> resident;
     std::map<std::size_t, std::vector<float>> weights;
-    for (std::size_t k : kTargetCounts) {
-        meshes[k] = limb_mesh(set.skeletons[0], k);
-        resident[k] = engine.upload_mesh(meshes[k]);
-        weights[k] = morph_weights(k, instances);
-    }
-    const Mesh& mesh = meshes[0];
-    const std::size_t n = instances * mesh.vertex_count();
-    SkinnedVertices output = engine.make_skinned_vertices(n);
-    std::vector<SkinnedVertex> cpu_out(n), reference(n);
-    if (options.progress)
-        options.progress("skin cache " + std::to_string(instances) + " x " + std::to_string(mesh.vertex_count()) +
-                         " vertices: LBS, DQS, CPU reference, morph targets");
 
-    auto row = [&](const std::string& family, const std::string& device_name, double bytes) {
+    TargetMeshes(AnimationEngine& engine, const Skeleton& skeleton, std::size_t instances) {
+        for (std::size_t k : kTargetCounts) {
+            meshes[k] = limb_mesh(skeleton, k);
+            resident[k] = engine.upload_mesh(meshes[k]);
+            weights[k] = morph_weights(k, instances);
+        }
+    }
+};
+
+// run_skin's rows, over what they run on and write: the engine with texel reads and its meshes,
+// the CPU reference, and the engine with storage-buffer reads.
+struct SkinRows {
+    std::size_t instances, n;
+    PosedEngine& gpu;
+    TargetMeshes& targets;
+    SkinnedVertices& output;
+    std::vector<SkinnedVertex>& cpu_out;
+    std::vector<SkinnedVertex>& reference;
+    PosedEngine& storage;
+    const ResidentMesh& storage_mesh;
+    SkinnedVertices& storage_output;
+
+    SkinRow row(const std::string& family, const std::string& device_name, double bytes) const {
         SkinRow r;
         r.result.family = family;
         r.result.device = device_name;
@@ -166,73 +175,68 @@ void run_skin(const Device& device, const Options& options, Report& report) {
         r.result.bytes_per_item = bytes;
         r.result.error_unit = "x extent";
         return r;
-    };
+    }
     // Bytes per vertex: the base vertex and its influences read (48 + 32), the vertex written
     // (48), and 48 per morph target read; the skinning matrices are shared by a whole instance.
-    auto gpu_row = [&](const std::string& family, const std::string& device_name, std::size_t k, SkinningMethod method) {
+    SkinRow gpu_row(const std::string& family, const std::string& device_name, std::size_t k, SkinningMethod method) const {
         SkinRow r = row(family, device_name, 128.0 + 48.0 * double(k));
-        r.run = [&, k, method] {
-            frame.begin();
-            frame.add(SkinMeshJob{.mesh = &resident[k], .skinning = &skinning, .first_instance = 0,
-                                  .instances = instances, .weights = weights[k], .method = method, .output = &output});
-            frame.run();
-            return frame.device_seconds();
+        r.run = [this, k, method] {
+            gpu.frame.begin();
+            gpu.frame.add(SkinMeshJob{.mesh = &targets.resident[k], .skinning = &gpu.skinning, .first_instance = 0,
+                                      .instances = instances, .weights = targets.weights[k], .method = method,
+                                      .output = &output}).throw_if_failed();
+            gpu.frame.run();
+            return gpu.frame.device_seconds();
         };
-        r.error = [&, k, method] {
-            skin_all(meshes[k], skinning, weights[k], method, reference);
+        r.error = [this, k, method] {
+            skin_all(targets.meshes[k], gpu.skinning, targets.weights[k], method, reference);
             return position_error(output.vertices().first(n), reference);
         };
-        r.result.tolerance = 1e-6;  // README "Tolerances", skinning: position relative to the extent
+        r.result.tolerance = quatvk::check::skin_bounds.position;  // relative to the extent
         return r;
-    };
-    auto cpu_row = [&](const std::string& family, SkinningMethod method) {
+    }
+    SkinRow cpu_row(const std::string& family, SkinningMethod method) const {
         SkinRow r = row(family, "cpu reference", 128.0);
-        r.run = [&, method] {
-            skin_all(mesh, skinning, {}, method, cpu_out);
+        r.run = [this, method, &mesh = targets.meshes.at(0)] {
+            skin_all(mesh, gpu.skinning, {}, method, cpu_out);
             return 0.0;
         };
         r.result.note = "skin_cpu, one thread";
         return r;
-    };
-    // The same jobs with storage-buffer reads (AnimationEngineOptions::texel_reads off): the A/B
-    // of the texel reads, on an engine of its own over the same device.
-    AnimationEngineOptions storage_options;
-    storage_options.texel_reads = false;
-    AnimationEngine storage(device, storage_options);
-    storage.upload(set);
-    ModelPoses storage_model = storage.make_model_poses(layout), storage_skinning = storage.make_model_poses(layout);
-    Frame storage_frame(storage);
-    storage_frame.begin();
-    storage_frame.add(PoseJob{layout, &storage_model, &storage_skinning});
-    storage_frame.run();
-    const ResidentMesh storage_mesh = storage.upload_mesh(mesh);
-    SkinnedVertices storage_output = storage.make_skinned_vertices(n);
-    auto storage_row = [&](const std::string& family, SkinningMethod method) {
+    }
+    SkinRow storage_row(const std::string& family, SkinningMethod method) const {
         SkinRow r = row(family, "gpu storage-buffer reads", 128.0);
-        r.run = [&, method] {
-            storage_frame.begin();
-            storage_frame.add(SkinMeshJob{.mesh = &storage_mesh, .skinning = &storage_skinning, .first_instance = 0,
-                                          .instances = instances, .method = method, .output = &storage_output});
-            storage_frame.run();
-            return storage_frame.device_seconds();
+        r.run = [this, method] {
+            storage.frame.begin();
+            storage.frame.add(SkinMeshJob{.mesh = &storage_mesh, .skinning = &storage.skinning, .first_instance = 0,
+                                          .instances = instances, .method = method, .output = &storage_output}).throw_if_failed();
+            storage.frame.run();
+            return storage.frame.device_seconds();
         };
-        r.error = [&, method] {
-            skin_all(mesh, storage_skinning, {}, method, reference);
+        r.error = [this, method, &mesh = targets.meshes.at(0)] {
+            skin_all(mesh, storage.skinning, {}, method, reference);
             return position_error(storage_output.vertices().first(n), reference);
         };
-        r.result.tolerance = 1e-6;
+        r.result.tolerance = quatvk::check::skin_bounds.position;
         r.result.note = "the skin shader's storage-buffer build (texel_reads off)";
         return r;
-    };
-    std::vector<SkinRow> rows;
-    rows.push_back(gpu_row("skin/lbs", "gpu", 0, SkinningMethod::lbs));
-    rows.push_back(storage_row("skin/lbs", SkinningMethod::lbs));
-    rows.push_back(cpu_row("skin/lbs", SkinningMethod::lbs));
-    rows.push_back(gpu_row("skin/dqs", "gpu", 0, SkinningMethod::dqs));
-    rows.push_back(storage_row("skin/dqs", SkinningMethod::dqs));
-    rows.push_back(cpu_row("skin/dqs", SkinningMethod::dqs));
-    for (std::size_t k : kTargetCounts) rows.push_back(gpu_row(kMorphFamily, targets_device(k), k, SkinningMethod::lbs));
+    }
+    std::vector<SkinRow> all() const {
+        std::vector<SkinRow> rows;
+        rows.push_back(gpu_row("skin/lbs", "gpu", 0, SkinningMethod::lbs));
+        rows.push_back(storage_row("skin/lbs", SkinningMethod::lbs));
+        rows.push_back(cpu_row("skin/lbs", SkinningMethod::lbs));
+        rows.push_back(gpu_row("skin/dqs", "gpu", 0, SkinningMethod::dqs));
+        rows.push_back(storage_row("skin/dqs", SkinningMethod::dqs));
+        rows.push_back(cpu_row("skin/dqs", SkinningMethod::dqs));
+        for (std::size_t k : kTargetCounts) rows.push_back(gpu_row(kMorphFamily, targets_device(k), k, SkinningMethod::lbs));
+        return rows;
+    }
+};
 
+// Every row once a round, interleaved, after two warm-up rounds; the errors after the last.
+// `output` is the GPU rows' (its rigid fallbacks go in the DQS row's note).
+void measure(std::vector<SkinRow>& rows, int runs, const SkinnedVertices& output, Report& report) {
     for (int r = 0; r < runs + 2; ++r)
         for (SkinRow& s : rows) {
             double dev = 0;
@@ -252,6 +256,41 @@ void run_skin(const Device& device, const Options& options, Report& report) {
         s.result.dispatch = stats(s.dispatch);
         report.results.push_back(s.result);
     }
+}
+
+}  // namespace
+
+void run_skin(const Device& device, const Options& options, Report& report) {
+    // Sized to keep the case short on a small lavapipe machine: every round runs every row once.
+    const std::size_t instances = options.quick ? 8 : 32;
+    const int runs = options.runs > 0 ? std::max(options.runs, 5) : options.quick ? 5 : 9;
+    GeneratorOptions go;
+    go.joints = 64;
+    go.inverse_bind = true;
+    const AnimationSet set{{generate_skeleton(go)}, {generate_clip(generate_skeleton(go), go, 1)}};
+    std::vector<Instance> layout(instances);
+    for (std::size_t i = 0; i < instances; ++i) layout[i] = {0, 0, go.duration * float(i) / float(instances), WrapMode::loop};
+
+    PosedEngine gpu(device, {}, set, layout);
+    TargetMeshes targets(gpu.engine, set.skeletons[0], instances);
+    const Mesh& mesh = targets.meshes[0];
+    const std::size_t n = instances * mesh.vertex_count();
+    SkinnedVertices output = gpu.engine.make_skinned_vertices(n);
+    std::vector<SkinnedVertex> cpu_out(n), reference(n);
+    if (options.progress)
+        options.progress("skin cache " + std::to_string(instances) + " x " + std::to_string(mesh.vertex_count()) +
+                         " vertices: LBS, DQS, CPU reference, morph targets");
+
+    // The same jobs with storage-buffer reads (AnimationEngineOptions::texel_reads off): the A/B
+    // of the texel reads, on an engine of its own over the same device.
+    AnimationEngineOptions storage_options;
+    storage_options.texel_reads = false;
+    PosedEngine storage(device, storage_options, set, layout);
+    const ResidentMesh storage_mesh = storage.engine.upload_mesh(mesh);
+    SkinnedVertices storage_output = storage.engine.make_skinned_vertices(n);
+    const SkinRows make{instances, n, gpu, targets, output, cpu_out, reference, storage, storage_mesh, storage_output};
+    std::vector<SkinRow> rows = make.all();  // their runs refer to `make`
+    measure(rows, runs, output, report);
 }
 
 std::vector<Ratio> ratios(const Report& report) {

@@ -158,19 +158,26 @@ VkBufferView Buffer::view(VkFormat format, std::size_t offset, std::size_t bytes
 // ---------------------------------------------------------------------------------------------
 // ComputePipeline
 // ---------------------------------------------------------------------------------------------
-ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> code,
-                                 const PipelineDesc& desc)
-    : ctx_(ctx), desc_(desc) {
+Specialization& Specialization::set(std::uint32_t id, std::uint32_t value) {
+    if (id >= kMax) throw Error("gpu::Specialization: constant_id " + std::to_string(id) + " is past " + std::to_string(kMax));
+    values[id] = value;
+    count = std::max(count, id + 1);
+    return *this;
+}
+
+ComputePipeline::ComputePipeline(Context& ctx, const Shader& shader, const Specialization& specialization)
+    : ctx_(ctx), name_(shader.name), interface_(reflect(shader.code, shader.name)) {
+    const std::span<const std::uint32_t> code = shader.code;
     ctx.count_pipeline();
     VkDevice d = ctx.device();
-    set_layout_ = ctx.set_layout(desc.buffers, desc.texel_bindings);
+    set_layout_ = ctx.set_layout(interface_.bindings, interface_.texel_bindings);
     VkDescriptorSetLayout set_layout = set_layout_;
-    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.push_constant_bytes};
+    VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, interface_.push_constant_bytes};
     VkPipelineLayoutCreateInfo li{};
     li.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
     li.setLayoutCount = 1;
     li.pSetLayouts = &set_layout;
-    li.pushConstantRangeCount = desc.push_constant_bytes ? 1 : 0;
+    li.pushConstantRangeCount = interface_.push_constant_bytes ? 1 : 0;
     li.pPushConstantRanges = &push;
     check(ctx.fn().vkCreatePipelineLayout(d, &li, nullptr, &layout_), "vkCreatePipelineLayout");
 
@@ -184,14 +191,14 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> co
         ctx.fn().vkDestroyPipelineLayout(d, layout_, nullptr);
         check(r, "vkCreateShaderModule");
     }
-    std::vector<VkSpecializationMapEntry> entries(desc.specialization.size());
+    std::vector<VkSpecializationMapEntry> entries(specialization.count);
     for (std::uint32_t i = 0; i < entries.size(); ++i)
         entries[i] = {i, static_cast<std::uint32_t>(i * sizeof(std::uint32_t)), sizeof(std::uint32_t)};
     VkSpecializationInfo si{};
     si.mapEntryCount = static_cast<std::uint32_t>(entries.size());
     si.pMapEntries = entries.data();
-    si.dataSize = desc.specialization.size() * sizeof(std::uint32_t);
-    si.pData = desc.specialization.data();
+    si.dataSize = specialization.count * sizeof(std::uint32_t);
+    si.pData = specialization.values.data();
 
     VkComputePipelineCreateInfo ci{};
     ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
@@ -212,6 +219,22 @@ ComputePipeline::ComputePipeline(Context& ctx, std::span<const std::uint32_t> co
 ComputePipeline::~ComputePipeline() {
     ctx_.fn().vkDestroyPipeline(ctx_.device(), pipeline_, nullptr);
     ctx_.fn().vkDestroyPipelineLayout(ctx_.device(), layout_, nullptr);
+}
+
+ComputePipeline& PipelineCache::get(const Shader& shader, const Specialization& specialization) {
+    std::lock_guard lock(mutex_);
+    std::unique_ptr<ComputePipeline>& p = pipelines_[Key{shader.code.data(), specialization}];
+    if (!p) p = std::make_unique<ComputePipeline>(ctx_, shader, specialization);
+    return *p;
+}
+
+void PipelineCache::clear() {
+    std::lock_guard lock(mutex_);
+    pipelines_.clear();
+}
+
+ComputePipeline& Context::pipeline(const Shader& shader, const Specialization& specialization) {
+    return pipelines_->get(shader, specialization);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -271,8 +294,6 @@ Commands::~Commands() {
 void Commands::start_recording() {
     std::fill(sets_used_.begin(), sets_used_.end(), 0);
     bound_pipeline_ = nullptr;
-    bound_ranges_.clear();
-    bound_handles_.clear();
     recording_ = true;
 }
 
@@ -327,122 +348,143 @@ void Commands::upload(const Buffer& b) {
                          1, &mb, 0, nullptr, 0, nullptr);
 }
 
-void Commands::dispatch(const ComputePipeline& pipeline, std::initializer_list<Buffer::Range> bindings,
-                        const void* push, std::size_t push_bytes, std::uint32_t gx, std::uint32_t gy,
-                        std::uint32_t gz) {
-    if (!recording_) throw Error("gpu::Commands::dispatch outside begin()/submit()");
-    const std::uint32_t n = pipeline.buffers();
-    if (bindings.size() != n)
-        throw Error("gpu::Commands::dispatch: pipeline has " + std::to_string(n) + " buffers, got " +
-                    std::to_string(bindings.size()));
+void Commands::check_dispatch(const ComputePipeline& pipeline, const Bindings& bindings, std::size_t push_bytes,
+                              std::uint32_t gx, std::uint32_t gy, std::uint32_t gz) const {
+    // Messages are made only when thrown: a warm dispatch allocates nothing.
+    auto shader = [&] { return std::string("gpu::Commands::dispatch of ") + pipeline.name() + ": "; };
+    if (!recording_) throw Error(shader() + "outside begin()/submit()");
+    const ShaderInterface& in = pipeline.interface();
+    auto names = [&](std::uint32_t mask) {
+        std::string list;
+        for (std::uint32_t i = 0; i < ShaderInterface::kMaxBindings; ++i)
+            if (mask >> i & 1u) list += (list.empty() ? "" : ", ") + std::to_string(i) + (in.names[i].empty() ? "" : " (" + in.names[i] + ")");
+        return list;
+    };
+    if (bindings.twice()) throw Error(shader() + "binding " + names(bindings.twice()) + " bound twice or out of range");
+    if (const std::uint32_t missing = pipeline.bindings() & ~bindings.bound())
+        throw Error(shader() + "binding " + names(missing) + " not bound");
+    if (const std::uint32_t extra = bindings.bound() & ~in.declared)
+        throw Error(shader() + "binding " + names(extra) + " bound, but the shader has no such binding");
     if (push_bytes != pipeline.push_constant_bytes())
-        throw Error("gpu::Commands::dispatch: pipeline has " + std::to_string(pipeline.push_constant_bytes()) +
-                    " bytes of push constants, got " + std::to_string(push_bytes));
+        throw Error(shader() + "the shader's push constants are " + std::to_string(pipeline.push_constant_bytes()) +
+                    " bytes, the dispatch gave " + std::to_string(push_bytes));
     const auto& lim = ctx_.limits();
     if (gx > lim.maxComputeWorkGroupCount[0] || gy > lim.maxComputeWorkGroupCount[1] ||
         gz > lim.maxComputeWorkGroupCount[2])
-        throw Error("gpu::Commands::dispatch: " + std::to_string(gx) + "×" + std::to_string(gy) + "×" +
-                    std::to_string(gz) + " workgroups is over the device limit (split the dispatch)");
-    if (gx == 0 || gy == 0 || gz == 0) return;
+        throw Error(shader() + std::to_string(gx) + "×" + std::to_string(gy) + "×" + std::to_string(gz) +
+                    " workgroups is over the device limit (split the dispatch)");
+}
 
-    // Same pipeline and the same buffer ranges as the last dispatch: keep the bound set.
-    bool same = bound_pipeline_ == &pipeline && bound_ranges_.size() == bindings.size();
-    if (same) {
-        std::size_t k = 0;
-        for (const auto& r : bindings) {
-            const auto& b = bound_ranges_[k];
-            same = same && r.buffer == b.buffer && r.offset == b.offset && r.bytes == b.bytes &&
-                   r.texel_format == b.texel_format && r.buffer && r.buffer->handle() == bound_handles_[k];
-            ++k;
-        }
+// Same pipeline and the same buffer ranges as the last dispatch (the pieces of one split dispatch).
+bool Commands::same_as_bound(const ComputePipeline& pipeline, const Bindings& bindings) const {
+    if (bound_pipeline_ != &pipeline) return false;
+    for (std::uint32_t i = 0; i < ShaderInterface::kMaxBindings; ++i) {
+        if (!(pipeline.bindings() >> i & 1u)) continue;
+        const Buffer::Range& r = bindings[i];
+        const Buffer::Range& b = bound_ranges_[i];
+        if (r.buffer != b.buffer || r.offset != b.offset || r.bytes != b.bytes || r.texel_format != b.texel_format ||
+            !r.buffer || r.buffer->handle() != bound_handles_[i])
+            return false;
     }
-    if (!same) {
-        // The descriptor sets of this pipeline's layout (a layout per binding shape).
-        const VkDescriptorSetLayout layout = pipeline.set_layout();
-        std::size_t slot = 0;
-        while (slot < set_layouts_.size() && set_layouts_[slot] != layout) ++slot;
-        if (slot == set_layouts_.size()) {
-            set_layouts_.push_back(layout);
-            sets_.emplace_back();
-            sets_used_.push_back(0);
-        }
-        auto& sets = sets_[slot];
-        if (sets_used_[slot] == sets.size()) {
-            VkDescriptorSetAllocateInfo ai{};
-            ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-            ai.descriptorPool = ctx_.descriptor_pool();
-            ai.descriptorSetCount = 1;
-            ai.pSetLayouts = &layout;
-            VkDescriptorSet set = VK_NULL_HANDLE;
-            {
-                std::lock_guard lock(ctx_.descriptor_mutex());
-                check(ctx_.fn().vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
-            }
-            sets.push_back(set);
-        }
-        VkDescriptorSet set = sets[sets_used_[slot]++];
+    return true;
+}
 
-        // reserve(n) before the loop: writes point into infos and views, which must not reallocate.
-        std::vector<VkDescriptorBufferInfo>& infos = infos_;
-        std::vector<VkBufferView>& views = views_;
-        std::vector<VkWriteDescriptorSet>& writes = writes_;
-        infos.clear();
-        views.clear();
-        writes.clear();
-        infos.reserve(n);
-        views.reserve(n);
-        writes.reserve(n);
-        std::uint32_t i = 0;
-        for (const auto& r : bindings) {
-            if (!r.buffer || r.buffer->handle() == VK_NULL_HANDLE)
-                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " has no buffer (resize it first)");
-            const bool texel = (pipeline.texel_bindings() >> i) & 1;
-            if (texel != (r.texel_format != VK_FORMAT_UNDEFINED))
-                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + (texel ? " is" : " is not") +
-                            " a texel buffer in the pipeline; bind it with Buffer::" + (texel ? "texels" : "range"));
-            if (r.offset + r.bytes > r.buffer->size())
-                throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is outside its buffer");
-            VkWriteDescriptorSet w{};
-            w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-            w.dstSet = set;
-            w.dstBinding = i;
-            w.descriptorCount = 1;
-            if (texel) {
-                const std::size_t texel_bytes = r.texel_format == VK_FORMAT_R32_UINT ? 4 : 16;
-                if (r.bytes / texel_bytes > lim.maxTexelBufferElements || r.offset % lim.minTexelBufferOffsetAlignment ||
-                    r.bytes % texel_bytes)
-                    throw Error("gpu::Commands::dispatch: texel binding " + std::to_string(i) + " covers " +
-                                std::to_string(r.bytes / texel_bytes) + " texels at offset " + std::to_string(r.offset) +
-                                " (maxTexelBufferElements " + std::to_string(lim.maxTexelBufferElements) +
-                                ", alignment " + std::to_string(lim.minTexelBufferOffsetAlignment) + ")");
-                views.push_back(r.buffer->view(r.texel_format, r.offset, r.bytes));
-                w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
-                w.pTexelBufferView = &views.back();
-            } else {
-                if (r.bytes > lim.maxStorageBufferRange)
-                    throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " covers " +
-                                std::to_string(r.bytes) + " bytes, over maxStorageBufferRange " +
-                                std::to_string(lim.maxStorageBufferRange) + " (split the work into chunks)");
-                if (r.offset % lim.minStorageBufferOffsetAlignment)
-                    throw Error("gpu::Commands::dispatch: binding " + std::to_string(i) + " range is misaligned");
-                infos.push_back({r.buffer->handle(), r.offset, r.bytes});
-                w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-                w.pBufferInfo = &infos.back();
-            }
-            writes.push_back(w);
-            ++i;
+// The next descriptor set of this layout in this recording (sets are kept between recordings).
+VkDescriptorSet Commands::next_set(VkDescriptorSetLayout layout) {
+    std::size_t slot = 0;
+    while (slot < set_layouts_.size() && set_layouts_[slot] != layout) ++slot;
+    if (slot == set_layouts_.size()) {
+        set_layouts_.push_back(layout);
+        sets_.emplace_back();
+        sets_used_.push_back(0);
+    }
+    auto& sets = sets_[slot];
+    if (sets_used_[slot] == sets.size()) {
+        VkDescriptorSetAllocateInfo ai{};
+        ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+        ai.descriptorPool = ctx_.descriptor_pool();
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = &layout;
+        VkDescriptorSet set = VK_NULL_HANDLE;
+        {
+            std::lock_guard lock(ctx_.descriptor_mutex());
+            check(ctx_.fn().vkAllocateDescriptorSets(ctx_.device(), &ai, &set), "vkAllocateDescriptorSets");
         }
-        ctx_.fn().vkUpdateDescriptorSets(ctx_.device(), n, writes.data(), 0, nullptr);
+        sets.push_back(set);
+    }
+    return sets[sets_used_[slot]++];
+}
+
+void Commands::write_set(VkDescriptorSet set, const ComputePipeline& pipeline, const Bindings& bindings) {
+    const auto& lim = ctx_.limits();
+    // reserve() before the loop: writes point into infos and views, which must not reallocate.
+    infos_.clear();
+    views_.clear();
+    writes_.clear();
+    infos_.reserve(ShaderInterface::kMaxBindings);
+    views_.reserve(ShaderInterface::kMaxBindings);
+    writes_.reserve(ShaderInterface::kMaxBindings);
+    for (std::uint32_t i = 0; i < ShaderInterface::kMaxBindings; ++i) {
+        if (!(pipeline.bindings() >> i & 1u)) continue;
+        const Buffer::Range& r = bindings[i];
+        auto at = [&] {  // made only when thrown
+            return std::string("gpu::Commands::dispatch of ") + pipeline.name() + ": binding " + std::to_string(i) +
+                   " (" + pipeline.interface().names[i] + ")";
+        };
+        if (!r.buffer || r.buffer->handle() == VK_NULL_HANDLE) throw Error(at() + " has no buffer (resize it first)");
+        const bool texel = (pipeline.texel_bindings() >> i) & 1;
+        if (texel != (r.texel_format != VK_FORMAT_UNDEFINED))
+            throw Error(at() + (texel ? " is" : " is not") + " a texel buffer in the shader; bind it with Buffer::" +
+                        (texel ? "texels" : "range"));
+        if (r.offset + r.bytes > r.buffer->size()) throw Error(at() + ": the range is outside its buffer");
+        VkWriteDescriptorSet w{};
+        w.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        w.dstSet = set;
+        w.dstBinding = i;
+        w.descriptorCount = 1;
+        if (texel) {
+            const std::size_t texel_bytes = r.texel_format == VK_FORMAT_R32_UINT ? 4 : 16;
+            if (r.bytes / texel_bytes > lim.maxTexelBufferElements || r.offset % lim.minTexelBufferOffsetAlignment ||
+                r.bytes % texel_bytes)
+                throw Error(at() + " covers " + std::to_string(r.bytes / texel_bytes) + " texels at offset " +
+                            std::to_string(r.offset) + " (maxTexelBufferElements " +
+                            std::to_string(lim.maxTexelBufferElements) + ", alignment " +
+                            std::to_string(lim.minTexelBufferOffsetAlignment) + ")");
+            views_.push_back(r.buffer->view(r.texel_format, r.offset, r.bytes));
+            w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+            w.pTexelBufferView = &views_.back();
+        } else {
+            if (r.bytes > lim.maxStorageBufferRange)
+                throw Error(at() + " covers " + std::to_string(r.bytes) + " bytes, over maxStorageBufferRange " +
+                            std::to_string(lim.maxStorageBufferRange) + " (split the work into chunks)");
+            if (r.offset % lim.minStorageBufferOffsetAlignment) throw Error(at() + ": the range is misaligned");
+            infos_.push_back({r.buffer->handle(), r.offset, r.bytes});
+            w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w.pBufferInfo = &infos_.back();
+        }
+        writes_.push_back(w);
+    }
+    ctx_.fn().vkUpdateDescriptorSets(ctx_.device(), static_cast<std::uint32_t>(writes_.size()), writes_.data(), 0, nullptr);
+}
+
+void Commands::dispatch(const ComputePipeline& pipeline, const Bindings& bindings, const void* push,
+                        std::size_t push_bytes, std::uint32_t gx, std::uint32_t gy, std::uint32_t gz) {
+    check_dispatch(pipeline, bindings, push_bytes, gx, gy, gz);
+    if (gx == 0 || gy == 0 || gz == 0) return;
+    if (!same_as_bound(pipeline, bindings)) {
+        const VkDescriptorSet set = next_set(pipeline.set_layout());
+        write_set(set, pipeline, bindings);
         ctx_.fn().vkCmdBindPipeline(rec_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
         ctx_.fn().vkCmdBindDescriptorSets(rec_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout(), 0, 1, &set, 0, nullptr);
         bound_pipeline_ = &pipeline;
-        bound_ranges_.assign(bindings.begin(), bindings.end());
-        bound_handles_.clear();
-        for (const auto& r : bindings) bound_handles_.push_back(r.buffer->handle());
+        for (std::uint32_t i = 0; i < ShaderInterface::kMaxBindings; ++i) {
+            bound_ranges_[i] = bindings[i];
+            bound_handles_[i] = bindings[i].buffer ? bindings[i].buffer->handle() : VK_NULL_HANDLE;
+        }
     }
     if (push_bytes)
         ctx_.fn().vkCmdPushConstants(rec_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
-                           static_cast<std::uint32_t>(push_bytes), push);
+                                     static_cast<std::uint32_t>(push_bytes), push);
     ctx_.fn().vkCmdDispatch(rec_, gx, gy, gz);
 }
 

@@ -12,15 +12,15 @@
 //   #version 450
 //   #include "quat.glsl"
 //   layout(local_size_x = 64) in;
-//   layout(std430, binding = 0) readonly buffer In { vec4 q[]; };
-//   layout(std430, binding = 1) writeonly buffer Out { vec4 r[]; };
+//   layout(std430, binding = MY_BINDING_IN) readonly buffer In { vec4 q[]; };    // numbers: shared.h
+//   layout(std430, binding = MY_BINDING_OUT) writeonly buffer Out { vec4 r[]; };
 //   layout(push_constant) uniform Push { uint base; uint count; } pc;
 //   void main() { uint i = gl_GlobalInvocationID.x; if (i >= pc.count) return;
 //                 r[pc.base + i] = conjugate(q[pc.base + i]); }
 //
-//   // C++, once per context (pipelines are cheap to keep, expensive to rebuild):
-//   gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_my_op, quatvk_spv_my_op_words),
-//                             {.buffers = 2, .push_constant_bytes = 8});
+//   // C++: the context's pipeline of that shader (made on first use, kept with the device). Its
+//   // bindings and push-constant size are read from the SPIR-V (shader_interface.hpp).
+//   gpu::ComputePipeline& pipe = ctx.pipeline(QUATVK_SHADER(my_op));
 //   gpu::Buffer in(ctx), out(ctx);      // reuse across calls; resize() grows, never shrinks
 //   gpu::Commands cmd(ctx);             // reuse too: its descriptor sets are kept
 //   // per call:
@@ -30,7 +30,8 @@
 //   cmd.begin();
 //   cmd.upload(in);                             // staging → device (no-op on unified memory)
 //   struct { std::uint32_t base, count; } push{0, n};
-//   cmd.dispatch(pipe, {in.range(), out.range()}, &push, sizeof push, gpu::group_count(n, 64));
+//   cmd.dispatch(pipe, gpu::Bindings().set(MY_BINDING_IN, in.range()).set(MY_BINDING_OUT, out.range()),
+//                &push, sizeof push, gpu::group_count(n, 64));  // every binding once, or it throws
 //   cmd.download(out);                          // device → host + the host-read barrier
 //   cmd.run();                                  // = submit() + wait(); wait throws on device loss
 //   std::memcpy(dst, out.data(), n * 16);
@@ -45,32 +46,51 @@
 #pragma once
 
 #include "gpu/context.hpp"
+#include "gpu/shader_interface.hpp"
 
+#include <array>
+#include <compare>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <initializer_list>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
 namespace quatvk::gpu {
 
-// Embedded SPIR-V words (from <quatvk_shaders.hpp>) as a span.
-inline std::span<const std::uint32_t> spirv(const std::uint32_t* words, std::size_t count) {
-    return {words, count};
-}
+// An embedded shader (from <quatvk_shaders.hpp>): its name, for messages, and its SPIR-V words.
+struct Shader {
+    const char* name = nullptr;
+    std::span<const std::uint32_t> code;
+    bool empty() const { return code.empty(); }
+};
+#define QUATVK_SHADER(name) ::quatvk::gpu::Shader{#name, {quatvk_spv_##name, quatvk_spv_##name##_words}}
+
 // Shader variants, the one way: what changes a shader's declarations (texel-buffer reads, 64-bit
 // accesses) is a wrapper .comp per build, picked here by this table; everything else a set or
-// option decides is a specialization constant (PipelineDesc::specialization). Those two cannot
-// be specialization constants: a binding's descriptor type is fixed in the module, and a module
+// option decides is a specialization constant (Specialization). Those two cannot be
+// specialization constants: a binding's descriptor type is fixed in the module, and a module
 // declaring the Int64 capability cannot be loaded on a device without shaderInt64.
 struct ShaderBuilds {
-    std::span<const std::uint32_t> plain, wide, texel, texel_wide;  // wide: 64-bit buffer accesses
-    std::span<const std::uint32_t> pick(bool texel_reads, bool wide_access) const {
-        const std::span<const std::uint32_t> table[2][2] = {{plain, wide}, {texel, texel_wide}};
-        const std::span<const std::uint32_t> code = table[texel_reads][wide_access];
+    Shader plain, wide, texel, texel_wide;  // wide: 64-bit buffer accesses
+    const Shader& pick(bool texel_reads, bool wide_access) const {
+        const Shader* table[2][2] = {{&plain, &wide}, {&texel, &texel_wide}};
+        const Shader& code = *table[texel_reads][wide_access];
         return code.empty() ? (texel_reads ? texel : plain) : code;  // no 64-bit build: the 32-bit one
     }
+};
+
+// Specialization constants of a pipeline: constant_id i = values[i] (32-bit each), i < count.
+// Fixed size, so that looking a pipeline up allocates nothing.
+struct Specialization {
+    static constexpr std::uint32_t kMax = 16;
+    std::array<std::uint32_t, kMax> values{};
+    std::uint32_t count = 0;
+    Specialization& set(std::uint32_t id, std::uint32_t value);  // throws for id ≥ kMax
+    auto operator<=>(const Specialization&) const = default;
 };
 
 // Workgroups needed for n invocations of `local_size` each.
@@ -147,36 +167,72 @@ private:
     mutable std::vector<View> views_;
 };
 
-struct PipelineDesc {
-    std::uint32_t buffers = 1;              // storage buffers at bindings 0..buffers-1, set 0
-    std::uint32_t push_constant_bytes = 0;  // one range from offset 0 (≤ 128: guaranteed)
-    // Specialization constants: constant_id i = specialization[i] (32-bit each).
-    std::vector<std::uint32_t> specialization = {};
-    // Bindings that are uniform texel buffers instead (bit i: binding i), bound with
-    // Buffer::texels(); see Context::texel_reads.
-    std::uint32_t texel_bindings = 0;
-};
-
+// One compute shader with its specialization: the descriptor-set layout and push range come from
+// the module (reflect()). Made by Context::pipeline, which keeps one per (shader, specialization).
 class ComputePipeline {
 public:
-    ComputePipeline(Context& ctx, std::span<const std::uint32_t> spirv, const PipelineDesc& desc);
+    ComputePipeline(Context& ctx, const Shader& shader, const Specialization& specialization = {});
     ~ComputePipeline();
     ComputePipeline(const ComputePipeline&) = delete;
     ComputePipeline& operator=(const ComputePipeline&) = delete;
 
     VkPipeline handle() const { return pipeline_; }
     VkPipelineLayout layout() const { return layout_; }
-    std::uint32_t buffers() const { return desc_.buffers; }
-    std::uint32_t push_constant_bytes() const { return desc_.push_constant_bytes; }
-    std::uint32_t texel_bindings() const { return desc_.texel_bindings; }
+    const char* name() const { return name_; }
+    const ShaderInterface& interface() const { return interface_; }
+    std::uint32_t bindings() const { return interface_.bindings; }              // bit i: binding i
+    std::uint32_t texel_bindings() const { return interface_.texel_bindings; }  // of those, texel buffers
+    std::uint32_t push_constant_bytes() const { return interface_.push_constant_bytes; }
     VkDescriptorSetLayout set_layout() const { return set_layout_; }
 
 private:
     Context& ctx_;
-    PipelineDesc desc_;
+    const char* name_;
+    ShaderInterface interface_;
     VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;  // the context's, shared
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
     VkPipeline pipeline_ = VK_NULL_HANDLE;
+};
+
+// The pipelines of a context, one per (shader, specialization), made on first use and destroyed
+// with the device: the one cache every job and engine looks its pipelines up in. Thread-safe.
+class PipelineCache {
+public:
+    explicit PipelineCache(Context& ctx) : ctx_(ctx) {}
+    ComputePipeline& get(const Shader& shader, const Specialization& specialization);
+    void clear();  // before the device goes
+
+private:
+    struct Key {
+        const std::uint32_t* code;
+        Specialization specialization;
+        auto operator<=>(const Key&) const = default;
+    };
+    Context& ctx_;
+    std::mutex mutex_;
+    std::map<Key, std::unique_ptr<ComputePipeline>> pipelines_;
+};
+
+// What a dispatch binds, by binding number (the names in shaders/shared.h): each binding the
+// shader uses exactly once (one it declares but never reads may be bound too, and is ignored). A
+// binding set twice, one the shader does not declare or a used one left out is refused by
+// Commands::dispatch before anything is recorded, naming the shader and the binding.
+class Bindings {
+public:
+    Bindings& set(std::uint32_t binding, const Buffer::Range& range) {
+        const std::uint32_t bit = binding < ShaderInterface::kMaxBindings ? 1u << binding : 0u;
+        if (bit == 0 || (bound_ & bit)) twice_ |= bit ? bit : 1u << 31;
+        else ranges_[binding] = range;
+        bound_ |= bit;
+        return *this;
+    }
+    std::uint32_t bound() const { return bound_; }
+    std::uint32_t twice() const { return twice_; }  // bound more than once (bit 31 also: out of range)
+    const Buffer::Range& operator[](std::uint32_t binding) const { return ranges_[binding]; }
+
+private:
+    std::array<Buffer::Range, ShaderInterface::kMaxBindings> ranges_{};
+    std::uint32_t bound_ = 0, twice_ = 0;
 };
 
 class Commands {
@@ -193,7 +249,10 @@ public:
     void begin_external(VkCommandBuffer cmd);
     void end_external();
     void upload(const Buffer& buffer);    // staging → device, then a barrier before compute reads
-    void dispatch(const ComputePipeline& pipeline, std::initializer_list<Buffer::Range> bindings,
+    // Throws quatvk::Error (naming the shader and binding) for bindings that are not each of the
+    // pipeline's exactly once, push bytes that are not its push block's size, a range outside its
+    // buffer or over the device's limits, and groups over maxComputeWorkGroupCount.
+    void dispatch(const ComputePipeline& pipeline, const Bindings& bindings,
                   const void* push, std::size_t push_bytes, std::uint32_t groups_x,
                   std::uint32_t groups_y = 1, std::uint32_t groups_z = 1);
     void barrier();                       // compute writes → later compute reads/writes
@@ -221,6 +280,11 @@ public:
 
 private:
     void start_recording();
+    void check_dispatch(const ComputePipeline& pipeline, const Bindings& bindings, std::size_t push_bytes,
+                        std::uint32_t gx, std::uint32_t gy, std::uint32_t gz) const;
+    bool same_as_bound(const ComputePipeline& pipeline, const Bindings& bindings) const;
+    VkDescriptorSet next_set(VkDescriptorSetLayout layout);
+    void write_set(VkDescriptorSet set, const ComputePipeline& pipeline, const Bindings& bindings);
     void read_timestamps();
     Context& ctx_;
     VkCommandPool pool_ = VK_NULL_HANDLE;
@@ -237,8 +301,8 @@ private:
     // What the last dispatch bound: a dispatch with the same pipeline and buffer ranges (the
     // pieces of one split dispatch) reuses the set and only pushes new constants.
     const ComputePipeline* bound_pipeline_ = nullptr;
-    std::vector<Buffer::Range> bound_ranges_;
-    std::vector<VkBuffer> bound_handles_;
+    std::array<Buffer::Range, ShaderInterface::kMaxBindings> bound_ranges_{};
+    std::array<VkBuffer, ShaderInterface::kMaxBindings> bound_handles_{};
     // Scratch for descriptor writes, kept so a dispatch allocates nothing once warm.
     std::vector<VkDescriptorBufferInfo> infos_;
     std::vector<VkBufferView> views_;

@@ -1,5 +1,6 @@
 // Vulkan loading, device choice and the shared pools. See context.hpp.
 #include "gpu/context.hpp"
+#include "gpu/compute.hpp"  // PipelineCache
 
 #include <dlfcn.h>
 
@@ -410,6 +411,7 @@ bool Context::has_unified_memory(bool force_staging) {
 }
 
 void Context::create_shared_objects() {
+    pipelines_ = std::make_unique<PipelineCache>(*this);
     VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4096},
                                      {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 4096}};  // texel-read shaders: up to 7 per set
     VkDescriptorPoolCreateInfo dpi{};
@@ -534,23 +536,25 @@ std::uint32_t Context::memory_type(std::uint32_t type_bits, VkMemoryPropertyFlag
     throw Error("Vulkan device " + info_.name + " has no memory type with the properties a buffer needs");
 }
 
-VkDescriptorSetLayout Context::set_layout(std::uint32_t n, std::uint32_t texel_mask) {
+VkDescriptorSetLayout Context::set_layout(std::uint32_t bindings, std::uint32_t texel_mask) {
     std::lock_guard lock(layout_mutex_);
-    const std::uint64_t key = std::uint64_t(n) << 32 | texel_mask;
+    const std::uint64_t key = std::uint64_t(bindings) << 32 | texel_mask;
     for (const auto& [k, layout] : set_layouts_)
         if (k == key) return layout;
-    std::vector<VkDescriptorSetLayoutBinding> b(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-        b[i] = {};
-        b[i].binding = i;
-        b[i].descriptorType =
+    std::vector<VkDescriptorSetLayoutBinding> b;
+    for (std::uint32_t i = 0; i < 32; ++i) {
+        if (!(bindings >> i & 1u)) continue;
+        VkDescriptorSetLayoutBinding d{};
+        d.binding = i;
+        d.descriptorType =
             (texel_mask >> i) & 1 ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        b[i].descriptorCount = 1;
-        b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+        d.descriptorCount = 1;
+        d.stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+        b.push_back(d);
     }
     VkDescriptorSetLayoutCreateInfo ci{};
     ci.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
-    ci.bindingCount = n;
+    ci.bindingCount = static_cast<std::uint32_t>(b.size());
     ci.pBindings = b.data();
     VkDescriptorSetLayout layout = VK_NULL_HANDLE;
     check(fn_.vkCreateDescriptorSetLayout(device_, &ci, nullptr, &layout), "vkCreateDescriptorSetLayout");
@@ -564,6 +568,7 @@ void Context::destroy() noexcept {
         // own queue thread finish with them before their objects go (lavapipe's thread touches a
         // fence's lock after signalling it: tests/sanitizers/tsan.supp).
         if (!adopted_ && !lost() && fn_.vkDeviceWaitIdle) fn_.vkDeviceWaitIdle(device_);
+        pipelines_.reset();  // the cached pipelines, before their layouts and the device
         for (const auto& [key, layout] : set_layouts_) fn_.vkDestroyDescriptorSetLayout(device_, layout, nullptr);
         set_layouts_.clear();
         if (pipeline_cache_) fn_.vkDestroyPipelineCache(device_, pipeline_cache_, nullptr);

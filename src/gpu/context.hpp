@@ -10,14 +10,21 @@
 #include <quatvk/rotation.hpp>  // quatvk::Error
 #include <quatvk/vulkan_device.hpp>  // AdoptInfo, vulkan::SubmitSync
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 namespace quatvk::gpu {
+
+class ComputePipeline;  // compute.hpp
+class PipelineCache;
+struct Shader;
+struct Specialization;
 
 class Context {
 public:
@@ -54,11 +61,15 @@ public:
     std::uint32_t memory_type(std::uint32_t type_bits, VkMemoryPropertyFlags required,
                               VkMemoryPropertyFlags preferred = 0) const;
 
-    // The descriptor set layout with `n` bindings 0..n-1 (compute stage): storage buffers, except
-    // the bindings in `texel_mask` (bit i: binding i), which are uniform texel buffers. Made once
-    // per (n, mask) and shared by every pipeline with that shape, so descriptor sets are
-    // interchangeable between them.
-    VkDescriptorSetLayout set_layout(std::uint32_t n, std::uint32_t texel_mask = 0);
+    // The descriptor set layout with the bindings in `bindings` (bit i: binding i; compute stage):
+    // storage buffers, except those in `texel_mask`, which are uniform texel buffers. Made once
+    // per shape and shared by every pipeline with it, so descriptor sets are interchangeable
+    // between them.
+    VkDescriptorSetLayout set_layout(std::uint32_t bindings, std::uint32_t texel_mask = 0);
+
+    // The pipeline of `shader` with `specialization` (compute.hpp), made on first use and kept
+    // until the device goes: the one pipeline cache of the jobs and engines on this device.
+    ComputePipeline& pipeline(const Shader& shader, const Specialization& specialization);
 
     // Uniform texel buffers of R32G32B32A32_UINT and R32_UINT (what the texel-read shaders use)
     // are supported: on lavapipe texelFetch goes through the texture path, which gathers the
@@ -128,6 +139,7 @@ private:
     VkPipelineCache pipeline_cache_ = VK_NULL_HANDLE;
     std::vector<std::pair<std::uint64_t, VkDescriptorSetLayout>> set_layouts_;  // key: n << 32 | texel mask
     std::mutex layout_mutex_;
+    std::unique_ptr<PipelineCache> pipelines_;
     std::mutex own_queue_mutex_;
     std::mutex* queue_mutex_ = &own_queue_mutex_;
     std::mutex descriptor_mutex_;

@@ -45,15 +45,16 @@ static_assert(static_cast<std::uint32_t>(NormalizeStatus::ok) == QUATVK_STATUS_O
               static_cast<std::uint32_t>(NormalizeStatus::not_finite) == QUATVK_STATUS_NOT_FINITE);
 
 // Specialization constants of interpolate.glsl for a mode, with or without extrapolation code.
-std::vector<std::uint32_t> interpolate_specialization(GpuMode mode, bool extrapolate, bool check) {
-    std::vector<std::uint32_t> spec(3);
-    spec[QUATVK_SPEC_MODE] = static_cast<std::uint32_t>(mode);
-    spec[QUATVK_SPEC_EXTRAPOLATE] = extrapolate ? 1u : 0u;
-    spec[QUATVK_SPEC_CHECK_INPUTS] = check ? 1u : 0u;
-    return spec;
+gpu::Specialization interpolate_specialization(GpuMode mode, bool extrapolate, bool check) {
+    return gpu::Specialization{}
+        .set(QUATVK_SPEC_MODE, static_cast<std::uint32_t>(mode))
+        .set(QUATVK_SPEC_EXTRAPOLATE, extrapolate ? 1u : 0u)
+        .set(QUATVK_SPEC_CHECK_INPUTS, check ? 1u : 0u);
 }
 // The other checked shaders have CHECK_INPUTS alone (ids 0 and 1 are not theirs: ignored).
-std::vector<std::uint32_t> check_specialization(bool check) { return {0u, 0u, check ? 1u : 0u}; }
+gpu::Specialization check_specialization(bool check) {
+    return gpu::Specialization{}.set(QUATVK_SPEC_CHECK_INPUTS, check ? 1u : 0u);
+}
 
 // The invalid-element counter a chunk's dispatches share: (count, first index in the chunk).
 constexpr std::size_t kCounterBytes = 256;  // one per chunk, at offsets any device can bind
@@ -153,7 +154,6 @@ private:
     std::size_t count_ = 0;
 };
 
-std::span<const std::uint32_t> code(const std::uint32_t* w, std::size_t n) { return {w, n}; }
 
 // The shaders' input test (shaders/input_check.h), compiled here with GLM's vector functions.
 namespace input_check {
@@ -274,10 +274,10 @@ struct Engine::Impl {
     EngineOptions options;
     std::shared_ptr<gpu::Context> context;  // shared with other engines on the same Device
     gpu::Context& ctx;
-    // Pipelines and buffers are destroyed before ctx (members in reverse order).
-    std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate;         // index = GpuMode
-    std::vector<std::unique_ptr<gpu::ComputePipeline>> interpolate_unit_t;  // t known in [0,1]
-    std::unique_ptr<gpu::ComputePipeline> compose, rotate, to_matrix, normalize;
+    // The device's cached pipelines (gpu::Context::pipeline), looked up once here.
+    std::vector<gpu::ComputePipeline*> interpolate;         // index = GpuMode
+    std::vector<gpu::ComputePipeline*> interpolate_unit_t;  // t known in [0,1]
+    gpu::ComputePipeline *compose = nullptr, *rotate = nullptr, *to_matrix = nullptr, *normalize = nullptr;
     gpu::Buffer placeholder;  // bound where a shader has a binding it does not read
     std::vector<Slot> slots;
     // Slot indices, oldest first; at most slots.size() (reserved): a vector, since a deque's
@@ -299,7 +299,6 @@ struct Engine::Impl {
     std::unique_ptr<gpu::Commands> external_commands;  // recording into the caller's buffers
     // Batch jobs on the caller's buffers (vulkan.hpp record_batch): storage-buffer pipelines without
     // the input count (nothing reads it back), made on first use, and one counter slot per chunk.
-    std::map<std::pair<GpuOp, GpuMode>, std::unique_ptr<gpu::ComputePipeline>> device_pipelines;
     gpu::Buffer device_counters;
     std::vector<gpu::Buffer> borrowed;  // the caller's buffers of the job being recorded
     std::size_t mapped_n = 0;
@@ -312,31 +311,16 @@ struct Engine::Impl {
         // texel-buffer reads where it has them (see EngineOptions::texel_reads).
         const bool wide = o.int64_access && ctx.shader_int64();
         texels = o.texel_reads && ctx.texel_reads();
-        const gpu::ShaderBuilds builds{code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
-                                       code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words),
-                                       code(quatvk_spv_interpolate_texel, quatvk_spv_interpolate_texel_words),
-                                       code(quatvk_spv_interpolate_texel64, quatvk_spv_interpolate_texel64_words)};
-        const auto interp = builds.pick(texels, wide);
-        const std::uint32_t texel_mask = texels ? 0b111u : 0u;  // a, b, t
+        static const gpu::ShaderBuilds builds{QUATVK_SHADER(interpolate), QUATVK_SHADER(interpolate64),
+                                              QUATVK_SHADER(interpolate_texel), QUATVK_SHADER(interpolate_texel64)};
+        const gpu::Shader& interp = builds.pick(texels, wide);
+        for (GpuMode m : kModes) interpolate.push_back(&ctx.pipeline(interp, interpolate_specialization(m, true, o.check_inputs)));
         for (GpuMode m : kModes)
-            interpolate.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp,
-                gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, true, o.check_inputs), texel_mask}));
-        for (GpuMode m : kModes)
-            interpolate_unit_t.push_back(std::make_unique<gpu::ComputePipeline>(
-                ctx, interp,
-                gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(m, false, o.check_inputs), texel_mask}));
-        compose = std::make_unique<gpu::ComputePipeline>(
-            ctx, code(quatvk_spv_compose, quatvk_spv_compose_words),
-            gpu::PipelineDesc{4, sizeof(Push), check_specialization(o.check_inputs)});
-        rotate = std::make_unique<gpu::ComputePipeline>(
-            ctx, code(quatvk_spv_rotate, quatvk_spv_rotate_words),
-            gpu::PipelineDesc{4, sizeof(Push), check_specialization(o.check_inputs)});
-        to_matrix = std::make_unique<gpu::ComputePipeline>(
-            ctx, code(quatvk_spv_to_matrix, quatvk_spv_to_matrix_words),
-            gpu::PipelineDesc{4, sizeof(Push), check_specialization(o.check_inputs)});
-        normalize = std::make_unique<gpu::ComputePipeline>(
-            ctx, code(quatvk_spv_normalize, quatvk_spv_normalize_words), gpu::PipelineDesc{3, sizeof(Push)});
+            interpolate_unit_t.push_back(&ctx.pipeline(interp, interpolate_specialization(m, false, o.check_inputs)));
+        compose = &ctx.pipeline(QUATVK_SHADER(compose), check_specialization(o.check_inputs));
+        rotate = &ctx.pipeline(QUATVK_SHADER(rotate), check_specialization(o.check_inputs));
+        to_matrix = &ctx.pipeline(QUATVK_SHADER(to_matrix), check_specialization(o.check_inputs));
+        normalize = &ctx.pipeline(QUATVK_SHADER(normalize), {});
         placeholder.resize(256);
         for (int b = 0; b < 4; ++b) mapped.emplace_back(ctx);
         mapped_commands = std::make_unique<gpu::Commands>(ctx);
@@ -553,14 +537,13 @@ struct Engine::Impl {
         ++timing.chunks;
     }
 
+    // A batch shader's streams are its bindings in order (stream i at binding i: the inputs, the
+    // output, then the invalid-element counter, QUATVK_BATCH_BINDING_INVALID / _NORMALIZE_STATUS).
     void dispatch(gpu::Commands& cmd, const gpu::ComputePipeline& pipeline,
                   const std::vector<gpu::Buffer::Range>& r, const Push& p, std::uint32_t groups) {
-        switch (r.size()) {
-            case 3: cmd.dispatch(pipeline, {r[0], r[1], r[2]}, &p, sizeof p, groups); break;
-            case 4: cmd.dispatch(pipeline, {r[0], r[1], r[2], r[3]}, &p, sizeof p, groups); break;
-            case 5: cmd.dispatch(pipeline, {r[0], r[1], r[2], r[3], r[4]}, &p, sizeof p, groups); break;
-            default: throw Error("GPU engine: a job with " + std::to_string(r.size()) + " bindings");
-        }
+        gpu::Bindings b;
+        for (std::uint32_t i = 0; i < r.size(); ++i) b.set(i, r[i]);
+        cmd.dispatch(pipeline, b, &p, sizeof p, groups);
     }
 
     void complete_oldest() {
@@ -632,39 +615,18 @@ struct Engine::Impl {
         return !mapped_in_flight || mapped_commands->poll();
     }
 
+    // Storage-buffer pipelines without the input count (record_batch: nothing reads it back).
     gpu::ComputePipeline& device_pipeline(GpuOp op, GpuMode mode) {
-        const GpuMode key = op == GpuOp::interpolate ? mode : GpuMode::slerp;
-        auto& slot = device_pipelines[{op, key}];
-        if (slot) return *slot;
         const bool wide = options.int64_access && ctx.shader_int64();
+        static const gpu::ShaderBuilds builds{QUATVK_SHADER(interpolate), QUATVK_SHADER(interpolate64), {}, {}};
         switch (op) {
-            case GpuOp::interpolate:
-                slot = std::make_unique<gpu::ComputePipeline>(
-                    ctx,
-                    gpu::ShaderBuilds{code(quatvk_spv_interpolate, quatvk_spv_interpolate_words),
-                                      code(quatvk_spv_interpolate64, quatvk_spv_interpolate64_words), {}, {}}
-                        .pick(false, wide),
-                    gpu::PipelineDesc{5, sizeof(Push), interpolate_specialization(mode, true, false)});
-                break;
-            case GpuOp::compose:
-                slot = std::make_unique<gpu::ComputePipeline>(ctx, code(quatvk_spv_compose, quatvk_spv_compose_words),
-                                                              gpu::PipelineDesc{4, sizeof(Push), check_specialization(false)});
-                break;
-            case GpuOp::rotate:
-                slot = std::make_unique<gpu::ComputePipeline>(ctx, code(quatvk_spv_rotate, quatvk_spv_rotate_words),
-                                                              gpu::PipelineDesc{4, sizeof(Push), check_specialization(false)});
-                break;
-            case GpuOp::to_matrix:
-                slot = std::make_unique<gpu::ComputePipeline>(
-                    ctx, code(quatvk_spv_to_matrix, quatvk_spv_to_matrix_words),
-                    gpu::PipelineDesc{4, sizeof(Push), check_specialization(false)});
-                break;
-            case GpuOp::normalize:
-                slot = std::make_unique<gpu::ComputePipeline>(ctx, code(quatvk_spv_normalize, quatvk_spv_normalize_words),
-                                                              gpu::PipelineDesc{3, sizeof(Push)});
-                break;
+            case GpuOp::interpolate: return ctx.pipeline(builds.pick(false, wide), interpolate_specialization(mode, true, false));
+            case GpuOp::compose: return ctx.pipeline(QUATVK_SHADER(compose), check_specialization(false));
+            case GpuOp::rotate: return ctx.pipeline(QUATVK_SHADER(rotate), check_specialization(false));
+            case GpuOp::to_matrix: return ctx.pipeline(QUATVK_SHADER(to_matrix), check_specialization(false));
+            case GpuOp::normalize: break;
         }
-        return *slot;
+        return ctx.pipeline(QUATVK_SHADER(normalize), {});
     }
     void record_device(VkCommandBuffer caller, const detail::DeviceBatch& job);
 
@@ -791,8 +753,8 @@ JobResult NormalizeJob::validate() const {
 Engine::Impl::Job Engine::Impl::make(const InterpolateJob& in) {
     Job j;
     const auto mode = static_cast<std::size_t>(in.mode);
-    j.pipeline = interpolate.at(mode).get();
-    j.pipeline_unit_t = interpolate_unit_t.at(mode).get();
+    j.pipeline = interpolate.at(mode);
+    j.pipeline_unit_t = interpolate_unit_t.at(mode);
     j.n = in.a.size();
     const auto a = in.a, b = in.b;
     if (in.t.is_constant()) {
@@ -819,7 +781,7 @@ Engine::Impl::Job Engine::Impl::make(const InterpolateJob& in) {
 
 Engine::Impl::Job Engine::Impl::make(const ComposeJob& in) {
     Job j;
-    j.pipeline = compose.get();
+    j.pipeline = compose;
     const auto quat_param = [](const glm::quat& q) { return glm::vec4(q.x, q.y, q.z, q.w); };
     const auto a = in.left.values(), b = in.right.values();
     if (in.left.is_constant()) {
@@ -844,7 +806,7 @@ Engine::Impl::Job Engine::Impl::make(const ComposeJob& in) {
 
 Engine::Impl::Job Engine::Impl::make(const RotateJob& in) {
     Job j;
-    j.pipeline = rotate.get();
+    j.pipeline = rotate;
     j.streams = {input_copy(in.q), input_vec3(in.p), output_vec3(in.out)};
     j.n = in.q.size();
     const auto q = in.q;
@@ -857,7 +819,7 @@ Engine::Impl::Job Engine::Impl::make(const RotateJob& in) {
 
 Engine::Impl::Job Engine::Impl::make(const ToMatrixJob& in) {
     Job j;
-    j.pipeline = to_matrix.get();
+    j.pipeline = to_matrix;
     const auto q = in.q;
     const auto translation = in.translation;
     j.streams = {input_copy(q), translation.empty() ? unused() : input_vec3(translation), output_copy(in.out)};
@@ -872,7 +834,7 @@ Engine::Impl::Job Engine::Impl::make(const ToMatrixJob& in) {
 
 Engine::Impl::Job Engine::Impl::make(const NormalizeJob& in) {
     Job j;
-    j.pipeline = normalize.get();
+    j.pipeline = normalize;
     j.streams = {input_copy(in.q), output_copy(in.out), output_status(in.status)};
     j.counted = false;  // normalize reports per element (status) instead
     j.n = in.q.size();

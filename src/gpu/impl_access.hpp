@@ -11,6 +11,8 @@ struct ImplAccess {
     template <class Engine> static const auto& of(const Engine& engine) { return *engine.impl_; }
     // The buffer behind an anim::LocalPoses / ModelPoses (null for a default-made one).
     template <class Poses> static auto* pose(const Poses& poses) { return poses.buffer_.get(); }
+    // The recorder of an anim::Frame (null for a moved-from one).
+    template <class Frame> static auto* frame(Frame& frame) { return frame.impl_.get(); }
 };
 
 }  // namespace quatvk::detail

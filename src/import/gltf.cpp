@@ -262,6 +262,131 @@ void count_interpolation(AnimationSummary& sum, anim::Interpolation interp) {
     }
 }
 
+// What a targeted channel animates: its path, its values per key (K for weights) and whether it
+// is a morph weights channel (a WeightTrack, not a Track).
+struct ChannelTarget {
+    anim::TrackPath path;
+    int comps = 0;
+    bool weights = false;
+};
+
+ChannelTarget channel_target(const Document& doc, const AnimationChannel& ch, const std::string& who) {
+    anim::TrackPath path;
+    int comps = 0;
+    if (ch.target_path == "rotation") {
+        path = anim::TrackPath::rotation;
+        comps = 4;
+    } else if (ch.target_path == "translation") {
+        path = anim::TrackPath::translation;
+        comps = 3;
+    } else if (ch.target_path == "scale") {
+        path = anim::TrackPath::scale;
+        comps = 3;
+    } else if (ch.target_path == "weights") {
+        path = anim::TrackPath::rotation;  // unused: a WeightTrack
+        comps = 0;                         // K: the target node's morph targets (below)
+    } else {
+        fail(doc.path, who + ": unknown target path '" + ch.target_path +
+                           "' (expected rotation, translation, scale or weights)");
+    }
+    if (ch.target_node == -2) fail(doc.path, who + ": target node is not an index");
+    if (ch.target_node < 0 || std::size_t(ch.target_node) >= doc.nodes.size())
+        fail(doc.path, who + ": target node " + std::to_string(ch.target_node) +
+                           " does not exist (the file has " + std::to_string(doc.nodes.size()) + " nodes)");
+    const bool weights = ch.target_path == "weights";
+    if (weights) {
+        comps = int(morph_target_count(doc, std::size_t(ch.target_node)));
+        if (comps == 0)
+            fail(doc.path, who + ": weights channel of node " + std::to_string(ch.target_node) +
+                               ", which has no mesh with morph targets");
+    }
+    return {path, comps, weights};
+}
+
+// The sampler's key count, its input and output counts checked against each other before
+// anything is read.
+std::size_t checked_key_count(const Document& doc, const AnimationSampler& smp, const std::string& swho,
+                              anim::Interpolation interp, const ChannelTarget& target, int node) {
+    std::size_t keys = accessor_count(doc, smp.input, swho + " input");
+    std::size_t values = accessor_count(doc, smp.output, swho + " output");
+    if (keys == 0) fail(doc.path, swho + " input accessor " + std::to_string(smp.input) + " has no keys");
+    if (target.weights) {
+        // One scalar per target per key (three per CUBICSPLINE key): the output's count says K.
+        const std::size_t per_key = std::size_t(target.comps) * (interp == anim::Interpolation::cubic_spline ? 3 : 1);
+        if (values != keys * per_key)
+            fail(doc.path, swho + ": output accessor " + std::to_string(smp.output) + " has " +
+                               std::to_string(values) + " weights for " + std::to_string(keys) + " " +
+                               std::string(anim::interpolation_name(interp)) + " keys of node " +
+                               std::to_string(node) + "'s " + std::to_string(target.comps) +
+                               " morph targets (expected " + std::to_string(keys * per_key) + ")");
+    } else if (interp == anim::Interpolation::cubic_spline) {
+        if (values % 3 != 0 || values / 3 != keys)
+            fail(doc.path, swho + ": CUBICSPLINE needs 3 output values per key (in-tangent, value, out-tangent): " +
+                               std::to_string(keys) + " keys, " + std::to_string(values) + " output values");
+    } else if (values != keys) {
+        fail(doc.path, swho + ": " + std::string(anim::interpolation_name(interp)) + " needs one output value per key: " +
+                           std::to_string(keys) + " keys, " + std::to_string(values) + " output values");
+    }
+    return keys;
+}
+
+// Key times: finite and strictly increasing.
+std::vector<float> read_key_times(const Document& doc, const AnimationSampler& smp, const std::string& swho,
+                                  EncodingTally& tally) {
+    std::vector<float> times = read_accessor(doc, smp.input, Semantic::key_times, swho + " input", &tally);
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        if (!std::isfinite(times[k]))
+            fail(doc.path, swho + ": key time " + std::to_string(k) + " is not finite (NaN or infinite)");
+        if (k > 0 && !(times[k] > times[k - 1]))
+            fail(doc.path, swho + ": key times are not strictly increasing (key " + std::to_string(k) + " at " +
+                               float_text(times[k]) + " s after key " + std::to_string(k - 1) + " at " +
+                               float_text(times[k - 1]) + " s)");
+    }
+    return times;
+}
+
+// Morph weights of `keys` keys, all finite.
+std::vector<float> read_weight_values(const Document& doc, const AnimationSampler& smp, const std::string& swho,
+                                      std::size_t keys, EncodingTally& tally) {
+    std::vector<float> values = read_accessor(doc, smp.output, Semantic::weights_output, swho + " output", &tally);
+    for (std::size_t v = 0; v < values.size(); ++v)
+        if (!std::isfinite(values[v]))
+            fail(doc.path, swho + ": output accessor " + std::to_string(smp.output) + ": weight of key " +
+                               std::to_string(v / (values.size() / keys)) + " is not finite (NaN or infinite)");
+    return values;
+}
+
+// Rotation, translation or scale values: finite, and rotation keys (not their tangents) of non-zero length.
+std::vector<float> read_track_values(const Document& doc, const AnimationSampler& smp, const std::string& swho,
+                                     anim::TrackPath path, int comps, anim::Interpolation interp,
+                                     EncodingTally& tally) {
+    const Semantic output = path == anim::TrackPath::rotation      ? Semantic::rotation_output
+                            : path == anim::TrackPath::translation ? Semantic::translation_output
+                                                                   : Semantic::scale_output;
+    std::vector<float> values = read_accessor(doc, smp.output, output, swho + " output", &tally);
+    const std::size_t per_key = interp == anim::Interpolation::cubic_spline ? 3 : 1;
+    for (std::size_t e = 0; e < values.size() / std::size_t(comps); ++e) {
+        const float* v = &values[e * std::size_t(comps)];
+        const std::size_t key = e / per_key;
+        for (int c = 0; c < comps; ++c)
+            if (!std::isfinite(v[c]))
+                fail(doc.path, swho + ": output value of key " + std::to_string(key) + " is not finite (NaN or infinite)");
+        if (path == anim::TrackPath::rotation && e % per_key == per_key / 2) {
+            double len2 = double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2] + double(v[3]) * v[3];
+            if (!(len2 > 1e-12))
+                fail(doc.path, swho + ": rotation key " + std::to_string(key) + " has zero length");
+        }
+    }
+    return values;
+}
+
+// A channel's interpolation and key count in the summary; `first` when it is the animation's first channel read.
+void count_channel(AnimationSummary& sum, anim::Interpolation interp, std::size_t keys, bool first) {
+    count_interpolation(sum, interp);
+    sum.min_keys = first ? keys : std::min(sum.min_keys, keys);
+    sum.max_keys = std::max(sum.max_keys, keys);
+}
+
 void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTally& tally) {
     const Animation& anim_in = doc.animations[a];
     const std::string aname = "animation " + std::to_string(a);
@@ -283,36 +408,8 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
             ++untargeted;  // no target node (KHR_animation_pointer and other extensions): ignored
             continue;
         }
-        anim::TrackPath path;
-        int comps = 0;
-        if (ch.target_path == "rotation") {
-            path = anim::TrackPath::rotation;
-            comps = 4;
-        } else if (ch.target_path == "translation") {
-            path = anim::TrackPath::translation;
-            comps = 3;
-        } else if (ch.target_path == "scale") {
-            path = anim::TrackPath::scale;
-            comps = 3;
-        } else if (ch.target_path == "weights") {
-            path = anim::TrackPath::rotation;  // unused: a WeightTrack
-            comps = 0;                         // K: the target node's morph targets (below)
-        } else {
-            fail(doc.path, who + ": unknown target path '" + ch.target_path +
-                               "' (expected rotation, translation, scale or weights)");
-        }
-        if (ch.target_node == -2) fail(doc.path, who + ": target node is not an index");
-        if (ch.target_node < 0 || std::size_t(ch.target_node) >= doc.nodes.size())
-            fail(doc.path, who + ": target node " + std::to_string(ch.target_node) +
-                               " does not exist (the file has " + std::to_string(doc.nodes.size()) + " nodes)");
-        const bool weights = ch.target_path == "weights";
-        if (weights) {
-            comps = int(morph_target_count(doc, std::size_t(ch.target_node)));
-            if (comps == 0)
-                fail(doc.path, who + ": weights channel of node " + std::to_string(ch.target_node) +
-                                   ", which has no mesh with morph targets");
-        }
-        auto [it, fresh] = targeted.emplace(std::pair{ch.target_node, weights ? 3 : int(path)}, ci);
+        const ChannelTarget target = channel_target(doc, ch, who);
+        auto [it, fresh] = targeted.emplace(std::pair{ch.target_node, target.weights ? 3 : int(target.path)}, ci);
         if (!fresh)
             fail(doc.path, who + ": channels " + std::to_string(it->second) + " and " + std::to_string(ci) +
                                " both animate node " + std::to_string(ch.target_node) + " " + ch.target_path);
@@ -320,87 +417,35 @@ void read_animation(const Document& doc, std::size_t a, Asset& asset, EncodingTa
         const AnimationSampler& smp = anim_in.samplers[std::size_t(ch.sampler)];
         const std::string swho = who + " (sampler " + std::to_string(ch.sampler) + ")";
         anim::Interpolation interp = parse_interpolation(doc, swho, smp.interpolation);
-
-        // Counts first, before reading anything.
-        std::size_t keys = accessor_count(doc, smp.input, swho + " input");
-        std::size_t values = accessor_count(doc, smp.output, swho + " output");
-        if (keys == 0) fail(doc.path, swho + " input accessor " + std::to_string(smp.input) + " has no keys");
-        if (weights) {
-            // One scalar per target per key (three per CUBICSPLINE key): the output's count says K.
-            const std::size_t per_key = std::size_t(comps) * (interp == anim::Interpolation::cubic_spline ? 3 : 1);
-            if (values != keys * per_key)
-                fail(doc.path, swho + ": output accessor " + std::to_string(smp.output) + " has " +
-                                   std::to_string(values) + " weights for " + std::to_string(keys) + " " +
-                                   std::string(anim::interpolation_name(interp)) + " keys of node " +
-                                   std::to_string(ch.target_node) + "'s " + std::to_string(comps) +
-                                   " morph targets (expected " + std::to_string(keys * per_key) + ")");
-        } else if (interp == anim::Interpolation::cubic_spline) {
-            if (values % 3 != 0 || values / 3 != keys)
-                fail(doc.path, swho + ": CUBICSPLINE needs 3 output values per key (in-tangent, value, out-tangent): " +
-                                   std::to_string(keys) + " keys, " + std::to_string(values) + " output values");
-        } else if (values != keys) {
-            fail(doc.path, swho + ": " + std::string(anim::interpolation_name(interp)) + " needs one output value per key: " +
-                               std::to_string(keys) + " keys, " + std::to_string(values) + " output values");
-        }
+        const std::size_t keys = checked_key_count(doc, smp, swho, interp, target, ch.target_node);
 
         anim::Track t;
         t.joint = asset.joint_of_node[std::size_t(ch.target_node)];
-        t.path = path;
+        t.path = target.path;
         t.interpolation = interp;
         t.source_channel = int(ci);
-        t.times = read_accessor(doc, smp.input, Semantic::key_times, swho + " input", &tally);
-        for (std::size_t k = 0; k < t.times.size(); ++k) {
-            if (!std::isfinite(t.times[k]))
-                fail(doc.path, swho + ": key time " + std::to_string(k) + " is not finite (NaN or infinite)");
-            if (k > 0 && !(t.times[k] > t.times[k - 1]))
-                fail(doc.path, swho + ": key times are not strictly increasing (key " + std::to_string(k) + " at " +
-                                   float_text(t.times[k]) + " s after key " + std::to_string(k - 1) + " at " +
-                                   float_text(t.times[k - 1]) + " s)");
-        }
-        if (weights) {
+        t.times = read_key_times(doc, smp, swho, tally);
+        const bool first = tracks.empty() && weight_tracks.empty();
+        if (target.weights) {
             anim::WeightTrack w;
             w.joint = t.joint;
-            w.targets = std::uint32_t(comps);
+            w.targets = std::uint32_t(target.comps);
             w.interpolation = interp;
             w.source_channel = int(ci);
             w.times = std::move(t.times);
-            w.values = read_accessor(doc, smp.output, Semantic::weights_output, swho + " output", &tally);
-            for (std::size_t v = 0; v < w.values.size(); ++v)
-                if (!std::isfinite(w.values[v]))
-                    fail(doc.path, swho + ": output accessor " + std::to_string(smp.output) + ": weight of key " +
-                                       std::to_string(v / (w.values.size() / keys)) + " is not finite (NaN or infinite)");
+            w.values = read_weight_values(doc, smp, swho, keys, tally);
             ++sum.weights_channels;
-            count_interpolation(sum, interp);
-            sum.min_keys = tracks.empty() && weight_tracks.empty() ? keys : std::min(sum.min_keys, keys);
-            sum.max_keys = std::max(sum.max_keys, keys);
+            count_channel(sum, interp, keys, first);
             weight_tracks.push_back(std::move(w));
             continue;
         }
-        const Semantic output = path == anim::TrackPath::rotation      ? Semantic::rotation_output
-                                : path == anim::TrackPath::translation ? Semantic::translation_output
-                                                                       : Semantic::scale_output;
-        t.values = read_accessor(doc, smp.output, output, swho + " output", &tally);
-        const std::size_t per_key = interp == anim::Interpolation::cubic_spline ? 3 : 1;
-        for (std::size_t e = 0; e < t.values.size() / std::size_t(comps); ++e) {
-            const float* v = &t.values[e * std::size_t(comps)];
-            const std::size_t key = e / per_key;
-            for (int c = 0; c < comps; ++c)
-                if (!std::isfinite(v[c]))
-                    fail(doc.path, swho + ": output value of key " + std::to_string(key) + " is not finite (NaN or infinite)");
-            if (path == anim::TrackPath::rotation && e % per_key == per_key / 2) {
-                double len2 = double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2] + double(v[3]) * v[3];
-                if (!(len2 > 1e-12))
-                    fail(doc.path, swho + ": rotation key " + std::to_string(key) + " has zero length");
-            }
-        }
-        switch (path) {
+        t.values = read_track_values(doc, smp, swho, target.path, target.comps, interp, tally);
+        switch (target.path) {
             case anim::TrackPath::rotation: ++sum.rotation_channels; break;
             case anim::TrackPath::translation: ++sum.translation_channels; break;
             case anim::TrackPath::scale: ++sum.scale_channels; break;
         }
-        count_interpolation(sum, interp);
-        sum.min_keys = tracks.empty() && weight_tracks.empty() ? keys : std::min(sum.min_keys, keys);
-        sum.max_keys = std::max(sum.max_keys, keys);
+        count_channel(sum, interp, keys, first);
         tracks.push_back(std::move(t));
     }
     sum.ignored_channels = untargeted;

@@ -287,17 +287,57 @@ std::vector<unsigned char> glb_with_json(const std::vector<unsigned char>& glb, 
 
 std::size_t to_offset(int v) { return v < 0 ? std::numeric_limits<std::size_t>::max() : std::size_t(v); }
 
-}  // namespace
+// Where the JSON text lies in the file's bytes: all of them, or a GLB's JSON chunk.
+struct JsonText {
+    bool binary = false;
+    const unsigned char* text = nullptr;
+    std::size_t length = 0;
+    std::uint32_t glb_length = 0;  // a GLB's declared length
+};
 
-Document read_document(const std::string& path) {
-    std::vector<unsigned char> bytes;
-    if (std::string why = read_file(path, bytes); !why.empty()) fail(path, why);
-    if (bytes.empty()) fail(path, "file is empty");
+JsonText locate_json(const std::string& path, const std::vector<unsigned char>& bytes) {
+    JsonText out;
+    out.binary = bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' && bytes[3] == 'F';
+    out.text = bytes.data();
+    out.length = bytes.size();
+    if (out.binary) {
+        // Check the GLB header here, for messages that say what is wrong.
+        if (bytes.size() < 20)
+            fail(path, "truncated GLB file: " + std::to_string(bytes.size()) +
+                           " bytes, the header alone is 20");
+        std::uint32_t version = read_u32(&bytes[4]);
+        out.glb_length = read_u32(&bytes[8]);
+        out.length = read_u32(&bytes[12]);
+        if (version != 2) fail(path, "GLB version " + std::to_string(version) + " is not supported (only 2)");
+        if (out.glb_length > bytes.size())
+            fail(path, "truncated GLB file: the header says " + std::to_string(out.glb_length) +
+                           " bytes, the file has " + std::to_string(bytes.size()));
+        if (20ull + out.length > out.glb_length)
+            fail(path, "truncated GLB file: the JSON chunk (" + std::to_string(out.length) +
+                           " bytes) does not fit in the file's " + std::to_string(out.glb_length) + " bytes");
+        out.text = &bytes[20];
+    }
+    return out;
+}
 
-    FsContext ctx;
-    if (auto slash = path.find_last_of('/'); slash != std::string::npos)
-        ctx.base_dir = slash == 0 ? std::string("/") : path.substr(0, slash);
+// The file's bytes with the `blanked` buffers made 4-byte data URIs (see uriless_fallbacks);
+// `json.glb_length` follows a rewritten GLB.
+void blank_buffers(const std::vector<std::size_t>& blanked, nlohmann::json& j, JsonText& json,
+                   std::vector<unsigned char>& bytes) {
+    for (std::size_t b : blanked)
+        j["buffers"][b] = {{"byteLength", 4}, {"uri", "data:application/octet-stream;base64,AAAAAA=="}};
+    std::string patched = j.dump();
+    if (json.binary) {
+        bytes = glb_with_json(bytes, json.glb_length, std::uint32_t(json.length), std::move(patched));
+        json.glb_length = std::uint32_t(bytes.size());
+    } else {
+        bytes.assign(patched.begin(), patched.end());
+    }
+}
 
+// tinygltf's parse, with buffer files read through `ctx` and images skipped; its error as one line.
+tinygltf::Model load_model(const std::string& path, const std::vector<unsigned char>& bytes, const JsonText& json,
+                           FsContext& ctx) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&skip_image, nullptr);
     loader.SetFsCallbacks(tinygltf::FsCallbacks{&fs_file_exists, &fs_expand, &fs_read, &fs_write, &ctx});
@@ -305,50 +345,8 @@ Document read_document(const std::string& path) {
     tinygltf::Model model;
     std::string err, warn;
     bool ok = false;
-    const bool binary = bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' &&
-                        bytes[3] == 'F';
-    const unsigned char* json_text = bytes.data();
-    std::size_t json_length = bytes.size();
-    std::uint32_t glb_length = 0;
-    if (binary) {
-        // Check the GLB header here, for messages that say what is wrong.
-        if (bytes.size() < 20)
-            fail(path, "truncated GLB file: " + std::to_string(bytes.size()) +
-                           " bytes, the header alone is 20");
-        std::uint32_t version = read_u32(&bytes[4]);
-        glb_length = read_u32(&bytes[8]);
-        json_length = read_u32(&bytes[12]);
-        if (version != 2) fail(path, "GLB version " + std::to_string(version) + " is not supported (only 2)");
-        if (glb_length > bytes.size())
-            fail(path, "truncated GLB file: the header says " + std::to_string(glb_length) +
-                           " bytes, the file has " + std::to_string(bytes.size()));
-        if (20ull + json_length > glb_length)
-            fail(path, "truncated GLB file: the JSON chunk (" + std::to_string(json_length) +
-                           " bytes) does not fit in the file's " + std::to_string(glb_length) + " bytes");
-        json_text = &bytes[20];
-    }
-    if (json_depth(json_text, json_length) > max_json_depth)
-        fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
-    // Our own parse, for what tinygltf 2.7 loses or gets wrong (channels, meshopt fields, fallback
-    // buffers). A parse error is left to tinygltf, whose message says where.
-    nlohmann::json j = nlohmann::json::parse(json_text, json_text + json_length, nullptr, false);
-    if (!j.is_object()) j = nlohmann::json::object();
-
-    Document doc;
-    const std::vector<std::size_t> blanked = uriless_fallbacks(j, doc);
-    if (!blanked.empty()) {
-        for (std::size_t b : blanked)
-            j["buffers"][b] = {{"byteLength", 4}, {"uri", "data:application/octet-stream;base64,AAAAAA=="}};
-        std::string patched = j.dump();
-        if (binary) {
-            bytes = glb_with_json(bytes, glb_length, std::uint32_t(json_length), std::move(patched));
-            glb_length = std::uint32_t(bytes.size());
-        } else {
-            bytes.assign(patched.begin(), patched.end());
-        }
-    }
-    if (binary)
-        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), glb_length, ctx.base_dir);
+    if (json.binary)
+        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), json.glb_length, ctx.base_dir);
     else
         ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                         static_cast<unsigned int>(bytes.size()), ctx.base_dir);
@@ -357,18 +355,12 @@ Document read_document(const std::string& path) {
         if (what.empty()) what = "tinygltf could not load it";
         if (auto p = what.find("File not found : "); p != std::string::npos)
             what = "missing buffer file '" + what.substr(p + 17) + "' (not found next to the glTF file)";
-        fail(path, std::string(binary ? "not a valid GLB file: " : "not a valid glTF file: ") + what);
+        fail(path, std::string(json.binary ? "not a valid GLB file: " : "not a valid glTF file: ") + what);
     }
+    return model;
+}
 
-    doc.path = path;
-    doc.extensions_used = model.extensionsUsed;
-    doc.extensions_required = model.extensionsRequired;
-    doc.buffers.reserve(model.buffers.size());
-    for (auto& b : model.buffers) doc.buffers.push_back(std::move(b.data));
-    for (std::size_t b : blanked) doc.buffers[b].clear();
-    doc.fallback_byte_length.resize(doc.buffers.size(), 0);
-    for (const auto& v : model.bufferViews)
-        doc.buffer_views.push_back({v.buffer, v.byteOffset, v.byteLength, v.byteStride, false, {}});
+void copy_accessors(const tinygltf::Model& model, Document& doc) {
     for (const auto& a : model.accessors) {
         Accessor out;
         out.buffer_view = a.bufferView;
@@ -390,6 +382,9 @@ Document read_document(const std::string& path) {
         }
         doc.accessors.push_back(std::move(out));
     }
+}
+
+void copy_nodes(tinygltf::Model& model, Document& doc) {
     for (auto& n : model.nodes) {
         Node out;
         out.name = std::move(n.name);
@@ -403,6 +398,9 @@ Document read_document(const std::string& path) {
         out.weights = std::move(n.weights);
         doc.nodes.push_back(std::move(out));
     }
+}
+
+void copy_meshes(tinygltf::Model& model, Document& doc) {
     for (auto& m : model.meshes) {
         Mesh out;
         out.name = std::move(m.name);
@@ -435,8 +433,9 @@ Document read_document(const std::string& path) {
         }
         doc.meshes.push_back(std::move(out));
     }
-    for (auto& s : model.skins)
-        doc.skins.push_back({std::move(s.name), std::move(s.joints), s.inverseBindMatrices});
+}
+
+void copy_animations(tinygltf::Model& model, Document& doc) {
     for (auto& a : model.animations) {
         Animation out;
         out.name = std::move(a.name);
@@ -444,6 +443,47 @@ Document read_document(const std::string& path) {
         for (auto& s : a.samplers) out.samplers.push_back({s.input, s.output, std::move(s.interpolation)});
         doc.animations.push_back(std::move(out));
     }
+}
+
+}  // namespace
+
+Document read_document(const std::string& path) {
+    std::vector<unsigned char> bytes;
+    if (std::string why = read_file(path, bytes); !why.empty()) fail(path, why);
+    if (bytes.empty()) fail(path, "file is empty");
+
+    FsContext ctx;
+    if (auto slash = path.find_last_of('/'); slash != std::string::npos)
+        ctx.base_dir = slash == 0 ? std::string("/") : path.substr(0, slash);
+
+    JsonText json = locate_json(path, bytes);
+    if (json_depth(json.text, json.length) > max_json_depth)
+        fail(path, "JSON nested deeper than " + std::to_string(max_json_depth) + " levels");
+    // Our own parse, for what tinygltf 2.7 loses or gets wrong (channels, meshopt fields, fallback
+    // buffers). A parse error is left to tinygltf, whose message says where.
+    nlohmann::json j = nlohmann::json::parse(json.text, json.text + json.length, nullptr, false);
+    if (!j.is_object()) j = nlohmann::json::object();
+
+    Document doc;
+    const std::vector<std::size_t> blanked = uriless_fallbacks(j, doc);
+    if (!blanked.empty()) blank_buffers(blanked, j, json, bytes);
+    tinygltf::Model model = load_model(path, bytes, json, ctx);
+
+    doc.path = path;
+    doc.extensions_used = model.extensionsUsed;
+    doc.extensions_required = model.extensionsRequired;
+    doc.buffers.reserve(model.buffers.size());
+    for (auto& b : model.buffers) doc.buffers.push_back(std::move(b.data));
+    for (std::size_t b : blanked) doc.buffers[b].clear();
+    doc.fallback_byte_length.resize(doc.buffers.size(), 0);
+    for (const auto& v : model.bufferViews)
+        doc.buffer_views.push_back({v.buffer, v.byteOffset, v.byteLength, v.byteStride, false, {}});
+    copy_accessors(model, doc);
+    copy_nodes(model, doc);
+    copy_meshes(model, doc);
+    for (auto& s : model.skins)
+        doc.skins.push_back({std::move(s.name), std::move(s.joints), s.inverseBindMatrices});
+    copy_animations(model, doc);
     if (!doc.animations.empty()) channels_from_json(j, doc);
     meshopt_from_json(j, doc);
     return doc;

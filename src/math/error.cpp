@@ -1,4 +1,5 @@
 // Error messages as one printable line (rotation.hpp): the contract of every quatvk::Error.
+#include <quatvk/job.hpp>
 #include <quatvk/rotation.hpp>
 
 #include <string>
@@ -52,6 +53,10 @@ std::string printable_line(std::string_view text) {
         if (i < n && out.size() >= 400) out += "...";
     }
     return out;
+}
+
+void JobResult::throw_if_failed() const {
+    if (!ok) throw InvalidInput(message);
 }
 
 }  // namespace quatvk

@@ -1,6 +1,7 @@
-// The renderer's core, shared by its targets (renderer.cpp: offscreen; window.cpp: a GLFW
+// The renderer's core, shared by its targets (image_output.cpp: offscreen; window.cpp: a GLFW
 // window): the host application's own Vulkan entry points, instance and device with quatvk
-// adopted onto it, one render pass and its pipelines, and the scene's buffers. Internal header.
+// adopted onto it (device.cpp), one render pass and its pipelines (pipelines.cpp), the scene's
+// buffers, and the recording of a frame (record.cpp). Internal header.
 #pragma once
 
 #include "render/renderer.hpp"
@@ -91,10 +92,6 @@ struct VerticesPush {
     Mat3x4 model;
 };
 static_assert(sizeof(VerticesPush) == 128);
-
-// The labels as triangles in pixels (x right, y down from the top-left corner), three a triangle
-// (src/render/labels.cpp).
-std::vector<glm::vec2> label_triangles(std::span<const Label> labels, const glm::mat4& view_projection, VkExtent2D extent);
 
 // The push constants of render_bones.vert.
 struct LinePush {
@@ -323,15 +320,33 @@ struct Core {
         return p;
     }
 
-    void create_instance(const std::vector<const char*>& extensions);
+    void create_instance(const std::vector<const char*>& extensions);  // device.cpp
     void create_device(bool present, const std::function<bool(VkPhysicalDevice, std::uint32_t)>& can_present);
-    void create_pipelines(VkFormat color, VkImageLayout final_layout);
-    void record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene);
-    void copy_to_readback(VkImage image, VkExtent2D extent);
+    void create_pipelines(VkFormat color, VkImageLayout final_layout);  // pipelines.cpp
+    void record(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene);  // record.cpp
+    void copy_to_readback(VkImage image, VkExtent2D extent);  // image_output.cpp
     Image read_back(VkExtent2D extent, bool bgra) const;
-    void destroy() noexcept;
+    void destroy() noexcept;  // device.cpp
+
+    // record()'s parts (record.cpp), in order: quatvk's jobs, the barrier and the bones' set; the
+    // host's buffers of this frame; then the render pass drawing what they hold.
+    struct VertexDraw {
+        VkBuffer buffer;
+        VkDeviceSize offset;
+        std::uint32_t first_index;
+    };
+    struct Drawn {
+        bool bones = false, meshes = false;
+        std::vector<VertexDraw> vertex_draws;  // one per Scene::vertex_meshes
+        std::uint32_t text_vertices = 0;
+    };
+    bool record_pose(const Scene& scene);
+    bool upload_meshes(const Scene& scene);
+    std::vector<VertexDraw> upload_vertex_meshes(const Scene& scene);
+    std::uint32_t upload_labels(const Scene& scene, VkExtent2D extent);
+    void draw_pass(VkFramebuffer framebuffer, VkExtent2D extent, const Scene& scene, const Drawn& drawn);
 };
 
-void begin_commands(Core& c);  // waits for the previous frame, resets and begins c.cmd
+void begin_commands(Core& c);  // waits for the previous frame, resets and begins c.cmd (device.cpp)
 
 }  // namespace quatvk::render

@@ -43,7 +43,8 @@ Mesh letter_f();  // an asymmetric shape (a block letter F, 1 tall) for the comp
 
 // A line of text over the picture (stb_easy_font's segments, drawn after the scene, no depth test).
 // Its size follows the picture's height: label_scale() pixels per font unit (a capital is 7 units
-// tall). The anchor is the ink's vertical centre and, by `align`, its left end, centre or right end.
+// tall). The anchor is the ink's vertical centre and, by `align`, its left end, centre or right end;
+// the label is then kept whole inside the picture (render/labels.hpp: its measured box).
 struct Label {
     enum class Anchor { world, picture };  // world: a point projected by view_projection;
                                            // picture: (x, y) in [0, 1] from the top-left corner
@@ -90,7 +91,7 @@ struct Scene {
     glm::vec4 label_color{0.1f, 0.1f, 0.1f, 1.0f};
 };
 
-struct Core;  // renderer.cpp: the instance, device, pipelines shared by both targets
+struct Core;  // core.hpp: the instance, device, pipelines shared by both targets
 
 // Pictures into an image that is read back (no window, no display).
 class Offscreen {

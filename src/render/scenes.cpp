@@ -1,5 +1,6 @@
 // The scenes of quatvk's renderer (scenes.hpp).
 #include "render/scenes.hpp"
+#include "render/labels.hpp"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -20,10 +21,30 @@ Mat3x4 rows_of(const glm::dmat3& m, glm::vec3 offset) {
     return r;
 }
 
+// The left end of the comparison's view (world x): −9.8, or further left where the longest row
+// label, right-aligned at kCompareLabelRight, needs more room to keep kCompareLabelMargin pixels
+// from the picture's edge. The view spans [left, 6] (widened to the aspect), so a wider span
+// shrinks the pixels a unit: iterated to its fixed point (each step shrinks the gap by the
+// label's share of the picture's width).
+float compare_view_left(float label_pixels, glm::uvec2 picture) {
+    const float aspect = picture.y ? float(picture.x) / float(picture.y) : 1.0f;
+    float left = -9.8f;
+    for (int k = 0; k < 32 && picture.y > 0; ++k) {
+        float half_w = 0.5f * (6.0f - left), half_h = 3.3f;
+        if (half_w / half_h < aspect) half_w = half_h * aspect; else half_h = half_w / aspect;
+        const float pixels_per_unit = float(picture.y) / (2.0f * half_h);
+        const float wanted = std::min(-9.8f, kCompareLabelRight - label_pixels / pixels_per_unit);
+        if (std::abs(wanted - left) < 1e-4f) break;
+        left = wanted;
+    }
+    return left;
+}
+
 }  // namespace
 
 Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerSequence& seq, float t, int ghosts,
-                    float aspect, const Mesh& mesh, int solo, const Orbit& orbit) {
+                    glm::uvec2 picture, const Mesh& mesh, int solo, const Orbit& orbit) {
+    const float aspect = picture.y ? float(picture.x) / float(picture.y) : 1.0f;
     struct Column {
         InterpMode mode;
         glm::vec3 color;
@@ -47,6 +68,7 @@ Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerS
     Scene scene;
     scene.mesh = &mesh;
     const float row_height = 1.3f, ghost_step = ghosts > 0 ? 9.0f / float(ghosts) : 0.0f;
+    float label_units = 0;  // the longest row label's ink, font units
     for (int c = 0; c < 5; ++c) {
         if (solo >= 0 && solo != c) continue;
         const float y = (2.0f - float(c)) * row_height;
@@ -57,6 +79,7 @@ Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerS
             name += ' ';  // appended piece by piece: `" " + std::string` trips GCC 12's false -Wrestrict
             name += seq.name();
         }
+        label_units = std::max(label_units, label_ink_width(name));
         scene.labels.push_back({name, glm::vec3(kCompareLabelRight, y, 0.0f), Label::Anchor::world, Label::Align::right});
         const glm::vec3 pale = glm::mix(columns[c].color, glm::vec3(1.0f), 0.45f);
         for (int k = 0; k <= ghosts && ghosts > 0; ++k)
@@ -67,15 +90,37 @@ Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerS
     char time[32];
     std::snprintf(time, sizeof time, "t = %.2f", double(t));
     scene.labels.push_back({time, glm::vec3(0.01f, 0.04f, 0.0f), Label::Anchor::picture, Label::Align::left});
-    // x from −9.8 (the labels' column left of kCompareLabelRight) to 6, y over the five rows,
-    // widened to the picture's aspect.
-    float half_w = 7.9f, half_h = 3.3f;
+    // x from −9.8 (the labels' column left of kCompareLabelRight, further where the longest label
+    // needs it) to 6, y over the five rows, widened to the picture's aspect.
+    const float left = compare_view_left(label_units * label_scale(picture.y) + kCompareLabelMargin, picture);
+    float half_w = 0.5f * (6.0f - left), half_h = 3.3f;
     if (half_w / half_h < aspect) half_w = half_h * aspect; else half_h = half_w / aspect;
-    const glm::vec3 centre(-1.9f, 0.0f, 0.0f);
+    const glm::vec3 centre(0.5f * (left + 6.0f), 0.0f, 0.0f);
     const float zoom = std::exp(-0.1f * orbit.zoom);
     scene.view_projection = glm::orthoRH_ZO(-half_w * zoom, half_w * zoom, -half_h * zoom, half_h * zoom, 0.1f, 40.0f) *
                             orbit_view(centre, 12.0f, orbit);
     return scene;
+}
+
+// A block letter F in the xy plane, 1 tall and 0.2 deep, centred near the origin: a bar, a long
+// arm at the top and a short one in the middle, so every rotation of it can be told apart.
+Mesh letter_f() {
+    Mesh m;
+    auto box = [&m](glm::vec3 lo, glm::vec3 hi) {
+        const glm::vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                                {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+        const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+        const glm::vec3 normals[6] = {{0, 0, -1}, {0, 0, 1}, {0, -1, 0}, {0, 1, 0}, {1, 0, 0}, {-1, 0, 0}};
+        for (int f = 0; f < 6; ++f)
+            for (int k : {0, 1, 2, 0, 2, 3}) {
+                m.positions.push_back(c[faces[f][k]]);
+                m.normals.push_back(normals[f]);
+            }
+    };
+    box({-0.3f, -0.5f, -0.1f}, {-0.1f, 0.5f, 0.1f});  // the bar
+    box({-0.1f, 0.3f, -0.1f}, {0.4f, 0.5f, 0.1f});    // the top arm
+    box({-0.1f, -0.05f, -0.1f}, {0.2f, 0.15f, 0.1f}); // the middle arm
+    return m;
 }
 
 glm::mat4 orbit_view(glm::vec3 centre, float distance, const Orbit& orbit) {

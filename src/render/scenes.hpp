@@ -24,13 +24,16 @@ glm::mat4 orbit_view(glm::vec3 centre, float distance, const Orbit& orbit);
 
 // The letter F turned from q1 to q2 by matrix-lerp, nlerp, slerp, euler-lerp (seq) and the matrix
 // power, a row each (top to bottom, or only row `solo` ≥ 0): the copy at t on the left, then
-// `ghosts` + 1 copies at t = 0, 1/ghosts, ..., 1. Orthographic, framed for the aspect (w / h):
-// x from −9.8 to 6 (at least), the rows at y = 2.6, 1.3, 0, −1.3, −2.6. Labels: each row's mode
-// name (mode_name; euler-lerp with its sequence), right-aligned at x = kCompareLabelRight on the
-// row's centre line, and "t = 0.50" at the picture's top-left corner.
+// `ghosts` + 1 copies at t = 0, 1/ghosts, ..., 1. Orthographic, framed for the picture's size
+// (width, height in pixels): x from −9.8 to 6, extended left where the longest row label's
+// measured width (labels.hpp) and kCompareLabelMargin pixels need more room, the rows at y = 2.6,
+// 1.3, 0, −1.3, −2.6. Labels: each row's mode name (mode_name; euler-lerp with its sequence),
+// right-aligned at x = kCompareLabelRight on the row's centre line, and "t = 0.50" at the
+// picture's top-left corner.
 inline constexpr float kCompareLabelRight = -6.8f;
+inline constexpr float kCompareLabelMargin = 6.0f;  // pixels left of the longest row label
 Scene compare_scene(const Quat<double>& q1, const Quat<double>& q2, const EulerSequence& seq, float t, int ghosts,
-                    float aspect, const Mesh& mesh, int solo = -1, const Orbit& orbit = {});
+                    glm::uvec2 picture, const Mesh& mesh, int solo = -1, const Orbit& orbit = {});
 
 // A view-projection that frames these points (orthographic, the box's height × 1.2 tall, seen
 // from +z, then orbited): what `render FILE` and `view FILE` use for a skeleton.

@@ -1,5 +1,5 @@
 // One batch of the GPU engine with its inputs and outputs, and its check against the CPU library in
-// float and against float64: what `quatvk batch --verify` and `quatvk verify` share (cmd_gpu.cpp).
+// float and against float64: what `quatvk batch --verify` and `quatvk verify` share (batch_check.cpp).
 #pragma once
 
 #include <quatvk/compare.hpp>

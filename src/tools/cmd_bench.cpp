@@ -186,7 +186,7 @@ int run_bench(const BenchArgs& a) {
 
 }  // namespace
 
-void add_bench_commands(CLI::App& app, Action& action) {
+void add_bench_command(CLI::App& app, Action& action) {
     auto args = std::make_shared<BenchArgs>();
     auto* c = app.add_subcommand(
         "bench",

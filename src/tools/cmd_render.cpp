@@ -52,26 +52,6 @@ std::pair<std::uint32_t, std::uint32_t> parse_size(const std::string& text) {
     return {static_cast<std::uint32_t>(v[0]), static_cast<std::uint32_t>(v[1])};
 }
 
-std::vector<float> parse_time_list(const std::string& text, const char* option) {
-    std::vector<std::string> parts;
-    std::string cur;
-    for (char c : text + ",") {
-        if (c == ',') {
-            parts.push_back(cur);
-            cur.clear();
-        } else if (c != ' ') {
-            cur += c;
-        }
-    }
-    std::vector<float> out;
-    try {
-        for (double v : parse_numbers(parts)) out.push_back(static_cast<float>(v));
-    } catch (const UsageError& e) {
-        throw UsageError(std::string(option) + ": " + e.what());
-    }
-    return out;
-}
-
 int run_render(const RenderArgs& a) {
     if (a.file.empty() == a.scene.empty())
         throw UsageError(a.file.empty() ? "render needs a glTF FILE or --scene compare|twist"
@@ -123,7 +103,7 @@ int run_render(const RenderArgs& a) {
         } else if (twist) {
             scene = twist->scene(0, times[k], aspect, {});
         } else {
-            scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, times[k], a.ghosts, aspect, mesh);
+            scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, times[k], a.ghosts, glm::uvec2(width, height), mesh);
         }
         if (a.no_labels) scene.labels.clear();
         try {
@@ -183,7 +163,7 @@ CompareRotations resolve_compare(const CompareArgs& args) {
     return r;
 }
 
-void add_render_commands(CLI::App& app, Action& action) {
+void add_render_command(CLI::App& app, Action& action) {
     auto ra = std::make_shared<RenderArgs>();
     auto r = app.add_subcommand("render", "Render a picture offscreen (no window, no display) with quatvk's renderer: "
                                           "a glTF model's bones posed by the GPU sampler, or the comparison scene");

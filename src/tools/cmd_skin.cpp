@@ -1,6 +1,7 @@
 // quatvk skin: a glTF file's skinned and morphed primitives at one time of an animation, through
 // the skin cache (GPU, anim_jobs.hpp SkinMeshJob) or its CPU reference (skin_cpu), as CSV.
 #include "tools/commands.hpp"
+#include "tools/csv.hpp"
 
 #include <quatvk/anim_jobs.hpp>
 #include <quatvk/animation.hpp>
@@ -148,7 +149,7 @@ int run_skin(const SkinOptions& o) {
 
 }  // namespace
 
-void add_skin_commands(CLI::App& app, Action& action) {
+void add_skin_command(CLI::App& app, Action& action) {
     auto o = std::make_shared<SkinOptions>();
     auto s = app.add_subcommand("skin", "Skin and morph a glTF file's primitives at one time of an animation "
                                         "(the skin cache) and write CSV: mesh,primitive,vertex,x,y,z,nx,ny,nz");

@@ -43,6 +43,81 @@ struct ViewArgs {
     double error = 0, shell = 0, unit = 0, rate = 30;
 };
 
+// What the keys and the mouse change between frames.
+struct ViewState {
+    render::Orbit start, orbit;
+    double t = 0, speed = 1;
+    bool paused = false;
+    int solo = -1;
+    std::uint32_t clip = 0;
+};
+
+void handle_input(const render::WindowInput& in, double duration, bool model, bool twist, std::uint32_t clips,
+                  render::Window& window, ViewState& v) {
+    for (int key : in.keys) {
+        if (key == GLFW_KEY_ESCAPE) window.close();
+        else if (key == GLFW_KEY_SPACE) v.paused = !v.paused;
+        else if (key == GLFW_KEY_RIGHT) v.t += duration / 30;
+        else if (key == GLFW_KEY_LEFT) v.t -= duration / 30;
+        else if (key == GLFW_KEY_R) v.orbit = v.start;
+        else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) v.speed *= 1.5;
+        else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) v.speed /= 1.5;
+        else if (key == GLFW_KEY_TAB && model) v.clip = (v.clip + 1) % clips;
+        else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5 && !model && !twist) v.solo = key - GLFW_KEY_1;
+        else if (key == GLFW_KEY_0) v.solo = -1;
+    }
+    v.orbit.yaw -= 0.01f * in.drag.x;
+    v.orbit.pitch += 0.01f * in.drag.y;
+    v.orbit.zoom += in.scroll;
+}
+
+// This frame's scene (the model's, the twist's or the comparison's) and what the title says of it.
+render::Scene frame_scene(const ViewArgs& a, const ViewState& v, double duration, glm::uvec2 size, render::Window& window,
+                          render::PosedModel* model, render::TwistModel* twist, const CompareRotations& rotations,
+                          const render::Mesh& mesh, std::string& what) {
+    const double t = v.t;
+    const std::uint32_t clip = v.clip;
+    const render::Orbit& orbit = v.orbit;
+    const float aspect = size.y ? float(size.x) / float(size.y) : 1.0f;
+    render::Scene scene;
+    // 0 → 1 → 0 over twice the duration (compare, twist)
+    const float u = float(std::fmod(std::fmod(t, 2 * duration) + 2 * duration, 2 * duration) / duration);
+    const float ping_pong = u <= 1 ? u : 2 - u;
+    if (model) {
+        const anim::Clip& c = model->set().clips[clip];
+        const float time = c.start_time + float(std::fmod(std::fmod(t, duration) + duration, duration));
+        scene = model->scene(window.frame_slot(), clip, time, aspect, orbit, false);
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s, animation %u '%s', %.3f s", a.file.c_str(), clip, c.name.c_str(), double(time));
+        what = buf;
+    } else if (twist) {
+        const float time = ping_pong * float(duration);
+        scene = twist->scene(window.frame_slot(), time, aspect, orbit);
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "twist (left LBS, right DQS), %.2f s", double(time));
+        what = buf;
+    } else {
+        const float tt = ping_pong;
+        scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, tt, 8, size, mesh, v.solo, orbit);
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "compare (top to bottom: matrix-lerp, nlerp, slerp, euler-lerp %s, matrix-power), t = %.2f",
+                      rotations.seq.name().c_str(), double(tt));
+        what = buf;
+    }
+    return scene;
+}
+
+void save_screenshot(const ViewArgs& a, const render::Image& last, const render::Window& window) {
+    if (last.rgba.empty()) throw UsageError("--screenshot: the window closed before frame " + std::to_string(a.frames));
+    try {
+        last.save_png(a.screenshot);
+    } catch (const Error& e) {
+        throw UsageError(std::string("--screenshot ") + e.what());
+    }
+    std::cout << "wrote " << a.screenshot << " (" << last.width << "x" << last.height << ", frame " << a.frames
+              << ", " << window.device_name() << ")\n";
+}
+
 int run_view(const ViewArgs& a) {
     if (a.frames < 0) throw UsageError("--frames must be 0 or more");
     if (!a.screenshot.empty() && a.frames == 0) throw UsageError("--screenshot needs --frames N (the frame it saves)");
@@ -72,68 +147,28 @@ int run_view(const ViewArgs& a) {
     if (asset) model = std::make_unique<render::PosedModel>(window.device(), *asset, skinning, render::Window::frame_slots,
                                                          keys_of(*asset, a.compress, a.error, a.shell, a.unit, a.rate));
     if (a.scene == "twist") twist = std::make_unique<render::TwistModel>(window.device(), render::Window::frame_slots);
-    std::uint32_t clip = std::uint32_t(a.animation);
+    ViewState v;
+    v.clip = std::uint32_t(a.animation);
     // Models seen a little from above and the side (the ground grid shows); the comparison head-on.
-    const render::Orbit start = asset ? render::Orbit{0.5f, 0.3f, 0.0f} : render::Orbit{};
-    render::Orbit orbit = start;
-    double t = 0, speed = 1;
-    bool paused = false;
-    int solo = -1;
+    v.start = asset ? render::Orbit{0.5f, 0.3f, 0.0f} : render::Orbit{};
+    v.orbit = v.start;
     render::Image last;
     auto previous = std::chrono::steady_clock::now();
     double frame_seconds = 0;
     for (long long frame = 0; window.open() && (a.frames == 0 || frame < a.frames); ++frame) {
         const render::WindowInput in = window.poll();
         // compare: t over 2 s
-        const double duration = model ? std::max(1e-3f, model->set().clips[clip].duration()) : twist ? twist->duration() : 2.0;
-        for (int key : in.keys) {
-            if (key == GLFW_KEY_ESCAPE) window.close();
-            else if (key == GLFW_KEY_SPACE) paused = !paused;
-            else if (key == GLFW_KEY_RIGHT) t += duration / 30;
-            else if (key == GLFW_KEY_LEFT) t -= duration / 30;
-            else if (key == GLFW_KEY_R) orbit = start;
-            else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) speed *= 1.5;
-            else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) speed /= 1.5;
-            else if (key == GLFW_KEY_TAB && model) clip = (clip + 1) % std::uint32_t(model->set().clips.size());
-            else if (key >= GLFW_KEY_1 && key <= GLFW_KEY_5 && !model && !twist) solo = key - GLFW_KEY_1;
-            else if (key == GLFW_KEY_0) solo = -1;
-        }
-        orbit.yaw -= 0.01f * in.drag.x;
-        orbit.pitch += 0.01f * in.drag.y;
-        orbit.zoom += in.scroll;
+        const double duration = model ? std::max(1e-3f, model->set().clips[v.clip].duration()) : twist ? twist->duration() : 2.0;
+        handle_input(in, duration, model != nullptr, twist != nullptr, model ? std::uint32_t(model->set().clips.size()) : 1,
+                     window, v);
         const auto now = std::chrono::steady_clock::now();
         frame_seconds = std::chrono::duration<double>(now - previous).count();
         previous = now;
         // A fixed step makes a --frames run draw the same times on a slow machine (tests, screenshots).
-        if (!paused && frame > 0) t += a.frame_step.value_or(frame_seconds) * speed;
+        if (!v.paused && frame > 0) v.t += a.frame_step.value_or(frame_seconds) * v.speed;
         const glm::uvec2 size = window.size();
-        const float aspect = size.y ? float(size.x) / float(size.y) : 1.0f;
-        render::Scene scene;
         std::string what;
-        // 0 → 1 → 0 over twice the duration (compare, twist)
-        const float u = float(std::fmod(std::fmod(t, 2 * duration) + 2 * duration, 2 * duration) / duration);
-        const float ping_pong = u <= 1 ? u : 2 - u;
-        if (model) {
-            const anim::Clip& c = model->set().clips[clip];
-            const float time = c.start_time + float(std::fmod(std::fmod(t, duration) + duration, duration));
-            scene = model->scene(window.frame_slot(), clip, time, aspect, orbit, false);
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "%s, animation %u '%s', %.3f s", a.file.c_str(), clip, c.name.c_str(), double(time));
-            what = buf;
-        } else if (twist) {
-            const float time = ping_pong * float(duration);
-            scene = twist->scene(window.frame_slot(), time, aspect, orbit);
-            char buf[96];
-            std::snprintf(buf, sizeof buf, "twist (left LBS, right DQS), %.2f s", double(time));
-            what = buf;
-        } else {
-            const float tt = ping_pong;
-            scene = render::compare_scene(rotations.q1, rotations.q2, rotations.seq, tt, 8, aspect, mesh, solo, orbit);
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "compare (top to bottom: matrix-lerp, nlerp, slerp, euler-lerp %s, matrix-power), t = %.2f",
-                          rotations.seq.name().c_str(), double(tt));
-            what = buf;
-        }
+        render::Scene scene = frame_scene(a, v, duration, size, window, model.get(), twist.get(), rotations, mesh, what);
         if (a.no_labels) scene.labels.clear();
         if (a.exercise) {  // what a user does to a window, each on its own frame
             if (frame == 1) window.resize(std::uint32_t(wh[0]) / 2, std::uint32_t(wh[1]) / 2);
@@ -150,16 +185,7 @@ int run_view(const ViewArgs& a) {
                             : "");
         window.set_title(title);
     }
-    if (!a.screenshot.empty()) {
-        if (last.rgba.empty()) throw UsageError("--screenshot: the window closed before frame " + std::to_string(a.frames));
-        try {
-            last.save_png(a.screenshot);
-        } catch (const Error& e) {
-            throw UsageError(std::string("--screenshot ") + e.what());
-        }
-        std::cout << "wrote " << a.screenshot << " (" << last.width << "x" << last.height << ", frame " << a.frames
-                  << ", " << window.device_name() << ")\n";
-    }
+    if (!a.screenshot.empty()) save_screenshot(a, last, window);
     if (window.validation_messages() != 0)
         throw Error("view: the validation layer reported " + std::to_string(window.validation_messages()) + " message(s) (on stderr)");
     return 0;
@@ -167,7 +193,7 @@ int run_view(const ViewArgs& a) {
 
 }  // namespace
 
-void add_view_commands(CLI::App& app, Action& action) {
+void add_view_command(CLI::App& app, Action& action) {
     auto va = std::make_shared<ViewArgs>();
     auto v = app.add_subcommand("view", "Open a window: a glTF model's skeleton posed every frame by the GPU sampler, or "
                                         "without a file the comparison scene (keys: space, arrows, 1-5, 0, R, +/-, Tab, Esc)");

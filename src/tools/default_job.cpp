@@ -4,7 +4,7 @@
 
 namespace quatvk::tools {
 
-int run_crowd_default();  // cmd_anim.cpp
+int run_crowd_default();  // cmd_crowd.cpp
 
 int run_default_job() { return run_crowd_default(); }
 

@@ -38,15 +38,22 @@ int main(int argc, char** argv) {
     app.require_subcommand(0, 1);
     app.set_version_flag("--version", [] { return version_text(); }, "Print the version, the Vulkan loader and the driver in use");
     Action action;
-    add_math_commands(app, action);
-    add_gpu_commands(app, action);
-    add_anim_commands(app, action);
-    add_gltf_commands(app, action);
-    add_skin_commands(app, action);
-    add_render_commands(app, action);
-    add_view_commands(app, action);
-    add_bench_commands(app, action);
-    add_verify_commands(app, action);
+    add_tour_command(app, action);
+    add_convert_command(app, action);
+    add_check_command(app, action);
+    add_plot_command(app, action);
+    add_interp_command(app, action);
+    add_devices_command(app, action);
+    add_batch_command(app, action);
+    add_crowd_command(app, action);
+    add_sample_command(app, action);
+    add_info_command(app, action);
+    add_build_command(app, action);
+    add_skin_command(app, action);
+    add_render_command(app, action);
+    add_view_command(app, action);
+    add_bench_command(app, action);
+    add_verify_command(app, action);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

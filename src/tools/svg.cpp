@@ -31,15 +31,20 @@ std::string escaped(const std::string& text) {
     return out;
 }
 
-}  // namespace
+// A point drawn on the chart's axes: finite, and > 0 on a log axis.
+bool usable_point(const Chart& chart, double x, double y) {
+    return std::isfinite(x) && std::isfinite(y) && (!chart.log_x || x > 0) && (!chart.log_y || y > 0);
+}
 
-std::string svg_chart(const Chart& chart) {
-    const double W = 820, H = 460, left = 76, right = 290, top = 40, bottom = 52;
+// The axes' ranges (of log10 on a log axis).
+struct Ranges {
+    double xlo, xhi, ylo, yhi;
+};
+
+Ranges ranges_of(const Chart& chart) {
     auto fx = [&](double x) { return chart.log_x ? std::log10(x) : x; };
     auto fy = [&](double y) { return chart.log_y ? std::log10(y) : y; };
-    auto usable = [&](double x, double y) {
-        return std::isfinite(x) && std::isfinite(y) && (!chart.log_x || x > 0) && (!chart.log_y || y > 0);
-    };
+    auto usable = [&](double x, double y) { return usable_point(chart, x, y); };
     // Ranges over every point and line; linear y axes start at 0 (rates and angles are ≥ 0 here
     // or the data says otherwise).
     double xlo = INFINITY, xhi = -INFINITY, ylo = chart.log_y ? INFINITY : 0, yhi = chart.log_y ? -INFINITY : 0;
@@ -55,6 +60,18 @@ std::string svg_chart(const Chart& chart) {
     if (!(yhi - ylo > 1e-12)) ylo = std::isfinite(ylo) ? ylo : 0, yhi = ylo + 1;
     if (chart.log_y) ylo = std::floor(ylo), yhi = std::ceil(yhi);  // whole decades
     if (chart.log_x) xlo = std::floor(xlo), xhi = std::ceil(xhi);
+    return {xlo, xhi, ylo, yhi};
+}
+
+}  // namespace
+
+std::string svg_chart(const Chart& chart) {
+    const double W = 820, H = 460, left = 76, right = 290, top = 40, bottom = 52;
+    auto fx = [&](double x) { return chart.log_x ? std::log10(x) : x; };
+    auto fy = [&](double y) { return chart.log_y ? std::log10(y) : y; };
+    auto usable = [&](double x, double y) { return usable_point(chart, x, y); };
+    const Ranges r = ranges_of(chart);
+    const double xlo = r.xlo, xhi = r.xhi, ylo = r.ylo, yhi = r.yhi;
     const double pw = W - left - right, ph = H - top - bottom;
     auto X = [&](double x) { return left + (fx(x) - xlo) / (xhi - xlo) * pw; };
     auto Y = [&](double y) { return top + (yhi - fy(y)) / (yhi - ylo) * ph; };

@@ -1,5 +1,6 @@
 // The CLI's text in and out: numbers parsed from arguments, floats printed back. Apart from main.cpp so the fuzz harness of number parsing (tests/fuzz) links it.
 #include "tools/commands.hpp"
+#include "tools/csv.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -45,16 +46,14 @@ std::string format_float(double value) {
     return std::string(buf, ptr);
 }
 
-void write_csv(const std::string& out, const std::string& text) {
-    if (out == "-") {
-        std::cout << text << std::flush;
-        return;
+std::vector<float> parse_time_list(const std::string& text, const char* option) {
+    std::vector<float> out;
+    try {
+        for (double v : parse_numbers(csv::split_list(text))) out.push_back(static_cast<float>(v));
+    } catch (const UsageError& e) {
+        throw UsageError(std::string(option) + ": " + e.what());
     }
-    std::ofstream f(out, std::ios::binary | std::ios::trunc);
-    if (!f) throw UsageError("--csv " + out + ": cannot open for writing");
-    f << text;
-    f.close();
-    if (!f) throw UsageError("--csv " + out + ": write failed");
+    return out;
 }
 
 }  // namespace quatvk::tools

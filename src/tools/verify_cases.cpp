@@ -1,13 +1,12 @@
 // The cases of `quatvk verify`: every batch operation and interpolation mode on random and hard
 // inputs, large batches across the chunk and dispatch limits, crowd sampling on both paths with
 // float and quantized keys, blending, local-to-model and the skin cache. Each measures the GPU
-// against a reference with the bound the README states (gpu_tolerance, tools/tolerances.hpp, and
-// the hard-case bounds of tests/gpu/test_interpolate.cpp), never a looser one.
+// against a reference with the bound the README states (gpu_tolerance, quatvk::check's pose and
+// skin bounds, and the hard-case bounds of tests/gpu/test_interpolate.cpp), never a looser one.
 #include "tools/verify.hpp"
 
 #include "tools/batch_check.hpp"
 #include "tools/blended_crowd.hpp"
-#include "tools/tolerances.hpp"
 
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>
@@ -256,96 +255,105 @@ Outcome slerp_paths_agree(const CaseContext& c, const Inputs& in, const std::opt
     return o;  // elements: those checked against float64 (the bit-for-bit count covers all n)
 }
 
-void add_batch_cases(std::vector<Case>& cases) {
-    const std::string ref = "float64 (reference_interpolate, the CPU library in double)";
-    for (GpuMode mode : gpu_modes()) {
-        const std::string m(gpu_mode_name(mode));
-        const std::string family = "batch.interpolate." + m;
-        const double tol = gpu_tolerance(GpuOp::interpolate, mode);
-        const std::vector<Feature> needs =
-            mode == GpuMode::slerp_trig ? std::vector<Feature>{Feature::lavapipe_bound} : std::vector<Feature>{};
-        const std::string unit_note = mode == GpuMode::lerp ? " (lerp: per component)" : "";
-        cases.push_back({family + ".random",
-                         "random unit pairs, t in [0,1], against " + ref + " and the CPU library in float" + unit_note,
-                         needs, [mode, tol](const CaseContext& c) {
-                             return interpolate_case(c, mode, random_inputs(GpuOp::interpolate, random_n(c), 1), tol, true);
-                         }});
-        cases.push_back({family + ".endpoints", "t = 0 and t = 1 on random unit pairs give the endpoints, against " + ref +
-                                                    "; bound min(3e-7, the mode's)",
-                         needs, [mode, tol](const CaseContext&c) {
-                             Inputs in = random_inputs(GpuOp::interpolate, 2000, 21);
-                             for (std::size_t i = 0; i < in.t.size(); ++i) in.t[i] = i % 2 ? 1.0f : 0.0f;
-                             return interpolate_case(c, mode, in, std::min(3e-7, tol), false);
-                         }});
-        if (mode != GpuMode::slerp_fast) {
-            // tests/gpu/test_interpolate.cpp's bounds on t in [−1, 2] (slerp-fast is not meant for it).
-            const double bound = mode == GpuMode::slerp || mode == GpuMode::matrix_power ? 8e-7
-                                 : mode == GpuMode::slerp_trig                            ? 1e-3
-                                                                                          : 5e-7;
-            cases.push_back({family + ".extrapolate", "t in [-1, 2] on random unit pairs, against " + ref, needs,
-                             [mode, bound](const CaseContext& c) {
-                                 Inputs in = random_inputs(GpuOp::interpolate, c.quick ? 10000 : 50000, 31);
-                                 in.t = uniform_floats(in.a.size(), 33, -1.0f, 2.0f);
-                                 return interpolate_case(c, mode, in, bound, false);
-                             }});
-        }
-        cases.push_back({family + ".nearly-parallel",
-                         "b within 1e-2, 1e-4, 1e-6 rad of a, and b = a, against " + ref, needs, [mode, tol](const CaseContext& c) {
-                             const std::size_t k = c.quick ? 2500 : 10000;
-                             Inputs in = random_inputs(GpuOp::interpolate, 4 * k, 41);
-                             const double spreads[] = {1e-2, 1e-4, 1e-6, 0.0};
-                             for (std::size_t s = 0; s < 4; ++s) {
-                                 const std::vector<glm::quat> a(in.a.begin() + std::ptrdiff_t(s * k), in.a.begin() + std::ptrdiff_t((s + 1) * k));
-                                 const std::vector<glm::quat> b = spreads[s] > 0 ? nearby(a, 43 + std::uint32_t(s), spreads[s]) : a;
-                                 std::copy(b.begin(), b.end(), in.b.begin() + std::ptrdiff_t(s * k));
-                             }
-                             return interpolate_case(c, mode, in, tol, false);
-                         }});
-        cases.push_back({family + ".opposite",
-                         "b = -a (the same rotation: shortest-path modes return a, lerp (1-2t)a), against " + ref, needs,
-                         [mode, tol](const CaseContext&c) {
-                             Inputs in = random_inputs(GpuOp::interpolate, 5000, 51);
-                             for (std::size_t i = 0; i < in.a.size(); ++i) in.b[i] = -in.a[i];
-                             return interpolate_case(c, mode, in, tol, false);
-                         }});
-        if (mode == GpuMode::nlerp || mode == GpuMode::slerp || mode == GpuMode::matrix_power)
-            cases.push_back({family + ".half-turn",
-                             "rotations 180 degrees apart (a.b = 0: either arc is right), against " + ref, needs,
-                             [mode, tol](const CaseContext& c) {
-                                 Inputs in = random_inputs(GpuOp::interpolate, 5000, 53);
-                                 for (std::size_t i = 0; i < in.a.size(); ++i) in.b[i] = in.a[i] * glm::quat(0.0f, 1.0f, 0.0f, 0.0f);
-                                 return interpolate_case(c, mode, in, tol, false);
-                             }});
-        cases.push_back({family + ".non-unit",
-                         mode == GpuMode::lerp ? "|a| in [1e-3, 1e3], |b| in [0.5, 2]: component error relative to |a| + |b|, against " + ref
-                                               : "|a| in [1e-3, 1e3], |b| in [0.5, 2] (normalized first), against " + ref,
-                         needs, [mode, tol](const CaseContext& c) {
-                             Inputs in = random_inputs(GpuOp::interpolate, c.quick ? 5000 : 20000, 61);
-                             const auto sa = uniform_floats(in.a.size(), 63, 1e-3f, 1e3f), sb = uniform_floats(in.a.size(), 64, 0.5f, 2.0f);
-                             for (std::size_t i = 0; i < in.a.size(); ++i) {
-                                 in.a[i] *= sa[i];
-                                 in.b[i] *= sb[i];
-                             }
-                             if (mode != GpuMode::lerp) return interpolate_case(c, mode, in, tol, false);
-                             Outputs out;
-                             allocate(GpuOp::interpolate, in.a.size(), out);
-                             run_gpu(batch_engine(c), GpuOp::interpolate, mode, in, out);
-                             std::vector<glm::dquat> f64(in.a.size());
-                             reference_interpolate(mode, in.a, in.b, in.t, f64);
-                             std::vector<double> e(in.a.size());
-                             for (std::size_t i = 0; i < e.size(); ++i)
-                                 for (int k = 0; k < 4; ++k)
-                                     e[i] = std::max(e[i], std::fabs(double(out.q[i][k]) - f64[i][k]) /
-                                                               (glm::length(in.a[i]) + glm::length(in.b[i])));
-                             Outcome o;
-                             o.elements = e.size();
-                             o.measures.push_back(errors_measure("vs float64, relative to |a| + |b|", "component", e, tol));
-                             std::vector<glm::quat> cpu(in.a.size());
-                             cpu_interpolate(mode, in.a, in.b, in.t, cpu);
-                             o.ulp_histogram = compare_components(out.q, std::span<const glm::quat>(cpu)).ulp_histogram;
-                             return o;
+// lerp on non-unit inputs: its result is not normalized, so each component's error is measured
+// relative to |a| + |b|, against float64; the ULP histogram against the CPU library.
+Outcome lerp_non_unit_case(const CaseContext& c, const Inputs& in, double tol) {
+    const GpuMode mode = GpuMode::lerp;
+    Outputs out;
+    allocate(GpuOp::interpolate, in.a.size(), out);
+    run_gpu(batch_engine(c), GpuOp::interpolate, mode, in, out);
+    std::vector<glm::dquat> f64(in.a.size());
+    reference_interpolate(mode, in.a, in.b, in.t, f64);
+    std::vector<double> e(in.a.size());
+    for (std::size_t i = 0; i < e.size(); ++i)
+        for (int k = 0; k < 4; ++k)
+            e[i] = std::max(e[i], std::fabs(double(out.q[i][k]) - f64[i][k]) / (glm::length(in.a[i]) + glm::length(in.b[i])));
+    Outcome o;
+    o.elements = e.size();
+    o.measures.push_back(errors_measure("vs float64, relative to |a| + |b|", "component", e, tol));
+    std::vector<glm::quat> cpu(in.a.size());
+    cpu_interpolate(mode, in.a, in.b, in.t, cpu);
+    o.ulp_histogram = compare_components(out.q, std::span<const glm::quat>(cpu)).ulp_histogram;
+    return o;
+}
+
+// The cases of one interpolation mode: random, endpoints, extrapolation, nearly parallel, opposite
+// and half-turn pairs, non-unit inputs; `ref` names the float64 reference.
+void add_interpolate_mode_cases(std::vector<Case>& cases, GpuMode mode, const std::string& ref) {
+    const std::string m(gpu_mode_name(mode));
+    const std::string family = "batch.interpolate." + m;
+    const double tol = gpu_tolerance(GpuOp::interpolate, mode);
+    const std::vector<Feature> needs =
+        mode == GpuMode::slerp_trig ? std::vector<Feature>{Feature::lavapipe_bound} : std::vector<Feature>{};
+    const std::string unit_note = mode == GpuMode::lerp ? " (lerp: per component)" : "";
+    cases.push_back({family + ".random",
+                     "random unit pairs, t in [0,1], against " + ref + " and the CPU library in float" + unit_note,
+                     needs, [mode, tol](const CaseContext& c) {
+                         return interpolate_case(c, mode, random_inputs(GpuOp::interpolate, random_n(c), 1), tol, true);
+                     }});
+    cases.push_back({family + ".endpoints", "t = 0 and t = 1 on random unit pairs give the endpoints, against " + ref +
+                                                "; bound min(3e-7, the mode's)",
+                     needs, [mode, tol](const CaseContext&c) {
+                         Inputs in = random_inputs(GpuOp::interpolate, 2000, 21);
+                         for (std::size_t i = 0; i < in.t.size(); ++i) in.t[i] = i % 2 ? 1.0f : 0.0f;
+                         return interpolate_case(c, mode, in, std::min(3e-7, tol), false);
+                     }});
+    if (mode != GpuMode::slerp_fast) {
+        // tests/gpu/test_interpolate.cpp's bounds on t in [−1, 2] (slerp-fast is not meant for it).
+        const double bound = mode == GpuMode::slerp || mode == GpuMode::matrix_power ? 8e-7
+                             : mode == GpuMode::slerp_trig                            ? 1e-3
+                                                                                      : 5e-7;
+        cases.push_back({family + ".extrapolate", "t in [-1, 2] on random unit pairs, against " + ref, needs,
+                         [mode, bound](const CaseContext& c) {
+                             Inputs in = random_inputs(GpuOp::interpolate, c.quick ? 10000 : 50000, 31);
+                             in.t = uniform_floats(in.a.size(), 33, -1.0f, 2.0f);
+                             return interpolate_case(c, mode, in, bound, false);
                          }});
     }
+    cases.push_back({family + ".nearly-parallel",
+                     "b within 1e-2, 1e-4, 1e-6 rad of a, and b = a, against " + ref, needs, [mode, tol](const CaseContext& c) {
+                         const std::size_t k = c.quick ? 2500 : 10000;
+                         Inputs in = random_inputs(GpuOp::interpolate, 4 * k, 41);
+                         const double spreads[] = {1e-2, 1e-4, 1e-6, 0.0};
+                         for (std::size_t s = 0; s < 4; ++s) {
+                             const std::vector<glm::quat> a(in.a.begin() + std::ptrdiff_t(s * k), in.a.begin() + std::ptrdiff_t((s + 1) * k));
+                             const std::vector<glm::quat> b = spreads[s] > 0 ? nearby(a, 43 + std::uint32_t(s), spreads[s]) : a;
+                             std::copy(b.begin(), b.end(), in.b.begin() + std::ptrdiff_t(s * k));
+                         }
+                         return interpolate_case(c, mode, in, tol, false);
+                     }});
+    cases.push_back({family + ".opposite",
+                     "b = -a (the same rotation: shortest-path modes return a, lerp (1-2t)a), against " + ref, needs,
+                     [mode, tol](const CaseContext&c) {
+                         Inputs in = random_inputs(GpuOp::interpolate, 5000, 51);
+                         for (std::size_t i = 0; i < in.a.size(); ++i) in.b[i] = -in.a[i];
+                         return interpolate_case(c, mode, in, tol, false);
+                     }});
+    if (mode == GpuMode::nlerp || mode == GpuMode::slerp || mode == GpuMode::matrix_power)
+        cases.push_back({family + ".half-turn",
+                         "rotations 180 degrees apart (a.b = 0: either arc is right), against " + ref, needs,
+                         [mode, tol](const CaseContext& c) {
+                             Inputs in = random_inputs(GpuOp::interpolate, 5000, 53);
+                             for (std::size_t i = 0; i < in.a.size(); ++i) in.b[i] = in.a[i] * glm::quat(0.0f, 1.0f, 0.0f, 0.0f);
+                             return interpolate_case(c, mode, in, tol, false);
+                         }});
+    cases.push_back({family + ".non-unit",
+                     mode == GpuMode::lerp ? "|a| in [1e-3, 1e3], |b| in [0.5, 2]: component error relative to |a| + |b|, against " + ref
+                                           : "|a| in [1e-3, 1e3], |b| in [0.5, 2] (normalized first), against " + ref,
+                     needs, [mode, tol](const CaseContext& c) {
+                         Inputs in = random_inputs(GpuOp::interpolate, c.quick ? 5000 : 20000, 61);
+                         const auto sa = uniform_floats(in.a.size(), 63, 1e-3f, 1e3f), sb = uniform_floats(in.a.size(), 64, 0.5f, 2.0f);
+                         for (std::size_t i = 0; i < in.a.size(); ++i) {
+                             in.a[i] *= sa[i];
+                             in.b[i] *= sb[i];
+                         }
+                         return mode == GpuMode::lerp ? lerp_non_unit_case(c, in, tol) : interpolate_case(c, mode, in, tol, false);
+                     }});
+}
+
+// slerp's own cases: a constant t, the mapped job, the 64-bit access shaders, large batches across
+// chunks and the dispatch limit, forced small chunks, and invalid inputs.
+void add_slerp_cases(std::vector<Case>& cases, const std::string& ref) {
     const double slerp_tol = gpu_tolerance(GpuOp::interpolate, GpuMode::slerp);
     cases.push_back({"batch.interpolate.slerp.constant-t", "one t (0.25) for the whole batch, passed as a constant, against " + ref, {},
                      [slerp_tol](const CaseContext& c) {
@@ -432,7 +440,10 @@ void add_batch_cases(std::vector<Case>& cases) {
                      "slerp with NaN, infinite and zero quaternions and NaN t: the identity, InputStatus and last_invalid() as "
                      "documented; the other elements against " + ref, {},
                      [](const CaseContext& c) { return invalid_case(c, GpuOp::interpolate); }});
+}
 
+// compose, rotate, to-matrix and normalize: random and invalid inputs; compose with a constant.
+void add_op_cases(std::vector<Case>& cases) {
     struct OpInfo {
         GpuOp op;
         const char* what;
@@ -470,20 +481,15 @@ void add_batch_cases(std::vector<Case>& cases) {
                      }});
 }
 
+void add_batch_cases(std::vector<Case>& cases) {
+    const std::string ref = "float64 (reference_interpolate, the CPU library in double)";
+    for (GpuMode mode : gpu_modes()) add_interpolate_mode_cases(cases, mode, ref);
+    add_slerp_cases(cases, ref);
+    add_op_cases(cases);
+}
+
 // ----- animation ------------------------------------------------------------------------------
-// Matrix differences relative to the matrix's largest element, at least 1 (tests/anim).
-double magnitude(const Mat3x4& m) {
-    double a = 1;
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 4; ++k) a = std::max(a, std::abs(double(m.rows[r][k])));
-    return a;
-}
-double max_abs_diff(const Mat3x4& a, const Mat3x4& b) {
-    double d = 0;
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 4; ++k) d = std::max(d, std::abs(double(a.rows[r][k]) - double(b.rows[r][k])));
-    return std::isnan(d) ? std::numeric_limits<double>::infinity() : d;
-}
+// The metrics and bounds are quatvk::check's (quatvk/compare.hpp), as the tests hold the GPU to.
 double rotation_angle(const glm::quat& a, const glm::quat& b) {
     return quatvk::angle_between(glm::dquat(a), glm::dquat(b));  // the project's metric, in double
 }
@@ -517,35 +523,34 @@ Outcome crowd_case(const CaseContext& c, bool grid, bool quantized, bool compact
     const std::size_t n = want.local.size();
     if (got.local.size() != n || got.model.size() != n) throw std::runtime_error("GPU pose of another size");
     std::vector<double> angle(n), translation(n), model(n), skinning(n);
-    double extent = 1;
-    for (std::size_t j = 0; j < n; ++j) extent = std::max(extent, glm::length(position(want.model[j])));
+    const double extent = check::crowd_extent(want.model);
     for (std::size_t j = 0; j < n; ++j) {
         angle[j] = rotation_angle(got.local[j].rotation, want.local[j].rotation);
         translation[j] = std::max(double(glm::distance(got.local[j].translation, want.local[j].translation)),
                                   double(glm::distance(got.local[j].scale, want.local[j].scale)));
         if (quantized) {
             translation[j] = std::max(translation[j], glm::distance(position(got.model[j]), position(want.model[j]))) / extent;
-            model[j] = max_abs_diff(got.model[j], want.model[j]) / extent;
-            skinning[j] = max_abs_diff(got.skinning[j], want.skinning[j]) / extent;
+            model[j] = check::matrix_difference(got.model[j], want.model[j]) / extent;
+            skinning[j] = check::matrix_difference(got.skinning[j], want.skinning[j]) / extent;
         } else {
-            model[j] = max_abs_diff(got.model[j], want.model[j]) / magnitude(want.model[j]);
-            skinning[j] = max_abs_diff(got.skinning[j], want.skinning[j]) / magnitude(want.skinning[j]);
+            model[j] = check::relative_matrix_error(got.model[j], want.model[j]);
+            skinning[j] = check::relative_matrix_error(got.skinning[j], want.skinning[j]);
         }
     }
     Outcome o;
     o.elements = n;
     if (!quantized) {
-        o.measures.push_back(errors_measure("local rotation", "rad", angle, kPoseAngleTolerance));
-        o.measures.push_back(errors_measure("local translation and scale", "distance", translation, kPoseTranslationTolerance));
-        o.measures.push_back(errors_measure("model matrix element", "relative", model, kPoseMatrixTolerance));
-        o.measures.push_back(errors_measure("skinning matrix element", "relative", skinning, kPoseMatrixTolerance));
+        const check::PoseBounds& b = check::pose_bounds;
+        o.measures.push_back(errors_measure("local rotation", "rad", angle, b.angle));
+        o.measures.push_back(errors_measure("local translation and scale", "distance", translation, b.translation));
+        o.measures.push_back(errors_measure("model matrix element", "relative", model, b.matrix));
+        o.measures.push_back(errors_measure("skinning matrix element", "relative", skinning, b.matrix));
     } else {
-        const double added = quantized_position_tolerance(crowd.set.skeletons[0].depth());
-        o.measures.push_back(errors_measure("local rotation", "rad", angle, kPoseAngleTolerance + kQuantizedAngleTolerance));
-        o.measures.push_back(errors_measure("joint position, local translation and scale", "x extent", translation,
-                                            kCrowdTranslationTolerance + added));
-        o.measures.push_back(errors_measure("model matrix element", "x extent", model, kCrowdMatrixTolerance + added));
-        o.measures.push_back(errors_measure("skinning matrix element", "x extent", skinning, kCrowdMatrixTolerance + added));
+        const check::PoseBounds b = check::quantized_bounds(crowd.set.skeletons[0].depth());
+        o.measures.push_back(errors_measure("local rotation", "rad", angle, b.angle));
+        o.measures.push_back(errors_measure("joint position, local translation and scale", "x extent", translation, b.translation));
+        o.measures.push_back(errors_measure("model matrix element", "x extent", model, b.matrix));
+        o.measures.push_back(errors_measure("skinning matrix element", "x extent", skinning, b.matrix));
     }
     return o;
 }
@@ -594,21 +599,21 @@ Outcome blend_case(const CaseContext& c) {
     blended.run(crowd);
     const PoseBatch got = blended.gpu_result(), want = blended.cpu_reference(crowd);
     const std::size_t n = want.local.size();
-    double extent = 1;
-    for (std::size_t j = 0; j < n; ++j) extent = std::max(extent, glm::length(position(want.model[j])));
+    const double extent = check::crowd_extent(want.model);
     std::vector<double> angle(n), translation(n), model(n);
     for (std::size_t j = 0; j < n; ++j) {
         angle[j] = rotation_angle(got.local[j].rotation, want.local[j].rotation);
         translation[j] = std::max({double(glm::distance(got.local[j].translation, want.local[j].translation)),
                                    double(glm::distance(got.local[j].scale, want.local[j].scale)),
                                    glm::distance(position(got.model[j]), position(want.model[j]))}) / extent;
-        model[j] = max_abs_diff(got.model[j], want.model[j]) / extent;
+        model[j] = check::matrix_difference(got.model[j], want.model[j]) / extent;
     }
     Outcome o;
     o.elements = n;
-    o.measures.push_back(errors_measure("blended local rotation", "rad", angle, kBlendAngleTolerance));
-    o.measures.push_back(errors_measure("blended translation, scale and joint position", "x extent", translation, kCrowdTranslationTolerance));
-    o.measures.push_back(errors_measure("model matrix element", "x extent", model, kCrowdMatrixTolerance));
+    o.measures.push_back(errors_measure("blended local rotation", "rad", angle, check::pose_bounds.angle));
+    o.measures.push_back(errors_measure("blended translation, scale and joint position", "x extent", translation,
+                                        check::crowd_bounds.translation));
+    o.measures.push_back(errors_measure("model matrix element", "x extent", model, check::crowd_bounds.matrix));
     return o;
 }
 
@@ -634,20 +639,14 @@ Outcome local_to_model_case(const CaseContext& c) {
     std::vector<Mat3x4> want(local.joints());
     cpu_local_to_model(crowd.set, crowd.instances, local.first_joint(), local.transforms(), roots, want);
     std::vector<double> err(want.size());
-    for (std::size_t j = 0; j < want.size(); ++j) err[j] = max_abs_diff(model.matrices()[j], want[j]) / magnitude(want[j]);
+    for (std::size_t j = 0; j < want.size(); ++j) err[j] = check::relative_matrix_error(model.matrices()[j], want[j]);
     Outcome o;
     o.elements = err.size();
-    o.measures.push_back(errors_measure("model matrix element", "relative", err, kPoseMatrixTolerance));
+    o.measures.push_back(errors_measure("model matrix element", "relative", err, check::pose_bounds.matrix));
     return o;
 }
 
 // ----- the skin cache -----------------------------------------------------------------------------
-// quatvk::angle_between_directions, where zero directions (a mesh without tangents) are equal
-// to each other and as far as can be from any other.
-double direction_angle(glm::dvec3 a, glm::dvec3 b) {
-    if (glm::length(a) == 0 || glm::length(b) == 0) return glm::length(a) == glm::length(b) ? 0 : 4;
-    return quatvk::angle_between_directions(a, b);
-}
 
 // The candy wrapper (generate_twist_cylinder) with three morph targets: target 0 moves positions,
 // normals and tangents, target 1 positions only, target 2 positions and normals.
@@ -704,21 +703,19 @@ Outcome skin_case(const CaseContext& c, SkinningMethod method, bool skinned) {
         std::vector<SkinnedVertex> want(n);
         const auto m = std::span<const Mat3x4>(pose.skinning).subspan(pose.first_joint[i], twist.skeleton.joint_count());
         fallbacks += skin_cpu(twist.mesh, m, std::span<const float>(weights).subspan(i * targets, targets), method, want).rigid_fallbacks;
-        double extent = 0;
-        for (const SkinnedVertex& v : want)
-            extent = std::max({extent, double(std::abs(v.position.x)), double(std::abs(v.position.y)), double(std::abs(v.position.z))});
+        const double extent = check::vertex_extent(want);
         for (std::size_t v = 0; v < n; ++v) {
             const SkinnedVertex& g = out.vertices()[i * n + v];
             positions.push_back(glm::distance(glm::dvec3(g.position), glm::dvec3(want[v].position)) / extent);
-            directions.push_back(std::max(direction_angle(glm::dvec3(g.normal), glm::dvec3(want[v].normal)),
-                                          direction_angle(glm::dvec3(g.tangent), glm::dvec3(want[v].tangent))));
+            directions.push_back(std::max(check::direction_error(glm::dvec3(g.normal), glm::dvec3(want[v].normal)),
+                                          check::direction_error(glm::dvec3(g.tangent), glm::dvec3(want[v].tangent))));
             wrong_w += g.position.w != 1.0f || g.normal.w != 0.0f || g.tangent.w != want[v].tangent.w;
         }
     }
     Outcome o;
     o.elements = positions.size();
-    o.measures.push_back(errors_measure("position, relative to the extent", "relative", positions, kSkinPositionTolerance));
-    o.measures.push_back(errors_measure("normal and tangent direction", "rad", directions, kSkinDirectionTolerance));
+    o.measures.push_back(errors_measure("position, relative to the extent", "relative", positions, check::skin_bounds.position));
+    o.measures.push_back(errors_measure("normal and tangent direction", "rad", directions, check::skin_bounds.direction));
     const std::size_t gpu_fallbacks = out.rigid_fallbacks();
     o.measures.push_back(count_measure("w components unlike skin_cpu's, and rigid-fallback count difference",
                                        wrong_w + (gpu_fallbacks > fallbacks ? gpu_fallbacks - fallbacks : fallbacks - gpu_fallbacks)));

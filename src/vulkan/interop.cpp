@@ -40,7 +40,10 @@ BufferRange range_of(const anim::detail::PoseBuffer* p) {
     if (!p) return {};
     return {p->data.handle(), 0, p->joints * (p->weights ? sizeof(float) : anim::kJointBytes)};
 }
-anim::Frame::Impl& frame_of(anim::Frame& frame) { return ::quatvk::detail::ImplAccess::of(frame); }
+anim::FrameRecorder& frame_of(anim::Frame& frame) {
+    if (!::quatvk::detail::ImplAccess::frame(frame)) throw InvalidInput("vulkan: a moved-from anim::Frame");
+    return *::quatvk::detail::ImplAccess::frame(frame);
+}
 }  // namespace
 
 BufferRange buffer(const anim::LocalPoses& poses) { return range_of(anim::detail::buffer_of(&poses)); }

@@ -4,6 +4,7 @@
 #include "anim/set_access.hpp"
 #include <quatvk/anim_build.hpp>
 #include <quatvk/animation.hpp>
+#include <quatvk/compare.hpp>
 #include <quatvk/generator.hpp>
 #include <quatvk/rotation.hpp>
 
@@ -54,53 +55,22 @@ inline PoseBatch sample_one(const Skeleton& s, const Clip& c, float time, WrapMo
     return sample_cpu(set, std::span<const Instance>(&in, 1));
 }
 
-inline double max_abs_diff(const Mat3x4& a, const Mat3x4& b) {
-    double m = 0;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) m = std::max(m, std::abs(double(a.rows[r][c]) - double(b.rows[r][c])));
-    return m;
-}
+// GPU poses against a CPU reference of the same keys: quatvk::check, the one pose metric, and
+// its stated bounds (check::pose_bounds: local rotation angle 1e-6 rad, local translation and
+// scale 1e-6, model/skinning matrix elements 1e-5 relative to the matrix's largest element, at
+// least 1).
+using quatvk::check::matrix_difference;
+using quatvk::check::pose_bounds;
+using Diff = quatvk::check::PoseError;
 
-// GPU poses against a CPU reference of the same keys, with the GPU sampler's float-key
-// tolerances (docs/accuracy.md): local rotation angle 1e-6 rad, local translation and scale 1e-6,
-// model/skinning matrix elements 1e-5 relative to the matrix's largest element (at least 1: scale
-// tracks and long chains make elements large; float rounding grows with them).
-constexpr double kAngleTol = 1e-6;
-constexpr double kTranslationTol = 1e-6;
-constexpr double kMatrixTol = 1e-5;
+inline Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) { return quatvk::check::compare_poses(gpu, cpu); }
 
-struct Diff {
-    double angle = 0, translation = 0, scale = 0, model = 0, skinning = 0;
-};
-
-inline double magnitude(const Mat3x4& m) {
-    double a = 1;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) a = std::max(a, std::abs(double(m.rows[r][c])));
-    return a;
-}
-
-inline Diff compare(const PoseBatch& gpu, const PoseBatch& cpu) {
-    REQUIRE(gpu.first_joint == cpu.first_joint);
-    REQUIRE(gpu.local.size() == cpu.local.size());
-    REQUIRE(gpu.model.size() == cpu.model.size());
-    Diff d;
-    for (std::size_t j = 0; j < cpu.local.size(); ++j) {
-        d.angle = std::max(d.angle, angle_between(gpu.local[j].rotation, cpu.local[j].rotation));
-        d.translation = std::max(d.translation, double(glm::distance(gpu.local[j].translation, cpu.local[j].translation)));
-        d.scale = std::max(d.scale, double(glm::distance(gpu.local[j].scale, cpu.local[j].scale)));
-        d.model = std::max(d.model, max_abs_diff(gpu.model[j], cpu.model[j]) / magnitude(cpu.model[j]));
-        d.skinning = std::max(d.skinning, max_abs_diff(gpu.skinning[j], cpu.skinning[j]) / magnitude(cpu.skinning[j]));
-    }
-    return d;
-}
-
-inline void check_within(const Diff& d, double matrix_tol = kMatrixTol) {
-    CHECK(d.angle <= kAngleTol);
-    CHECK(d.translation <= kTranslationTol);
-    CHECK(d.scale <= kTranslationTol);
-    CHECK(d.model <= matrix_tol);
-    CHECK(d.skinning <= matrix_tol);
+inline void check_within(const Diff& d, const quatvk::check::PoseBounds& bounds = pose_bounds) {
+    CHECK(d.angle <= bounds.angle);
+    CHECK(d.translation <= bounds.translation);
+    CHECK(d.scale <= bounds.translation);
+    CHECK(d.model <= bounds.matrix);
+    CHECK(d.skinning <= bounds.matrix);
 }
 
 // Two poses of the same batch are the same bits (matrices, local rotations, translations, scales).
@@ -109,8 +79,8 @@ inline void check_bitwise_equal(const PoseBatch& a, const PoseBatch& b) {
     REQUIRE(a.model.size() == b.model.size());
     REQUIRE(a.local.size() == b.local.size());
     for (std::size_t j = 0; j < a.model.size(); ++j) {
-        CHECK(max_abs_diff(a.model[j], b.model[j]) == 0.0);
-        CHECK(max_abs_diff(a.skinning[j], b.skinning[j]) == 0.0);
+        CHECK(matrix_difference(a.model[j], b.model[j]) == 0.0);
+        CHECK(matrix_difference(a.skinning[j], b.skinning[j]) == 0.0);
     }
     for (std::size_t j = 0; j < a.local.size(); ++j) {
         CHECK(angle_between(a.local[j].rotation, b.local[j].rotation) == 0.0);

@@ -3,9 +3,8 @@
 // QUATVK_VALIDATION=1 and every case expects none).
 //
 // Tolerances (measured on lavapipe, Mesa 22.3.6; the measured maxima are printed as "measured
-// GPU vs CPU ..." lines): local rotation angle 1e-6 rad, local translation and scale 1e-6,
-// model/skinning matrix elements 1e-5 relative to the matrix's largest element (at least 1);
-// 2e-5 for the 60-level chain / 1200-joint batch.
+// GPU vs CPU ..." lines): quatvk::check::pose_bounds, and check::long_chain_bounds for the
+// 60-level chain / 1200-joint batch.
 #include "anim/set_access.hpp"
 #include "anim/anim_test_util.hpp"
 #include "anim/quantize.hpp"
@@ -195,7 +194,8 @@ glm::dvec3 apply(const Mat3x4& m, const glm::dvec3& p) {
 // key errors of the joint and its ancestors a (o_a its origin, L the model 3×3 of a's parent,
 // κ = ‖L‖·‖L⁻¹‖, 1 without scale): a rotation error θ_a turns the point about o_a, ≤ κ·θ_a·|P − o_a|;
 // a relative scale error σ_a stretches it, ≤ κ·σ_a·|P − o_a|; a translation error τ_a moves it
-// ≤ ‖L‖·τ_a. Plus the float tolerance of the matrices (kMatrixTol relative to their magnitude).
+// ≤ ‖L‖·τ_a. Plus the float tolerance of the matrices (pose_bounds.matrix of their largest
+// element, at least 1: the scale of check::relative_matrix_error).
 struct PointError {
     double worst = 0;           // m, the largest distance
     double worst_bound = 0;     // m, the largest per-joint bound
@@ -215,7 +215,10 @@ PointError point_error(const AnimationSet& set, const std::vector<Instance>& in,
                 local[axis] = 0.03;
                 const glm::dvec3 p = apply(mc, local);
                 const double d = glm::distance(apply(gpu.model[base + j], local), p);
-                double bound = kMatrixTol * magnitude(mc) * 1.1;
+                double largest = 1;
+                for (const glm::vec4& row : mc.rows)
+                    for (int c = 0; c < 4; ++c) largest = std::max(largest, double(std::abs(row[c])));
+                double bound = pose_bounds.matrix * largest * 1.1;
                 for (int a = static_cast<int>(j); a >= 0; a = sk.parents[static_cast<std::size_t>(a)]) {
                     if (static_cast<std::size_t>(a) >= ke.size()) continue;
                     const KeyError& e = ke[static_cast<std::size_t>(a)];
@@ -262,12 +265,12 @@ Diff check_quantized(const char* what, const AnimationSet& set, const std::vecto
     std::printf("measured quantized GPU vs float CPU (%s, %s path): rotation %.3g rad (bound %.3g), translation "
                 "%.3g (bound %.3g), scale %.3g; points 3 cm from each joint %.3g m (largest per-joint bound %.3g m, "
                 "at most %.2f of its bound); vs decoded-key CPU: rotation %.3g rad, model %.3g\n",
-                what, grid ? "grid" : "general", d.angle, worst.angle + kAngleTol, d.translation,
-                worst.translation + kTranslationTol, d.scale, pe.worst, pe.worst_bound, pe.worst_fraction, dd.angle,
+                what, grid ? "grid" : "general", d.angle, worst.angle + pose_bounds.angle, d.translation,
+                worst.translation + pose_bounds.translation, d.scale, pe.worst, pe.worst_bound, pe.worst_fraction, dd.angle,
                 dd.model);
-    CHECK(d.angle <= worst.angle + kAngleTol);
-    CHECK(d.translation <= worst.translation + kTranslationTol);
-    CHECK(d.scale <= worst.scale_distance + kTranslationTol);
+    CHECK(d.angle <= worst.angle + pose_bounds.angle);
+    CHECK(d.translation <= worst.translation + pose_bounds.translation);
+    CHECK(d.scale <= worst.scale_distance + pose_bounds.translation);
     CHECK(pe.worst_fraction <= 1.0);
     check_within(dd);
     return d;
@@ -358,7 +361,7 @@ TEST_CASE("GPU: BoxAnimated's dot of −4.5e-11 turns the same way as the CPU", 
     const glm::quat q = p.local[0].rotation;
     CHECK(q.x * q.w > 0.0f);  // +90° about x
     const float h = std::sqrt(0.5f);
-    CHECK(angle_between(q, quat_xyzw(h, 0, 0, h)) < kAngleTol);
+    CHECK(angle_between(q, quat_xyzw(h, 0, 0, h)) < pose_bounds.angle);
 }
 
 TEST_CASE("GPU hierarchy: 60-level chain, 1200-joint skeleton, several roots and skeletons in one batch",
@@ -395,7 +398,7 @@ TEST_CASE("GPU hierarchy: 60-level chain, 1200-joint skeleton, several roots and
         const Diff d = gpu_vs_cpu(set, in, s);
         std::printf("measured GPU vs CPU (%s, chain 60 / wide 1200 / roots): rotation %.3g rad, model %.3g, "
                     "skinning %.3g\n", std::string(hierarchy_scheme_name(s)).c_str(), d.angle, d.model, d.skinning);
-        check_within(d, 2e-5);
+        check_within(d, quatvk::check::long_chain_bounds);
     }
     check_no_validation_messages();
 }
@@ -610,7 +613,7 @@ TEST_CASE("GPU grid-clip fast path with several skeletons: clips shared across s
     slow.sample(in, q);
     REQUIRE(p.model.size() == q.model.size());
     for (std::size_t j = 0; j < p.model.size(); ++j) {
-        CHECK(max_abs_diff(p.model[j], q.model[j]) == 0.0);
+        CHECK(matrix_difference(p.model[j], q.model[j]) == 0.0);
         CHECK(angle_between(p.local[j].rotation, q.local[j].rotation) == 0.0);
         CHECK(p.local[j].translation == q.local[j].translation);
     }
@@ -691,8 +694,8 @@ TEST_CASE("GPU sampler splits a batch whose outputs exceed one binding into chun
             REQUIRE(a.model.size() == b.model.size());
             double diff = 0;
             for (std::size_t j = 0; j < a.model.size(); ++j) {
-                diff = std::max(diff, max_abs_diff(a.model[j], b.model[j]));
-                diff = std::max(diff, max_abs_diff(a.skinning[j], b.skinning[j]));
+                diff = std::max(diff, matrix_difference(a.model[j], b.model[j]));
+                diff = std::max(diff, matrix_difference(a.skinning[j], b.skinning[j]));
                 diff = std::max(diff, double(angle_between(a.local[j].rotation, b.local[j].rotation)));
             }
             CHECK(diff == 0.0);

@@ -90,10 +90,10 @@ TEST_CASE("skinning is model · inverse bind, identity at the rest pose", "[anim
     const Skeleton s = generate_skeleton(o);
     const Clip rest = Clip::build("rest", {}, 30);
     const PoseBatch p = sample_one(s, rest, 0.0f);
-    for (std::size_t j = 0; j < 30; ++j) CHECK(max_abs_diff(p.skinning[j], Mat3x4{}) < 2e-6);
+    for (std::size_t j = 0; j < 30; ++j) CHECK(matrix_difference(p.skinning[j], Mat3x4{}) < 2e-6);
     // Without inverse binds, skinning = model.
     o.inverse_bind = false;
     const Skeleton plain = generate_skeleton(o);
     const PoseBatch q = sample_one(plain, generate_clip(plain, o, 0), 0.4f);
-    for (std::size_t j = 0; j < 30; ++j) CHECK(max_abs_diff(q.skinning[j], q.model[j]) == 0.0);
+    for (std::size_t j = 0; j < 30; ++j) CHECK(matrix_difference(q.skinning[j], q.model[j]) == 0.0);
 }

@@ -18,7 +18,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-// kAngleTol, kTranslationTol: the README's local bounds (anim_test_util.hpp).
+// pose_bounds: the stated local bounds (quatvk::check, through anim_test_util.hpp); BlendJob is held
+// to them too.
 
 const float h = std::sqrt(0.5f);
 
@@ -63,9 +64,9 @@ LocalPoses sample_layers(AnimationEngine& e, Frame& frame, const std::vector<std
 
 void check_transform(const Transform& got, glm::quat rotation, glm::vec3 translation, glm::vec3 scale) {
     INFO("rotation " << got.rotation.x << " " << got.rotation.y << " " << got.rotation.z << " " << got.rotation.w);
-    CHECK(angle_between(got.rotation, rotation) <= kAngleTol);
-    CHECK(glm::distance(got.translation, translation) <= kTranslationTol);
-    CHECK(glm::distance(got.scale, scale) <= kTranslationTol);
+    CHECK(angle_between(got.rotation, rotation) <= pose_bounds.angle);
+    CHECK(glm::distance(got.translation, translation) <= pose_bounds.translation);
+    CHECK(glm::distance(got.scale, scale) <= pose_bounds.translation);
 }
 
 // A job that validate() refuses with a message containing `text`.
@@ -220,8 +221,8 @@ TEST_CASE("jobs: a blended crowd on the GPU matches blend_cpu (3 layers, masks, 
     }
     std::printf("measured blend GPU vs blend_cpu (3 layers + 1 additive, masks, %zu joints): rotation %.3g rad, "
                 "translation/scale %.3g\n", joints, angle, translation);
-    CHECK(angle <= kAngleTol);
-    CHECK(translation <= kTranslationTol);
+    CHECK(angle <= pose_bounds.angle);
+    CHECK(translation <= pose_bounds.translation);
     watch.check();
 }
 
@@ -246,8 +247,8 @@ TEST_CASE("jobs: local-to-model with root matrices", "[anim][gpu][jobs]") {
         const std::size_t f0 = local.first_joint()[i];
         const Mat3x4 m0 = multiply(roots[i], to_mat3x4(local.transforms()[f0]));
         const Mat3x4 m1 = multiply(m0, to_mat3x4(local.transforms()[f0 + 1]));
-        CHECK(max_abs_diff(model.matrices()[f0], m0) <= 2e-6);  // 1e-5 relative to elements ≤ ~16
-        CHECK(max_abs_diff(model.matrices()[f0 + 1], m1) <= 2e-5);
+        CHECK(matrix_difference(model.matrices()[f0], m0) <= 2e-6);  // 1e-5 relative to elements ≤ ~16
+        CHECK(matrix_difference(model.matrices()[f0 + 1], m1) <= 2e-5);
     }
     watch.check();
 }
@@ -277,11 +278,11 @@ TEST_CASE("jobs: local-to-model and skin of local transforms the caller wrote", 
     want.rows[0] = {0, -2, 0, 0};
     want.rows[1] = {2, 0, 0, 2};
     want.rows[2] = {0, 0, 2, 0};
-    CHECK(max_abs_diff(model.matrices()[1], want) <= 1e-6);
+    CHECK(matrix_difference(model.matrices()[1], want) <= 1e-6);
     // Skinning: model · inverse bind (translate by (0, −1, 0)): T column += model·(0, −1, 0).
     want.rows[0].w += 2;
-    CHECK(max_abs_diff(skin.matrices()[1], want) <= 1e-6);
-    CHECK(max_abs_diff(skin.matrices()[0], model.matrices()[0]) == 0.0);  // identity bind
+    CHECK(matrix_difference(skin.matrices()[1], want) <= 1e-6);
+    CHECK(matrix_difference(skin.matrices()[0], model.matrices()[0]) == 0.0);  // identity bind
     watch.check();
 }
 
@@ -336,5 +337,57 @@ TEST_CASE("jobs: validate() refuses each bad argument with a message, and add() 
     // A new upload invalidates the pose buffers made before it.
     e.upload(set);
     expect_refused(SkinJob{&m, &m2}, "made before the engine's last upload()");
+    watch.check();
+}
+
+TEST_CASE("jobs: Frame::add refuses a job before begin(), buffers of another engine and a moved-from frame, "
+          "frames move into a vector",
+          "[anim][gpu][jobs][validation]") {
+    QUATVK_REQUIRE_DEVICE();
+    quatvk::test::ValidationWatch watch;
+    const AnimationSet set = hand_set();
+    AnimationEngine e, other;
+    e.upload(set);
+    other.upload(set);
+    const std::vector<Instance> one = {{0, 1, 0.0f, WrapMode::clamp}};
+    LocalPoses local = e.make_local_poses(one), foreign = other.make_local_poses(one);
+    ModelPoses model = e.make_model_poses(one), foreign_model = other.make_model_poses(one);
+
+    Frame frame(e);
+    const JobResult early = frame.add(SampleJob{one, &local});  // no begin(): refused, not thrown
+    CHECK_FALSE(early);
+    CHECK_THAT(early.message, Contains("SampleJob: Frame::add() before Frame::begin()"));
+    frame.begin();
+    const JobResult elsewhere = frame.add(LocalToModelJob{&foreign, {}, &foreign_model});
+    CHECK_FALSE(elsewhere);
+    CHECK_THAT(elsewhere.message, Contains("LocalToModelJob: its buffers belong to another engine than the frame's"));
+    // validate() alone already sees buffers of two engines in one job.
+    expect_refused(LocalToModelJob{&local, {}, &foreign_model}, "input and output belong to different engines");
+    CHECK_THROWS_WITH(frame.add(LocalToModelJob{&local, {}, &foreign_model}).throw_if_failed(),
+                      Contains("different engines"));
+    frame.run();
+
+    // Frames in flight in a std::vector: each keeps its recorder when the vector grows.
+    std::vector<Frame> frames;
+    for (int i = 0; i < 3; ++i) frames.emplace_back(e);
+    std::vector<ModelPoses> out;
+    for (int i = 0; i < 3; ++i) out.push_back(e.make_model_poses(one));
+    for (int i = 0; i < 3; ++i) {
+        frames[i].begin();
+        REQUIRE(frames[i].add(PoseJob{one, &out[i]}));
+        frames[i].submit();
+    }
+    for (Frame& f : frames) f.wait();
+    const PoseBatch want = sample_cpu(set, one);
+    for (const ModelPoses& m : out) CHECK(quatvk::check::relative_matrix_error(m.matrices(), want.model) <= pose_bounds.matrix);
+
+    Frame moved = std::move(frames[0]);
+    const JobResult gone = frames[0].add(PoseJob{one, &out[0]});  // NOLINT(bugprone-use-after-move): the point
+    CHECK_FALSE(gone);
+    CHECK_THAT(gone.message, Contains("moved-from Frame"));
+    CHECK_THROWS_WITH(frames[0].begin(), Contains("moved from"));
+    moved.begin();
+    REQUIRE(moved.add(PoseJob{one, &out[0]}));
+    moved.run();
     watch.check();
 }

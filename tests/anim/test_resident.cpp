@@ -20,6 +20,7 @@
 
 using namespace anim_test;
 using quatvk::Device;
+using quatvk::check::relative_matrix_error;
 using quatvk::test::ValidationWatch;
 namespace gpu = quatvk::gpu;
 using Catch::Matchers::Contains;
@@ -33,20 +34,6 @@ Crowd small_crowd(std::uint32_t seed) {
     co.clips = 3;
     co.seed = seed;
     return generate_crowd(co);
-}
-
-// Largest matrix difference relative to the matrix's largest element (at least 1), as the
-// tolerance of anim_engine.hpp is stated.
-double matrix_error(std::span<const Mat3x4> got, const std::vector<Mat3x4>& want) {
-    REQUIRE(got.size() == want.size());
-    double worst = 0;
-    for (std::size_t j = 0; j < got.size(); ++j) {
-        double scale = 1;
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c) scale = std::max(scale, std::abs(double(want[j].rows[r][c])));
-        worst = std::max(worst, max_abs_diff(got[j], want[j]) / scale);
-    }
-    return worst;
 }
 
 // gpu::Buffer allocates whole multiples of 256 bytes, at least 256.
@@ -79,10 +66,11 @@ TEST_CASE("resident set: three engines over one set uploaded once sample their o
         CHECK(set.device_bytes() == payload);
         CHECK(set.skeleton_count() == 1);
         CHECK(set.clip_count() == 3);
-        CHECK(with_set > before);  // its pipelines (the hierarchy schemes)
+        CHECK(with_set == before);  // a set makes no pipeline: jobs take theirs from the device's one cache
 
         AnimationEngine first(set);
         const std::size_t one_engine = ctx.pipelines_made();
+        CHECK(one_engine > with_set);  // the sampling pipelines sample() takes, made by use()
         AnimationEngine second(set), third(set);
         CHECK(ctx.pipelines_made() == one_engine);  // an engine added creates no pipeline
         CHECK(first.resident_set().device_bytes() == set.device_bytes());
@@ -103,8 +91,8 @@ TEST_CASE("resident set: three engines over one set uploaded once sample their o
         for (std::size_t k = 0; k < 3; ++k) {
             INFO("frame " << k);
             const PoseBatch want = sample_cpu(crowd.set, frames[k]);
-            CHECK(matrix_error(views[k]->model, want.model) <= 1e-5);
-            CHECK(matrix_error(views[k]->skinning, want.skinning) <= 1e-5);
+            CHECK(relative_matrix_error(views[k]->model, want.model) <= pose_bounds.matrix);
+            CHECK(relative_matrix_error(views[k]->skinning, want.skinning) <= pose_bounds.matrix);
             const std::vector<Mat3x4> kept(views[k]->model.begin(), views[k]->model.end());
             const PoseView& mine = own.sample(frames[k]);
             REQUIRE(mine.model.size() == kept.size());
@@ -140,7 +128,7 @@ TEST_CASE("resident set: shared ownership, use() between sets, and what is refus
             engine.use(set);
         }  // the engine keeps the set alive
         const PoseBatch want_a = sample_cpu(a.set, in);
-        CHECK(matrix_error(engine.sample(in).model, want_a.model) <= 1e-5);
+        CHECK(relative_matrix_error(engine.sample(in).model, want_a.model) <= pose_bounds.matrix);
 
         // Pose buffers are laid out for the set in use: after use() of another, refused.
         LocalPoses locals = engine.make_local_poses(in);
@@ -152,13 +140,13 @@ TEST_CASE("resident set: shared ownership, use() between sets, and what is refus
         CHECK_FALSE(r.ok);
         CHECK_THAT(r.message, Contains("was made before the engine's last upload() or use()"));
         const PoseBatch want_b = sample_cpu(b.set, in);
-        CHECK(matrix_error(engine.sample(in).model, want_b.model) <= 1e-5);
+        CHECK(relative_matrix_error(engine.sample(in).model, want_b.model) <= pose_bounds.matrix);
 
         // A set of another Device is refused, and the set in use stays.
         Device second_device;
         const ResidentSet elsewhere(second_device, a.set);
         CHECK_THROWS_WITH(engine.use(elsewhere), Contains("the resident set was uploaded to another Device"));
-        CHECK(matrix_error(engine.sample(in).model, want_b.model) <= 1e-5);
+        CHECK(relative_matrix_error(engine.sample(in).model, want_b.model) <= pose_bounds.matrix);
 
         // A set over the buffer limit is refused naming the buffer.
         CHECK_THROWS_WITH(ResidentSet(device, a.set, ResidentSetOptions{.max_set_buffer_bytes = 64}),
@@ -202,7 +190,7 @@ TEST_CASE("frames in flight on the host: three Frames over one set, submitted ba
             CHECK(frames[k]->ready());
             const PoseBatch want = sample_cpu(crowd.set, instances[k]);
             const auto got = model[k].matrices();
-            CHECK(matrix_error({got.data(), got.size()}, want.model) <= 1e-5);
+            CHECK(relative_matrix_error({got.data(), got.size()}, want.model) <= pose_bounds.matrix);
         }
         // run() is submit() + wait(); a frame not submitted is ready, and wait() returns at once.
         Frame idle(engine);

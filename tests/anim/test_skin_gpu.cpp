@@ -22,18 +22,13 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-// GPU vs skin_cpu on the same float inputs (lavapipe): positions relative to the mesh's extent
-// (largest |coordinate| of the CPU results), normals and tangents as the angle between
-// directions, 2·atan2(|a − b|, |a + b|) (the chord form of the project's angle metric). Measured
-// maxima over the cases below: positions 3.0e-7 of the extent, directions 5.4e-7 rad (LBS and
-// DQS, 4 and 8 influences, 3 morph targets; morph only: 0, the same operations in the same order).
-constexpr double kPositionTol = 1e-6;   // relative to the extent
-constexpr double kDirectionTol = 2e-6;  // radians
-
-double direction_angle(glm::dvec3 a, glm::dvec3 b) {
-    if (glm::length(a) == 0 || glm::length(b) == 0) return glm::length(a) == glm::length(b) ? 0 : 4;
-    return quatvk::angle_between_directions(a, b);
-}
+// GPU vs skin_cpu on the same float inputs (lavapipe), by quatvk::check::compare_skinned:
+// positions relative to the mesh's extent (largest |coordinate| of the CPU results), normals and
+// tangents as the angle between directions, 2·atan2(|a − b|, |a + b|) (the chord form of the
+// project's angle metric), within check::skin_bounds. Measured maxima over the cases below:
+// positions 3.0e-7 of the extent, directions 5.4e-7 rad (LBS and DQS, 4 and 8 influences, 3 morph
+// targets; morph only: 0, the same operations in the same order).
+using quatvk::check::skin_bounds;
 
 Skeleton flat_skeleton(std::size_t joints) {
     Skeleton s;
@@ -152,19 +147,10 @@ void check_against_cpu(const Mesh& mesh, std::size_t joints, std::size_t instanc
                 weights.empty() ? std::span<const float>() : std::span<const float>(weights).subspan(i * mesh.targets.size(), mesh.targets.size());
             const SkinStats stats = skin_cpu(mesh, m, w, method, cpu);
             if (method == SkinningMethod::dqs) fallbacks += stats.rigid_fallbacks;
-            double extent = 0;
-            for (const SkinnedVertex& v : cpu)
-                extent = std::max({extent, double(std::abs(v.position.x)), double(std::abs(v.position.y)), double(std::abs(v.position.z))});
-            for (std::size_t v = 0; v < n; ++v) {
-                const SkinnedVertex& g = gpu.vertices()[i * n + v];
-                const SkinnedVertex& c = cpu[v];
-                worst.position = std::max(worst.position, glm::distance(glm::dvec3(g.position), glm::dvec3(c.position)) / extent);
-                worst.direction = std::max({worst.direction, direction_angle(glm::dvec3(g.normal), glm::dvec3(c.normal)),
-                                            direction_angle(glm::dvec3(g.tangent), glm::dvec3(c.tangent))});
-                CHECK(g.position.w == 1.0f);
-                CHECK(g.normal.w == 0.0f);
-                CHECK(g.tangent.w == c.tangent.w);
-            }
+            const quatvk::check::SkinError err = quatvk::check::compare_skinned(gpu.vertices().subspan(i * n, n), cpu);
+            worst.position = std::max(worst.position, err.position);
+            worst.direction = std::max(worst.direction, err.direction);
+            CHECK(err.w_mismatches == 0);  // position w 1, normal w 0, tangent w the handedness
         }
     }
     CHECK(lbs.rigid_fallbacks() == 0);
@@ -187,8 +173,8 @@ TEST_CASE("skin cache: GPU LBS and DQS match skin_cpu on random meshes (seeded)"
     SECTION("8 influences, no morph targets") { check_against_cpu(random_mesh(3, 1000, 8, 8, 0), 8, 2, false, worst); }
     SECTION("unskinned, morph only (2 copies)") { check_against_cpu(random_mesh(4, 1000, 1, 0, 3), 1, 2, true, worst); }
     INFO("worst position error " << worst.position << " of the extent, direction " << worst.direction << " rad");
-    CHECK(worst.position <= kPositionTol);
-    CHECK(worst.direction <= kDirectionTol);
+    CHECK(worst.position <= skin_bounds.position);
+    CHECK(worst.direction <= skin_bounds.direction);
     watch.check();
 }
 

@@ -14,7 +14,7 @@ quatvk_fuzzer(fuzz_gltf fuzz_gltf.cpp)
 quatvk_fuzzer(fuzz_qvk fuzz_qvk.cpp)
 # The CLI's parsing: the tool's text and math sources, without its main.
 quatvk_fuzzer(fuzz_numbers fuzz_numbers.cpp ${PROJECT_SOURCE_DIR}/src/tools/text.cpp
-              ${PROJECT_SOURCE_DIR}/src/tools/cmd_math.cpp ${PROJECT_SOURCE_DIR}/src/tools/svg.cpp)
+              ${PROJECT_SOURCE_DIR}/src/tools/csv.cpp ${PROJECT_SOURCE_DIR}/src/tools/rotation_io.cpp)
 target_link_libraries(fuzz_numbers PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The assimp importer's conversion (QUATVK_ASSIMP) on aiScenes built from the bytes, not on files:
 # assimp's own parsers are not what is fuzzed (libassimp is Debian's, not instrumented).

@@ -1,4 +1,4 @@
-// libFuzzer harness: the CLI's number and rotation parsing (src/tools/text.cpp, cmd_math.cpp) on
+// libFuzzer harness: the CLI's number and rotation parsing (src/tools/text.cpp, rotation_io.cpp) on
 // arbitrary text, as typed after `quatvk convert --` or given to --from / --to, and the message
 // policy: a refusal is a UsageError (or quatvk::Error) whose printable_line() text is one line of
 // printable UTF-8 of at most ~400 characters.

@@ -6,6 +6,8 @@
 
 #include <quatvk_shaders.hpp>
 
+#include "shared.h"  // binding numbers
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -46,7 +48,18 @@ TEST_CASE("context: a pipeline, buffers and commands as compute.hpp shows", "[gp
         CHECK(ctx.unified_memory() == (!staging && ctx.info().type != "discrete"));
         // compose.comp with the constant on the left: out[i] = c ⊗ b[i].
         // compose.comp: a, b, out, and the invalid-element counter (shared.h QUATVK_BATCH_BINDING_INVALID).
-        gpu::ComputePipeline pipe(ctx, gpu::spirv(quatvk_spv_compose, quatvk_spv_compose_words), {4, 32});
+        gpu::ComputePipeline pipe(ctx, QUATVK_SHADER(compose));
+        // Its interface, read from the SPIR-V: four storage buffers and a 32-byte push block.
+        CHECK(pipe.bindings() == 0b1111u);
+        CHECK(pipe.texel_bindings() == 0u);
+        CHECK(pipe.push_constant_bytes() == 32u);
+        CHECK(pipe.interface().names[QUATVK_BATCH_BINDING_INVALID] == "Invalid");
+        if (ctx.texel_reads()) {  // a, b and t as uniform texel buffers, out and the counter storage buffers
+            const gpu::ComputePipeline texel(ctx, QUATVK_SHADER(interpolate_texel));
+            CHECK(texel.bindings() == 0b11111u);
+            CHECK(texel.texel_bindings() == 0b111u);
+            CHECK(texel.push_constant_bytes() == 32u);
+        }
         gpu::Buffer a(ctx), b(ctx), out(ctx), counter(ctx);
         counter.resize(256);
         std::memset(counter.data(), 0, 8);
@@ -70,8 +83,10 @@ TEST_CASE("context: a pipeline, buffers and commands as compute.hpp shows", "[gp
             cmd.begin();
             cmd.upload(b);
             cmd.upload(counter);
-            cmd.dispatch(pipe, {a.range(), b.range(), out.range(), counter.range(0, 8)}, &push, sizeof push,
-                         gpu::group_count(n, 64));
+            cmd.dispatch(pipe,
+                         gpu::Bindings().set(0, a.range()).set(1, b.range()).set(2, out.range())
+                             .set(QUATVK_BATCH_BINDING_INVALID, counter.range(0, 8)),
+                         &push, sizeof push, gpu::group_count(n, 64));
             cmd.download(out);
             cmd.run();
             const float* r = out.as<float>();
@@ -80,10 +95,17 @@ TEST_CASE("context: a pipeline, buffers and commands as compute.hpp shows", "[gp
         }
         // Mistakes the layer catches before Vulkan sees them.
         cmd.begin();
-        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range()}, &push, sizeof push, 1), Error);
-        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range(), counter.range(0, 8)}, &push, 8, 1), Error);
-        CHECK_THROWS_AS(cmd.dispatch(pipe, {a.range(), b.range(), out.range(), counter.range(0, 8)}, &push, sizeof push, 70000),
-                        Error);
+        const gpu::Bindings all =
+            gpu::Bindings().set(0, a.range()).set(1, b.range()).set(2, out.range()).set(3, counter.range(0, 8));
+        CHECK_THROWS_WITH(cmd.dispatch(pipe, gpu::Bindings().set(0, a.range()).set(1, b.range()), &push, sizeof push, 1),
+                          Catch::Contains("compose") && Catch::Contains("binding 2 (Out), 3 (Invalid) not bound"));
+        CHECK_THROWS_WITH(cmd.dispatch(pipe, gpu::Bindings(all).set(1, a.range()), &push, sizeof push, 1),
+                          Catch::Contains("binding 1 (B) bound twice"));
+        CHECK_THROWS_WITH(cmd.dispatch(pipe, gpu::Bindings(all).set(5, a.range()), &push, sizeof push, 1),
+                          Catch::Contains("binding 5 bound, but the shader has no such binding"));
+        CHECK_THROWS_WITH(cmd.dispatch(pipe, all, &push, 8, 1),
+                          Catch::Contains("push constants are 32 bytes, the dispatch gave 8"));
+        CHECK_THROWS_AS(cmd.dispatch(pipe, all, &push, sizeof push, 70000), Error);
         cmd.submit();
         cmd.wait();
     }

@@ -23,16 +23,12 @@ anim::Crowd small_crowd(std::size_t instances, std::size_t joints, std::uint32_t
     return anim::generate_crowd(co);
 }
 
-// No Catch2 macro inside: worker threads call it (Catch2's assertions are not thread-safe);
-// a size mismatch is infinitely wrong.
-double max_abs_matrix_diff(std::span<const anim::Mat3x4> got, std::span<const anim::Mat3x4> want) {
+// The pose matrices' error (quatvk::check::relative_matrix_error, within check::pose_bounds.matrix).
+// No Catch2 macro and no exception inside: worker threads call it (Catch2's assertions are not
+// thread-safe); a size mismatch is infinitely wrong.
+double matrix_error(std::span<const anim::Mat3x4> got, std::span<const anim::Mat3x4> want) {
     if (got.size() != want.size()) return std::numeric_limits<double>::infinity();
-    double worst = 0;
-    for (std::size_t i = 0; i < got.size(); ++i)
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c)
-                worst = std::max(worst, std::abs(double(got[i].rows[r][c]) - double(want[i].rows[r][c])));
-    return worst;
+    return check::relative_matrix_error(got, want);
 }
 
 // Slerps on the GPU and returns the worst angle (rad) from the float64 CPU library.
@@ -56,8 +52,6 @@ TEST_CASE("device: one Device serves an Engine and an AnimationEngine at once", 
     ValidationWatch watch;
     const anim::Crowd crowd = small_crowd(30, 20, 11);
     const anim::PoseBatch want = anim::sample_cpu(crowd.set, crowd.instances);
-    // Matrix elements here are ≤ ~3 in size: the README's 1e-5 relative bound, as absolute.
-    constexpr double kMatrixTolerance = 3e-5;
     {
         std::optional<Device> device(std::in_place);
         CHECK(device->use_count() == 1);
@@ -72,13 +66,13 @@ TEST_CASE("device: one Device serves an Engine and an AnimationEngine at once", 
         crowd_engine.upload(crowd.set);
         // Interleaved use of both engines.
         CHECK(slerp_error(batch, 100) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
-        CHECK(max_abs_matrix_diff(crowd_engine.sample(crowd.instances).model, want.model) <= kMatrixTolerance);
+        CHECK(matrix_error(crowd_engine.sample(crowd.instances).model, want.model) <= check::pose_bounds.matrix);
         CHECK(slerp_error(batch, 200) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
 
         // Shared ownership: dropping the Device object while engines live destroys nothing.
         device.reset();
         CHECK(batch.shared_device().use_count() == 4);  // both engines, the uploaded ResidentSet, the temporary handle
-        CHECK(max_abs_matrix_diff(crowd_engine.sample(crowd.instances).model, want.model) <= kMatrixTolerance);
+        CHECK(matrix_error(crowd_engine.sample(crowd.instances).model, want.model) <= check::pose_bounds.matrix);
         CHECK(slerp_error(batch, 300) <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
     }  // the last engine takes the device with it: leaks would be reported now
     watch.check();
@@ -111,10 +105,10 @@ TEST_CASE("device: engines sharing a Device run on two threads at once", "[gpu][
             for (int k = 0; k < 20; ++k) worst_slerp = std::max(worst_slerp, slerp_error(batch, 500 + k));
         });
         for (int k = 0; k < 20; ++k)
-            worst_matrix = std::max(worst_matrix, max_abs_matrix_diff(crowd_engine.sample(crowd.instances).model, want.model));
+            worst_matrix = std::max(worst_matrix, matrix_error(crowd_engine.sample(crowd.instances).model, want.model));
         other.join();
         CHECK(worst_slerp <= gpu_tolerance(GpuOp::interpolate, GpuMode::slerp));
-        CHECK(worst_matrix <= 3e-5);
+        CHECK(worst_matrix <= check::pose_bounds.matrix);
     }
     watch.check();
 }
@@ -172,10 +166,10 @@ TEST_CASE("device: three engines over one ResidentSet sample it on three threads
                 anim::AnimationEngine frame_slot(set);  // each engine is one thread's, the set everyone's
                 for (int f = 0; f < kFrames; ++f)
                     worst[std::size_t(k)] = std::max(worst[std::size_t(k)],
-                                                     max_abs_matrix_diff(frame_slot.sample(crowd.instances).model, want.model));
+                                                     matrix_error(frame_slot.sample(crowd.instances).model, want.model));
             });
         for (std::thread& t : threads) t.join();
-        for (int k = 0; k < kThreads; ++k) CHECK(worst[std::size_t(k)] <= 3e-5);
+        for (int k = 0; k < kThreads; ++k) CHECK(worst[std::size_t(k)] <= check::pose_bounds.matrix);
     }
     watch.check();
 }

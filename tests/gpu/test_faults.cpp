@@ -29,12 +29,12 @@ constexpr double kTimeout = 0.25;  // seconds: the engines' wait_timeout_seconds
 class Spinner {
 public:
     explicit Spinner(gpu::Context& ctx)
-        : pipeline_(ctx, gpu::spirv(quatvk_spv_test_spin, quatvk_spv_test_spin_words), gpu::PipelineDesc{1, 0}),
+        : pipeline_(ctx, QUATVK_SHADER(test_spin)),
           flag_(ctx), cmd_(ctx) {
         flag_.resize(256);
         std::memset(flag_.data(), 0, 8);
         cmd_.begin();
-        cmd_.dispatch(pipeline_, {flag_.range()}, nullptr, 0, 65535, 2);
+        cmd_.dispatch(pipeline_, gpu::Bindings().set(0, flag_.range()), nullptr, 0, 65535, 2);
         cmd_.download(flag_);
         cmd_.submit();
     }

@@ -483,24 +483,6 @@ struct HostRenderer {
 #undef HOST_DEVICE_FN
 };
 
-// Largest element difference of two matrix arrays, relative to each matrix's largest element (≥ 1):
-// the animation tests' matrix metric (tests/anim, README tolerances).
-double max_relative_matrix_error(std::span<const anim::Mat3x4> got, std::span<const anim::Mat3x4> want) {
-    REQUIRE(got.size() == want.size());
-    double worst = 0;
-    for (std::size_t i = 0; i < got.size(); ++i) {
-        double scale = 1, diff = 0;
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c) {
-                scale = std::max(scale, std::abs(double(want[i].rows[r][c])));
-                const double d = std::abs(double(got[i].rows[r][c]) - double(want[i].rows[r][c]));
-                diff = std::isnan(d) ? 1e30 : std::max(diff, d);
-            }
-        worst = std::max(worst, diff / scale);
-    }
-    return worst;
-}
-
 anim::Crowd small_crowd() {
     anim::CrowdOptions o;
     o.instances = 40;
@@ -510,8 +492,6 @@ anim::Crowd small_crowd() {
     o.seed = 20261215;
     return anim::generate_crowd(o);
 }
-
-constexpr double kMatrixTolerance = 1e-5;  // README: model/skinning elements, relative (measured 2e-6)
 
 }  // namespace
 
@@ -550,9 +530,9 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
             host.record_copy(vulkan::buffer(skin));
             host.submit_and_wait();
             const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
-            const double err = max_relative_matrix_error({got, joints}, want.skinning);
+            const double err = check::relative_matrix_error({got, joints}, want.skinning);
             INFO("skinning matrices read by the host's shader vs sample_cpu: " << err);
-            CHECK(err <= kMatrixTolerance);
+            CHECK(err <= check::pose_bounds.matrix);
 
             // 2. quatvk submits and signals the host's semaphore; the host's submission waits on it.
             std::memset(host.dst_mapped, 0xff, host.dst_bytes);
@@ -563,11 +543,11 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
             host.begin();
             host.record_copy(vulkan::buffer(model));
             host.submit_and_wait(done);
-            const double err2 = max_relative_matrix_error({got, joints}, want.model);
+            const double err2 = check::relative_matrix_error({got, joints}, want.model);
             INFO("model matrices after submit_frame + semaphore vs sample_cpu: " << err2);
-            CHECK(err2 <= kMatrixTolerance);
+            CHECK(err2 <= check::pose_bounds.matrix);
             frame.wait();  // quatvk's submission (its fence) done: the host views are current too
-            CHECK(max_relative_matrix_error(model.matrices(), want.model) <= kMatrixTolerance);
+            CHECK(check::relative_matrix_error(model.matrices(), want.model) <= check::pose_bounds.matrix);
             // 3. The same with a timeline semaphore and a value, where the device has them.
             VkSemaphore tl = VK_NULL_HANDLE;
             if (host.timeline) {
@@ -579,16 +559,16 @@ TEST_CASE("interop: an adopted device samples a crowd, and the host's own shader
                 host.begin();
                 host.record_copy(vulkan::buffer(skin));
                 host.submit_and_wait(tl, 5);
-                const double err3 = max_relative_matrix_error({got, joints}, want.skinning);
+                const double err3 = check::relative_matrix_error({got, joints}, want.skinning);
                 INFO("skinning matrices after submit_frame + timeline semaphore (value 5): " << err3);
-                CHECK(err3 <= kMatrixTolerance);
+                CHECK(err3 <= check::pose_bounds.matrix);
                 frame.wait();
             } else {
                 WARN("SKIPPED timeline part: the device has no timeline semaphores");
             }
             // The one-call convenience on the same engine gives the same matrices.
             const anim::PoseView& view = engine.sample(crowd.instances);
-            CHECK(max_relative_matrix_error(view.model, want.model) <= kMatrixTolerance);
+            CHECK(check::relative_matrix_error(view.model, want.model) <= check::pose_bounds.matrix);
             // Only now has quatvk's submission that signals them completed (its fence, waited by
             // frame.wait()): a semaphore may be destroyed only after every batch using it. Before,
             // lavapipe's queue thread could still be signalling the timeline semaphore when it
@@ -732,9 +712,9 @@ TEST_CASE("interop: three frames in flight over one resident set, recorded into 
             for (std::size_t k = 0; k < 3; ++k) {
                 host.wait(host.slots[k]);
                 const auto* got = static_cast<const anim::Mat3x4*>(host.slots[k].mapped);
-                const double err = max_relative_matrix_error({got, want[k].skinning.size()}, want[k].skinning);
+                const double err = check::relative_matrix_error({got, want[k].skinning.size()}, want[k].skinning);
                 INFO("frame " << k << ": skinning matrices read by the host's shader vs sample_cpu: " << err);
-                CHECK(err <= kMatrixTolerance);
+                CHECK(err <= check::pose_bounds.matrix);
             }
         }
     }
@@ -808,14 +788,14 @@ TEST_CASE("interop: GPU-driven input, the host's own shader writes the instance 
                     const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
                     double worst = 0;
                     for (std::size_t k = 0; k < valid.size(); ++k)
-                        worst = std::max(worst, max_relative_matrix_error({got + slot[k] * stride, stride},
+                        worst = std::max(worst, check::relative_matrix_error({got + slot[k] * stride, stride},
                                                                           {want.model.data() + want.first_joint[k], stride}));
                     INFO("model matrices of the GPU-driven list vs sample_cpu of the same records: " << worst);
-                    CHECK(worst <= kMatrixTolerance);
+                    CHECK(worst <= check::pose_bounds.matrix);
                     if (frame % 2 == 1) {  // the invalid record: identity transforms in its slot
                         const anim::Mat3x4 identity{};
                         const std::vector<anim::Mat3x4> ids(stride, identity);
-                        CHECK(max_relative_matrix_error({got + 3 * stride, stride}, ids) == 0);
+                        CHECK(check::relative_matrix_error({got + 3 * stride, stride}, ids) == 0);
                     }
                     // Past the count: not written (what the frame before left there).
                     if (frame > 0)
@@ -911,12 +891,12 @@ TEST_CASE("interop: a frame submitted by quatvk signals the host's semaphore (vu
             host.record_copy(vulkan::buffer(model));
             host.submit_and_wait(done);  // the host's submission waits on quatvk's
             const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
-            const double err = max_relative_matrix_error({got, want.model.size()}, want.model);
+            const double err = check::relative_matrix_error({got, want.model.size()}, want.model);
             INFO("model matrices after submit_frame + semaphore vs sample_cpu: " << err);
-            CHECK(err <= kMatrixTolerance);
+            CHECK(err <= check::pose_bounds.matrix);
             frame.wait();  // quatvk's submission complete: the semaphore may go now
             CHECK(frame.ready());
-            CHECK(max_relative_matrix_error(model.matrices(), want.model) <= kMatrixTolerance);  // host view current
+            CHECK(check::relative_matrix_error(model.matrices(), want.model) <= check::pose_bounds.matrix);  // host view current
             host.destroy_semaphore(done);
         }
     }
@@ -950,9 +930,9 @@ TEST_CASE("interop: the animation stages recorded into the host's command buffer
             host.record_copy(vulkan::buffer(skin));
             host.submit_and_wait();
             const auto* got = static_cast<const anim::Mat3x4*>(host.dst_mapped);
-            const double err = max_relative_matrix_error({got, joints}, want.skinning);
+            const double err = check::relative_matrix_error({got, joints}, want.skinning);
             INFO("skinning matrices of the recorded stages, read by the host's shader, vs sample_cpu: " << err);
-            CHECK(err <= kMatrixTolerance);
+            CHECK(err <= check::pose_bounds.matrix);
         }
     }
     CHECK(g_messages.load() == 0);

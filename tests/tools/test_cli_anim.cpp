@@ -3,11 +3,14 @@
 #include "device_skip.hpp"
 #include "tools/run_cli.hpp"
 
+#include <quatvk/compare.hpp>
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 using quatvk::clitest::run_cli;
 using Catch::Matchers::Contains;
+using quatvk::check::crowd_bounds;  // the bounds of crowd --verify
 
 TEST_CASE("cli crowd --verify --json on a small crowd", "[cli][anim]") {
     QUATVK_REQUIRE_DEVICE();
@@ -20,7 +23,7 @@ TEST_CASE("cli crowd --verify --json on a small crowd", "[cli][anim]") {
     CHECK(j["device"] == "gpu");
     CHECK(j["joints_per_second"].get<double>() > 0);
     CHECK(j["within_tolerance"] == true);
-    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1e-6);  // the --verify tolerance (README)
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= crowd_bounds.angle);  // the --verify tolerance
     CHECK(j["max_translation_vs_cpu"].get<double>() < 1e-4);
     CHECK(j["scheme"] == "serial");
 }
@@ -62,7 +65,7 @@ TEST_CASE("cli crowd --blend K --additive: the stages beside the plain path, ver
     CHECK(j["blended_joints_per_second"].get<double>() > 0);
     CHECK(j["joints_per_second"].get<double>() > 0);
     CHECK(j["within_tolerance"] == true);
-    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1e-6);
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= crowd_bounds.angle);
     const auto text = run_cli({"crowd", "--instances", "10", "--joints", "5", "--calls", "2", "--blend", "2", "--verify"});
     REQUIRE(text.exit_code == 0);
     CHECK_THAT(text.out, Contains("blended (stages: sample 2 clip(s) per instance") && Contains("blended: GPU vs CPU"));
@@ -77,7 +80,7 @@ TEST_CASE("cli crowd --keys quantized --trs: key bytes and the error quantized k
     CHECK(fj["keys"] == "float");
     CHECK(fj["trs"] == true);
     CHECK(fj["key_count"] == 4 * 16 * 3 * 61);  // 4 clips, 16 joints × 3 tracks, 61 keys
-    CHECK(fj["max_angle_vs_cpu"].get<double>() <= 1e-6);
+    CHECK(fj["max_angle_vs_cpu"].get<double>() <= crowd_bounds.angle);
     const auto r = run_cli({"crowd", "--instances", "40", "--joints", "16", "--calls", "2", "--trs", "--keys", "quantized",
                             "--verify", "--json"}, {"QUATVK_VALIDATION=1"});
     INFO(r.err);
@@ -87,8 +90,8 @@ TEST_CASE("cli crowd --keys quantized --trs: key bytes and the error quantized k
     CHECK(j["keys"] == "quantized");
     CHECK(j["within_tolerance"] == true);
     // The angle the 48-bit keys add (src/anim/quantize.hpp: ≤ 1.5e-4 rad), and fewer key bytes.
-    CHECK(j["max_angle_vs_cpu"].get<double>() > 1e-6);
-    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1.51e-4 + 1e-6);
+    CHECK(j["max_angle_vs_cpu"].get<double>() > crowd_bounds.angle);
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= quatvk::check::quantized_bounds(0).angle);
     CHECK(j["key_bytes"].get<double>() < 0.45 * j["key_bytes_float"].get<double>());
     CHECK(j["key_bytes_float"] == fj["key_bytes"]);
     const auto text = run_cli({"crowd", "--instances", "10", "--joints", "5", "--calls", "2", "--keys", "quantized-rotations",
@@ -139,7 +142,7 @@ TEST_CASE("cli crowd --compress: verified, and within the bound of the float cli
     const auto j = nlohmann::json::parse(r.out);
     CHECK(j["compact"] == true);
     CHECK(j["within_tolerance"] == true);
-    CHECK(j["max_angle_vs_cpu"].get<double>() <= 1e-6);
+    CHECK(j["max_angle_vs_cpu"].get<double>() <= crowd_bounds.angle);
     CHECK(j["virtual_vertex_vs_float"]["max"].get<double>() <= 1e-4);  // CompressOptions' default bound, meters
     CHECK(j["virtual_vertex_vs_float"]["max"].get<double>() > 0);
     CHECK(j["key_bytes"].get<double>() * 5 < j["key_bytes_float"].get<double>());

@@ -7,6 +7,7 @@
 #include "device_skip.hpp"
 #include "tools/run_cli.hpp"
 
+#include <quatvk/compare.hpp>
 #include <quatvk/rotation.hpp>
 
 #include <catch2/catch.hpp>
@@ -500,5 +501,5 @@ TEST_CASE("cli build --compress on CMU motion capture: within the bound, info, s
         const glm::dquat qb(std::stod(b[6]), std::stod(b[3]), std::stod(b[4]), std::stod(b[5]));
         worst = std::max(worst, quatvk::angle_between(qa, qb));
     }
-    CHECK(worst <= 1e-6);  // the pose tolerance (docs/accuracy.md)
+    CHECK(worst <= quatvk::check::pose_bounds.angle);  // the pose tolerance (docs/accuracy.md)
 }

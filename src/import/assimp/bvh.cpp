@@ -32,15 +32,9 @@ double number(const std::string& path, std::size_t line, const std::string& w, c
     return v;
 }
 
-}  // namespace
-
-BvhMotion read_bvh(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(path, "cannot open the file");
-    BvhMotion m;
+// The hierarchy as words, read up to MOTION; `line_no` is left on the MOTION line for the frame reader.
+Words read_hierarchy_words(std::istream& in, const std::string& path, std::size_t& line_no) {
     std::string text_line;
-    std::size_t line_no = 0;
-    // The hierarchy: read as words up to MOTION.
     Words w;
     bool motion = false;
     while (!motion && std::getline(in, text_line)) {
@@ -57,6 +51,11 @@ BvhMotion read_bvh(const std::string& path) {
         }
     }
     if (!motion) fail(path, "no MOTION section");
+    return w;
+}
+
+// Joints and their channels from the hierarchy's words, into `m`.
+void parse_hierarchy(const std::string& path, Words& w, BvhMotion& m) {
     auto next = [&](const char* what) -> const std::string& {
         if (w.done()) fail(path, std::string("the hierarchy ends where ") + what + " was expected");
         return w.word[w.at++];
@@ -103,8 +102,10 @@ BvhMotion read_bvh(const std::string& path) {
     }
     if (!open.empty()) fail(path, "the hierarchy's joint " + m.joints[std::size_t(open.back())].name + " is not closed");
     if (m.joints.empty()) fail(path, "the hierarchy has no ROOT");
+}
 
-    // "Frames: N", "Frame Time: T", then one line of `channels` values per frame.
+// "Frames: N", "Frame Time: T", then one line of `channels` values per frame, into `m`.
+void read_frames(std::istream& in, const std::string& path, std::size_t& line_no, BvhMotion& m) {
     auto header = [&](const std::string& label) {
         std::string l;
         while (std::getline(in, l)) {
@@ -126,6 +127,7 @@ BvhMotion read_bvh(const std::string& path) {
     if (!(frame_time > 0)) fail(path, "line " + std::to_string(line_no) + ": a frame time of " + std::to_string(frame_time) + " s (positive expected)");
     m.values.reserve(m.frames * m.channels);
     std::size_t frame = 0;
+    std::string text_line;
     while (std::getline(in, text_line)) {
         ++line_no;
         std::istringstream ls(text_line);
@@ -144,6 +146,18 @@ BvhMotion read_bvh(const std::string& path) {
     }
     if (frame < m.frames)
         fail(path, "the file declares " + std::to_string(m.frames) + " frames (Frames:) but has " + std::to_string(frame) + " frame lines");
+}
+
+}  // namespace
+
+BvhMotion read_bvh(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(path, "cannot open the file");
+    BvhMotion m;
+    std::size_t line_no = 0;
+    Words w = read_hierarchy_words(in, path, line_no);
+    parse_hierarchy(path, w, m);
+    read_frames(in, path, line_no, m);
     return m;
 }
 

@@ -463,6 +463,68 @@ std::vector<glm::vec3> read_vec3s(const std::string& path, const std::string& wh
     return out;
 }
 
+// Positions, normals, tangents (with their handedness) and texture coordinates of `count` vertices.
+void read_vertices(const std::string& path, const std::string& who, const aiMesh& mesh, std::size_t count, anim::Mesh& out) {
+    out.positions = read_vec3s(path, who + " position", mesh.mVertices, count);
+    if (mesh.mNormals) {
+        out.normals = read_vec3s(path, who + " normal", mesh.mNormals, count);
+        out.file_normals = true;
+    }
+    if (mesh.mTangents && mesh.mBitangents && mesh.mNormals) {
+        const auto t = read_vec3s(path, who + " tangent", mesh.mTangents, count);
+        const auto b = read_vec3s(path, who + " bitangent", mesh.mBitangents, count);
+        for (std::size_t v = 0; v < count; ++v)  // handedness: does n × t point along b?
+            out.tangents.emplace_back(t[v], glm::dot(glm::cross(out.normals[v], t[v]), b[v]) < 0 ? -1.0f : 1.0f);
+    }
+    if (mesh.mTextureCoords[0])  // glTF's v runs down the image, assimp's up
+        for (std::size_t v = 0; v < count; ++v)
+            out.texcoords.emplace_back(mesh.mTextureCoords[0][v].x, 1.0f - mesh.mTextureCoords[0][v].y);
+}
+
+// The triangles' indices, each checked against `count`; points and lines counted and skipped.
+void read_faces(const std::string& path, const std::string& who, const aiMesh& mesh, std::size_t count, MeshTally& tally,
+                anim::Mesh& out) {
+    if (mesh.mNumFaces && !mesh.mFaces) fail(path, who + " lists faces but holds none");
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices != 3) {  // points and lines
+            ++tally.non_triangle_faces;
+            continue;
+        }
+        if (!face.mIndices) fail(path, who + " face " + std::to_string(f) + " has no indices");
+        for (unsigned k = 0; k < 3; ++k) {
+            if (face.mIndices[k] >= count)
+                fail(path, who + " face " + std::to_string(f) + " index " + std::to_string(face.mIndices[k]) + " is out of range (" +
+                               std::to_string(count) + " vertices)");
+            out.indices.push_back(face.mIndices[k]);
+        }
+    }
+}
+
+// The anim meshes as morph targets (deltas from the mesh's attributes) and their default weights.
+void read_morph_targets(const std::string& path, const std::string& who, const aiMesh& mesh, std::size_t count, anim::Mesh& out) {
+    if (!mesh.mAnimMeshes) fail(path, who + " lists morph targets but holds none");
+    for (unsigned k = 0; k < mesh.mNumAnimMeshes; ++k) {
+        const aiAnimMesh* am = mesh.mAnimMeshes[k];
+        const std::string tw = who + " morph target " + std::to_string(k);
+        if (!am) fail(path, tw + " is missing");
+        if (am->mNumVertices != count)
+            fail(path, tw + " has " + std::to_string(am->mNumVertices) + " vertices, the mesh " + std::to_string(count));
+        anim::MorphTarget target;  // assimp keeps whole attributes: the deltas are their differences
+        if (am->mVertices) {
+            target.positions = read_vec3s(path, tw + " position", am->mVertices, count);
+            for (std::size_t v = 0; v < count; ++v) target.positions[v] -= out.positions[v];
+        }
+        if (am->mNormals && out.file_normals) {
+            target.normals = read_vec3s(path, tw + " normal", am->mNormals, count);
+            for (std::size_t v = 0; v < count; ++v) target.normals[v] -= out.normals[v];
+        }
+        if (!std::isfinite(am->mWeight)) fail(path, tw + " weight is not finite");
+        out.targets.push_back(std::move(target));
+        out.default_weights.push_back(am->mWeight);
+    }
+}
+
 // --- Root transform -------------------------------------------------------------------------
 
 // FBX's axis and unit metadata as the matrix to glTF's frame (meters, +Y up, +Z front, +X right).
@@ -581,18 +643,10 @@ void apply_root_transform(const std::string& path, const glm::dmat4& c, gltf::As
     asset.notes.push_back("the root transform (a mirror) is joint 0, 'quatvk_root_transform'");
 }
 
-}  // namespace
+// --- The scene, in convert_scene's order ---------------------------------------------------
 
-gltf::Asset convert_scene(const aiScene& scene, const std::string& path) {
-    gltf::Asset asset;
-    asset.path = path;
-    asset.format = "assimp";
-    aiString format;
-    if (scene.mMetaData && scene.mMetaData->Get("SourceAsset_Format", format)) asset.format = text(format);
-
-    // Skeleton.
-    const Walk w = walk_nodes(scene, path);
-    const NameMap names = map_names(w);
+// The joints (pivot helpers collapsed) with their rest poses, and the node ↔ joint maps.
+void build_skeleton(const std::string& path, const Walk& w, const NameMap& names, gltf::Asset& asset) {
     for (const std::string& d : names.duplicates)
         asset.notes.push_back("several nodes are named " + quoted(d) + ": channels and bones of that name bind to the first (as assimp's)");
     if (!w.kept_helpers.empty())
@@ -613,115 +667,70 @@ gltf::Asset convert_scene(const aiScene& scene, const std::string& path) {
     asset.node_of_joint.assign(joints, -1);
     for (std::size_t i = 0; i < w.nodes.size(); ++i)
         if (w.nodes[i] == w.joints[std::size_t(w.joint_of_node[i])].chain.back()) asset.node_of_joint[std::size_t(w.joint_of_node[i])] = int(i);
+}
 
-    // Meshes and skins.
-    if (scene.mNumMeshes && !scene.mMeshes) fail(path, "the scene lists " + std::to_string(scene.mNumMeshes) + " meshes but holds none");
-    std::vector<glm::mat4> inverse_bind(joints, glm::mat4(1.0f));
-    std::vector<int> bound_by(joints, -1);
+// What reading the meshes gathers for the skins, and for the animations' morph channels.
+struct MeshPass {
+    std::vector<glm::mat4> inverse_bind;
+    std::vector<int> bound_by;
     std::set<std::string> conflicts;
     std::set<unsigned> skinned_meshes;
     MeshTally tally;
     std::map<int, std::size_t> targets_of_joint;  // a node's morph slot: K
     std::map<int, std::vector<float>> defaults_of_joint;
     std::map<unsigned, int> joint_of_mesh;  // first node instancing each mesh (morph channels name meshes)
-    for (std::size_t i = 0; i < w.nodes.size(); ++i) {
-        const aiNode& node = *w.nodes[i];
-        if (node.mNumMeshes && !node.mMeshes) fail(path, "node " + quoted(text(node.mName)) + " lists meshes but holds none");
-        const int node_joint = w.joint_of_node[i];
-        for (unsigned m = 0; m < node.mNumMeshes; ++m) {
-            const unsigned mi = node.mMeshes[m];
-            if (mi >= scene.mNumMeshes || !scene.mMeshes[mi])
-                fail(path, "node " + quoted(text(node.mName)) + " refers to mesh " + std::to_string(mi) + ", which does not exist (the scene has " +
-                               std::to_string(scene.mNumMeshes) + ")");
-            const aiMesh& mesh = *scene.mMeshes[mi];
-            const std::string who = "mesh " + std::to_string(mi) + " " + quoted(text(mesh.mName));
-            joint_of_mesh.emplace(mi, node_joint);
-            if (mesh.mNumBones == 0 && mesh.mNumAnimMeshes == 0) {
-                ++tally.plain;
-                continue;
-            }
-            if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) && mesh.mNumFaces) {
-                ++tally.without_triangles;
-                continue;
-            }
-            const std::size_t count = mesh.mNumVertices;
-            if (count >= kMaxVertices) fail(path, who + " has over 2^24 vertices");
-            if (count && !mesh.mVertices) fail(path, who + " has " + std::to_string(count) + " vertices but no positions");
-            anim::Mesh out;
-            out.name = text(mesh.mName);
-            out.mesh = int(mi);
-            out.primitive = 0;
-            out.node_joint = node_joint;
-            out.positions = read_vec3s(path, who + " position", mesh.mVertices, count);
-            if (mesh.mNormals) {
-                out.normals = read_vec3s(path, who + " normal", mesh.mNormals, count);
-                out.file_normals = true;
-            }
-            if (mesh.mTangents && mesh.mBitangents && mesh.mNormals) {
-                const auto t = read_vec3s(path, who + " tangent", mesh.mTangents, count);
-                const auto b = read_vec3s(path, who + " bitangent", mesh.mBitangents, count);
-                for (std::size_t v = 0; v < count; ++v)  // handedness: does n × t point along b?
-                    out.tangents.emplace_back(t[v], glm::dot(glm::cross(out.normals[v], t[v]), b[v]) < 0 ? -1.0f : 1.0f);
-            }
-            if (mesh.mTextureCoords[0])  // glTF's v runs down the image, assimp's up
-                for (std::size_t v = 0; v < count; ++v)
-                    out.texcoords.emplace_back(mesh.mTextureCoords[0][v].x, 1.0f - mesh.mTextureCoords[0][v].y);
-            if (mesh.mNumFaces && !mesh.mFaces) fail(path, who + " lists faces but holds none");
-            for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
-                const aiFace& face = mesh.mFaces[f];
-                if (face.mNumIndices != 3) {  // points and lines
-                    ++tally.non_triangle_faces;
-                    continue;
-                }
-                if (!face.mIndices) fail(path, who + " face " + std::to_string(f) + " has no indices");
-                for (unsigned k = 0; k < 3; ++k) {
-                    if (face.mIndices[k] >= count)
-                        fail(path, who + " face " + std::to_string(f) + " index " + std::to_string(face.mIndices[k]) + " is out of range (" +
-                                       std::to_string(count) + " vertices)");
-                    out.indices.push_back(face.mIndices[k]);
-                }
-            }
-            if (mesh.mNumBones) {
-                read_bones(path, who, mesh, names, w, inverse_bind, bound_by, int(mi), conflicts, tally, node_joint, out);
-                skinned_meshes.insert(mi);
-            }
-            if (mesh.mNumAnimMeshes) {
-                if (!mesh.mAnimMeshes) fail(path, who + " lists morph targets but holds none");
-                for (unsigned k = 0; k < mesh.mNumAnimMeshes; ++k) {
-                    const aiAnimMesh* am = mesh.mAnimMeshes[k];
-                    const std::string tw = who + " morph target " + std::to_string(k);
-                    if (!am) fail(path, tw + " is missing");
-                    if (am->mNumVertices != count)
-                        fail(path, tw + " has " + std::to_string(am->mNumVertices) + " vertices, the mesh " + std::to_string(count));
-                    anim::MorphTarget target;  // assimp keeps whole attributes: the deltas are their differences
-                    if (am->mVertices) {
-                        target.positions = read_vec3s(path, tw + " position", am->mVertices, count);
-                        for (std::size_t v = 0; v < count; ++v) target.positions[v] -= out.positions[v];
-                    }
-                    if (am->mNormals && out.file_normals) {
-                        target.normals = read_vec3s(path, tw + " normal", am->mNormals, count);
-                        for (std::size_t v = 0; v < count; ++v) target.normals[v] -= out.normals[v];
-                    }
-                    if (!std::isfinite(am->mWeight)) fail(path, tw + " weight is not finite");
-                    out.targets.push_back(std::move(target));
-                    out.default_weights.push_back(am->mWeight);
-                }
-                auto [slot, fresh] = targets_of_joint.emplace(node_joint, out.targets.size());
-                if (!fresh && slot->second != out.targets.size())
-                    fail(path, who + " has " + std::to_string(out.targets.size()) + " morph targets, another mesh of node " +
-                                   quoted(text(node.mName)) + " " + std::to_string(slot->second));
-                if (fresh) defaults_of_joint[node_joint] = out.default_weights;
-            }
-            if (!out.file_normals) import::set_face_normals(out);
-            asset.meshes.push_back(std::move(out));
-        }
+};
+
+// One mesh `mi` instanced by `node`: into asset.meshes when it has bones or morph targets and triangles.
+void read_mesh(const std::string& path, const aiNode& node, const aiMesh& mesh, unsigned mi, int node_joint, const NameMap& names,
+               const Walk& w, MeshPass& pass, gltf::Asset& asset) {
+    const std::string who = "mesh " + std::to_string(mi) + " " + quoted(text(mesh.mName));
+    pass.joint_of_mesh.emplace(mi, node_joint);
+    if (mesh.mNumBones == 0 && mesh.mNumAnimMeshes == 0) {
+        ++pass.tally.plain;
+        return;
     }
-    asset.skin_count = skinned_meshes.size();
-    if (!skinned_meshes.empty()) sk.inverse_bind = inverse_bind;
-    for (const auto& [joint, k] : targets_of_joint) sk.morph_slots.push_back({joint, defaults_of_joint[joint]});
-    if (!conflicts.empty())
-        asset.notes.push_back(std::to_string(conflicts.size()) + " bone(s) with different offset matrices in different meshes, e.g. " +
-                              quoted(*conflicts.begin()) + ": the first mesh's kept");
+    if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) && mesh.mNumFaces) {
+        ++pass.tally.without_triangles;
+        return;
+    }
+    const std::size_t count = mesh.mNumVertices;
+    if (count >= kMaxVertices) fail(path, who + " has over 2^24 vertices");
+    if (count && !mesh.mVertices) fail(path, who + " has " + std::to_string(count) + " vertices but no positions");
+    anim::Mesh out;
+    out.name = text(mesh.mName);
+    out.mesh = int(mi);
+    out.primitive = 0;
+    out.node_joint = node_joint;
+    read_vertices(path, who, mesh, count, out);
+    read_faces(path, who, mesh, count, pass.tally, out);
+    if (mesh.mNumBones) {
+        read_bones(path, who, mesh, names, w, pass.inverse_bind, pass.bound_by, int(mi), pass.conflicts, pass.tally, node_joint, out);
+        pass.skinned_meshes.insert(mi);
+    }
+    if (mesh.mNumAnimMeshes) {
+        read_morph_targets(path, who, mesh, count, out);
+        auto [slot, fresh] = pass.targets_of_joint.emplace(node_joint, out.targets.size());
+        if (!fresh && slot->second != out.targets.size())
+            fail(path, who + " has " + std::to_string(out.targets.size()) + " morph targets, another mesh of node " +
+                           quoted(text(node.mName)) + " " + std::to_string(slot->second));
+        if (fresh) pass.defaults_of_joint[node_joint] = out.default_weights;
+    }
+    if (!out.file_normals) import::set_face_normals(out);
+    asset.meshes.push_back(std::move(out));
+}
+
+// The skins' inverse binds and the morph slots into the skeleton, notes on what was left out, and
+// the skeleton and meshes validated.
+void finish_meshes(const std::string& path, std::size_t joints, MeshPass& pass, gltf::Asset& asset) {
+    anim::Skeleton& sk = asset.skeleton;
+    const MeshTally& tally = pass.tally;
+    asset.skin_count = pass.skinned_meshes.size();
+    if (!pass.skinned_meshes.empty()) sk.inverse_bind = pass.inverse_bind;
+    for (const auto& [joint, k] : pass.targets_of_joint) sk.morph_slots.push_back({joint, pass.defaults_of_joint[joint]});
+    if (!pass.conflicts.empty())
+        asset.notes.push_back(std::to_string(pass.conflicts.size()) + " bone(s) with different offset matrices in different meshes, e.g. " +
+                              quoted(*pass.conflicts.begin()) + ": the first mesh's kept");
     if (tally.plain) asset.notes.push_back(std::to_string(tally.plain) + " mesh(es) without bones or morph targets ignored");
     if (tally.without_triangles) asset.notes.push_back(std::to_string(tally.without_triangles) + " skinned or morphed mesh(es) without triangles ignored");
     if (tally.non_triangle_faces) asset.notes.push_back(std::to_string(tally.non_triangle_faces) + " point or line face(s) of skinned meshes ignored");
@@ -735,123 +744,190 @@ gltf::Asset convert_scene(const aiScene& scene, const std::string& path) {
     } catch (const Error& e) {
         fail(path, e.what());
     }
+}
 
-    // Animations.
-    if (scene.mNumAnimations && !scene.mAnimations) fail(path, "the scene lists animations but holds none");
-    for (unsigned a = 0; a < scene.mNumAnimations; ++a) {
-        const aiAnimation* an = scene.mAnimations[a];
-        if (!an) fail(path, "animation " + std::to_string(a) + " is missing");
-        const std::string aname = text(an->mName).empty() ? "animation " + std::to_string(a) : text(an->mName);
-        const std::string awho = "animation " + quoted(aname);
-        double tps = an->mTicksPerSecond;
-        if (tps == 0) {
-            tps = 25;
-            asset.notes.push_back(awho + ": ticks per second 0 (unset), read as 25");
+// Meshes and skins, node by node in walk order.
+MeshPass read_meshes(const aiScene& scene, const std::string& path, const Walk& w, const NameMap& names, gltf::Asset& asset) {
+    if (scene.mNumMeshes && !scene.mMeshes) fail(path, "the scene lists " + std::to_string(scene.mNumMeshes) + " meshes but holds none");
+    const std::size_t joints = w.joints.size();
+    MeshPass pass;
+    pass.inverse_bind.assign(joints, glm::mat4(1.0f));
+    pass.bound_by.assign(joints, -1);
+    for (std::size_t i = 0; i < w.nodes.size(); ++i) {
+        const aiNode& node = *w.nodes[i];
+        if (node.mNumMeshes && !node.mMeshes) fail(path, "node " + quoted(text(node.mName)) + " lists meshes but holds none");
+        const int node_joint = w.joint_of_node[i];
+        for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+            const unsigned mi = node.mMeshes[m];
+            if (mi >= scene.mNumMeshes || !scene.mMeshes[mi])
+                fail(path, "node " + quoted(text(node.mName)) + " refers to mesh " + std::to_string(mi) + ", which does not exist (the scene has " +
+                               std::to_string(scene.mNumMeshes) + ")");
+            read_mesh(path, node, *scene.mMeshes[mi], mi, node_joint, names, w, pass, asset);
         }
-        if (!std::isfinite(tps) || !(tps > 0)) fail(path, awho + ": ticks per second " + std::to_string(tps) + " is not a positive number");
-        if (an->mNumChannels && !an->mChannels) fail(path, awho + " lists channels but holds none");
-        gltf::AnimationSummary sum;
-        sum.name = aname;
-        // Channels by joint and place in the joint's chain.
-        std::map<int, std::vector<std::pair<int, Channel>>> by_joint;
-        std::set<std::pair<int, int>> taken;
-        std::vector<std::string> unknown;
-        for (unsigned c = 0; c < an->mNumChannels; ++c) {
-            const aiNodeAnim* ch = an->mChannels[c];
-            if (!ch) fail(path, awho + " channel " + std::to_string(c) + " is missing");
-            const std::string cname = text(ch->mNodeName);
-            const std::string cwho = awho + " channel " + quoted(cname);
-            check_behaviour(path, cwho, "pre", ch->mPreState);
-            check_behaviour(path, cwho, "post", ch->mPostState);
-            const auto found = names.at.find(cname);
-            if (found == names.at.end()) {
-                unknown.push_back(cname);
-                continue;
-            }
-            if (!taken.insert(found->second).second) fail(path, cwho + " animates a node that another channel of the animation animates");
-            by_joint[found->second.first].push_back({int(c), {ch, cwho}});
+    }
+    finish_meshes(path, joints, pass, asset);
+    return pass;
+}
+
+// Channels by joint and place in the joint's chain; the names of those that name no node into `unknown`.
+std::map<int, std::vector<std::pair<int, Channel>>> channels_by_joint(const std::string& path, const std::string& awho, const aiAnimation& an,
+                                                                      const NameMap& names, std::vector<std::string>& unknown) {
+    std::map<int, std::vector<std::pair<int, Channel>>> by_joint;
+    std::set<std::pair<int, int>> taken;
+    for (unsigned c = 0; c < an.mNumChannels; ++c) {
+        const aiNodeAnim* ch = an.mChannels[c];
+        if (!ch) fail(path, awho + " channel " + std::to_string(c) + " is missing");
+        const std::string cname = text(ch->mNodeName);
+        const std::string cwho = awho + " channel " + quoted(cname);
+        check_behaviour(path, cwho, "pre", ch->mPreState);
+        check_behaviour(path, cwho, "post", ch->mPostState);
+        const auto found = names.at.find(cname);
+        if (found == names.at.end()) {
+            unknown.push_back(cname);
+            continue;
         }
-        sum.ignored_channels = int(unknown.size());
-        if (!unknown.empty())
-            asset.notes.push_back(awho + ": " + std::to_string(unknown.size()) + " channel(s) naming no node ignored, e.g. " + quoted(unknown.front()));
-        std::vector<anim::Track> tracks;
-        for (const auto& [joint, chans] : by_joint) {
-            const Joint& j = w.joints[std::size_t(joint)];
-            std::vector<Keys> keys;
-            keys.reserve(chans.size());
-            for (const auto& [c, ch] : chans) keys.push_back(read_channel(path, ch, tps));
-            const int source = chans.front().first;
-            if (j.chain.size() == 1) {
-                direct_tracks(joint, keys.front(), source, tracks);
-            } else {
-                std::vector<const Keys*> per_node(j.chain.size(), nullptr);
-                for (std::size_t i = 0; i < chans.size(); ++i) per_node[std::size_t(names.at.at(text(chans[i].second.anim->mNodeName)).second)] = &keys[i];
-                resampled_tracks(path, joint, j, per_node, source, tracks);
-            }
+        if (!taken.insert(found->second).second) fail(path, cwho + " animates a node that another channel of the animation animates");
+        by_joint[found->second.first].push_back({int(c), {ch, cwho}});
+    }
+    return by_joint;
+}
+
+// Each joint's T, R and S tracks: its channel's keys as they are, or a pivot chain's resampled.
+std::vector<anim::Track> joint_tracks(const std::string& path, const Walk& w, const NameMap& names,
+                                      const std::map<int, std::vector<std::pair<int, Channel>>>& by_joint, double tps) {
+    std::vector<anim::Track> tracks;
+    for (const auto& [joint, chans] : by_joint) {
+        const Joint& j = w.joints[std::size_t(joint)];
+        std::vector<Keys> keys;
+        keys.reserve(chans.size());
+        for (const auto& [c, ch] : chans) keys.push_back(read_channel(path, ch, tps));
+        const int source = chans.front().first;
+        if (j.chain.size() == 1) {
+            direct_tracks(joint, keys.front(), source, tracks);
+        } else {
+            std::vector<const Keys*> per_node(j.chain.size(), nullptr);
+            for (std::size_t i = 0; i < chans.size(); ++i) per_node[std::size_t(names.at.at(text(chans[i].second.anim->mNodeName)).second)] = &keys[i];
+            resampled_tracks(path, joint, j, per_node, source, tracks);
         }
-        std::vector<anim::WeightTrack> weight_tracks;
-        if (an->mNumMorphMeshChannels && !an->mMorphMeshChannels) fail(path, awho + " lists morph channels but holds none");
-        for (unsigned c = 0; c < an->mNumMorphMeshChannels; ++c) {
-            const aiMeshMorphAnim* m = an->mMorphMeshChannels[c];
-            if (!m) fail(path, awho + " morph channel " + std::to_string(c) + " is missing");
-            const std::string mname = text(m->mName);
-            const std::string mwho = awho + " morph channel " + quoted(mname);
-            // It names a node (glTF, FBX) or a mesh; the node's morph slot is what it drives.
-            int joint = -1;
-            if (auto f = names.at.find(mname); f != names.at.end()) joint = f->second.first;
-            for (unsigned mi = 0; joint < 0 && mi < scene.mNumMeshes; ++mi)
-                if (scene.mMeshes[mi] && text(scene.mMeshes[mi]->mName) == mname && joint_of_mesh.count(mi)) joint = joint_of_mesh[mi];
-            const auto slot = targets_of_joint.find(joint);
-            if (slot == targets_of_joint.end()) fail(path, mwho + " names no node or mesh with morph targets");
-            morph_track(path, mwho, *m, joint, slot->second, tps, int(an->mNumChannels + c), weight_tracks);
-            ++sum.weights_channels;
+    }
+    return tracks;
+}
+
+// The morph channels as weight tracks of the morph slots they drive, counted in `sum`.
+std::vector<anim::WeightTrack> morph_tracks(const aiScene& scene, const std::string& path, const std::string& awho, const aiAnimation& an,
+                                            const NameMap& names, const MeshPass& meshes, double tps, gltf::AnimationSummary& sum) {
+    std::vector<anim::WeightTrack> weight_tracks;
+    if (an.mNumMorphMeshChannels && !an.mMorphMeshChannels) fail(path, awho + " lists morph channels but holds none");
+    for (unsigned c = 0; c < an.mNumMorphMeshChannels; ++c) {
+        const aiMeshMorphAnim* m = an.mMorphMeshChannels[c];
+        if (!m) fail(path, awho + " morph channel " + std::to_string(c) + " is missing");
+        const std::string mname = text(m->mName);
+        const std::string mwho = awho + " morph channel " + quoted(mname);
+        // It names a node (glTF, FBX) or a mesh; the node's morph slot is what it drives.
+        int joint = -1;
+        if (auto f = names.at.find(mname); f != names.at.end()) joint = f->second.first;
+        for (unsigned mi = 0; joint < 0 && mi < scene.mNumMeshes; ++mi)
+            if (scene.mMeshes[mi] && text(scene.mMeshes[mi]->mName) == mname && meshes.joint_of_mesh.count(mi)) joint = meshes.joint_of_mesh.at(mi);
+        const auto slot = meshes.targets_of_joint.find(joint);
+        if (slot == meshes.targets_of_joint.end()) fail(path, mwho + " names no node or mesh with morph targets");
+        morph_track(path, mwho, *m, joint, slot->second, tps, int(an.mNumChannels + c), weight_tracks);
+        ++sum.weights_channels;
+    }
+    return weight_tracks;
+}
+
+// The tracks' paths, interpolations (all linear) and key counts in `sum`.
+void count_tracks(const std::vector<anim::Track>& tracks, gltf::AnimationSummary& sum) {
+    for (const anim::Track& t : tracks) {
+        switch (t.path) {
+            case anim::TrackPath::rotation: ++sum.rotation_channels; break;
+            case anim::TrackPath::translation: ++sum.translation_channels; break;
+            case anim::TrackPath::scale: ++sum.scale_channels; break;
         }
-        if (an->mNumMeshChannels)
-            asset.notes.push_back(awho + ": " + std::to_string(an->mNumMeshChannels) + " vertex-animation channel(s) ignored");
-        for (const anim::Track& t : tracks) {
-            switch (t.path) {
-                case anim::TrackPath::rotation: ++sum.rotation_channels; break;
-                case anim::TrackPath::translation: ++sum.translation_channels; break;
-                case anim::TrackPath::scale: ++sum.scale_channels; break;
-            }
-            ++sum.linear_channels;
-        }
-        sum.linear_channels += sum.weights_channels;
-        for (std::size_t i = 0; i < tracks.size(); ++i) {
-            sum.min_keys = i == 0 ? tracks[i].times.size() : std::min(sum.min_keys, tracks[i].times.size());
-            sum.max_keys = std::max(sum.max_keys, tracks[i].times.size());
-        }
+        ++sum.linear_channels;
+    }
+    sum.linear_channels += sum.weights_channels;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+        sum.min_keys = i == 0 ? tracks[i].times.size() : std::min(sum.min_keys, tracks[i].times.size());
+        sum.max_keys = std::max(sum.max_keys, tracks[i].times.size());
+    }
+}
+
+// Animation `a` as a clip and its summary.
+void read_animation(const aiScene& scene, unsigned a, const std::string& path, const Walk& w, const NameMap& names, const MeshPass& meshes,
+                    gltf::Asset& asset) {
+    const aiAnimation* an = scene.mAnimations[a];
+    if (!an) fail(path, "animation " + std::to_string(a) + " is missing");
+    const std::string aname = text(an->mName).empty() ? "animation " + std::to_string(a) : text(an->mName);
+    const std::string awho = "animation " + quoted(aname);
+    double tps = an->mTicksPerSecond;
+    if (tps == 0) {
+        tps = 25;
+        asset.notes.push_back(awho + ": ticks per second 0 (unset), read as 25");
+    }
+    if (!std::isfinite(tps) || !(tps > 0)) fail(path, awho + ": ticks per second " + std::to_string(tps) + " is not a positive number");
+    if (an->mNumChannels && !an->mChannels) fail(path, awho + " lists channels but holds none");
+    gltf::AnimationSummary sum;
+    sum.name = aname;
+    std::vector<std::string> unknown;
+    const auto by_joint = channels_by_joint(path, awho, *an, names, unknown);
+    sum.ignored_channels = int(unknown.size());
+    if (!unknown.empty())
+        asset.notes.push_back(awho + ": " + std::to_string(unknown.size()) + " channel(s) naming no node ignored, e.g. " + quoted(unknown.front()));
+    std::vector<anim::Track> tracks = joint_tracks(path, w, names, by_joint, tps);
+    std::vector<anim::WeightTrack> weight_tracks = morph_tracks(scene, path, awho, *an, names, meshes, tps, sum);
+    if (an->mNumMeshChannels)
+        asset.notes.push_back(awho + ": " + std::to_string(an->mNumMeshChannels) + " vertex-animation channel(s) ignored");
+    count_tracks(tracks, sum);
+    try {
+        asset.clips.push_back(anim::Clip::build(aname, std::move(tracks), w.joints.size(), std::move(weight_tracks)));
+    } catch (const Error& e) {
+        fail(path, awho + ": " + e.what());
+    }
+    sum.start_time = asset.clips.back().start_time;
+    sum.end_time = asset.clips.back().end_time;
+    asset.animations.push_back(std::move(sum));
+}
+
+// FBX units and axes, once, above the roots; the skeleton and clips checked again with them.
+void apply_fbx_units_and_axes(const aiScene& scene, const std::string& path, gltf::Asset& asset) {
+    const glm::dmat4 c = fbx_root_transform(path, scene.mMetaData);
+    if (is_identity(c)) return;
+    apply_root_transform(path, c, asset);
+    try {
+        asset.skeleton.validate();
+    } catch (const Error& e) {
+        fail(path, e.what());
+    }
+    // The root joints' keys moved with it: checked again, as built (a huge
+    // UnitScaleFactor takes a translation key past float's range).
+    for (const anim::Clip& clip : asset.clips) {
         try {
-            asset.clips.push_back(anim::Clip::build(aname, std::move(tracks), joints, std::move(weight_tracks)));
+            (void)anim::Clip::build(clip.name, clip.tracks, asset.skeleton.joint_count(), clip.weight_tracks);
         } catch (const Error& e) {
-            fail(path, awho + ": " + e.what());
+            fail(path, std::string("with the root transform of the file's metadata applied, ") + e.what());
         }
-        sum.start_time = asset.clips.back().start_time;
-        sum.end_time = asset.clips.back().end_time;
-        asset.animations.push_back(std::move(sum));
     }
+}
 
-    // FBX units and axes, once, above the roots.
-    if (asset.format.find("FBX") != std::string::npos) {
-        const glm::dmat4 c = fbx_root_transform(path, scene.mMetaData);
-        if (!is_identity(c)) {
-            apply_root_transform(path, c, asset);
-            try {
-                asset.skeleton.validate();
-            } catch (const Error& e) {
-                fail(path, e.what());
-            }
-            // The root joints' keys moved with it: checked again, as built (a huge
-            // UnitScaleFactor takes a translation key past float's range).
-            for (const anim::Clip& clip : asset.clips) {
-                try {
-                    (void)anim::Clip::build(clip.name, clip.tracks, asset.skeleton.joint_count(), clip.weight_tracks);
-                } catch (const Error& e) {
-                    fail(path, std::string("with the root transform of the file's metadata applied, ") + e.what());
-                }
-            }
-        }
-    }
+}  // namespace
+
+gltf::Asset convert_scene(const aiScene& scene, const std::string& path) {
+    gltf::Asset asset;
+    asset.path = path;
+    asset.format = "assimp";
+    aiString format;
+    if (scene.mMetaData && scene.mMetaData->Get("SourceAsset_Format", format)) asset.format = text(format);
+
+    const Walk w = walk_nodes(scene, path);
+    const NameMap names = map_names(w);
+    build_skeleton(path, w, names, asset);
+    const MeshPass meshes = read_meshes(scene, path, w, names, asset);
+
+    if (scene.mNumAnimations && !scene.mAnimations) fail(path, "the scene lists animations but holds none");
+    for (unsigned a = 0; a < scene.mNumAnimations; ++a) read_animation(scene, a, path, w, names, meshes, asset);
+
+    if (asset.format.find("FBX") != std::string::npos) apply_fbx_units_and_axes(scene, path, asset);
     return asset;
 }
 

@@ -176,19 +176,14 @@ void check_slice_on_gpu(const char* file, bool grid) {
         angle = std::max(angle, quatvk::angle_between(glm::dquat(gpu.local[j].rotation), glm::dquat(cpu.local[j].rotation)));
         const double size = std::max(1.0, double(glm::length(cpu.local[j].translation)));
         translation = std::max(translation, double(glm::distance(gpu.local[j].translation, cpu.local[j].translation)) / size);
-        double m = 1, d = 0;
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c) {
-                m = std::max(m, std::abs(double(cpu.model[j].rows[r][c])));
-                d = std::max(d, std::abs(double(gpu.model[j].rows[r][c]) - double(cpu.model[j].rows[r][c])));
-            }
-        model_error = std::max(model_error, d / m);
+        model_error = std::max(model_error, quatvk::check::relative_matrix_error(gpu.model[j], cpu.model[j]));
     }
     std::printf("measured compact GPU vs decoded CPU (%s slice, %s): rotation %.3g rad, translation %.3g (relative), "
                 "model %.3g (relative)\n", file, grid ? "grid fast path" : "general path", angle, translation, model_error);
-    CHECK(angle <= 1e-6);
-    CHECK(translation <= 1e-6);
-    CHECK(model_error <= 1e-5);
+    const quatvk::check::PoseBounds& bounds = quatvk::check::pose_bounds;  // compact keys: the float bounds
+    CHECK(angle <= bounds.angle);
+    CHECK(translation <= bounds.translation);
+    CHECK(model_error <= bounds.matrix);
     CHECK(quatvk::validation_counts().total() == 0);
 }
 

@@ -1,7 +1,7 @@
-// The sample and pose jobs (quatvk/anim_jobs.hpp): validation, and the one recorder of sampling
-// that they and AnimationEngine::sample() share.
-#include <quatvk/anim_jobs.hpp>
-#include <quatvk/vulkan.hpp>  // GpuInstances (GPU-driven PoseJob)
+// The one recorder of sampling that the sample and pose jobs (sample_job.cpp, pose_job.cpp) and
+// AnimationEngine::sample() share, with the checks of their instances: host instances chunked by
+// output binding and page, or GPU-driven input (quatvk/vulkan.hpp GpuInstances).
+#include <quatvk/vulkan.hpp>  // GpuInstances
 
 #include "anim/engine_impl.hpp"
 #include "anim/instance_check.hpp"
@@ -35,10 +35,6 @@ void clip_times(const ResidentSet::Impl& set, std::span<const Instance> in, std:
     }
 }
 
-}  // namespace detail
-
-namespace {
-
 // The instances of a sample or pose job against the output's layout, checked as sample() checks
 // them; their clip times into `times`.
 JobResult check_instances(const std::string& job, std::span<const Instance> instances, const PoseBuffer& out,
@@ -56,21 +52,6 @@ JobResult check_instances(const std::string& job, std::span<const Instance> inst
         return fail(job, err.what());
     }
     return {};
-}
-
-// validate() of each, with the clip times it computes (kept by Frame::add, which records them).
-JobResult check_gpu_instances(const std::string& job, const vulkan::GpuInstances& in, const PoseBuffer& out);
-
-JobResult validate_sample(const SampleJob& j, std::vector<float>& times) {
-    const std::string job = "SampleJob";
-    const bool gpu = j.gpu_instances != nullptr;
-    const PoseBuffer* out = detail::buffer_of(j.output);
-    if (JobResult r = check_pose(job, "output", out, gpu); !r) return r;
-    if (j.weights)
-        if (JobResult r = detail::check_weights(job, detail::buffer_of(j.weights), out->skeletons, gpu); !r) return r;
-    if (!gpu) return check_instances(job, j.instances, *out, times);
-    if (!j.instances.empty()) return fail(job, "both instances and gpu_instances are given (one input)");
-    return check_gpu_instances(job, *j.gpu_instances, *out);
 }
 
 // GPU-driven input's buffers: ranges long enough and aligned, for a slot layout of ≥ capacity.
@@ -95,42 +76,17 @@ JobResult check_gpu_instances(const std::string& job, const vulkan::GpuInstances
     return {};
 }
 
-JobResult validate_pose(const PoseJob& j, std::vector<float>& times) {
-    const auto& [instances, model, skinning, gpu_instances, weights] = j;
-    const std::string job = "PoseJob";
-    const bool gpu = gpu_instances != nullptr;
-    const PoseBuffer* out = detail::buffer_of(model);
-    if (JobResult r = check_pose(job, "model", out, gpu); !r) return r;
-    if (skinning) {
-        const PoseBuffer* s = detail::buffer_of(skinning);
-        if (JobResult r = check_pose(job, "skinning", s, gpu); !r) return r;
-        if (s == out) return fail(job, "model and skinning are the same buffer");
-        if (s->skeletons != out->skeletons) return fail(job, "model and skinning have different layouts (skeletons per instance)");
-    }
-    if (weights)
-        if (JobResult r = detail::check_weights(job, detail::buffer_of(weights), out->skeletons, gpu); !r) return r;
-    if (!gpu) return check_instances(job, instances, *out, times);
+JobResult check_input(const std::string& job, std::span<const Instance> instances, const vulkan::GpuInstances* gpu,
+                      const PoseBuffer& out, std::vector<float>& times) {
+    if (!gpu) return check_instances(job, instances, out, times);
     if (!instances.empty()) return fail(job, "both instances and gpu_instances are given (one input)");
-    return check_gpu_instances(job, *gpu_instances, *out);
+    return check_gpu_instances(job, *gpu, out);
 }
 
-}  // namespace
-
-JobResult SampleJob::validate() const {
-    std::vector<float> times;
-    return validate_sample(*this, times);
-}
-JobResult PoseJob::validate() const {
-    std::vector<float> times;
-    return validate_pose(*this, times);
-}
-
-namespace detail {
-
-std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::span<const float> times,
+std::size_t record_sampling(FrameRecorder& f, std::span<const Instance> in, std::span<const float> times,
                             std::span<const std::uint32_t> first_joint, bool hierarchy, const SamplingOutputs& out) {
     AnimationEngine::Impl& e = f.engine;
-    ResidentSet::Impl& set = *e.set;  // its pipeline cache is guarded
+    const ResidentSet::Impl& set = *e.set;
     const std::size_t n = in.size();
     if (n == 0) return 0;
     const HierarchyScheme scheme = hierarchy ? e.effective() : HierarchyScheme::serial;
@@ -178,24 +134,15 @@ std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::s
             auto dispatch = [&](const gpu::ComputePipeline& p, std::size_t first, std::size_t count, std::uint32_t level,
                                 std::uint32_t gx, std::uint32_t gy, std::uint32_t gz, std::uint32_t groups_x) {
                 const Push push{static_cast<std::uint32_t>(count), groups_x, level, flags, 0, 0, 0, 0};
-                // Bindings in the order of shared.h's QUATVK_ANIM_BINDING_* numbers.
-                static_assert(QUATVK_ANIM_BINDING_SKELETONS == 0 && QUATVK_ANIM_BINDING_JOINTS == 1 &&
-                              QUATVK_ANIM_BINDING_BINDS == 2 && QUATVK_ANIM_BINDING_LEVELS == 3 &&
-                              QUATVK_ANIM_BINDING_CLIPS == 4 && QUATVK_ANIM_BINDING_TRACKS == 5 &&
-                              QUATVK_ANIM_BINDING_TIMES == 6 && QUATVK_ANIM_BINDING_VALUES == 7 &&
-                              QUATVK_ANIM_BINDING_INSTANCES == 8 && QUATVK_ANIM_BINDING_LOCAL == 9 &&
-                              QUATVK_ANIM_BINDING_MODEL == 10 && QUATVK_ANIM_BINDING_SKIN == 11 &&
-                              QUATVK_ANIM_BINDING_GRID_JOINTS == 12 && QUATVK_ANIM_BINDING_PACKED == 13 &&
-                              QUATVK_ANIM_BINDING_COUNT == 14 && QUATVK_ANIM_BINDING_CLIP_RANGES == 15 &&
-                              QUATVK_ANIM_BINDINGS == 16);
                 const std::size_t r0 = (ch.first + first) * sizeof(glm::uvec4);
-                f.cmd->dispatch(p,
-                                {set.resident(p, 0), set.resident(p, 1), set.resident(p, 2), set.resident(p, 3),
-                                 set.resident(p, 4, page), set.resident(p, 5, page), set.resident(p, 6, page),
-                                 set.resident(p, 7, page), records.range(r0, count * sizeof(glm::uvec4)),
-                                 range(out.local), range(out.model), range(out.skin), set.resident(p, 12, page),
-                                 set.resident(p, 13, page), e.read_placeholder.range(), set.resident(p, 15)},
-                                &push, sizeof push, gx, gy, gz);
+                gpu::Bindings b;
+                set.bind_resident(b, p, page);
+                b.set(QUATVK_ANIM_BINDING_INSTANCES, records.range(r0, count * sizeof(glm::uvec4)))
+                    .set(QUATVK_ANIM_BINDING_LOCAL, range(out.local))
+                    .set(QUATVK_ANIM_BINDING_MODEL, range(out.model))
+                    .set(QUATVK_ANIM_BINDING_SKIN, range(out.skin))
+                    .set(QUATVK_ANIM_BINDING_COUNT, e.read_placeholder.range());
+                f.cmd->dispatch(p, b, &push, sizeof push, gx, gy, gz);
                 ++dispatches;
             };
             // One invocation per instance, eight per workgroup, rows of at most 65535 workgroups.
@@ -212,13 +159,13 @@ std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::s
             } else if (scheme == HierarchyScheme::levels) {  // a workgroup per instance
                 const auto gx = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
                 const auto gy = static_cast<std::uint32_t>((general_count + gx - 1) / gx);
-                dispatch(*set.levels, general, general_count, 0, gx, gy, 1, gx);
+                dispatch(e.ctx.pipeline(QUATVK_SHADER(anim_pose_levels), {}), general, general_count, 0, gx, gy, 1, gx);
             } else {  // a dispatch per depth level
                 const auto gy = static_cast<std::uint32_t>(std::min<std::size_t>(general_count, QUATVK_MAX_GROUPS));
                 const auto gz = static_cast<std::uint32_t>((general_count + gy - 1) / gy);
                 for (std::uint32_t d = 0; d < set.level_width.size(); ++d) {
                     if (d > 0) f.cmd->barrier();
-                    dispatch(*set.level, general, general_count, d, (set.level_width[d] + kLocalSize - 1) / kLocalSize,
+                    dispatch(e.ctx.pipeline(QUATVK_SHADER(anim_pose_level), {}), general, general_count, d, (set.level_width[d] + kLocalSize - 1) / kLocalSize,
                              gy, gz, 0);
                 }
             }
@@ -227,15 +174,12 @@ std::size_t record_sampling(Frame::Impl& f, std::span<const Instance> in, std::s
     return dispatches;
 }
 
-}  // namespace detail
-
-namespace {
 
 // GPU-driven input: after a barrier from the caller's writes, one dispatch of the general (serial)
 // path over `capacity` records per page of the set, the count and every record read and checked
 // on the GPU (shaders/anim_sample.glsl, QUATVK_ANIM_FLAG_GPU_INPUT); each page's dispatch poses
 // the records of its clips.
-void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, bool hierarchy,
+void record_gpu_sampling(FrameRecorder& f, const vulkan::GpuInstances& in, bool hierarchy,
                          const detail::SamplingOutputs& out) {
     static_assert(sizeof(Instance) == 16 && offsetof(Instance, clip) == 4 && offsetof(Instance, time) == 8 &&
                       offsetof(Instance, wrap) == 12 && static_cast<int>(WrapMode::clamp) == 0 &&
@@ -260,59 +204,18 @@ void record_gpu_sampling(Frame::Impl& f, const vulkan::GpuInstances& in, bool hi
     for (std::size_t page = 0; page < set.pages.size(); ++page) {
         push.clip_base = set.pages[page].first_clip;
         push.level = set.pages[page].clip_count;
-        f.cmd->dispatch(p,
-                        {set.resident(p, 0), set.resident(p, 1), set.resident(p, 2), set.resident(p, 3),
-                         set.resident(p, 4, page), set.resident(p, 5, page), set.resident(p, 6, page),
-                         set.resident(p, 7, page), records.range(in.instances.offset, in.capacity * 16),
-                         range(out.local), range(out.model), range(out.skin),
-                         set.resident(p, 12, page), set.resident(p, 13, page), count.range(in.count.offset, 4),
-                         set.resident(p, 15)},
+        gpu::Bindings b;
+        set.bind_resident(b, p, page);
+        b.set(QUATVK_ANIM_BINDING_INSTANCES, records.range(in.instances.offset, in.capacity * 16))
+            .set(QUATVK_ANIM_BINDING_LOCAL, range(out.local))
+            .set(QUATVK_ANIM_BINDING_MODEL, range(out.model))
+            .set(QUATVK_ANIM_BINDING_SKIN, range(out.skin))
+            .set(QUATVK_ANIM_BINDING_COUNT, count.range(in.count.offset, 4));
+        f.cmd->dispatch(p, b,
                         &push, sizeof push, gx, gy);
     }
 }
 
-}  // namespace
-
-JobResult Frame::add(const SampleJob& job) {
-    Impl& f = *impl_;
-    if (JobResult r = validate_sample(job, f.times); !r) return r;
-    PoseBuffer& out = *detail::buffer_of(job.output);
-    PoseBuffer* weights = detail::buffer_of(job.weights);
-    if (&f.engine != out.engine || (weights && &f.engine != weights->engine))
-        return JobResult::failure("SampleJob: an output belongs to another engine");
-    f.before_job({});
-    if (job.gpu_instances)
-        record_gpu_sampling(f, *job.gpu_instances, false, {&out, nullptr, nullptr});
-    else
-        detail::record_sampling(f, job.instances, f.times, out.first_joint, false, {&out, nullptr, nullptr});
-    if (weights) {
-        detail::record_weights(f, job.instances, f.times, *weights);
-        f.wrote(weights);
-    }
-    f.wrote(&out);
-    return {};
-}
-
-JobResult Frame::add(const PoseJob& job) {
-    Impl& f = *impl_;
-    if (JobResult r = validate_pose(job, f.times); !r) return r;
-    PoseBuffer& model = *detail::buffer_of(job.model);
-    PoseBuffer* skin = detail::buffer_of(job.skinning);
-    PoseBuffer* weights = detail::buffer_of(job.weights);
-    if (&f.engine != model.engine || (skin && &f.engine != skin->engine) || (weights && &f.engine != weights->engine))
-        return JobResult::failure("PoseJob: an output belongs to another engine");
-    f.before_job({});
-    if (job.gpu_instances)
-        record_gpu_sampling(f, *job.gpu_instances, true, {nullptr, &model, skin});
-    else
-        detail::record_sampling(f, job.instances, f.times, model.first_joint, true, {nullptr, &model, skin});
-    if (weights) {
-        detail::record_weights(f, job.instances, f.times, *weights);
-        f.wrote(weights);
-    }
-    f.wrote(&model);
-    if (skin) f.wrote(skin);
-    return {};
-}
+}  // namespace detail
 
 }  // namespace quatvk::anim
