@@ -1,5 +1,5 @@
 // AnimationEngine: the resident set it samples, and sample(), the one-call convenience: a pose job
-// (sample_jobs.cpp) in a private frame, into pose buffers of its own.
+// (the recorder of sampling.cpp) in a private frame, into pose buffers of its own.
 // Buffer layouts are documented in shaders/anim_sample.glsl.
 #include <quatvk/anim_build.hpp>
 #include <quatvk/anim_engine.hpp>

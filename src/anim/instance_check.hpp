@@ -1,5 +1,5 @@
 // The checks every sampler makes of an instance, with the same messages, and the time it samples:
-// the CPU reference (sample_cpu.cpp) and the GPU sampler (sample_jobs.cpp) call these, so the two
+// the CPU reference (sample_cpu.cpp) and the GPU sampler (sampling.cpp) call these, so the two
 // cannot disagree on what is valid or on which time is sampled. Internal header.
 #pragma once
 
